@@ -1,0 +1,2 @@
+//! The `khepera` command.
+fn main() {}

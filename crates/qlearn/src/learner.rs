@@ -1,0 +1,95 @@
+//! The contract every learner (and every fixed controller) of the project fulfils.
+
+use serde::{Deserialize, Serialize};
+
+use crate::command::WheelCommand;
+use crate::reward::Reward;
+use crate::situation::Situation;
+
+/// One learning example: in `situation` the robot performed `action`, received `reward` and
+/// ended up in `next`.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Experience {
+    /// The raw sensor readings before the move.
+    pub situation: Situation,
+    /// The command actually executed (after exploration).
+    pub action: WheelCommand,
+    /// The reinforcement received for the move.
+    pub reward: Reward,
+    /// The raw sensor readings after the move.
+    pub next: Situation,
+}
+
+/// How much knowledge a learner stores, in the paper's terms.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+pub enum Memory {
+    /// A look-up table: how many of its entries are non-null (figures 13, 18, 25).
+    Table {
+        /// Entries whose Q value is not 0.
+        non_null: u32,
+        /// Entries in the table.
+        entries: u32,
+    },
+    /// A neural network: its number of connections (figure 45).
+    Connections(u32),
+}
+
+impl Memory {
+    /// The paper's memory figure: the non-null percentage for a table, the connection count for
+    /// a network.
+    pub fn figure(&self) -> f32 {
+        match *self {
+            Self::Table { non_null, entries } => 100.0 * non_null as f32 / entries.max(1) as f32,
+            Self::Connections(n) => n as f32,
+        }
+    }
+}
+
+/// A learner of the avoidance behaviour.
+///
+/// The same trait serves the simulator, the real-time controller and the Python binding. A
+/// situation is the raw sensor vector; each learner encodes it itself. Callers check foreign
+/// input with [`crate::check_situation`] first: learners assume readings in [0, 1].
+pub trait Learner {
+    /// The command this learner proposes in `situation`: its greedy action, plus exploration
+    /// noise when `explore` is true.
+    fn act(&mut self, situation: &Situation, explore: bool) -> WheelCommand;
+
+    /// Learns from one real move; returns the number of learning updates it made (table
+    /// entries or network presentations, hypothetical ones included), the paper's
+    /// "number of learning iterations".
+    fn learn(&mut self, experience: &Experience) -> u32;
+
+    /// How much knowledge the learner stores.
+    fn memory(&self) -> Memory;
+
+    /// Real moves learned from so far.
+    fn iterations(&self) -> u32;
+}
+
+/// A fixed avoidance controller: the Braitenberg vehicle, the random baseline, or a frozen
+/// learner.
+pub trait Controller {
+    /// The command for `situation`.
+    fn decide(&mut self, situation: &Situation) -> WheelCommand;
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn memory_figures() {
+        assert!(
+            (Memory::Table {
+                non_null: 691,
+                entries: 6_400
+            }
+            .figure()
+                - 10.796_875)
+                .abs()
+                < 1e-4
+        );
+        assert_eq!(Memory::Connections(176).figure(), 176.0);
+    }
+}
