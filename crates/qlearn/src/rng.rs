@@ -1,16 +1,25 @@
 //! The seeded random source every random choice of the project flows from.
 
-use rand_core::{Rng, SeedableRng};
-use rand_pcg::Pcg32;
 use serde::{Deserialize, Serialize};
 
-/// A small, serialisable PCG32 generator with the few draws the learners need.
+/// A small, serialisable PCG32 generator (O'Neill's XSH-RR 64/32, the `Pcg32` of `rand_pcg`)
+/// with the few draws the learners need.
+///
+/// It is written out here rather than taken from `rand_pcg` because that crate's `serde`
+/// feature pulls in `std`, which the robot's target does not have; a test checks that it draws
+/// exactly what `rand_pcg::Pcg32` draws, and it implements `rand_core`'s traits so it plugs
+/// into the rand ecosystem.
 ///
 /// One experiment seed gives independent streams through [`SplitRng::stream`], so that e.g. the
 /// simulator's noise and a learner's exploration never share draws and adding a draw to one
 /// does not shift the other.
 #[derive(Debug, Clone, PartialEq, Eq, Serialize, Deserialize)]
-pub struct SplitRng(Pcg32);
+pub struct SplitRng {
+    state: u64,
+    increment: u64,
+}
+
+const MULTIPLIER: u64 = 6_364_136_223_846_793_005;
 
 /// Named streams derived from one experiment seed.
 pub mod streams {
@@ -35,17 +44,39 @@ impl SplitRng {
         z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
         z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
         z ^= z >> 31;
-        Self(Pcg32::new(z, stream))
+        Self::pcg(z, stream)
     }
 
     /// A generator from a single seed (stream 0).
     pub fn from_seed(seed: u64) -> Self {
-        Self(Pcg32::seed_from_u64(seed))
+        Self::stream(seed, 0)
+    }
+
+    /// The generator `rand_pcg::Pcg32::new(state, stream)` would be.
+    pub fn pcg(state: u64, stream: u64) -> Self {
+        let increment = (stream << 1) | 1;
+        let mut rng = Self {
+            state: state.wrapping_add(increment),
+            increment,
+        };
+        rng.step();
+        rng
+    }
+
+    fn step(&mut self) {
+        self.state = self
+            .state
+            .wrapping_mul(MULTIPLIER)
+            .wrapping_add(self.increment);
     }
 
     /// The next raw 32-bit draw.
     pub fn next_u32(&mut self) -> u32 {
-        self.0.next_u32()
+        let state = self.state;
+        self.step();
+        let rot = (state >> 59) as u32;
+        let xsh = (((state >> 18) ^ state) >> 27) as u32;
+        xsh.rotate_right(rot)
     }
 
     /// A uniform real in [0, 1) with 24 bits of resolution.
@@ -69,9 +100,42 @@ impl SplitRng {
     }
 }
 
+impl rand_core::TryRng for SplitRng {
+    type Error = core::convert::Infallible;
+
+    fn try_next_u32(&mut self) -> Result<u32, Self::Error> {
+        Ok(SplitRng::next_u32(self))
+    }
+
+    fn try_next_u64(&mut self) -> Result<u64, Self::Error> {
+        let low = u64::from(SplitRng::next_u32(self));
+        Ok(low | (u64::from(SplitRng::next_u32(self)) << 32))
+    }
+
+    fn try_fill_bytes(&mut self, dest: &mut [u8]) -> Result<(), Self::Error> {
+        for chunk in dest.chunks_mut(4) {
+            let bytes = SplitRng::next_u32(self).to_le_bytes();
+            chunk.copy_from_slice(&bytes[..chunk.len()]);
+        }
+        Ok(())
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn draws_what_rand_pcg_draws() {
+        use rand_core::Rng;
+        for (state, stream) in [(0u64, 0u64), (42, 54), (u64::MAX, 7)] {
+            let mut ours = SplitRng::pcg(state, stream);
+            let mut theirs = rand_pcg::Pcg32::new(state, stream);
+            for _ in 0..100 {
+                assert_eq!(ours.next_u32(), theirs.next_u32());
+            }
+        }
+    }
 
     #[test]
     fn same_seed_same_draws_different_streams_differ() {
