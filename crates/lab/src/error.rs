@@ -1,0 +1,43 @@
+//! Errors of the experiment layer.
+
+use std::path::PathBuf;
+
+/// Everything that can go wrong in an experiment, a model file or a picture.
+#[derive(Debug, thiserror::Error)]
+pub enum LabError {
+    /// The arena could not be loaded or the robot not placed.
+    #[error(transparent)]
+    Arena(#[from] khepera_sim::ArenaError),
+    /// A setting is out of its range.
+    #[error("invalid setting `{field}`: {reason}")]
+    Config {
+        /// The setting's name, as the user wrote it.
+        field: &'static str,
+        /// What is wrong with it.
+        reason: String,
+    },
+    /// A model file is not a valid model.
+    #[error("{}: {reason}", path.display())]
+    Model {
+        /// The file.
+        path: PathBuf,
+        /// What is wrong with it.
+        reason: String,
+    },
+    /// Reading or writing a file failed.
+    #[error("{}: {source}", path.display())]
+    Io {
+        /// The file.
+        path: PathBuf,
+        /// The operating system's error.
+        source: std::io::Error,
+    },
+    /// Drawing a picture failed.
+    #[error("{}: cannot draw: {reason}", path.display())]
+    Plot {
+        /// The picture file.
+        path: PathBuf,
+        /// What failed.
+        reason: String,
+    },
+}

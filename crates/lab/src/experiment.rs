@@ -1,0 +1,264 @@
+//! Runs of fixed controllers and training of learners, seeded and reproducible.
+
+use khepera_sim::{Arena, Pose, SimConfig};
+use qlearn::rng::streams;
+use qlearn::{
+    Arbiter, Behaviour, Braitenberg, Controller, Experience, Indicators, Learner, Memory,
+    RandomAvoider, RewardConfig, SplitRng,
+};
+use serde::Serialize;
+
+use crate::error::LabError;
+use crate::session::{Session, StepOutcome};
+
+/// Everything that defines a run but the controller.
+#[derive(Debug, Clone)]
+pub struct RunConfig {
+    /// The arena.
+    pub arena: Arena,
+    /// Simulator parameters.
+    pub sim: SimConfig,
+    /// The two-behaviour arbitration.
+    pub arbiter: Arbiter,
+    /// The reinforcement function.
+    pub reward: RewardConfig,
+    /// The run's seed: the start pose, the simulator's noise and the controller's random
+    /// choices all derive from it.
+    pub seed: u64,
+    /// Keep every pose (for traces and recordings).
+    pub record_trace: bool,
+}
+
+impl RunConfig {
+    /// A run in `arena` with default parameters and seed `seed`.
+    pub fn new(arena: Arena, seed: u64) -> Self {
+        Self {
+            arena,
+            sim: SimConfig::default(),
+            arbiter: Arbiter::default(),
+            reward: RewardConfig::default(),
+            seed,
+            record_trace: false,
+        }
+    }
+
+    /// The start pose of this run: one of the arena's start poses, drawn from the seed.
+    pub fn start_pose(&self) -> Result<Pose, LabError> {
+        let starts = &self.arena.starts;
+        if starts.is_empty() {
+            return Err(LabError::Config {
+                field: "arena",
+                reason: format!("arena `{}` has no start pose", self.arena.name),
+            });
+        }
+        let index = SplitRng::stream(self.seed, streams::START).below(starts.len() as u32);
+        Ok(starts[index as usize])
+    }
+
+    fn session(&self) -> Result<Session, LabError> {
+        Ok(Session::new(
+            &self.arena,
+            self.sim.clone(),
+            self.arbiter,
+            self.reward,
+            self.start_pose()?,
+            self.seed,
+        )?)
+    }
+}
+
+/// The indicators after each avoidance move, for the paper's curves.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct CurvePoint {
+    /// L+ so far.
+    pub l_plus: f32,
+    /// L- so far.
+    pub l_minus: f32,
+    /// G so far.
+    pub g: f32,
+    /// Net distance covered so far, mm.
+    pub distance_mm: f32,
+}
+
+impl From<&Indicators> for CurvePoint {
+    fn from(i: &Indicators) -> Self {
+        Self { l_plus: i.l_plus(), l_minus: i.l_minus(), g: i.g(), distance_mm: i.distance_mm }
+    }
+}
+
+/// One phase of a run (a whole fixed-controller run, or a learning or a test phase).
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct RunResult {
+    /// The run's seed.
+    pub seed: u64,
+    /// The final indicators.
+    pub indicators: Indicators,
+    /// The indicators after each avoidance move.
+    pub curve: Vec<CurvePoint>,
+    /// Every pose, the start included, when the trace was recorded.
+    pub trace: Vec<Pose>,
+}
+
+impl RunResult {
+    fn new(seed: u64, start: Pose, record: bool) -> Self {
+        Self {
+            seed,
+            indicators: Indicators::new(),
+            curve: Vec::new(),
+            trace: if record { vec![start] } else { Vec::new() },
+        }
+    }
+
+    fn record(&mut self, outcome: &StepOutcome, indicators: &Indicators, record_trace: bool) {
+        if outcome.behaviour == Behaviour::Avoidance {
+            self.curve.push(CurvePoint::from(indicators));
+        }
+        if record_trace {
+            self.trace.push(outcome.pose);
+        }
+        self.indicators = *indicators;
+    }
+}
+
+/// The fixed avoidance controllers.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "lowercase")]
+pub enum ControllerKind {
+    /// The Braitenberg vehicle of figure 3.
+    Braitenberg,
+    /// A uniformly random choice among the 25 tabular actions.
+    Random,
+}
+
+impl ControllerKind {
+    /// The controller's name on the command line and in JSON.
+    pub fn name(self) -> &'static str {
+        match self {
+            Self::Braitenberg => "braitenberg",
+            Self::Random => "random",
+        }
+    }
+
+    /// The controller, seeded from the run's seed.
+    pub fn build(self, seed: u64) -> Box<dyn Controller + Send> {
+        match self {
+            Self::Braitenberg => Box::new(Braitenberg::default()),
+            Self::Random => Box::new(RandomAvoider::new(SplitRng::stream(seed, streams::EXPLORATION))),
+        }
+    }
+}
+
+/// Runs `controller` for `steps` control steps.
+pub fn run_controller(
+    config: &RunConfig,
+    steps: u32,
+    controller: &mut dyn Controller,
+) -> Result<RunResult, LabError> {
+    let mut session = config.session()?;
+    let mut result = RunResult::new(config.seed, session.pose(), config.record_trace);
+    for _ in 0..steps {
+        let outcome = session.step(&mut |s| controller.decide(s));
+        result.record(&outcome, session.indicators(), config.record_trace);
+    }
+    Ok(result)
+}
+
+/// How a learner is trained and then tested.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct TrainConfig {
+    /// Learning moves (avoidance moves learned from).
+    pub iterations: u32,
+    /// Avoidance moves of the test after learning, exploration off and learning frozen.
+    pub test_moves: u32,
+    /// Give up a phase after this many control steps per requested avoidance move (a learner
+    /// that stops far from every obstacle would otherwise never finish).
+    pub max_steps_per_move: u32,
+}
+
+impl Default for TrainConfig {
+    fn default() -> Self {
+        Self { iterations: 1_000, test_moves: 300, max_steps_per_move: 50 }
+    }
+}
+
+/// A learner's training and its test.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct TrainResult {
+    /// The learning phase.
+    pub learning: RunResult,
+    /// The test after learning.
+    pub test: RunResult,
+    /// Learning updates made (hypothetical and generalised ones included).
+    pub updates: u64,
+    /// The learner's memory at the end of learning.
+    pub memory: Memory,
+}
+
+/// Trains `learner` for `train.iterations` avoidance moves in the simulator, then tests it for
+/// `train.test_moves` avoidance moves with exploration off and learning frozen, continuing
+/// from where the learning left the robot. `progress` is told each learning move.
+pub fn train<L: Learner + ?Sized>(
+    config: &RunConfig,
+    learner: &mut L,
+    train: &TrainConfig,
+    progress: &mut dyn FnMut(),
+) -> Result<TrainResult, LabError> {
+    let mut session = config.session()?;
+    let record = config.record_trace;
+    let mut learning = RunResult::new(config.seed, session.pose(), record);
+    let mut updates = 0u64;
+    let limit = u64::from(train.iterations) * u64::from(train.max_steps_per_move) + 1_000;
+    let mut steps = 0u64;
+    while session.indicators().avoidance_moves < train.iterations && steps < limit {
+        let outcome = session.step(&mut |s| learner.act(s, true));
+        steps += 1;
+        if outcome.behaviour == Behaviour::Avoidance {
+            updates += u64::from(learner.learn(&Experience {
+                situation: outcome.situation,
+                action: outcome.command,
+                reward: outcome.reward,
+                next: outcome.next,
+            }));
+            progress();
+        }
+        learning.record(&outcome, session.indicators(), record);
+    }
+    let memory = learner.memory();
+    session.reset_indicators();
+    let test = test_frozen(&mut session, learner, train.test_moves, train.max_steps_per_move, config)?;
+    Ok(TrainResult { learning, test, updates, memory })
+}
+
+fn test_frozen<L: Learner + ?Sized>(
+    session: &mut Session,
+    learner: &mut L,
+    moves: u32,
+    max_steps_per_move: u32,
+    config: &RunConfig,
+) -> Result<RunResult, LabError> {
+    let record = config.record_trace;
+    let mut test = RunResult::new(config.seed, session.pose(), record);
+    let limit = u64::from(moves) * u64::from(max_steps_per_move) + 1_000;
+    let mut steps = 0u64;
+    while session.indicators().avoidance_moves < moves && steps < limit {
+        let outcome = session.step(&mut |s| learner.act(s, false));
+        steps += 1;
+        test.record(&outcome, session.indicators(), record);
+    }
+    Ok(test)
+}
+
+/// Runs a trained `learner` greedily (exploration off, no learning) for `steps` control steps.
+pub fn run_learner<L: Learner + ?Sized>(
+    config: &RunConfig,
+    steps: u32,
+    learner: &mut L,
+) -> Result<RunResult, LabError> {
+    let mut session = config.session()?;
+    let mut result = RunResult::new(config.seed, session.pose(), config.record_trace);
+    for _ in 0..steps {
+        let outcome = session.step(&mut |s| learner.act(s, false));
+        result.record(&outcome, session.indicators(), config.record_trace);
+    }
+    Ok(result)
+}

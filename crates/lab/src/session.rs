@@ -1,0 +1,93 @@
+//! A control session: the simulated robot, the two-behaviour arbitration and the reinforcement
+//! function, stepped one 200 ms control step at a time.
+
+use khepera_sim::{Arena, Pose, SimConfig, Simulator};
+use qlearn::{Arbiter, Behaviour, Indicators, Reward, RewardConfig, Situation, WheelCommand};
+
+/// What one control step did.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct StepOutcome {
+    /// The behaviour that acted.
+    pub behaviour: Behaviour,
+    /// The readings it acted on.
+    pub situation: Situation,
+    /// The command executed.
+    pub command: WheelCommand,
+    /// The reinforcement of the move (computed for forward moves too, but only avoidance moves
+    /// count in the indicators and are learned from).
+    pub reward: Reward,
+    /// The readings after the move.
+    pub next: Situation,
+    /// The robot's pose after the move.
+    pub pose: Pose,
+    /// Net travel along the heading during the move, mm.
+    pub forward_mm: f32,
+}
+
+/// The simulated robot under the paper's arbitration, with running indicators.
+pub struct Session {
+    sim: Simulator,
+    arbiter: Arbiter,
+    reward: RewardConfig,
+    indicators: Indicators,
+}
+
+impl Session {
+    /// A session in `arena` with the robot at `start`.
+    pub fn new(
+        arena: &Arena,
+        sim: SimConfig,
+        arbiter: Arbiter,
+        reward: RewardConfig,
+        start: Pose,
+        seed: u64,
+    ) -> Result<Self, khepera_sim::ArenaError> {
+        let mut sim = Simulator::new(arena, sim, seed);
+        sim.place(start)?;
+        Ok(Self { sim, arbiter, reward, indicators: Indicators::new() })
+    }
+
+    /// Runs one control step: the forward behaviour when nothing is detected, otherwise the
+    /// avoidance module `avoid`.
+    pub fn step(&mut self, avoid: &mut dyn FnMut(&Situation) -> WheelCommand) -> StepOutcome {
+        let situation = self.sim.sensors();
+        let behaviour = self.arbiter.behaviour(&situation);
+        let command = match behaviour {
+            Behaviour::Forward => self.arbiter.forward,
+            Behaviour::Avoidance => avoid(&situation),
+        };
+        let report = self.sim.step(command);
+        let next = self.sim.sensors();
+        let reward = self.reward.reinforce(&situation, &next);
+        self.indicators.record(behaviour, &situation, reward, report.forward_mm);
+        StepOutcome {
+            behaviour,
+            situation,
+            command,
+            reward,
+            next,
+            pose: self.sim.pose(),
+            forward_mm: report.forward_mm,
+        }
+    }
+
+    /// The running indicators.
+    pub fn indicators(&self) -> &Indicators {
+        &self.indicators
+    }
+
+    /// Restarts the indicators (e.g. between learning and testing), keeping the robot where it is.
+    pub fn reset_indicators(&mut self) {
+        self.indicators = Indicators::new();
+    }
+
+    /// The robot's pose.
+    pub fn pose(&self) -> Pose {
+        self.sim.pose()
+    }
+
+    /// The simulator.
+    pub fn simulator(&self) -> &Simulator {
+        &self.sim
+    }
+}
