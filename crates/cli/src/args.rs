@@ -1,0 +1,89 @@
+//! The command line, as clap types. Parsing only: [`crate::commands`] turns these into
+//! settings.
+
+use std::path::PathBuf;
+
+use clap::{Args, Parser, Subcommand, ValueEnum};
+
+/// Reproduce Touzet's "Neural reinforcement learning for behaviour synthesis" with a
+/// simulated (or real) Khepera robot.
+///
+/// The robot moves forward while no sensor reads 0.2 or more; otherwise an avoidance module
+/// acts: the Braitenberg vehicle, a random baseline, or a learner. Every move of the avoidance
+/// module is reinforced (+1 avoiding, -1 collision, 0 otherwise) and counted in the paper's
+/// indicators L+, L-, G and the distance covered.
+#[derive(Debug, Parser)]
+#[command(name = "khepera", version, propagate_version = true, max_term_width = 100)]
+pub struct Cli {
+    /// What to do.
+    #[command(subcommand)]
+    pub command: Command,
+}
+
+/// The subcommands.
+#[derive(Debug, Subcommand)]
+pub enum Command {
+    /// Run a fixed controller (or a saved model) and print the paper's indicators.
+    ///
+    /// Example: `khepera run --controller braitenberg --arena a4 --runs 7 --trace a4.svg`
+    Run(RunArgs),
+    /// List the built-in arenas.
+    Arenas,
+    /// Measure the simulator's speed: the Braitenberg vehicle in `a4`, control steps per second.
+    BenchSim(BenchSimArgs),
+}
+
+/// The arena, seeds and repetitions shared by the experiment commands.
+#[derive(Debug, Args)]
+pub struct ExperimentArgs {
+    /// A built-in arena (see `khepera arenas`) or the path of an arena TOML file.
+    #[arg(long, default_value = "a4", value_name = "NAME|PATH")]
+    pub arena: String,
+    /// Seed of the first run; run k uses seed + k. Every random choice derives from it.
+    #[arg(long, default_value_t = 1)]
+    pub seed: u64,
+    /// Number of independent runs, averaged (the paper averages 5 to 7).
+    #[arg(long, default_value_t = 7, value_parser = clap::value_parser!(u32).range(1..=10_000))]
+    pub runs: u32,
+    /// Print one JSON object instead of a table.
+    #[arg(long)]
+    pub json: bool,
+}
+
+/// `khepera run`.
+#[derive(Debug, Args)]
+pub struct RunArgs {
+    /// The avoidance controller.
+    #[arg(long, value_enum, default_value_t = ControllerArg::Braitenberg)]
+    pub controller: ControllerArg,
+    /// The model file to run with `--controller model` (written by `khepera train --save`).
+    #[arg(long, value_name = "FILE")]
+    pub model: Option<PathBuf>,
+    /// Control steps per run (200 ms of robot time each).
+    #[arg(long, default_value_t = 1_000, value_parser = clap::value_parser!(u32).range(1..))]
+    pub steps: u32,
+    /// Draw the first run's path over the arena as an SVG, like the paper's figure 5.
+    #[arg(long, value_name = "SVG")]
+    pub trace: Option<PathBuf>,
+    #[command(flatten)]
+    pub experiment: ExperimentArgs,
+}
+
+/// The controllers `run` can drive.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
+pub enum ControllerArg {
+    /// The Braitenberg vehicle of figure 3 (the paper's benchmark).
+    Braitenberg,
+    /// A uniformly random choice among the 25 tabular actions (figure 14's baseline).
+    Random,
+    /// A saved learner (see --model), run greedily without learning.
+    Model,
+}
+
+/// `khepera bench-sim`.
+#[derive(Debug, Args)]
+pub struct BenchSimArgs {
+    /// Control steps to time.
+    #[arg(long, default_value_t = 200_000, value_parser = clap::value_parser!(u32).range(1..))]
+    pub steps: u32,
+}

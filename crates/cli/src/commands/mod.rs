@@ -1,0 +1,17 @@
+//! One module per subcommand; each resolves its arguments into settings, calls the libraries
+//! and hands the result to [`crate::output`].
+
+mod arenas;
+mod bench_sim;
+mod run;
+
+use crate::args::{Cli, Command};
+
+/// Runs the parsed command line.
+pub fn run(cli: Cli) -> anyhow::Result<()> {
+    match cli.command {
+        Command::Run(args) => run::execute(args),
+        Command::Arenas => arenas::execute(),
+        Command::BenchSim(args) => bench_sim::execute(args),
+    }
+}

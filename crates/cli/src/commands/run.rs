@@ -1,0 +1,132 @@
+//! `khepera run`: seeded runs of a fixed controller or a saved model.
+
+use std::path::PathBuf;
+
+use anyhow::{Context, bail};
+use khepera_lab::experiment::{ControllerKind, RunConfig, RunResult, run_controller};
+use khepera_lab::stats::Summary;
+use khepera_sim::Arena;
+use serde_json::json;
+
+use crate::args::{ControllerArg, RunArgs};
+use crate::output;
+
+/// `run`'s arguments, resolved.
+struct RunSettings {
+    arena: Arena,
+    controller: ControllerKind,
+    steps: u32,
+    seeds: Vec<u64>,
+    json: bool,
+    trace: Option<PathBuf>,
+}
+
+impl RunSettings {
+    fn resolve(args: RunArgs) -> anyhow::Result<Self> {
+        let controller = match args.controller {
+            ControllerArg::Braitenberg => ControllerKind::Braitenberg,
+            ControllerArg::Random => ControllerKind::Random,
+            ControllerArg::Model => bail!("--controller model is not available in this build yet"),
+        };
+        if args.model.is_some() && args.controller != ControllerArg::Model {
+            bail!("--model goes with --controller model");
+        }
+        let e = args.experiment;
+        let arena = Arena::resolve(&e.arena).with_context(|| format!("cannot use arena `{}`", e.arena))?;
+        Ok(Self {
+            arena,
+            controller,
+            steps: args.steps,
+            seeds: (0..u64::from(e.runs)).map(|k| e.seed + k).collect(),
+            json: e.json,
+            trace: args.trace,
+        })
+    }
+}
+
+/// Runs the controller once per seed and prints the indicators.
+pub fn execute(args: RunArgs) -> anyhow::Result<()> {
+    let settings = RunSettings::resolve(args)?;
+    let mut results = Vec::with_capacity(settings.seeds.len());
+    for (k, &seed) in settings.seeds.iter().enumerate() {
+        let mut config = RunConfig::new(settings.arena.clone(), seed);
+        config.record_trace = k == 0 && settings.trace.is_some();
+        let mut controller = settings.controller.build(seed);
+        results.push(run_controller(&config, settings.steps, controller.as_mut())?);
+    }
+    if let (Some(path), Some(first)) = (&settings.trace, results.first()) {
+        let title = format!(
+            "{} in {}: {} steps, seed {}",
+            settings.controller.name(),
+            settings.arena.name,
+            settings.steps,
+            first.seed
+        );
+        khepera_lab::trace_svg::write_trace(path, &settings.arena, &first.trace, &title)?;
+    }
+    let summary = Summary::of(results.iter().map(|r| &r.indicators));
+    if settings.json {
+        output::json(&run_json(&settings, &results, &summary));
+    } else {
+        output::print(&run_table(&settings, &summary));
+        if let Some(path) = &settings.trace {
+            output::note(&format!("trace of seed {} written to {}", settings.seeds[0], path.display()));
+        }
+    }
+    Ok(())
+}
+
+fn run_json(settings: &RunSettings, results: &[RunResult], summary: &Summary) -> serde_json::Value {
+    json!({
+        "controller": settings.controller.name(),
+        "arena": settings.arena.name,
+        "steps": settings.steps,
+        "runs": results.iter().map(per_run_json).collect::<Vec<_>>(),
+        "summary": summary,
+    })
+}
+
+/// One run's final indicators as JSON.
+pub fn per_run_json(r: &RunResult) -> serde_json::Value {
+    let i = &r.indicators;
+    json!({
+        "seed": r.seed,
+        "l_plus": i.l_plus(),
+        "l_minus": i.l_minus(),
+        "g": i.g(),
+        "distance_mm": i.distance_mm,
+        "avoidance_moves": i.avoidance_moves,
+        "steps": i.steps,
+        "encounters": i.encounters,
+    })
+}
+
+fn run_table(settings: &RunSettings, s: &Summary) -> String {
+    format!(
+        "{} in {}: {} runs of {} control steps (seeds {}..={})\n\n{}",
+        settings.controller.name(),
+        settings.arena.name,
+        settings.seeds.len(),
+        settings.steps,
+        settings.seeds[0],
+        settings.seeds[settings.seeds.len() - 1],
+        indicator_table(s)
+    )
+}
+
+/// The paper's four indicators as a small mean ± std table.
+pub fn indicator_table(s: &Summary) -> String {
+    format!(
+        "{:<28} {:>18}\n{:<28} {:>18}\n{:<28} {:>18}\n{:<28} {:>18}\n{:<28} {:>18}",
+        "indicator (over runs)",
+        "mean ± std",
+        "L+  avoiding moves / t",
+        format!("{:.3}", s.l_plus),
+        "L-  collision moves / t",
+        format!("{:.3}", s.l_minus),
+        "G   nearest approach / t",
+        format!("{:.3}", s.g),
+        "distance covered (mm)",
+        format!("{:.0}", s.distance_mm),
+    )
+}
