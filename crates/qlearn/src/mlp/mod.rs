@@ -1,2 +1,14 @@
-//! QCON and the competitive multilayer perceptron (sections 4 and 5). Filled in by the
-//! "Neural" issue.
+//! The multilayer-perceptron learners: QCON (section 4.2) and the competitive multilayer
+//! perceptron (section 5), built from one fixed-size layer type, [`Dense`].
+//!
+//! Thresholds are weights of an input held at 1, so every stored weight is a connection of the
+//! paper's count (figure 45): 84 for the competitive perceptron, 25 × 41 for QCON.
+
+pub mod competitive;
+pub mod dense;
+pub mod matrix;
+pub mod qcon;
+
+pub use competitive::{CompetitiveConfig, CompetitiveMlp};
+pub use dense::{Dense, tanh_slope};
+pub use qcon::{QNet, Qcon, QconConfig};
