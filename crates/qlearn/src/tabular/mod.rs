@@ -1,1 +1,30 @@
-//! Look-up-table Q-learning and its enhancements (section 3). Filled in by the "Tabular" issue.
+//! Look-up-table Q-learning and its enhancements (sections 2.2 and 3).
+//!
+//! - [`QTable`]: plain Q-learning (figure 8);
+//! - [`Hamming`]: generalisation over situations within a weighted Hamming distance (3.2);
+//! - [`Clustering`]: generalisation within the paper's hand-made clusters (3.3);
+//! - [`DynaQ`]: hypothetical experiences replayed from a model of the world (3.4).
+//!
+//! All four share one [`Table`]: 256 situations (1 bit per sensor, [`situation_code`]) × 25
+//! actions ([`crate::actions`]) of f32 Q values, equation 1, and the greedy-plus-exploration
+//! action selection. They differ only in which entries a move updates.
+
+mod clustering;
+mod coding;
+mod dyna;
+mod hamming;
+mod model;
+mod motion;
+mod neighbourhood;
+mod qtable;
+mod table;
+
+pub use clustering::{Cluster, Clustering, ClusteringConfig};
+pub use coding::{BACK_BITS, ENTRIES, SITUATIONS, THRESHOLD, situation_code};
+pub use dyna::{DynaQ, DynaQConfig};
+pub use hamming::{Hamming, HammingConfig};
+pub use model::{Model, Transition};
+pub use motion::Motion;
+pub use neighbourhood::{Neighbourhood, distance};
+pub use qtable::QTable;
+pub use table::{EXPLORATION_WIDTH, QTableConfig, Table};

@@ -1,0 +1,273 @@
+//! Q-learning with statistical clustering, as the paper implements it (section 3.3).
+
+use serde::{Deserialize, Serialize};
+
+use super::coding::BACK_BITS;
+use super::motion::Motion;
+use super::table::{QTableConfig, Table};
+use crate::command::WheelCommand;
+use crate::exploration::Exploration;
+use crate::learner::{Experience, Learner, Memory};
+use crate::situation::{SENSORS, Situation};
+
+/// The parameters of [`Clustering`]. The defaults are the paper's.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ClusteringConfig {
+    /// Learning rate β of equation 1. Paper: 0.9.
+    pub beta: f32,
+    /// Discount γ of equation 1. Paper: 0.5.
+    pub gamma: f32,
+    /// Exploration on the speed ranks, as for [`super::QTable`]. Default: half-width 2.5
+    /// ranks fading to 0 at 2,000 iterations, the paper's budget here (figures 20, 21).
+    pub exploration: Exploration,
+}
+
+impl Default for ClusteringConfig {
+    fn default() -> Self {
+        let q = QTableConfig::paper(2_000);
+        Self {
+            beta: q.beta,
+            gamma: q.gamma,
+            exploration: q.exploration,
+        }
+    }
+}
+
+impl ClusteringConfig {
+    /// The look-up table's part of the configuration.
+    pub fn table(&self) -> QTableConfig {
+        QTableConfig {
+            beta: self.beta,
+            gamma: self.gamma,
+            exploration: self.exploration,
+        }
+    }
+}
+
+/// The situation codes a move updates: the world situation first, then the rest of its
+/// cluster. At most 1 + 8 codes.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct Cluster {
+    codes: [u8; 1 + SENSORS],
+    len: u8,
+}
+
+impl Cluster {
+    /// The cluster of action index `action` around situation code `code`:
+    ///
+    /// - a forward action: `code` and every code with one obstacle fewer, i.e. one set bit of
+    ///   `code` cleared ("each forwards action associated with situations involving less
+    ///   obstacles than the present situation is a cluster (a Hamming distance of 1 is
+    ///   used)");
+    /// - a backward action: `code` and every code at Hamming distance 1 from it with both back
+    ///   bits clear ("each backwards action associated with situations with no obstacles
+    ///   behind is a cluster (a Hamming distance of 1 is used)");
+    /// - a rotation or the stop: `code` alone ("it is not legitimate to have cluster
+    ///   associated with rotational actions"; the stop is neither forwards nor backwards).
+    ///
+    /// The world situation is always updated, as in plain Q-learning, even when it has
+    /// obstacles behind and the action is backward.
+    pub fn of(code: u8, action: usize) -> Self {
+        let mut cluster = Self {
+            codes: [code; 1 + SENSORS],
+            len: 1,
+        };
+        let motion = Motion::of(action);
+        for bit in (0..SENSORS).map(|k| 1u8 << k) {
+            let member = code ^ bit;
+            let joins = match motion {
+                Motion::Forward => code & bit != 0,
+                Motion::Backward => member & BACK_BITS == 0,
+                Motion::Rotation | Motion::Stop => false,
+            };
+            if joins {
+                if let Some(slot) = cluster.codes.get_mut(usize::from(cluster.len)) {
+                    *slot = member;
+                }
+                cluster.len += 1;
+            }
+        }
+        cluster
+    }
+
+    /// The member codes, the world situation first.
+    pub fn codes(&self) -> &[u8] {
+        self.codes
+            .get(..usize::from(self.len))
+            .unwrap_or(&self.codes)
+    }
+}
+
+/// Q-learning generalising within hand-made clusters: a move updates the performed action in
+/// every situation of its [`Cluster`].
+///
+/// As for [`super::Hamming`], every member `j` gets the equation-1 update
+/// `Q(j,a) += β·(r + γ·max_a' Q(i',a') - Q(j,a))` with the move's reward and next situation,
+/// the target computed once before the sweep ("all situations that appear in the same cluster
+/// are updated together"). Each member counts as one learning update. The paper's budget is
+/// 2,000 moves.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Clustering {
+    table: Table,
+}
+
+impl Clustering {
+    /// A fresh learner; `seed` drives its tie-breaking and exploration.
+    pub fn new(config: ClusteringConfig, seed: u64) -> Self {
+        Self {
+            table: Table::new(config.table(), seed),
+        }
+    }
+
+    /// The look-up table, for inspection.
+    pub fn table(&self) -> &Table {
+        &self.table
+    }
+}
+
+impl Learner for Clustering {
+    fn act(&mut self, situation: &Situation, explore: bool) -> WheelCommand {
+        self.table.select(situation, explore)
+    }
+
+    fn learn(&mut self, experience: &Experience) -> u32 {
+        let (code, action, next) = self.table.encode(experience);
+        let target = self.table.target(experience.reward.value(), next);
+        let cluster = Cluster::of(code, action);
+        for &member in cluster.codes() {
+            self.table.move_towards(member, action, target);
+        }
+        self.table.count_move();
+        cluster.codes().len() as u32
+    }
+
+    fn memory(&self) -> Memory {
+        self.table.memory()
+    }
+
+    fn iterations(&self) -> u32 {
+        self.table.iterations()
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::actions;
+    use crate::reward::Reward;
+
+    fn action(left: i16, right: i16) -> usize {
+        actions::index(WheelCommand::new(left, right)).expect("a grid action")
+    }
+
+    fn sorted(c: Cluster) -> ([u8; 9], usize) {
+        let mut out = [0; 9];
+        out[..c.codes().len()].copy_from_slice(c.codes());
+        out[..c.codes().len()].sort_unstable();
+        (out, c.codes().len())
+    }
+
+    #[test]
+    fn size_is_pinned() {
+        // The table alone: 25,640 (see QTable).
+        assert_eq!(size_of::<Clustering>(), 25_640);
+    }
+
+    #[test]
+    fn forward_cluster_has_one_obstacle_fewer() {
+        // Sensors 3, 4 and 8 (indices 2, 3, 7).
+        let c = Cluster::of(0b1000_1100, action(10, 10));
+        assert_eq!(c.codes()[0], 0b1000_1100);
+        assert_eq!(
+            sorted(c),
+            (
+                [
+                    0b0000_1100,
+                    0b1000_0100,
+                    0b1000_1000,
+                    0b1000_1100,
+                    0,
+                    0,
+                    0,
+                    0,
+                    0
+                ],
+                4
+            )
+        );
+        // A pivot forwards is forwards too; one obstacle: the cluster reaches "nothing".
+        assert_eq!(
+            sorted(Cluster::of(0b0000_0001, action(10, 0))),
+            ([0, 1, 0, 0, 0, 0, 0, 0, 0], 2)
+        );
+        assert_eq!(Cluster::of(0xFF, action(5, 10)).codes().len(), 9);
+    }
+
+    #[test]
+    fn backward_cluster_has_nothing_behind() {
+        // Nothing behind: the 6 front bits may flip either way, the back ones may not.
+        let c = Cluster::of(0b0000_0110, action(-10, -10));
+        assert_eq!(
+            sorted(c),
+            (
+                [
+                    0b0000_0010,
+                    0b0000_0100,
+                    0b0000_0110,
+                    0b0000_0111,
+                    0b0000_1110,
+                    0b0001_0110,
+                    0b0010_0110,
+                    0,
+                    0
+                ],
+                7
+            )
+        );
+        // One obstacle behind: only clearing it gives a situation with nothing behind.
+        assert_eq!(
+            sorted(Cluster::of(0b0100_0001, action(0, -5))),
+            ([0b0000_0001, 0b0100_0001, 0, 0, 0, 0, 0, 0, 0], 2)
+        );
+        // Both back sensors: no neighbour has nothing behind.
+        assert_eq!(
+            Cluster::of(0b1100_0000, action(-5, -5)).codes(),
+            &[0b1100_0000]
+        );
+    }
+
+    #[test]
+    fn no_cluster_for_rotations_and_stop() {
+        for a in [action(10, -10), action(-5, 10), action(0, 0)] {
+            assert_eq!(Cluster::of(0b0011_1100, a).codes(), &[0b0011_1100]);
+        }
+    }
+
+    #[test]
+    fn learning_updates_the_cluster() {
+        let mut l = Clustering::new(ClusteringConfig::default(), 4);
+        let s = [0.0, 0.0, 0.5, 0.5, 0.0, 0.0, 0.0, 0.0]; // 0b1100
+        let n = l.learn(&Experience {
+            situation: s,
+            action: WheelCommand::new(10, 10),
+            reward: Reward::Positive,
+            next: [0.0; 8],
+        });
+        assert_eq!(n, 3);
+        let a = action(10, 10);
+        for code in [0b1100, 0b0100, 0b1000] {
+            assert_eq!(l.table().q(code, a), 0.9);
+        }
+        assert_eq!(l.table().non_null(), 3);
+        let n = l.learn(&Experience {
+            situation: s,
+            action: WheelCommand::new(-10, 10),
+            reward: Reward::Negative,
+            next: s,
+        });
+        assert_eq!(n, 1);
+        assert_eq!(l.iterations(), 2);
+        assert_eq!(l.table().non_null(), 4);
+    }
+}

@@ -1,0 +1,289 @@
+//! Dyna-Q (section 3.4, figure 22): Q-learning plus hypothetical experiences replayed from a
+//! model of the world.
+
+use serde::{Deserialize, Serialize};
+
+use super::model::Model;
+use super::table::{QTableConfig, Table};
+use crate::command::WheelCommand;
+use crate::exploration::Exploration;
+use crate::learner::{Experience, Learner, Memory};
+use crate::rng::{SplitRng, streams};
+use crate::situation::Situation;
+
+/// The parameters of [`DynaQ`]. The defaults are the paper's.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct DynaQConfig {
+    /// Learning rate β of equation 1, for real and hypothetical updates. Paper: 0.9.
+    pub beta: f32,
+    /// Discount γ of equation 1. Paper: 0.5.
+    pub gamma: f32,
+    /// Exploration of the real moves, as for [`super::QTable`] ("when the experience is
+    /// performed in the real world, the exploration process is the same as described earlier
+    /// in section 2.2"). Default: half-width 2.5 ranks fading to 0 at 1,000 real moves, the
+    /// paper's budget here (figures 23, 24).
+    pub exploration: Exploration,
+    /// Hypothetical experiences after each real move. Paper: "there are ten hypothetical
+    /// experiences for each real world action".
+    pub planning_steps: u32,
+}
+
+impl Default for DynaQConfig {
+    fn default() -> Self {
+        let q = QTableConfig::paper(1_000);
+        Self {
+            beta: q.beta,
+            gamma: q.gamma,
+            exploration: q.exploration,
+            planning_steps: 10,
+        }
+    }
+}
+
+impl DynaQConfig {
+    /// The look-up table's part of the configuration.
+    pub fn table(&self) -> QTableConfig {
+        QTableConfig {
+            beta: self.beta,
+            gamma: self.gamma,
+            exploration: self.exploration,
+        }
+    }
+}
+
+/// Dyna-Q: after each real move, its equation-1 update, then `planning_steps` hypothetical
+/// ones.
+///
+/// Each real move is recorded in a [`Model`] (its latest reward and next situation). Each
+/// hypothetical experience is a seen situation-action pair drawn uniformly, with replacement,
+/// from stream [`streams::PLANNING`] of the seed ("the ten hypothetical actions are randomly
+/// selected using a uniform probability"), and replayed with its recorded reward and next
+/// situation ("only situation-action pairs previously seen (in the real world) will lead to a
+/// non-zero reinforcement reward. The returned reward r is the same as in the real world").
+/// Unseen pairs are never replayed: their reward would be 0 and their next situation is
+/// unknown.
+///
+/// [`Learner::iterations`] counts real moves; [`Learner::learn`] returns every update, real
+/// and hypothetical: 1 + 10 per move by default (figure 25: 11,000 updates for 1,000 moves).
+///
+/// Size: 33,952 bytes, above the 32 KB budget of issue 9. The f32 table takes 25,600 and an
+/// exact model of arbitrary seen pairs needs at least log2(1 + 3·256) ≈ 9.6 bits per pair
+/// (unseen, or one of 3 rewards × 256 next situations), 7,667 bytes for 6,400 pairs: no
+/// encoding of this algorithm with an f32 table fits 32,768 bytes. The packing chosen here
+/// (8,290 bytes) is within 623 bytes of that bound.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct DynaQ {
+    table: Table,
+    model: Model,
+    planning: SplitRng,
+    planning_steps: u32,
+}
+
+impl DynaQ {
+    /// A fresh learner; `seed` drives its tie-breaking and exploration (stream
+    /// [`streams::EXPLORATION`]) and its choice of hypothetical experiences (stream
+    /// [`streams::PLANNING`]).
+    pub fn new(config: DynaQConfig, seed: u64) -> Self {
+        Self {
+            table: Table::new(config.table(), seed),
+            model: Model::new(),
+            planning: SplitRng::stream(seed, streams::PLANNING),
+            planning_steps: config.planning_steps,
+        }
+    }
+
+    /// The configuration it was built with.
+    pub fn config(&self) -> DynaQConfig {
+        let q = self.table.config();
+        DynaQConfig {
+            beta: q.beta,
+            gamma: q.gamma,
+            exploration: q.exploration,
+            planning_steps: self.planning_steps,
+        }
+    }
+
+    /// The look-up table, for inspection.
+    pub fn table(&self) -> &Table {
+        &self.table
+    }
+
+    /// The world model, for inspection.
+    pub fn model(&self) -> &Model {
+        &self.model
+    }
+}
+
+impl Learner for DynaQ {
+    fn act(&mut self, situation: &Situation, explore: bool) -> WheelCommand {
+        self.table.select(situation, explore)
+    }
+
+    fn learn(&mut self, experience: &Experience) -> u32 {
+        let (code, action, next) = self.table.encode(experience);
+        // Sutton's order: learn from the real move, update the model, then plan.
+        self.table
+            .update(code, action, experience.reward.value(), next);
+        self.model.record(code, action, experience.reward, next);
+        let mut updates = 1;
+        for _ in 0..self.planning_steps {
+            if let Some(t) = self.model.sample(&mut self.planning) {
+                self.table
+                    .update(t.situation, t.action, t.reward.value(), t.next);
+                updates += 1;
+            }
+        }
+        self.table.count_move();
+        updates
+    }
+
+    fn memory(&self) -> Memory {
+        self.table.memory()
+    }
+
+    fn iterations(&self) -> u32 {
+        self.table.iterations()
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::actions::{self, ACTIONS};
+    use crate::reward::Reward;
+
+    fn situation(code: u8) -> Situation {
+        core::array::from_fn(|k| if code & (1 << k) != 0 { 0.8 } else { 0.0 })
+    }
+
+    #[test]
+    fn size_is_pinned() {
+        // Table 25,640 + model 8,290 + planning PCG 16 + planning steps 4 = 33,950, padded to
+        // the 8-byte alignment: 33,952.
+        assert_eq!(size_of::<DynaQ>(), 33_952);
+    }
+
+    #[test]
+    fn eleven_updates_per_real_move() {
+        let mut l = DynaQ::new(DynaQConfig::default(), 3);
+        for k in 0..50u32 {
+            let n = l.learn(&Experience {
+                situation: situation((k % 7 + 1) as u8),
+                action: actions::command((k * 7) as usize % ACTIONS),
+                reward: Reward::Positive,
+                next: situation((k % 5) as u8),
+            });
+            assert_eq!(n, 11);
+        }
+        assert_eq!(l.iterations(), 50);
+        assert!(l.model().seen() <= 50);
+        let off = DynaQConfig {
+            planning_steps: 0,
+            ..DynaQConfig::default()
+        };
+        let mut q = DynaQ::new(off, 3);
+        assert_eq!(
+            q.learn(&Experience {
+                situation: situation(1),
+                action: WheelCommand::STOP,
+                reward: Reward::Zero,
+                next: situation(1),
+            }),
+            1
+        );
+        assert_eq!(q.config(), off);
+    }
+
+    #[test]
+    fn hypothetical_updates_only_touch_seen_pairs() {
+        let mut l = DynaQ::new(DynaQConfig::default(), 9);
+        let seen = [(3u8, 4usize, 0u8), (3, 20, 3), (9, 0, 12), (12, 12, 9)];
+        for round in 0..40 {
+            for &(s, a, n) in &seen {
+                let reward = if round % 2 == 0 {
+                    Reward::Positive
+                } else {
+                    Reward::Negative
+                };
+                l.learn(&Experience {
+                    situation: situation(s),
+                    action: actions::command(a),
+                    reward,
+                    next: situation(n),
+                });
+            }
+        }
+        assert_eq!(l.model().seen(), 4);
+        for (code, row) in l.table().q_values().iter().enumerate() {
+            for (a, &q) in row.iter().enumerate() {
+                let is_seen = seen
+                    .iter()
+                    .any(|&(s, sa, _)| (usize::from(s), sa) == (code, a));
+                assert!(is_seen || q == 0.0, "Q({code}, {a}) = {q}");
+            }
+        }
+        assert!(l.table().non_null() <= 4);
+    }
+
+    #[test]
+    fn planning_propagates_a_delayed_reward() {
+        // 1 -> 2 rewarded 0, then 2 -> 0 rewarded +1. Without planning Q(1, a) only learns of
+        // the +1 when 1 -> 2 happens again; with planning, replaying it suffices.
+        let e1 = Experience {
+            situation: situation(1),
+            action: WheelCommand::new(10, 10),
+            reward: Reward::Zero,
+            next: situation(2),
+        };
+        let e2 = Experience {
+            situation: situation(2),
+            action: WheelCommand::new(10, 10),
+            reward: Reward::Positive,
+            next: situation(0),
+        };
+        let mut l = DynaQ::new(DynaQConfig::default(), 1);
+        l.learn(&e1);
+        l.learn(&e2);
+        let a = actions::index(WheelCommand::new(10, 10)).expect("a grid action");
+        assert!(l.table().q(1, a) > 0.0);
+        let mut plain = DynaQ::new(
+            DynaQConfig {
+                planning_steps: 0,
+                ..DynaQConfig::default()
+            },
+            1,
+        );
+        plain.learn(&e1);
+        plain.learn(&e2);
+        assert_eq!(plain.table().q(1, a), 0.0);
+    }
+
+    #[test]
+    fn same_seed_same_run() {
+        let run = |seed| {
+            let mut l = DynaQ::new(DynaQConfig::default(), seed);
+            let mut actions_taken = [WheelCommand::STOP; 100];
+            for (k, out) in actions_taken.iter_mut().enumerate() {
+                let s = situation((k % 11 + 1) as u8);
+                *out = l.act(&s, true);
+                l.learn(&Experience {
+                    situation: s,
+                    action: *out,
+                    reward: if out.left > 0 {
+                        Reward::Positive
+                    } else {
+                        Reward::Zero
+                    },
+                    next: situation((k % 13) as u8),
+                });
+            }
+            (actions_taken, l)
+        };
+        let (a, la) = run(5);
+        let (b, lb) = run(5);
+        assert_eq!(a, b);
+        assert_eq!(la, lb);
+        assert_ne!(a, run(6).0);
+    }
+}

@@ -1,0 +1,135 @@
+//! Look-up-table Q-learning (section 2.2, figure 8).
+
+use serde::{Deserialize, Serialize};
+
+use super::table::{QTableConfig, Table};
+use crate::command::WheelCommand;
+use crate::learner::{Experience, Learner, Memory};
+use crate::situation::Situation;
+
+/// Plain look-up-table Q-learning: one equation-1 update of the performed situation-action
+/// pair per move.
+///
+/// Situations are coded 1 bit per sensor ([`super::situation_code`]), actions are the 25 of
+/// [`crate::actions`], and the table starts at 0. The paper's budget is 4,000 learning
+/// iterations (figures 10-13), the default exploration horizon. Each move is one learning
+/// update.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct QTable {
+    table: Table,
+}
+
+impl QTable {
+    /// A fresh learner; `seed` drives its tie-breaking and exploration.
+    pub fn new(config: QTableConfig, seed: u64) -> Self {
+        Self {
+            table: Table::new(config, seed),
+        }
+    }
+
+    /// The look-up table, for inspection.
+    pub fn table(&self) -> &Table {
+        &self.table
+    }
+}
+
+impl Learner for QTable {
+    fn act(&mut self, situation: &Situation, explore: bool) -> WheelCommand {
+        self.table.select(situation, explore)
+    }
+
+    fn learn(&mut self, experience: &Experience) -> u32 {
+        let (code, action, next) = self.table.encode(experience);
+        self.table
+            .update(code, action, experience.reward.value(), next);
+        self.table.count_move();
+        1
+    }
+
+    fn memory(&self) -> Memory {
+        self.table.memory()
+    }
+
+    fn iterations(&self) -> u32 {
+        self.table.iterations()
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::actions;
+    use crate::reward::Reward;
+
+    /// An obstacle on the left (sensor 1): code 0b1.
+    const LEFT: Situation = [0.6, 0.1, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0];
+    /// Nothing detected: code 0.
+    const CLEAR: Situation = [0.0; 8];
+
+    #[test]
+    fn size_is_pinned() {
+        // 256 × 25 f32 = 25,600, non-null count 4, config 16 (β, γ, width, horizon),
+        // PCG state 16, iterations 4: 25,640 (a multiple of the 8-byte alignment).
+        assert_eq!(size_of::<QTable>(), 25_640);
+    }
+
+    #[test]
+    fn one_move_one_update() {
+        let mut l = QTable::new(QTableConfig::default(), 1);
+        let right = actions::command(24);
+        let n = l.learn(&Experience {
+            situation: LEFT,
+            action: right,
+            reward: Reward::Positive,
+            next: CLEAR,
+        });
+        assert_eq!(n, 1);
+        assert_eq!(l.iterations(), 1);
+        assert_eq!(l.table().q(1, 24), 0.9);
+        assert_eq!(
+            l.memory(),
+            Memory::Table {
+                non_null: 1,
+                entries: 6_400
+            }
+        );
+        // Greedy in that situation now.
+        assert_eq!(l.act(&LEFT, false), right);
+    }
+
+    #[test]
+    fn same_seed_same_actions() {
+        let run = |seed: u64| {
+            let mut l = QTable::new(QTableConfig::default(), seed);
+            let mut out = [WheelCommand::STOP; 200];
+            let mut s = LEFT;
+            for (k, o) in out.iter_mut().enumerate() {
+                *o = l.act(&s, true);
+                let next = if k % 3 == 0 { CLEAR } else { LEFT };
+                let reward = if o.left > o.right {
+                    Reward::Positive
+                } else {
+                    Reward::Negative
+                };
+                l.learn(&Experience {
+                    situation: s,
+                    action: *o,
+                    reward,
+                    next,
+                });
+                s = if k % 2 == 0 {
+                    LEFT
+                } else {
+                    [0.0, 0.0, 0.0, 0.0, 0.9, 0.3, 0.0, 0.0]
+                };
+            }
+            (out, l)
+        };
+        let (a, la) = run(11);
+        let (b, lb) = run(11);
+        let (c, _) = run(12);
+        assert_eq!(a, b);
+        assert_eq!(la, lb);
+        assert_ne!(a, c);
+    }
+}
