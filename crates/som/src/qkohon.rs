@@ -1,0 +1,497 @@
+//! Q-KOHON: the self-organising map implementation of Q-learning (section 6.2).
+
+use serde::{Deserialize, Serialize};
+
+use qlearn::rng::{SplitRng, streams};
+use qlearn::{Experience, Exploration, Learner, Memory, SENSORS, Situation, WheelCommand};
+
+use crate::grid::Grid;
+use crate::map::Som;
+
+/// Weights per neurone: 8 sensors, the left and right motor commands, the Q value.
+pub const WEIGHTS: usize = SENSORS + 3;
+/// Index of a neurone's left motor weight.
+pub const LEFT: usize = SENSORS;
+/// Index of a neurone's right motor weight.
+pub const RIGHT: usize = SENSORS + 1;
+/// Index of a neurone's Q weight.
+pub const Q: usize = SENSORS + 2;
+/// Neurones of the map: sixteen (section 6.2).
+pub const NEURONS: usize = 16;
+/// Columns (and rows) of the map's square grid.
+pub const COLUMNS: u16 = 4;
+
+// The grid Q-KOHON builds always holds its neurones.
+const _: () = assert!(COLUMNS as usize * COLUMNS as usize == NEURONS);
+
+/// The map Q-KOHON learns on: 16 neurones of 11 weights.
+pub type QMap = Som<WEIGHTS, NEURONS>;
+
+/// The probe of action selection (figure 37 a): the sensors and the Q value.
+const ACT_MASK: [f32; WEIGHTS] = mask(true, false, true);
+/// The probe of learning: the sensors and the motor commands, "nothing concerning the Q value".
+const LEARN_MASK: [f32; WEIGHTS] = mask(true, true, false);
+
+const fn mask(sensors: bool, motors: bool, q: bool) -> [f32; WEIGHTS] {
+    const fn one(on: bool) -> f32 {
+        if on { 1.0 } else { 0.0 }
+    }
+    let mut m = [one(sensors); WEIGHTS];
+    m[LEFT] = one(motors);
+    m[RIGHT] = one(motors);
+    m[Q] = one(q);
+    m
+}
+
+/// The parameters of [`QKohon`]; the defaults are the paper's where it gives them.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct QKohonConfig {
+    /// Learning coefficient λ of the selected neurone's situation and action weights.
+    /// Paper: 0.9.
+    pub lambda: f32,
+    /// Learning coefficient μ of the four neighbours at the first iteration; at iteration `t`
+    /// (1-based) it is `μ / t` ("the influence on the neighbours decreases proportionally to the
+    /// inverse of the number of iterations"). Paper: 0.5.
+    pub mu: f32,
+    /// Equation 1's β, the rate of the selected neurone's Q weight. Paper: 0.9.
+    pub beta: f32,
+    /// Equation 1's discount γ. Paper: 0.5.
+    pub gamma: f32,
+    /// Learning iterations with the rates above (paper: "100 iterations are sufficient").
+    pub budget: u32,
+    /// λ and μ after the budget (figure 43: "the learning does not completely stop after 100
+    /// (λ = μ = 0.001)"). β is not affected: equation 1 keeps updating Q values. 0 freezes the
+    /// map's prototypes after the budget.
+    pub after_budget: f32,
+    /// Noise on each motor command, in normalised units (a motor weight of ±1 is
+    /// ±`max_speed`). Every motor weight starts at 0 (stop), so the noise is what gets the robot
+    /// moving: half-width 1.0 at iteration 0 (the whole range from a stopped neurone), fading
+    /// to zero at the budget of 100.
+    pub exploration: Exploration,
+    /// Initial sensor weights are uniform in `sensor_init ± sensor_spread` ("randomly
+    /// initialised around 0.5 for sensors"). Default 0.5.
+    pub sensor_init: f32,
+    /// See `sensor_init`. Default 0.05.
+    pub sensor_spread: f32,
+    /// The speed a motor weight of 1 commands, in Khepera units. Default 10, the full speed of
+    /// the tabular learners' action set (`qlearn::actions::SPEEDS`).
+    pub max_speed: i16,
+    /// Whether the 4 × 4 grid wraps around (every neurone then has exactly the paper's four
+    /// neighbours) or is bounded (corners have two, edges three). Read by [`QKohon::new`] only.
+    pub torus: bool,
+}
+
+impl Default for QKohonConfig {
+    fn default() -> Self {
+        Self {
+            lambda: 0.9,
+            mu: 0.5,
+            beta: 0.9,
+            gamma: 0.5,
+            budget: QKohon::BUDGET,
+            after_budget: 0.001,
+            exploration: Exploration::new(1.0, QKohon::BUDGET),
+            sensor_init: 0.5,
+            sensor_spread: 0.05,
+            max_speed: 10,
+            torus: true,
+        }
+    }
+}
+
+impl QKohonConfig {
+    /// The map's rates (λ, μ) at learning iteration `t` (1-based): `(λ, μ/t)` within the
+    /// budget, `(after_budget, after_budget)` past it.
+    pub fn rates(&self, t: u32) -> (f32, f32) {
+        if t <= self.budget {
+            (self.lambda, self.mu / t.max(1) as f32)
+        } else {
+            (self.after_budget, self.after_budget)
+        }
+    }
+}
+
+/// Q-KOHON (section 6.2): a 4 × 4 self-organising map whose neurones store triplets (situation,
+/// action, Q value) — 8 sensor weights at full resolution, the left and right motor commands
+/// (normalised to [-1, 1], ±1 being ±`max_speed` units), and Q — 176 connections.
+///
+/// **Action** (figure 37): the neurone nearest to (situation, Q = +1), by the L1 distance over
+/// the sensors and the Q weight, gives the motor commands; exploration adds uniform noise to
+/// each, clamped to [-1, 1].
+///
+/// **Learning**, from `(i, a, r, i')`:
+/// 1. `max Q(i', a')` is the Q weight of the neurone action selection would pick in `i'`
+///    (nearest to (i', Q = +1)): the map's argmax over actions is that probe, so its Q weight
+///    is the map's estimate of the best Q in `i'`.
+/// 2. The selected neurone `j` is the one nearest to (i, a) over the sensor and motor weights.
+///    The paper prints `|1 − W_action,i|` in that distance, evidently copied from the action
+///    probe's `|1 − W_Qvalue,i|`; the performed action is what is compared, `|a − W_action,i|`.
+/// 3. `j`'s Q weight follows equation 1: `Q_j ← Q_j + β(r + γ·max Q(i', a') − Q_j)`; its
+///    sensor and motor weights move toward (i, a) with rate λ.
+/// 4. `j`'s grid neighbours move toward the example (i, a, Q_j updated), all eleven weights,
+///    with rate `μ/t`.
+///
+/// Past the budget λ and μ both become `after_budget` (figure 43).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct QKohon {
+    config: QKohonConfig,
+    map: QMap,
+    exploration_rng: SplitRng,
+    iterations: u32,
+}
+
+impl QKohon {
+    /// The paper's learning budget: "100 iterations are sufficient to learn a correct
+    /// behaviour".
+    pub const BUDGET: u32 = 100;
+
+    /// Number of connections: 11 × 16 = 176 (figure 45).
+    pub const CONNECTIONS: usize = QMap::CONNECTIONS;
+
+    /// A fresh learner: sensor weights uniform around `sensor_init` from `seed`'s INIT stream
+    /// (neurone by neurone, sensor by sensor), motor and Q weights 0; exploration from its
+    /// EXPLORATION stream.
+    pub fn new(config: QKohonConfig, seed: u64) -> Self {
+        let mut init = SplitRng::stream(seed, streams::INIT);
+        let weights = core::array::from_fn(|_| {
+            let mut w = [0.0; WEIGHTS];
+            for s in &mut w[..SENSORS] {
+                *s = config.sensor_init + init.symmetric(config.sensor_spread);
+            }
+            w
+        });
+        let grid = if config.torus {
+            Grid::torus(COLUMNS, COLUMNS)
+        } else {
+            Grid::bounded(COLUMNS, COLUMNS)
+        };
+        Self::from_map(config, Som::new_unchecked(weights, grid), seed)
+    }
+
+    /// A learner starting from `map` (hand-built maps, resumed experiments).
+    pub fn from_map(config: QKohonConfig, map: QMap, seed: u64) -> Self {
+        Self {
+            config,
+            map,
+            exploration_rng: SplitRng::stream(seed, streams::EXPLORATION),
+            iterations: 0,
+        }
+    }
+
+    /// The configuration.
+    pub fn config(&self) -> &QKohonConfig {
+        &self.config
+    }
+
+    /// The map.
+    pub fn map(&self) -> &QMap {
+        &self.map
+    }
+
+    /// Every neurone's weights: `[0..8]` sensors (the prototype situation of figure 42),
+    /// [`LEFT`] and [`RIGHT`] the normalised motor commands, [`Q`] the Q value (figure 43).
+    pub fn neurons(&self) -> &[[f32; WEIGHTS]; NEURONS] {
+        self.map.weights()
+    }
+
+    /// The map's grid (4 × 4; neurone `n` at column `n % 4`, row `n / 4`).
+    pub fn grid(&self) -> Grid {
+        self.map.grid()
+    }
+
+    /// Every neurone's Q weight (figure 43; their mean is figure 44).
+    pub fn q_values(&self) -> [f32; NEURONS] {
+        self.map.weights().map(|w| w[Q])
+    }
+
+    /// The command `neuron` stores, in Khepera units (None off the map).
+    pub fn command(&self, neuron: usize) -> Option<WheelCommand> {
+        self.map
+            .neuron(neuron)
+            .map(|w| self.to_command(w[LEFT], w[RIGHT]))
+    }
+
+    /// The neurone action selection picks in `situation`: the nearest to (situation, Q = +1).
+    pub fn select(&self, situation: &Situation) -> usize {
+        self.map
+            .probe(&Self::input(situation, [0.0, 0.0], 1.0), &ACT_MASK)
+    }
+
+    /// An input vector of the map.
+    fn input(situation: &Situation, motors: [f32; 2], q: f32) -> [f32; WEIGHTS] {
+        let mut x = [0.0; WEIGHTS];
+        x[..SENSORS].copy_from_slice(situation);
+        x[LEFT] = motors[0];
+        x[RIGHT] = motors[1];
+        x[Q] = q;
+        x
+    }
+
+    fn to_command(&self, left: f32, right: f32) -> WheelCommand {
+        let max = self.config.max_speed;
+        let scale = f32::from(max);
+        WheelCommand::from_f32(
+            left.clamp(-1.0, 1.0) * scale,
+            right.clamp(-1.0, 1.0) * scale,
+            max,
+        )
+    }
+
+    /// A command in normalised motor units.
+    fn normalised(&self, command: WheelCommand) -> [f32; 2] {
+        let scale = f32::from(self.config.max_speed.max(1));
+        [command.left, command.right].map(|v| (f32::from(v) / scale).clamp(-1.0, 1.0))
+    }
+}
+
+impl Learner for QKohon {
+    fn act(&mut self, situation: &Situation, explore: bool) -> WheelCommand {
+        let neuron = self.select(situation);
+        let [mut left, mut right] = self
+            .map
+            .neuron(neuron)
+            .map_or([0.0; 2], |w| [w[LEFT], w[RIGHT]]);
+        if explore {
+            let e = self.config.exploration;
+            left += e.sample(&mut self.exploration_rng, self.iterations);
+            right += e.sample(&mut self.exploration_rng, self.iterations);
+        }
+        self.to_command(left, right)
+    }
+
+    fn learn(&mut self, experience: &Experience) -> u32 {
+        self.iterations = self.iterations.saturating_add(1);
+        let c = self.config;
+        let next_q = self
+            .map
+            .neuron(self.select(&experience.next))
+            .map_or(0.0, |w| w[Q]);
+        let target_q = experience.reward.value() + c.gamma * next_q;
+        let motors = self.normalised(experience.action);
+        let mut example = Self::input(&experience.situation, motors, 0.0);
+        let winner = self.map.probe(&example, &LEARN_MASK);
+        let old_q = self.map.neuron(winner).map_or(0.0, |w| w[Q]);
+        let new_q = old_q + c.beta * (target_q - old_q);
+        example[Q] = new_q;
+        let (lambda, mu) = c.rates(self.iterations);
+        self.map.adapt(winner, &example, lambda, mu);
+        // Equation 1 sets the winner's Q weight itself, rather than λ pulling it toward the
+        // updated value a second time.
+        if let Some(w) = self.map.weights_mut().get_mut(winner) {
+            w[Q] = new_q;
+        }
+        1
+    }
+
+    fn memory(&self) -> Memory {
+        Memory::Connections(Self::CONNECTIONS as u32)
+    }
+
+    fn iterations(&self) -> u32 {
+        self.iterations
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use qlearn::Reward;
+
+    const S: Situation = [0.0, 0.1, 0.9, 0.8, 0.1, 0.0, 0.0, 0.0];
+
+    fn fresh(seed: u64) -> QKohon {
+        QKohon::new(QKohonConfig::default(), seed)
+    }
+
+    fn experience(situation: Situation, action: WheelCommand, reward: Reward) -> Experience {
+        Experience {
+            situation,
+            action,
+            reward,
+            next: situation,
+        }
+    }
+
+    #[test]
+    fn sizes() {
+        assert_eq!(QKohon::CONNECTIONS, 176);
+        assert_eq!(fresh(0).memory(), Memory::Connections(176));
+        // 176 weights and the 4 × 4 grid (6 bytes, padded to 8); the config (7 reals, the
+        // budget, the exploration, the speed and the torus flag: 44 bytes); the exploration
+        // stream (16) and the iteration counter (4, padded to 8).
+        assert_eq!(core::mem::size_of::<QMap>(), 176 * 4 + 8);
+        assert_eq!(core::mem::size_of::<QKohonConfig>(), 44);
+        assert_eq!(core::mem::size_of::<QKohon>(), 176 * 4 + 8 + 44 + 16 + 4);
+    }
+
+    #[test]
+    fn initial_weights() {
+        let k = fresh(3);
+        for w in k.neurons() {
+            assert!(
+                w[..SENSORS].iter().all(|s| (0.45..=0.55).contains(s)),
+                "{w:?}"
+            );
+            assert_eq!(&w[SENSORS..], &[0.0, 0.0, 0.0]);
+        }
+        assert_eq!(k.grid(), Grid::torus(4, 4));
+        assert_eq!(k, fresh(3));
+        assert_ne!(k.neurons(), fresh(4).neurons());
+        let bounded = QKohon::new(
+            QKohonConfig {
+                torus: false,
+                ..QKohonConfig::default()
+            },
+            3,
+        );
+        assert_eq!(bounded.grid(), Grid::bounded(4, 4));
+        // The first greedy command is "stop": only exploration gets the robot moving.
+        assert_eq!(fresh(3).act(&S, false), WheelCommand::STOP);
+    }
+
+    #[test]
+    fn rate_schedule() {
+        let c = QKohonConfig::default();
+        assert_eq!(c.rates(1), (0.9, 0.5));
+        assert_eq!(c.rates(2), (0.9, 0.25));
+        assert_eq!(c.rates(100), (0.9, 0.005));
+        assert_eq!(c.rates(101), (0.001, 0.001));
+        assert_eq!(c.rates(0), (0.9, 0.5));
+    }
+
+    /// Neurone n stores situation "sensor n % 8 at 1", command (n, -n)/16 and Q weight q(n).
+    fn hand_built(q: impl Fn(usize) -> f32) -> QKohon {
+        let weights = core::array::from_fn(|n| {
+            let mut w = [0.0; WEIGHTS];
+            w[n % SENSORS] = 1.0;
+            w[LEFT] = n as f32 / 16.0;
+            w[RIGHT] = -(n as f32) / 16.0;
+            w[Q] = q(n);
+            w
+        });
+        let map = Som::new(weights, Grid::torus(4, 4)).unwrap();
+        QKohon::from_map(QKohonConfig::default(), map, 0)
+    }
+
+    #[test]
+    fn action_selection_probes_with_the_situation_and_q_of_one() {
+        // Neurones 2 and 10 both store "sensor 2 at 1"; 10 has the higher Q and wins.
+        let mut k = hand_built(|n| if n == 10 { 0.8 } else { 0.0 });
+        let mut s = [0.0; SENSORS];
+        s[2] = 1.0;
+        assert_eq!(k.select(&s), 10);
+        assert_eq!(k.act(&s, false), WheelCommand::new(6, -6)); // ±10/16 of 10 units
+        assert_eq!(k.command(10), Some(WheelCommand::new(6, -6)));
+        // A close but less rewarding match loses to a rewarding one: with neurone 10 at Q -1,
+        // the probe prefers a neurone of another situation and Q 0 only if it is nearer.
+        let k2 = hand_built(|n| if n == 10 { -1.0 } else { 0.0 });
+        assert_eq!(k2.select(&s), 2);
+    }
+
+    #[test]
+    fn learning_selects_by_situation_and_action_and_applies_equation_1() {
+        // Neurones 2 and 10 store "sensor 2 at 1" with commands (2, -2) and (10, -10) /16.
+        // Neurone 10 has Q 0.8, so it is also the greedy choice for the next situation.
+        let mut k = hand_built(|n| if n == 10 { 0.8 } else { 0.0 });
+        let before = *k.neurons();
+        let mut s = [0.0; SENSORS];
+        s[2] = 1.0;
+        // The performed command is neurone 2's: it is selected although 10 has the better Q.
+        let e = experience(s, WheelCommand::new(1, -1), Reward::Positive);
+        assert_eq!(k.learn(&e), 1);
+        let after = k.neurons();
+        // Equation 1: Q ← 0 + 0.9·(1 + 0.5·0.8 − 0) = 1.26.
+        assert!((after[2][Q] - 1.26).abs() < 1e-6);
+        // λ = 0.9 toward (s, a): left motor 2/16 → 2/16 + 0.9·(1/10 − 2/16).
+        let left = 2.0 / 16.0 + 0.9 * (0.1 - 2.0 / 16.0);
+        assert!((after[2][LEFT] - left).abs() < 1e-6);
+        assert_eq!(after[2][2], 1.0);
+        // The four torus neighbours of 2 (1, 3, 14, 6) move with μ/1 = 0.5, Q included.
+        for n in [1, 3, 14, 6] {
+            assert!((after[n][Q] - 0.5 * 1.26).abs() < 1e-6, "neurone {n}");
+            assert!((after[n][2] - 0.5).abs() < 1e-6);
+        }
+        // Everyone else is untouched.
+        for n in (0..NEURONS).filter(|n| ![1, 2, 3, 6, 14].contains(n)) {
+            assert_eq!(after[n], before[n], "neurone {n}");
+        }
+        // At the second iteration the neighbours' rate is halved.
+        let mut k = hand_built(|_| 0.0);
+        k.learn(&experience(s, WheelCommand::new(1, -1), Reward::Zero));
+        let q3 = k.neurons()[3][Q];
+        let mut k2 = k.clone();
+        k2.learn(&experience(s, WheelCommand::new(1, -1), Reward::Negative));
+        let w = k2.neurons()[2][Q];
+        assert!((k2.neurons()[3][Q] - (q3 + 0.25 * (w - q3))).abs() < 1e-6);
+    }
+
+    #[test]
+    fn past_the_budget_the_map_barely_moves_but_q_still_learns() {
+        let mut k = fresh(1);
+        let e = experience(S, WheelCommand::new(10, -10), Reward::Positive);
+        for _ in 0..QKohon::BUDGET {
+            k.learn(&e);
+        }
+        let before = *k.neurons();
+        let j = k
+            .map()
+            .probe(&QKohon::input(&S, [1.0, -1.0], 0.0), &LEARN_MASK);
+        k.learn(&experience(S, WheelCommand::new(-10, 10), Reward::Negative));
+        let after = k.neurons();
+        let moved: f32 = (0..Q).map(|i| (after[j][i] - before[j][i]).abs()).sum();
+        assert!(moved < 0.01, "{moved}");
+        assert!(after[j][Q] < before[j][Q] - 0.5);
+    }
+
+    #[test]
+    fn deterministic_per_seed_and_greedy_is_a_function() {
+        let (mut a, mut b) = (fresh(9), fresh(9));
+        for i in 0..50 {
+            let ca = a.act(&S, true);
+            assert_eq!(ca, b.act(&S, true));
+            let r = if i % 3 == 0 {
+                Reward::Negative
+            } else {
+                Reward::Positive
+            };
+            a.learn(&experience(S, ca, r));
+            b.learn(&experience(S, ca, r));
+        }
+        assert_eq!(a, b);
+        let greedy = a.act(&S, false);
+        for _ in 0..10 {
+            assert_eq!(a.act(&S, false), greedy);
+        }
+        assert_eq!(a.iterations(), 50);
+    }
+
+    #[test]
+    fn learns_a_rewarded_action_in_a_hundred_iterations() {
+        // Obstacle in front (sensors 3 and 4): turning right (left wheel faster than right) is
+        // rewarded, anything else punished. After the paper's budget the greedy action turns
+        // right and its neurone holds a positive Q, for nearly every seed. (With λ = 0.9 a
+        // neurone adopts each performed action, so a good action found early is overwritten
+        // when a noisy variant of it fails: a seed whose last good find comes too early for
+        // the fading noise can end on a punished action.)
+        let good = |c: WheelCommand| c.left > c.right;
+        let mut learned = 0;
+        for seed in 0..10 {
+            let mut k = fresh(seed);
+            for _ in 0..QKohon::BUDGET {
+                let a = k.act(&S, true);
+                let r = if good(a) {
+                    Reward::Positive
+                } else {
+                    Reward::Negative
+                };
+                k.learn(&experience(S, a, r));
+            }
+            let greedy = k.act(&S, false);
+            let q = k.neurons()[k.select(&S)][Q];
+            learned += usize::from(good(greedy) && q > 0.0);
+        }
+        assert!(learned >= 9, "{learned} of 10 seeds");
+    }
+}
