@@ -143,8 +143,11 @@ impl Model {
             situation += 1;
         }
         let situation = u8::try_from(situation).ok()?;
-        let mut action = (0..ACTIONS).filter(|&a| self.get(situation, a).is_some());
-        self.get(situation, action.nth(k as usize)?)
+        let base = usize::from(situation) * ACTIONS;
+        let action = (0..ACTIONS)
+            .filter(|&a| self.outcome(base + a) != 0)
+            .nth(k as usize)?;
+        self.get(situation, action)
     }
 
     /// The 2-bit outcome of pair `pair` (< 6,400).

@@ -131,10 +131,7 @@ impl Table {
 
     /// `max_a' Q(code, a')`.
     pub fn max(&self, code: u8) -> f32 {
-        self.q[usize::from(code)]
-            .iter()
-            .copied()
-            .fold(f32::NEG_INFINITY, f32::max)
+        row_max(&self.q[usize::from(code)])
     }
 
     /// The target of equation 1 for a move that received `reward` and led to situation code
@@ -179,7 +176,7 @@ impl Table {
     /// random; a draw is made only when there is more than one maximum.
     pub fn greedy(&mut self, code: u8) -> usize {
         let row = &self.q[usize::from(code)];
-        let best = row.iter().copied().fold(f32::NEG_INFINITY, f32::max);
+        let best = row_max(row);
         let ties = row.iter().filter(|&&q| q == best).count() as u32;
         let mut pick = if ties > 1 { self.rng.below(ties) } else { 0 };
         for (action, &q) in row.iter().enumerate() {
@@ -233,6 +230,21 @@ impl Table {
         };
         actions::command(action)
     }
+}
+
+/// The largest of the 25 values of a row.
+///
+/// Five interleaved maxima rather than one fold: `max` is associative and commutative, so the
+/// result is the same, but the five chains run in parallel (this is the inner loop of every
+/// update, eleven times per Dyna-Q move).
+fn row_max(row: &[f32; ACTIONS]) -> f32 {
+    let mut lanes = [f32::NEG_INFINITY; SPEEDS.len()];
+    for chunk in row.chunks_exact(SPEEDS.len()) {
+        for (lane, &q) in lanes.iter_mut().zip(chunk) {
+            *lane = lane.max(q);
+        }
+    }
+    lanes.into_iter().fold(f32::NEG_INFINITY, f32::max)
 }
 
 #[cfg(test)]
