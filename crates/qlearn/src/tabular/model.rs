@@ -152,7 +152,11 @@ impl Model {
 
     /// The 2-bit outcome of pair `pair` (< 6,400).
     fn outcome(&self, pair: usize) -> u8 {
-        (self.outcomes[pair / PER_BYTE] >> (2 * (pair % PER_BYTE))) & 0b11
+        // `get`: the sampling walk's pair index is in range, but not provably so to the
+        // compiler, and the hot path must not carry a panic.
+        self.outcomes
+            .get(pair / PER_BYTE)
+            .map_or(0, |byte| (byte >> (2 * (pair % PER_BYTE))) & 0b11)
     }
 }
 

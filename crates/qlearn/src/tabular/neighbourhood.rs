@@ -31,8 +31,11 @@ impl Neighbourhood {
         let mut len = 0;
         for mask in 0..=u8::MAX {
             if distance(mask, &weights) <= u16::from(radius) {
-                masks[len] = mask;
-                len += 1;
+                // Always in range: there are 256 masks and 256 slots.
+                if let Some(slot) = masks.get_mut(len) {
+                    *slot = mask;
+                    len += 1;
+                }
             }
         }
         Self {
