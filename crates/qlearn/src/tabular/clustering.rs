@@ -120,6 +120,16 @@ impl Clustering {
         }
     }
 
+    /// The configuration it was built with.
+    pub fn config(&self) -> ClusteringConfig {
+        let q = self.table.config();
+        ClusteringConfig {
+            beta: q.beta,
+            gamma: q.gamma,
+            exploration: q.exploration,
+        }
+    }
+
     /// The look-up table, for inspection.
     pub fn table(&self) -> &Table {
         &self.table
@@ -255,6 +265,7 @@ mod tests {
             next: [0.0; 8],
         });
         assert_eq!(n, 3);
+        assert_eq!(l.config(), ClusteringConfig::default());
         let a = action(10, 10);
         for code in [0b1100, 0b0100, 0b1000] {
             assert_eq!(l.table().q(code, a), 0.9);

@@ -64,6 +64,13 @@ impl DynaQConfig {
 /// Unseen pairs are never replayed: their reward would be 0 and their next situation is
 /// unknown.
 ///
+/// This follows the project's reading; the paper's own figures suggest its implementation
+/// also updated unseen pairs: 19.4% non-null entries after 1,000 real moves is 1,242 entries,
+/// more than the at most 1,000 pairs 1,000 moves can visit, and "the maximum possible number
+/// is 25: the number of possible actions" hints that the hypothetical experiences were
+/// actions tried in a situation rather than seen pairs. With only seen pairs replayed, the
+/// non-null share cannot exceed the share of seen pairs.
+///
 /// [`Learner::iterations`] counts real moves; [`Learner::learn`] returns every update, real
 /// and hypothetical: 1 + 10 per move by default (figure 25: 11,000 updates for 1,000 moves).
 ///

@@ -8,6 +8,16 @@
 //! All four share one [`Table`]: 256 situations (1 bit per sensor, [`situation_code`]) × 25
 //! actions ([`crate::actions`]) of f32 Q values, equation 1, and the greedy-plus-exploration
 //! action selection. They differ only in which entries a move updates.
+//!
+//! | learner      | updates per move        | paper budget | size (bytes) |
+//! |--------------|-------------------------|--------------|--------------|
+//! | [`QTable`]     | 1                       | 4,000        | 25,640       |
+//! | [`Hamming`]    | 9 (H1), 37 (H2)         | 2,000        | 25,912       |
+//! | [`Clustering`] | 1 + cluster (at most 8) | 2,000        | 25,640       |
+//! | [`DynaQ`]      | 1 + 10 hypothetical     | 1,000        | 33,952       |
+//!
+//! Dyna-Q is the one learner above the 32 KB target: see [`DynaQ`] for why no exact model
+//! fits beside an f32 table.
 
 mod clustering;
 mod coding;

@@ -27,6 +27,11 @@ impl QTable {
         }
     }
 
+    /// The configuration it was built with.
+    pub fn config(&self) -> QTableConfig {
+        self.table.config()
+    }
+
     /// The look-up table, for inspection.
     pub fn table(&self) -> &Table {
         &self.table
@@ -85,6 +90,7 @@ mod tests {
         });
         assert_eq!(n, 1);
         assert_eq!(l.iterations(), 1);
+        assert_eq!(l.config(), QTableConfig::default());
         assert_eq!(l.table().q(1, 24), 0.9);
         assert_eq!(
             l.memory(),
