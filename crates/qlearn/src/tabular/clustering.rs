@@ -281,4 +281,12 @@ mod tests {
         assert_eq!(l.iterations(), 2);
         assert_eq!(l.table().non_null(), 4);
     }
+
+    #[test]
+    fn learns_a_toy_task() {
+        crate::tabular::table::learns_to_turn_away(
+            Clustering::new(ClusteringConfig::default(), 21),
+            2000,
+        );
+    }
 }

@@ -293,4 +293,9 @@ mod tests {
         assert_eq!(la, lb);
         assert_ne!(a, run(6).0);
     }
+
+    #[test]
+    fn learns_a_toy_task() {
+        crate::tabular::table::learns_to_turn_away(DynaQ::new(DynaQConfig::default(), 21), 1000);
+    }
 }

@@ -224,4 +224,12 @@ mod tests {
         assert!((t.q(0b1101, 5) - 0.9 * 1.45).abs() < 1e-6);
         assert!((t.q(0b1_1100, 5) - 0.9 * 1.45).abs() < 1e-6);
     }
+
+    #[test]
+    fn learns_a_toy_task() {
+        crate::tabular::table::learns_to_turn_away(
+            Hamming::new(HammingConfig::default(), 21),
+            2000,
+        );
+    }
 }

@@ -138,4 +138,9 @@ mod tests {
         assert_eq!(la, lb);
         assert_ne!(a, c);
     }
+
+    #[test]
+    fn learns_a_toy_task() {
+        crate::tabular::table::learns_to_turn_away(QTable::new(QTableConfig::default(), 21), 4000);
+    }
 }

@@ -247,6 +247,47 @@ fn row_max(row: &[f32; ACTIONS]) -> f32 {
     lanes.into_iter().fold(f32::NEG_INFINITY, f32::max)
 }
 
+/// A check shared by the learners' tests: on a two-situation toy task (turn away from the
+/// side the obstacle is on: +1, anything else: -1), `moves` exploring moves leave a greedy
+/// policy that turns the right way in both situations.
+#[cfg(test)]
+pub(super) fn learns_to_turn_away<L: crate::Learner>(mut learner: L, moves: u32) {
+    use crate::reward::Reward;
+    const LEFT: Situation = [0.8, 0.3, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0];
+    const RIGHT: Situation = [0.0, 0.0, 0.0, 0.0, 0.3, 0.8, 0.0, 0.0];
+    let good = |s: &Situation, c: WheelCommand| {
+        if s == &LEFT {
+            c.left > c.right
+        } else {
+            c.right > c.left
+        }
+    };
+    let mut world = SplitRng::from_seed(77);
+    let mut s = LEFT;
+    for _ in 0..moves {
+        let action = learner.act(&s, true);
+        let next = if world.below(2) == 0 { LEFT } else { RIGHT };
+        let reward = if good(&s, action) {
+            Reward::Positive
+        } else {
+            Reward::Negative
+        };
+        learner.learn(&Experience {
+            situation: s,
+            action,
+            reward,
+            next,
+        });
+        s = next;
+    }
+    for s in [LEFT, RIGHT] {
+        for _ in 0..20 {
+            let c = learner.act(&s, false);
+            assert!(good(&s, c), "{c:?} in {s:?}");
+        }
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
