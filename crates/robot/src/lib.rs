@@ -1,0 +1,31 @@
+//! The Khepera I robot for khepera-rl's controllers: its serial protocol, a serial robot and a
+//! simulated one behind one [`Robot`] trait, the simulator served as a virtual robot, and the
+//! real-time control loop.
+//!
+//! - [`protocol`]: the commands (`B`, `D`, `G`, `H`, `K`, `L`, `N`) and their replies,
+//!   formatted and validated on both sides;
+//! - [`serial`]: [`SerialRobot`] over any [`Link`], with timeouts, flushing and retries;
+//! - [`sim_robot`]: [`SimRobot`], the simulator in the controller's process;
+//! - [`virtual_robot`]: [`VirtualRobot`], the simulator answering the protocol on a link;
+//! - [`control`]: the deadline-scheduled loop and its timing statistics.
+#![warn(missing_docs)]
+
+pub mod control;
+pub mod error;
+pub mod link;
+pub mod protocol;
+pub mod robot;
+pub mod serial;
+pub mod sim_robot;
+pub mod timing;
+pub mod virtual_robot;
+
+pub use control::{Avoider, ControlConfig, ControlReport, CycleStats, Ending};
+pub use error::{LinkFault, ProtocolError, RobotError};
+pub use link::Link;
+pub use protocol::{Command, LedAction, Reply, Version};
+pub use robot::{MM_PER_PULSE, Robot};
+pub use serial::{BAUD_RATES, LinkStats, SerialConfig, SerialRobot, open_port};
+pub use sim_robot::SimRobot;
+pub use timing::{Percentiles, Samples};
+pub use virtual_robot::{Pace, ServeStats, VirtualRobot};

@@ -1,0 +1,57 @@
+//! The one interface the controller drives: a real robot over a serial link or a simulated
+//! one in the same process.
+
+use qlearn::{Situation, WheelCommand};
+
+use crate::error::RobotError;
+
+/// Millimetres per encoder pulse (khepera.md: 0.08 mm).
+pub const MM_PER_PULSE: f32 = 0.08;
+
+/// A Khepera the controller can sense and move.
+pub trait Robot {
+    /// The eight proximity readings, scaled to the paper's [0, 1].
+    fn proximity(&mut self) -> Result<Situation, RobotError>;
+
+    /// Sets the wheel speeds (pulses per 10 ms), clamped to ±127.
+    fn set_speeds(&mut self, command: WheelCommand) -> Result<(), RobotError>;
+
+    /// The wheels' position counters, in pulses: their mean change times [`MM_PER_PULSE`] is
+    /// the net travel along the heading, the paper's distance covered.
+    fn position(&mut self) -> Result<[i32; 2], RobotError>;
+
+    /// Stops both wheels.
+    fn stop(&mut self) -> Result<(), RobotError> {
+        self.set_speeds(WheelCommand::STOP)
+    }
+}
+
+impl<R: Robot + ?Sized> Robot for &mut R {
+    fn proximity(&mut self) -> Result<Situation, RobotError> {
+        (**self).proximity()
+    }
+    fn set_speeds(&mut self, command: WheelCommand) -> Result<(), RobotError> {
+        (**self).set_speeds(command)
+    }
+    fn position(&mut self) -> Result<[i32; 2], RobotError> {
+        (**self).position()
+    }
+    fn stop(&mut self) -> Result<(), RobotError> {
+        (**self).stop()
+    }
+}
+
+impl<R: Robot + ?Sized> Robot for Box<R> {
+    fn proximity(&mut self) -> Result<Situation, RobotError> {
+        (**self).proximity()
+    }
+    fn set_speeds(&mut self, command: WheelCommand) -> Result<(), RobotError> {
+        (**self).set_speeds(command)
+    }
+    fn position(&mut self) -> Result<[i32; 2], RobotError> {
+        (**self).position()
+    }
+    fn stop(&mut self) -> Result<(), RobotError> {
+        (**self).stop()
+    }
+}
