@@ -201,7 +201,7 @@ pub fn train<L: Learner + ?Sized>(
     config: &RunConfig,
     learner: &mut L,
     train: &TrainConfig,
-    progress: &mut dyn FnMut(),
+    progress: &(dyn Fn() + Sync),
 ) -> Result<TrainResult, LabError> {
     let mut session = config.session()?;
     let record = config.record_trace;
@@ -261,4 +261,27 @@ pub fn run_learner<L: Learner + ?Sized>(
         result.record(&outcome, session.indicators(), config.record_trace);
     }
     Ok(result)
+}
+
+/// Trains a fresh `kind` learner once per seed, in parallel over the machine's cores. The
+/// results come back in seed order and do not depend on the number of threads: each run owns
+/// its simulator and learner, seeded from its own seed.
+pub fn train_many(
+    base: &RunConfig,
+    kind: crate::learners::LearnerKind,
+    seeds: &[u64],
+    train_config: &TrainConfig,
+    progress: &(dyn Fn() + Sync),
+) -> Result<Vec<(crate::learners::AnyLearner, TrainResult)>, LabError> {
+    use rayon::prelude::*;
+    seeds
+        .par_iter()
+        .map(|&seed| {
+            let mut config = base.clone();
+            config.seed = seed;
+            let mut learner = kind.build(seed, train_config.iterations);
+            let result = train(&config, &mut learner, train_config, progress)?;
+            Ok((learner, result))
+        })
+        .collect()
 }

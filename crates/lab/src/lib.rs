@@ -5,6 +5,7 @@
 
 pub mod error;
 pub mod experiment;
+pub mod learners;
 pub mod model_file;
 pub mod session;
 pub mod stats;

@@ -13,7 +13,10 @@ use crate::situation::{Situation, nearest};
 /// - `G(t) = DO(t) / t` (section 1.1), where `DO` sums one value per obstacle encounter: its
 ///   nearest approach, the largest sensor reading seen during the encounter (higher means
 ///   closer). An encounter is a maximal run of consecutive avoidance moves; the current one
-///   counts with its maximum so far;
+///   counts with its maximum so far. Here `t` counts encounters, not moves: the paper's
+///   figure 6 reads G ≈ 1.0 for the Braitenberg vehicle ("sensor value approximately equal to
+///   1.0"), which a sum of one value per encounter divided by the number of moves (many per
+///   encounter) could never reach. So G is the mean nearest approach per encounter;
 /// - the distance covered: the net forward travel along the robot's heading over every move,
 ///   forward behaviour included, in millimetres. A robot that shuttles forwards and backwards
 ///   in front of an obstacle (the reward hack of section 8) covers almost none.
@@ -90,9 +93,9 @@ impl Indicators {
         ratio(self.negative as f32, self.avoidance_moves)
     }
 
-    /// `G(t)`; 0 before any avoidance move.
+    /// `G(t)`: the mean nearest approach per encounter; 0 before any encounter.
     pub fn g(&self) -> f32 {
-        ratio(self.nearest_sum(), self.avoidance_moves)
+        ratio(self.nearest_sum(), self.encounters)
     }
 
     /// `DO(t)`: the nearest approaches summed over encounters.
@@ -145,6 +148,6 @@ mod tests {
         i.record(Behaviour::Avoidance, &with_max(0.5), Reward::Zero, 0.0);
         assert_eq!(i.encounters, 2);
         assert!((i.nearest_sum() - 1.4).abs() < 1e-6);
-        assert!((i.g() - 1.4 / 4.0).abs() < 1e-6);
+        assert!((i.g() - 1.4 / 2.0).abs() < 1e-6);
     }
 }

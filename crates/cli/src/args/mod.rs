@@ -27,6 +27,10 @@ pub enum Command {
     ///
     /// Example: `khepera run --controller braitenberg --arena a4 --runs 7 --trace a4.svg`
     Run(RunArgs),
+    /// Train a learner in the simulator, test it with exploration off, and save it.
+    ///
+    /// Example: `khepera train --learner som` (Q-KOHON, 100 learning moves, 5 runs).
+    Train(TrainArgs),
     /// List the built-in arenas.
     Arenas,
     /// Measure the simulator's speed: the Braitenberg vehicle in `a4`, control steps per second.
@@ -78,6 +82,65 @@ pub enum ControllerArg {
     Random,
     /// A saved learner (see --model), run greedily without learning.
     Model,
+}
+
+/// `khepera train`.
+#[derive(Debug, Args)]
+pub struct TrainArgs {
+    /// The learner.
+    #[arg(long, value_enum)]
+    pub learner: LearnerArg,
+    /// Learning moves (avoidance moves learned from) per run; exploration fades to zero over
+    /// them. Default: the paper's budget for the learner (qtable 4000, hamming/cluster 2000,
+    /// dyna 1000, mlp 500, som 100, qcon 4000).
+    #[arg(long, value_parser = clap::value_parser!(u32).range(1..))]
+    pub iterations: Option<u32>,
+    /// Avoidance moves of the test after learning (exploration off, learning frozen).
+    #[arg(long, default_value_t = 300, value_parser = clap::value_parser!(u32).range(1..))]
+    pub test_moves: u32,
+    /// Save the trained model here (with several runs, one file per run: NAME-run1.EXT, ...).
+    #[arg(long, value_name = "FILE")]
+    pub save: Option<PathBuf>,
+    #[command(flatten)]
+    pub experiment: ExperimentArgs,
+}
+
+/// The learners `train` can train.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
+pub enum LearnerArg {
+    /// Look-up-table Q-learning (section 2.2).
+    Qtable,
+    /// Q-learning with Hamming generalisation, distance 1 (section 3.2).
+    Hamming1,
+    /// Q-learning with Hamming generalisation, distance 2 (section 3.2).
+    Hamming2,
+    /// Q-learning with statistical clustering (section 3.3).
+    Cluster,
+    /// Dyna-Q (section 3.4).
+    Dyna,
+    /// QCON: one perceptron per action (section 4.2).
+    Qcon,
+    /// The competitive multilayer perceptron (section 5).
+    Mlp,
+    /// Q-KOHON, the self-organising map (section 6).
+    Som,
+}
+
+impl LearnerArg {
+    /// The library's learner kind.
+    pub fn kind(self) -> khepera_lab::learners::LearnerKind {
+        use khepera_lab::learners::LearnerKind as K;
+        match self {
+            Self::Qtable => K::Qtable,
+            Self::Hamming1 => K::Hamming1,
+            Self::Hamming2 => K::Hamming2,
+            Self::Cluster => K::Cluster,
+            Self::Dyna => K::Dyna,
+            Self::Qcon => K::Qcon,
+            Self::Mlp => K::Mlp,
+            Self::Som => K::Som,
+        }
+    }
 }
 
 /// `khepera bench-sim`.

@@ -4,6 +4,7 @@
 mod arenas;
 mod bench_sim;
 mod run;
+mod train;
 
 use crate::args::{Cli, Command};
 
@@ -11,6 +12,7 @@ use crate::args::{Cli, Command};
 pub fn run(cli: Cli) -> anyhow::Result<()> {
     match cli.command {
         Command::Run(args) => run::execute(args),
+        Command::Train(args) => train::execute(args),
         Command::Arenas => arenas::execute(),
         Command::BenchSim(args) => bench_sim::execute(args),
     }

@@ -4,6 +4,8 @@ use std::path::PathBuf;
 
 use anyhow::{Context, bail};
 use khepera_lab::experiment::{ControllerKind, RunConfig, RunResult, run_controller};
+use khepera_lab::learners::AnyLearner;
+use qlearn::Controller;
 use khepera_lab::stats::Summary;
 use khepera_sim::Arena;
 use serde_json::json;
@@ -11,10 +13,41 @@ use serde_json::json;
 use crate::args::{ControllerArg, RunArgs};
 use crate::output;
 
+/// The avoidance controller of a run.
+enum ControllerSource {
+    /// A fixed controller.
+    Fixed(ControllerKind),
+    /// A saved learner, run greedily.
+    Model { learner: AnyLearner, path: PathBuf },
+}
+
+impl ControllerSource {
+    fn name(&self) -> String {
+        match self {
+            Self::Fixed(kind) => kind.name().to_string(),
+            Self::Model { learner, .. } => format!("model ({})", learner.kind().name()),
+        }
+    }
+
+    fn json_name(&self) -> &'static str {
+        match self {
+            Self::Fixed(kind) => kind.name(),
+            Self::Model { .. } => "model",
+        }
+    }
+
+    fn build(&self, seed: u64) -> Box<dyn Controller + Send> {
+        match self {
+            Self::Fixed(kind) => kind.build(seed),
+            Self::Model { learner, .. } => Box::new(learner.clone()),
+        }
+    }
+}
+
 /// `run`'s arguments, resolved.
 struct RunSettings {
     arena: Arena,
-    controller: ControllerKind,
+    controller: ControllerSource,
     steps: u32,
     seeds: Vec<u64>,
     json: bool,
@@ -23,14 +56,16 @@ struct RunSettings {
 
 impl RunSettings {
     fn resolve(args: RunArgs) -> anyhow::Result<Self> {
-        let controller = match args.controller {
-            ControllerArg::Braitenberg => ControllerKind::Braitenberg,
-            ControllerArg::Random => ControllerKind::Random,
-            ControllerArg::Model => bail!("--controller model is not available in this build yet"),
+        let controller = match (args.controller, args.model) {
+            (ControllerArg::Braitenberg, None) => ControllerSource::Fixed(ControllerKind::Braitenberg),
+            (ControllerArg::Random, None) => ControllerSource::Fixed(ControllerKind::Random),
+            (ControllerArg::Model, Some(path)) => {
+                let learner = AnyLearner::load(&path).context("cannot load the model")?;
+                ControllerSource::Model { learner, path }
+            }
+            (ControllerArg::Model, None) => bail!("--controller model needs --model FILE (from `khepera train --save`)"),
+            (_, Some(_)) => bail!("--model goes with --controller model"),
         };
-        if args.model.is_some() && args.controller != ControllerArg::Model {
-            bail!("--model goes with --controller model");
-        }
         let e = args.experiment;
         let arena = Arena::resolve(&e.arena).with_context(|| format!("cannot use arena `{}`", e.arena))?;
         Ok(Self {
@@ -78,7 +113,11 @@ pub fn execute(args: RunArgs) -> anyhow::Result<()> {
 
 fn run_json(settings: &RunSettings, results: &[RunResult], summary: &Summary) -> serde_json::Value {
     json!({
-        "controller": settings.controller.name(),
+        "controller": settings.controller.json_name(),
+        "model": match &settings.controller {
+            ControllerSource::Model { path, learner } => json!({"path": path, "learner": learner.kind().name()}),
+            ControllerSource::Fixed(_) => serde_json::Value::Null,
+        },
         "arena": settings.arena.name,
         "steps": settings.steps,
         "runs": results.iter().map(per_run_json).collect::<Vec<_>>(),

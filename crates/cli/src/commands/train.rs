@@ -1,0 +1,150 @@
+//! `khepera train`: train a learner in the simulator, test it, and optionally save it.
+
+use std::path::{Path, PathBuf};
+
+use anyhow::Context;
+use khepera_lab::experiment::{RunConfig, TrainConfig, TrainResult, train_many};
+use khepera_lab::learners::{AnyLearner, LearnerKind};
+use khepera_lab::stats::{MeanStd, Summary};
+use khepera_sim::Arena;
+use qlearn::Memory;
+use serde_json::json;
+
+use crate::args::TrainArgs;
+use crate::commands::run::{indicator_table, per_run_json};
+use crate::{output, progress};
+
+/// `train`'s arguments, resolved.
+struct TrainSettings {
+    arena: Arena,
+    kind: LearnerKind,
+    train: TrainConfig,
+    seeds: Vec<u64>,
+    save: Option<PathBuf>,
+    json: bool,
+}
+
+impl TrainSettings {
+    fn resolve(args: TrainArgs) -> anyhow::Result<Self> {
+        let e = args.experiment;
+        let arena = Arena::resolve(&e.arena).with_context(|| format!("cannot use arena `{}`", e.arena))?;
+        let kind = args.learner.kind();
+        Ok(Self {
+            arena,
+            kind,
+            train: TrainConfig {
+                iterations: args.iterations.unwrap_or_else(|| kind.paper_budget()),
+                test_moves: args.test_moves,
+                ..TrainConfig::default()
+            },
+            seeds: (0..u64::from(e.runs)).map(|k| e.seed + k).collect(),
+            save: args.save,
+            json: e.json,
+        })
+    }
+}
+
+/// Trains one learner per seed, tests each, prints the summary and saves the models.
+pub fn execute(args: TrainArgs) -> anyhow::Result<()> {
+    let settings = TrainSettings::resolve(args)?;
+    let base = RunConfig::new(settings.arena.clone(), settings.seeds[0]);
+    let total = u64::from(settings.train.iterations) * settings.seeds.len() as u64;
+    let bar = progress::bar(total, &format!("training {}", settings.kind.name()));
+    let results = train_many(&base, settings.kind, &settings.seeds, &settings.train, &|| bar.inc(1))?;
+    bar.finish_and_clear();
+    let saved = save_models(&settings, &results)?;
+    if settings.json {
+        output::json(&train_json(&settings, &results));
+    } else {
+        output::print(&train_table(&settings, &results));
+        for path in saved {
+            output::note(&format!("model saved to {}", path.display()));
+        }
+    }
+    Ok(())
+}
+
+/// The file of run `k` of `runs`: `path` itself for a single run, `stem-run{k}.ext` otherwise.
+fn run_path(path: &Path, k: usize, runs: usize) -> PathBuf {
+    if runs == 1 {
+        return path.to_path_buf();
+    }
+    let stem = path.file_stem().map(|s| s.to_string_lossy().into_owned()).unwrap_or_default();
+    let name = match path.extension() {
+        Some(ext) => format!("{stem}-run{}.{}", k + 1, ext.to_string_lossy()),
+        None => format!("{stem}-run{}", k + 1),
+    };
+    path.with_file_name(name)
+}
+
+fn save_models(settings: &TrainSettings, results: &[(AnyLearner, TrainResult)]) -> anyhow::Result<Vec<PathBuf>> {
+    let Some(path) = &settings.save else { return Ok(Vec::new()) };
+    let mut saved = Vec::new();
+    for (k, (learner, _)) in results.iter().enumerate() {
+        let target = run_path(path, k, results.len());
+        learner.save(&target)?;
+        saved.push(target);
+    }
+    Ok(saved)
+}
+
+fn memory_json(memory: Memory) -> serde_json::Value {
+    match memory {
+        Memory::Table { non_null, entries } => {
+            json!({"kind": "table", "non_null": non_null, "entries": entries, "non_null_percent": memory.figure()})
+        }
+        Memory::Connections(n) => json!({"kind": "connections", "connections": n}),
+    }
+}
+
+fn train_json(settings: &TrainSettings, results: &[(AnyLearner, TrainResult)]) -> serde_json::Value {
+    let tests: Vec<_> = results.iter().map(|(_, r)| &r.test.indicators).collect();
+    let runs: Vec<_> = results
+        .iter()
+        .map(|(_, r)| {
+            let mut run = per_run_json(&r.test);
+            run["learning"] = per_run_json(&r.learning);
+            run["updates"] = json!(r.updates);
+            run["memory"] = memory_json(r.memory);
+            run
+        })
+        .collect();
+    json!({
+        "learner": settings.kind.name(),
+        "arena": settings.arena.name,
+        "iterations": settings.train.iterations,
+        "test_moves": settings.train.test_moves,
+        "memory": MeanStd::of(results.iter().map(|(_, r)| f64::from(r.memory.figure()))),
+        "runs": runs,
+        "summary": Summary::of(tests.iter().copied()),
+    })
+}
+
+fn train_table(settings: &TrainSettings, results: &[(AnyLearner, TrainResult)]) -> String {
+    let test = Summary::of(results.iter().map(|(_, r)| &r.test.indicators));
+    let learning = Summary::of(results.iter().map(|(_, r)| &r.learning.indicators));
+    let memory = MeanStd::of(results.iter().map(|(_, r)| f64::from(r.memory.figure())));
+    let updates = MeanStd::of(results.iter().map(|(_, r)| r.updates as f64));
+    let memory_line = match results.first().map(|(_, r)| r.memory) {
+        Some(Memory::Table { entries, .. }) => format!("non-null Q values: {memory:.1} % of {entries}"),
+        Some(Memory::Connections(n)) => format!("memory: {n} connections"),
+        None => String::new(),
+    };
+    format!(
+        "{} ({}) in {}: {} runs (seeds {}..={})\n\
+         learning: {} moves per run, {updates:.0} learning updates, {memory_line}\n\
+         during learning: L+ {:.3}, L- {:.3}\n\n\
+         after learning: {} avoidance moves, exploration off\n{}",
+        settings.kind.name(),
+        settings.kind.description(),
+        settings.arena.name,
+        settings.seeds.len(),
+        settings.seeds[0],
+        settings.seeds[settings.seeds.len() - 1],
+        settings.train.iterations,
+        learning.l_plus,
+        learning.l_minus,
+        settings.train.test_moves,
+        indicator_table(&test),
+    )
+}

@@ -1,0 +1,235 @@
+//! Every learner of the project behind one name and one type, and their model files.
+
+use std::path::Path;
+
+use qlearn::mlp::{CompetitiveConfig, CompetitiveMlp, Qcon, QconConfig};
+use qlearn::tabular::{
+    Clustering, ClusteringConfig, DynaQ, DynaQConfig, Hamming, HammingConfig, QTable, QTableConfig,
+};
+use qlearn::{Experience, Learner, Memory, Situation, WheelCommand};
+use serde::Serialize;
+use som::{QKohon, QKohonConfig};
+
+use crate::error::LabError;
+use crate::model_file;
+
+/// The learners, by the names the CLI and Python use.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize)]
+#[serde(rename_all = "lowercase")]
+pub enum LearnerKind {
+    /// Look-up-table Q-learning (section 2.2).
+    Qtable,
+    /// Q-learning with Hamming generalisation at distance 1 (section 3.2).
+    Hamming1,
+    /// Q-learning with Hamming generalisation at distance 2 (section 3.2).
+    Hamming2,
+    /// Q-learning with statistical clustering (section 3.3).
+    Cluster,
+    /// Dyna-Q, 10 hypothetical experiences per real move (section 3.4).
+    Dyna,
+    /// QCON: one perceptron per action (section 4.2).
+    Qcon,
+    /// The competitive multilayer perceptron (section 5).
+    Mlp,
+    /// Q-KOHON: the self-organising map (section 6).
+    Som,
+}
+
+impl LearnerKind {
+    /// Every learner, in the paper's order.
+    pub const ALL: [Self; 8] = [
+        Self::Qtable,
+        Self::Hamming1,
+        Self::Hamming2,
+        Self::Cluster,
+        Self::Dyna,
+        Self::Qcon,
+        Self::Mlp,
+        Self::Som,
+    ];
+
+    /// The learner's name.
+    pub fn name(self) -> &'static str {
+        match self {
+            Self::Qtable => "qtable",
+            Self::Hamming1 => "hamming1",
+            Self::Hamming2 => "hamming2",
+            Self::Cluster => "cluster",
+            Self::Dyna => "dyna",
+            Self::Qcon => "qcon",
+            Self::Mlp => "mlp",
+            Self::Som => "som",
+        }
+    }
+
+    /// The learner named `name`.
+    pub fn from_name(name: &str) -> Option<Self> {
+        Self::ALL.into_iter().find(|k| k.name() == name)
+    }
+
+    /// A one-line description.
+    pub fn description(self) -> &'static str {
+        match self {
+            Self::Qtable => "look-up-table Q-learning, 256 situations x 25 actions (section 2.2)",
+            Self::Hamming1 => "Q-learning + Hamming generalisation, distance 1 (section 3.2)",
+            Self::Hamming2 => "Q-learning + Hamming generalisation, distance 2 (section 3.2)",
+            Self::Cluster => "Q-learning + statistical clustering (section 3.3)",
+            Self::Dyna => "Dyna-Q, 10 hypothetical updates per real move (section 3.4)",
+            Self::Qcon => "QCON, one perceptron per action (section 4.2)",
+            Self::Mlp => "competitive multilayer perceptron, 84 connections (section 5)",
+            Self::Som => "Q-KOHON, 4x4 self-organising map, 176 connections (section 6)",
+        }
+    }
+
+    /// The paper's learning budget in real moves (figures 25 and 45). QCON is not measured in
+    /// the paper; it gets plain Q-learning's budget, since it too learns each action apart.
+    pub fn paper_budget(self) -> u32 {
+        match self {
+            Self::Qtable | Self::Qcon => 4_000,
+            Self::Hamming1 | Self::Hamming2 | Self::Cluster => 2_000,
+            Self::Dyna => 1_000,
+            Self::Mlp => 500,
+            Self::Som => 100,
+        }
+    }
+
+    /// A fresh learner with the paper's parameters, seeded with `seed`, whose exploration fades
+    /// to zero at `horizon` learning moves (the training budget).
+    pub fn build(self, seed: u64, horizon: u32) -> AnyLearner {
+        macro_rules! with_horizon {
+            ($config:expr) => {{
+                let mut config = $config;
+                config.exploration.horizon = horizon;
+                config
+            }};
+        }
+        match self {
+            Self::Qtable => AnyLearner::Qtable(Box::new(QTable::new(with_horizon!(QTableConfig::default()), seed))),
+            Self::Hamming1 | Self::Hamming2 => {
+                let mut config = with_horizon!(HammingConfig::default());
+                config.radius = if self == Self::Hamming1 { 1 } else { 2 };
+                let learner = Box::new(Hamming::new(config, seed));
+                if self == Self::Hamming1 { AnyLearner::Hamming1(learner) } else { AnyLearner::Hamming2(learner) }
+            }
+            Self::Cluster => {
+                AnyLearner::Cluster(Box::new(Clustering::new(with_horizon!(ClusteringConfig::default()), seed)))
+            }
+            Self::Dyna => AnyLearner::Dyna(Box::new(DynaQ::new(with_horizon!(DynaQConfig::default()), seed))),
+            Self::Qcon => AnyLearner::Qcon(Box::new(Qcon::new(with_horizon!(QconConfig::default()), seed))),
+            Self::Mlp => AnyLearner::Mlp(Box::new(CompetitiveMlp::new(with_horizon!(CompetitiveConfig::default()), seed))),
+            Self::Som => AnyLearner::Som(Box::new(QKohon::new(with_horizon!(QKohonConfig::default()), seed))),
+        }
+    }
+}
+
+/// Any learner of the project. Boxed: a look-up table with its model is tens of kilobytes.
+#[derive(Debug, Clone)]
+pub enum AnyLearner {
+    /// See [`LearnerKind::Qtable`].
+    Qtable(Box<QTable>),
+    /// See [`LearnerKind::Hamming1`].
+    Hamming1(Box<Hamming>),
+    /// See [`LearnerKind::Hamming2`].
+    Hamming2(Box<Hamming>),
+    /// See [`LearnerKind::Cluster`].
+    Cluster(Box<Clustering>),
+    /// See [`LearnerKind::Dyna`].
+    Dyna(Box<DynaQ>),
+    /// See [`LearnerKind::Qcon`].
+    Qcon(Box<Qcon>),
+    /// See [`LearnerKind::Mlp`].
+    Mlp(Box<CompetitiveMlp>),
+    /// See [`LearnerKind::Som`].
+    Som(Box<QKohon>),
+}
+
+/// Runs `$body` with `$l` bound to the learner inside `$any`, whatever its type.
+macro_rules! dispatch {
+    ($any:expr, $l:ident => $body:expr) => {
+        match $any {
+            AnyLearner::Qtable($l) => $body,
+            AnyLearner::Hamming1($l) | AnyLearner::Hamming2($l) => $body,
+            AnyLearner::Cluster($l) => $body,
+            AnyLearner::Dyna($l) => $body,
+            AnyLearner::Qcon($l) => $body,
+            AnyLearner::Mlp($l) => $body,
+            AnyLearner::Som($l) => $body,
+        }
+    };
+}
+
+impl AnyLearner {
+    /// Which learner this is.
+    pub fn kind(&self) -> LearnerKind {
+        match self {
+            Self::Qtable(_) => LearnerKind::Qtable,
+            Self::Hamming1(_) => LearnerKind::Hamming1,
+            Self::Hamming2(_) => LearnerKind::Hamming2,
+            Self::Cluster(_) => LearnerKind::Cluster,
+            Self::Dyna(_) => LearnerKind::Dyna,
+            Self::Qcon(_) => LearnerKind::Qcon,
+            Self::Mlp(_) => LearnerKind::Mlp,
+            Self::Som(_) => LearnerKind::Som,
+        }
+    }
+
+    /// The bytes of this learner's model file.
+    pub fn to_bytes(&self) -> Result<Vec<u8>, String> {
+        let kind = self.kind().name();
+        dispatch!(self, l => model_file::encode(kind, l.as_ref()))
+    }
+
+    /// A learner from the bytes of a model file.
+    pub fn from_bytes(bytes: &[u8]) -> Result<Self, String> {
+        let raw = model_file::decode_raw(bytes)?;
+        let kind = LearnerKind::from_name(raw.kind)
+            .ok_or_else(|| format!("unknown learner `{}` in the model file", raw.kind))?;
+        Ok(match kind {
+            LearnerKind::Qtable => Self::Qtable(model_file::decode_payload(&raw)?),
+            LearnerKind::Hamming1 => Self::Hamming1(model_file::decode_payload(&raw)?),
+            LearnerKind::Hamming2 => Self::Hamming2(model_file::decode_payload(&raw)?),
+            LearnerKind::Cluster => Self::Cluster(model_file::decode_payload(&raw)?),
+            LearnerKind::Dyna => Self::Dyna(model_file::decode_payload(&raw)?),
+            LearnerKind::Qcon => Self::Qcon(model_file::decode_payload(&raw)?),
+            LearnerKind::Mlp => Self::Mlp(model_file::decode_payload(&raw)?),
+            LearnerKind::Som => Self::Som(model_file::decode_payload(&raw)?),
+        })
+    }
+
+    /// Saves the learner to `path`, atomically.
+    pub fn save(&self, path: &Path) -> Result<(), LabError> {
+        let bytes = self.to_bytes().map_err(|reason| LabError::Model { path: path.to_path_buf(), reason })?;
+        model_file::write_atomic(path, &bytes)
+    }
+
+    /// Loads a learner from `path`.
+    pub fn load(path: &Path) -> Result<Self, LabError> {
+        let bytes = model_file::read(path)?;
+        Self::from_bytes(&bytes).map_err(|reason| LabError::Model { path: path.to_path_buf(), reason })
+    }
+}
+
+impl Learner for AnyLearner {
+    fn act(&mut self, situation: &Situation, explore: bool) -> WheelCommand {
+        dispatch!(self, l => l.act(situation, explore))
+    }
+
+    fn learn(&mut self, experience: &Experience) -> u32 {
+        dispatch!(self, l => l.learn(experience))
+    }
+
+    fn memory(&self) -> Memory {
+        dispatch!(self, l => l.memory())
+    }
+
+    fn iterations(&self) -> u32 {
+        dispatch!(self, l => l.iterations())
+    }
+}
+
+impl qlearn::Controller for AnyLearner {
+    /// A learner used as a fixed controller acts greedily.
+    fn decide(&mut self, situation: &Situation) -> WheelCommand {
+        self.act(situation, false)
+    }
+}
