@@ -119,7 +119,7 @@ impl<const INPUTS: usize, const NEURONS: usize> Som<INPUTS, NEURONS> {
             w.iter()
                 .zip(input)
                 .zip(mask)
-                .map(|((w, x), m)| m * libm::fabsf(x - w))
+                .map(|((w, x), m)| m * (x - w).abs())
                 .sum()
         })
     }
@@ -127,14 +127,21 @@ impl<const INPUTS: usize, const NEURONS: usize> Som<INPUTS, NEURONS> {
     /// The neurone nearest to `input` over the inputs `mask` weighs: probing the map with part
     /// of an input (figure 37). Ties go to the lowest index; 0 for an empty map.
     pub fn probe(&self, input: &[f32; INPUTS], mask: &[f32; INPUTS]) -> usize {
-        let mut best = (0, f32::INFINITY);
-        for (i, w) in self.weights.iter().enumerate() {
-            let d: f32 = w
-                .iter()
+        self.nearest_by(|w| {
+            w.iter()
                 .zip(input)
                 .zip(mask)
-                .map(|((w, x), m)| m * libm::fabsf(x - w))
-                .sum();
+                .map(|((w, x), m)| m * (x - w).abs())
+                .sum()
+        })
+    }
+
+    /// The neurone whose weights minimise `distance` (ties to the lowest index; 0 for an empty
+    /// map): a probe written out for a fixed subset of inputs, without the mask's multiplies.
+    pub fn nearest_by(&self, mut distance: impl FnMut(&[f32; INPUTS]) -> f32) -> usize {
+        let mut best = (0, f32::INFINITY);
+        for (i, w) in self.weights.iter().enumerate() {
+            let d = distance(w);
             if d < best.1 {
                 best = (i, d);
             }

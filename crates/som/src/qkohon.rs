@@ -27,20 +27,13 @@ const _: () = assert!(COLUMNS as usize * COLUMNS as usize == NEURONS);
 /// The map Q-KOHON learns on: 16 neurones of 11 weights.
 pub type QMap = Som<WEIGHTS, NEURONS>;
 
-/// The probe of action selection (figure 37 a): the sensors and the Q value.
-const ACT_MASK: [f32; WEIGHTS] = mask(true, false, true);
-/// The probe of learning: the sensors and the motor commands, "nothing concerning the Q value".
-const LEARN_MASK: [f32; WEIGHTS] = mask(true, true, false);
-
-const fn mask(sensors: bool, motors: bool, q: bool) -> [f32; WEIGHTS] {
-    const fn one(on: bool) -> f32 {
-        if on { 1.0 } else { 0.0 }
-    }
-    let mut m = [one(sensors); WEIGHTS];
-    m[LEFT] = one(motors);
-    m[RIGHT] = one(motors);
-    m[Q] = one(q);
-    m
+/// Equation 2's L1 distance over the sensor weights.
+fn sensor_distance(w: &[f32; WEIGHTS], situation: &Situation) -> f32 {
+    w[..SENSORS]
+        .iter()
+        .zip(situation)
+        .map(|(w, x)| (x - w).abs())
+        .sum()
 }
 
 /// The parameters of [`QKohon`]; the defaults are the paper's where it gives them.
@@ -215,8 +208,9 @@ impl QKohon {
 
     /// The neurone action selection picks in `situation`: the nearest to (situation, Q = +1).
     pub fn select(&self, situation: &Situation) -> usize {
+        // Figure 37 a: the distance to (situation, Q = +1), over the sensors and Q only.
         self.map
-            .probe(&Self::input(situation, [0.0, 0.0], 1.0), &ACT_MASK)
+            .nearest_by(|w| sensor_distance(w, situation) + (1.0 - w[Q]).abs())
     }
 
     /// An input vector of the map.
@@ -271,7 +265,12 @@ impl Learner for QKohon {
         let target_q = experience.reward.value() + c.gamma * next_q;
         let motors = self.normalised(experience.action);
         let mut example = Self::input(&experience.situation, motors, 0.0);
-        let winner = self.map.probe(&example, &LEARN_MASK);
+        // The distance to (situation, performed action), "nothing concerning the Q value".
+        let winner = self.map.nearest_by(|w| {
+            sensor_distance(w, &experience.situation)
+                + (motors[0] - w[LEFT]).abs()
+                + (motors[1] - w[RIGHT]).abs()
+        });
         let old_q = self.map.neuron(winner).map_or(0.0, |w| w[Q]);
         let new_q = old_q + c.beta * (target_q - old_q);
         example[Q] = new_q;
@@ -300,6 +299,46 @@ mod tests {
     use qlearn::Reward;
 
     const S: Situation = [0.0, 0.1, 0.9, 0.8, 0.1, 0.0, 0.0, 0.0];
+
+    // The probe of action selection (figure 37 a): the sensors and the Q value.
+    const ACT_MASK: [f32; WEIGHTS] = mask(true, false, true);
+    // The probe of learning: the sensors and the motor commands, "nothing concerning the Q value".
+    const LEARN_MASK: [f32; WEIGHTS] = mask(true, true, false);
+
+    const fn mask(sensors: bool, motors: bool, q: bool) -> [f32; WEIGHTS] {
+        const fn one(on: bool) -> f32 {
+            if on { 1.0 } else { 0.0 }
+        }
+        let mut m = [one(sensors); WEIGHTS];
+        m[LEFT] = one(motors);
+        m[RIGHT] = one(motors);
+        m[Q] = one(q);
+        m
+    }
+
+    #[test]
+    fn the_written_out_probes_are_the_masked_probes() {
+        // Random maps and situations: selection is the probe on sensors + Q of one, learning
+        // the probe on sensors + motors.
+        let mut rng = SplitRng::from_seed(17);
+        for _ in 0..200 {
+            let weights = core::array::from_fn(|_| core::array::from_fn(|_| rng.symmetric(1.0)));
+            let k = QKohon::from_map(
+                QKohonConfig::default(),
+                Som::new(weights, Grid::torus(4, 4)).unwrap(),
+                0,
+            );
+            let s: Situation = core::array::from_fn(|_| rng.unit());
+            let x = QKohon::input(&s, [0.0, 0.0], 1.0);
+            assert_eq!(k.select(&s), k.map().probe(&x, &ACT_MASK));
+            let motors = [rng.symmetric(1.0), rng.symmetric(1.0)];
+            let x = QKohon::input(&s, motors, 0.0);
+            let winner = k.map().nearest_by(|w| {
+                sensor_distance(w, &s) + (motors[0] - w[LEFT]).abs() + (motors[1] - w[RIGHT]).abs()
+            });
+            assert_eq!(winner, k.map().probe(&x, &LEARN_MASK));
+        }
+    }
 
     fn fresh(seed: u64) -> QKohon {
         QKohon::new(QKohonConfig::default(), seed)
