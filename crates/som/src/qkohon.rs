@@ -126,6 +126,13 @@ impl QKohonConfig {
 ///    with rate `μ/t`.
 ///
 /// Past the budget λ and μ both become `after_budget` (figure 43).
+///
+/// Two consequences of the rule as the paper gives it, seen on synthetic tasks: with λ = 0.9 a
+/// neurone adopts almost every action performed near it, so a good action is overwritten
+/// (and its neurone's Q lowered) when a noisy variant of it fails; and the neurone that acts
+/// need not be the one that learns (the learning distance ignores Q), so a neurone whose
+/// sensor weights lie a little off a situation can keep winning action selection there while
+/// its punished twins absorb the updates.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct QKohon {

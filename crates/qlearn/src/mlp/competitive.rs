@@ -119,6 +119,12 @@ impl Activations {
 ///
 /// Targets are reached by one backpropagation step on `E = ½ Σ (d − o)²` over the neurones that
 /// have one.
+///
+/// Two consequences of the rule as the paper gives it: exploration changes only the winner's
+/// speed, never the direction, so a direction changes only through learning; and repeated
+/// punishments in one situation drive a pair's outputs together (the exchanged targets meet
+/// half-way), where the error, and so the learning, vanishes ("the size of the error ...
+/// depends on the certainty of the network").
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct CompetitiveMlp {
