@@ -1,0 +1,177 @@
+"""The Gymnasium environment: obstacle avoidance on a simulated Khepera."""
+
+from __future__ import annotations
+
+from typing import Any, Literal, SupportsFloat
+
+import gymnasium as gym
+import numpy as np
+import numpy.typing as npt
+from gymnasium import spaces
+
+from khepera_rl import _core
+from khepera_rl._core import ConfigError
+
+ActionType = Literal["discrete", "continuous"]
+StepMode = Literal["avoidance", "raw"]
+
+
+def observation_space() -> spaces.Box:
+    """The 8 proximity readings, each in [0, 1] (1: obstacle very close)."""
+    return spaces.Box(0.0, 1.0, shape=(_core.SENSORS,), dtype=np.float32)
+
+
+def action_space(action_type: ActionType) -> spaces.Space[Any]:
+    """``Discrete(25)`` or the two-motor ``Box([-1, -1], [1, 1])``."""
+    if action_type == "discrete":
+        return spaces.Discrete(_core.ACTIONS)
+    if action_type == "continuous":
+        return spaces.Box(-1.0, 1.0, shape=(2,), dtype=np.float32)
+    raise ConfigError(f'action_type must be "discrete" or "continuous", not {action_type!r}')
+
+
+def check_length(name: str, value: int, low: int = 1) -> int:
+    """``value`` as an int at least ``low``, or a ``ConfigError``."""
+    if isinstance(value, bool) or not isinstance(value, (int, np.integer)) or value < low:
+        raise ConfigError(f"{name} must be an integer >= {low}, not {value!r}")
+    return int(value)
+
+
+class KheperaAvoidEnv(gym.Env[npt.NDArray[np.float32], Any]):
+    """Learning obstacle avoidance with a simulated Khepera I (Touzet, *Neural reinforcement
+    learning for behaviour synthesis*). The simulator, the arbitration and the reinforcement
+    function run in Rust.
+
+    ## Description
+
+    A 55 mm differential-drive robot moves in a closed arena among obstacles (the paper's A4
+    arena by default). Two behaviours share the motors (section 1.1): *move forward* whenever no
+    sensor reads 0.2 or more, otherwise the *avoidance* behaviour the agent learns.
+
+    With ``step_mode="avoidance"`` (the default, the paper's setting) **one step is one
+    avoidance move**: the agent's command runs for one 200 ms control step, then the forward
+    behaviour runs automatically until an obstacle is detected again (at most
+    ``max_forward_steps`` control steps), so every observation is a situation where avoidance
+    is needed. With ``step_mode="raw"`` one step is one 200 ms control step of the agent's
+    command and there is no arbitration.
+
+    ## Action Space
+
+    ``action_type="discrete"`` (default): ``Discrete(25)``, the paper's tabular action set:
+    action ``i`` drives the left wheel at ``SPEEDS[i // 5]`` and the right wheel at
+    ``SPEEDS[i % 5]``, with ``SPEEDS = (-10, -5, 0, 5, 10)`` Khepera units (10 units = 80 mm/s);
+    :func:`khepera_rl.action_table` lists them. ``action_type="continuous"``:
+    ``Box(-1, 1, (2,), float32)``, the left and right motor commands as fractions of full speed
+    (rounded to whole units).
+
+    ## Observation Space
+
+    ``Box(0, 1, (8,), float32)``: the eight infra-red proximity readings, by paper number minus
+    one: 0-5 the front six from left to right, 6 the back right and 7 the back left sensor.
+    0 means nothing in range, 1 an obstacle very close.
+
+    ## Rewards
+
+    The paper's reinforcement function (section 1.2), of the agent's move only: -1 when after
+    the move the six front readings sum above 2.90 or the two back readings above 1.95 (a
+    collision), else +1 when the sum of the eight readings dropped by more than 0.10 (avoiding),
+    else 0.
+
+    ## Starting State
+
+    With ``random_start=True`` (default) the robot starts anywhere in the arena clear of every
+    obstacle, heading anywhere, all drawn from the reset seed; otherwise at one of the arena's
+    start poses. In avoidance mode the forward behaviour then runs until something is detected.
+
+    ## Episode End
+
+    There is no terminal state (``terminated`` is always False): an episode is truncated after
+    ``max_episode_steps`` steps.
+
+    ## Arguments
+
+    - ``render_mode``: ``None``, ``"rgb_array"`` (a top-down uint8 picture
+      ``render_width`` pixels wide, drawn in Rust: obstacles dark, the robot blue with a white
+      heading bar and its sensors red as they read close) or ``"ansi"`` (a character map and
+      the readings).
+    - ``arena``: a built-in arena (``khepera_rl.arena_names()``: ``a4``, ...) or a TOML file.
+    - ``step_mode``: ``"avoidance"`` or ``"raw"`` (see Description).
+    - ``action_type``: ``"discrete"`` or ``"continuous"``.
+    - ``max_episode_steps``: steps before truncation (default 500).
+    - ``max_forward_steps``: cap of the automatic forward moves in one avoidance step.
+    - ``random_start``: start anywhere (True) or at the arena's start poses.
+    - ``render_width``: width of ``rgb_array`` pictures, pixels.
+
+    ## Info
+
+    ``pose`` (x mm, y mm, heading rad), the episode's indicators so far (``avoidance_moves``,
+    ``control_steps``, ``l_plus``, ``l_minus``, ``g``, ``distance_mm``) and, after a step,
+    ``forward_steps`` (automatic forward moves), ``forward_mm`` (net travel), ``avoidance``
+    (whether the move was an avoidance move) and ``contact`` (the body touched something).
+    """
+
+    metadata = {"render_modes": ["rgb_array", "ansi"], "render_fps": 5}
+
+    def __init__(
+        self,
+        render_mode: str | None = None,
+        arena: str = "a4",
+        step_mode: StepMode = "avoidance",
+        action_type: ActionType = "discrete",
+        max_episode_steps: int = 500,
+        max_forward_steps: int = 200,
+        random_start: bool = True,
+        render_width: int = 256,
+    ) -> None:
+        if render_mode is not None and render_mode not in self.metadata["render_modes"]:
+            raise ConfigError(
+                f"render_mode must be None, 'rgb_array' or 'ansi', not {render_mode!r}"
+            )
+        self.render_mode = render_mode
+        self.max_episode_steps = check_length("max_episode_steps", max_episode_steps)
+        self.render_width = check_length("render_width", render_width, 16)
+        self.action_type = action_type
+        self.observation_space = observation_space()
+        self.action_space = action_space(action_type)
+        self._core = _core.EnvCore(
+            arena,
+            step_mode,
+            check_length("max_forward_steps", max_forward_steps, 0),
+            bool(random_start),
+        )
+        self._continuous = action_type == "continuous"
+        self._elapsed = 0
+
+    def reset(
+        self, *, seed: int | None = None, options: dict[str, Any] | None = None
+    ) -> tuple[npt.NDArray[np.float32], dict[str, Any]]:
+        super().reset(seed=seed)
+        core_seed = int(self.np_random.integers(0, 2**63 - 1))
+        obs, info = self._core.reset(core_seed)
+        self._elapsed = 0
+        return obs, info
+
+    def step(
+        self, action: Any
+    ) -> tuple[npt.NDArray[np.float32], SupportsFloat, bool, bool, dict[str, Any]]:
+        if self._continuous:
+            a = np.asarray(action, dtype=np.float32).reshape(-1)
+            if a.shape != (2,):
+                raise _core.InputError(f"a continuous action has 2 motor commands, not {a.shape}")
+            obs, reward, info = self._core.step_continuous(float(a[0]), float(a[1]))
+        else:
+            obs, reward, info = self._core.step(int(action))
+        self._elapsed += 1
+        return obs, reward, False, self._elapsed >= self.max_episode_steps, info
+
+    def render(self) -> Any:
+        if self.render_mode == "rgb_array":
+            return self._core.render_rgb(self.render_width)
+        if self.render_mode == "ansi":
+            return self._core.render_ansi()
+        return None
+
+    @property
+    def pose(self) -> tuple[float, float, float]:
+        """The robot's pose: x mm, y mm, heading rad."""
+        return self._core.pose()

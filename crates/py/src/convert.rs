@@ -1,0 +1,93 @@
+//! Conversions between Python values and the Rust types of the learners.
+
+use numpy::{PyReadonlyArray1, PyUntypedArrayMethods};
+use pyo3::prelude::*;
+use qlearn::{Reward, SENSORS, Situation, WheelCommand, actions, check_situation};
+
+use crate::errors::{self, InputError};
+
+/// A situation from a numpy array (float32 or float64) or any sequence of 8 numbers, checked:
+/// 8 finite readings in [0, 1].
+pub fn situation(value: &Bound<'_, PyAny>) -> PyResult<Situation> {
+    let values: Vec<f32> = if let Ok(a) = value.extract::<PyReadonlyArray1<'_, f32>>() {
+        a.as_array().iter().copied().collect()
+    } else if let Ok(a) = value.extract::<PyReadonlyArray1<'_, f64>>() {
+        if a.len() != SENSORS {
+            return Err(wrong_length(a.len()));
+        }
+        a.as_array().iter().map(|&v| v as f32).collect()
+    } else {
+        let values: Vec<f64> = value.extract().map_err(|_| {
+            InputError::new_err(format!(
+                "a situation is a sequence of {SENSORS} sensor readings in [0, 1], not {}",
+                type_name(value)
+            ))
+        })?;
+        values.into_iter().map(|v| v as f32).collect()
+    };
+    let situation: Situation = values
+        .as_slice()
+        .try_into()
+        .map_err(|_| wrong_length(values.len()))?;
+    check_situation(&situation).map_err(errors::input)?;
+    Ok(situation)
+}
+
+fn wrong_length(n: usize) -> PyErr {
+    InputError::new_err(format!(
+        "a situation has {SENSORS} sensor readings, not {n}"
+    ))
+}
+
+fn type_name(value: &Bound<'_, PyAny>) -> String {
+    value
+        .get_type()
+        .name()
+        .map(|n| n.to_string())
+        .unwrap_or_else(|_| "this value".to_owned())
+}
+
+/// A wheel command from an action index (0-24, the tabular action set) or a `(left, right)`
+/// pair of speeds in Khepera units (each within ±`max`).
+pub fn command(value: &Bound<'_, PyAny>, max: i16) -> PyResult<WheelCommand> {
+    if let Ok(index) = value.extract::<i64>() {
+        return action_index(index);
+    }
+    let (left, right): (i64, i64) = value.extract().map_err(|_| {
+        InputError::new_err(format!(
+            "an action is an index in 0..{} or a (left, right) pair of integer speeds, not {}",
+            actions::ACTIONS,
+            type_name(value)
+        ))
+    })?;
+    let max64 = i64::from(max);
+    if !(-max64..=max64).contains(&left) || !(-max64..=max64).contains(&right) {
+        return Err(InputError::new_err(format!(
+            "wheel speeds must lie within ±{max} units, not ({left}, {right})"
+        )));
+    }
+    Ok(WheelCommand::new(left as i16, right as i16))
+}
+
+/// The command of action `index` of the tabular action set.
+pub fn action_index(index: i64) -> PyResult<WheelCommand> {
+    if !(0..actions::ACTIONS as i64).contains(&index) {
+        return Err(InputError::new_err(format!(
+            "action {index} is outside the action set 0..{}",
+            actions::ACTIONS
+        )));
+    }
+    Ok(actions::command(index as usize))
+}
+
+/// A reinforcement from -1, 0 or +1.
+pub fn reward(value: f64) -> PyResult<Reward> {
+    match value {
+        v if v == -1.0 => Ok(Reward::Negative),
+        v if v == 0.0 => Ok(Reward::Zero),
+        v if v == 1.0 => Ok(Reward::Positive),
+        v => Err(InputError::new_err(format!(
+            "a reinforcement is -1, 0 or +1, not {v}"
+        ))),
+    }
+}

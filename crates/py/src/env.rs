@@ -1,0 +1,208 @@
+//! The environment core behind `KheperaAvoidEnv` and its vector version: the simulator under
+//! the paper's arbitration and reinforcement function, stepped from Python.
+
+use khepera_sim::{Arena, Pose, SimConfig, Simulator};
+use qlearn::rng::streams;
+use qlearn::{Arbiter, Behaviour, Indicators, Reward, RewardConfig, Situation, SplitRng, WheelCommand};
+
+use pyo3::PyResult;
+
+use crate::errors;
+use crate::render::{Canvas, ROBOT_RADIUS_MM};
+
+/// What one environment step is.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum StepMode {
+    /// The paper's setting: one step is one avoidance move; the forward behaviour then runs
+    /// automatically (at most `max_forward_steps` control steps) until an obstacle is detected.
+    Avoidance,
+    /// Raw control: one step is one 200 ms control step of the given command, no arbitration.
+    Raw,
+}
+
+impl StepMode {
+    /// The mode named `name` (`"avoidance"` or `"raw"`).
+    pub fn from_name(name: &str) -> Option<Self> {
+        match name {
+            "avoidance" => Some(Self::Avoidance),
+            "raw" => Some(Self::Raw),
+            _ => None,
+        }
+    }
+}
+
+/// What one environment step did.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Transition {
+    /// The readings after the step (after the automatic forward moves, in avoidance mode).
+    pub obs: Situation,
+    /// The paper's reinforcement of the commanded move: -1, 0 or +1.
+    pub reward: Reward,
+    /// Control steps the forward behaviour ran after the move.
+    pub forward_steps: u32,
+    /// Net travel along the heading during the whole step, mm.
+    pub forward_mm: f32,
+    /// Whether the commanded move was an avoidance move (something detected before it).
+    pub avoidance: bool,
+    /// Whether the body touched an obstacle during the step.
+    pub contact: bool,
+}
+
+/// One simulated robot stepped by an agent.
+pub struct EnvCore {
+    arena: Arena,
+    sim_config: SimConfig,
+    sim: Simulator,
+    arbiter: Arbiter,
+    reward: RewardConfig,
+    mode: StepMode,
+    max_forward_steps: u32,
+    random_start: bool,
+    obs: Situation,
+    indicators: Indicators,
+    canvas: Option<Canvas>,
+}
+
+impl EnvCore {
+    /// An environment in `arena`, seeded with `seed` until the first reset.
+    pub fn new(
+        arena: Arena,
+        mode: StepMode,
+        max_forward_steps: u32,
+        random_start: bool,
+        seed: u64,
+    ) -> PyResult<Self> {
+        let sim_config = SimConfig::default();
+        let sim = Simulator::new(&arena, sim_config.clone(), seed);
+        let mut env = Self {
+            arena,
+            sim_config,
+            sim,
+            arbiter: Arbiter::default(),
+            reward: RewardConfig::default(),
+            mode,
+            max_forward_steps,
+            random_start,
+            obs: [0.0; 8],
+            indicators: Indicators::new(),
+            canvas: None,
+        };
+        env.reset(seed)?;
+        Ok(env)
+    }
+
+    /// The arena.
+    pub fn arena(&self) -> &Arena {
+        &self.arena
+    }
+
+    /// The start pose of an episode seeded with `seed`.
+    fn start_pose(&self, seed: u64) -> Pose {
+        let mut rng = SplitRng::stream(seed, streams::START);
+        if self.random_start {
+            let b = crate::render::bounds(&self.arena);
+            for _ in 0..10_000 {
+                let p = [rng.uniform(b[0], b[2]), rng.uniform(b[1], b[3])];
+                let heading = rng.uniform(-std::f32::consts::PI, std::f32::consts::PI);
+                // A clearance margin over the body so the first sensor reading is not a crash.
+                if self.arena.blocked(ROBOT_RADIUS_MM + 2.0, p).is_none() {
+                    return Pose { x: p[0], y: p[1], heading };
+                }
+            }
+        }
+        let starts = &self.arena.starts;
+        starts[rng.below(starts.len().max(1) as u32) as usize % starts.len().max(1)]
+    }
+
+    /// Starts a new episode: a fresh simulator seeded with `seed`, the robot at a start pose
+    /// drawn from it, and, in avoidance mode, the forward behaviour run until something is
+    /// detected. Returns the first observation.
+    pub fn reset(&mut self, seed: u64) -> PyResult<Situation> {
+        if self.arena.starts.is_empty() && !self.random_start {
+            return Err(errors::ArenaError::new_err(format!(
+                "arena `{}` has no start pose",
+                self.arena.name
+            )));
+        }
+        self.sim = Simulator::new(&self.arena, self.sim_config.clone(), seed);
+        let pose = self.start_pose(seed);
+        self.sim.place(pose).map_err(errors::arena)?;
+        self.indicators = Indicators::new();
+        self.obs = self.sim.sensors();
+        if self.mode == StepMode::Avoidance {
+            self.run_forward();
+        }
+        Ok(self.obs)
+    }
+
+    /// Runs the forward behaviour while nothing is detected; returns its steps and travel.
+    fn run_forward(&mut self) -> (u32, f32, bool) {
+        let (mut steps, mut travel, mut contact) = (0, 0.0, false);
+        while steps < self.max_forward_steps
+            && self.arbiter.behaviour(&self.obs) == Behaviour::Forward
+        {
+            let before = self.obs;
+            let report = self.sim.step(self.arbiter.forward);
+            self.obs = self.sim.sensors();
+            let reward = self.reward.reinforce(&before, &self.obs);
+            self.indicators.record(Behaviour::Forward, &before, reward, report.forward_mm);
+            steps += 1;
+            travel += report.forward_mm;
+            contact |= report.contact;
+        }
+        (steps, travel, contact)
+    }
+
+    /// Executes `command` for one control step and, in avoidance mode, the forward behaviour
+    /// after it.
+    pub fn step(&mut self, command: WheelCommand) -> Transition {
+        let before = self.obs;
+        let behaviour = self.arbiter.behaviour(&before);
+        let report = self.sim.step(command);
+        self.obs = self.sim.sensors();
+        let reward = self.reward.reinforce(&before, &self.obs);
+        self.indicators.record(behaviour, &before, reward, report.forward_mm);
+        let (forward_steps, travel, contact) = match self.mode {
+            StepMode::Avoidance => self.run_forward(),
+            StepMode::Raw => (0, 0.0, false),
+        };
+        Transition {
+            obs: self.obs,
+            reward,
+            forward_steps,
+            forward_mm: report.forward_mm + travel,
+            avoidance: behaviour == Behaviour::Avoidance,
+            contact: report.contact || contact,
+        }
+    }
+
+    /// The current readings.
+    pub fn obs(&self) -> Situation {
+        self.obs
+    }
+
+    /// The robot's pose.
+    pub fn pose(&self) -> Pose {
+        self.sim.pose()
+    }
+
+    /// The episode's indicators so far.
+    pub fn indicators(&self) -> &Indicators {
+        &self.indicators
+    }
+
+    /// A top-down RGB picture, `width` pixels wide: `(height, width, bytes)`.
+    pub fn render_rgb(&mut self, width: usize) -> (usize, usize, Vec<u8>) {
+        if self.canvas.as_ref().is_none_or(|c| c.width != width) {
+            self.canvas = Some(Canvas::new(&self.arena, width));
+        }
+        let pose = self.sim.pose();
+        let canvas = self.canvas.as_ref().expect("drawn above");
+        (canvas.height, canvas.width, canvas.frame(pose, &self.obs))
+    }
+
+    /// A character picture and the readings.
+    pub fn render_ansi(&self, columns: usize) -> String {
+        crate::render::ansi(&self.arena, self.sim.pose(), &self.obs, columns)
+    }
+}

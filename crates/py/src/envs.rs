@@ -1,0 +1,405 @@
+//! `EnvCore` and `VecEnvCore`: the Rust side of `KheperaAvoidEnv` and its vector version.
+
+use numpy::ndarray::Array2;
+use numpy::{IntoPyArray, PyArray1, PyArray2, PyArray3, PyReadonlyArray1, PyReadonlyArray2};
+use pyo3::prelude::*;
+use pyo3::types::PyDict;
+use qlearn::rng::streams;
+use qlearn::{SplitRng, WheelCommand, actions};
+use rayon::prelude::*;
+
+use crate::convert;
+use crate::env::{EnvCore as Core, StepMode, Transition};
+use crate::errors::{self, InputError};
+
+/// Full speed of the action sets, Khepera units (`qlearn::actions::SPEEDS`).
+pub const MAX_SPEED: i16 = 10;
+
+pub(crate) fn resolve_arena(name: &str) -> PyResult<khepera_sim::Arena> {
+    khepera_sim::Arena::resolve(name).map_err(errors::arena)
+}
+
+fn mode(name: &str) -> PyResult<StepMode> {
+    StepMode::from_name(name).ok_or_else(|| {
+        errors::config(format!(
+            "step_mode must be \"avoidance\" or \"raw\", not {name:?}"
+        ))
+    })
+}
+
+/// A continuous action, each motor in [-1, 1] (NaN stops the wheel), as a command.
+fn wheels(left: f32, right: f32) -> WheelCommand {
+    let scale = f32::from(MAX_SPEED);
+    WheelCommand::from_f32(left * scale, right * scale, MAX_SPEED)
+}
+
+fn info<'py>(py: Python<'py>, env: &Core, t: Option<&Transition>) -> PyResult<Bound<'py, PyDict>> {
+    let d = PyDict::new(py);
+    let pose = env.pose();
+    d.set_item("pose", (pose.x, pose.y, pose.heading))?;
+    let i = env.indicators();
+    d.set_item("avoidance_moves", i.avoidance_moves)?;
+    d.set_item("control_steps", i.steps)?;
+    d.set_item("l_plus", i.l_plus())?;
+    d.set_item("l_minus", i.l_minus())?;
+    d.set_item("g", i.g())?;
+    d.set_item("distance_mm", i.distance_mm)?;
+    if let Some(t) = t {
+        d.set_item("forward_steps", t.forward_steps)?;
+        d.set_item("forward_mm", t.forward_mm)?;
+        d.set_item("avoidance", t.avoidance)?;
+        d.set_item("contact", t.contact)?;
+    }
+    Ok(d)
+}
+
+/// One simulated Khepera under the paper's arbitration (the Rust side of `KheperaAvoidEnv`).
+#[pyclass(module = "khepera_rl._core")]
+pub struct EnvCore {
+    inner: Core,
+}
+
+impl EnvCore {
+    fn transition<'py>(
+        &self,
+        py: Python<'py>,
+        t: Transition,
+    ) -> PyResult<(Bound<'py, PyArray1<f32>>, f64, Bound<'py, PyDict>)> {
+        Ok((
+            PyArray1::from_slice(py, &t.obs),
+            f64::from(t.reward.value()),
+            info(py, &self.inner, Some(&t))?,
+        ))
+    }
+}
+
+#[pymethods]
+impl EnvCore {
+    #[new]
+    #[pyo3(signature = (arena = "a4", step_mode = "avoidance", max_forward_steps = 200, random_start = true, seed = 0))]
+    fn new(
+        arena: &str,
+        step_mode: &str,
+        max_forward_steps: u32,
+        random_start: bool,
+        seed: u64,
+    ) -> PyResult<Self> {
+        let arena = resolve_arena(arena)?;
+        Ok(Self {
+            inner: Core::new(arena, mode(step_mode)?, max_forward_steps, random_start, seed)?,
+        })
+    }
+
+    /// Starts an episode seeded with `seed`; returns the first observation and the info dict.
+    fn reset<'py>(
+        &mut self,
+        py: Python<'py>,
+        seed: u64,
+    ) -> PyResult<(Bound<'py, PyArray1<f32>>, Bound<'py, PyDict>)> {
+        let obs = self.inner.reset(seed)?;
+        Ok((PyArray1::from_slice(py, &obs), info(py, &self.inner, None)?))
+    }
+
+    /// One step with action `action` of the tabular set (0-24).
+    fn step<'py>(
+        &mut self,
+        py: Python<'py>,
+        action: i64,
+    ) -> PyResult<(Bound<'py, PyArray1<f32>>, f64, Bound<'py, PyDict>)> {
+        let command = convert::action_index(action)?;
+        let t = self.inner.step(command);
+        self.transition(py, t)
+    }
+
+    /// One step with continuous motor commands, each in [-1, 1] (full speed backwards to
+    /// forwards).
+    fn step_continuous<'py>(
+        &mut self,
+        py: Python<'py>,
+        left: f32,
+        right: f32,
+    ) -> PyResult<(Bound<'py, PyArray1<f32>>, f64, Bound<'py, PyDict>)> {
+        let t = self.inner.step(wheels(left, right));
+        self.transition(py, t)
+    }
+
+    /// The robot's pose: (x mm, y mm, heading rad).
+    fn pose(&self) -> (f32, f32, f32) {
+        let p = self.inner.pose();
+        (p.x, p.y, p.heading)
+    }
+
+    /// The current observation.
+    fn observation<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f32>> {
+        PyArray1::from_slice(py, &self.inner.obs())
+    }
+
+    /// The arena's name.
+    #[getter]
+    fn arena_name(&self) -> String {
+        self.inner.arena().name.clone()
+    }
+
+    /// A top-down picture, `width` pixels wide: uint8 array (height, width, 3).
+    #[pyo3(signature = (width = 256))]
+    fn render_rgb<'py>(&mut self, py: Python<'py>, width: usize) -> PyResult<Bound<'py, PyArray3<u8>>> {
+        if !(16..=4096).contains(&width) {
+            return Err(errors::config(format!("render width must be 16-4096 pixels, not {width}")));
+        }
+        let (h, w, bytes) = self.inner.render_rgb(width);
+        let array = numpy::ndarray::Array3::from_shape_vec((h, w, 3), bytes)
+            .map_err(|e| errors::config(e.to_string()))?;
+        Ok(array.into_pyarray(py))
+    }
+
+    /// A character picture of the arena with the robot and its readings.
+    #[pyo3(signature = (columns = 60))]
+    fn render_ansi(&self, columns: usize) -> PyResult<String> {
+        if !(8..=400).contains(&columns) {
+            return Err(errors::config(format!("ansi width must be 8-400 columns, not {columns}")));
+        }
+        Ok(self.inner.render_ansi(columns))
+    }
+}
+
+/// N simulated robots stepped together in Rust, with the GIL released (the Rust side of
+/// `KheperaAvoidVectorEnv`). Episodes are truncated after `max_episode_steps` steps and reset
+/// on the next step (Gymnasium's "next step" autoreset).
+#[pyclass(module = "khepera_rl._core")]
+pub struct VecEnvCore {
+    envs: Vec<EnvCore>,
+    elapsed: Vec<u32>,
+    needs_reset: Vec<bool>,
+    episodes: Vec<u64>,
+    base_seed: u64,
+    max_episode_steps: u32,
+    parallel: bool,
+}
+
+/// One vector step's outputs, written in place.
+struct Outputs {
+    obs: Array2<f32>,
+    reward: Vec<f32>,
+    truncated: Vec<bool>,
+    avoidance: Vec<bool>,
+    forward_steps: Vec<u32>,
+}
+
+impl VecEnvCore {
+    fn episode_seed(&self, i: usize) -> u64 {
+        let mut rng = SplitRng::stream(self.base_seed.wrapping_add(i as u64), streams::START);
+        for _ in 0..(self.episodes[i] % 1024) {
+            rng.next_u32();
+        }
+        (u64::from(rng.next_u32()) << 32 | u64::from(rng.next_u32())) ^ self.episodes[i]
+    }
+
+    fn step_all(&mut self, py: Python<'_>, commands: Vec<WheelCommand>) -> PyResult<Outputs> {
+        let n = self.envs.len();
+        if commands.len() != n {
+            return Err(InputError::new_err(format!(
+                "expected {n} actions, one per environment, not {}",
+                commands.len()
+            )));
+        }
+        let max_steps = self.max_episode_steps;
+        let mut seeds = vec![None; n];
+        for i in 0..n {
+            if self.needs_reset[i] {
+                self.episodes[i] += 1;
+                seeds[i] = Some(self.episode_seed(i));
+            }
+        }
+        let mut out = Outputs {
+            obs: Array2::zeros((n, 8)),
+            reward: vec![0.0; n],
+            truncated: vec![false; n],
+            avoidance: vec![false; n],
+            forward_steps: vec![0; n],
+        };
+        let parallel = self.parallel;
+        let results: Vec<PyResult<(qlearn::Situation, f32, bool, bool, u32)>> = py.detach(|| {
+            let one = |(((env, elapsed), needs_reset), (command, seed)): (
+                ((&mut Core, &mut u32), &mut bool),
+                (WheelCommand, Option<u64>),
+            )| {
+                if let Some(seed) = seed {
+                    let obs = env.reset(seed)?;
+                    *elapsed = 0;
+                    *needs_reset = false;
+                    return Ok((obs, 0.0, false, false, 0));
+                }
+                let t = env.step(command);
+                *elapsed += 1;
+                let truncated = *elapsed >= max_steps;
+                *needs_reset = truncated;
+                Ok((t.obs, t.reward.value(), truncated, t.avoidance, t.forward_steps))
+            };
+            let work = self
+                .envs
+                .iter_mut()
+                .map(|e| &mut e.inner)
+                .zip(self.elapsed.iter_mut())
+                .zip(self.needs_reset.iter_mut())
+                .zip(commands.into_iter().zip(seeds));
+            if parallel {
+                work.collect::<Vec<_>>().into_par_iter().map(one).collect()
+            } else {
+                work.map(one).collect()
+            }
+        });
+        for (i, r) in results.into_iter().enumerate() {
+            let (obs, reward, truncated, avoidance, forward_steps) = r?;
+            out.obs.row_mut(i).assign(&numpy::ndarray::ArrayView1::from(&obs));
+            out.reward[i] = reward;
+            out.truncated[i] = truncated;
+            out.avoidance[i] = avoidance;
+            out.forward_steps[i] = forward_steps;
+        }
+        Ok(out)
+    }
+}
+
+type VecStep<'py> = (
+    Bound<'py, PyArray2<f32>>,
+    Bound<'py, PyArray1<f32>>,
+    Bound<'py, PyArray1<bool>>,
+    Bound<'py, PyArray1<bool>>,
+    Bound<'py, PyDict>,
+);
+
+fn vec_step<'py>(py: Python<'py>, out: Outputs) -> PyResult<VecStep<'py>> {
+    let n = out.reward.len();
+    let info = PyDict::new(py);
+    info.set_item("avoidance", out.avoidance.into_pyarray(py))?;
+    info.set_item("forward_steps", out.forward_steps.into_pyarray(py))?;
+    Ok((
+        out.obs.into_pyarray(py),
+        out.reward.into_pyarray(py),
+        vec![false; n].into_pyarray(py),
+        out.truncated.into_pyarray(py),
+        info,
+    ))
+}
+
+#[pymethods]
+impl VecEnvCore {
+    #[new]
+    #[pyo3(signature = (num_envs, arena = "a4", step_mode = "avoidance", max_forward_steps = 200, random_start = true, max_episode_steps = 500, parallel = None, seed = 0))]
+    #[allow(clippy::too_many_arguments)]
+    fn new(
+        num_envs: usize,
+        arena: &str,
+        step_mode: &str,
+        max_forward_steps: u32,
+        random_start: bool,
+        max_episode_steps: u32,
+        parallel: Option<bool>,
+        seed: u64,
+    ) -> PyResult<Self> {
+        if num_envs == 0 || num_envs > 65_536 {
+            return Err(errors::config(format!("num_envs must be 1-65536, not {num_envs}")));
+        }
+        if max_episode_steps == 0 {
+            return Err(errors::config("max_episode_steps must be at least 1"));
+        }
+        let arena = resolve_arena(arena)?;
+        let mode = mode(step_mode)?;
+        let envs = (0..num_envs)
+            .map(|i| {
+                Core::new(arena.clone(), mode, max_forward_steps, random_start, seed.wrapping_add(i as u64))
+                    .map(|inner| EnvCore { inner })
+            })
+            .collect::<PyResult<Vec<_>>>()?;
+        Ok(Self {
+            envs,
+            elapsed: vec![0; num_envs],
+            needs_reset: vec![false; num_envs],
+            episodes: vec![0; num_envs],
+            base_seed: seed,
+            max_episode_steps,
+            // Rayon pays for itself from a few environments on (each step is tens of µs).
+            parallel: parallel.unwrap_or(num_envs >= 4 && rayon::current_num_threads() > 1),
+        })
+    }
+
+    /// Number of environments.
+    #[getter]
+    fn num_envs(&self) -> usize {
+        self.envs.len()
+    }
+
+    /// Resets every environment: environment `i` is seeded with `seed + i`.
+    fn reset<'py>(&mut self, py: Python<'py>, seed: u64) -> PyResult<Bound<'py, PyArray2<f32>>> {
+        self.base_seed = seed;
+        let n = self.envs.len();
+        let mut obs = Array2::zeros((n, 8));
+        let results: Vec<PyResult<qlearn::Situation>> = py.detach(|| {
+            self.envs
+                .par_iter_mut()
+                .enumerate()
+                .map(|(i, e)| e.inner.reset(seed.wrapping_add(i as u64)))
+                .collect()
+        });
+        for (i, r) in results.into_iter().enumerate() {
+            obs.row_mut(i).assign(&numpy::ndarray::ArrayView1::from(&r?));
+        }
+        self.elapsed.iter_mut().for_each(|e| *e = 0);
+        self.needs_reset.iter_mut().for_each(|r| *r = false);
+        self.episodes.iter_mut().for_each(|e| *e = 0);
+        Ok(obs.into_pyarray(py))
+    }
+
+    /// One step of every environment with discrete actions (int array of shape (N,), 0-24).
+    /// Returns (obs, rewards, terminated, truncated, info).
+    fn step<'py>(&mut self, py: Python<'py>, actions: PyReadonlyArray1<'py, i64>) -> PyResult<VecStep<'py>> {
+        let commands = actions
+            .as_array()
+            .iter()
+            .map(|&a| convert::action_index(a))
+            .collect::<PyResult<Vec<_>>>()?;
+        let out = self.step_all(py, commands)?;
+        vec_step(py, out)
+    }
+
+    /// One step of every environment with continuous actions (float32 array (N, 2) in [-1, 1]).
+    fn step_continuous<'py>(
+        &mut self,
+        py: Python<'py>,
+        actions: PyReadonlyArray2<'py, f32>,
+    ) -> PyResult<VecStep<'py>> {
+        let a = actions.as_array();
+        if a.ncols() != 2 {
+            return Err(InputError::new_err(format!(
+                "continuous actions have shape (num_envs, 2), not {:?}",
+                a.shape()
+            )));
+        }
+        let commands = a.rows().into_iter().map(|r| wheels(r[0], r[1])).collect();
+        let out = self.step_all(py, commands)?;
+        vec_step(py, out)
+    }
+
+    /// A picture of environment `index`.
+    #[pyo3(signature = (index = 0, width = 256))]
+    fn render_rgb<'py>(&mut self, py: Python<'py>, index: usize, width: usize) -> PyResult<Bound<'py, PyArray3<u8>>> {
+        let n = self.envs.len();
+        let env = self
+            .envs
+            .get_mut(index)
+            .ok_or_else(|| errors::config(format!("environment {index} does not exist (num_envs = {n})")))?;
+        env.render_rgb(py, width)
+    }
+}
+
+/// The discrete action set: (25, 2) int16 array of (left, right) speeds, by action index.
+#[pyfunction]
+pub fn action_table(py: Python<'_>) -> Bound<'_, PyArray2<i16>> {
+    let mut a = Array2::zeros((actions::ACTIONS, 2));
+    for i in 0..actions::ACTIONS {
+        let c = actions::command(i);
+        a[(i, 0)] = c.left;
+        a[(i, 1)] = c.right;
+    }
+    a.into_pyarray(py)
+}

@@ -1,0 +1,223 @@
+//! `khepera_rl._core`: the native module of the `khepera_rl` Python package. The public API is
+//! the package's (`python/khepera_rl`); this module is private.
+#![warn(missing_docs)]
+
+mod convert;
+mod env;
+mod envs;
+mod errors;
+mod learner;
+mod render;
+mod results;
+mod work;
+
+use khepera_lab::experiment::{ControllerKind, RunConfig, TrainConfig, run_controller, run_learner, train_many};
+use khepera_lab::learners::LearnerKind;
+use pyo3::prelude::*;
+use pyo3::types::PyDict;
+use rayon::prelude::*;
+
+use crate::envs::resolve_arena;
+use crate::learner::PyLearner;
+use crate::results::Collector;
+use crate::work::interruptible;
+
+/// The learner names, in the paper's order.
+#[pyfunction]
+fn learner_names() -> Vec<&'static str> {
+    LearnerKind::ALL.iter().map(|k| k.name()).collect()
+}
+
+/// The paper's learning budget of learner `name`, in real moves.
+#[pyfunction]
+fn paper_budget(name: &str) -> PyResult<u32> {
+    Ok(learner::kind(name)?.paper_budget())
+}
+
+/// A one-line description of learner `name`.
+#[pyfunction]
+fn describe(name: &str) -> PyResult<&'static str> {
+    Ok(learner::kind(name)?.description())
+}
+
+/// The built-in arena names.
+#[pyfunction]
+fn arena_names() -> Vec<&'static str> {
+    khepera_sim::Arena::BUILTIN.to_vec()
+}
+
+/// The geometry of arena `name` (built-in name or TOML path): `name`, `walls` (n, 2) mm,
+/// `obstacles` (list of dicts), `starts` (k, 3) x mm, y mm, heading rad.
+#[pyfunction]
+fn arena<'py>(py: Python<'py>, name: &str) -> PyResult<Bound<'py, PyDict>> {
+    use khepera_sim::Obstacle;
+    use numpy::ndarray::Array2;
+    use numpy::IntoPyArray;
+    let a = resolve_arena(name)?;
+    let d = PyDict::new(py);
+    d.set_item("name", &a.name)?;
+    let walls = Array2::from_shape_fn((a.walls.len(), 2), |(i, j)| a.walls[i][j]);
+    d.set_item("walls", walls.into_pyarray(py))?;
+    let starts = Array2::from_shape_fn((a.starts.len(), 3), |(i, j)| {
+        let p = a.starts[i];
+        [p.x, p.y, p.heading][j]
+    });
+    d.set_item("starts", starts.into_pyarray(py))?;
+    let obstacles = pyo3::types::PyList::empty(py);
+    for o in &a.obstacles {
+        let od = PyDict::new(py);
+        match o {
+            Obstacle::Cylinder { center, radius } => {
+                od.set_item("kind", "cylinder")?;
+                od.set_item("center", center.to_vec())?;
+                od.set_item("radius", radius)?;
+            }
+            Obstacle::Box { center, size, angle_deg } => {
+                od.set_item("kind", "box")?;
+                od.set_item("center", center.to_vec())?;
+                od.set_item("size", size.to_vec())?;
+                od.set_item("angle_deg", angle_deg)?;
+            }
+            Obstacle::Polygon { points } => {
+                od.set_item("kind", "polygon")?;
+                let p = Array2::from_shape_fn((points.len(), 2), |(i, j)| points[i][j]);
+                od.set_item("points", p.into_pyarray(py))?;
+            }
+        }
+        obstacles.append(od)?;
+    }
+    d.set_item("obstacles", obstacles)?;
+    Ok(d)
+}
+
+/// The reinforcement of a move from `before` to `after` (section 1.2): -1, 0 or +1.
+#[pyfunction]
+fn reinforce(before: &Bound<'_, PyAny>, after: &Bound<'_, PyAny>) -> PyResult<i8> {
+    let (b, a) = (convert::situation(before)?, convert::situation(after)?);
+    Ok(qlearn::RewardConfig::default().reinforce(&b, &a).sign())
+}
+
+/// Checks a situation (8 finite readings in [0, 1]); raises `InputError` otherwise.
+#[pyfunction]
+fn check_situation(situation: &Bound<'_, PyAny>) -> PyResult<()> {
+    convert::situation(situation).map(|_| ())
+}
+
+/// Runs a controller or trains a learner over `seeds`, in parallel, without the GIL. See the
+/// package's `run` for the arguments.
+#[pyfunction]
+#[pyo3(signature = (controller, *, arena = "a4", seeds = None, steps = 1000, iterations = None, test_moves = 300, max_steps_per_move = 50, record_trace = false))]
+#[allow(clippy::too_many_arguments)]
+fn run<'py>(
+    py: Python<'py>,
+    controller: &Bound<'py, PyAny>,
+    arena: &str,
+    seeds: Option<Vec<u64>>,
+    steps: u32,
+    iterations: Option<u32>,
+    test_moves: u32,
+    max_steps_per_move: u32,
+    record_trace: bool,
+) -> PyResult<Bound<'py, PyDict>> {
+    let seeds = seeds.unwrap_or_else(|| (0..5).collect());
+    if seeds.is_empty() {
+        return Err(errors::config("seeds must name at least one run"));
+    }
+    let mut base = RunConfig::new(resolve_arena(arena)?, seeds[0]);
+    base.record_trace = record_trace;
+    let at = |seed: u64| {
+        let mut c = base.clone();
+        c.seed = seed;
+        c
+    };
+    let mut collector = Collector::default();
+    if let Ok(learner) = controller.cast::<PyLearner>() {
+        let learner = learner.borrow().inner.clone();
+        let name = learner.kind().name();
+        let results = interruptible(py, |progress| {
+            seeds
+                .par_iter()
+                .map(|&seed| {
+                    progress();
+                    run_learner(&at(seed), steps, &mut learner.clone())
+                })
+                .collect::<Result<Vec<_>, _>>()
+        })?
+        .map_err(errors::lab)?;
+        let memory = qlearn::Learner::memory(&learner).figure();
+        for r in &results {
+            collector.phase(name, "run", r, 0, memory);
+        }
+        return collector.into_dict(py);
+    }
+    let name: String = controller.extract().map_err(|_| {
+        errors::config("controller must be a name (braitenberg, random or a learner) or a Learner")
+    })?;
+    let fixed = match name.as_str() {
+        "braitenberg" => Some(ControllerKind::Braitenberg),
+        "random" => Some(ControllerKind::Random),
+        _ => None,
+    };
+    if let Some(kind) = fixed {
+        let results = interruptible(py, |progress| {
+            seeds
+                .par_iter()
+                .map(|&seed| {
+                    progress();
+                    run_controller(&at(seed), steps, &mut *kind.build(seed))
+                })
+                .collect::<Result<Vec<_>, _>>()
+        })?
+        .map_err(errors::lab)?;
+        for r in &results {
+            collector.phase(kind.name(), "run", r, 0, f32::NAN);
+        }
+        return collector.into_dict(py);
+    }
+    let kind = learner::kind(&name).map_err(|_| {
+        errors::config(format!(
+            "unknown controller {name:?} (braitenberg, random, or a learner: {})",
+            learner_names().join(", ")
+        ))
+    })?;
+    let train_config = TrainConfig {
+        iterations: iterations.unwrap_or_else(|| kind.paper_budget()),
+        test_moves,
+        max_steps_per_move: max_steps_per_move.max(1),
+    };
+    let results = interruptible(py, |progress| train_many(&base, kind, &seeds, &train_config, progress))?
+        .map_err(errors::lab)?;
+    for (_, r) in &results {
+        collector.train(kind.name(), r);
+    }
+    collector.into_dict(py)
+}
+
+/// The native module.
+#[pymodule]
+fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
+    let py = m.py();
+    m.add_class::<envs::EnvCore>()?;
+    m.add_class::<envs::VecEnvCore>()?;
+    m.add_class::<PyLearner>()?;
+    m.add_function(wrap_pyfunction!(learner_names, m)?)?;
+    m.add_function(wrap_pyfunction!(paper_budget, m)?)?;
+    m.add_function(wrap_pyfunction!(describe, m)?)?;
+    m.add_function(wrap_pyfunction!(arena_names, m)?)?;
+    m.add_function(wrap_pyfunction!(arena, m)?)?;
+    m.add_function(wrap_pyfunction!(reinforce, m)?)?;
+    m.add_function(wrap_pyfunction!(check_situation, m)?)?;
+    m.add_function(wrap_pyfunction!(run, m)?)?;
+    m.add_function(wrap_pyfunction!(envs::action_table, m)?)?;
+    m.add("KheperaError", py.get_type::<errors::KheperaError>())?;
+    m.add("ArenaError", py.get_type::<errors::ArenaError>())?;
+    m.add("ConfigError", py.get_type::<errors::ConfigError>())?;
+    m.add("ModelError", py.get_type::<errors::ModelError>())?;
+    m.add("InputError", py.get_type::<errors::InputError>())?;
+    m.add("IoError", py.get_type::<errors::IoError>())?;
+    m.add("PlotError", py.get_type::<errors::PlotError>())?;
+    m.add("ACTIONS", qlearn::actions::ACTIONS)?;
+    m.add("SENSORS", qlearn::SENSORS)?;
+    m.add("__version__", env!("CARGO_PKG_VERSION"))?;
+    Ok(())
+}
