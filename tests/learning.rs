@@ -1,0 +1,82 @@
+//! Guards the paper's central claim for every learner: after its learning budget, its collision
+//! rate (L-) in `a4` is clearly below the random controller's, over several seeds.
+//!
+//! Hamming generalisation at distance 2 is left out on purpose: the paper itself reports it
+//! worse than distance 1 (section 3.2), and docs/REPRODUCTION.md reports what we measure.
+
+use khepera_lab::experiment::{ControllerKind, RunConfig, TrainConfig, run_controller, train};
+use khepera_lab::learners::LearnerKind;
+use khepera_sim::Arena;
+
+const SEEDS: [u64; 5] = [1, 2, 3, 4, 5];
+const TEST_MOVES: u32 = 300;
+
+/// The random controller's mean L- over the same seeds, measured over the same number of
+/// avoidance moves as the learners' tests.
+fn random_l_minus(arena: &Arena) -> f64 {
+    let mut total = 0.0;
+    for seed in SEEDS {
+        let config = RunConfig::new(arena.clone(), seed);
+        let mut random = ControllerKind::Random.build(seed);
+        // Enough control steps for about TEST_MOVES avoidance moves; L- is a rate, so the exact
+        // count does not matter.
+        let result = run_controller(&config, TEST_MOVES * 2, random.as_mut()).expect("random run");
+        total += f64::from(result.indicators.l_minus());
+    }
+    total / SEEDS.len() as f64
+}
+
+/// The learner's mean L- in the test after its paper budget (or `iterations`).
+fn learner_l_minus(arena: &Arena, kind: LearnerKind, iterations: u32) -> f64 {
+    let mut total = 0.0;
+    let train_config = TrainConfig { iterations, test_moves: TEST_MOVES, ..TrainConfig::default() };
+    for seed in SEEDS {
+        let config = RunConfig::new(arena.clone(), seed);
+        let mut learner = kind.build(seed, iterations);
+        let result = train(&config, &mut learner, &train_config, &|| {}).expect("training");
+        total += f64::from(result.test.indicators.l_minus());
+    }
+    total / SEEDS.len() as f64
+}
+
+/// "Clearly lower": at most half the random controller's collision rate.
+fn assert_clearly_below_random(kind: LearnerKind, iterations: u32) {
+    let arena = Arena::resolve("a4").expect("a4");
+    let random = random_l_minus(&arena);
+    let learned = learner_l_minus(&arena, kind, iterations);
+    assert!(
+        learned <= 0.5 * random,
+        "{}: L- after {iterations} moves is {learned:.3}, random's is {random:.3}",
+        kind.name()
+    );
+}
+
+#[test]
+fn qtable_after_4000_moves() {
+    assert_clearly_below_random(LearnerKind::Qtable, 4_000);
+}
+
+#[test]
+fn hamming1_after_2000_moves() {
+    assert_clearly_below_random(LearnerKind::Hamming1, 2_000);
+}
+
+#[test]
+fn clustering_after_2000_moves() {
+    assert_clearly_below_random(LearnerKind::Cluster, 2_000);
+}
+
+#[test]
+fn dyna_after_1000_real_moves() {
+    assert_clearly_below_random(LearnerKind::Dyna, 1_000);
+}
+
+#[test]
+fn competitive_mlp_after_500_moves() {
+    assert_clearly_below_random(LearnerKind::Mlp, 500);
+}
+
+#[test]
+fn q_kohon_after_100_moves() {
+    assert_clearly_below_random(LearnerKind::Som, 100);
+}
