@@ -28,4 +28,4 @@ pub use robot::{MM_PER_PULSE, Robot};
 pub use serial::{BAUD_RATES, LinkStats, SerialConfig, SerialRobot, open_port};
 pub use sim_robot::SimRobot;
 pub use timing::{Percentiles, Samples};
-pub use virtual_robot::{Pace, ServeStats, VirtualRobot};
+pub use virtual_robot::{Pace, ServeStats, VirtualRobot, open_pty};

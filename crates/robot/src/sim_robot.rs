@@ -1,6 +1,6 @@
 //! The simulator behind the [`Robot`] trait: one control step per speed command.
 
-use khepera_sim::{Arena, SimConfig, Simulator};
+use khepera_sim::{Arena, Pose, SimConfig, Simulator};
 use qlearn::{Situation, WheelCommand};
 
 use crate::error::RobotError;
@@ -22,14 +22,13 @@ pub struct SimRobot {
 }
 
 impl SimRobot {
-    /// A simulated robot in `arena`, at the arena's start pose drawn by the simulator from `seed`.
-    pub fn new(arena: &Arena, config: SimConfig, seed: u64) -> Self {
-        Self {
-            sim: Simulator::new(arena, config, seed),
-            counters: [0.0; 2],
-            steps: 0,
-            contacts: 0,
+    /// A simulated robot in `arena` at `start` (the arena's first start pose if `None`).
+    pub fn new(arena: &Arena, config: SimConfig, seed: u64, start: Option<Pose>) -> Result<Self, RobotError> {
+        let mut sim = Simulator::try_new(arena, config, seed)?;
+        if let Some(pose) = start {
+            sim.place(pose)?;
         }
+        Ok(Self { sim, counters: [0.0; 2], steps: 0, contacts: 0 })
     }
 
     /// Runs one control step with `command` (clamped to the robot's range) and updates the

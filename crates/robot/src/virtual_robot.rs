@@ -6,6 +6,7 @@ use std::sync::atomic::{AtomicBool, Ordering};
 use std::time::{Duration, Instant};
 
 use qlearn::WheelCommand;
+use serialport::{SerialPort, TTYPort};
 
 use crate::error::ProtocolError;
 use crate::link::{Link, is_timeout};
@@ -46,6 +47,17 @@ pub struct ServeStats {
     pub last_speeds: Option<WheelCommand>,
     /// Control steps run.
     pub steps: u64,
+}
+
+/// A new pseudo-terminal pair: the side to serve on, the other side (keep it open: while it
+/// is, clients may come and go without the served side reading end-of-file), and the path
+/// clients open.
+pub fn open_pty() -> Result<(TTYPort, TTYPort, String), serialport::Error> {
+    let (mut served, client) = TTYPort::pair()?;
+    // Reads time out quickly so that the serve loop notices its stop flag and its pace.
+    served.set_timeout(Duration::from_millis(10))?;
+    let path = client.name().ok_or_else(|| serialport::Error::new(serialport::ErrorKind::Unknown, "pseudo-terminal without a name"))?;
+    Ok((served, client, path))
 }
 
 /// The protocol's robot side over a [`SimRobot`].

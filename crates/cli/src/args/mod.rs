@@ -1,6 +1,8 @@
 //! The command line, as clap types. Parsing only: [`crate::commands`] turns these into
 //! settings.
 
+pub mod control;
+
 use std::path::PathBuf;
 
 use clap::{Args, Parser, Subcommand, ValueEnum};
@@ -31,6 +33,16 @@ pub enum Command {
     ///
     /// Example: `khepera train --learner som` (Q-KOHON, 100 learning moves, 5 runs).
     Train(TrainArgs),
+    /// Drive a robot in real time: every period read the sensors, move forward or avoid,
+    /// (optionally) learn, and command the wheels; then print the timing and the indicators.
+    ///
+    /// Example: `khepera control --robot serial:/dev/ttyUSB0@38400 --controller braitenberg`
+    Control(control::ControlArgs),
+    /// Serve the simulator as a virtual Khepera speaking the robot's serial protocol on a
+    /// pseudo-terminal (its path is the first line printed).
+    ///
+    /// Example: `khepera serve --pty --lockstep`, then `khepera control --robot serial:PATH`
+    Serve(control::ServeArgs),
     /// List the built-in arenas.
     Arenas,
     /// Measure the simulator's speed: the Braitenberg vehicle in `a4`, control steps per second.

@@ -3,7 +3,9 @@
 
 mod arenas;
 mod bench_sim;
+mod control;
 mod run;
+mod serve;
 mod train;
 
 use crate::args::{Cli, Command};
@@ -13,6 +15,8 @@ pub fn run(cli: Cli) -> anyhow::Result<()> {
     match cli.command {
         Command::Run(args) => run::execute(args),
         Command::Train(args) => train::execute(args),
+        Command::Control(args) => control::execute(args),
+        Command::Serve(args) => serve::execute(args),
         Command::Arenas => arenas::execute(),
         Command::BenchSim(args) => bench_sim::execute(args),
     }

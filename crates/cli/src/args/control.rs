@@ -1,0 +1,82 @@
+//! `khepera control` and `khepera serve`: a robot driven in real time, and the simulator
+//! served as a virtual robot.
+
+use std::path::PathBuf;
+
+use clap::{ArgGroup, Args};
+
+use super::ControllerArg;
+
+/// `khepera control`.
+#[derive(Debug, Args)]
+pub struct ControlArgs {
+    /// The robot: `sim` or `sim:ARENA` (the simulator in this process, one control step per
+    /// cycle), or `serial:PATH[@BAUD]` (a Khepera, or `khepera serve --pty`, on a serial
+    /// port; 8 data bits, no parity, 2 stop bits; BAUD one of 9600, 19200, 38400, 57600,
+    /// 115200, default 9600).
+    ///
+    /// Examples: `sim:a4`, `serial:/dev/ttyUSB0@38400`, `serial:/dev/pts/4`.
+    #[arg(
+        long,
+        default_value = "sim:a4",
+        value_name = "sim[:ARENA]|serial:PATH[@BAUD]"
+    )]
+    pub robot: String,
+    /// The avoidance controller, acting whenever a sensor reads 0.2 or more; otherwise the
+    /// robot moves forward.
+    #[arg(long, value_enum, default_value_t = ControllerArg::Braitenberg)]
+    pub controller: ControllerArg,
+    /// The model to run with `--controller model` (written by `khepera train --save`).
+    #[arg(long, value_name = "FILE")]
+    pub model: Option<PathBuf>,
+    /// Learn online: the model explores and learns from the reinforcement of every avoidance
+    /// move (the paper's +1 avoiding, -1 collision, 0 otherwise).
+    #[arg(long)]
+    pub learn: bool,
+    /// With `--learn`, save the learned model here at the end (atomically: a crash never
+    /// leaves half a file).
+    #[arg(long, value_name = "FILE", requires = "learn")]
+    pub save: Option<PathBuf>,
+    /// The control period. Cycles start on a fixed grid (start + k × period); a cycle that
+    /// runs past the next deadline is counted as an overrun.
+    #[arg(long, default_value_t = 200, value_parser = clap::value_parser!(u64).range(1..=60_000))]
+    pub period_ms: u64,
+    /// Stop after this many seconds (rounded up to whole periods); without it, run until
+    /// Ctrl-C.
+    #[arg(long, value_name = "S")]
+    pub duration_s: Option<f64>,
+    /// How long to wait for each reply of a serial robot before flushing and retrying (3
+    /// attempts per command).
+    #[arg(long, default_value_t = 300, value_parser = clap::value_parser!(u64).range(1..=10_000))]
+    pub reply_timeout_ms: u64,
+    /// Seed of the simulator's noise, the start pose and the controllers' random choices.
+    #[arg(long, default_value_t = 1)]
+    pub seed: u64,
+    /// Print one JSON object instead of a table.
+    #[arg(long)]
+    pub json: bool,
+}
+
+/// `khepera serve`.
+#[derive(Debug, Args)]
+#[command(group(ArgGroup::new("pace").args(["realtime", "lockstep"])))]
+pub struct ServeArgs {
+    /// Serve on a new pseudo-terminal; its path is the first line printed. (The only
+    /// transport so far, and required so that a later one can be chosen explicitly.)
+    #[arg(long, required = true)]
+    pub pty: bool,
+    /// A built-in arena (see `khepera arenas`) or the path of an arena TOML file.
+    #[arg(long, default_value = "a4", value_name = "NAME|PATH")]
+    pub arena: String,
+    /// The simulator advances one control step every 200 ms of wall time, with the last
+    /// commanded speeds, as a real robot moves on while its controller thinks (the default).
+    #[arg(long)]
+    pub realtime: bool,
+    /// The simulator advances one control step per `D` (speed) command, whatever the time:
+    /// fast, load-independent tests.
+    #[arg(long)]
+    pub lockstep: bool,
+    /// Seed of the simulator's noise and of the start pose.
+    #[arg(long, default_value_t = 1)]
+    pub seed: u64,
+}

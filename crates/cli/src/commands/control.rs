@@ -1,0 +1,382 @@
+//! `khepera control`: a controller driving a simulated or serial robot in real time.
+
+use std::path::PathBuf;
+use std::sync::atomic::{AtomicBool, Ordering};
+use std::time::Duration;
+
+use anyhow::{Context, bail};
+use khepera_lab::RunConfig;
+use khepera_lab::learners::AnyLearner;
+use khepera_robot::control::{self, Avoider, ControlConfig, ControlReport, Ending};
+use khepera_robot::{
+    BAUD_RATES, LinkStats, Percentiles, Robot, SerialConfig, SerialRobot, SimRobot, open_port,
+};
+use khepera_sim::{Arena, SimConfig};
+use qlearn::rng::streams;
+use qlearn::{Braitenberg, Controller, RandomAvoider, SplitRng};
+use serde_json::json;
+use serialport::TTYPort;
+
+use crate::args::ControllerArg;
+use crate::args::control::ControlArgs;
+use crate::output;
+
+/// Set by Ctrl-C; the control thread checks it every cycle and while it sleeps.
+static STOP: AtomicBool = AtomicBool::new(false);
+
+/// Where the robot is.
+#[derive(Debug, Clone, PartialEq, Eq)]
+enum RobotSpec {
+    Sim { arena: String },
+    Serial { path: String, baud: u32 },
+}
+
+impl RobotSpec {
+    fn parse(text: &str) -> anyhow::Result<Self> {
+        if text == "sim" {
+            return Ok(Self::Sim {
+                arena: "a4".to_owned(),
+            });
+        }
+        if let Some(arena) = text.strip_prefix("sim:") {
+            if arena.is_empty() {
+                bail!("--robot sim:ARENA needs an arena name or file");
+            }
+            return Ok(Self::Sim {
+                arena: arena.to_owned(),
+            });
+        }
+        if let Some(rest) = text.strip_prefix("serial:") {
+            let (path, baud) = match rest.rsplit_once('@') {
+                Some((path, baud)) => {
+                    let baud: u32 = baud
+                        .parse()
+                        .with_context(|| format!("baud rate `{baud}` is not a number"))?;
+                    (path, baud)
+                }
+                None => (rest, 9600),
+            };
+            if path.is_empty() {
+                bail!("--robot serial:PATH needs a device path");
+            }
+            if !BAUD_RATES.contains(&baud) {
+                bail!("baud rate {baud} is not one the Khepera offers ({BAUD_RATES:?})");
+            }
+            return Ok(Self::Serial {
+                path: path.to_owned(),
+                baud,
+            });
+        }
+        bail!("--robot `{text}`: expected sim, sim:ARENA or serial:PATH[@BAUD]")
+    }
+
+    fn describe(&self) -> String {
+        match self {
+            Self::Sim { arena } => format!("sim:{arena}"),
+            Self::Serial { path, baud } => format!("serial:{path}@{baud}"),
+        }
+    }
+}
+
+/// `control`'s arguments, resolved.
+struct ControlSettings {
+    robot: RobotSpec,
+    controller: ControllerArg,
+    model: Option<PathBuf>,
+    learn: bool,
+    save: Option<PathBuf>,
+    period: Duration,
+    cycles: Option<u64>,
+    serial: SerialConfig,
+    seed: u64,
+    json: bool,
+}
+
+impl ControlSettings {
+    fn resolve(args: ControlArgs) -> anyhow::Result<Self> {
+        if args.model.is_some() && args.controller != ControllerArg::Model {
+            bail!("--model goes with --controller model");
+        }
+        if args.learn && args.controller != ControllerArg::Model {
+            bail!("--learn needs a learner: use --controller model --model FILE");
+        }
+        let period = Duration::from_millis(args.period_ms);
+        let cycles = match args.duration_s {
+            None => None,
+            Some(s) if s.is_finite() && s > 0.0 && s <= 1e7 => {
+                Some((s * 1000.0 / args.period_ms as f64).ceil().max(1.0) as u64)
+            }
+            Some(s) => bail!("--duration-s must be a positive number of seconds, not {s}"),
+        };
+        Ok(Self {
+            robot: RobotSpec::parse(&args.robot)?,
+            controller: args.controller,
+            model: args.model,
+            learn: args.learn,
+            save: args.save,
+            period,
+            cycles,
+            serial: SerialConfig {
+                reply_timeout: Duration::from_millis(args.reply_timeout_ms),
+                attempts: 3,
+            },
+            seed: args.seed,
+            json: args.json,
+        })
+    }
+}
+
+/// The robot, concretely, so that its link statistics can be reported.
+enum RobotHandle {
+    Sim(Box<SimRobot>),
+    Serial(Box<SerialRobot<TTYPort>>),
+}
+
+impl RobotHandle {
+    fn connect(settings: &ControlSettings) -> anyhow::Result<Self> {
+        match &settings.robot {
+            RobotSpec::Sim { arena } => {
+                let arena =
+                    Arena::resolve(arena).with_context(|| format!("cannot use arena `{arena}`"))?;
+                // The same start pose as `khepera run` with this seed.
+                let start = RunConfig::new(arena.clone(), settings.seed).start_pose()?;
+                let robot =
+                    SimRobot::new(&arena, SimConfig::default(), settings.seed, Some(start))?;
+                Ok(Self::Sim(Box::new(robot)))
+            }
+            RobotSpec::Serial { path, baud } => {
+                let port = open_port(path, *baud, settings.serial.reply_timeout)?;
+                let robot = SerialRobot::connect(port, settings.serial)
+                    .with_context(|| format!("no Khepera answered on {path} at {baud} baud"))?;
+                let v = robot.version();
+                output::note(&format!(
+                    "connected to {path}: BIOS {}, protocol {}",
+                    v.bios, v.protocol
+                ));
+                Ok(Self::Serial(Box::new(robot)))
+            }
+        }
+    }
+
+    fn robot(&mut self) -> &mut (dyn Robot + Send) {
+        match self {
+            Self::Sim(r) => r.as_mut(),
+            Self::Serial(r) => r.as_mut(),
+        }
+    }
+
+    fn link_stats(&self) -> Option<LinkStats> {
+        match self {
+            Self::Sim(_) => None,
+            Self::Serial(r) => Some(r.link_stats()),
+        }
+    }
+}
+
+/// The avoidance module, owned here so that a learned model can be saved after the run.
+enum AvoiderHandle {
+    Fixed(Box<dyn Controller + Send>),
+    Model(Box<AnyLearner>),
+}
+
+impl AvoiderHandle {
+    fn build(settings: &ControlSettings) -> anyhow::Result<Self> {
+        Ok(match settings.controller {
+            ControllerArg::Braitenberg => Self::Fixed(Box::new(Braitenberg::default())),
+            ControllerArg::Random => Self::Fixed(Box::new(RandomAvoider::new(SplitRng::stream(
+                settings.seed,
+                streams::EXPLORATION,
+            )))),
+            ControllerArg::Model => {
+                let Some(path) = &settings.model else {
+                    bail!(
+                        "--controller model needs --model FILE (written by `khepera train --save`)"
+                    );
+                };
+                let learner = AnyLearner::load(path)
+                    .with_context(|| format!("cannot load the model {}", path.display()))?;
+                Self::Model(Box::new(learner))
+            }
+        })
+    }
+
+    fn avoider(&mut self, learn: bool) -> Avoider<'_> {
+        match self {
+            Self::Fixed(c) => Avoider::Fixed(c.as_mut()),
+            Self::Model(l) => Avoider::Learner {
+                learner: l.as_mut(),
+                learn,
+            },
+        }
+    }
+
+    fn save(&self, path: &std::path::Path) -> anyhow::Result<()> {
+        match self {
+            Self::Fixed(_) => bail!("only a learner can be saved"),
+            Self::Model(l) => Ok(l.save(path)?),
+        }
+    }
+}
+
+/// Runs the control loop on its own thread and prints what it measured; an error (the link,
+/// Ctrl-C, a failed stop) comes after the statistics, with a non-zero exit.
+pub fn execute(args: ControlArgs) -> anyhow::Result<()> {
+    let settings = ControlSettings::resolve(args)?;
+    let mut avoider = AvoiderHandle::build(&settings)?;
+    let mut robot = RobotHandle::connect(&settings)?;
+    // A second Ctrl-C is not needed: the loop notices the first within one period (or 50 ms).
+    ctrlc::set_handler(|| STOP.store(true, Ordering::SeqCst))
+        .context("cannot install the Ctrl-C handler")?;
+    let config = ControlConfig::new(settings.period, settings.cycles);
+    let report = std::thread::scope(|scope| {
+        let thread = std::thread::Builder::new()
+            .name("control".to_owned())
+            .spawn_scoped(scope, || {
+                let mut avoid = avoider.avoider(settings.learn);
+                control::run(robot.robot(), &mut avoid, &config, &STOP)
+            })
+            .context("cannot start the control thread")?;
+        thread
+            .join()
+            .map_err(|_| anyhow::anyhow!("the control thread panicked"))
+    })?;
+    let link = robot.link_stats();
+    if settings.json {
+        output::json(&report_json(&settings, &report, link));
+    } else {
+        output::print(&report_table(&settings, &report, link));
+    }
+    let cycles = report.timing.cycles;
+    let motors = match &report.stopped {
+        Ok(()) => "motors stopped (D,0,0 acknowledged)".to_owned(),
+        Err(e) => format!("the motors could not be stopped: {e}"),
+    };
+    match report.ending {
+        Ending::Failed(e) => {
+            Err(anyhow::Error::new(e)
+                .context(format!("robot failed after {cycles} cycles; {motors}")))
+        }
+        Ending::Interrupted => bail!("interrupted by Ctrl-C after {cycles} cycles; {motors}"),
+        Ending::Completed => {
+            if let Err(e) = report.stopped {
+                return Err(anyhow::Error::new(e)
+                    .context("the run completed but the motors could not be stopped"));
+            }
+            if let (true, Some(path)) = (settings.learn, &settings.save) {
+                avoider.save(path)?;
+                output::note(&format!("learned model saved to {}", path.display()));
+            }
+            Ok(())
+        }
+    }
+}
+
+fn ending_name(e: &Ending) -> &'static str {
+    match e {
+        Ending::Completed => "completed",
+        Ending::Interrupted => "interrupted",
+        Ending::Failed(_) => "failed",
+    }
+}
+
+fn micros(p: &Percentiles) -> serde_json::Value {
+    let us = |d: Duration| d.as_secs_f64() * 1e6;
+    json!({ "p50": us(p.p50), "p99": us(p.p99), "max": us(p.max) })
+}
+
+fn report_json(
+    settings: &ControlSettings,
+    r: &ControlReport,
+    link: Option<LinkStats>,
+) -> serde_json::Value {
+    let t = &r.timing;
+    let i = &r.indicators;
+    json!({
+        "robot": settings.robot.describe(),
+        "controller": controller_name(settings),
+        "learn": settings.learn,
+        "period_ms": settings.period.as_secs_f64() * 1e3,
+        "ending": ending_name(&r.ending),
+        "error": match &r.ending { Ending::Failed(e) => Some(e.to_string()), _ => None },
+        "motors_stopped": r.stopped.is_ok(),
+        "cycles": t.cycles,
+        "overruns": t.overruns,
+        "skipped_deadlines": t.skipped,
+        "latency_us": micros(&t.latency),
+        "jitter_us": micros(&t.jitter),
+        "compute_us": micros(&t.compute),
+        "indicators": {
+            "l_plus": i.l_plus(),
+            "l_minus": i.l_minus(),
+            "g": i.g(),
+            "distance_mm": i.distance_mm,
+            "avoidance_moves": i.avoidance_moves,
+            "steps": i.steps,
+            "encounters": i.encounters,
+        },
+        "learning_updates": r.updates,
+        "link": link.map(|l| json!({ "completed": l.completed, "failed_attempts": l.failed_attempts })),
+    })
+}
+
+fn controller_name(settings: &ControlSettings) -> &'static str {
+    match settings.controller {
+        ControllerArg::Braitenberg => "braitenberg",
+        ControllerArg::Random => "random",
+        ControllerArg::Model => "model",
+    }
+}
+
+fn report_table(settings: &ControlSettings, r: &ControlReport, link: Option<LinkStats>) -> String {
+    let t = &r.timing;
+    let i = &r.indicators;
+    let us = |d: Duration| format!("{:.0}", d.as_secs_f64() * 1e6);
+    let row = |name: &str, p: &Percentiles| {
+        format!(
+            "{name:<34} {:>9} {:>9} {:>9}",
+            us(p.p50),
+            us(p.p99),
+            us(p.max)
+        )
+    };
+    let mut text = format!(
+        "{} on {}, period {} ms: {} cycles, {}\n\
+         overruns {} ({} deadlines skipped)\n\n\
+         {:<34} {:>9} {:>9} {:>9}\n{}\n{}\n{}\n\n\
+         {:<34} {:>9.3}\n{:<34} {:>9.3}\n{:<34} {:>9.3}\n{:<34} {:>9.0}\n{:<34} {:>9}",
+        controller_name(settings),
+        settings.robot.describe(),
+        settings.period.as_millis(),
+        t.cycles,
+        ending_name(&r.ending),
+        t.overruns,
+        t.skipped,
+        "per cycle (µs)",
+        "p50",
+        "p99",
+        "max",
+        row("latency (sense, decide, act)", &t.latency),
+        row("compute (decide, learn)", &t.compute),
+        row("jitter (wake-up - deadline)", &t.jitter),
+        "L+  avoiding moves / t",
+        i.l_plus(),
+        "L-  collision moves / t",
+        i.l_minus(),
+        "G   nearest approach / t",
+        i.g(),
+        "distance covered (mm)",
+        i.distance_mm,
+        "avoidance moves / steps",
+        format!("{} / {}", i.avoidance_moves, i.steps),
+    );
+    if settings.learn {
+        text.push_str(&format!("\n{:<34} {:>9}", "learning updates", r.updates));
+    }
+    if let Some(l) = link {
+        text.push_str(&format!(
+            "\n{:<34} {:>9}\n{:<34} {:>9}",
+            "link: commands completed", l.completed, "link: failed attempts", l.failed_attempts
+        ));
+    }
+    text
+}
