@@ -19,5 +19,34 @@ cargo build -p qlearn -p som --no-default-features --target thumbv7m-none-eabi
 step "clippy, warnings denied"
 cargo clippy --workspace --all-targets -- -D warnings
 
+step "Python: the khepera_rl package (crates/py): venv, wheel, stubs, pytest"
+# Everything Python needs goes into a venv under target/, made here on a clean machine.
+py_venv=target/py-venv
+if [ ! -x "$py_venv/bin/python" ]; then
+    "${PYTHON:-python3}" -m venv "$py_venv"
+fi
+py="$py_venv/bin/python"
+"$py" -m pip install --quiet --disable-pip-version-check \
+    "maturin>=1.9,<2" "pytest>=7" "gymnasium>=1.0" numpy "mypy>=1.10" pandas
+# One build of the extension, in the dev profile: every dependency at opt-level 3 (the root
+# manifest), and the workspace's artifacts from `cargo test` above are reused.
+rm -rf target/py-wheels
+"$py_venv/bin/maturin" build --profile dev --manifest-path crates/py/Cargo.toml \
+    --out target/py-wheels
+"$py" -m pip install --quiet --disable-pip-version-check --force-reinstall --no-deps \
+    target/py-wheels/khepera_rl-*.whl
+# The stubs of the native module against the built module, and the package's own types.
+(cd crates/py && "../../$py" -m mypy.stubtest khepera_rl._core)
+"$py" -m mypy --strict --no-incremental crates/py/python/khepera_rl
+# From crates/py, so that the installed wheel (not the source tree) is what the tests import.
+py_status=0
+(cd crates/py && "../../$py" -m pytest -q -p no:cacheprovider tests) || py_status=$?
+if [ "$py_status" -eq 5 ]; then
+    echo "pytest collected no tests in crates/py/tests: the Python suite is missing" >&2
+    exit 1
+elif [ "$py_status" -ne 0 ]; then
+    exit "$py_status"
+fi
+
 echo
 echo "all tests passed"

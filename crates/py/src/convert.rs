@@ -82,12 +82,16 @@ pub fn action_index(index: i64) -> PyResult<WheelCommand> {
 
 /// A reinforcement from -1, 0 or +1.
 pub fn reward(value: f64) -> PyResult<Reward> {
-    match value {
-        v if v == -1.0 => Ok(Reward::Negative),
-        v if v == 0.0 => Ok(Reward::Zero),
-        v if v == 1.0 => Ok(Reward::Positive),
-        v => Err(InputError::new_err(format!(
+    if value == -1.0 {
+        Ok(Reward::Negative)
+    } else if value == 0.0 {
+        Ok(Reward::Zero)
+    } else if value == 1.0 {
+        Ok(Reward::Positive)
+    } else {
+        let v = value;
+        Err(InputError::new_err(format!(
             "a reinforcement is -1, 0 or +1, not {v}"
-        ))),
+        )))
     }
 }

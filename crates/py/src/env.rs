@@ -3,7 +3,9 @@
 
 use khepera_sim::{Arena, Pose, SimConfig, Simulator};
 use qlearn::rng::streams;
-use qlearn::{Arbiter, Behaviour, Indicators, Reward, RewardConfig, Situation, SplitRng, WheelCommand};
+use qlearn::{
+    Arbiter, Behaviour, Indicators, Reward, RewardConfig, Situation, SplitRng, WheelCommand,
+};
 
 use pyo3::PyResult;
 
@@ -106,7 +108,11 @@ impl EnvCore {
                 let heading = rng.uniform(-std::f32::consts::PI, std::f32::consts::PI);
                 // A clearance margin over the body so the first sensor reading is not a crash.
                 if self.arena.blocked(ROBOT_RADIUS_MM + 2.0, p).is_none() {
-                    return Pose { x: p[0], y: p[1], heading };
+                    return Pose {
+                        x: p[0],
+                        y: p[1],
+                        heading,
+                    };
                 }
             }
         }
@@ -145,7 +151,8 @@ impl EnvCore {
             let report = self.sim.step(self.arbiter.forward);
             self.obs = self.sim.sensors();
             let reward = self.reward.reinforce(&before, &self.obs);
-            self.indicators.record(Behaviour::Forward, &before, reward, report.forward_mm);
+            self.indicators
+                .record(Behaviour::Forward, &before, reward, report.forward_mm);
             steps += 1;
             travel += report.forward_mm;
             contact |= report.contact;
@@ -161,7 +168,8 @@ impl EnvCore {
         let report = self.sim.step(command);
         self.obs = self.sim.sensors();
         let reward = self.reward.reinforce(&before, &self.obs);
-        self.indicators.record(behaviour, &before, reward, report.forward_mm);
+        self.indicators
+            .record(behaviour, &before, reward, report.forward_mm);
         let (forward_steps, travel, contact) = match self.mode {
             StepMode::Avoidance => self.run_forward(),
             StepMode::Raw => (0, 0.0, false),

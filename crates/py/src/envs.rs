@@ -86,7 +86,13 @@ impl EnvCore {
     ) -> PyResult<Self> {
         let arena = resolve_arena(arena)?;
         Ok(Self {
-            inner: Core::new(arena, mode(step_mode)?, max_forward_steps, random_start, seed)?,
+            inner: Core::new(
+                arena,
+                mode(step_mode)?,
+                max_forward_steps,
+                random_start,
+                seed,
+            )?,
         })
     }
 
@@ -142,9 +148,15 @@ impl EnvCore {
 
     /// A top-down picture, `width` pixels wide: uint8 array (height, width, 3).
     #[pyo3(signature = (width = 256))]
-    fn render_rgb<'py>(&mut self, py: Python<'py>, width: usize) -> PyResult<Bound<'py, PyArray3<u8>>> {
+    fn render_rgb<'py>(
+        &mut self,
+        py: Python<'py>,
+        width: usize,
+    ) -> PyResult<Bound<'py, PyArray3<u8>>> {
         if !(16..=4096).contains(&width) {
-            return Err(errors::config(format!("render width must be 16-4096 pixels, not {width}")));
+            return Err(errors::config(format!(
+                "render width must be 16-4096 pixels, not {width}"
+            )));
         }
         let (h, w, bytes) = self.inner.render_rgb(width);
         let array = numpy::ndarray::Array3::from_shape_vec((h, w, 3), bytes)
@@ -156,7 +168,9 @@ impl EnvCore {
     #[pyo3(signature = (columns = 60))]
     fn render_ansi(&self, columns: usize) -> PyResult<String> {
         if !(8..=400).contains(&columns) {
-            return Err(errors::config(format!("ansi width must be 8-400 columns, not {columns}")));
+            return Err(errors::config(format!(
+                "ansi width must be 8-400 columns, not {columns}"
+            )));
         }
         Ok(self.inner.render_ansi(columns))
     }
@@ -185,6 +199,17 @@ struct Outputs {
     forward_steps: Vec<u32>,
 }
 
+/// One environment's share of a vector step: its core, step count and reset flag, its command
+/// and, when it must reset first, its new episode's seed.
+type Job<'a> = (
+    ((&'a mut Core, &'a mut u32), &'a mut bool),
+    (WheelCommand, Option<u64>),
+);
+
+/// What one environment's step returns: observation, reward, truncated, avoidance, forward
+/// steps.
+type EnvStep = (qlearn::Situation, f32, bool, bool, u32);
+
 impl VecEnvCore {
     fn episode_seed(&self, i: usize) -> u64 {
         let mut rng = SplitRng::stream(self.base_seed.wrapping_add(i as u64), streams::START);
@@ -204,10 +229,10 @@ impl VecEnvCore {
         }
         let max_steps = self.max_episode_steps;
         let mut seeds = vec![None; n];
-        for i in 0..n {
+        for (i, seed) in seeds.iter_mut().enumerate() {
             if self.needs_reset[i] {
                 self.episodes[i] += 1;
-                seeds[i] = Some(self.episode_seed(i));
+                *seed = Some(self.episode_seed(i));
             }
         }
         let mut out = Outputs {
@@ -218,11 +243,8 @@ impl VecEnvCore {
             forward_steps: vec![0; n],
         };
         let parallel = self.parallel;
-        let results: Vec<PyResult<(qlearn::Situation, f32, bool, bool, u32)>> = py.detach(|| {
-            let one = |(((env, elapsed), needs_reset), (command, seed)): (
-                ((&mut Core, &mut u32), &mut bool),
-                (WheelCommand, Option<u64>),
-            )| {
+        let results: Vec<PyResult<EnvStep>> = py.detach(|| {
+            let one = |(((env, elapsed), needs_reset), (command, seed)): Job<'_>| {
                 if let Some(seed) = seed {
                     let obs = env.reset(seed)?;
                     *elapsed = 0;
@@ -233,7 +255,13 @@ impl VecEnvCore {
                 *elapsed += 1;
                 let truncated = *elapsed >= max_steps;
                 *needs_reset = truncated;
-                Ok((t.obs, t.reward.value(), truncated, t.avoidance, t.forward_steps))
+                Ok((
+                    t.obs,
+                    t.reward.value(),
+                    truncated,
+                    t.avoidance,
+                    t.forward_steps,
+                ))
             };
             let work = self
                 .envs
@@ -250,7 +278,9 @@ impl VecEnvCore {
         });
         for (i, r) in results.into_iter().enumerate() {
             let (obs, reward, truncated, avoidance, forward_steps) = r?;
-            out.obs.row_mut(i).assign(&numpy::ndarray::ArrayView1::from(&obs));
+            out.obs
+                .row_mut(i)
+                .assign(&numpy::ndarray::ArrayView1::from(&obs));
             out.reward[i] = reward;
             out.truncated[i] = truncated;
             out.avoidance[i] = avoidance;
@@ -298,7 +328,9 @@ impl VecEnvCore {
         seed: u64,
     ) -> PyResult<Self> {
         if num_envs == 0 || num_envs > 65_536 {
-            return Err(errors::config(format!("num_envs must be 1-65536, not {num_envs}")));
+            return Err(errors::config(format!(
+                "num_envs must be 1-65536, not {num_envs}"
+            )));
         }
         if max_episode_steps == 0 {
             return Err(errors::config("max_episode_steps must be at least 1"));
@@ -307,8 +339,14 @@ impl VecEnvCore {
         let mode = mode(step_mode)?;
         let envs = (0..num_envs)
             .map(|i| {
-                Core::new(arena.clone(), mode, max_forward_steps, random_start, seed.wrapping_add(i as u64))
-                    .map(|inner| EnvCore { inner })
+                Core::new(
+                    arena.clone(),
+                    mode,
+                    max_forward_steps,
+                    random_start,
+                    seed.wrapping_add(i as u64),
+                )
+                .map(|inner| EnvCore { inner })
             })
             .collect::<PyResult<Vec<_>>>()?;
         Ok(Self {
@@ -342,7 +380,8 @@ impl VecEnvCore {
                 .collect()
         });
         for (i, r) in results.into_iter().enumerate() {
-            obs.row_mut(i).assign(&numpy::ndarray::ArrayView1::from(&r?));
+            obs.row_mut(i)
+                .assign(&numpy::ndarray::ArrayView1::from(&r?));
         }
         self.elapsed.iter_mut().for_each(|e| *e = 0);
         self.needs_reset.iter_mut().for_each(|r| *r = false);
@@ -352,7 +391,11 @@ impl VecEnvCore {
 
     /// One step of every environment with discrete actions (int array of shape (N,), 0-24).
     /// Returns (obs, rewards, terminated, truncated, info).
-    fn step<'py>(&mut self, py: Python<'py>, actions: PyReadonlyArray1<'py, i64>) -> PyResult<VecStep<'py>> {
+    fn step<'py>(
+        &mut self,
+        py: Python<'py>,
+        actions: PyReadonlyArray1<'py, i64>,
+    ) -> PyResult<VecStep<'py>> {
         let commands = actions
             .as_array()
             .iter()
@@ -382,12 +425,18 @@ impl VecEnvCore {
 
     /// A picture of environment `index`.
     #[pyo3(signature = (index = 0, width = 256))]
-    fn render_rgb<'py>(&mut self, py: Python<'py>, index: usize, width: usize) -> PyResult<Bound<'py, PyArray3<u8>>> {
+    fn render_rgb<'py>(
+        &mut self,
+        py: Python<'py>,
+        index: usize,
+        width: usize,
+    ) -> PyResult<Bound<'py, PyArray3<u8>>> {
         let n = self.envs.len();
-        let env = self
-            .envs
-            .get_mut(index)
-            .ok_or_else(|| errors::config(format!("environment {index} does not exist (num_envs = {n})")))?;
+        let env = self.envs.get_mut(index).ok_or_else(|| {
+            errors::config(format!(
+                "environment {index} does not exist (num_envs = {n})"
+            ))
+        })?;
         env.render_rgb(py, width)
     }
 }

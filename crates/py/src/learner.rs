@@ -72,7 +72,9 @@ impl PyLearner {
     #[pyo3(signature = (name, seed = 0, horizon = None))]
     fn new(name: &str, seed: u64, horizon: Option<u32>) -> PyResult<Self> {
         let kind = kind(name)?;
-        Ok(Self { inner: kind.build(seed, horizon.unwrap_or_else(|| kind.paper_budget())) })
+        Ok(Self {
+            inner: kind.build(seed, horizon.unwrap_or_else(|| kind.paper_budget())),
+        })
     }
 
     /// The learner's name (`qtable`, `hamming1`, ..., `som`).
@@ -149,8 +151,10 @@ impl PyLearner {
             max_steps_per_move: max_steps_per_move.max(1),
         };
         let learner = &mut self.inner;
-        let result = interruptible(py, |progress| train(&config, learner, &train_config, progress))?
-            .map_err(errors::lab)?;
+        let result = interruptible(py, |progress| {
+            train(&config, learner, &train_config, progress)
+        })?
+        .map_err(errors::lab)?;
         let mut c = Collector::default();
         c.train(self.name(), &result);
         c.into_dict(py)
@@ -164,7 +168,9 @@ impl PyLearner {
     /// Loads a learner from a model file written by `save` or the CLI.
     #[staticmethod]
     fn load(path: PathBuf) -> PyResult<Self> {
-        AnyLearner::load(&path).map(|inner| Self { inner }).map_err(errors::lab)
+        AnyLearner::load(&path)
+            .map(|inner| Self { inner })
+            .map_err(errors::lab)
     }
 
     /// The bytes of the model file.
@@ -178,7 +184,12 @@ impl PyLearner {
     fn from_bytes(data: &[u8]) -> PyResult<Self> {
         AnyLearner::from_bytes(data)
             .map(|inner| Self { inner })
-            .map_err(|reason| errors::lab(LabError::Model { path: "<bytes>".into(), reason }))
+            .map_err(|reason| {
+                errors::lab(LabError::Model {
+                    path: "<bytes>".into(),
+                    reason,
+                })
+            })
     }
 
     /// An independent copy.
@@ -202,7 +213,11 @@ impl PyLearner {
     }
 
     fn __repr__(&self) -> String {
-        format!("Learner({:?}, iterations={})", self.name(), self.iterations())
+        format!(
+            "Learner({:?}, iterations={})",
+            self.name(),
+            self.iterations()
+        )
     }
 
     /// The Q table of a tabular learner (qtable, hamming1/2, cluster, dyna): float32 array of
@@ -225,7 +240,10 @@ impl PyLearner {
         let s: Situation = convert::situation(situation)?;
         if let Some(t) = table_of(&self.inner) {
             let code = t.situation_code(&s);
-            return Ok(Some(PyArray1::from_slice(py, &t.q_values()[usize::from(code)])));
+            return Ok(Some(PyArray1::from_slice(
+                py,
+                &t.q_values()[usize::from(code)],
+            )));
         }
         if let AnyLearner::Qcon(l) = &self.inner {
             return Ok(Some(PyArray1::from_slice(py, &l.q_values(&s))));
@@ -253,8 +271,12 @@ impl PyLearner {
                 let mut hidden = Array3::zeros((nets.len(), h0.nrows(), h0.ncols()));
                 let mut output = Array3::zeros((nets.len(), o0.nrows(), o0.ncols()));
                 for (i, net) in nets.iter().enumerate() {
-                    hidden.index_axis_mut(numpy::ndarray::Axis(0), i).assign(&matrix(net.hidden().weights()));
-                    output.index_axis_mut(numpy::ndarray::Axis(0), i).assign(&matrix(net.output().weights()));
+                    hidden
+                        .index_axis_mut(numpy::ndarray::Axis(0), i)
+                        .assign(&matrix(net.hidden().weights()));
+                    output
+                        .index_axis_mut(numpy::ndarray::Axis(0), i)
+                        .assign(&matrix(net.output().weights()));
                 }
                 d.set_item("hidden", hidden.into_pyarray(py))?;
                 d.set_item("output", output.into_pyarray(py))?;

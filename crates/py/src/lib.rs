@@ -11,7 +11,9 @@ mod render;
 mod results;
 mod work;
 
-use khepera_lab::experiment::{ControllerKind, RunConfig, TrainConfig, run_controller, run_learner, train_many};
+use khepera_lab::experiment::{
+    ControllerKind, RunConfig, TrainConfig, run_controller, run_learner, train_many,
+};
 use khepera_lab::learners::LearnerKind;
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
@@ -51,8 +53,8 @@ fn arena_names() -> Vec<&'static str> {
 #[pyfunction]
 fn arena<'py>(py: Python<'py>, name: &str) -> PyResult<Bound<'py, PyDict>> {
     use khepera_sim::Obstacle;
-    use numpy::ndarray::Array2;
     use numpy::IntoPyArray;
+    use numpy::ndarray::Array2;
     let a = resolve_arena(name)?;
     let d = PyDict::new(py);
     d.set_item("name", &a.name)?;
@@ -72,7 +74,11 @@ fn arena<'py>(py: Python<'py>, name: &str) -> PyResult<Bound<'py, PyDict>> {
                 od.set_item("center", center.to_vec())?;
                 od.set_item("radius", radius)?;
             }
-            Obstacle::Box { center, size, angle_deg } => {
+            Obstacle::Box {
+                center,
+                size,
+                angle_deg,
+            } => {
                 od.set_item("kind", "box")?;
                 od.set_item("center", center.to_vec())?;
                 od.set_item("size", size.to_vec())?;
@@ -185,8 +191,10 @@ fn run<'py>(
         test_moves,
         max_steps_per_move: max_steps_per_move.max(1),
     };
-    let results = interruptible(py, |progress| train_many(&base, kind, &seeds, &train_config, progress))?
-        .map_err(errors::lab)?;
+    let results = interruptible(py, |progress| {
+        train_many(&base, kind, &seeds, &train_config, progress)
+    })?
+    .map_err(errors::lab)?;
     for (_, r) in &results {
         collector.train(kind.name(), r);
     }

@@ -85,9 +85,19 @@ pub fn cell(arena: &Arena, p: [f32; 2]) -> [u8; 3] {
 
 /// The arena's bounding box, `[min_x, min_y, max_x, max_y]`, mm, with a small margin.
 pub fn bounds(arena: &Arena) -> [f32; 4] {
-    let mut b = [f32::INFINITY, f32::INFINITY, f32::NEG_INFINITY, f32::NEG_INFINITY];
+    let mut b = [
+        f32::INFINITY,
+        f32::INFINITY,
+        f32::NEG_INFINITY,
+        f32::NEG_INFINITY,
+    ];
     for p in &arena.walls {
-        b = [b[0].min(p[0]), b[1].min(p[1]), b[2].max(p[0]), b[3].max(p[1])];
+        b = [
+            b[0].min(p[0]),
+            b[1].min(p[1]),
+            b[2].max(p[0]),
+            b[3].max(p[1]),
+        ];
     }
     if !b.iter().all(|v| v.is_finite()) || b[2] <= b[0] || b[3] <= b[1] {
         return [0.0, 0.0, 1.0, 1.0];
@@ -168,8 +178,14 @@ impl Canvas {
                 (cx + 0.78 * r * a.cos(), cy - 0.78 * r * a.sin(), v)
             })
             .collect();
-        let (x0, x1) = ((cx - r).floor().max(0.0) as usize, (cx + r).ceil().max(0.0) as usize);
-        let (y0, y1) = ((cy - r).floor().max(0.0) as usize, (cy + r).ceil().max(0.0) as usize);
+        let (x0, x1) = (
+            (cx - r).floor().max(0.0) as usize,
+            (cx + r).ceil().max(0.0) as usize,
+        );
+        let (y0, y1) = (
+            (cy - r).floor().max(0.0) as usize,
+            (cy + r).ceil().max(0.0) as usize,
+        );
         for row in y0..y1.min(self.height) {
             for col in x0..x1.min(self.width) {
                 let (px, py) = (col as f32 + 0.5, row as f32 + 0.5);
@@ -205,7 +221,8 @@ pub fn ansi(arena: &Arena, pose: Pose, sensors: &Situation, columns: usize) -> S
     let scale = columns as f32 / (b[2] - b[0]);
     let rows = (((b[3] - b[1]) * scale / 2.0).round() as usize).max(1);
     let heading_mark = {
-        let octant = ((pose.heading.rem_euclid(std::f32::consts::TAU)) / (std::f32::consts::TAU / 8.0)
+        let octant = ((pose.heading.rem_euclid(std::f32::consts::TAU))
+            / (std::f32::consts::TAU / 8.0)
             + 0.5) as usize
             % 8;
         ['>', '/', '^', '\\', '<', '/', 'v', '\\'][octant]

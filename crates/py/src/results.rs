@@ -43,7 +43,14 @@ pub struct Collector {
 
 impl Collector {
     /// Adds one phase of a run.
-    pub fn phase(&mut self, name: &str, phase: &'static str, r: &RunResult, updates: u64, memory: f32) {
+    pub fn phase(
+        &mut self,
+        name: &str,
+        phase: &'static str,
+        r: &RunResult,
+        updates: u64,
+        memory: f32,
+    ) {
         let i = &r.indicators;
         self.s_name.push(name.to_owned());
         self.s_seed.push(r.seed);

@@ -6,6 +6,31 @@ from typing import Any, final
 import numpy as np
 import numpy.typing as npt
 
+__all__ = [
+    "EnvCore",
+    "VecEnvCore",
+    "Learner",
+    "learner_names",
+    "paper_budget",
+    "describe",
+    "arena_names",
+    "arena",
+    "reinforce",
+    "check_situation",
+    "run",
+    "action_table",
+    "KheperaError",
+    "ArenaError",
+    "ConfigError",
+    "ModelError",
+    "InputError",
+    "IoError",
+    "PlotError",
+    "ACTIONS",
+    "SENSORS",
+    "__version__",
+]
+
 ACTIONS: int
 SENSORS: int
 __version__: str

@@ -2,7 +2,7 @@
 
 from __future__ import annotations
 
-from typing import Any, Literal, SupportsFloat
+from typing import Any, Literal, SupportsFloat, cast
 
 import gymnasium as gym
 import numpy as np
@@ -16,9 +16,10 @@ ActionType = Literal["discrete", "continuous"]
 StepMode = Literal["avoidance", "raw"]
 
 
-def observation_space() -> spaces.Box:
+def observation_space() -> spaces.Space[npt.NDArray[np.float32]]:
     """The 8 proximity readings, each in [0, 1] (1: obstacle very close)."""
-    return spaces.Box(0.0, 1.0, shape=(_core.SENSORS,), dtype=np.float32)
+    box = spaces.Box(0.0, 1.0, shape=(_core.SENSORS,), dtype=np.float32)
+    return cast("spaces.Space[npt.NDArray[np.float32]]", box)
 
 
 def action_space(action_type: ActionType) -> spaces.Space[Any]:

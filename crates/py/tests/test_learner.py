@@ -1,0 +1,145 @@
+"""Learner: every learner of lab::learners, its model files and its parameters."""
+
+from __future__ import annotations
+
+import copy
+import os
+import pickle
+import shutil
+import subprocess
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+import khepera_rl as k
+
+TABULAR = {"qtable", "hamming1", "hamming2", "cluster", "dyna"}
+SITUATIONS = np.random.default_rng(0).uniform(0.0, 1.0, size=(20, 8)).astype(np.float32)
+
+
+def test_names_and_budgets() -> None:
+    assert k.learner_names() == ["qtable", "hamming1", "hamming2", "cluster", "dyna", "qcon", "mlp", "som"]
+    assert k.paper_budget("som") == 100 and k.paper_budget("qtable") == 4000
+    assert "Q-KOHON" in k.describe("som")
+
+
+def test_act_and_learn(learner_name: str) -> None:
+    learner = k.Learner(learner_name, seed=1)
+    assert learner.name == learner_name and learner.iterations == 0
+    for s in SITUATIONS:
+        left, right = learner.act(s, explore=True)
+        assert -10 <= left <= 10 and -10 <= right <= 10
+        updates = learner.learn(s, (left, right), 1.0, SITUATIONS[0])
+        assert isinstance(updates, int) and updates >= 0
+    learner.learn(list(SITUATIONS[0]), 3, -1, SITUATIONS[1].astype(np.float64))
+    assert learner.iterations == len(SITUATIONS) + 1
+    memory = learner.memory()
+    assert memory["kind"] in ("table", "connections") and memory["figure"] >= 0
+
+
+def test_seeded_learners_are_reproducible(learner_name: str) -> None:
+    a, b = k.Learner(learner_name, seed=3), k.Learner(learner_name, seed=3)
+    assert [a.act(s, True) for s in SITUATIONS] == [b.act(s, True) for s in SITUATIONS]
+
+
+def test_train(learner_name: str) -> None:
+    learner = k.Learner(learner_name, seed=0)
+    result = learner.train(arena="a4", iterations=60, test_moves=30, seed=0)
+    summary = result["summary"]
+    assert list(summary["phase"]) == ["learning", "test"]
+    assert summary["avoidance_moves"][0] == 60 and summary["avoidance_moves"][1] == 30
+    assert learner.iterations == 60
+    assert len(result["curves"]["move"]) == 90
+    assert 0.0 <= summary["l_plus"][0] <= 1.0
+
+
+def test_save_load_round_trip(learner_name: str, tmp_path: Path) -> None:
+    learner = k.Learner(learner_name, seed=2)
+    learner.train(iterations=50, test_moves=10)
+    path = tmp_path / f"{learner_name}.model"
+    learner.save(path)
+    assert path.read_bytes()[:8] == b"KHEPMODL"
+    loaded = k.Learner.load(str(path))
+    assert loaded.name == learner_name and loaded.iterations == learner.iterations
+    assert [loaded.act(s) for s in SITUATIONS] == [learner.act(s) for s in SITUATIONS]
+    assert k.Learner.from_bytes(learner.to_bytes()).to_bytes() == learner.to_bytes()
+
+
+def test_pickle_and_copy(learner_name: str) -> None:
+    learner = k.Learner(learner_name, seed=4)
+    learner.train(iterations=20, test_moves=5)
+    for other in (pickle.loads(pickle.dumps(learner)), copy.deepcopy(learner), learner.copy()):
+        assert other.to_bytes() == learner.to_bytes()
+    clone = learner.copy()
+    clone.train(iterations=20, test_moves=5)
+    assert clone.iterations == 2 * learner.iterations
+
+
+def test_q_table_of_tabular_learners(learner_name: str) -> None:
+    learner = k.Learner(learner_name)
+    q = learner.q_table()
+    if learner_name in TABULAR:
+        assert q is not None and q.shape == (256, 25) and q.dtype == np.float32
+        learner.train(iterations=100, test_moves=10)
+        q = learner.q_table()
+        assert q is not None and np.count_nonzero(q) > 0
+        assert learner.memory()["non_null"] == np.count_nonzero(q)
+        values = learner.q_values(SITUATIONS[0])
+        assert values is not None and values.shape == (25,)
+    else:
+        assert q is None
+
+
+def test_weights(learner_name: str) -> None:
+    weights = k.Learner(learner_name).weights()
+    assert all(isinstance(w, np.ndarray) for w in weights.values())
+    if learner_name in TABULAR:
+        assert set(weights) == {"q"}
+    elif learner_name == "mlp":
+        assert weights["hidden"].shape == (4, 9) and weights["output"].shape == (4, 12)
+        assert weights["hidden"].size + weights["output"].size == 84
+    elif learner_name == "qcon":
+        assert weights["hidden"].shape[0] == 25 and weights["output"].shape[0] == 25
+    elif learner_name == "som":
+        assert weights["neurons"].shape == (16, 11) and weights["q"].shape == (16,)
+        assert np.array_equal(weights["q"], weights["neurons"][:, 10])
+
+
+def cli() -> str | None:
+    root = Path(__file__).resolve().parents[3]
+    for candidate in (os.environ.get("KHEPERA_CLI"), shutil.which("khepera")):
+        if candidate:
+            return candidate
+    for profile in ("debug", "release"):
+        path = root / "target" / profile / "khepera"
+        if path.exists():
+            return str(path)
+    return None
+
+
+def test_model_files_are_the_clis(tmp_path: Path) -> None:
+    """Model files go both ways between Python and the CLI (when the CLI is built)."""
+    binary = cli()
+    if binary is None:
+        pytest.skip("the khepera CLI is not built")
+    path = tmp_path / "som.model"
+    learner = k.Learner("som", seed=0)
+    learner.train(iterations=100, test_moves=10)
+    learner.save(path)
+    done = subprocess.run(
+        [binary, "run", "--controller", "model", "--model", str(path), "--steps", "50", "--runs", "1"],
+        capture_output=True,
+        text=True,
+    )
+    assert done.returncode == 0, done.stderr
+    saved = tmp_path / "cli.model"
+    done = subprocess.run(
+        [binary, "train", "--learner", "qtable", "--iterations", "50", "--test-moves", "10",
+         "--runs", "1", "--save", str(saved)],
+        capture_output=True,
+        text=True,
+    )
+    assert done.returncode == 0, done.stderr
+    loaded = k.Learner.load(saved)
+    assert loaded.name == "qtable" and loaded.iterations == 50

@@ -1,0 +1,88 @@
+"""KheperaAvoidVectorEnv: N simulators stepped in Rust in one call."""
+
+from __future__ import annotations
+
+import gymnasium as gym
+import numpy as np
+import pytest
+
+import khepera_rl as k
+
+
+def test_make_vec_uses_the_rust_vector_env() -> None:
+    envs = gym.make_vec(k.ENV_ID, num_envs=16, vectorization_mode="vector_entry_point")
+    assert isinstance(envs.unwrapped, k.KheperaAvoidVectorEnv)
+    obs, info = envs.reset(seed=0)
+    assert obs.shape == (16, 8) and obs.dtype == np.float32
+    obs, reward, terminated, truncated, info = envs.step(envs.action_space.sample())
+    assert obs.shape == (16, 8)
+    assert reward.shape == (16,) and set(np.unique(reward)) <= {-1.0, 0.0, 1.0}
+    assert terminated.dtype == np.bool_ and not terminated.any()
+    assert truncated.shape == (16,)
+    assert envs.observation_space.contains(obs)
+    envs.close()
+
+
+def test_vector_env_matches_the_single_env_core() -> None:
+    vec = k._core.VecEnvCore(3, parallel=False)
+    singles = [k._core.EnvCore() for _ in range(3)]
+    obs = vec.reset(100)
+    for i, s in enumerate(singles):
+        o, _ = s.reset(100 + i)
+        assert np.array_equal(obs[i], o)
+    rng = np.random.default_rng(0)
+    for _ in range(50):
+        actions = rng.integers(0, 25, size=3)
+        obs, reward, _, _, _ = vec.step(actions)
+        for i, s in enumerate(singles):
+            o, r, _ = s.step(int(actions[i]))
+            assert np.array_equal(obs[i], o) and reward[i] == r
+
+
+def test_parallel_and_sequential_stepping_agree() -> None:
+    a = k.KheperaAvoidVectorEnv(num_envs=8, parallel=True, max_episode_steps=20)
+    b = k.KheperaAvoidVectorEnv(num_envs=8, parallel=False, max_episode_steps=20)
+    oa, _ = a.reset(seed=5)
+    ob, _ = b.reset(seed=5)
+    assert np.array_equal(oa, ob)
+    rng = np.random.default_rng(1)
+    for _ in range(60):
+        actions = rng.integers(0, 25, size=8)
+        ra, rb = a.step(actions), b.step(actions)
+        for x, y in zip(ra[:4], rb[:4]):
+            assert np.array_equal(x, y)
+
+
+def test_next_step_autoreset() -> None:
+    envs = k.KheperaAvoidVectorEnv(num_envs=2, max_episode_steps=3)
+    envs.reset(seed=0)
+    actions = np.array([24, 0])
+    truncs = [envs.step(actions)[3].copy() for _ in range(4)]
+    assert [t.tolist() for t in truncs[:3]] == [[False, False], [False, False], [True, True]]
+    # The step after truncation resets: reward 0, not truncated, a fresh episode.
+    obs, reward, terminated, truncated, _ = envs.step(actions)
+    assert not truncated.any()
+    assert truncs[3].tolist() == [False, False]
+
+
+def test_continuous_vector_env() -> None:
+    envs = k.KheperaAvoidVectorEnv(num_envs=4, action_type="continuous")
+    envs.reset(seed=0)
+    obs, *_ = envs.step(envs.action_space.sample())
+    assert obs.shape == (4, 8)
+    with pytest.raises(k.InputError):
+        envs._core.step_continuous(np.zeros((4, 3), dtype=np.float32))
+
+
+def test_wrong_number_of_actions_is_an_input_error() -> None:
+    envs = k.KheperaAvoidVectorEnv(num_envs=4)
+    envs.reset(seed=0)
+    with pytest.raises(k.InputError):
+        envs.step(np.zeros(3, dtype=np.int64))
+
+
+def test_vector_render() -> None:
+    envs = k.KheperaAvoidVectorEnv(num_envs=2, render_mode="rgb_array", render_width=64)
+    envs.reset(seed=0)
+    frames = envs.render()
+    assert frames is not None and len(frames) == 2 and frames[0].shape[1:] == (64, 3)
