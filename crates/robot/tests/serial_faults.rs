@@ -1,0 +1,382 @@
+//! Guards the serial robot and the control loop against a misbehaving link: a scripted
+//! in-process peer drops, garbles, delays or cuts replies, and the robot must retry, give up
+//! with a clear error, never panic, and leave the motors stopped when the link allows.
+
+use std::collections::VecDeque;
+use std::io::{self, Read, Write};
+use std::sync::atomic::AtomicBool;
+use std::sync::{Arc, Mutex};
+use std::time::{Duration, Instant};
+
+use khepera_robot::control::{self, Avoider, ControlConfig, Ending};
+use khepera_robot::{Link, LinkFault, Robot, RobotError, SerialConfig, SerialRobot};
+use qlearn::{Braitenberg, WheelCommand};
+
+/// What the scripted peer does with one command.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum Fault {
+    Answer,
+    Drop,
+    Garble,
+    /// Answer after this long.
+    Late(Duration),
+    /// Close the port instead of answering.
+    Close,
+}
+
+/// The peer: a Khepera with fixed readings, whose answer to the k-th command (0-based) is
+/// decided by `script(k, command_line)`.
+struct ScriptedPort {
+    script: Box<dyn FnMut(usize, &str) -> Fault + Send>,
+    received: Vec<u8>,
+    /// Bytes on the wire with the time they arrive.
+    outgoing: VecDeque<(Instant, u8)>,
+    commands: Arc<Mutex<Vec<String>>>,
+    closed: bool,
+}
+
+impl ScriptedPort {
+    fn new(
+        script: impl FnMut(usize, &str) -> Fault + Send + 'static,
+    ) -> (Self, Arc<Mutex<Vec<String>>>) {
+        let commands = Arc::new(Mutex::new(Vec::new()));
+        let port = Self {
+            script: Box::new(script),
+            received: Vec::new(),
+            outgoing: VecDeque::new(),
+            commands: Arc::clone(&commands),
+            closed: false,
+        };
+        (port, commands)
+    }
+
+    fn answer(line: &str) -> String {
+        match line.as_bytes().first() {
+            Some(b'B') => "b,5.02,5.01".into(),
+            // Something on the front right: the Braitenberg vehicle turns.
+            Some(b'N') => "n,0,0,0,0,600,300,0,0".into(),
+            Some(b'H') => "h,100,100".into(),
+            Some(b'D') => "d".into(),
+            _ => "z,Protocol error".into(),
+        }
+    }
+
+    fn on_line(&mut self, line: String) {
+        let k = {
+            let mut c = self.commands.lock().unwrap();
+            c.push(line.clone());
+            c.len() - 1
+        };
+        let at = |delay: Duration, text: &str| {
+            text.bytes()
+                .map(move |b| (Instant::now() + delay, b))
+                .collect::<Vec<_>>()
+        };
+        match (self.script)(k, &line) {
+            Fault::Answer => self
+                .outgoing
+                .extend(at(Duration::ZERO, &(Self::answer(&line) + "\r\n"))),
+            Fault::Drop => {}
+            Fault::Garble => {
+                let mut reply = Self::answer(&line).into_bytes();
+                // A flipped bit in the echo letter and noise in the values.
+                reply[0] ^= 0x20;
+                reply.extend_from_slice(b",\xff7\r\n");
+                let now = Instant::now();
+                self.outgoing.extend(reply.into_iter().map(|b| (now, b)));
+            }
+            Fault::Late(d) => self.outgoing.extend(at(d, &(Self::answer(&line) + "\r\n"))),
+            Fault::Close => self.closed = true,
+        }
+    }
+}
+
+impl Read for ScriptedPort {
+    fn read(&mut self, buf: &mut [u8]) -> io::Result<usize> {
+        if self.closed {
+            return Ok(0);
+        }
+        let now = Instant::now();
+        let mut n = 0;
+        while n < buf.len() {
+            match self.outgoing.front() {
+                Some(&(t, b)) if t <= now => {
+                    buf[n] = b;
+                    n += 1;
+                    self.outgoing.pop_front();
+                }
+                _ => break,
+            }
+        }
+        if n == 0 {
+            // A serial port's read timeout, shortened.
+            std::thread::sleep(Duration::from_millis(1));
+            return Err(io::ErrorKind::TimedOut.into());
+        }
+        Ok(n)
+    }
+}
+
+impl Write for ScriptedPort {
+    fn write(&mut self, buf: &[u8]) -> io::Result<usize> {
+        if self.closed {
+            return Err(io::ErrorKind::BrokenPipe.into());
+        }
+        for &b in buf {
+            if b == b'\n' || b == b'\r' {
+                if !self.received.is_empty() {
+                    let line = String::from_utf8_lossy(&self.received).into_owned();
+                    self.received.clear();
+                    self.on_line(line);
+                }
+            } else {
+                self.received.push(b);
+            }
+        }
+        Ok(buf.len())
+    }
+    fn flush(&mut self) -> io::Result<()> {
+        Ok(())
+    }
+}
+
+impl Link for ScriptedPort {
+    fn discard_input(&mut self) -> io::Result<()> {
+        // Only what has arrived can be flushed; bytes still on the wire arrive later.
+        let now = Instant::now();
+        self.outgoing.retain(|&(t, _)| t > now);
+        Ok(())
+    }
+}
+
+fn config() -> SerialConfig {
+    SerialConfig {
+        reply_timeout: Duration::from_millis(30),
+        attempts: 3,
+    }
+}
+
+fn last_speed_command(commands: &Mutex<Vec<String>>) -> Option<String> {
+    commands
+        .lock()
+        .unwrap()
+        .iter()
+        .rev()
+        .find(|c| c.starts_with('D'))
+        .cloned()
+}
+
+#[test]
+fn connect_checks_the_version() {
+    let (port, commands) = ScriptedPort::new(|_, _| Fault::Answer);
+    let robot = SerialRobot::connect(port, config()).expect("a Khepera answers");
+    assert_eq!(robot.version().bios, "5.02");
+    assert_eq!(commands.lock().unwrap().as_slice(), ["B"]);
+
+    // A peer that never answers B is not a Khepera: three attempts, then a named error.
+    let (port, commands) = ScriptedPort::new(|_, _| Fault::Drop);
+    let error = SerialRobot::connect(port, config())
+        .err()
+        .expect("no robot");
+    assert!(
+        matches!(
+            error,
+            RobotError::Link {
+                command: 'B',
+                attempts: 3,
+                last: LinkFault::Timeout(_)
+            }
+        ),
+        "{error}"
+    );
+    assert_eq!(commands.lock().unwrap().len(), 3);
+}
+
+#[test]
+fn a_dropped_or_garbled_reply_is_retried() {
+    // Command 1 (the first N) is dropped, command 2 (its retry) garbled, command 3 answered.
+    let (port, commands) = ScriptedPort::new(|k, _| match k {
+        1 => Fault::Drop,
+        2 => Fault::Garble,
+        _ => Fault::Answer,
+    });
+    let mut robot = SerialRobot::connect(port, config()).unwrap();
+    let s = robot.proximity().expect("the third attempt succeeds");
+    assert!((s[4] - 600.0 / 1023.0).abs() < 1e-6);
+    assert_eq!(robot.link_stats().failed_attempts, 2);
+    assert_eq!(commands.lock().unwrap().as_slice(), ["B", "N", "N", "N"]);
+}
+
+#[test]
+fn a_late_reply_never_answers_the_next_command() {
+    // The first N's reply arrives after the timeout, while D is waiting for `d`.
+    let (port, commands) = ScriptedPort::new(|k, _| {
+        if k == 1 {
+            Fault::Late(Duration::from_millis(45))
+        } else {
+            Fault::Answer
+        }
+    });
+    let mut robot = SerialRobot::connect(port, config()).unwrap();
+    robot.proximity().expect("the retry is answered");
+    robot
+        .set_speeds(WheelCommand::new(3, 4))
+        .expect("D is answered by `d`, not by the stale `n`");
+    std::thread::sleep(Duration::from_millis(30));
+    assert_eq!(
+        robot.position().expect("H after the stale reply landed"),
+        [100, 100]
+    );
+    assert_eq!(commands.lock().unwrap()[..4], ["B", "N", "N", "D,3,4"]);
+}
+
+#[test]
+fn persistent_garbage_is_a_named_failure() {
+    let (port, _) = ScriptedPort::new(|k, _| if k == 0 { Fault::Answer } else { Fault::Garble });
+    let mut robot = SerialRobot::connect(port, config()).unwrap();
+    let error = robot.proximity().unwrap_err();
+    assert!(
+        matches!(
+            error,
+            RobotError::Link {
+                command: 'N',
+                attempts: 3,
+                last: LinkFault::Garbled(_)
+            }
+        ),
+        "{error}"
+    );
+    assert!(error.to_string().contains("garbled"), "{error}");
+}
+
+#[test]
+fn a_closed_port_fails_at_once() {
+    let (port, commands) =
+        ScriptedPort::new(|k, _| if k == 0 { Fault::Answer } else { Fault::Close });
+    let mut robot = SerialRobot::connect(port, config()).unwrap();
+    let error = robot.proximity().unwrap_err();
+    assert!(
+        matches!(
+            error,
+            RobotError::Link {
+                command: 'N',
+                attempts: 1,
+                last: LinkFault::Closed
+            }
+        ),
+        "{error}"
+    );
+    assert_eq!(commands.lock().unwrap().len(), 2);
+}
+
+fn run_loop(
+    script: impl FnMut(usize, &str) -> Fault + Send + 'static,
+    cycles: u64,
+) -> (control::ControlReport, Arc<Mutex<Vec<String>>>) {
+    let (port, commands) = ScriptedPort::new(script);
+    let mut robot = SerialRobot::connect(port, config()).unwrap();
+    let mut braitenberg = Braitenberg::default();
+    let config = ControlConfig::new(Duration::from_millis(5), Some(cycles));
+    let stop = AtomicBool::new(false);
+    let report = control::run(
+        &mut robot,
+        &mut Avoider::Fixed(&mut braitenberg),
+        &config,
+        &stop,
+    );
+    (report, commands)
+}
+
+#[test]
+fn the_loop_stops_the_motors_when_sensing_fails() {
+    // Every N from the 10th command on is dropped; D still gets through.
+    let (report, commands) = run_loop(
+        |k, line| {
+            if k >= 10 && line == "N" {
+                Fault::Drop
+            } else {
+                Fault::Answer
+            }
+        },
+        100,
+    );
+    assert!(
+        matches!(
+            report.ending,
+            Ending::Failed(RobotError::Link { command: 'N', .. })
+        ),
+        "{:?}",
+        report.ending
+    );
+    assert!(report.stopped.is_ok());
+    assert_eq!(last_speed_command(&commands).as_deref(), Some("D,0,0"));
+    // What was gathered before the failure is kept.
+    assert_eq!(report.timing.cycles, 4);
+    assert_eq!(report.timing.latency.samples, 3);
+    assert!(report.indicators.steps >= 2);
+}
+
+#[test]
+fn the_loop_reports_a_port_closed_mid_run() {
+    let (report, commands) = run_loop(
+        |k, _| if k >= 12 { Fault::Close } else { Fault::Answer },
+        100,
+    );
+    assert!(
+        matches!(
+            report.ending,
+            Ending::Failed(RobotError::Link {
+                last: LinkFault::Closed,
+                ..
+            })
+        ),
+        "{:?}",
+        report.ending
+    );
+    // The final D,0,0 cannot get through a closed port, and that is reported too.
+    assert!(report.stopped.is_err());
+    assert!(commands.lock().unwrap().len() <= 13);
+}
+
+#[test]
+fn the_loop_rides_out_occasional_faults() {
+    let (report, commands) = run_loop(
+        |k, _| match k % 17 {
+            5 => Fault::Drop,
+            9 => Fault::Garble,
+            13 => Fault::Late(Duration::from_millis(40)),
+            _ => Fault::Answer,
+        },
+        40,
+    );
+    assert!(
+        matches!(report.ending, Ending::Completed),
+        "{:?}",
+        report.ending
+    );
+    assert_eq!(report.timing.cycles, 40);
+    // Each fault costs a timeout of 30 ms, six times the 5 ms period: overruns, counted.
+    assert!(report.timing.overruns > 0);
+    assert!(report.stopped.is_ok());
+    assert_eq!(last_speed_command(&commands).as_deref(), Some("D,0,0"));
+    // Something on the right: the vehicle avoided, every move an avoidance move.
+    assert_eq!(report.indicators.avoidance_moves, 39);
+}
+
+#[test]
+fn the_loop_stops_when_asked() {
+    let (port, commands) = ScriptedPort::new(|_, _| Fault::Answer);
+    let mut robot = SerialRobot::connect(port, config()).unwrap();
+    let mut braitenberg = Braitenberg::default();
+    let config = ControlConfig::new(Duration::from_millis(5), None);
+    let stop = AtomicBool::new(true);
+    let report = control::run(
+        &mut robot,
+        &mut Avoider::Fixed(&mut braitenberg),
+        &config,
+        &stop,
+    );
+    assert!(matches!(report.ending, Ending::Interrupted));
+    assert_eq!(report.timing.cycles, 0);
+    assert_eq!(last_speed_command(&commands).as_deref(), Some("D,0,0"));
+}
