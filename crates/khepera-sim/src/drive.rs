@@ -33,7 +33,7 @@ fn sinc(x: f32) -> f32 {
 /// control step.
 ///
 /// The arc is split into chords of at most `max_sub_move_deg` heading change each; each chord
-/// is a shape cast of the body against the static colliders that stops `skin_mm` short of any
+/// is a shape cast of the body against the static colliders, stopped `skin_mm` short of any
 /// hit, and the rest of the chord then slides along the contact (its component into the
 /// obstacle removed). Turning a disc in place never collides, so only translations are cast.
 pub(crate) fn advance(
@@ -78,9 +78,12 @@ pub(crate) fn advance(
     }
 
     let ball = Ball::new(radius);
+    // The cast looks for the touching time itself (no target distance) and the body is then
+    // stopped `skin` short of it by hand: parry's rounded-shape cast can miss a hit when it
+    // starts exactly at its target distance, which is where every slide would start.
     let options = ShapeCastOptions {
         max_time_of_impact: 1.0,
-        target_distance: skin,
+        target_distance: 0.0,
         stop_at_penetration: false,
         compute_impact_geometry_on_penetration: true,
     };
@@ -108,9 +111,14 @@ pub(crate) fn advance(
                 break;
             };
             motion.contact = true;
-            let toi = hit.time_of_impact.clamp(0.0, 1.0);
-            pos += remaining * toi;
             let normal = hit.normal1;
+            // Back off along the path until the gap is `skin`: the gap shrinks at `closing` mm
+            // per unit of time of impact, and, the obstacle being convex, backing off by
+            // `skin / closing` leaves at least `skin`.
+            let closing = -remaining.dot(normal);
+            let back = if closing > 0.0 { skin / closing } else { 0.0 };
+            let toi = (hit.time_of_impact - back).clamp(0.0, 1.0);
+            pos += remaining * toi;
             let mut rest = remaining * (1.0 - toi);
             let into = rest.dot(normal);
             if into < 0.0 {
