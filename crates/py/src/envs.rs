@@ -356,8 +356,8 @@ impl VecEnvCore {
             episodes: vec![0; num_envs],
             base_seed: seed,
             max_episode_steps,
-            // Rayon pays for itself from a few environments on (each step is tens of µs).
-            parallel: parallel.unwrap_or(num_envs >= 4 && rayon::current_num_threads() > 1),
+            // A step is a few µs: rayon pays for its overhead from about 64 environments on.
+            parallel: parallel.unwrap_or(num_envs >= 64 && rayon::current_num_threads() > 1),
         })
     }
 

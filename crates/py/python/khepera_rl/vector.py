@@ -16,7 +16,7 @@ from khepera_rl.env import ActionType, StepMode, action_space, check_length, obs
 
 class KheperaAvoidVectorEnv(VectorEnv[npt.NDArray[np.float32], npt.NDArray[Any], npt.NDArray[Any]]):
     """``num_envs`` copies of :class:`~khepera_rl.KheperaAvoidEnv` stepped in one Rust call with
-    the GIL released (in parallel over the cores from 4 environments on).
+    the GIL released (in parallel over the cores from 64 environments on: below that a step is too short for threads to pay).
 
     Same spaces, rewards and arguments as the single environment (``render_mode`` may only be
     ``None`` or ``"rgb_array"``; ``parallel`` forces the parallel stepping on or off). Episodes
