@@ -6,6 +6,9 @@ use std::sync::atomic::{AtomicBool, Ordering};
 use std::time::{Duration, Instant};
 
 use qlearn::WheelCommand;
+use std::os::fd::AsRawFd;
+
+use nix::fcntl::{FcntlArg, FdFlag, fcntl};
 use serialport::{SerialPort, TTYPort};
 
 use crate::error::ProtocolError;
@@ -54,9 +57,19 @@ pub struct ServeStats {
 /// clients open.
 pub fn open_pty() -> Result<(TTYPort, TTYPort, String), serialport::Error> {
     let (mut served, client) = TTYPort::pair()?;
+    // `pair` leaves both descriptors inheritable: a child process (a controller spawned by
+    // the server's parent, say) would keep the terminal open and hide a hang-up.
+    for fd in [served.as_raw_fd(), client.as_raw_fd()] {
+        fcntl(fd, FcntlArg::F_SETFD(FdFlag::FD_CLOEXEC)).map_err(serialport::Error::from)?;
+    }
     // Reads time out quickly so that the serve loop notices its stop flag and its pace.
     served.set_timeout(Duration::from_millis(10))?;
-    let path = client.name().ok_or_else(|| serialport::Error::new(serialport::ErrorKind::Unknown, "pseudo-terminal without a name"))?;
+    let path = client.name().ok_or_else(|| {
+        serialport::Error::new(
+            serialport::ErrorKind::Unknown,
+            "pseudo-terminal without a name",
+        )
+    })?;
     Ok((served, client, path))
 }
 
