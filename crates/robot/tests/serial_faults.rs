@@ -24,10 +24,13 @@ enum Fault {
     Close,
 }
 
+/// Decides the fate of the k-th command.
+type Script = Box<dyn FnMut(usize, &str) -> Fault + Send>;
+
 /// The peer: a Khepera with fixed readings, whose answer to the k-th command (0-based) is
 /// decided by `script(k, command_line)`.
 struct ScriptedPort {
-    script: Box<dyn FnMut(usize, &str) -> Fault + Send>,
+    script: Script,
     received: Vec<u8>,
     /// Bytes on the wire with the time they arrive.
     outgoing: VecDeque<(Instant, u8)>,
