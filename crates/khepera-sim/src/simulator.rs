@@ -143,7 +143,10 @@ impl Simulator {
         &self.config
     }
 
-    fn sense(&mut self) {
+    /// Reads the sensors again at the current pose (with fresh noise), caches the readings for
+    /// [`Simulator::sensors`] and returns them. [`Simulator::step`] and [`Simulator::place`]
+    /// already do this; it is for callers that want a second look without moving.
+    pub fn sense(&mut self) -> Situation {
         let rotation = libm::sincosf(self.heading);
         self.situation = self.sensors.read(
             &self.world,
@@ -152,6 +155,7 @@ impl Simulator {
             &mut self.candidates,
             &mut self.rng,
         );
+        self.situation
     }
 }
 

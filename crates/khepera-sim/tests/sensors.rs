@@ -118,14 +118,9 @@ fn figure_2_heterogeneity() {
     }
     // Each maximum occurs with the pen roughly in front of the sensor.
     let headings = SimConfig::default().sensor.headings_deg;
-    for k in 0..8 {
-        let off = (pen.bearings_deg[k] - headings[k] + 540.0).rem_euclid(360.0) - 180.0;
-        assert!(
-            off.abs() < 20.0,
-            "sensor {}: max at {}°",
-            k + 1,
-            pen.bearings_deg[k]
-        );
+    for (k, (bearing, heading)) in pen.bearings_deg.iter().zip(headings).enumerate() {
+        let off = (bearing - heading + 540.0).rem_euclid(360.0) - 180.0;
+        assert!(off.abs() < 20.0, "sensor {}: max at {bearing}°", k + 1);
     }
 }
 
