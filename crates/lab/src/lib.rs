@@ -3,8 +3,10 @@
 //! format, run statistics and the pictures.
 #![warn(missing_docs)]
 
+pub mod compare;
 pub mod error;
 pub mod experiment;
+pub mod figures;
 pub mod learners;
 pub mod model_file;
 pub mod session;

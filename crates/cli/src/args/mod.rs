@@ -1,6 +1,7 @@
 //! The command line, as clap types. Parsing only: [`crate::commands`] turns these into
 //! settings.
 
+pub mod compare;
 pub mod control;
 
 use std::path::PathBuf;
@@ -47,6 +48,12 @@ pub enum Command {
     Arenas,
     /// Measure the simulator's speed: the Braitenberg vehicle in `a4`, control steps per second.
     BenchSim(BenchSimArgs),
+    /// Compare every learner under one objective learning criterion (figures 25, 45, 46):
+    /// real moves until a frozen test passes, updates, memory, learning time, the behaviour
+    /// after learning, and each learner's speed-up over look-up-table Q-learning.
+    ///
+    /// Example: `khepera compare --runs 30 --out figures/`
+    Compare(compare::CompareArgs),
 }
 
 /// The arena, seeds and repetitions shared by the experiment commands.

@@ -3,6 +3,7 @@
 
 mod arenas;
 mod bench_sim;
+mod compare;
 mod control;
 mod run;
 mod serve;
@@ -19,5 +20,6 @@ pub fn run(cli: Cli) -> anyhow::Result<()> {
         Command::Serve(args) => serve::execute(args),
         Command::Arenas => arenas::execute(),
         Command::BenchSim(args) => bench_sim::execute(args),
+        Command::Compare(args) => compare::execute(args),
     }
 }

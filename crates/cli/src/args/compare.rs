@@ -1,0 +1,61 @@
+//! `khepera compare`'s arguments.
+
+use std::path::PathBuf;
+
+use clap::{Args, ValueEnum};
+
+/// `khepera compare`.
+#[derive(Debug, Args)]
+pub struct CompareArgs {
+    /// The learners: `all`, or a comma-separated list of names (qtable, hamming1, hamming2,
+    /// cluster, dyna, qcon, mlp, som).
+    #[arg(long, default_value = "all", value_name = "all|LIST")]
+    pub learners: String,
+    /// A built-in arena (see `khepera arenas`) or the path of an arena TOML file.
+    #[arg(long, default_value = "a4", value_name = "NAME|PATH")]
+    pub arena: String,
+    /// Seeds per learner; run k uses seed + k.
+    #[arg(long, default_value_t = 30, value_parser = clap::value_parser!(u32).range(1..=10_000))]
+    pub runs: u32,
+    /// Maximum real learning moves per run; a learner that has not passed a test by then has
+    /// "never" learned.
+    #[arg(long, default_value_t = 5_000, value_parser = clap::value_parser!(u32).range(1..))]
+    pub budget: u32,
+    /// Seed of the first run.
+    #[arg(long, default_value_t = 1)]
+    pub seed: u64,
+    /// Real learning moves between two tests (E). Default 50.
+    #[arg(long, value_parser = clap::value_parser!(u32).range(1..))]
+    pub every: Option<u32>,
+    /// Avoidance moves of each test from each start pose of the arena (T). Default 50.
+    #[arg(long, value_parser = clap::value_parser!(u32).range(1..))]
+    pub test_moves: Option<u32>,
+    /// A test passes only if its L- (collisions per avoidance move) is at most this. Default 0.02.
+    #[arg(long, value_name = "L-")]
+    pub max_collisions: Option<f32>,
+    /// A test passes only if its L+ (rewarded avoidance moves) is at least this. Default 0.05.
+    #[arg(long, value_name = "L+")]
+    pub min_positive: Option<f32>,
+    /// Where each learner's exploration fades to zero.
+    #[arg(long, value_enum, default_value_t = HorizonArg::Paper)]
+    pub horizon: HorizonArg,
+    /// Print one JSON object instead of tables (the wall time goes to stderr).
+    #[arg(long)]
+    pub json: bool,
+    /// Write one CSV row per (learner, seed) to this file.
+    #[arg(long, value_name = "FILE")]
+    pub csv: Option<PathBuf>,
+    /// Write the SVG figures (learning curves, G, learning times, distances, traces) here.
+    #[arg(long, value_name = "DIR")]
+    pub out: Option<PathBuf>,
+}
+
+/// `--horizon`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
+pub enum HorizonArg {
+    /// At the learner's paper budget (qtable 4000, hamming/cluster 2000, dyna 1000, mlp 500,
+    /// som 100, qcon 4000), as `khepera train`.
+    Paper,
+    /// At --budget, for every learner.
+    Budget,
+}

@@ -1,0 +1,291 @@
+//! `khepera compare`: every learner under one objective learning criterion (figures 25, 45
+//! and 46), with Braitenberg and random as references.
+
+use std::fmt::Write as _;
+use std::path::PathBuf;
+use std::time::Instant;
+
+use anyhow::{Context, bail};
+use khepera_lab::compare::{
+    CompareConfig, Comparison, CriterionConfig, Horizon, Row, Subject, compare,
+};
+use khepera_lab::experiment::RunConfig;
+use khepera_lab::learners::LearnerKind;
+use khepera_sim::Arena;
+use qlearn::Memory;
+use serde_json::json;
+
+use crate::args::compare::{CompareArgs, HorizonArg};
+use crate::{output, progress};
+
+/// `compare`'s arguments, resolved.
+struct CompareSettings {
+    arena: Arena,
+    learners: Vec<LearnerKind>,
+    seeds: Vec<u64>,
+    config: CompareConfig,
+    json: bool,
+    csv: Option<PathBuf>,
+    out: Option<PathBuf>,
+}
+
+impl CompareSettings {
+    fn resolve(args: CompareArgs) -> anyhow::Result<Self> {
+        let arena = Arena::resolve(&args.arena)
+            .with_context(|| format!("cannot use arena `{}`", args.arena))?;
+        let learners = parse_learners(&args.learners)?;
+        let defaults = CriterionConfig::default();
+        let criterion = CriterionConfig {
+            every: args.every.unwrap_or(defaults.every),
+            test_moves: args.test_moves.unwrap_or(defaults.test_moves),
+            max_collisions: args.max_collisions.unwrap_or(defaults.max_collisions),
+            min_positive: args.min_positive.unwrap_or(defaults.min_positive),
+        };
+        criterion.validate()?;
+        let config = CompareConfig {
+            criterion,
+            budget: args.budget,
+            horizon: match args.horizon {
+                HorizonArg::Paper => Horizon::Paper,
+                HorizonArg::Budget => Horizon::Budget,
+            },
+            keep_details: args.out.is_some(),
+            ..CompareConfig::default()
+        };
+        Ok(Self {
+            arena,
+            learners,
+            seeds: (0..u64::from(args.runs)).map(|k| args.seed + k).collect(),
+            config,
+            json: args.json,
+            csv: args.csv,
+            out: args.out,
+        })
+    }
+}
+
+fn parse_learners(list: &str) -> anyhow::Result<Vec<LearnerKind>> {
+    if list.trim() == "all" {
+        return Ok(LearnerKind::ALL.to_vec());
+    }
+    let mut learners = Vec::new();
+    for name in list.split(',').map(str::trim).filter(|n| !n.is_empty()) {
+        let Some(kind) = LearnerKind::from_name(name) else {
+            let names: Vec<&str> = LearnerKind::ALL.iter().map(|k| k.name()).collect();
+            bail!(
+                "unknown learner `{name}` (expected `all` or some of {})",
+                names.join(", ")
+            );
+        };
+        if !learners.contains(&kind) {
+            learners.push(kind);
+        }
+    }
+    if learners.is_empty() {
+        bail!("--learners needs at least one learner");
+    }
+    Ok(learners)
+}
+
+/// Runs the comparison and prints it.
+pub fn execute(args: CompareArgs) -> anyhow::Result<()> {
+    let settings = CompareSettings::resolve(args)?;
+    let base = RunConfig::new(settings.arena.clone(), settings.seeds[0]);
+    let cells =
+        (settings.learners.len() + khepera_lab::compare::REFERENCES.len()) * settings.seeds.len();
+    let bar = progress::bar(cells as u64, "comparing (runs)");
+    let started = Instant::now();
+    let comparison = compare(
+        &base,
+        &settings.learners,
+        &settings.seeds,
+        &settings.config,
+        &|| bar.inc(1),
+    )?;
+    bar.finish_and_clear();
+    let wall = started.elapsed().as_secs_f64();
+    let timing = format!(
+        "wall time {wall:.1} s on {} threads; {} simulated control steps ({:.0} steps/s)",
+        rayon::current_num_threads(),
+        comparison.total_steps,
+        comparison.total_steps as f64 / wall.max(1e-9)
+    );
+    if let Some(path) = &settings.csv {
+        std::fs::write(path, csv(&comparison))
+            .with_context(|| format!("cannot write {}", path.display()))?;
+    }
+    let figures = match &settings.out {
+        Some(dir) => khepera_lab::figures::write_all(dir, &settings.arena, &base, &comparison)?,
+        None => Vec::new(),
+    };
+    if settings.json {
+        output::json(&comparison_json(&comparison));
+        output::note(&timing);
+    } else {
+        output::print(&tables(&settings, &comparison));
+        output::print(&timing);
+        if let Some(path) = &settings.csv {
+            output::note(&format!(
+                "one row per (learner, seed) written to {}",
+                path.display()
+            ));
+        }
+        if let Some(dir) = &settings.out {
+            output::note(&format!(
+                "{} figures written to {}",
+                figures.len(),
+                dir.display()
+            ));
+        }
+    }
+    Ok(())
+}
+
+fn comparison_json(c: &Comparison) -> serde_json::Value {
+    let mut value = serde_json::to_value(c).unwrap_or_else(|e| json!({"error": e.to_string()}));
+    value["speedups"] = c
+        .speedups
+        .iter()
+        .map(|(kind, s)| json!({"learner": kind.name(), "speedup": s}))
+        .collect::<Vec<_>>()
+        .into();
+    value
+}
+
+fn opt(v: Option<f64>, precision: usize) -> String {
+    match v {
+        Some(x) => format!("{x:.precision$}"),
+        None => "never".to_string(),
+    }
+}
+
+fn memory_cell(row: &Row) -> String {
+    match row.memory {
+        None => "-".to_string(),
+        Some(m) if row.memory_is_table => format!("{m:.1} %"),
+        Some(m) => format!("{m:.0} conn."),
+    }
+}
+
+fn tables(settings: &CompareSettings, c: &Comparison) -> String {
+    let k = &c.config.criterion;
+    let mut out = String::new();
+    let _ = writeln!(
+        out,
+        "{} learners x {} seeds ({}..={}) in {}, budget {} real moves, exploration horizon {:?}\n\
+         criterion: every {} learning moves, a frozen test of {} avoidance moves from each of the \
+         {} start poses passes if L- <= {} and L+ >= {}\n",
+        settings.learners.len(),
+        c.seeds.len(),
+        c.seeds[0],
+        c.seeds[c.seeds.len() - 1],
+        c.arena,
+        c.config.budget,
+        c.config.horizon,
+        k.every,
+        k.test_moves,
+        settings.arena.starts.len(),
+        k.max_collisions,
+        k.min_positive,
+    );
+    let _ = writeln!(
+        out,
+        "{:<12} {:>24} {:>6} {:>9} {:>11} {:>9} | {:>13} {:>13} {:>13} {:>15}",
+        "learner",
+        "moves to learn [q1, q3]",
+        "never",
+        "updates",
+        "memory",
+        "time (s)",
+        "L+",
+        "L-",
+        "G",
+        "distance (mm)"
+    );
+    for row in &c.rows {
+        let q = row.moves_to_learn;
+        let moves = match row.subject {
+            Subject::Learner(_) => {
+                format!("{} [{}, {}]", opt(q.median, 0), opt(q.q1, 0), opt(q.q3, 0))
+            }
+            Subject::Reference(_) => "(reference)".to_string(),
+        };
+        let never = match row.subject {
+            Subject::Learner(_) => format!("{:.0} %", 100.0 * row.never),
+            Subject::Reference(_) => format!("{:.0} %", 100.0 * row.never),
+        };
+        let time = match row.subject {
+            Subject::Learner(_) => opt(row.learning_time_s, 0),
+            Subject::Reference(_) => "-".to_string(),
+        };
+        let updates = row
+            .updates
+            .map_or_else(|| "-".to_string(), |u| format!("{u:.0}"));
+        let a = &row.after;
+        let _ = writeln!(
+            out,
+            "{:<12} {:>24} {:>6} {:>9} {:>11} {:>9} | {:>13} {:>13} {:>13} {:>15}",
+            row.subject.name(),
+            moves,
+            never,
+            updates,
+            memory_cell(row),
+            time,
+            format!("{:.3}", a.l_plus),
+            format!("{:.3}", a.l_minus),
+            format!("{:.2}", a.g),
+            format!("{:.0}", a.distance_mm),
+        );
+    }
+    let _ = writeln!(
+        out,
+        "\nmoves to learn: median [quartiles] over seeds, never-learned counted as infinite; never: share of \
+         seeds that never passed (for a reference: that fail the criterion); updates and memory: medians at \
+         the passing test of the seeds that learned; time: median moves x {} s; L+, L-, G, distance (per \
+         test run): mean ± std over seeds, of the passing test or the last one.",
+        c.config.seconds_per_move
+    );
+    if !c.speedups.is_empty() {
+        let _ = writeln!(
+            out,
+            "\nspeed-up over qtable (median moves of qtable / median moves of the learner; figure 46):"
+        );
+        for (kind, s) in &c.speedups {
+            let _ = writeln!(out, "  {:<10} {s}", kind.name());
+        }
+    }
+    out
+}
+
+fn csv(c: &Comparison) -> String {
+    let mut out = String::from(
+        "subject,seed,moves_to_learn,moves,updates,memory_kind,memory,tests,passed,l_plus,l_minus,g,distance_mm_per_run,steps\n",
+    );
+    for cell in &c.cells {
+        let (memory_kind, memory) = match cell.memory {
+            Some(m @ Memory::Table { .. }) => ("table_percent", format!("{}", m.figure())),
+            Some(m @ Memory::Connections(_)) => ("connections", format!("{}", m.figure())),
+            None => ("", String::new()),
+        };
+        let _ = writeln!(
+            out,
+            "{},{},{},{},{},{},{},{},{},{},{},{},{},{}",
+            cell.subject.name(),
+            cell.seed,
+            cell.moves_to_learn
+                .map_or_else(|| "never".to_string(), |m| m.to_string()),
+            cell.moves,
+            cell.updates,
+            memory_kind,
+            memory,
+            cell.tests,
+            cell.passed,
+            cell.after.l_plus(),
+            cell.after.l_minus(),
+            cell.after.g(),
+            cell.after.distance_per_run_mm(),
+            cell.steps,
+        );
+    }
+    out
+}
