@@ -1,5 +1,5 @@
 //! Helpers shared by the integration tests.
-#![allow(dead_code)]
+#![allow(dead_code, reason = "each test binary uses a subset of these helpers")]
 
 use khepera_sim::{Arena, Obstacle, Pose};
 use rapier2d::parry::query;
