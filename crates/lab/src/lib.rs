@@ -9,6 +9,7 @@ pub mod experiment;
 pub mod figures;
 pub mod learners;
 pub mod model_file;
+pub mod sensor_svg;
 pub mod session;
 pub mod stats;
 pub mod trace_svg;

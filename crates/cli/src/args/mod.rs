@@ -46,6 +46,9 @@ pub enum Command {
     Serve(control::ServeArgs),
     /// List the built-in arenas.
     Arenas,
+    /// Show the simulated IR sensors' response: the paper's figure 2 (a pen rotating 2 cm
+    /// from the body) and each sensor's reading versus the distance of a wall.
+    SensorResponse(SensorResponseArgs),
     /// Measure the simulator's speed: the Braitenberg vehicle in `a4`, control steps per second.
     BenchSim(BenchSimArgs),
     /// Compare every learner under one objective learning criterion (figures 25, 45, 46):
@@ -160,6 +163,14 @@ impl LearnerArg {
             Self::Som => K::Som,
         }
     }
+}
+
+/// `khepera sensor-response`.
+#[derive(Debug, Args)]
+pub struct SensorResponseArgs {
+    /// Also draw figure 2 as an SVG.
+    #[arg(long, value_name = "SVG")]
+    pub svg: Option<PathBuf>,
 }
 
 /// `khepera bench-sim`.

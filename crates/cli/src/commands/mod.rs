@@ -6,6 +6,7 @@ mod bench_sim;
 mod compare;
 mod control;
 mod run;
+mod sensor_response;
 mod serve;
 mod train;
 
@@ -18,6 +19,7 @@ pub fn run(cli: Cli) -> anyhow::Result<()> {
         Command::Train(args) => train::execute(args),
         Command::Control(args) => control::execute(args),
         Command::Serve(args) => serve::execute(args),
+        Command::SensorResponse(args) => sensor_response::execute(args),
         Command::Arenas => arenas::execute(),
         Command::BenchSim(args) => bench_sim::execute(args),
         Command::Compare(args) => compare::execute(args),
