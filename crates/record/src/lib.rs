@@ -1,0 +1,52 @@
+//! Recordings of khepera-rl runs as MCAP files, for Foxglove and for the pictures.
+//!
+//! - [`Recorder`]: writes one run, control step by control step, into an MCAP file: chunked,
+//!   zstd-compressed, JSON messages with JSON Schemas ([`topics`] lists the channels, [`schemas`]
+//!   embeds the schemas), at robot time, with a `khepera` metadata record holding the full
+//!   configuration, the seed and the program version;
+//! - [`replay`]: records a seeded run by running it again through [`khepera_lab::Session`], step
+//!   for step as [`khepera_lab::experiment`] runs it (runs are deterministic per seed, so the
+//!   recording is bit-identical to the run);
+//! - [`read`]: reads a recording back (arena, poses, indicators), also one whose writer was
+//!   killed: every completed chunk is read, the torn end is ignored.
+#![warn(missing_docs)]
+
+pub mod foxglove;
+pub mod read;
+pub mod recorder;
+pub mod replay;
+pub mod schemas;
+pub mod topics;
+
+use std::path::PathBuf;
+
+pub use read::Recording;
+pub use recorder::{LearnerState, Phase, RecordOptions, RecordSummary, Recorder, RecordingInfo};
+
+/// Name of the metadata record that describes a recording.
+pub const METADATA_NAME: &str = "khepera";
+
+/// What can go wrong while recording or reading a recording.
+#[derive(Debug, thiserror::Error)]
+pub enum Error {
+    /// The file could not be created, written or read.
+    #[error("{}: {source}", path.display())]
+    Io {
+        /// The file.
+        path: PathBuf,
+        /// The cause.
+        source: std::io::Error,
+    },
+    /// The MCAP writer or reader failed.
+    #[error("MCAP: {0}")]
+    Mcap(#[from] mcap::McapError),
+    /// A message could not be encoded or decoded.
+    #[error("JSON: {0}")]
+    Json(#[from] serde_json::Error),
+    /// The recording lacks something or holds something unexpected.
+    #[error("not a khepera recording: {0}")]
+    Format(String),
+    /// The replayed run failed.
+    #[error(transparent)]
+    Lab(#[from] khepera_lab::LabError),
+}

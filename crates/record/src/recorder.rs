@@ -1,0 +1,457 @@
+//! The recorder: one MCAP file per recorded run.
+
+use std::collections::BTreeMap;
+use std::fs::File;
+use std::io::{Seek, Write};
+use std::path::Path;
+
+use khepera_lab::StepOutcome;
+use khepera_sim::{Arena, Pose, SimConfig};
+use mcap::records::{MessageHeader, Metadata};
+use mcap::{Compression, WriteOptions, Writer};
+use qlearn::{Behaviour, Indicators, Reward};
+use serde::Serialize;
+
+use crate::foxglove::{
+    self, ARENA_FRAME, FoxPose, FrameTransform, PoseInFrame, ROBOT_FRAME, RobotScene, Time,
+};
+use crate::{Error, METADATA_NAME, schemas, topics};
+
+/// Which part of a run a step belongs to.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "lowercase")]
+pub enum Phase {
+    /// A fixed controller or a frozen model.
+    Run,
+    /// Learning (exploration on, learning from avoidance moves).
+    Learning,
+    /// The test after learning (exploration off, learning frozen).
+    Test,
+}
+
+/// What the avoidance module was after a step (the `/learner` channel).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct LearnerState<'a> {
+    /// Learner or controller name (`qtable`, `som`, `braitenberg`, ...).
+    pub name: &'a str,
+    /// The phase.
+    pub phase: Phase,
+    /// Real moves learned from so far.
+    pub iterations: u32,
+    /// Learning updates so far.
+    pub updates: u64,
+    /// Whether exploration was on.
+    pub explore: bool,
+    /// Q value of the chosen action, when the learner exposes it (none does yet).
+    pub q_value: Option<f32>,
+    /// Winning neuron, when the learner exposes it (none does yet).
+    pub winner: Option<u32>,
+}
+
+impl<'a> LearnerState<'a> {
+    /// The state of a fixed controller named `name`.
+    pub fn fixed(name: &'a str) -> Self {
+        Self {
+            name,
+            phase: Phase::Run,
+            iterations: 0,
+            updates: 0,
+            explore: false,
+            q_value: None,
+            winner: None,
+        }
+    }
+}
+
+/// What a recording says about itself (the `khepera` metadata record).
+#[derive(Debug, Clone, Copy)]
+pub struct RecordingInfo<'a> {
+    /// The arena (written in full to the metadata, and drawn on `/arena`).
+    pub arena: &'a Arena,
+    /// The simulator's parameters: the control step and the sensors drawn on `/robot`.
+    pub sim: &'a SimConfig,
+    /// The full configuration of the run, as JSON.
+    pub config: &'a serde_json::Value,
+    /// The seed of the recorded run.
+    pub seed: u64,
+    /// The program's version.
+    pub version: &'a str,
+    /// The command that made the recording (`run`, `train`, `control`, ...).
+    pub command: &'a str,
+    /// What the recording holds, in one sentence.
+    pub note: &'a str,
+}
+
+/// How the file is written.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct RecordOptions {
+    /// Target uncompressed chunk size, bytes. Small chunks complete often, so a killed run
+    /// loses little.
+    pub chunk_size: u64,
+    /// Also close the chunk and flush the file every this many control steps (0: never).
+    pub flush_every_steps: u32,
+    /// zstd level (0: zstd's default).
+    pub compression_level: u32,
+}
+
+impl Default for RecordOptions {
+    fn default() -> Self {
+        Self {
+            chunk_size: 32 * 1024,
+            flush_every_steps: 50,
+            compression_level: 0,
+        }
+    }
+}
+
+/// What [`Recorder::finish`] reports.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct RecordSummary {
+    /// Control steps recorded.
+    pub steps: u64,
+    /// Messages written, on every channel.
+    pub messages: u64,
+    /// Chunks written.
+    pub chunks: usize,
+}
+
+/// The channel ids, in [`topics::ALL`] order.
+#[derive(Debug, Clone, Copy)]
+struct Channels {
+    arena: u16,
+    robot: u16,
+    tf: u16,
+    pose: u16,
+    sensors: u16,
+    command: u16,
+    reward: u16,
+    behaviour: u16,
+    learner: u16,
+    indicators: u16,
+}
+
+#[derive(Serialize)]
+struct SensorsMsg<'a> {
+    readings: &'a [f32; 8],
+    max: f32,
+    detected: bool,
+}
+
+#[derive(Serialize)]
+struct CommandMsg {
+    left: i16,
+    right: i16,
+}
+
+#[derive(Serialize)]
+struct RewardMsg {
+    value: i8,
+    name: &'static str,
+    counted: bool,
+}
+
+#[derive(Serialize)]
+struct BehaviourMsg {
+    behaviour: &'static str,
+    avoidance: u8,
+}
+
+#[derive(Serialize)]
+struct IndicatorsMsg {
+    l_plus: f32,
+    l_minus: f32,
+    g: f32,
+    distance_mm: f32,
+    avoidance_moves: u32,
+    steps: u32,
+    positive: u32,
+    negative: u32,
+    encounters: u32,
+}
+
+/// The name of a reward on `/reward`.
+pub fn reward_name(reward: Reward) -> &'static str {
+    match reward {
+        Reward::Negative => "negative",
+        Reward::Zero => "zero",
+        Reward::Positive => "positive",
+    }
+}
+
+/// Records a run, one control step at a time, into an MCAP file (chunked, zstd-compressed,
+/// JSON messages with JSON Schemas). Call [`Recorder::finish`] at the end: it writes the summary
+/// and the footer; a file whose recorder was never finished (a killed run) still holds every
+/// chunk completed before.
+pub struct Recorder<W: Write + Seek = File> {
+    writer: Writer<W>,
+    channels: Channels,
+    robot: RobotScene,
+    detection_threshold: f32,
+    step_ns: u64,
+    options: RecordOptions,
+    steps: u64,
+    messages: u64,
+    sequence: u32,
+    buffer: Vec<u8>,
+}
+
+impl Recorder<File> {
+    /// Creates `path` and starts a recording with the default options.
+    pub fn create(path: &Path, info: &RecordingInfo<'_>) -> Result<Self, Error> {
+        Self::create_with(path, info, RecordOptions::default())
+    }
+
+    /// Creates `path` and starts a recording with `options`.
+    pub fn create_with(
+        path: &Path,
+        info: &RecordingInfo<'_>,
+        options: RecordOptions,
+    ) -> Result<Self, Error> {
+        let file = File::create(path).map_err(|e| Error::Io {
+            path: path.to_path_buf(),
+            source: e,
+        })?;
+        Self::new(file, info, options)
+    }
+}
+
+impl<W: Write + Seek> Recorder<W> {
+    /// Starts a recording into `w`: the metadata, the schemas and channels, and the arena scene
+    /// at time 0.
+    pub fn new(w: W, info: &RecordingInfo<'_>, options: RecordOptions) -> Result<Self, Error> {
+        let mut writer = WriteOptions::new()
+            .compression(Some(Compression::Zstd))
+            .compression_level(options.compression_level)
+            .compression_threads(0)
+            .chunk_size(Some(options.chunk_size))
+            .profile("")
+            .library(format!("khepera-record {}", env!("CARGO_PKG_VERSION")))
+            .create(w)?;
+        let mut metadata = BTreeMap::new();
+        metadata.insert("config".to_string(), serde_json::to_string(info.config)?);
+        metadata.insert("arena".to_string(), serde_json::to_string(info.arena)?);
+        metadata.insert("sim".to_string(), serde_json::to_string(info.sim)?);
+        metadata.insert("seed".to_string(), info.seed.to_string());
+        metadata.insert("version".to_string(), info.version.to_string());
+        metadata.insert("command".to_string(), info.command.to_string());
+        metadata.insert("note".to_string(), info.note.to_string());
+        metadata.insert(
+            "units".to_string(),
+            "foxglove topics in metres and radians; /indicators distance in mm".into(),
+        );
+        writer.write_metadata(&Metadata {
+            name: METADATA_NAME.to_string(),
+            metadata,
+        })?;
+        let mut ids = [0u16; topics::ALL.len()];
+        for (k, (topic, schema_name)) in topics::ALL.iter().enumerate() {
+            let schema = schemas::by_name(schema_name).expect("every topic's schema is embedded");
+            let schema_id = writer.add_schema(schema_name, "jsonschema", schema.as_bytes())?;
+            ids[k] = writer.add_channel(schema_id, topic, "json", &BTreeMap::new())?;
+        }
+        let channels = Channels {
+            arena: ids[0],
+            robot: ids[1],
+            tf: ids[2],
+            pose: ids[3],
+            sensors: ids[4],
+            command: ids[5],
+            reward: ids[6],
+            behaviour: ids[7],
+            learner: ids[8],
+            indicators: ids[9],
+        };
+        let step_ns = ((f64::from(info.sim.control_step_s) * 1e6).round() as u64) * 1_000;
+        let mut recorder = Self {
+            writer,
+            channels,
+            robot: RobotScene::new(info.sim.body.radius_mm, &info.sim.sensor),
+            detection_threshold: qlearn::Arbiter::default().detection_threshold,
+            step_ns,
+            options,
+            steps: 0,
+            messages: 0,
+            sequence: 0,
+            buffer: Vec::with_capacity(4096),
+        };
+        if let Some(threshold) = info
+            .config
+            .pointer("/arbiter/detection_threshold")
+            .and_then(|v| v.as_f64())
+        {
+            recorder.detection_threshold = threshold as f32;
+        }
+        let scene = foxglove::arena_scene(info.arena, Time::from_ns(0));
+        recorder.write(recorder.channels.arena, 0, &scene)?;
+        Ok(recorder)
+    }
+
+    /// The robot time of one control step, ns (the simulator's `control_step_s`, to the µs).
+    pub fn step_ns(&self) -> u64 {
+        self.step_ns
+    }
+
+    fn write<T: Serialize>(
+        &mut self,
+        channel_id: u16,
+        log_time: u64,
+        message: &T,
+    ) -> Result<(), Error> {
+        self.buffer.clear();
+        serde_json::to_writer(&mut self.buffer, message)?;
+        self.sequence = self.sequence.wrapping_add(1);
+        let header = MessageHeader {
+            channel_id,
+            sequence: self.sequence,
+            log_time,
+            publish_time: log_time,
+        };
+        self.writer.write_to_known_channel(&header, &self.buffer)?;
+        self.messages += 1;
+        Ok(())
+    }
+
+    fn write_pose(&mut self, ns: u64, pose: &Pose) -> Result<(), Error> {
+        let timestamp = Time::from_ns(ns);
+        let fox = FoxPose::of_robot(pose);
+        let tf = FrameTransform {
+            timestamp,
+            parent_frame_id: ARENA_FRAME,
+            child_frame_id: ROBOT_FRAME,
+            translation: fox.position,
+            rotation: fox.orientation,
+        };
+        self.write(self.channels.tf, ns, &tf)?;
+        self.write(
+            self.channels.pose,
+            ns,
+            &PoseInFrame {
+                timestamp,
+                frame_id: ARENA_FRAME,
+                pose: fox,
+            },
+        )
+    }
+
+    /// Records the robot's start pose at `time_s` (usually 0): on `/tf`, `/robot/pose` and
+    /// `/robot` (rays unlit).
+    pub fn record_start(&mut self, time_s: f64, pose: &Pose) -> Result<(), Error> {
+        let ns = ns_of(time_s);
+        self.write_pose(ns, pose)?;
+        let scene = self.robot.at(Time::from_ns(ns), &[0.0; 8]);
+        self.buffer.clear();
+        serde_json::to_writer(&mut self.buffer, scene)?;
+        self.write_buffer(self.channels.robot, ns)
+    }
+
+    fn write_buffer(&mut self, channel_id: u16, log_time: u64) -> Result<(), Error> {
+        self.sequence = self.sequence.wrapping_add(1);
+        let header = MessageHeader {
+            channel_id,
+            sequence: self.sequence,
+            log_time,
+            publish_time: log_time,
+        };
+        self.writer.write_to_known_channel(&header, &self.buffer)?;
+        self.messages += 1;
+        Ok(())
+    }
+
+    /// Records one control step that ended at `time_s` (robot time): what the step acted on
+    /// (`/sensors`, `/behaviour`, `/command`, `/robot` with the rays lit by the readings) is
+    /// stamped at the step's start, `time_s` minus one control step; what it led to
+    /// (`/tf`, `/robot/pose`, `/reward`, `/indicators`, `/learner`) at `time_s`.
+    pub fn record_step(
+        &mut self,
+        time_s: f64,
+        outcome: &StepOutcome,
+        indicators: &Indicators,
+        learner: &LearnerState<'_>,
+    ) -> Result<(), Error> {
+        let end = ns_of(time_s);
+        let start = end.saturating_sub(self.step_ns);
+        let c = self.channels;
+        let max = outcome.situation.iter().copied().fold(0.0f32, f32::max);
+        let detected = max >= self.detection_threshold;
+        self.write(
+            c.sensors,
+            start,
+            &SensorsMsg {
+                readings: &outcome.situation,
+                max,
+                detected,
+            },
+        )?;
+        let avoidance = outcome.behaviour == Behaviour::Avoidance;
+        let behaviour = BehaviourMsg {
+            behaviour: if avoidance { "avoidance" } else { "forward" },
+            avoidance: u8::from(avoidance),
+        };
+        self.write(c.behaviour, start, &behaviour)?;
+        self.write(
+            c.command,
+            start,
+            &CommandMsg {
+                left: outcome.command.left,
+                right: outcome.command.right,
+            },
+        )?;
+        let scene = self.robot.at(Time::from_ns(start), &outcome.situation);
+        self.buffer.clear();
+        serde_json::to_writer(&mut self.buffer, scene)?;
+        self.write_buffer(c.robot, start)?;
+        self.write_pose(end, &outcome.pose)?;
+        let reward = RewardMsg {
+            value: outcome.reward.sign(),
+            name: reward_name(outcome.reward),
+            counted: avoidance,
+        };
+        self.write(c.reward, end, &reward)?;
+        let i = indicators;
+        let msg = IndicatorsMsg {
+            l_plus: i.l_plus(),
+            l_minus: i.l_minus(),
+            g: i.g(),
+            distance_mm: i.distance_mm,
+            avoidance_moves: i.avoidance_moves,
+            steps: i.steps,
+            positive: i.positive,
+            negative: i.negative,
+            encounters: i.encounters,
+        };
+        self.write(c.indicators, end, &msg)?;
+        self.write(c.learner, end, learner)?;
+        self.steps += 1;
+        if self.options.flush_every_steps > 0
+            && self.steps % u64::from(self.options.flush_every_steps) == 0
+        {
+            self.writer.flush()?;
+        }
+        Ok(())
+    }
+
+    /// Closes the current chunk and flushes the file: everything recorded so far survives a
+    /// kill.
+    pub fn flush(&mut self) -> Result<(), Error> {
+        self.writer.flush()?;
+        Ok(())
+    }
+
+    /// Writes the summary and the footer. Without it the file has no summary (readers that
+    /// need one fail; linear readers still read every completed chunk).
+    pub fn finish(mut self) -> Result<RecordSummary, Error> {
+        let summary = self.writer.finish()?;
+        let w = self.writer.into_inner();
+        drop(w);
+        Ok(RecordSummary {
+            steps: self.steps,
+            messages: self.messages,
+            chunks: summary.chunk_indexes.len(),
+        })
+    }
+}
+
+/// Seconds to nanoseconds, rounded.
+pub fn ns_of(time_s: f64) -> u64 {
+    (time_s.max(0.0) * 1e9).round() as u64
+}

@@ -1,0 +1,346 @@
+//! Guards the recorder: a recorded run is the run (same result as the experiment functions),
+//! the file reads back (arena, path, indicators, every channel), every message fits its JSON
+//! Schema, and a torn file (a killed writer) still reads up to its last completed chunk.
+
+use std::collections::BTreeMap;
+
+use khepera_lab::experiment::{ControllerKind, RunConfig, TrainConfig, run_controller, train};
+use khepera_lab::learners::LearnerKind;
+use khepera_record::read::{self, Recording};
+use khepera_record::replay::{record_controller, record_training};
+use khepera_record::{RecordOptions, Recorder, RecordingInfo, schemas, topics};
+use khepera_sim::Arena;
+use serde_json::{Value, json};
+
+fn info<'a>(arena: &'a Arena, config: &'a RunConfig, json: &'a Value) -> RecordingInfo<'a> {
+    RecordingInfo {
+        arena,
+        sim: &config.sim,
+        config: json,
+        seed: config.seed,
+        version: "test",
+        command: "test",
+        note: "a test recording",
+    }
+}
+
+fn a4(seed: u64) -> RunConfig {
+    let mut config = RunConfig::new(Arena::resolve("a4").unwrap(), seed);
+    config.record_trace = true;
+    config
+}
+
+#[test]
+fn a_recorded_run_is_the_run_and_reads_back() {
+    let dir = tempfile::tempdir().unwrap();
+    let path = dir.path().join("run.mcap");
+    let config = a4(3);
+    let steps = 400;
+    let expected = run_controller(
+        &config,
+        steps,
+        ControllerKind::Braitenberg.build(3).as_mut(),
+    )
+    .unwrap();
+    let json = json!({"steps": steps});
+    let mut recorder = Recorder::create(&path, &info(&config.arena, &config, &json)).unwrap();
+    let got = record_controller(
+        &config,
+        steps,
+        ControllerKind::Braitenberg.build(3).as_mut(),
+        "braitenberg",
+        &mut recorder,
+    )
+    .unwrap();
+    let summary = recorder.finish().unwrap();
+    assert_eq!(
+        got, expected,
+        "the recorded run differs from run_controller's"
+    );
+    assert_eq!(summary.steps, u64::from(steps));
+    assert!(
+        summary.chunks > 1,
+        "small chunks: {} chunks",
+        summary.chunks
+    );
+
+    let rec = Recording::open(&path).unwrap();
+    assert!(rec.complete && rec.torn.is_none());
+    assert_eq!(rec.arena, config.arena);
+    assert_eq!(rec.seed(), Some(3));
+    assert_eq!(rec.metadata["version"], "test");
+    assert_eq!(
+        serde_json::from_str::<Value>(&rec.metadata["config"]).unwrap(),
+        json
+    );
+    let n = u64::from(steps);
+    let mut want: BTreeMap<String, u64> = topics::ALL
+        .iter()
+        .map(|(t, _)| (t.to_string(), n))
+        .collect();
+    want.insert(topics::ARENA.into(), 1);
+    for t in [topics::ROBOT, topics::TF, topics::POSE] {
+        want.insert(t.into(), n + 1);
+    }
+    assert_eq!(rec.counts, want);
+    for (topic, schema) in topics::ALL {
+        assert_eq!(rec.schemas[topic], schema);
+    }
+    assert_eq!(rec.poses.len(), expected.trace.len());
+    for (a, b) in rec.poses.iter().zip(&expected.trace) {
+        assert!(
+            (a.x - b.x).abs() < 1e-3 && (a.y - b.y).abs() < 1e-3,
+            "{a:?} vs {b:?}"
+        );
+    }
+    let last = rec.indicators.unwrap();
+    let i = expected.indicators;
+    assert_eq!(
+        (
+            last.l_plus,
+            last.l_minus,
+            last.g,
+            last.distance_mm,
+            last.avoidance_moves,
+            last.steps
+        ),
+        (
+            i.l_plus(),
+            i.l_minus(),
+            i.g(),
+            i.distance_mm,
+            i.avoidance_moves,
+            i.steps
+        )
+    );
+    // Robot time: the last pose at steps × 0.2 s.
+    let poses = read::messages(&path, topics::POSE).unwrap();
+    assert_eq!(poses.first().unwrap().0, 0);
+    assert_eq!(poses.last().unwrap().0, n * 200_000_000);
+    assert_eq!(
+        poses.last().unwrap().1["timestamp"],
+        json!({"sec": n / 5, "nsec": 0})
+    );
+}
+
+#[test]
+fn a_recorded_training_is_the_training() {
+    let dir = tempfile::tempdir().unwrap();
+    let path = dir.path().join("train.mcap");
+    let config = a4(5);
+    let tc = TrainConfig {
+        iterations: 60,
+        test_moves: 30,
+        ..TrainConfig::default()
+    };
+    let expected = train(
+        &config,
+        &mut LearnerKind::Qtable.build(5, tc.iterations),
+        &tc,
+        &|| {},
+    )
+    .unwrap();
+    let json = json!({});
+    let mut recorder = Recorder::create(&path, &info(&config.arena, &config, &json)).unwrap();
+    let got = record_training(
+        &config,
+        &mut LearnerKind::Qtable.build(5, tc.iterations),
+        &tc,
+        "qtable",
+        &mut recorder,
+    )
+    .unwrap();
+    recorder.finish().unwrap();
+    assert_eq!(got, expected, "the recorded training differs from train's");
+    let rec = Recording::open(&path).unwrap();
+    let last = rec.indicators.unwrap();
+    assert_eq!(
+        last.avoidance_moves,
+        expected.test.indicators.avoidance_moves
+    );
+    assert_eq!(last.l_plus, expected.test.indicators.l_plus());
+    let learner = read::messages(&path, topics::LEARNER).unwrap();
+    let phases: Vec<&str> = learner
+        .iter()
+        .map(|(_, v)| v["phase"].as_str().unwrap())
+        .collect();
+    assert_eq!(phases.first(), Some(&"learning"));
+    assert_eq!(phases.last(), Some(&"test"));
+    assert_eq!(learner.last().unwrap().1["iterations"], json!(60));
+    assert_eq!(learner.last().unwrap().1["name"], json!("qtable"));
+}
+
+/// Checks `value` against the subset of JSON Schema the schemas use: type, properties,
+/// required, items, minItems/maxItems, minimum/maximum, enum, const/oneOf.
+fn check(schema: &Value, value: &Value, path: &str) {
+    if let Some(types) = schema.get("type") {
+        let types: Vec<&str> = match types {
+            Value::String(s) => vec![s.as_str()],
+            Value::Array(a) => a.iter().map(|t| t.as_str().unwrap()).collect(),
+            _ => panic!("bad type at {path}"),
+        };
+        let ok = types.iter().any(|t| match *t {
+            "object" => value.is_object(),
+            "array" => value.is_array(),
+            "string" => value.is_string(),
+            "boolean" => value.is_boolean(),
+            "number" => value.is_number(),
+            "integer" => value.is_i64() || value.is_u64(),
+            "null" => value.is_null(),
+            other => panic!("type {other}"),
+        });
+        assert!(ok, "{path}: {value} is not {types:?}");
+    }
+    if let Some(one_of) = schema.get("oneOf") {
+        assert!(
+            one_of
+                .as_array()
+                .unwrap()
+                .iter()
+                .any(|s| s["const"] == *value),
+            "{path}: {value} not in oneOf"
+        );
+    }
+    if let Some(e) = schema.get("enum") {
+        assert!(
+            e.as_array().unwrap().contains(value),
+            "{path}: {value} not in enum"
+        );
+    }
+    if let (Some(min), Some(v)) = (schema.get("minimum"), value.as_f64()) {
+        assert!(v >= min.as_f64().unwrap(), "{path}: {v} below minimum");
+    }
+    if let (Some(max), Some(v)) = (schema.get("maximum"), value.as_f64()) {
+        assert!(v <= max.as_f64().unwrap(), "{path}: {v} above maximum");
+    }
+    if let Some(object) = value.as_object() {
+        let properties = schema["properties"].as_object().unwrap();
+        for key in object.keys() {
+            assert!(
+                properties.contains_key(key),
+                "{path}: `{key}` is not in the schema"
+            );
+        }
+        for key in schema
+            .get("required")
+            .and_then(Value::as_array)
+            .into_iter()
+            .flatten()
+        {
+            assert!(
+                object.contains_key(key.as_str().unwrap()),
+                "{path}: `{key}` is missing"
+            );
+        }
+        for (key, v) in object {
+            check(&properties[key], v, &format!("{path}.{key}"));
+        }
+    }
+    if let Some(items) = value.as_array() {
+        if let Some(n) = schema.get("minItems") {
+            assert!(
+                items.len() as u64 >= n.as_u64().unwrap(),
+                "{path}: too few items"
+            );
+        }
+        if let Some(n) = schema.get("maxItems") {
+            assert!(
+                items.len() as u64 <= n.as_u64().unwrap(),
+                "{path}: too many items"
+            );
+        }
+        for (k, v) in items.iter().enumerate() {
+            check(&schema["items"], v, &format!("{path}[{k}]"));
+        }
+    }
+}
+
+#[test]
+fn every_message_fits_its_schema() {
+    let dir = tempfile::tempdir().unwrap();
+    let path = dir.path().join("cluttered.mcap");
+    // `cluttered` has every kind of obstacle.
+    let mut config = RunConfig::new(Arena::resolve("cluttered").unwrap(), 1);
+    config.record_trace = false;
+    let json = json!({});
+    let mut recorder = Recorder::create(&path, &info(&config.arena, &config, &json)).unwrap();
+    record_controller(
+        &config,
+        50,
+        ControllerKind::Random.build(1).as_mut(),
+        "random",
+        &mut recorder,
+    )
+    .unwrap();
+    recorder.finish().unwrap();
+    for (topic, schema_name) in topics::ALL {
+        let schema: Value = serde_json::from_str(schemas::by_name(schema_name).unwrap()).unwrap();
+        assert_eq!(schema["title"], schema_name);
+        let messages = read::messages(&path, topic).unwrap();
+        assert!(!messages.is_empty(), "{topic}: no message");
+        for (_, message) in messages.iter().take(20) {
+            check(&schema, message, topic);
+        }
+    }
+    let arena = &read::messages(&path, topics::ARENA).unwrap()[0].1;
+    let entities = arena["entities"].as_array().unwrap();
+    assert_eq!(entities.len(), 1 + config.arena.obstacles.len());
+    assert_eq!(
+        entities[0]["cubes"].as_array().unwrap().len(),
+        config.arena.walls.len()
+    );
+}
+
+#[test]
+fn schema_files_are_valid_json_named_by_their_title() {
+    for (name, text) in schemas::ALL {
+        let schema: Value = serde_json::from_str(text).unwrap_or_else(|e| panic!("{name}: {e}"));
+        assert_eq!(schema["title"], name);
+        assert_eq!(schema["type"], "object");
+    }
+}
+
+#[test]
+fn a_torn_file_reads_up_to_its_last_complete_chunk() {
+    let dir = tempfile::tempdir().unwrap();
+    let path = dir.path().join("whole.mcap");
+    let config = a4(2);
+    let json = json!({});
+    let options = RecordOptions {
+        chunk_size: 4 * 1024,
+        flush_every_steps: 0,
+        compression_level: 0,
+    };
+    let mut recorder =
+        Recorder::create_with(&path, &info(&config.arena, &config, &json), options).unwrap();
+    record_controller(
+        &config,
+        300,
+        ControllerKind::Braitenberg.build(2).as_mut(),
+        "braitenberg",
+        &mut recorder,
+    )
+    .unwrap();
+    recorder.finish().unwrap();
+    let bytes = std::fs::read(&path).unwrap();
+    let whole = Recording::from_bytes(&bytes).unwrap();
+    let mut previous = 0;
+    for k in 1..=40 {
+        let cut = bytes.len() * k / 41;
+        let torn = Recording::from_bytes(&bytes[..cut]).unwrap();
+        assert!(!torn.complete);
+        if torn.poses.len() < whole.poses.len() {
+            assert!(
+                torn.torn.is_some(),
+                "cut at {cut}: messages lost but no error reported"
+            );
+        }
+        assert!(torn.poses.len() >= previous, "fewer poses at a later cut");
+        assert_eq!(torn.poses[..], whole.poses[..torn.poses.len()]);
+        previous = torn.poses.len();
+    }
+    assert!(
+        previous > whole.poses.len() / 2,
+        "the last cut kept only {previous} poses"
+    );
+}
