@@ -1,0 +1,117 @@
+//! Guards `khepera compare`: a small-budget comparison covers every learner and both
+//! references, writes its CSV and figures, and its JSON is byte-identical whatever the number
+//! of threads.
+
+use std::process::Command;
+
+fn compare(threads: &str, extra: &[&str]) -> Vec<u8> {
+    let out = Command::new(env!("CARGO_BIN_EXE_khepera"))
+        .args(["compare", "--runs", "2", "--budget", "200", "--json"])
+        .args(extra)
+        .env("RAYON_NUM_THREADS", threads)
+        .output()
+        .expect("khepera runs");
+    assert!(
+        out.status.success(),
+        "khepera compare failed: {}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    out.stdout
+}
+
+#[test]
+fn json_has_every_learner_and_does_not_depend_on_the_threads() {
+    let one = compare("1", &[]);
+    let two = compare("2", &[]);
+    assert!(one == two, "the JSON differs between 1 and 2 threads");
+    let json: serde_json::Value = serde_json::from_slice(&one).expect("valid JSON");
+    let rows: Vec<&str> = json["rows"]
+        .as_array()
+        .expect("rows")
+        .iter()
+        .map(|r| r["subject"].as_str().unwrap())
+        .collect();
+    assert_eq!(
+        rows,
+        [
+            "qtable",
+            "hamming1",
+            "hamming2",
+            "cluster",
+            "dyna",
+            "qcon",
+            "mlp",
+            "som",
+            "braitenberg",
+            "random"
+        ]
+    );
+    assert_eq!(json["cells"].as_array().expect("cells").len(), 10 * 2);
+    assert_eq!(json["speedups"].as_array().expect("speed-ups").len(), 8);
+    for cell in json["cells"].as_array().unwrap() {
+        let moves = cell["moves"].as_u64().unwrap();
+        assert!(moves <= 200, "a cell learned beyond the budget: {cell}");
+        if let Some(m) = cell["moves_to_learn"].as_u64() {
+            assert!(
+                m % 50 == 0 || m == moves,
+                "learned between two tests: {cell}"
+            );
+        }
+    }
+    assert!(json["total_steps"].as_u64().unwrap() > 0);
+}
+
+#[test]
+fn csv_and_figures_are_written() {
+    let dir = tempfile::tempdir().expect("temp dir");
+    let csv = dir.path().join("cells.csv");
+    let out = dir.path().join("figures");
+    compare(
+        "2",
+        &[
+            "--learners",
+            "qtable,som",
+            "--csv",
+            csv.to_str().unwrap(),
+            "--out",
+            out.to_str().unwrap(),
+        ],
+    );
+    let text = std::fs::read_to_string(&csv).expect("CSV written");
+    assert_eq!(
+        text.lines().count(),
+        1 + 4 * 2,
+        "a header and one row per (subject, seed):\n{text}"
+    );
+    assert!(text.lines().nth(1).unwrap().starts_with("qtable,1,"));
+    for name in [
+        "l_plus.svg",
+        "l_minus.svg",
+        "g.svg",
+        "learning_time.svg",
+        "distance_som.svg",
+        "trace_qtable.svg",
+    ] {
+        let svg = std::fs::read_to_string(out.join(name)).unwrap_or_else(|e| panic!("{name}: {e}"));
+        assert!(
+            svg.starts_with("<svg") || svg.contains("<svg"),
+            "{name} is not an SVG"
+        );
+    }
+}
+
+#[test]
+fn bad_settings_are_refused() {
+    for args in [
+        &["--learners", "nope"][..],
+        &["--max-collisions", "2"],
+        &["--learners", ","],
+    ] {
+        let out = Command::new(env!("CARGO_BIN_EXE_khepera"))
+            .args(["compare", "--runs", "1", "--budget", "50"])
+            .args(args)
+            .output()
+            .expect("khepera runs");
+        assert!(!out.status.success(), "{args:?} was accepted");
+    }
+}
