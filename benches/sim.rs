@@ -32,7 +32,7 @@ fn control_step(c: &mut Criterion) {
     let arena = Arena::resolve("a4").expect("built-in arena");
     let mut sim = Simulator::new(&arena, SimConfig::default(), 1);
     // Near the film can and close to the bottom wall: several sensors see something.
-    sim.place(Pose::from_degrees(85.0, 40.0, 30.0))
+    sim.place(Pose::from_degrees(85.0, 60.0, 60.0))
         .expect("free pose");
     group.bench_function("sensors/a4_near_obstacles", |b| {
         b.iter(|| black_box(sim.sense()))

@@ -196,7 +196,7 @@ fn placing_the_robot_where_it_does_not_fit_is_an_error() {
     let arena = Arena::resolve("a4").unwrap();
     let mut sim = Simulator::new(&arena, SimConfig::default(), 0);
     for pose in [
-        Pose::new(85.0, 85.0, 0.0),
+        Pose::new(85.0, 120.0, 0.0),
         Pose::new(10.0, 100.0, 0.0),
         Pose::new(-50.0, 100.0, 0.0),
         Pose::new(f32::NAN, 100.0, 0.0),
