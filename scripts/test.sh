@@ -11,7 +11,8 @@ rustup target add thumbv7m-none-eabi
 rustup component add clippy
 
 step "Rust tests: every crate, the workspace tests, and each benchmark run once as a test"
-cargo test --workspace --all-targets
+# The default members: everything but crates/py, whose tests are the Python suite below.
+cargo test --all-targets
 
 step "no_std learners build for thumbv7m-none-eabi (no heap, no std)"
 cargo build -p qlearn -p som --no-default-features --target thumbv7m-none-eabi
