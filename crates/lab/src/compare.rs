@@ -917,7 +917,7 @@ mod tests {
         // Half never with an even count: the median interpolates towards infinity, so "never".
         let half = v(&[Some(100.0), None, Some(300.0), None]);
         assert_eq!(quantile(&half, 0.5), None);
-        assert_eq!(quantile(&half, 0.25), Some(175.0));
+        assert_eq!(quantile(&half, 0.25), Some(250.0)); // 100 + 0.75 x (300 - 100)
         assert_eq!(Quartiles::of(&[None, None]).median, None);
         assert_eq!(share_never(&[None, None]), 1.0);
         assert_eq!(quantile(&[], 0.5), None);

@@ -7,6 +7,7 @@ use std::path::{Path, PathBuf};
 use khepera_sim::Arena;
 use plotters::coord::ranged1d::SegmentValue;
 use plotters::prelude::*;
+use plotters::style::text_anchor::{HPos, Pos, VPos};
 
 use crate::compare::{Cell, Comparison, Subject};
 use crate::error::LabError;
@@ -300,7 +301,7 @@ fn write_learning_times(path: &Path, comparison: &Comparison) -> Result<(), LabE
         .margin(12)
         .x_label_area_size(40)
         .y_label_area_size(60)
-        .build_cartesian_2d((0u32..n).into_segmented(), 0f64..cap * 1.08)
+        .build_cartesian_2d((0u32..(n - 1).max(1)).into_segmented(), 0f64..cap * 1.08)
         .map_err(|e| err(&e))?;
     let names: Vec<&str> = bars.iter().map(|(name, _)| *name).collect();
     chart
@@ -341,7 +342,7 @@ fn write_learning_times(path: &Path, comparison: &Comparison) -> Result<(), LabE
             Text::new(
                 label,
                 (SegmentValue::CenterOf(i as u32), y + cap * 0.01),
-                ("sans-serif", 14),
+                TextStyle::from(("sans-serif", 14)).pos(Pos::new(HPos::Center, VPos::Bottom)),
             )
         }))
         .map_err(|e| err(&e))?;
