@@ -1,2 +1,93 @@
-//! Placeholder, replaced below.
-fn main() {}
+//! The cost of recording: the Braitenberg vehicle in `a4` for N control steps, without and with
+//! an MCAP recording (to a file, and to memory without compression to separate the zstd and I/O
+//! costs from the JSON encoding).
+//!
+//! Target (the "Recording" issue): a recorded run takes at most twice as long as the run.
+
+use std::hint::black_box;
+use std::io::Cursor;
+
+use criterion::{Criterion, criterion_group, criterion_main};
+use khepera_lab::experiment::{ControllerKind, RunConfig, run_controller};
+use khepera_record::replay::record_controller;
+use khepera_record::{RecordOptions, Recorder, RecordingInfo};
+use khepera_sim::Arena;
+
+/// Control steps per run.
+const STEPS: u32 = 5_000;
+
+fn config() -> RunConfig {
+    RunConfig::new(Arena::resolve("a4").expect("built-in arena"), 1)
+}
+
+fn info<'a>(
+    config: &'a RunConfig,
+    json: &'a khepera_record::serde_json::Value,
+) -> RecordingInfo<'a> {
+    RecordingInfo {
+        arena: &config.arena,
+        sim: &config.sim,
+        config: json,
+        seed: config.seed,
+        version: "bench",
+        command: "bench",
+        note: "bench",
+    }
+}
+
+fn bench(c: &mut Criterion) {
+    let config = config();
+    let json = khepera_record::serde_json::json!({});
+    let dir = tempfile::tempdir().expect("temporary directory");
+    let path = dir.path().join("bench.mcap");
+    let mut group = c.benchmark_group(format!("braitenberg in a4, {STEPS} steps"));
+    group.sample_size(10);
+    group.bench_function("run", |b| {
+        b.iter(|| {
+            let mut controller = ControllerKind::Braitenberg.build(1);
+            black_box(run_controller(&config, STEPS, controller.as_mut()).expect("run"))
+        })
+    });
+    group.bench_function("run recorded to a file (zstd level 1)", |b| {
+        b.iter(|| {
+            let mut recorder = Recorder::create(&path, &info(&config, &json)).expect("recorder");
+            let mut controller = ControllerKind::Braitenberg.build(1);
+            let result = record_controller(
+                &config,
+                STEPS,
+                controller.as_mut(),
+                "braitenberg",
+                &mut recorder,
+            )
+            .expect("recorded run");
+            recorder.finish().expect("finish");
+            black_box(result)
+        })
+    });
+    group.bench_function("run recorded to memory, uncompressed", |b| {
+        let options = RecordOptions {
+            compress: false,
+            ..RecordOptions::default()
+        };
+        b.iter(|| {
+            let out = Cursor::new(Vec::with_capacity(8 << 20));
+            let mut recorder =
+                Recorder::new(out, &info(&config, &json), options).expect("recorder");
+            let mut controller = ControllerKind::Braitenberg.build(1);
+            let result = record_controller(
+                &config,
+                STEPS,
+                controller.as_mut(),
+                "braitenberg",
+                &mut recorder,
+            )
+            .expect("recorded run");
+            recorder.finish().expect("finish");
+            black_box(result)
+        })
+    });
+    group.finish();
+}
+
+criterion_group!(benches, bench);
+criterion_main!(benches);

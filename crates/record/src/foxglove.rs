@@ -27,6 +27,11 @@ pub fn m(mm: f32) -> f64 {
     f64::from(mm) / 1000.0
 }
 
+/// `v` rounded to 10^-6.
+pub fn micro(v: f64) -> f64 {
+    (v * 1e6).round() / 1e6
+}
+
 /// `foxglove` `time`: seconds and nanoseconds.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
 pub struct Time {
@@ -106,9 +111,15 @@ impl FoxPose {
         }
     }
 
-    /// The robot's pose on the floor, in metres.
+    /// The robot's pose on the floor, in metres, rounded to the micrometre (and the quaternion
+    /// to 10^-6): far below the simulator's precision, and short to write.
     pub fn of_robot(pose: &Pose) -> Self {
-        Self::at(m(pose.x), m(pose.y), 0.0, f64::from(pose.heading))
+        let mut fox = Self::at(m(pose.x), m(pose.y), 0.0, f64::from(pose.heading));
+        let q = &mut fox.orientation;
+        for v in [&mut fox.position.x, &mut fox.position.y, &mut q.z, &mut q.w] {
+            *v = micro(*v);
+        }
+        fox
     }
 }
 
@@ -445,11 +456,16 @@ fn ray_color(r: f32) -> Color {
     )
 }
 
-/// The robot in its own frame (`robot`, frame-locked, so it follows the transforms): the body
-/// as a cylinder, the heading as an arrow, and the eight sensor rays as one line list, each ray
-/// from the sensor along its heading to the sensor's range, coloured by its reading.
+/// The robot in its own frame (`robot`, frame-locked, so it follows the transforms), in two
+/// entities: `robot`, the body as a cylinder, the heading as an arrow and the eight sensor rays
+/// as a faint line list (each from the sensor along its heading to the sensor's range),
+/// published once; and `rays`, the rays that read something, as a line list lit by their
+/// readings (in tenths), republished when a level changes.
 pub struct RobotScene {
-    update: SceneUpdate,
+    body: SceneUpdate,
+    rays: SceneUpdate,
+    /// Each ray's two ends, m.
+    ends: Vec<[Vector3; 2]>,
 }
 
 impl RobotScene {
@@ -478,50 +494,87 @@ impl RobotScene {
             head_diameter: 0.01,
             color: HEADING,
         });
-        let mut points = Vec::with_capacity(16);
-        for (p, heading) in sensors.positions_mm.iter().zip(sensors.headings_deg) {
-            let (s, c) = f64::from(heading).to_radians().sin_cos();
-            let (x, y) = (m(p[0]), m(p[1]));
-            let range = m(sensors.range_mm);
-            points.push(Vector3 {
-                x,
-                y,
-                z: RAY_HEIGHT_M,
-            });
-            points.push(Vector3 {
-                x: x + c * range,
-                y: y + s * range,
-                z: RAY_HEIGHT_M,
-            });
-        }
-        robot.lines.push(LinePrimitive {
-            kind: 2,
-            pose: FoxPose::at(0.0, 0.0, 0.0, 0.0),
-            thickness: 2.0,
-            scale_invariant: true,
-            colors: vec![ray_color(0.0); points.len()],
-            points,
-            color: ray_color(0.0),
-            indices: Vec::new(),
-        });
+        let ends: Vec<[Vector3; 2]> = sensors
+            .positions_mm
+            .iter()
+            .zip(sensors.headings_deg)
+            .map(|(p, heading)| {
+                let (s, c) = f64::from(heading).to_radians().sin_cos();
+                let (x, y) = (m(p[0]), m(p[1]));
+                let range = m(sensors.range_mm);
+                [
+                    Vector3 {
+                        x,
+                        y,
+                        z: RAY_HEIGHT_M,
+                    },
+                    Vector3 {
+                        x: micro(x + c * range),
+                        y: micro(y + s * range),
+                        z: RAY_HEIGHT_M,
+                    },
+                ]
+            })
+            .collect();
+        robot.lines.push(line_list(
+            ends.iter().flatten().copied().collect(),
+            Vec::new(),
+            1.0,
+        ));
+        let mut rays = SceneEntity::new(zero, ROBOT_FRAME, "rays");
+        rays.frame_locked = true;
+        rays.lines.push(line_list(Vec::new(), Vec::new(), 3.0));
+        let update = |entity| SceneUpdate {
+            deletions: Vec::new(),
+            entities: vec![entity],
+        };
         Self {
-            update: SceneUpdate {
-                deletions: Vec::new(),
-                entities: vec![robot],
-            },
+            body: update(robot),
+            rays: update(rays),
+            ends,
         }
     }
 
-    /// The scene at `timestamp`, rays coloured by `readings`.
-    pub fn at(&mut self, timestamp: Time, readings: &[f32; 8]) -> &SceneUpdate {
-        let robot = &mut self.update.entities[0];
-        robot.timestamp = timestamp;
-        let colors = &mut robot.lines[0].colors;
-        for (k, &r) in readings.iter().enumerate() {
-            let c = ray_color(r);
-            colors[2 * k] = c;
-            colors[2 * k + 1] = c;
+    /// How lit each ray is for `readings`: the reading in tenths (0-10). The recorder
+    /// republishes the rays only when these change.
+    pub fn levels(readings: &[f32; 8]) -> [u8; 8] {
+        readings.map(|r| (r.clamp(0.0, 1.0) * 10.0).round() as u8)
+    }
+
+    /// The body (entity `robot`) at `timestamp`.
+    pub fn body(&mut self, timestamp: Time) -> &SceneUpdate {
+        self.body.entities[0].timestamp = timestamp;
+        &self.body
+    }
+
+    /// The lit rays (entity `rays`) at `timestamp` for `levels` (see [`Self::levels`]).
+    pub fn rays(&mut self, timestamp: Time, levels: &[u8; 8]) -> &SceneUpdate {
+        let rays = &mut self.rays.entities[0];
+        rays.timestamp = timestamp;
+        let line = &mut rays.lines[0];
+        line.points.clear();
+        line.colors.clear();
+        for (ends, &level) in self.ends.iter().zip(levels) {
+            if level > 0 {
+                let c = ray_color(f32::from(level) / 10.0);
+                line.points.extend(ends);
+                line.colors.extend([c, c]);
+            }
         }
-        &self.update
+        &self.rays
+    }
+}
+
+/// A line list of `points` (pairs), coloured per point by `colors` or else faint grey.
+fn line_list(points: Vec<Vector3>, colors: Vec<Color>, thickness: f64) -> LinePrimitive {
+    LinePrimitive {
+        kind: 2,
+        pose: FoxPose::at(0.0, 0.0, 0.0, 0.0),
+        thickness,
+        scale_invariant: true,
+        points,
+        color: ray_color(0.0),
+        colors,
+        indices: Vec::new(),
     }
 }

@@ -22,6 +22,8 @@ use std::path::PathBuf;
 
 pub use read::Recording;
 pub use recorder::{LearnerState, Phase, RecordOptions, RecordSummary, Recorder, RecordingInfo};
+/// The JSON library of [`RecordingInfo::config`], for callers without their own.
+pub use serde_json;
 
 /// Name of the metadata record that describes a recording.
 pub const METADATA_NAME: &str = "khepera";

@@ -90,8 +90,10 @@ pub struct RecordOptions {
     pub chunk_size: u64,
     /// Also close the chunk and flush the file every this many control steps (0: never).
     pub flush_every_steps: u32,
-    /// zstd level (0: zstd's default).
+    /// zstd level (1, the fastest, by default; 0: zstd's default, 3).
     pub compression_level: u32,
+    /// Compress the chunks (zstd). Off only to measure what compression costs.
+    pub compress: bool,
 }
 
 impl Default for RecordOptions {
@@ -99,7 +101,8 @@ impl Default for RecordOptions {
         Self {
             chunk_size: 32 * 1024,
             flush_every_steps: 50,
-            compression_level: 0,
+            compression_level: 1,
+            compress: true,
         }
     }
 }
@@ -186,6 +189,8 @@ pub struct Recorder<W: Write + Seek = File> {
     writer: Writer<W>,
     channels: Channels,
     robot: RobotScene,
+    /// The ray levels last published on `/robot`.
+    lit: Option<[u8; 8]>,
     detection_threshold: f32,
     step_ns: u64,
     options: RecordOptions,
@@ -220,7 +225,7 @@ impl<W: Write + Seek> Recorder<W> {
     /// at time 0.
     pub fn new(w: W, info: &RecordingInfo<'_>, options: RecordOptions) -> Result<Self, Error> {
         let mut writer = WriteOptions::new()
-            .compression(Some(Compression::Zstd))
+            .compression(options.compress.then_some(Compression::Zstd))
             .compression_level(options.compression_level)
             .compression_threads(0)
             .chunk_size(Some(options.chunk_size))
@@ -266,6 +271,7 @@ impl<W: Write + Seek> Recorder<W> {
             writer,
             channels,
             robot: RobotScene::new(info.sim.body.radius_mm, &info.sim.sensor),
+            lit: None,
             detection_threshold: qlearn::Arbiter::default().detection_threshold,
             step_ns,
             options,
@@ -333,14 +339,23 @@ impl<W: Write + Seek> Recorder<W> {
         )
     }
 
-    /// Records the robot's start pose at `time_s` (usually 0): on `/tf`, `/robot/pose` and
-    /// `/robot` (rays unlit).
+    /// Records the robot's start pose at `time_s` (usually 0) on `/tf` and `/robot/pose`, and
+    /// the robot on `/robot`: its body (entity `robot`) and its unlit rays (entity `rays`).
     pub fn record_start(&mut self, time_s: f64, pose: &Pose) -> Result<(), Error> {
         let ns = ns_of(time_s);
         self.write_pose(ns, pose)?;
-        let scene = self.robot.at(Time::from_ns(ns), &[0.0; 8]);
+        let scene = self.robot.body(Time::from_ns(ns));
         self.buffer.clear();
         serde_json::to_writer(&mut self.buffer, scene)?;
+        self.write_buffer(self.channels.robot, ns)?;
+        self.write_rays(ns, [0; 8])
+    }
+
+    fn write_rays(&mut self, ns: u64, levels: [u8; 8]) -> Result<(), Error> {
+        let scene = self.robot.rays(Time::from_ns(ns), &levels);
+        self.buffer.clear();
+        serde_json::to_writer(&mut self.buffer, scene)?;
+        self.lit = Some(levels);
         self.write_buffer(self.channels.robot, ns)
     }
 
@@ -358,9 +373,11 @@ impl<W: Write + Seek> Recorder<W> {
     }
 
     /// Records one control step that ended at `time_s` (robot time): what the step acted on
-    /// (`/sensors`, `/behaviour`, `/command`, `/robot` with the rays lit by the readings) is
-    /// stamped at the step's start, `time_s` minus one control step; what it led to
-    /// (`/tf`, `/robot/pose`, `/reward`, `/indicators`, `/learner`) at `time_s`.
+    /// (`/sensors`, `/behaviour`, `/command`) is stamped at the step's start, `time_s` minus one
+    /// control step; what it led to (`/tf`, `/robot/pose`, `/reward`, `/indicators`,
+    /// `/learner`) at `time_s`. On `/robot`, the `rays` entity (the rays lit by the readings, in
+    /// tenths) is republished at the step's start only when a ray's level changes: entities
+    /// persist in Foxglove until replaced.
     pub fn record_step(
         &mut self,
         time_s: f64,
@@ -396,10 +413,10 @@ impl<W: Write + Seek> Recorder<W> {
                 right: outcome.command.right,
             },
         )?;
-        let scene = self.robot.at(Time::from_ns(start), &outcome.situation);
-        self.buffer.clear();
-        serde_json::to_writer(&mut self.buffer, scene)?;
-        self.write_buffer(c.robot, start)?;
+        let levels = RobotScene::levels(&outcome.situation);
+        if self.lit != Some(levels) {
+            self.write_rays(start, levels)?;
+        }
         self.write_pose(end, &outcome.pose)?;
         let reward = RewardMsg {
             value: outcome.reward.sign(),

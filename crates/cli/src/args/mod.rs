@@ -57,6 +57,11 @@ pub enum Command {
     ///
     /// Example: `khepera compare --runs 30 --out figures/`
     Compare(compare::CompareArgs),
+    /// Draw the path of a recording (from `run --mcap` or `train --mcap`) over its arena, like
+    /// the paper's figures 5, 12 and 40: from the recorded data, not from a re-run.
+    ///
+    /// Example: `khepera trace a4.mcap --svg a4.svg`
+    Trace(TraceArgs),
 }
 
 /// The arena, seeds and repetitions shared by the experiment commands.
@@ -91,6 +96,10 @@ pub struct RunArgs {
     /// Draw the first run's path over the arena as an SVG, like the paper's figure 5.
     #[arg(long, value_name = "SVG")]
     pub trace: Option<PathBuf>,
+    /// Record the first run (its seed) as an MCAP file for Foxglove: arena, pose, sensors,
+    /// command, reward, behaviour, indicators, at robot time. Bit-identical to that run.
+    #[arg(long, value_name = "FILE")]
+    pub mcap: Option<PathBuf>,
     #[command(flatten)]
     pub experiment: ExperimentArgs,
 }
@@ -123,6 +132,10 @@ pub struct TrainArgs {
     /// Save the trained model here (with several runs, one file per run: NAME-run1.EXT, ...).
     #[arg(long, value_name = "FILE")]
     pub save: Option<PathBuf>,
+    /// Record the first run's training and test (its seed) as an MCAP file for Foxglove.
+    /// Bit-identical to that run.
+    #[arg(long, value_name = "FILE")]
+    pub mcap: Option<PathBuf>,
     #[command(flatten)]
     pub experiment: ExperimentArgs,
 }
@@ -171,6 +184,21 @@ pub struct SensorResponseArgs {
     /// Also draw figure 2 as an SVG.
     #[arg(long, value_name = "SVG")]
     pub svg: Option<PathBuf>,
+}
+
+/// `khepera trace`.
+#[derive(Debug, Args)]
+pub struct TraceArgs {
+    /// The recording (an MCAP file written by `--mcap`; a torn one reads up to its last
+    /// completed chunk).
+    #[arg(value_name = "FILE.mcap")]
+    pub recording: PathBuf,
+    /// The SVG to write.
+    #[arg(long, value_name = "SVG")]
+    pub svg: PathBuf,
+    /// Draw only the first N recorded poses.
+    #[arg(long, value_name = "N")]
+    pub max_poses: Option<usize>,
 }
 
 /// `khepera bench-sim`.

@@ -8,6 +8,7 @@ mod control;
 mod run;
 mod sensor_response;
 mod serve;
+mod trace;
 mod train;
 
 use crate::args::{Cli, Command};
@@ -23,5 +24,6 @@ pub fn run(cli: Cli) -> anyhow::Result<()> {
         Command::Arenas => arenas::execute(),
         Command::BenchSim(args) => bench_sim::execute(args),
         Command::Compare(args) => compare::execute(args),
+        Command::Trace(args) => trace::execute(args),
     }
 }

@@ -52,6 +52,7 @@ struct RunSettings {
     seeds: Vec<u64>,
     json: bool,
     trace: Option<PathBuf>,
+    mcap: Option<PathBuf>,
 }
 
 impl RunSettings {
@@ -75,6 +76,7 @@ impl RunSettings {
             seeds: (0..u64::from(e.runs)).map(|k| e.seed + k).collect(),
             json: e.json,
             trace: args.trace,
+            mcap: args.mcap,
         })
     }
 }
@@ -99,6 +101,18 @@ pub fn execute(args: RunArgs) -> anyhow::Result<()> {
         );
         khepera_lab::trace_svg::write_trace(path, &settings.arena, &first.trace, &title)?;
     }
+    if let (Some(path), Some(first)) = (&settings.mcap, results.first()) {
+        let config = RunConfig::new(settings.arena.clone(), first.seed);
+        let model = match &settings.controller {
+            ControllerSource::Model { path, learner } => json!({"path": path, "learner": learner.kind().name()}),
+            ControllerSource::Fixed(_) => serde_json::Value::Null,
+        };
+        let extra = json!({"command": "run", "controller": settings.controller.json_name(), "model": model,
+            "steps": settings.steps, "runs": settings.seeds.len()});
+        let mut controller = settings.controller.build(first.seed);
+        let name = settings.controller.name();
+        super::trace::record_run(path, &config, settings.steps, controller.as_mut(), &name, first, extra)?;
+    }
     let summary = Summary::of(results.iter().map(|r| &r.indicators));
     if settings.json {
         output::json(&run_json(&settings, &results, &summary));
@@ -106,6 +120,9 @@ pub fn execute(args: RunArgs) -> anyhow::Result<()> {
         output::print(&run_table(&settings, &summary));
         if let Some(path) = &settings.trace {
             output::note(&format!("trace of seed {} written to {}", settings.seeds[0], path.display()));
+        }
+        if let Some(path) = &settings.mcap {
+            output::note(&format!("recording of seed {} written to {}", settings.seeds[0], path.display()));
         }
     }
     Ok(())

@@ -21,6 +21,7 @@ struct TrainSettings {
     train: TrainConfig,
     seeds: Vec<u64>,
     save: Option<PathBuf>,
+    mcap: Option<PathBuf>,
     json: bool,
 }
 
@@ -39,6 +40,7 @@ impl TrainSettings {
             },
             seeds: (0..u64::from(e.runs)).map(|k| e.seed + k).collect(),
             save: args.save,
+            mcap: args.mcap,
             json: e.json,
         })
     }
@@ -53,12 +55,22 @@ pub fn execute(args: TrainArgs) -> anyhow::Result<()> {
     let results = train_many(&base, settings.kind, &settings.seeds, &settings.train, &|| bar.inc(1))?;
     bar.finish_and_clear();
     let saved = save_models(&settings, &results)?;
+    if let (Some(path), Some((_, first))) = (&settings.mcap, results.first()) {
+        let mut config = base.clone();
+        config.seed = settings.seeds[0];
+        let extra = json!({"command": "train", "learner": settings.kind.name(), "train": settings.train,
+            "runs": settings.seeds.len()});
+        super::trace::record_train(path, &config, settings.kind, &settings.train, first, extra)?;
+    }
     if settings.json {
         output::json(&train_json(&settings, &results));
     } else {
         output::print(&train_table(&settings, &results));
         for path in saved {
             output::note(&format!("model saved to {}", path.display()));
+        }
+        if let Some(path) = &settings.mcap {
+            output::note(&format!("recording of seed {} written to {}", settings.seeds[0], path.display()));
         }
     }
     Ok(())
