@@ -84,6 +84,22 @@ impl RunSettings {
 /// Runs the controller once per seed and prints the indicators.
 pub fn execute(args: RunArgs) -> anyhow::Result<()> {
     let settings = RunSettings::resolve(args)?;
+    // The recording first (so that its file grows from the start), checked against the run.
+    let recorded = match &settings.mcap {
+        Some(path) => {
+            let config = RunConfig::new(settings.arena.clone(), settings.seeds[0]);
+            let model = match &settings.controller {
+                ControllerSource::Model { path, learner } => json!({"path": path, "learner": learner.kind().name()}),
+                ControllerSource::Fixed(_) => serde_json::Value::Null,
+            };
+            let extra = json!({"command": "run", "controller": settings.controller.json_name(), "model": model,
+                "steps": settings.steps, "runs": settings.seeds.len()});
+            let mut controller = settings.controller.build(config.seed);
+            let name = settings.controller.name();
+            Some(super::trace::record_run(path, &config, settings.steps, controller.as_mut(), &name, extra)?)
+        }
+        None => None,
+    };
     let mut results = Vec::with_capacity(settings.seeds.len());
     for (k, &seed) in settings.seeds.iter().enumerate() {
         let mut config = RunConfig::new(settings.arena.clone(), seed);
@@ -101,17 +117,8 @@ pub fn execute(args: RunArgs) -> anyhow::Result<()> {
         );
         khepera_lab::trace_svg::write_trace(path, &settings.arena, &first.trace, &title)?;
     }
-    if let (Some(path), Some(first)) = (&settings.mcap, results.first()) {
-        let config = RunConfig::new(settings.arena.clone(), first.seed);
-        let model = match &settings.controller {
-            ControllerSource::Model { path, learner } => json!({"path": path, "learner": learner.kind().name()}),
-            ControllerSource::Fixed(_) => serde_json::Value::Null,
-        };
-        let extra = json!({"command": "run", "controller": settings.controller.json_name(), "model": model,
-            "steps": settings.steps, "runs": settings.seeds.len()});
-        let mut controller = settings.controller.build(first.seed);
-        let name = settings.controller.name();
-        super::trace::record_run(path, &config, settings.steps, controller.as_mut(), &name, first, extra)?;
+    if let (Some(recorded), Some(first)) = (&recorded, results.first()) {
+        super::trace::check_same(recorded, first)?;
     }
     let summary = Summary::of(results.iter().map(|r| &r.indicators));
     if settings.json {

@@ -38,17 +38,16 @@ fn full_config(config: &RunConfig, extra: serde_json::Value) -> serde_json::Valu
     value
 }
 
-/// Records `controller` (named `name`) in `config` for `steps` steps into `path`, and checks the
-/// recording reproduces `expected` (the same seed's run).
+/// Records `controller` (named `name`) in `config` for `steps` steps into `path`; returns the
+/// run, for [`check_same`] against the same seed's run.
 pub fn record_run(
     path: &Path,
     config: &RunConfig,
     steps: u32,
     controller: &mut dyn Controller,
     name: &str,
-    expected: &RunResult,
     extra: serde_json::Value,
-) -> anyhow::Result<()> {
+) -> anyhow::Result<RunResult> {
     let full = full_config(config, extra);
     let note = format!(
         "khepera run: the first run (seed {}), {steps} control steps, bit-identical to it",
@@ -60,10 +59,15 @@ pub fn record_run(
     recorder
         .finish()
         .with_context(|| format!("cannot finish {}", path.display()))?;
-    if got.indicators != expected.indicators {
+    Ok(got)
+}
+
+/// Fails unless the recorded run ended with the same indicators as the run.
+pub fn check_same(recorded: &RunResult, run: &RunResult) -> anyhow::Result<()> {
+    if recorded.indicators != run.indicators {
         bail!(
             "the recorded run (seed {}) differs from the run: not deterministic?",
-            config.seed
+            run.seed
         );
     }
     Ok(())

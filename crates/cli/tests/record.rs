@@ -1,0 +1,212 @@
+//! Guards `--mcap` on `khepera run` and `khepera train` (the recording is the first seed's run:
+//! same final indicators as the run prints), `khepera trace` (an SVG from the recorded poses),
+//! and a run killed mid-way (SIGKILL): its file still reads up to its last completed chunk.
+
+use std::path::Path;
+use std::process::{Command, Stdio};
+use std::time::{Duration, Instant};
+
+use khepera_record::read::{self, Recording};
+use khepera_record::topics;
+use serde_json::Value;
+
+fn khepera(args: &[&str]) -> String {
+    let out = Command::new(env!("CARGO_BIN_EXE_khepera"))
+        .args(args)
+        .output()
+        .expect("khepera runs");
+    assert!(
+        out.status.success(),
+        "khepera {args:?} failed: {}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    String::from_utf8(out.stdout).expect("UTF-8 output")
+}
+
+fn assert_indicators(recording: &Recording, run: &Value) {
+    let last = recording.indicators.expect("indicators recorded");
+    let f = |k: &str| run[k].as_f64().unwrap() as f32;
+    assert_eq!(last.l_plus, f("l_plus"));
+    assert_eq!(last.l_minus, f("l_minus"));
+    assert_eq!(last.g, f("g"));
+    assert_eq!(last.distance_mm, f("distance_mm"));
+    assert_eq!(
+        u64::from(last.avoidance_moves),
+        run["avoidance_moves"].as_u64().unwrap()
+    );
+    assert_eq!(u64::from(last.steps), run["steps"].as_u64().unwrap());
+}
+
+#[test]
+fn run_mcap_records_the_first_seed_with_its_indicators() {
+    let dir = tempfile::tempdir().unwrap();
+    let path = dir.path().join("run.mcap");
+    let p = path.to_str().unwrap();
+    let out = khepera(&[
+        "run", "--runs", "3", "--seed", "4", "--steps", "600", "--json", "--mcap", p,
+    ]);
+    let json: Value = serde_json::from_str(&out).unwrap();
+    let rec = Recording::open(&path).unwrap();
+    assert!(rec.complete);
+    assert_eq!(rec.seed(), Some(4));
+    assert_eq!(rec.metadata["version"], env!("CARGO_PKG_VERSION"));
+    assert_eq!(rec.metadata["command"], "run");
+    let config: Value = serde_json::from_str(&rec.metadata["config"]).unwrap();
+    assert_eq!(config["steps"], 600);
+    assert_eq!(config["controller"], "braitenberg");
+    assert_eq!(
+        config["sim"]["control_step_s"].as_f64().unwrap() as f32,
+        0.2
+    );
+    assert_eq!(rec.arena.name, "a4");
+    assert_indicators(&rec, &json["runs"][0]);
+    assert_eq!(rec.poses.len(), 601);
+    assert_eq!(rec.counts[topics::SENSORS], 600);
+}
+
+#[test]
+fn train_mcap_records_learning_and_test_of_the_first_seed() {
+    let dir = tempfile::tempdir().unwrap();
+    let path = dir.path().join("train.mcap");
+    let p = path.to_str().unwrap();
+    let out = khepera(&[
+        "train",
+        "--learner",
+        "qtable",
+        "--iterations",
+        "80",
+        "--test-moves",
+        "40",
+        "--runs",
+        "2",
+        "--json",
+        "--mcap",
+        p,
+    ]);
+    let json: Value = serde_json::from_str(&out).unwrap();
+    let rec = Recording::open(&path).unwrap();
+    assert_eq!(rec.seed(), Some(1));
+    // The last indicators are the test's (they restart after learning, as in the run).
+    assert_indicators(&rec, &json["runs"][0]);
+    let learner = read::messages(&path, topics::LEARNER).unwrap();
+    assert_eq!(learner.last().unwrap().1["phase"], "test");
+    assert_eq!(learner.last().unwrap().1["iterations"], 80);
+    assert_eq!(
+        learner.last().unwrap().1["updates"],
+        json["runs"][0]["updates"]
+    );
+}
+
+#[test]
+fn trace_draws_the_recorded_path() {
+    let dir = tempfile::tempdir().unwrap();
+    let path = dir.path().join("run.mcap");
+    let svg = dir.path().join("trace.svg");
+    khepera(&[
+        "run",
+        "--runs",
+        "1",
+        "--steps",
+        "300",
+        "--arena",
+        "cluttered",
+        "--mcap",
+        path.to_str().unwrap(),
+    ]);
+    khepera(&[
+        "trace",
+        path.to_str().unwrap(),
+        "--svg",
+        svg.to_str().unwrap(),
+    ]);
+    let text = std::fs::read_to_string(&svg).unwrap();
+    assert!(text.starts_with("<svg"), "not an SVG");
+    assert!(text.contains("cluttered"), "no title");
+    // One body circle and one centre dot per recorded pose, at least.
+    assert!(
+        text.matches("<circle").count() >= 2 * 301,
+        "too few circles"
+    );
+    // Not a recording: a clear error.
+    let bad = Command::new(env!("CARGO_BIN_EXE_khepera"))
+        .args([
+            "trace",
+            svg.to_str().unwrap(),
+            "--svg",
+            dir.path().join("x.svg").to_str().unwrap(),
+        ])
+        .output()
+        .unwrap();
+    assert!(!bad.status.success());
+    assert!(String::from_utf8_lossy(&bad.stderr).contains("cannot read the recording"));
+}
+
+fn size(path: &Path) -> u64 {
+    std::fs::metadata(path).map(|m| m.len()).unwrap_or(0)
+}
+
+#[cfg(unix)]
+#[test]
+fn a_killed_run_leaves_a_readable_file() {
+    let dir = tempfile::tempdir().unwrap();
+    let path = dir.path().join("killed.mcap");
+    let mut child = Command::new(env!("CARGO_BIN_EXE_khepera"))
+        .args([
+            "run",
+            "--runs",
+            "1",
+            "--steps",
+            "5000000",
+            "--mcap",
+            path.to_str().unwrap(),
+        ])
+        .stdout(Stdio::null())
+        .stderr(Stdio::null())
+        .spawn()
+        .unwrap();
+    let start = Instant::now();
+    while size(&path) < 400 * 1024 {
+        assert!(
+            start.elapsed() < Duration::from_secs(120),
+            "the recording does not grow"
+        );
+        assert!(
+            child.try_wait().unwrap().is_none(),
+            "khepera ended before it was killed"
+        );
+        std::thread::sleep(Duration::from_millis(20));
+    }
+    child.kill().unwrap(); // SIGKILL: no destructor, no summary.
+    child.wait().unwrap();
+    let bytes = std::fs::read(&path).unwrap();
+    // The mcap crate's streaming reader, without end magic, reads the completed chunks.
+    let mut messages = 0u64;
+    let stopped = read::for_each_message(&bytes, |_, _, _| {
+        messages += 1;
+        Ok(())
+    })
+    .unwrap();
+    assert!(messages > 1_000, "only {messages} messages read back");
+    let rec = Recording::from_bytes(&bytes).unwrap();
+    assert!(!rec.complete, "a killed run has no summary");
+    assert!(rec.poses.len() > 100, "only {} poses", rec.poses.len());
+    assert_eq!(rec.counts[topics::ARENA], 1);
+    assert_eq!(rec.seed(), Some(1));
+    // Poses come back in order, one control step apart.
+    let times: Vec<u64> = read::messages(&path, topics::POSE)
+        .unwrap()
+        .iter()
+        .map(|(t, _)| *t)
+        .collect();
+    assert!(times.windows(2).all(|w| w[1] - w[0] == 200_000_000));
+    let _ = stopped; // a torn end (or a clean cut between records)
+    // And `khepera trace` draws what was completed.
+    let svg = dir.path().join("killed.svg");
+    khepera(&[
+        "trace",
+        path.to_str().unwrap(),
+        "--svg",
+        svg.to_str().unwrap(),
+    ]);
+    assert!(size(&svg) > 0);
+}
