@@ -1,0 +1,159 @@
+"""Guards the MCAP files of `khepera run --mcap` against the official Python reader (`mcap`,
+CRCs validated): every channel, its schema, message counts and a few decoded values.
+
+The binary is $KHEPERA_BIN, or target/debug/khepera (built by `cargo test`).
+"""
+
+import json
+import math
+import os
+import pathlib
+import subprocess
+
+import pytest
+from mcap.exceptions import EndOfFile
+from mcap.reader import NonSeekingReader, make_reader
+
+ROOT = pathlib.Path(__file__).resolve().parents[2]
+KHEPERA = os.environ.get("KHEPERA_BIN", str(ROOT / "target" / "debug" / "khepera"))
+STEPS = 500
+
+CHANNELS = {
+    "/arena": "foxglove.SceneUpdate",
+    "/robot": "foxglove.SceneUpdate",
+    "/tf": "foxglove.FrameTransform",
+    "/robot/pose": "foxglove.PoseInFrame",
+    "/sensors": "khepera.Sensors",
+    "/command": "khepera.WheelCommand",
+    "/reward": "khepera.Reward",
+    "/behaviour": "khepera.Behaviour",
+    "/learner": "khepera.LearnerState",
+    "/indicators": "khepera.Indicators",
+}
+
+
+@pytest.fixture(scope="module")
+def recording(tmp_path_factory):
+    if not os.path.exists(KHEPERA):
+        pytest.fail(f"no khepera binary at {KHEPERA}: run `cargo build -p cli` or set KHEPERA_BIN")
+    path = tmp_path_factory.mktemp("mcap") / "run.mcap"
+    out = subprocess.run(
+        [KHEPERA, "run", "--arena", "cluttered", "--runs", "2", "--seed", "3", "--steps", str(STEPS),
+         "--json", "--mcap", str(path)],
+        check=True, capture_output=True, text=True,
+    )
+    return path, json.loads(out.stdout)
+
+
+def read_all(path):
+    with open(path, "rb") as f:
+        reader = make_reader(f, validate_crcs=True)
+        summary = reader.get_summary()
+        metadata = list(reader.iter_metadata())
+        messages = [(channel.topic, schema, message) for schema, channel, message in reader.iter_messages()]
+    return summary, metadata, messages
+
+
+def test_channels_schemas_and_counts(recording):
+    path, _ = recording
+    summary, _, messages = read_all(path)
+    assert summary is not None and summary.statistics is not None
+    topics = {c.topic: c for c in summary.channels.values()}
+    assert set(topics) == set(CHANNELS)
+    for topic, channel in topics.items():
+        assert channel.message_encoding == "json"
+        schema = summary.schemas[channel.schema_id]
+        assert schema.name == CHANNELS[topic]
+        assert schema.encoding == "jsonschema"
+        assert json.loads(schema.data)["title"] == CHANNELS[topic]
+    counts = {}
+    for topic, _, _ in messages:
+        counts[topic] = counts.get(topic, 0) + 1
+    assert counts["/arena"] == 1
+    assert counts["/tf"] == counts["/robot/pose"] == STEPS + 1
+    for topic in ["/sensors", "/command", "/reward", "/behaviour", "/learner", "/indicators"]:
+        assert counts[topic] == STEPS, topic
+    assert 2 <= counts["/robot"] <= STEPS + 2
+    assert summary.statistics.message_count == len(messages)
+    assert len(summary.chunk_indexes) > 1
+
+
+def test_metadata(recording):
+    path, _ = recording
+    _, metadata, _ = read_all(path)
+    [khepera] = [m for m in metadata if m.name == "khepera"]
+    assert khepera.metadata["seed"] == "3"
+    assert khepera.metadata["command"] == "run"
+    assert khepera.metadata["version"]
+    config = json.loads(khepera.metadata["config"])
+    assert config["steps"] == STEPS and config["controller"] == "braitenberg"
+    assert config["sim"]["sensor"]["range_mm"] > 0
+    arena = json.loads(khepera.metadata["arena"])
+    assert arena["name"] == "cluttered"
+
+
+def test_decoded_values(recording):
+    path, run = recording
+    _, _, messages = read_all(path)
+    by_topic = {}
+    for topic, _, message in messages:
+        by_topic.setdefault(topic, []).append((message.log_time, json.loads(message.data)))
+
+    # Robot time: 0.2 s per control step.
+    poses = by_topic["/robot/pose"]
+    assert [t for t, _ in poses] == [k * 200_000_000 for k in range(STEPS + 1)]
+    last_time, last_pose = poses[-1]
+    assert last_pose["timestamp"] == {"sec": STEPS // 5, "nsec": 0}
+    assert last_pose["frame_id"] == "arena"
+    # Metres: the robot stays inside an arena well under 2 m wide.
+    p = last_pose["pose"]["position"]
+    assert abs(p["x"]) < 2 and abs(p["y"]) < 2 and p["z"] == 0
+    q = last_pose["pose"]["orientation"]
+    assert math.isclose(q["x"] ** 2 + q["y"] ** 2 + q["z"] ** 2 + q["w"] ** 2, 1, rel_tol=1e-5)
+    tf = by_topic["/tf"][-1][1]
+    assert tf["parent_frame_id"] == "arena" and tf["child_frame_id"] == "robot"
+    assert tf["translation"] == p
+
+    arena = by_topic["/arena"][0][1]
+    ids = [e["id"] for e in arena["entities"]]
+    assert ids[0] == "walls" and all(i.startswith("obstacle-") for i in ids[1:])
+    assert any(e["cylinders"] for e in arena["entities"]) and any(e["cubes"] for e in arena["entities"])
+    robot = by_topic["/robot"][0][1]["entities"][0]
+    assert robot["id"] == "robot" and robot["frame_id"] == "robot" and robot["frame_locked"]
+    assert len(robot["lines"][0]["points"]) == 16 and robot["lines"][0]["type"] == 2
+
+    for _, s in by_topic["/sensors"]:
+        assert len(s["readings"]) == 8 and all(0 <= r <= 1 for r in s["readings"])
+        assert s["max"] == max(s["readings"])
+    behaviours = [b for _, b in by_topic["/behaviour"]]
+    assert {b["behaviour"] for b in behaviours} <= {"forward", "avoidance"}
+    for (_, s), b in zip(by_topic["/sensors"], behaviours):
+        assert s["detected"] == (b["behaviour"] == "avoidance")
+    for (_, r), b in zip(by_topic["/reward"], behaviours):
+        assert r["value"] in (-1, 0, 1) and r["counted"] == (b["avoidance"] == 1)
+    for _, c in by_topic["/command"]:
+        assert isinstance(c["left"], int) and isinstance(c["right"], int)
+    learner = by_topic["/learner"][-1][1]
+    assert learner["name"] == "braitenberg" and learner["phase"] == "run"
+
+    # The final indicators are those of the run (the first seed's), as `--json` prints them.
+    last = by_topic["/indicators"][-1][1]
+    first = run["runs"][0]
+    assert first["seed"] == 3
+    for key in ["l_plus", "l_minus", "g", "distance_mm"]:
+        assert math.isclose(last[key], first[key], rel_tol=1e-6, abs_tol=1e-6), key
+    for key in ["avoidance_moves", "steps", "encounters"]:
+        assert last[key] == first[key], key
+
+
+def test_a_file_without_summary_reads_linearly(recording, tmp_path):
+    path, _ = recording
+    data = path.read_bytes()
+    torn = tmp_path / "torn.mcap"
+    torn.write_bytes(data[: len(data) // 2])
+    read = 0
+    with open(torn, "rb") as f:
+        with pytest.raises(EndOfFile):  # the torn end, after every completed chunk
+            for _ in NonSeekingReader(f, validate_crcs=True).iter_messages(log_time_order=False):
+                read += 1
+    assert read > 1000
