@@ -49,5 +49,18 @@ elif [ "$py_status" -ne 0 ]; then
     exit "$py_status"
 fi
 
+# --- Recording (crates/record): a `khepera run --mcap` file read by the official mcap reader ---
+step "Python: MCAP recordings read by the official mcap reader (tests/python/test_mcap.py)"
+"$py" -m pip install --quiet --disable-pip-version-check "mcap>=1.2,<2"
+cargo build -p cli
+mcap_status=0
+KHEPERA_BIN="$PWD/target/debug/khepera" "$py" -m pytest -q -p no:cacheprovider tests/python/test_mcap.py \
+    || mcap_status=$?
+if [ "$mcap_status" -ne 0 ]; then
+    echo "tests/python/test_mcap.py failed (pytest status $mcap_status)" >&2
+    exit 1
+fi
+# --- end of Recording ---
+
 echo
 echo "all tests passed"
