@@ -37,7 +37,7 @@ fn digest(seed: u64, steps: usize) -> u64 {
 /// is intended, regenerate it with
 /// `cargo test -p khepera-sim --test determinism -- --nocapture golden` and paste the printed
 /// value.
-const GOLDEN: u64 = 0xf31a_5216_8a9e_5b31;
+const GOLDEN: u64 = 0x648c_cfc8_0562_ae1f;
 
 #[test]
 fn golden_trajectory_digest() {

@@ -203,6 +203,18 @@ pub fn train<L: Learner + ?Sized>(
     train: &TrainConfig,
     progress: &(dyn Fn() + Sync),
 ) -> Result<TrainResult, LabError> {
+    train_observed(config, learner, train, progress, &mut |_, _| {})
+}
+
+/// [`train`], calling `observe` with the learner and the move after every learning update (to
+/// record e.g. Q-KOHON's per-neuron Q values, figures 43 and 44, or a recording).
+pub fn train_observed<L: Learner + ?Sized>(
+    config: &RunConfig,
+    learner: &mut L,
+    train: &TrainConfig,
+    progress: &(dyn Fn() + Sync),
+    observe: &mut dyn FnMut(&L, &StepOutcome),
+) -> Result<TrainResult, LabError> {
     let mut session = config.session()?;
     let record = config.record_trace;
     let mut learning = RunResult::new(config.seed, session.pose(), record);
@@ -219,6 +231,7 @@ pub fn train<L: Learner + ?Sized>(
                 reward: outcome.reward,
                 next: outcome.next,
             }));
+            observe(learner, &outcome);
             progress();
         }
         learning.record(&outcome, session.indicators(), record);

@@ -233,3 +233,13 @@ impl qlearn::Controller for AnyLearner {
         self.act(situation, false)
     }
 }
+
+impl AnyLearner {
+    /// Q-KOHON's per-neuron Q weights (figure 43), `None` for the other learners.
+    pub fn neuron_q_values(&self) -> Option<[f32; som::qkohon::NEURONS]> {
+        match self {
+            Self::Som(l) => Some(l.q_values()),
+            _ => None,
+        }
+    }
+}
