@@ -342,3 +342,54 @@ fn a_torn_file_reads_up_to_its_last_complete_chunk() {
         "the last cut kept only {previous} poses"
     );
 }
+
+/// Every message path in `docs/foxglove-layout.json` names a recorded topic and a field of its
+/// schema.
+#[test]
+fn the_foxglove_layout_names_recorded_fields() {
+    let text = include_str!("../../../docs/foxglove-layout.json");
+    let layout: Value = serde_json::from_str(text).unwrap();
+    let mut paths = Vec::new();
+    fn walk(v: &Value, out: &mut Vec<String>) {
+        match v {
+            Value::String(s)
+                if s.starts_with('/')
+                    && !s.starts_with("/move_base")
+                    && !s.starts_with("/clicked")
+                    && !s.starts_with("/initialpose") =>
+            {
+                out.push(s.clone())
+            }
+            Value::Array(a) => a.iter().for_each(|x| walk(x, out)),
+            Value::Object(o) => {
+                for (k, x) in o {
+                    if k.starts_with('/') {
+                        out.push(k.clone());
+                    }
+                    walk(x, out);
+                }
+            }
+            _ => {}
+        }
+    }
+    walk(&layout, &mut paths);
+    assert!(paths.len() >= 10, "{paths:?}");
+    for path in paths {
+        let (topic, field) = path.split_once('.').unwrap_or((&path, ""));
+        let schema_name = topics::ALL
+            .iter()
+            .find(|(t, _)| *t == topic)
+            .unwrap_or_else(|| panic!("{path}: no topic {topic}"))
+            .1;
+        let mut schema: Value =
+            serde_json::from_str(schemas::by_name(schema_name).unwrap()).unwrap();
+        for part in field.split('.').filter(|p| !p.is_empty()) {
+            let name = part.split('[').next().unwrap();
+            schema = schema["properties"][name].clone();
+            assert!(!schema.is_null(), "{path}: no field {name}");
+            if part.contains('[') {
+                schema = schema["items"].clone();
+            }
+        }
+    }
+}
