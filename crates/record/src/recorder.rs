@@ -439,9 +439,8 @@ impl<W: Write + Seek> Recorder<W> {
         self.write(c.indicators, end, &msg)?;
         self.write(c.learner, end, learner)?;
         self.steps += 1;
-        if self.options.flush_every_steps > 0
-            && self.steps % u64::from(self.options.flush_every_steps) == 0
-        {
+        let every = u64::from(self.options.flush_every_steps);
+        if every > 0 && self.steps - every * (self.steps / every) == 0 {
             self.writer.flush()?;
         }
         Ok(())
