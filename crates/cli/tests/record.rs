@@ -150,20 +150,30 @@ fn size(path: &Path) -> u64 {
 fn a_killed_run_leaves_a_readable_file() {
     let dir = tempfile::tempdir().unwrap();
     let path = dir.path().join("killed.mcap");
-    let mut child = Command::new(env!("CARGO_BIN_EXE_khepera"))
-        .args([
-            "run",
-            "--runs",
-            "1",
-            "--steps",
-            "5000000",
-            "--mcap",
-            path.to_str().unwrap(),
-        ])
-        .stdout(Stdio::null())
-        .stderr(Stdio::null())
-        .spawn()
-        .unwrap();
+    /// Kills the child however the test ends.
+    struct Killed(std::process::Child);
+    impl Drop for Killed {
+        fn drop(&mut self) {
+            let _ = self.0.kill();
+            let _ = self.0.wait();
+        }
+    }
+    let mut child = Killed(
+        Command::new(env!("CARGO_BIN_EXE_khepera"))
+            .args([
+                "run",
+                "--runs",
+                "1",
+                "--steps",
+                "5000000",
+                "--mcap",
+                path.to_str().unwrap(),
+            ])
+            .stdout(Stdio::null())
+            .stderr(Stdio::null())
+            .spawn()
+            .unwrap(),
+    );
     let start = Instant::now();
     while size(&path) < 400 * 1024 {
         assert!(
@@ -171,13 +181,13 @@ fn a_killed_run_leaves_a_readable_file() {
             "the recording does not grow"
         );
         assert!(
-            child.try_wait().unwrap().is_none(),
+            child.0.try_wait().unwrap().is_none(),
             "khepera ended before it was killed"
         );
         std::thread::sleep(Duration::from_millis(20));
     }
-    child.kill().unwrap(); // SIGKILL: no destructor, no summary.
-    child.wait().unwrap();
+    child.0.kill().unwrap(); // SIGKILL: no destructor, no summary.
+    child.0.wait().unwrap();
     let bytes = std::fs::read(&path).unwrap();
     // The mcap crate's streaming reader, without end magic, reads the completed chunks.
     let mut messages = 0u64;
