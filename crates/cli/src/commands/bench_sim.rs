@@ -8,25 +8,36 @@ use khepera_sim::Arena;
 use crate::args::BenchSimArgs;
 use crate::output;
 
+/// Control steps per run. The Braitenberg vehicle can come to rest where its two sides balance;
+/// a resting robot needs no collision casts, so one long run would flatter the simulator.
+/// Successive seeds restart it from the arena's start poses instead.
+const STEPS_PER_RUN: u32 = 500;
+
 /// Times `args.steps` control steps (sense, decide, physics) on one thread.
 pub fn execute(args: BenchSimArgs) -> anyhow::Result<()> {
-    let config = RunConfig::new(Arena::resolve("a4")?, 1);
-    let mut controller = ControllerKind::Braitenberg.build(config.seed);
+    let arena = Arena::resolve("a4")?;
+    let runs = args.steps.div_ceil(STEPS_PER_RUN);
     // A short warm-up so that page faults and lazy initialisation are not timed.
-    run_controller(&config, 1_000, controller.as_mut())?;
+    let warm = RunConfig::new(arena.clone(), 0);
+    run_controller(&warm, 1_000, ControllerKind::Braitenberg.build(0).as_mut())?;
+    let configs: Vec<RunConfig> = (0..u64::from(runs)).map(|seed| RunConfig::new(arena.clone(), seed + 1)).collect();
+    let mut moved_mm = 0.0f64;
+    let mut steps = 0u64;
     let start = Instant::now();
-    let result = run_controller(&config, args.steps, controller.as_mut())?;
+    for config in &configs {
+        let mut controller = ControllerKind::Braitenberg.build(config.seed);
+        let result = run_controller(config, STEPS_PER_RUN, controller.as_mut())?;
+        moved_mm += f64::from(result.indicators.distance_mm.abs());
+        steps += u64::from(result.indicators.steps);
+    }
     let seconds = start.elapsed().as_secs_f64();
-    let rate = f64::from(args.steps) / seconds;
+    let rate = steps as f64 / seconds;
     output::print(&format!(
-        "{} control steps of the Braitenberg vehicle in a4 in {:.3} s: {:.0} steps/s on one thread \
-         ({:.2} µs per step; {} avoidance moves, L- = {:.3})",
-        args.steps,
-        seconds,
-        rate,
+        "{steps} control steps of the Braitenberg vehicle in a4 ({runs} runs of {STEPS_PER_RUN} from \
+         the arena's start poses) in {seconds:.3} s: {rate:.0} steps/s on one thread ({:.2} µs per \
+         step; mean |distance| per run {:.0} mm)",
         1e6 / rate,
-        result.indicators.avoidance_moves,
-        result.indicators.l_minus()
+        moved_mm / f64::from(runs)
     ));
     Ok(())
 }
