@@ -2,6 +2,7 @@
 //! the package's (`python/khepera_rl`); this module is private.
 #![warn(missing_docs)]
 
+mod compare;
 mod convert;
 mod env;
 mod envs;
@@ -216,6 +217,7 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(reinforce, m)?)?;
     m.add_function(wrap_pyfunction!(check_situation, m)?)?;
     m.add_function(wrap_pyfunction!(run, m)?)?;
+    m.add_function(wrap_pyfunction!(compare::compare, m)?)?;
     m.add_function(wrap_pyfunction!(envs::action_table, m)?)?;
     m.add("KheperaError", py.get_type::<errors::KheperaError>())?;
     m.add("ArenaError", py.get_type::<errors::ArenaError>())?;
