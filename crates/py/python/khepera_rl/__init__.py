@@ -7,6 +7,8 @@ simulated Khepera robot, with the simulator and the paper's learners in Rust.
   qcon mlp som``), with the CLI's model files and its Q table or weights as numpy arrays;
 - :func:`run`: runs of the fixed controllers, or training of a learner over several seeds, as
   plain dicts of numpy arrays for pandas;
+- :func:`compare`: every learner under one objective learning criterion (figures 25, 45 and
+  46), with Braitenberg and random as references, as plain dicts of numpy arrays for pandas;
 - the exception tree rooted at :class:`KheperaError`.
 """
 
@@ -36,6 +38,7 @@ from khepera_rl._core import (
     paper_budget,
     reinforce,
 )
+from khepera_rl.comparison import ComparisonResults, compare
 from khepera_rl.env import KheperaAvoidEnv
 from khepera_rl.results import RunResults, run
 from khepera_rl.vector import KheperaAvoidVectorEnv
@@ -55,6 +58,7 @@ __all__ = [
     "ENV_ID",
     "SENSORS",
     "ArenaError",
+    "ComparisonResults",
     "ConfigError",
     "InputError",
     "IoError",
@@ -71,6 +75,7 @@ __all__ = [
     "arena",
     "arena_names",
     "check_situation",
+    "compare",
     "describe",
     "learner_names",
     "paper_budget",

@@ -18,6 +18,7 @@ __all__ = [
     "reinforce",
     "check_situation",
     "run",
+    "compare",
     "action_table",
     "KheperaError",
     "ArenaError",
@@ -151,3 +152,19 @@ def run(
     max_steps_per_move: int = 50,
     record_trace: bool = False,
 ) -> dict[str, dict[str, npt.NDArray[Any]]]: ...
+def compare(
+    learners: str | list[str] | None = None,
+    *,
+    arena: str = "a4",
+    runs: int = 30,
+    budget: int = 5000,
+    seed: int = 1,
+    every: int = 50,
+    test_moves: int = 50,
+    max_collisions: float = 0.02,
+    min_positive: float = 0.05,
+    horizon: str = "paper",
+    max_steps_per_move: int = 50,
+    seconds_per_move: float = 0.4,
+    curves: bool = True,
+) -> dict[str, Any]: ...

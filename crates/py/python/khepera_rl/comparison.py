@@ -1,0 +1,119 @@
+"""The comparison of every learner under one objective learning criterion, as plain dicts of
+numpy arrays."""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+from typing import Any, TypedDict
+
+import numpy as np
+import numpy.typing as npt
+
+from khepera_rl import _core
+
+
+class ComparisonResults(TypedDict):
+    """What :func:`compare` returns. ``cells``, ``rows`` and ``curves`` are tables, each a dict
+    of equal-length numpy arrays (``pandas.DataFrame(results["rows"])`` loads one).
+
+    - ``cells``: one row per (subject, seed), learners first, then the references
+      (``braitenberg``, ``random``), in seed order: ``learner`` (the subject's name), ``kind``
+      (``learner`` or ``reference``), ``seed``, ``moves_to_learn`` (real learning moves at the
+      first passing test; NaN if never, and always NaN for a reference), ``learned``,
+      ``learning_time_s`` (robot seconds, NaN if never), ``moves`` (real learning moves made),
+      ``updates``, ``memory`` (% of non-null table entries or connections, NaN for a
+      reference), ``memory_is_table``, ``tests``, ``passed`` (the reported test passes the
+      criterion), the pooled indicators of the passing test (or of the last one) ``l_plus``,
+      ``l_minus``, ``g``, ``distance_mm`` (per test run), ``test_moves`` (pooled avoidance moves
+      of that test), and ``steps`` (simulated control steps, learning and tests);
+    - ``rows``: one row per subject: ``learner``, ``kind``, ``runs``, the ``median``, ``q1``
+      and ``q3`` of the moves to learn (never learned counted as +inf, so inf means "never"),
+      ``share_never`` (for a reference: the share of seeds failing the criterion),
+      ``learning_time_s`` (median, inf = never), ``updates`` (median over the seeds that
+      learned, NaN if none), ``memory``, ``memory_is_table``, ``l_plus_mean``, ``l_plus_std``,
+      ``l_minus_mean``, ``l_minus_std``, ``g_mean``, ``g_std``, ``distance_mm_mean``,
+      ``distance_mm_std`` (after learning, over every seed), and ``speed_up`` over ``qtable``
+      (median moves of qtable over the learner's; NaN for references or without qtable) with
+      ``speed_up_kind``: ``factor``, ``at_least`` (qtable never learned), ``at_most`` (the
+      learner never learned), ``unknown`` (both never) or empty;
+    - ``curves`` (with ``curves=True``): one row per learner and learning move: ``learner``,
+      ``move`` (1-based), ``n`` (the seeds still learning at that move: a cell stops when it
+      has learned), and the mean and standard deviation over those seeds of the running
+      ``l_plus``, ``l_minus``, ``g`` and ``distance_mm`` of the learning session
+      (``l_plus_mean``, ``l_plus_std``, ...). The references do not learn and have no curve;
+    - ``config``: the settings (``arena``, ``budget``, ``horizon``, ``every``, ``test_moves``,
+      ``max_collisions``, ``min_positive``, ``max_steps_per_move``, ``seconds_per_move``,
+      ``seeds``);
+    - ``total_steps``: simulated control steps of every cell.
+    """
+
+    cells: dict[str, npt.NDArray[np.generic]]
+    rows: dict[str, npt.NDArray[np.generic]]
+    curves: dict[str, npt.NDArray[np.generic]]
+    config: dict[str, Any]
+    total_steps: int
+
+
+def compare(
+    learners: str | Sequence[str] = "all",
+    *,
+    arena: str = "a4",
+    runs: int = 30,
+    budget: int = 5000,
+    seed: int = 1,
+    every: int = 50,
+    test_moves: int = 50,
+    max_collisions: float = 0.02,
+    min_positive: float = 0.05,
+    horizon: str = "paper",
+    max_steps_per_move: int = 50,
+    seconds_per_move: float = 0.4,
+    curves: bool = True,
+) -> ComparisonResults:
+    """Learns every learner from ``runs`` seeds under one objective learning criterion, and
+    tests Braitenberg and random with the same protocol (``khepera compare``; the paper's
+    figures 25, 45 and 46). In parallel in Rust with the GIL released; Ctrl-C stops it at the
+    end of the (subject, seed) cells being run.
+
+    Every ``every`` learning moves, a frozen copy of the learner (no exploration, no learning)
+    drives ``test_moves`` avoidance moves from each start pose of the arena; the learner has
+    learned at the first test whose pooled L- is at most ``max_collisions`` and whose pooled L+
+    is at least ``min_positive``. A cell stops there or after ``budget`` real moves ("never").
+
+    Args:
+        learners: ``"all"``, a comma-separated string, or a list of learner names
+            (:func:`learner_names`).
+        arena: a built-in arena name (:func:`arena_names`) or a TOML file.
+        runs: seeds per subject; run ``k`` uses seed ``seed + k``.
+        budget: maximum real learning moves per cell.
+        seed: the seed of the first run.
+        every: real learning moves between two tests (E).
+        test_moves: avoidance moves of a test from each start pose (T).
+        max_collisions: a test passes only if its L- is at most this (within [0, 1]).
+        min_positive: a test passes only if its L+ is at least this (within [0, 1]).
+        horizon: where a learner's exploration fades to zero: ``"paper"`` (at its paper budget,
+            :func:`paper_budget`) or ``"budget"`` (at ``budget``, for every learner).
+        max_steps_per_move: a phase gives up after this many control steps per avoidance move.
+        seconds_per_move: robot seconds per real move, for ``learning_time_s`` (the paper: 0.4).
+        curves: keep the learning curves (``curves`` is empty without).
+
+    Raises:
+        ConfigError: a setting out of its range, or an unknown learner name.
+        ArenaError: the arena cannot be loaded.
+    """
+    names: str | list[str] = learners if isinstance(learners, str) else [str(n) for n in learners]
+    return _core.compare(  # type: ignore[return-value]
+        names,
+        arena=arena,
+        runs=runs,
+        budget=budget,
+        seed=seed,
+        every=every,
+        test_moves=test_moves,
+        max_collisions=max_collisions,
+        min_positive=min_positive,
+        horizon=horizon,
+        max_steps_per_move=max_steps_per_move,
+        seconds_per_move=seconds_per_move,
+        curves=curves,
+    )
