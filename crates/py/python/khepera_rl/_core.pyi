@@ -1,6 +1,7 @@
 """Stubs of the native module ``khepera_rl._core`` (checked with mypy's stubtest)."""
 
 import os
+from collections.abc import Sequence
 from typing import Any, final
 
 import numpy as np
@@ -153,7 +154,7 @@ def run(
     record_trace: bool = False,
 ) -> dict[str, dict[str, npt.NDArray[Any]]]: ...
 def compare(
-    learners: str | list[str] | None = None,
+    learners: str | Sequence[str] | None = None,
     *,
     arena: str = "a4",
     runs: int = 30,

@@ -101,9 +101,8 @@ def compare(
         ConfigError: a setting out of its range, or an unknown learner name.
         ArenaError: the arena cannot be loaded.
     """
-    names: str | list[str] = learners if isinstance(learners, str) else [str(n) for n in learners]
     return _core.compare(  # type: ignore[return-value]
-        names,
+        learners,
         arena=arena,
         runs=runs,
         budget=budget,
