@@ -7,6 +7,7 @@ pub mod compare;
 pub mod error;
 pub mod experiment;
 pub mod figures;
+pub mod inspect;
 pub mod learners;
 pub mod model_file;
 pub mod sensor_svg;

@@ -3,6 +3,7 @@
 
 pub mod compare;
 pub mod control;
+pub mod inspect;
 
 use std::path::PathBuf;
 
@@ -62,6 +63,12 @@ pub enum Command {
     ///
     /// Example: `khepera trace a4.mcap --svg a4.svg`
     Trace(TraceArgs),
+    /// Print what a model file (from `khepera train --save`) holds: the learner, its learned
+    /// moves and memory, then its table (the greedy action per situation seen), Q-KOHON's
+    /// 4 x 4 map (each neurone's sensor weights, action and Q) or the networks' weights.
+    ///
+    /// Example: `khepera inspect som.kmodel --svg som-map.svg` (figure 42 for Q-KOHON).
+    Inspect(inspect::InspectArgs),
 }
 
 /// The arena, seeds and repetitions shared by the experiment commands.
@@ -136,6 +143,10 @@ pub struct TrainArgs {
     /// Bit-identical to that run.
     #[arg(long, value_name = "FILE")]
     pub mcap: Option<PathBuf>,
+    /// Q-KOHON only: record every neurone's Q after each learning move of every run (figures
+    /// 43 and 44); with --json each run gets `neuron_q` (16 values per move) and `mean_q`.
+    #[arg(long)]
+    pub record_q: bool,
     #[command(flatten)]
     pub experiment: ExperimentArgs,
 }

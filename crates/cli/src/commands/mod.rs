@@ -5,6 +5,7 @@ mod arenas;
 mod bench_sim;
 mod compare;
 mod control;
+mod inspect;
 mod run;
 mod sensor_response;
 mod serve;
@@ -25,5 +26,6 @@ pub fn run(cli: Cli) -> anyhow::Result<()> {
         Command::BenchSim(args) => bench_sim::execute(args),
         Command::Compare(args) => compare::execute(args),
         Command::Trace(args) => trace::execute(args),
+        Command::Inspect(args) => inspect::execute(args),
     }
 }

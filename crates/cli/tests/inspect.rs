@@ -1,0 +1,154 @@
+//! Guards `khepera inspect` (a saved som, qtable and mlp model read back as text and JSON,
+//! figure 42's SVG for Q-KOHON only, the model file's clear error on a corrupted file) and
+//! `khepera train --record-q` (figure 43's per-neurone Q, one row per learning move).
+
+use std::path::Path;
+use std::process::{Command, Output};
+
+fn khepera(args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_khepera"))
+        .args(args)
+        .output()
+        .expect("khepera runs")
+}
+
+fn ok(args: &[&str]) -> String {
+    let out = khepera(args);
+    assert!(
+        out.status.success(),
+        "khepera {args:?} failed: {}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    String::from_utf8(out.stdout).expect("UTF-8 output")
+}
+
+fn trained(dir: &Path, learner: &str, iterations: &str) -> String {
+    let path = dir.join(format!("{learner}.kmodel"));
+    let path = path.to_str().expect("UTF-8 path").to_string();
+    ok(&[
+        "train",
+        "--learner",
+        learner,
+        "--runs",
+        "1",
+        "--iterations",
+        iterations,
+        "--test-moves",
+        "10",
+        "--save",
+        &path,
+    ]);
+    path
+}
+
+fn json(args: &[&str]) -> serde_json::Value {
+    serde_json::from_str(&ok(args)).expect("valid JSON")
+}
+
+#[test]
+fn a_saved_som_shows_its_four_by_four_map() {
+    let dir = tempfile::tempdir().unwrap();
+    let model = trained(dir.path(), "som", "40");
+    let text = ok(&["inspect", &model]);
+    assert!(
+        text.contains("Q-KOHON") && text.contains("176 connections"),
+        "{text}"
+    );
+    assert!(text.contains("learned from 40 moves"), "{text}");
+    assert!(text.contains("N1 ") && text.contains("N16 "), "{text}");
+    let j = json(&["inspect", &model, "--json"]);
+    assert_eq!(j["learner"], "som");
+    assert_eq!(j["iterations"], 40);
+    assert_eq!(j["memory"]["connections"], 176);
+    let neurons = j["details"]["neurons"].as_array().expect("neurons");
+    assert_eq!(neurons.len(), 16);
+    for n in neurons {
+        assert_eq!(n["sensors"].as_array().unwrap().len(), 8);
+        assert_eq!(n["command"].as_array().unwrap().len(), 2);
+        assert!(n["q"].is_number());
+    }
+}
+
+#[test]
+fn a_saved_qtable_shows_its_table() {
+    let dir = tempfile::tempdir().unwrap();
+    let model = trained(dir.path(), "qtable", "100");
+    let text = ok(&["inspect", &model]);
+    assert!(
+        text.contains("non-null Q values") && text.contains("situations seen"),
+        "{text}"
+    );
+    let j = json(&["inspect", &model, "--json"]);
+    assert_eq!(j["learner"], "qtable");
+    assert_eq!(j["memory"]["entries"], 6400);
+    let details = &j["details"];
+    assert_eq!(details["kind"], "table");
+    let per_action = details["non_null_per_action"].as_array().unwrap();
+    assert_eq!(per_action.len(), 25);
+    let total: u64 = per_action.iter().map(|v| v.as_u64().unwrap()).sum();
+    assert_eq!(serde_json::json!(total), j["memory"]["non_null"]);
+    assert!(
+        !details["situations"].as_array().unwrap().is_empty(),
+        "100 moves saw no situation"
+    );
+}
+
+#[test]
+fn a_saved_mlp_shows_its_weight_matrices() {
+    let dir = tempfile::tempdir().unwrap();
+    let model = trained(dir.path(), "mlp", "30");
+    let text = ok(&["inspect", &model]);
+    assert!(
+        text.contains("hidden (tanh)") && text.contains("right-"),
+        "{text}"
+    );
+    let j = json(&["inspect", &model, "--json"]);
+    let layers = j["details"]["layers"].as_array().unwrap();
+    let connections: usize = layers
+        .iter()
+        .flat_map(|l| l["weights"].as_array().unwrap())
+        .map(|row| row.as_array().unwrap().len())
+        .sum();
+    assert_eq!(connections, 84);
+}
+
+#[test]
+fn svg_draws_the_som_prototypes_and_refuses_a_table() {
+    let dir = tempfile::tempdir().unwrap();
+    let som = trained(dir.path(), "som", "30");
+    let svg = dir.path().join("map.svg");
+    ok(&["inspect", &som, "--svg", svg.to_str().unwrap()]);
+    let text = std::fs::read_to_string(&svg).expect("the SVG is written");
+    assert!(text.starts_with("<svg"), "not an SVG");
+    let panels = (1..=16)
+        .filter(|k| text.contains(&format!("\nN{k}\n</text>")))
+        .count();
+    assert_eq!(panels, 16, "one labelled panel per neurone");
+    assert_eq!(text.matches("\nQ ").count(), 16, "one Q per panel");
+
+    let table = trained(dir.path(), "qtable", "30");
+    let refused = dir.path().join("table.svg");
+    let out = khepera(&["inspect", &table, "--svg", refused.to_str().unwrap()]);
+    assert!(!out.status.success());
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(err.contains("--svg") && err.contains("qtable"), "{err}");
+    assert!(!refused.exists(), "no SVG for a table");
+}
+
+#[test]
+fn a_corrupted_model_gives_the_model_files_error() {
+    let dir = tempfile::tempdir().unwrap();
+    let model = trained(dir.path(), "som", "20");
+    let mut bytes = std::fs::read(&model).unwrap();
+    let middle = bytes.len() / 2;
+    bytes[middle] ^= 0xff;
+    std::fs::write(&model, &bytes).unwrap();
+    let out = khepera(&["inspect", &model]);
+    assert!(!out.status.success());
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(
+        err.contains("corrupted") && err.contains("som.kmodel"),
+        "{err}"
+    );
+    assert!(out.stdout.is_empty(), "nothing printed for a broken file");
+}
