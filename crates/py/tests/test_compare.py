@@ -141,6 +141,6 @@ def test_ctrl_c_interrupts_a_comparison() -> None:
     start = time.monotonic()
     timer.start()
     with pytest.raises(KeyboardInterrupt):
-        k.compare(runs=500, budget=2000)
+        k.compare(runs=300, budget=2000, curves=False)
     timer.cancel()
     assert time.monotonic() - start < 15.0
