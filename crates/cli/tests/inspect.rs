@@ -152,3 +152,72 @@ fn a_corrupted_model_gives_the_model_files_error() {
     );
     assert!(out.stdout.is_empty(), "nothing printed for a broken file");
 }
+
+#[test]
+fn record_q_gives_sixteen_q_per_learning_move_without_changing_the_runs() {
+    let base = [
+        "train",
+        "--learner",
+        "som",
+        "--json",
+        "--runs",
+        "2",
+        "--iterations",
+        "30",
+        "--test-moves",
+        "10",
+    ];
+    let recorded = json(&[&base[..], &["--record-q"]].concat());
+    let runs = recorded["runs"].as_array().expect("runs");
+    assert_eq!(runs.len(), 2);
+    for run in runs {
+        let rows = run["neuron_q"].as_array().expect("neuron_q");
+        assert_eq!(rows.len(), 30, "one row per learning move");
+        assert!(
+            rows.iter().all(|r| r.as_array().unwrap().len() == 16),
+            "16 neurones per row"
+        );
+        let mean = run["mean_q"].as_array().expect("mean_q");
+        assert_eq!(mean.len(), 30);
+        let last: Vec<f64> = rows[29]
+            .as_array()
+            .unwrap()
+            .iter()
+            .map(|v| v.as_f64().unwrap())
+            .collect();
+        let expected = last.iter().sum::<f64>() / 16.0;
+        assert!((mean[29].as_f64().unwrap() - expected).abs() < 1e-5);
+        assert_eq!(
+            run["final_q"], rows[29],
+            "the last row is the saved map's Q"
+        );
+    }
+    assert_eq!(recorded["q_non_negative"]["of"], 2);
+
+    let plain = json(&base);
+    assert!(
+        plain["runs"][0].get("neuron_q").is_none(),
+        "no history without --record-q"
+    );
+    assert_eq!(
+        plain["summary"], recorded["summary"],
+        "recording changes nothing"
+    );
+    assert!(
+        plain["q_non_negative"]["share"].is_number(),
+        "som always reports the share"
+    );
+
+    let out = khepera(&[
+        "train",
+        "--learner",
+        "qtable",
+        "--record-q",
+        "--runs",
+        "1",
+        "--iterations",
+        "10",
+    ]);
+    assert!(!out.status.success());
+    assert!(String::from_utf8_lossy(&out.stderr).contains("--learner som"));
+}

@@ -3,7 +3,7 @@
 use std::path::{Path, PathBuf};
 
 use anyhow::Context;
-use khepera_lab::experiment::{RunConfig, TrainConfig, TrainResult, train_many};
+use khepera_lab::experiment::{RunConfig, TrainConfig, TrainResult, train_many, train_observed};
 use khepera_lab::learners::{AnyLearner, LearnerKind};
 use khepera_lab::stats::{MeanStd, Summary};
 use khepera_sim::Arena;
@@ -22,6 +22,7 @@ struct TrainSettings {
     seeds: Vec<u64>,
     save: Option<PathBuf>,
     mcap: Option<PathBuf>,
+    record_q: bool,
     json: bool,
 }
 
@@ -30,6 +31,13 @@ impl TrainSettings {
         let e = args.experiment;
         let arena = Arena::resolve(&e.arena).with_context(|| format!("cannot use arena `{}`", e.arena))?;
         let kind = args.learner.kind();
+        if args.record_q && kind != LearnerKind::Som {
+            anyhow::bail!(
+                "--record-q records Q-KOHON's per-neurone Q (figures 43 and 44): use it with \
+                 --learner som; `{}` has no neurones with a Q",
+                kind.name()
+            );
+        }
         Ok(Self {
             arena,
             kind,
@@ -41,6 +49,7 @@ impl TrainSettings {
             seeds: (0..u64::from(e.runs)).map(|k| e.seed + k).collect(),
             save: args.save,
             mcap: args.mcap,
+            record_q: args.record_q,
             json: e.json,
         })
     }
@@ -52,7 +61,12 @@ pub fn execute(args: TrainArgs) -> anyhow::Result<()> {
     let base = RunConfig::new(settings.arena.clone(), settings.seeds[0]);
     let total = u64::from(settings.train.iterations) * settings.seeds.len() as u64;
     let bar = progress::bar(total, &format!("training {}", settings.kind.name()));
-    let results = train_many(&base, settings.kind, &settings.seeds, &settings.train, &|| bar.inc(1))?;
+    let (results, q_history) = if settings.record_q {
+        let (results, history) = train_recording_q(&base, &settings, &|| bar.inc(1))?;
+        (results, Some(history))
+    } else {
+        (train_many(&base, settings.kind, &settings.seeds, &settings.train, &|| bar.inc(1))?, None)
+    };
     bar.finish_and_clear();
     let saved = save_models(&settings, &results)?;
     if let (Some(path), Some((_, first))) = (&settings.mcap, results.first()) {
@@ -63,7 +77,7 @@ pub fn execute(args: TrainArgs) -> anyhow::Result<()> {
         super::trace::record_train(path, &config, settings.kind, &settings.train, first, extra)?;
     }
     if settings.json {
-        output::json(&train_json(&settings, &results));
+        output::json(&train_json(&settings, &results, q_history.as_deref()));
     } else {
         output::print(&train_table(&settings, &results));
         for path in saved {
@@ -90,7 +104,9 @@ fn run_path(path: &Path, k: usize, runs: usize) -> PathBuf {
 }
 
 fn save_models(settings: &TrainSettings, results: &[(AnyLearner, TrainResult)]) -> anyhow::Result<Vec<PathBuf>> {
-    let Some(path) = &settings.save else { return Ok(Vec::new()) };
+    let Some(path) = &settings.save else {
+        return Ok(Vec::new());
+    };
     let mut saved = Vec::new();
     for (k, (learner, _)) in results.iter().enumerate() {
         let target = run_path(path, k, results.len());
@@ -109,19 +125,74 @@ fn memory_json(memory: Memory) -> serde_json::Value {
     }
 }
 
-fn train_json(settings: &TrainSettings, results: &[(AnyLearner, TrainResult)]) -> serde_json::Value {
+/// Every neurone's Q after each learning move of one run (figure 43).
+type QHistory = Vec<Vec<f32>>;
+
+/// The trained learners with their results, one per seed in seed order.
+type Trained = Vec<(AnyLearner, TrainResult)>;
+
+/// [`train_many`] for Q-KOHON, also recording every neurone's Q after each learning move: in
+/// parallel, one learner per seed, results in seed order (the runs are those of `train_many`).
+fn train_recording_q(
+    base: &RunConfig,
+    settings: &TrainSettings,
+    progress: &(dyn Fn() + Sync),
+) -> anyhow::Result<(Trained, Vec<QHistory>)> {
+    use rayon::prelude::*;
+    let runs = settings
+        .seeds
+        .par_iter()
+        .map(|&seed| {
+            let mut config = base.clone();
+            config.seed = seed;
+            let mut learner = settings.kind.build(seed, settings.train.iterations);
+            let mut history = QHistory::new();
+            let result = train_observed(&config, &mut learner, &settings.train, progress, &mut |l, _| {
+                if let Some(q) = l.neuron_q_values() {
+                    history.push(q.to_vec());
+                }
+            })?;
+            Ok(((learner, result), history))
+        })
+        .collect::<Result<Vec<_>, khepera_lab::LabError>>()?;
+    Ok(runs.into_iter().unzip())
+}
+
+/// For Q-KOHON: in how many runs every neurone ends with a non-negative Q (section 6.2: "the
+/// Q values become positive for all neurones"), and of how many. `None` for other learners.
+fn q_non_negative(results: &[(AnyLearner, TrainResult)]) -> Option<(usize, usize)> {
+    let finals: Option<Vec<_>> = results.iter().map(|(l, _)| l.neuron_q_values()).collect();
+    let finals = finals?;
+    Some((finals.iter().filter(|q| q.iter().all(|&v| v >= 0.0)).count(), finals.len()))
+}
+
+fn train_json(
+    settings: &TrainSettings,
+    results: &[(AnyLearner, TrainResult)],
+    q_history: Option<&[QHistory]>,
+) -> serde_json::Value {
     let tests: Vec<_> = results.iter().map(|(_, r)| &r.test.indicators).collect();
     let runs: Vec<_> = results
         .iter()
-        .map(|(_, r)| {
+        .enumerate()
+        .map(|(k, (learner, r))| {
             let mut run = per_run_json(&r.test);
             run["learning"] = per_run_json(&r.learning);
             run["updates"] = json!(r.updates);
             run["memory"] = memory_json(r.memory);
+            if let Some(q) = learner.neuron_q_values() {
+                run["final_q"] = json!(q);
+                run["all_q_non_negative"] = json!(q.iter().all(|&v| v >= 0.0));
+            }
+            if let Some(history) = q_history.and_then(|h| h.get(k)) {
+                let mean: Vec<f32> = history.iter().map(|q| q.iter().sum::<f32>() / q.len().max(1) as f32).collect();
+                run["neuron_q"] = json!(history);
+                run["mean_q"] = json!(mean);
+            }
             run
         })
         .collect();
-    json!({
+    let mut out = json!({
         "learner": settings.kind.name(),
         "arena": settings.arena.name,
         "iterations": settings.train.iterations,
@@ -129,7 +200,11 @@ fn train_json(settings: &TrainSettings, results: &[(AnyLearner, TrainResult)]) -
         "memory": MeanStd::of(results.iter().map(|(_, r)| f64::from(r.memory.figure()))),
         "runs": runs,
         "summary": Summary::of(tests.iter().copied()),
-    })
+    });
+    if let Some((good, runs)) = q_non_negative(results) {
+        out["q_non_negative"] = json!({"runs": good, "of": runs, "share": good as f64 / runs.max(1) as f64});
+    }
+    out
 }
 
 fn train_table(settings: &TrainSettings, results: &[(AnyLearner, TrainResult)]) -> String {
@@ -138,13 +213,24 @@ fn train_table(settings: &TrainSettings, results: &[(AnyLearner, TrainResult)]) 
     let memory = MeanStd::of(results.iter().map(|(_, r)| f64::from(r.memory.figure())));
     let updates = MeanStd::of(results.iter().map(|(_, r)| r.updates as f64));
     let memory_line = match results.first().map(|(_, r)| r.memory) {
-        Some(Memory::Table { entries, .. }) => format!("non-null Q values: {memory:.1} % of {entries}"),
+        Some(Memory::Table { entries, .. }) => {
+            format!("non-null Q values: {memory:.1} % of {entries}")
+        }
         Some(Memory::Connections(n)) => format!("memory: {n} connections"),
+        None => String::new(),
+    };
+    let q_line = match q_non_negative(results) {
+        Some((good, runs)) => format!(
+            "every neurone's Q non-negative at the end of learning (section 6.2): {good} of {runs} \
+             seeds ({:.0} %)\n",
+            100.0 * good as f64 / runs.max(1) as f64
+        ),
         None => String::new(),
     };
     format!(
         "{} ({}) in {}: {} runs (seeds {}..={})\n\
          learning: {} moves per run, {updates:.0} learning updates, {memory_line}\n\
+         {q_line}\
          during learning: L+ {:.3}, L- {:.3}\n\n\
          after learning: {} avoidance moves, exploration off\n{}",
         settings.kind.name(),
