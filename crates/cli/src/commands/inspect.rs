@@ -107,7 +107,9 @@ fn table_text(s: &mut String, t: &TableSummary) {
     }
     let _ = writeln!(
         s,
-        "\n{} situations seen (code: bit k set when sensor k+1 reads >= 0.2; sensors 8..1 shown)",
+        "\n{} situations seen (those with a non-null Q)\n\
+         code: bit k set when sensor k+1 reads >= 0.2 (sensors 8..1 shown); greedy: the first of \
+         the row's maxima, an untried action counting 0",
         t.situations.len()
     );
     let _ = writeln!(
