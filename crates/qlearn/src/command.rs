@@ -29,9 +29,11 @@ impl WheelCommand {
         }
     }
 
-    /// A command from real wheel speeds, rounded to the nearest unit and clamped to `[-max, max]`.
-    /// NaN maps to 0 so that a faulty computation can never command full speed.
+    /// A command from real wheel speeds, rounded to the nearest unit and clamped to `[-max, max]`
+    /// (a negative `max` counts as 0). NaN maps to 0 so that a faulty computation can never
+    /// command full speed.
     pub fn from_f32(left: f32, right: f32, max: i16) -> Self {
+        let max = max.max(0);
         let round = |v: f32| -> i16 {
             if v.is_nan() {
                 0
