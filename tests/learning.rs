@@ -29,7 +29,11 @@ fn random_l_minus(arena: &Arena) -> f64 {
 /// The learner's mean L- in the test after its paper budget (or `iterations`).
 fn learner_l_minus(arena: &Arena, kind: LearnerKind, iterations: u32) -> f64 {
     let mut total = 0.0;
-    let train_config = TrainConfig { iterations, test_moves: TEST_MOVES, ..TrainConfig::default() };
+    let train_config = TrainConfig {
+        iterations,
+        test_moves: TEST_MOVES,
+        ..TrainConfig::default()
+    };
     for seed in SEEDS {
         let config = RunConfig::new(arena.clone(), seed);
         let mut learner = kind.build(seed, iterations);

@@ -14,7 +14,9 @@ pub fn print(text: &str) {
 
 /// Prints `value` as pretty JSON to stdout.
 pub fn json(value: &serde_json::Value) {
-    print(&serde_json::to_string_pretty(value).unwrap_or_else(|e| format!("{{\"error\": \"{e}\"}}")));
+    print(
+        &serde_json::to_string_pretty(value).unwrap_or_else(|e| format!("{{\"error\": \"{e}\"}}")),
+    );
 }
 
 /// Prints an informational line to stderr (not part of the result).

@@ -82,7 +82,12 @@ pub struct CurvePoint {
 
 impl From<&Indicators> for CurvePoint {
     fn from(i: &Indicators) -> Self {
-        Self { l_plus: i.l_plus(), l_minus: i.l_minus(), g: i.g(), distance_mm: i.distance_mm }
+        Self {
+            l_plus: i.l_plus(),
+            l_minus: i.l_minus(),
+            g: i.g(),
+            distance_mm: i.distance_mm,
+        }
     }
 }
 
@@ -143,7 +148,10 @@ impl ControllerKind {
     pub fn build(self, seed: u64) -> Box<dyn Controller + Send> {
         match self {
             Self::Braitenberg => Box::new(Braitenberg::default()),
-            Self::Random => Box::new(RandomAvoider::new(SplitRng::stream(seed, streams::EXPLORATION))),
+            Self::Random => Box::new(RandomAvoider::new(SplitRng::stream(
+                seed,
+                streams::EXPLORATION,
+            ))),
         }
     }
 }
@@ -177,7 +185,11 @@ pub struct TrainConfig {
 
 impl Default for TrainConfig {
     fn default() -> Self {
-        Self { iterations: 1_000, test_moves: 300, max_steps_per_move: 50 }
+        Self {
+            iterations: 1_000,
+            test_moves: 300,
+            max_steps_per_move: 50,
+        }
     }
 }
 
@@ -238,8 +250,19 @@ pub fn train_observed<L: Learner + ?Sized>(
     }
     let memory = learner.memory();
     session.reset_indicators();
-    let test = test_frozen(&mut session, learner, train.test_moves, train.max_steps_per_move, config)?;
-    Ok(TrainResult { learning, test, updates, memory })
+    let test = test_frozen(
+        &mut session,
+        learner,
+        train.test_moves,
+        train.max_steps_per_move,
+        config,
+    )?;
+    Ok(TrainResult {
+        learning,
+        test,
+        updates,
+        memory,
+    })
 }
 
 fn test_frozen<L: Learner + ?Sized>(

@@ -104,20 +104,40 @@ impl LearnerKind {
             }};
         }
         match self {
-            Self::Qtable => AnyLearner::Qtable(Box::new(QTable::new(with_horizon!(QTableConfig::default()), seed))),
+            Self::Qtable => AnyLearner::Qtable(Box::new(QTable::new(
+                with_horizon!(QTableConfig::default()),
+                seed,
+            ))),
             Self::Hamming1 | Self::Hamming2 => {
                 let mut config = with_horizon!(HammingConfig::default());
                 config.radius = if self == Self::Hamming1 { 1 } else { 2 };
                 let learner = Box::new(Hamming::new(config, seed));
-                if self == Self::Hamming1 { AnyLearner::Hamming1(learner) } else { AnyLearner::Hamming2(learner) }
+                if self == Self::Hamming1 {
+                    AnyLearner::Hamming1(learner)
+                } else {
+                    AnyLearner::Hamming2(learner)
+                }
             }
-            Self::Cluster => {
-                AnyLearner::Cluster(Box::new(Clustering::new(with_horizon!(ClusteringConfig::default()), seed)))
-            }
-            Self::Dyna => AnyLearner::Dyna(Box::new(DynaQ::new(with_horizon!(DynaQConfig::default()), seed))),
-            Self::Qcon => AnyLearner::Qcon(Box::new(Qcon::new(with_horizon!(QconConfig::default()), seed))),
-            Self::Mlp => AnyLearner::Mlp(Box::new(CompetitiveMlp::new(with_horizon!(CompetitiveConfig::default()), seed))),
-            Self::Som => AnyLearner::Som(Box::new(QKohon::new(with_horizon!(QKohonConfig::default()), seed))),
+            Self::Cluster => AnyLearner::Cluster(Box::new(Clustering::new(
+                with_horizon!(ClusteringConfig::default()),
+                seed,
+            ))),
+            Self::Dyna => AnyLearner::Dyna(Box::new(DynaQ::new(
+                with_horizon!(DynaQConfig::default()),
+                seed,
+            ))),
+            Self::Qcon => AnyLearner::Qcon(Box::new(Qcon::new(
+                with_horizon!(QconConfig::default()),
+                seed,
+            ))),
+            Self::Mlp => AnyLearner::Mlp(Box::new(CompetitiveMlp::new(
+                with_horizon!(CompetitiveConfig::default()),
+                seed,
+            ))),
+            Self::Som => AnyLearner::Som(Box::new(QKohon::new(
+                with_horizon!(QKohonConfig::default()),
+                seed,
+            ))),
         }
     }
 }
@@ -198,14 +218,20 @@ impl AnyLearner {
 
     /// Saves the learner to `path`, atomically.
     pub fn save(&self, path: &Path) -> Result<(), LabError> {
-        let bytes = self.to_bytes().map_err(|reason| LabError::Model { path: path.to_path_buf(), reason })?;
+        let bytes = self.to_bytes().map_err(|reason| LabError::Model {
+            path: path.to_path_buf(),
+            reason,
+        })?;
         model_file::write_atomic(path, &bytes)
     }
 
     /// Loads a learner from `path`.
     pub fn load(path: &Path) -> Result<Self, LabError> {
         let bytes = model_file::read(path)?;
-        Self::from_bytes(&bytes).map_err(|reason| LabError::Model { path: path.to_path_buf(), reason })
+        Self::from_bytes(&bytes).map_err(|reason| LabError::Model {
+            path: path.to_path_buf(),
+            reason,
+        })
     }
 }
 

@@ -23,7 +23,8 @@ pub const FORMAT_VERSION: u16 = 1;
 
 /// Serialises `model` of kind `kind` into the bytes of a model file.
 pub fn encode<T: Serialize>(kind: &str, model: &T) -> Result<Vec<u8>, String> {
-    let payload = postcard::to_allocvec(model).map_err(|e| format!("cannot encode the model: {e}"))?;
+    let payload =
+        postcard::to_allocvec(model).map_err(|e| format!("cannot encode the model: {e}"))?;
     let kind_len = u8::try_from(kind.len()).map_err(|_| "learner name too long".to_string())?;
     let payload_len = u32::try_from(payload.len()).map_err(|_| "model too large".to_string())?;
     let mut bytes = Vec::with_capacity(payload.len() + 32);
@@ -55,9 +56,16 @@ struct Reader<'a> {
 
 impl<'a> Reader<'a> {
     fn take(&mut self, n: usize, what: &str) -> Result<&'a [u8], String> {
-        let end = self.at.checked_add(n).filter(|&e| e <= self.bytes.len()).ok_or_else(|| {
-            format!("truncated: the file ends ({} bytes) inside the {what}", self.bytes.len())
-        })?;
+        let end = self
+            .at
+            .checked_add(n)
+            .filter(|&e| e <= self.bytes.len())
+            .ok_or_else(|| {
+                format!(
+                    "truncated: the file ends ({} bytes) inside the {what}",
+                    self.bytes.len()
+                )
+            })?;
         let slice = &self.bytes[self.at..end];
         self.at = end;
         Ok(slice)
@@ -75,7 +83,10 @@ pub fn decode_raw(bytes: &[u8]) -> Result<RawModel<'_>, String> {
     if bytes.len() < MAGIC.len() || &bytes[..MAGIC.len()] != MAGIC {
         return Err("not a khepera-rl model file (bad magic bytes)".into());
     }
-    let mut r = Reader { bytes, at: MAGIC.len() };
+    let mut r = Reader {
+        bytes,
+        at: MAGIC.len(),
+    };
     let version = u16::from_le_bytes(r.array("format version")?);
     if version != FORMAT_VERSION {
         return Err(format!(
@@ -90,7 +101,10 @@ pub fn decode_raw(bytes: &[u8]) -> Result<RawModel<'_>, String> {
     let body_end = r.at;
     let crc = u32::from_le_bytes(r.array("checksum")?);
     if r.at != bytes.len() {
-        return Err(format!("corrupted: {} unexpected bytes after the checksum", bytes.len() - r.at));
+        return Err(format!(
+            "corrupted: {} unexpected bytes after the checksum",
+            bytes.len() - r.at
+        ));
     }
     if crc32fast::hash(&bytes[..body_end]) != crc {
         return Err("corrupted: checksum mismatch".into());
@@ -107,12 +121,18 @@ pub fn decode_payload<T: DeserializeOwned>(raw: &RawModel<'_>) -> Result<T, Stri
 /// Writes `bytes` to `path` atomically: a temporary file in the same directory, flushed and
 /// synced, then renamed over `path`.
 pub fn write_atomic(path: &Path, bytes: &[u8]) -> Result<(), LabError> {
-    let io = |source| LabError::Io { path: path.to_path_buf(), source };
+    let io = |source| LabError::Io {
+        path: path.to_path_buf(),
+        source,
+    };
     let dir = match path.parent() {
         Some(d) if !d.as_os_str().is_empty() => d,
         _ => Path::new("."),
     };
-    let name = path.file_name().map(|n| n.to_string_lossy().into_owned()).unwrap_or_default();
+    let name = path
+        .file_name()
+        .map(|n| n.to_string_lossy().into_owned())
+        .unwrap_or_default();
     let tmp = dir.join(format!(".{name}.tmp-{}", std::process::id()));
     let result = (|| {
         let mut file = std::fs::File::create(&tmp)?;
@@ -129,7 +149,10 @@ pub fn write_atomic(path: &Path, bytes: &[u8]) -> Result<(), LabError> {
 
 /// Reads a whole file.
 pub fn read(path: &Path) -> Result<Vec<u8>, LabError> {
-    std::fs::read(path).map_err(|source| LabError::Io { path: path.to_path_buf(), source })
+    std::fs::read(path).map_err(|source| LabError::Io {
+        path: path.to_path_buf(),
+        source,
+    })
 }
 
 #[cfg(test)]
@@ -152,7 +175,11 @@ mod tests {
             let err = decode_raw(&bytes[..len]).unwrap_err();
             assert!(err.starts_with("truncated"), "{len}: {err}");
         }
-        assert!(decode_raw(&bytes[..3]).unwrap_err().contains("not a khepera-rl model"));
+        assert!(
+            decode_raw(&bytes[..3])
+                .unwrap_err()
+                .contains("not a khepera-rl model")
+        );
     }
 
     #[test]
@@ -169,7 +196,11 @@ mod tests {
     fn wrong_version_is_named() {
         let mut bytes = encode("demo", &1u8).unwrap();
         bytes[8] = 9;
-        assert!(decode_raw(&bytes).unwrap_err().contains("version 9 is not supported"));
+        assert!(
+            decode_raw(&bytes)
+                .unwrap_err()
+                .contains("version 9 is not supported")
+        );
     }
 
     #[test]
@@ -181,6 +212,9 @@ mod tests {
         assert_eq!(std::fs::read(&path).unwrap(), b"two");
         assert_eq!(std::fs::read_dir(dir.path()).unwrap().count(), 1);
         let missing = dir.path().join("no/such/dir/m.kmodel");
-        assert!(matches!(write_atomic(&missing, b"x"), Err(LabError::Io { .. })));
+        assert!(matches!(
+            write_atomic(&missing, b"x"),
+            Err(LabError::Io { .. })
+        ));
     }
 }

@@ -44,7 +44,12 @@ impl Session {
     ) -> Result<Self, khepera_sim::ArenaError> {
         let mut sim = Simulator::new(arena, sim, seed);
         sim.place(start)?;
-        Ok(Self { sim, arbiter, reward, indicators: Indicators::new() })
+        Ok(Self {
+            sim,
+            arbiter,
+            reward,
+            indicators: Indicators::new(),
+        })
     }
 
     /// Runs one control step: the forward behaviour when nothing is detected, otherwise the
@@ -59,7 +64,8 @@ impl Session {
         let report = self.sim.step(command);
         let next = self.sim.sensors();
         let reward = self.reward.reinforce(&situation, &next);
-        self.indicators.record(behaviour, &situation, reward, report.forward_mm);
+        self.indicators
+            .record(behaviour, &situation, reward, report.forward_mm);
         StepOutcome {
             behaviour,
             situation,

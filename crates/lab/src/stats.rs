@@ -18,7 +18,10 @@ impl MeanStd {
         let values: Vec<f64> = values.into_iter().collect();
         let n = values.len() as f64;
         if values.is_empty() {
-            return Self { mean: 0.0, std: 0.0 };
+            return Self {
+                mean: 0.0,
+                std: 0.0,
+            };
         }
         let mean = values.iter().sum::<f64>() / n;
         let var = if values.len() < 2 {
@@ -26,7 +29,10 @@ impl MeanStd {
         } else {
             values.iter().map(|v| (v - mean).powi(2)).sum::<f64>() / (n - 1.0)
         };
-        Self { mean, std: var.sqrt() }
+        Self {
+            mean,
+            std: var.sqrt(),
+        }
     }
 }
 
@@ -72,8 +78,29 @@ mod tests {
         let m = MeanStd::of([2.0, 4.0, 4.0, 4.0, 5.0, 5.0, 7.0, 9.0]);
         assert_eq!(m.mean, 5.0);
         assert!((m.std - (32.0f64 / 7.0).sqrt()).abs() < 1e-12);
-        assert_eq!(MeanStd::of([3.0]), MeanStd { mean: 3.0, std: 0.0 });
-        assert_eq!(MeanStd::of([]), MeanStd { mean: 0.0, std: 0.0 });
-        assert_eq!(format!("{:.2}", MeanStd { mean: 0.5, std: 0.126 }), "0.50 ± 0.13");
+        assert_eq!(
+            MeanStd::of([3.0]),
+            MeanStd {
+                mean: 3.0,
+                std: 0.0
+            }
+        );
+        assert_eq!(
+            MeanStd::of([]),
+            MeanStd {
+                mean: 0.0,
+                std: 0.0
+            }
+        );
+        assert_eq!(
+            format!(
+                "{:.2}",
+                MeanStd {
+                    mean: 0.5,
+                    std: 0.126
+                }
+            ),
+            "0.50 ± 0.13"
+        );
     }
 }

@@ -56,8 +56,16 @@ impl Frame {
 
 /// Writes an SVG of `arena` with the path `trace`: small black dots at the robot's centres,
 /// grey circles for its body, obstacles in dark grey, and `title` above.
-pub fn write_trace(path: &Path, arena: &Arena, trace: &[Pose], title: &str) -> Result<(), LabError> {
-    let plot_err = |e: &dyn std::fmt::Display| LabError::Plot { path: path.to_path_buf(), reason: e.to_string() };
+pub fn write_trace(
+    path: &Path,
+    arena: &Arena,
+    trace: &[Pose],
+    title: &str,
+) -> Result<(), LabError> {
+    let plot_err = |e: &dyn std::fmt::Display| LabError::Plot {
+        path: path.to_path_buf(),
+        reason: e.to_string(),
+    };
     let frame = Frame::of(arena);
     let root = SVGBackend::new(path, frame.size()).into_drawing_area();
     root.fill(&WHITE).map_err(|e| plot_err(&e))?;
@@ -65,16 +73,25 @@ pub fn write_trace(path: &Path, arena: &Arena, trace: &[Pose], title: &str) -> R
     let body = RGBColor(150, 150, 150).stroke_width(1);
     for pose in trace {
         let centre = frame.px(f64::from(pose.x), f64::from(pose.y));
-        root.draw(&Circle::new(centre, (BODY_RADIUS_MM * SCALE) as i32, body)).map_err(|e| plot_err(&e))?;
+        root.draw(&Circle::new(centre, (BODY_RADIUS_MM * SCALE) as i32, body))
+            .map_err(|e| plot_err(&e))?;
     }
-    let points: Vec<(i32, i32)> =
-        trace.iter().map(|p| frame.px(f64::from(p.x), f64::from(p.y))).collect();
-    root.draw(&PathElement::new(points.clone(), BLACK.stroke_width(1))).map_err(|e| plot_err(&e))?;
-    for centre in points {
-        root.draw(&Circle::new(centre, 2, BLACK.filled())).map_err(|e| plot_err(&e))?;
-    }
-    root.draw(&Text::new(title.to_string(), (MARGIN as i32, (MARGIN * 0.5) as i32), ("sans-serif", 16)))
+    let points: Vec<(i32, i32)> = trace
+        .iter()
+        .map(|p| frame.px(f64::from(p.x), f64::from(p.y)))
+        .collect();
+    root.draw(&PathElement::new(points.clone(), BLACK.stroke_width(1)))
         .map_err(|e| plot_err(&e))?;
+    for centre in points {
+        root.draw(&Circle::new(centre, 2, BLACK.filled()))
+            .map_err(|e| plot_err(&e))?;
+    }
+    root.draw(&Text::new(
+        title.to_string(),
+        (MARGIN as i32, (MARGIN * 0.5) as i32),
+        ("sans-serif", 16),
+    ))
+    .map_err(|e| plot_err(&e))?;
     root.present().map_err(|e| plot_err(&e))?;
     Ok(())
 }
@@ -96,13 +113,20 @@ fn draw_arena<DB: DrawingBackend>(
                 let r = (f64::from(*radius) * SCALE).round() as i32;
                 root.draw(&Circle::new(frame.px_f32(*center), r, fill))?;
             }
-            Obstacle::Box { center, size, angle_deg } => {
+            Obstacle::Box {
+                center,
+                size,
+                angle_deg,
+            } => {
                 let (s, c) = f64::from(*angle_deg).to_radians().sin_cos();
                 let (hx, hy) = (f64::from(size[0]) / 2.0, f64::from(size[1]) / 2.0);
                 let corners: Vec<(i32, i32)> = [(-hx, -hy), (hx, -hy), (hx, hy), (-hx, hy)]
                     .iter()
                     .map(|&(x, y)| {
-                        frame.px(f64::from(center[0]) + c * x - s * y, f64::from(center[1]) + s * x + c * y)
+                        frame.px(
+                            f64::from(center[0]) + c * x - s * y,
+                            f64::from(center[1]) + s * x + c * y,
+                        )
                     })
                     .collect();
                 root.draw(&Polygon::new(corners, fill))?;

@@ -23,12 +23,22 @@ pub struct SimRobot {
 
 impl SimRobot {
     /// A simulated robot in `arena` at `start` (the arena's first start pose if `None`).
-    pub fn new(arena: &Arena, config: SimConfig, seed: u64, start: Option<Pose>) -> Result<Self, RobotError> {
+    pub fn new(
+        arena: &Arena,
+        config: SimConfig,
+        seed: u64,
+        start: Option<Pose>,
+    ) -> Result<Self, RobotError> {
         let mut sim = Simulator::try_new(arena, config, seed)?;
         if let Some(pose) = start {
             sim.place(pose)?;
         }
-        Ok(Self { sim, counters: [0.0; 2], steps: 0, contacts: 0 })
+        Ok(Self {
+            sim,
+            counters: [0.0; 2],
+            steps: 0,
+            contacts: 0,
+        })
     }
 
     /// Runs one control step with `command` (clamped to the robot's range) and updates the

@@ -17,7 +17,12 @@ use clap::{Args, Parser, Subcommand, ValueEnum};
 /// module is reinforced (+1 avoiding, -1 collision, 0 otherwise) and counted in the paper's
 /// indicators L+, L-, G and the distance covered.
 #[derive(Debug, Parser)]
-#[command(name = "khepera", version, propagate_version = true, max_term_width = 100)]
+#[command(
+    name = "khepera",
+    version,
+    propagate_version = true,
+    max_term_width = 100
+)]
 pub struct Cli {
     /// What to do.
     #[command(subcommand)]

@@ -6,7 +6,10 @@ use crate::output;
 
 /// Lists every built-in arena with its size, obstacles and start poses.
 pub fn execute() -> anyhow::Result<()> {
-    let mut text = format!("{:<12} {:>16} {:>10} {:>7}\n", "arena", "extent (mm)", "obstacles", "starts");
+    let mut text = format!(
+        "{:<12} {:>16} {:>10} {:>7}\n",
+        "arena", "extent (mm)", "obstacles", "starts"
+    );
     for name in Arena::BUILTIN {
         let arena = Arena::resolve(name)?;
         let (mut w, mut h) = (0.0f32, 0.0f32);

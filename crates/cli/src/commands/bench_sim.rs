@@ -20,7 +20,9 @@ pub fn execute(args: BenchSimArgs) -> anyhow::Result<()> {
     // A short warm-up so that page faults and lazy initialisation are not timed.
     let warm = RunConfig::new(arena.clone(), 0);
     run_controller(&warm, 1_000, ControllerKind::Braitenberg.build(0).as_mut())?;
-    let configs: Vec<RunConfig> = (0..u64::from(runs)).map(|seed| RunConfig::new(arena.clone(), seed + 1)).collect();
+    let configs: Vec<RunConfig> = (0..u64::from(runs))
+        .map(|seed| RunConfig::new(arena.clone(), seed + 1))
+        .collect();
     let mut moved_mm = 0.0f64;
     let mut steps = 0u64;
     let start = Instant::now();

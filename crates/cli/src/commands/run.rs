@@ -5,9 +5,9 @@ use std::path::PathBuf;
 use anyhow::{Context, bail};
 use khepera_lab::experiment::{ControllerKind, RunConfig, RunResult, run_controller};
 use khepera_lab::learners::AnyLearner;
-use qlearn::Controller;
 use khepera_lab::stats::Summary;
 use khepera_sim::Arena;
+use qlearn::Controller;
 use serde_json::json;
 
 use crate::args::{ControllerArg, RunArgs};
@@ -58,17 +58,22 @@ struct RunSettings {
 impl RunSettings {
     fn resolve(args: RunArgs) -> anyhow::Result<Self> {
         let controller = match (args.controller, args.model) {
-            (ControllerArg::Braitenberg, None) => ControllerSource::Fixed(ControllerKind::Braitenberg),
+            (ControllerArg::Braitenberg, None) => {
+                ControllerSource::Fixed(ControllerKind::Braitenberg)
+            }
             (ControllerArg::Random, None) => ControllerSource::Fixed(ControllerKind::Random),
             (ControllerArg::Model, Some(path)) => {
                 let learner = AnyLearner::load(&path).context("cannot load the model")?;
                 ControllerSource::Model { learner, path }
             }
-            (ControllerArg::Model, None) => bail!("--controller model needs --model FILE (from `khepera train --save`)"),
+            (ControllerArg::Model, None) => {
+                bail!("--controller model needs --model FILE (from `khepera train --save`)")
+            }
             (_, Some(_)) => bail!("--model goes with --controller model"),
         };
         let e = args.experiment;
-        let arena = Arena::resolve(&e.arena).with_context(|| format!("cannot use arena `{}`", e.arena))?;
+        let arena =
+            Arena::resolve(&e.arena).with_context(|| format!("cannot use arena `{}`", e.arena))?;
         Ok(Self {
             arena,
             controller,
@@ -89,14 +94,23 @@ pub fn execute(args: RunArgs) -> anyhow::Result<()> {
         Some(path) => {
             let config = RunConfig::new(settings.arena.clone(), settings.seeds[0]);
             let model = match &settings.controller {
-                ControllerSource::Model { path, learner } => json!({"path": path, "learner": learner.kind().name()}),
+                ControllerSource::Model { path, learner } => {
+                    json!({"path": path, "learner": learner.kind().name()})
+                }
                 ControllerSource::Fixed(_) => serde_json::Value::Null,
             };
             let extra = json!({"command": "run", "controller": settings.controller.json_name(), "model": model,
                 "steps": settings.steps, "runs": settings.seeds.len()});
             let mut controller = settings.controller.build(config.seed);
             let name = settings.controller.name();
-            Some(super::trace::record_run(path, &config, settings.steps, controller.as_mut(), &name, extra)?)
+            Some(super::trace::record_run(
+                path,
+                &config,
+                settings.steps,
+                controller.as_mut(),
+                &name,
+                extra,
+            )?)
         }
         None => None,
     };
@@ -105,7 +119,11 @@ pub fn execute(args: RunArgs) -> anyhow::Result<()> {
         let mut config = RunConfig::new(settings.arena.clone(), seed);
         config.record_trace = k == 0 && settings.trace.is_some();
         let mut controller = settings.controller.build(seed);
-        results.push(run_controller(&config, settings.steps, controller.as_mut())?);
+        results.push(run_controller(
+            &config,
+            settings.steps,
+            controller.as_mut(),
+        )?);
     }
     if let (Some(path), Some(first)) = (&settings.trace, results.first()) {
         let title = format!(
@@ -126,10 +144,18 @@ pub fn execute(args: RunArgs) -> anyhow::Result<()> {
     } else {
         output::print(&run_table(&settings, &summary));
         if let Some(path) = &settings.trace {
-            output::note(&format!("trace of seed {} written to {}", settings.seeds[0], path.display()));
+            output::note(&format!(
+                "trace of seed {} written to {}",
+                settings.seeds[0],
+                path.display()
+            ));
         }
         if let Some(path) = &settings.mcap {
-            output::note(&format!("recording of seed {} written to {}", settings.seeds[0], path.display()));
+            output::note(&format!(
+                "recording of seed {} written to {}",
+                settings.seeds[0],
+                path.display()
+            ));
         }
     }
     Ok(())

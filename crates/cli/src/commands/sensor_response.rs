@@ -14,7 +14,13 @@ pub fn execute(args: SensorResponseArgs) -> anyhow::Result<()> {
     let mut text = format!(
         "Figure 2: each sensor's maximum reading for a {} mm pen rotating {} mm from the body\n\n\
          {:<8} {:>16} {:>9} {:>12} {:>12}\n",
-        pen.pen_diameter_mm, pen.gap_mm, "sensor", "position (mm)", "heading", "max reading", "at bearing"
+        pen.pen_diameter_mm,
+        pen.gap_mm,
+        "sensor",
+        "position (mm)",
+        "heading",
+        "max reading",
+        "at bearing"
     );
     for k in 0..SENSORS {
         let [x, y] = config.sensor.positions_mm[k];
@@ -29,7 +35,8 @@ pub fn execute(args: SensorResponseArgs) -> anyhow::Result<()> {
     }
     let distances: Vec<f32> = (1..=12).map(|k| 5.0 * k as f32).collect();
     let wall = wall_response_at(&config, &distances);
-    text += "\nReading of each sensor with a flat wall in front of it, by distance from the sensor\n\n";
+    text +=
+        "\nReading of each sensor with a flat wall in front of it, by distance from the sensor\n\n";
     text += &format!("{:>8}", "mm");
     for k in 0..SENSORS {
         text += &format!(" {:>6}", format!("s{}", k + 1));
@@ -38,7 +45,11 @@ pub fn execute(args: SensorResponseArgs) -> anyhow::Result<()> {
     for (d, row) in wall.distances_mm.iter().zip(&wall.readings) {
         text += &format!("{d:>8.0}");
         for v in row {
-            text += &if v.is_nan() { format!(" {:>6}", "-") } else { format!(" {v:>6.3}") };
+            text += &if v.is_nan() {
+                format!(" {:>6}", "-")
+            } else {
+                format!(" {v:>6.3}")
+            };
         }
         text += "\n";
     }
@@ -50,13 +61,17 @@ pub fn execute(args: SensorResponseArgs) -> anyhow::Result<()> {
         .zip(&facing)
         .filter(|(_, s)| s[..6].iter().sum::<f32>() > threshold)
         .map(|(g, _)| *g)
-        .fold(None, |acc: Option<f32>, g| Some(acc.map_or(g, |a| a.max(g))));
+        .fold(None, |acc: Option<f32>, g| {
+            Some(acc.map_or(g, |a| a.max(g)))
+        });
     text += &match collision_gap {
         Some(g) => format!(
             "\nFacing a wall, the six front readings sum above the collision threshold ({threshold}) \
              up to a {g:.0} mm gap between body and wall (paper: \"less than 2 cm\").\n"
         ),
-        None => format!("\nFacing a wall, the front sum never exceeds the collision threshold ({threshold}).\n"),
+        None => format!(
+            "\nFacing a wall, the front sum never exceeds the collision threshold ({threshold}).\n"
+        ),
     };
     output::print(&text);
     if let Some(path) = &args.svg {

@@ -29,7 +29,8 @@ struct TrainSettings {
 impl TrainSettings {
     fn resolve(args: TrainArgs) -> anyhow::Result<Self> {
         let e = args.experiment;
-        let arena = Arena::resolve(&e.arena).with_context(|| format!("cannot use arena `{}`", e.arena))?;
+        let arena =
+            Arena::resolve(&e.arena).with_context(|| format!("cannot use arena `{}`", e.arena))?;
         let kind = args.learner.kind();
         if args.record_q && kind != LearnerKind::Som {
             anyhow::bail!(
@@ -65,7 +66,16 @@ pub fn execute(args: TrainArgs) -> anyhow::Result<()> {
         let (results, history) = train_recording_q(&base, &settings, &|| bar.inc(1))?;
         (results, Some(history))
     } else {
-        (train_many(&base, settings.kind, &settings.seeds, &settings.train, &|| bar.inc(1))?, None)
+        (
+            train_many(
+                &base,
+                settings.kind,
+                &settings.seeds,
+                &settings.train,
+                &|| bar.inc(1),
+            )?,
+            None,
+        )
     };
     bar.finish_and_clear();
     let saved = save_models(&settings, &results)?;
@@ -84,7 +94,11 @@ pub fn execute(args: TrainArgs) -> anyhow::Result<()> {
             output::note(&format!("model saved to {}", path.display()));
         }
         if let Some(path) = &settings.mcap {
-            output::note(&format!("recording of seed {} written to {}", settings.seeds[0], path.display()));
+            output::note(&format!(
+                "recording of seed {} written to {}",
+                settings.seeds[0],
+                path.display()
+            ));
         }
     }
     Ok(())
@@ -95,7 +109,10 @@ fn run_path(path: &Path, k: usize, runs: usize) -> PathBuf {
     if runs == 1 {
         return path.to_path_buf();
     }
-    let stem = path.file_stem().map(|s| s.to_string_lossy().into_owned()).unwrap_or_default();
+    let stem = path
+        .file_stem()
+        .map(|s| s.to_string_lossy().into_owned())
+        .unwrap_or_default();
     let name = match path.extension() {
         Some(ext) => format!("{stem}-run{}.{}", k + 1, ext.to_string_lossy()),
         None => format!("{stem}-run{}", k + 1),
@@ -103,7 +120,10 @@ fn run_path(path: &Path, k: usize, runs: usize) -> PathBuf {
     path.with_file_name(name)
 }
 
-fn save_models(settings: &TrainSettings, results: &[(AnyLearner, TrainResult)]) -> anyhow::Result<Vec<PathBuf>> {
+fn save_models(
+    settings: &TrainSettings,
+    results: &[(AnyLearner, TrainResult)],
+) -> anyhow::Result<Vec<PathBuf>> {
     let Some(path) = &settings.save else {
         return Ok(Vec::new());
     };
@@ -147,11 +167,17 @@ fn train_recording_q(
             config.seed = seed;
             let mut learner = settings.kind.build(seed, settings.train.iterations);
             let mut history = QHistory::new();
-            let result = train_observed(&config, &mut learner, &settings.train, progress, &mut |l, _| {
-                if let Some(q) = l.neuron_q_values() {
-                    history.push(q.to_vec());
-                }
-            })?;
+            let result = train_observed(
+                &config,
+                &mut learner,
+                &settings.train,
+                progress,
+                &mut |l, _| {
+                    if let Some(q) = l.neuron_q_values() {
+                        history.push(q.to_vec());
+                    }
+                },
+            )?;
             Ok(((learner, result), history))
         })
         .collect::<Result<Vec<_>, khepera_lab::LabError>>()?;
@@ -163,7 +189,13 @@ fn train_recording_q(
 fn q_non_negative(results: &[(AnyLearner, TrainResult)]) -> Option<(usize, usize)> {
     let finals: Option<Vec<_>> = results.iter().map(|(l, _)| l.neuron_q_values()).collect();
     let finals = finals?;
-    Some((finals.iter().filter(|q| q.iter().all(|&v| v >= 0.0)).count(), finals.len()))
+    Some((
+        finals
+            .iter()
+            .filter(|q| q.iter().all(|&v| v >= 0.0))
+            .count(),
+        finals.len(),
+    ))
 }
 
 fn train_json(
@@ -185,7 +217,10 @@ fn train_json(
                 run["all_q_non_negative"] = json!(q.iter().all(|&v| v >= 0.0));
             }
             if let Some(history) = q_history.and_then(|h| h.get(k)) {
-                let mean: Vec<f32> = history.iter().map(|q| q.iter().sum::<f32>() / q.len().max(1) as f32).collect();
+                let mean: Vec<f32> = history
+                    .iter()
+                    .map(|q| q.iter().sum::<f32>() / q.len().max(1) as f32)
+                    .collect();
                 run["neuron_q"] = json!(history);
                 run["mean_q"] = json!(mean);
             }
@@ -202,7 +237,8 @@ fn train_json(
         "summary": Summary::of(tests.iter().copied()),
     });
     if let Some((good, runs)) = q_non_negative(results) {
-        out["q_non_negative"] = json!({"runs": good, "of": runs, "share": good as f64 / runs.max(1) as f64});
+        out["q_non_negative"] =
+            json!({"runs": good, "of": runs, "share": good as f64 / runs.max(1) as f64});
     }
     out
 }
