@@ -52,7 +52,9 @@ fi
 # --- Recording (crates/record): a `khepera run --mcap` file read by the official mcap reader ---
 step "Python: MCAP recordings read by the official mcap reader (tests/python/test_mcap.py)"
 "$py" -m pip install --quiet --disable-pip-version-check "mcap>=1.2,<2"
-cargo build -p cli
+# `cargo test` above built the binary its integration tests run; rebuilding it alone would
+# resolve other features and recompile half the dependency tree.
+test -x target/debug/khepera || { echo "target/debug/khepera is missing: cargo test did not build it" >&2; exit 1; }
 mcap_status=0
 KHEPERA_BIN="$PWD/target/debug/khepera" "$py" -m pytest -q -p no:cacheprovider tests/python/test_mcap.py \
     || mcap_status=$?

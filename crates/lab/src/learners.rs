@@ -204,7 +204,7 @@ impl AnyLearner {
         let raw = model_file::decode_raw(bytes)?;
         let kind = LearnerKind::from_name(raw.kind)
             .ok_or_else(|| format!("unknown learner `{}` in the model file", raw.kind))?;
-        Ok(match kind {
+        let learner = match kind {
             LearnerKind::Qtable => Self::Qtable(model_file::decode_payload(&raw)?),
             LearnerKind::Hamming1 => Self::Hamming1(model_file::decode_payload(&raw)?),
             LearnerKind::Hamming2 => Self::Hamming2(model_file::decode_payload(&raw)?),
@@ -213,7 +213,23 @@ impl AnyLearner {
             LearnerKind::Qcon => Self::Qcon(model_file::decode_payload(&raw)?),
             LearnerKind::Mlp => Self::Mlp(model_file::decode_payload(&raw)?),
             LearnerKind::Som => Self::Som(model_file::decode_payload(&raw)?),
-        })
+        };
+        learner.checked()
+    }
+
+    /// Rejects decoded settings no learner could have been built with: a checksum only proves
+    /// the file is the one written, not that it was written by this program.
+    fn checked(self) -> Result<Self, String> {
+        if let Self::Som(l) = &self {
+            let max = l.config().max_speed;
+            if !(1..=qlearn::command::MAX_SPEED).contains(&max) {
+                return Err(format!(
+                    "corrupted: Q-KOHON's max_speed is {max}, outside 1..={}",
+                    qlearn::command::MAX_SPEED
+                ));
+            }
+        }
+        Ok(self)
     }
 
     /// Saves the learner to `path`, atomically.

@@ -2,6 +2,9 @@
 
 use serde::{Deserialize, Serialize};
 
+/// The largest wheel speed the Khepera I accepts, in speed units (about 1 m/s).
+pub const MAX_SPEED: i16 = 127;
+
 /// A differential-drive command: one integer speed per wheel in Khepera speed units
 /// (1 unit = 1 encoder pulse per 10 ms = 8 mm/s), positive forwards.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Default, Serialize, Deserialize)]
