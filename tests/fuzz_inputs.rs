@@ -134,11 +134,7 @@ fn edit() -> impl Strategy<Value = Edit> {
             .prop_map(|(at, bytes)| Edit::Insert { at, bytes }),
         (at, 1usize..64).prop_map(|(at, len)| Edit::Remove { at, len }),
         at.prop_map(|at| Edit::Truncate { at }),
-        (at, any::<usize>(), 1usize..64).prop_map(|(from, to, len)| Edit::Copy {
-            from,
-            to,
-            len
-        }),
+        (at, any::<usize>(), 1usize..64).prop_map(|(from, to, len)| Edit::Copy { from, to, len }),
         (at, prop::sample::select(TOKENS)).prop_map(|(at, token)| Edit::Token { at, token }),
     ]
 }
