@@ -757,14 +757,18 @@ pub struct Comparison {
 pub const REFERENCES: [ControllerKind; 2] = [ControllerKind::Braitenberg, ControllerKind::Random];
 
 /// Runs every (learner, seed) cell and the reference rows, in parallel over the machine's
-/// cores. `progress` is told each finished cell. The result does not depend on the number of
-/// threads.
+/// cores. `progress` is told each finished cell. `checkpoint` is called before each cell
+/// starts: a caller that wants to cancel (the Python binding on Ctrl-C) unwinds from it, and
+/// since rayon finishes the jobs it has queued before it re-raises a panic, this is what lets
+/// the queued cells stop at once instead of all running first. The result does not depend on
+/// the number of threads.
 pub fn compare(
     base: &RunConfig,
     learners: &[LearnerKind],
     seeds: &[u64],
     config: &CompareConfig,
     progress: &(dyn Fn() + Sync),
+    checkpoint: &(dyn Fn() + Sync),
 ) -> Result<Comparison, LabError> {
     use rayon::prelude::*;
     config.criterion.validate()?;
@@ -794,6 +798,7 @@ pub fn compare(
     let cells: Vec<Cell> = jobs
         .par_iter()
         .map(|&(subject, seed)| {
+            checkpoint();
             let cell = match subject {
                 Subject::Learner(kind) => learner_cell(base, kind, seed, config),
                 Subject::Reference(kind) => reference_cell(base, kind, seed, config),

@@ -101,6 +101,7 @@ pub fn execute(args: CompareArgs) -> anyhow::Result<()> {
         &settings.seeds,
         &settings.config,
         &|| bar.inc(1),
+        &|| {},
     )?;
     bar.finish_and_clear();
     let wall = started.elapsed().as_secs_f64();
