@@ -8,6 +8,7 @@ pub mod inspect;
 use std::path::PathBuf;
 
 use clap::{Args, Parser, Subcommand, ValueEnum};
+use khepera_lab::learners::LearnerKind;
 
 /// Reproduce Touzet's "Neural reinforcement learning for behaviour synthesis" with a
 /// simulated (or real) Khepera robot.
@@ -38,7 +39,7 @@ pub enum Command {
     Run(RunArgs),
     /// Train a learner in the simulator, test it with exploration off, and save it.
     ///
-    /// Example: `khepera train --learner som` (Q-KOHON, 100 learning moves, 5 runs).
+    /// Example: `khepera train --learner som` (Q-KOHON, 100 learning moves, 7 runs).
     Train(TrainArgs),
     /// Drive a robot in real time: every period read the sensors, move forward or avoid,
     /// (optionally) learn, and command the wheels; then print the timing and the indicators.
@@ -131,8 +132,8 @@ pub enum ControllerArg {
 #[derive(Debug, Args)]
 pub struct TrainArgs {
     /// The learner.
-    #[arg(long, value_enum)]
-    pub learner: LearnerArg,
+    #[arg(long, value_parser = learner_parser())]
+    pub learner: LearnerKind,
     /// Learning moves (avoidance moves learned from) per run; exploration fades to zero over
     /// them. Default: the paper's budget for the learner (qtable 4000, hamming/cluster 2000,
     /// dyna 1000, mlp 500, som 100, qcon 4000).
@@ -156,42 +157,14 @@ pub struct TrainArgs {
     pub experiment: ExperimentArgs,
 }
 
-/// The learners `train` can train.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
-pub enum LearnerArg {
-    /// Look-up-table Q-learning (section 2.2).
-    Qtable,
-    /// Q-learning with Hamming generalisation, distance 1 (section 3.2).
-    Hamming1,
-    /// Q-learning with Hamming generalisation, distance 2 (section 3.2).
-    Hamming2,
-    /// Q-learning with statistical clustering (section 3.3).
-    Cluster,
-    /// Dyna-Q (section 3.4).
-    Dyna,
-    /// QCON: one perceptron per action (section 4.2).
-    Qcon,
-    /// The competitive multilayer perceptron (section 5).
-    Mlp,
-    /// Q-KOHON, the self-organising map (section 6).
-    Som,
-}
-
-impl LearnerArg {
-    /// The library's learner kind.
-    pub fn kind(self) -> khepera_lab::learners::LearnerKind {
-        use khepera_lab::learners::LearnerKind as K;
-        match self {
-            Self::Qtable => K::Qtable,
-            Self::Hamming1 => K::Hamming1,
-            Self::Hamming2 => K::Hamming2,
-            Self::Cluster => K::Cluster,
-            Self::Dyna => K::Dyna,
-            Self::Qcon => K::Qcon,
-            Self::Mlp => K::Mlp,
-            Self::Som => K::Som,
-        }
-    }
+/// The learner names `train` accepts, with their descriptions in `--help`: built from
+/// [`LearnerKind`] itself, so that a new learner needs no second list here.
+fn learner_parser() -> impl clap::builder::TypedValueParser<Value = LearnerKind> {
+    use clap::builder::{PossibleValue, PossibleValuesParser, TypedValueParser};
+    PossibleValuesParser::new(
+        LearnerKind::ALL.map(|k| PossibleValue::new(k.name()).help(k.description())),
+    )
+    .try_map(|name| LearnerKind::from_name(&name).ok_or("unknown learner"))
 }
 
 /// `khepera sensor-response`.

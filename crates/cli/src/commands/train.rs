@@ -31,7 +31,7 @@ impl TrainSettings {
         let e = args.experiment;
         let arena =
             Arena::resolve(&e.arena).with_context(|| format!("cannot use arena `{}`", e.arena))?;
-        let kind = args.learner.kind();
+        let kind = args.learner;
         if args.record_q && kind != LearnerKind::Som {
             anyhow::bail!(
                 "--record-q records Q-KOHON's per-neurone Q (figures 43 and 44): use it with \
