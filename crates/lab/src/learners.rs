@@ -267,6 +267,10 @@ impl Learner for AnyLearner {
     fn iterations(&self) -> u32 {
         dispatch!(self, l => l.iterations())
     }
+
+    fn assess(&self, situation: &Situation, command: WheelCommand) -> Option<qlearn::Assessment> {
+        dispatch!(self, l => l.assess(situation, command))
+    }
 }
 
 impl qlearn::Controller for AnyLearner {

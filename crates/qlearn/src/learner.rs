@@ -45,6 +45,17 @@ impl Memory {
     }
 }
 
+/// What a learner's memory holds about one command in one situation: the Q value it assigns and
+/// the unit that holds it (recorded on a recording's `/learner` channel).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Assessment {
+    /// The Q value of performing the command in the situation.
+    pub q_value: f32,
+    /// The unit holding it: a table entry (`25 · situation code + action`), a network per
+    /// action (QCON) or a neurone of the map (Q-KOHON's learning winner).
+    pub unit: u32,
+}
+
 /// A learner of the avoidance behaviour.
 ///
 /// The same trait serves the simulator, the real-time controller and the Python binding. A
@@ -65,6 +76,14 @@ pub trait Learner {
 
     /// Real moves learned from so far.
     fn iterations(&self) -> u32;
+
+    /// The Q value this learner assigns to `command` in `situation` and where it is held,
+    /// without changing anything; `None` for learners without Q values (the competitive MLP
+    /// stores motor-neurone activities, not Q values).
+    fn assess(&self, situation: &Situation, command: WheelCommand) -> Option<Assessment> {
+        let _ = (situation, command);
+        None
+    }
 }
 
 /// A fixed avoidance controller: the Braitenberg vehicle, the random baseline, or a frozen

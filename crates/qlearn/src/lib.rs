@@ -37,7 +37,7 @@ pub use command::WheelCommand;
 pub use error::InputError;
 pub use exploration::Exploration;
 pub use indicators::Indicators;
-pub use learner::{Controller, Experience, Learner, Memory};
+pub use learner::{Assessment, Controller, Experience, Learner, Memory};
 pub use random::RandomAvoider;
 pub use reward::{Reward, RewardConfig};
 pub use rng::SplitRng;

@@ -3,7 +3,9 @@
 use serde::{Deserialize, Serialize};
 
 use qlearn::rng::{SplitRng, streams};
-use qlearn::{Experience, Exploration, Learner, Memory, SENSORS, Situation, WheelCommand};
+use qlearn::{
+    Assessment, Experience, Exploration, Learner, Memory, SENSORS, Situation, WheelCommand,
+};
 
 use crate::grid::Grid;
 use crate::map::Som;
@@ -220,6 +222,16 @@ impl QKohon {
             .nearest_by(|w| sensor_distance(w, situation) + (1.0 - w[Q]).abs())
     }
 
+    /// The neurone that learns from performing `motors` (normalised) in `situation`: the
+    /// nearest to (situation, action), "nothing concerning the Q value".
+    fn learning_winner(&self, situation: &Situation, motors: [f32; 2]) -> usize {
+        self.map.nearest_by(|w| {
+            sensor_distance(w, situation)
+                + (motors[0] - w[LEFT]).abs()
+                + (motors[1] - w[RIGHT]).abs()
+        })
+    }
+
     /// An input vector of the map.
     fn input(situation: &Situation, motors: [f32; 2], q: f32) -> [f32; WEIGHTS] {
         let mut x = [0.0; WEIGHTS];
@@ -272,12 +284,7 @@ impl Learner for QKohon {
         let target_q = experience.reward.value() + c.gamma * next_q;
         let motors = self.normalised(experience.action);
         let mut example = Self::input(&experience.situation, motors, 0.0);
-        // The distance to (situation, performed action), "nothing concerning the Q value".
-        let winner = self.map.nearest_by(|w| {
-            sensor_distance(w, &experience.situation)
-                + (motors[0] - w[LEFT]).abs()
-                + (motors[1] - w[RIGHT]).abs()
-        });
+        let winner = self.learning_winner(&experience.situation, motors);
         let old_q = self.map.neuron(winner).map_or(0.0, |w| w[Q]);
         let new_q = old_q + c.beta * (target_q - old_q);
         example[Q] = new_q;
@@ -297,6 +304,17 @@ impl Learner for QKohon {
 
     fn iterations(&self) -> u32 {
         self.iterations
+    }
+
+    /// The learning winner of (situation, command) and its Q weight: the neurone a move with
+    /// `command` in `situation` would update.
+    fn assess(&self, situation: &Situation, command: WheelCommand) -> Option<Assessment> {
+        let winner = self.learning_winner(situation, self.normalised(command));
+        let q_value = self.map.neuron(winner)?[Q];
+        Some(Assessment {
+            q_value,
+            unit: winner as u32,
+        })
     }
 }
 
@@ -358,6 +376,25 @@ mod tests {
             reward,
             next: situation,
         }
+    }
+
+    #[test]
+    fn assess_names_the_neurone_a_move_updates_and_its_q() {
+        let mut k = fresh(5);
+        let action = WheelCommand::new(-6, 8);
+        let before = k.assess(&S, action).expect("Q-KOHON has Q values");
+        assert_eq!(before.q_value, 0.0);
+        k.learn(&experience(S, action, Reward::Negative));
+        let after = k.assess(&S, action).expect("Q-KOHON has Q values");
+        assert_eq!(
+            after.unit, before.unit,
+            "the winner moved toward the example"
+        );
+        assert_eq!(after.q_value, k.q_values()[after.unit as usize]);
+        assert!(
+            after.q_value < 0.0,
+            "a punished move lowers its neurone's Q"
+        );
     }
 
     #[test]

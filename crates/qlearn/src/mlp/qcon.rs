@@ -6,7 +6,7 @@ use super::dense::{Dense, tanh_slope};
 use crate::actions::{self, ACTIONS, SPEEDS};
 use crate::command::WheelCommand;
 use crate::exploration::Exploration;
-use crate::learner::{Experience, Learner, Memory};
+use crate::learner::{Assessment, Experience, Learner, Memory};
 use crate::rng::{SplitRng, streams};
 use crate::situation::{SENSORS, Situation};
 
@@ -270,6 +270,15 @@ impl Learner for Qcon {
     fn iterations(&self) -> u32 {
         self.iterations
     }
+
+    fn assess(&self, situation: &Situation, command: WheelCommand) -> Option<Assessment> {
+        let action = actions::nearest_index(command);
+        let net = self.nets.get(action)?;
+        Some(Assessment {
+            q_value: net.q(situation),
+            unit: action as u32,
+        })
+    }
 }
 
 #[cfg(test)]
@@ -291,6 +300,18 @@ mod tests {
         assert_eq!(core::mem::size_of::<QNet>(), 41 * 4);
         // The weights, the config (4 + 4 + 4 + 8), the exploration stream and the counter.
         assert_eq!(core::mem::size_of::<Qcon>(), 1025 * 4 + 20 + 16 + 4 + 4);
+    }
+
+    #[test]
+    fn assess_is_the_performed_action_s_network() {
+        let q = qcon(4);
+        for action in [0, 7, 24] {
+            let a = q
+                .assess(&S, actions::command(action))
+                .expect("QCON has Q values");
+            assert_eq!(a.unit, action as u32);
+            assert_eq!(a.q_value, q.nets[action].q(&S));
+        }
     }
 
     #[test]

@@ -7,7 +7,7 @@ use super::motion::Motion;
 use super::table::{QTableConfig, Table};
 use crate::command::WheelCommand;
 use crate::exploration::Exploration;
-use crate::learner::{Experience, Learner, Memory};
+use crate::learner::{Assessment, Experience, Learner, Memory};
 use crate::situation::{SENSORS, Situation};
 
 /// The parameters of [`Clustering`]. The defaults are the paper's.
@@ -158,6 +158,10 @@ impl Learner for Clustering {
 
     fn iterations(&self) -> u32 {
         self.table.iterations()
+    }
+
+    fn assess(&self, situation: &Situation, command: WheelCommand) -> Option<Assessment> {
+        Some(self.table.assess(situation, command))
     }
 }
 

@@ -6,7 +6,7 @@ use super::neighbourhood::Neighbourhood;
 use super::table::{QTableConfig, Table};
 use crate::command::WheelCommand;
 use crate::exploration::Exploration;
-use crate::learner::{Experience, Learner, Memory};
+use crate::learner::{Assessment, Experience, Learner, Memory};
 use crate::situation::{SENSORS, Situation};
 
 /// The parameters of [`Hamming`]. The defaults are the paper's H1 experiment.
@@ -126,6 +126,10 @@ impl Learner for Hamming {
 
     fn iterations(&self) -> u32 {
         self.table.iterations()
+    }
+
+    fn assess(&self, situation: &Situation, command: WheelCommand) -> Option<Assessment> {
+        Some(self.table.assess(situation, command))
     }
 }
 

@@ -4,7 +4,7 @@ use serde::{Deserialize, Serialize};
 
 use super::table::{QTableConfig, Table};
 use crate::command::WheelCommand;
-use crate::learner::{Experience, Learner, Memory};
+use crate::learner::{Assessment, Experience, Learner, Memory};
 use crate::situation::Situation;
 
 /// Plain look-up-table Q-learning: one equation-1 update of the performed situation-action
@@ -57,6 +57,10 @@ impl Learner for QTable {
 
     fn iterations(&self) -> u32 {
         self.table.iterations()
+    }
+
+    fn assess(&self, situation: &Situation, command: WheelCommand) -> Option<Assessment> {
+        Some(self.table.assess(situation, command))
     }
 }
 
@@ -137,6 +141,24 @@ mod tests {
         assert_eq!(a, b);
         assert_eq!(la, lb);
         assert_ne!(a, c);
+    }
+
+    #[test]
+    fn assess_reads_the_entry_a_move_updates() {
+        let mut q = QTable::new(QTableConfig::default(), 2);
+        let turn = actions::command(3);
+        let fresh = q.assess(&LEFT, turn).expect("tables hold Q values");
+        assert_eq!((fresh.q_value, fresh.unit), (0.0, 25 + 3));
+        q.learn(&Experience {
+            situation: LEFT,
+            action: turn,
+            reward: Reward::Positive,
+            next: CLEAR,
+        });
+        let learned = q.assess(&LEFT, turn).expect("tables hold Q values");
+        assert_eq!(learned.unit, fresh.unit);
+        assert_eq!(learned.q_value, q.table().q(1, 3));
+        assert!((learned.q_value - 0.9).abs() < 1e-6, "β · (+1) from 0");
     }
 
     #[test]

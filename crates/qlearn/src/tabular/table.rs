@@ -101,6 +101,17 @@ impl Table {
         self.q[usize::from(code)][action % ACTIONS]
     }
 
+    /// The entry of `command` (the nearest grid action) in `situation`: its Q value and its
+    /// index `25 · code + action`.
+    pub fn assess(&self, situation: &Situation, command: WheelCommand) -> crate::Assessment {
+        let code = situation_code(situation);
+        let action = actions::nearest_index(command);
+        crate::Assessment {
+            q_value: self.q(code, action),
+            unit: u32::from(code) * ACTIONS as u32 + action as u32,
+        }
+    }
+
     /// The code of `situation` (see [`situation_code`]).
     pub fn situation_code(&self, situation: &Situation) -> u8 {
         situation_code(situation)
