@@ -9,6 +9,7 @@ use qlearn::{
 use serde::Serialize;
 
 use crate::error::LabError;
+use crate::observer::{Observer, Phase, StepView, Unobserved};
 use crate::session::{Session, StepOutcome};
 
 /// Everything that defines a run but the controller.
@@ -162,11 +163,32 @@ pub fn run_controller(
     steps: u32,
     controller: &mut dyn Controller,
 ) -> Result<RunResult, LabError> {
+    run_controller_observed(config, steps, controller, &mut Unobserved)
+}
+
+/// [`run_controller`], showing every step to `observer` (phase [`Phase::Run`], no learner).
+pub fn run_controller_observed<O: Observer<dyn Learner>>(
+    config: &RunConfig,
+    steps: u32,
+    controller: &mut dyn Controller,
+    observer: &mut O,
+) -> Result<RunResult, O::Error> {
     let mut session = config.session()?;
     let mut result = RunResult::new(config.seed, session.pose(), config.record_trace);
-    for _ in 0..steps {
+    observer.start(&session.pose())?;
+    for step in 1..=u64::from(steps) {
         let outcome = session.step(&mut |s| controller.decide(s));
         result.record(&outcome, session.indicators(), config.record_trace);
+        let view = StepView {
+            phase: Phase::Run,
+            step,
+            outcome: &outcome,
+            indicators: session.indicators(),
+            updates: 0,
+            learned: false,
+            explore: false,
+        };
+        observer.step(&view, None)?;
     }
     Ok(result)
 }
@@ -215,48 +237,70 @@ pub fn train<L: Learner + ?Sized>(
     train: &TrainConfig,
     progress: &(dyn Fn() + Sync),
 ) -> Result<TrainResult, LabError> {
-    train_observed(config, learner, train, progress, &mut |_, _| {})
+    train_observed(config, learner, train, progress, &mut Unobserved)
 }
 
-/// [`train`], calling `observe` with the learner and the move after every learning update (to
-/// record e.g. Q-KOHON's per-neuron Q values, figures 43 and 44, or a recording).
-pub fn train_observed<L: Learner + ?Sized>(
+/// [`train`], showing every control step of both phases to `observer`, with the learner after
+/// the step's learning update.
+pub fn train_observed<L: Learner + ?Sized, O: Observer<L>>(
     config: &RunConfig,
     learner: &mut L,
     train: &TrainConfig,
     progress: &(dyn Fn() + Sync),
-    observe: &mut dyn FnMut(&L, &StepOutcome),
-) -> Result<TrainResult, LabError> {
+    observer: &mut O,
+) -> Result<TrainResult, O::Error> {
     let mut session = config.session()?;
     let record = config.record_trace;
     let mut learning = RunResult::new(config.seed, session.pose(), record);
+    observer.start(&session.pose())?;
     let mut updates = 0u64;
     let limit = u64::from(train.iterations) * u64::from(train.max_steps_per_move) + 1_000;
     let mut steps = 0u64;
     while session.indicators().avoidance_moves < train.iterations && steps < limit {
         let outcome = session.step(&mut |s| learner.act(s, true));
         steps += 1;
-        if outcome.behaviour == Behaviour::Avoidance {
+        let learned = outcome.behaviour == Behaviour::Avoidance;
+        if learned {
             updates += u64::from(learner.learn(&Experience {
                 situation: outcome.situation,
                 action: outcome.command,
                 reward: outcome.reward,
                 next: outcome.next,
             }));
-            observe(learner, &outcome);
             progress();
         }
         learning.record(&outcome, session.indicators(), record);
+        let view = StepView {
+            phase: Phase::Learning,
+            step: steps,
+            outcome: &outcome,
+            indicators: session.indicators(),
+            updates,
+            learned,
+            explore: true,
+        };
+        observer.step(&view, Some(&*learner))?;
     }
     let memory = learner.memory();
     session.reset_indicators();
-    let test = test_frozen(
-        &mut session,
-        learner,
-        train.test_moves,
-        train.max_steps_per_move,
-        config,
-    )?;
+    let mut test = RunResult::new(config.seed, session.pose(), record);
+    let limit = u64::from(train.test_moves) * u64::from(train.max_steps_per_move) + 1_000;
+    let mut test_steps = 0u64;
+    while session.indicators().avoidance_moves < train.test_moves && test_steps < limit {
+        let outcome = session.step(&mut |s| learner.act(s, false));
+        test_steps += 1;
+        test.record(&outcome, session.indicators(), record);
+        let view = StepView {
+            phase: Phase::Test,
+            step: steps + test_steps,
+            outcome: &outcome,
+            indicators: session.indicators(),
+            updates,
+            learned: false,
+            explore: false,
+        };
+        observer.step(&view, Some(&*learner))?;
+    }
     Ok(TrainResult {
         learning,
         test,
@@ -265,36 +309,38 @@ pub fn train_observed<L: Learner + ?Sized>(
     })
 }
 
-fn test_frozen<L: Learner + ?Sized>(
-    session: &mut Session,
-    learner: &mut L,
-    moves: u32,
-    max_steps_per_move: u32,
-    config: &RunConfig,
-) -> Result<RunResult, LabError> {
-    let record = config.record_trace;
-    let mut test = RunResult::new(config.seed, session.pose(), record);
-    let limit = u64::from(moves) * u64::from(max_steps_per_move) + 1_000;
-    let mut steps = 0u64;
-    while session.indicators().avoidance_moves < moves && steps < limit {
-        let outcome = session.step(&mut |s| learner.act(s, false));
-        steps += 1;
-        test.record(&outcome, session.indicators(), record);
-    }
-    Ok(test)
-}
-
 /// Runs a trained `learner` greedily (exploration off, no learning) for `steps` control steps.
 pub fn run_learner<L: Learner + ?Sized>(
     config: &RunConfig,
     steps: u32,
     learner: &mut L,
 ) -> Result<RunResult, LabError> {
+    run_learner_observed(config, steps, learner, &mut Unobserved)
+}
+
+/// [`run_learner`], showing every step to `observer` (phase [`Phase::Run`]).
+pub fn run_learner_observed<L: Learner + ?Sized, O: Observer<L>>(
+    config: &RunConfig,
+    steps: u32,
+    learner: &mut L,
+    observer: &mut O,
+) -> Result<RunResult, O::Error> {
     let mut session = config.session()?;
     let mut result = RunResult::new(config.seed, session.pose(), config.record_trace);
-    for _ in 0..steps {
+    observer.start(&session.pose())?;
+    for step in 1..=u64::from(steps) {
         let outcome = session.step(&mut |s| learner.act(s, false));
         result.record(&outcome, session.indicators(), config.record_trace);
+        let view = StepView {
+            phase: Phase::Run,
+            step,
+            outcome: &outcome,
+            indicators: session.indicators(),
+            updates: 0,
+            learned: false,
+            explore: false,
+        };
+        observer.step(&view, Some(&*learner))?;
     }
     Ok(result)
 }

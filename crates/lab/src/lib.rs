@@ -10,6 +10,7 @@ pub mod figures;
 pub mod inspect;
 pub mod learners;
 pub mod model_file;
+pub mod observer;
 pub mod sensor_svg;
 pub mod session;
 pub mod stats;
@@ -17,5 +18,6 @@ pub mod trace_svg;
 
 pub use error::LabError;
 pub use experiment::{ControllerKind, RunConfig, RunResult, run_controller};
+pub use observer::{Observer, Phase, StepView};
 pub use session::{Session, StepOutcome};
 pub use stats::{MeanStd, Summary};

@@ -20,8 +20,11 @@ pub mod topics;
 
 use std::path::PathBuf;
 
+pub use khepera_lab::Phase;
 pub use read::Recording;
-pub use recorder::{LearnerState, Phase, RecordOptions, RecordSummary, Recorder, RecordingInfo};
+pub use recorder::{
+    LearnerState, RecordOptions, RecordSummary, Recorder, RecordingInfo, StepRecord,
+};
 /// The JSON library of [`RecordingInfo::config`], for callers without their own.
 pub use serde_json;
 

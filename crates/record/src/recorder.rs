@@ -5,29 +5,17 @@ use std::fs::File;
 use std::io::{Seek, Write};
 use std::path::Path;
 
-use khepera_lab::StepOutcome;
+use khepera_lab::Phase;
 use khepera_sim::{Arena, Pose, SimConfig};
 use mcap::records::{MessageHeader, Metadata};
 use mcap::{Compression, WriteOptions, Writer};
-use qlearn::{Behaviour, Indicators, Reward};
+use qlearn::{Behaviour, Indicators, Reward, Situation, WheelCommand};
 use serde::Serialize;
 
 use crate::foxglove::{
     self, ARENA_FRAME, FoxPose, FrameTransform, PoseInFrame, ROBOT_FRAME, RobotScene, Time,
 };
 use crate::{Error, METADATA_NAME, schemas, topics};
-
-/// Which part of a run a step belongs to.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
-#[serde(rename_all = "lowercase")]
-pub enum Phase {
-    /// A fixed controller or a frozen model.
-    Run,
-    /// Learning (exploration on, learning from avoidance moves).
-    Learning,
-    /// The test after learning (exploration off, learning frozen).
-    Test,
-}
 
 /// What the avoidance module was after a step (the `/learner` channel).
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
@@ -42,10 +30,13 @@ pub struct LearnerState<'a> {
     pub updates: u64,
     /// Whether exploration was on.
     pub explore: bool,
-    /// Q value of the chosen action, when the learner exposes it (none does yet).
+    /// The Q value the learner holds for the performed command in the step's situation, after
+    /// the step's learning update ([`qlearn::Learner::assess`]); none for fixed controllers
+    /// and the competitive MLP.
     pub q_value: Option<f32>,
-    /// Winning neuron, when the learner exposes it (none does yet).
-    pub winner: Option<u32>,
+    /// Where that Q value is held: Q-KOHON's winning neurone (0-15), QCON's network per
+    /// action (0-24), a table's entry (`25 · situation code + action`).
+    pub unit: Option<u32>,
 }
 
 impl<'a> LearnerState<'a> {
@@ -58,9 +49,31 @@ impl<'a> LearnerState<'a> {
             updates: 0,
             explore: false,
             q_value: None,
-            winner: None,
+            unit: None,
         }
     }
+}
+
+/// One control step to record, wherever it came from (the simulator or a robot).
+#[derive(Debug, Clone, Copy)]
+pub struct StepRecord<'a> {
+    /// Robot time at the end of the step, ns.
+    pub end_ns: u64,
+    /// The readings the step acted on.
+    pub situation: &'a Situation,
+    /// The command executed.
+    pub command: WheelCommand,
+    /// The behaviour that acted.
+    pub behaviour: Behaviour,
+    /// The reinforcement of the move.
+    pub reward: Reward,
+    /// The robot's pose after the step, when it is known (the simulator's; a robot without
+    /// a pose estimate records none, and `/tf` and `/robot/pose` stay silent).
+    pub pose: Option<&'a Pose>,
+    /// The running indicators after the step.
+    pub indicators: &'a Indicators,
+    /// The avoidance module's state after the step.
+    pub learner: LearnerState<'a>,
 }
 
 /// What a recording says about itself (the `khepera` metadata record).
@@ -339,11 +352,13 @@ impl<W: Write + Seek> Recorder<W> {
         )
     }
 
-    /// Records the robot's start pose at `time_s` (usually 0) on `/tf` and `/robot/pose`, and
-    /// the robot on `/robot`: its body (entity `robot`) and its unlit rays (entity `rays`).
-    pub fn record_start(&mut self, time_s: f64, pose: &Pose) -> Result<(), Error> {
-        let ns = ns_of(time_s);
-        self.write_pose(ns, pose)?;
+    /// Records the start at robot time `ns` (usually 0): the robot on `/robot` (its body,
+    /// entity `robot`, and its unlit rays, entity `rays`) and, when it is known, its pose on
+    /// `/tf` and `/robot/pose`.
+    pub fn record_start(&mut self, ns: u64, pose: Option<&Pose>) -> Result<(), Error> {
+        if let Some(pose) = pose {
+            self.write_pose(ns, pose)?;
+        }
         let scene = self.robot.body(Time::from_ns(ns));
         self.buffer.clear();
         serde_json::to_writer(&mut self.buffer, scene)?;
@@ -372,34 +387,27 @@ impl<W: Write + Seek> Recorder<W> {
         Ok(())
     }
 
-    /// Records one control step that ended at `time_s` (robot time): what the step acted on
-    /// (`/sensors`, `/behaviour`, `/command`) is stamped at the step's start, `time_s` minus one
-    /// control step; what it led to (`/tf`, `/robot/pose`, `/reward`, `/indicators`,
-    /// `/learner`) at `time_s`. On `/robot`, the `rays` entity (the rays lit by the readings, in
-    /// tenths) is republished at the step's start only when a ray's level changes: entities
-    /// persist in Foxglove until replaced.
-    pub fn record_step(
-        &mut self,
-        time_s: f64,
-        outcome: &StepOutcome,
-        indicators: &Indicators,
-        learner: &LearnerState<'_>,
-    ) -> Result<(), Error> {
-        let end = ns_of(time_s);
+    /// Records one control step: what the step acted on (`/sensors`, `/behaviour`, `/command`)
+    /// is stamped at the step's start, `end_ns` minus one control step; what it led to (`/tf`,
+    /// `/robot/pose`, `/reward`, `/indicators`, `/learner`) at `end_ns`. On `/robot`, the `rays`
+    /// entity (the rays lit by the readings, in tenths) is republished at the step's start only
+    /// when a ray's level changes: entities persist in Foxglove until replaced.
+    pub fn record_step(&mut self, step: &StepRecord<'_>) -> Result<(), Error> {
+        let end = step.end_ns;
         let start = end.saturating_sub(self.step_ns);
         let c = self.channels;
-        let max = outcome.situation.iter().copied().fold(0.0f32, f32::max);
+        let max = step.situation.iter().copied().fold(0.0f32, f32::max);
         let detected = max >= self.detection_threshold;
         self.write(
             c.sensors,
             start,
             &SensorsMsg {
-                readings: &outcome.situation,
+                readings: step.situation,
                 max,
                 detected,
             },
         )?;
-        let avoidance = outcome.behaviour == Behaviour::Avoidance;
+        let avoidance = step.behaviour == Behaviour::Avoidance;
         let behaviour = BehaviourMsg {
             behaviour: if avoidance { "avoidance" } else { "forward" },
             avoidance: u8::from(avoidance),
@@ -409,22 +417,24 @@ impl<W: Write + Seek> Recorder<W> {
             c.command,
             start,
             &CommandMsg {
-                left: outcome.command.left,
-                right: outcome.command.right,
+                left: step.command.left,
+                right: step.command.right,
             },
         )?;
-        let levels = RobotScene::levels(&outcome.situation);
+        let levels = RobotScene::levels(step.situation);
         if self.lit != Some(levels) {
             self.write_rays(start, levels)?;
         }
-        self.write_pose(end, &outcome.pose)?;
+        if let Some(pose) = step.pose {
+            self.write_pose(end, pose)?;
+        }
         let reward = RewardMsg {
-            value: outcome.reward.sign(),
-            name: reward_name(outcome.reward),
+            value: step.reward.sign(),
+            name: reward_name(step.reward),
             counted: avoidance,
         };
         self.write(c.reward, end, &reward)?;
-        let i = indicators;
+        let i = step.indicators;
         let msg = IndicatorsMsg {
             l_plus: i.l_plus(),
             l_minus: i.l_minus(),
@@ -437,7 +447,7 @@ impl<W: Write + Seek> Recorder<W> {
             encounters: i.encounters,
         };
         self.write(c.indicators, end, &msg)?;
-        self.write(c.learner, end, learner)?;
+        self.write(c.learner, end, &step.learner)?;
         self.steps += 1;
         let every = u64::from(self.options.flush_every_steps);
         if every > 0 && self.steps - every * (self.steps / every) == 0 {
@@ -465,9 +475,4 @@ impl<W: Write + Seek> Recorder<W> {
             chunks: summary.chunk_indexes.len(),
         })
     }
-}
-
-/// Seconds to nanoseconds, rounded.
-pub fn ns_of(time_s: f64) -> u64 {
-    (time_s.max(0.0) * 1e9).round() as u64
 }

@@ -1,62 +1,64 @@
-//! Recording a seeded run by running it through [`Session`] with the recorder attached.
-//!
-//! These loops are step for step those of [`khepera_lab::experiment`] ([`run_controller`],
-//! [`run_learner`], [`train`]): same session, same start pose, same seeded streams, same order
-//! of calls. Runs are deterministic per seed, so a recorded run is bit-identical to the run the
-//! experiment functions make with the same configuration, and returns the same result (the
-//! tests check it). If the experiment loops change, these must change with them (or the loops
-//! grow an observer hook, which would make this module a thin adapter).
-//!
-//! [`run_controller`]: khepera_lab::experiment::run_controller
-//! [`run_learner`]: khepera_lab::experiment::run_learner
-//! [`train`]: khepera_lab::experiment::train
+//! Recording a seeded run: [`khepera_lab::experiment`]'s own loops with a [`Recording`]
+//! observer attached, so a recorded run is the run the experiment functions make with the same
+//! configuration, step for step, and returns the same result.
 
 use std::io::{Seek, Write};
 
-use khepera_lab::experiment::{CurvePoint, RunConfig, RunResult, TrainConfig, TrainResult};
-use khepera_lab::{LabError, Session, StepOutcome};
-use qlearn::{Behaviour, Controller, Experience, Learner};
+use khepera_lab::experiment::{
+    RunConfig, RunResult, TrainConfig, TrainResult, run_controller_observed, run_learner_observed,
+    train_observed,
+};
+use khepera_lab::{Observer, StepView};
+use khepera_sim::Pose;
+use qlearn::{Controller, Learner};
 
-use crate::{Error, LearnerState, Phase, Recorder};
+use crate::{Error, LearnerState, Recorder, StepRecord};
 
-fn session(config: &RunConfig) -> Result<Session, Error> {
-    Ok(Session::new(
-        &config.arena,
-        config.sim.clone(),
-        config.arbiter,
-        config.reward,
-        config.start_pose()?,
-        config.seed,
-    )
-    .map_err(LabError::from)?)
+/// An [`Observer`] that writes every step of an experiment loop to a [`Recorder`], the
+/// learner's state included: its Q value for the performed command and the unit holding it
+/// ([`Learner::assess`]), read after the step's learning update.
+pub struct Recording<'r, W: Write + Seek> {
+    recorder: &'r mut Recorder<W>,
+    name: &'r str,
 }
 
-fn new_result(config: &RunConfig, session: &Session) -> RunResult {
-    RunResult {
-        seed: config.seed,
-        indicators: *session.indicators(),
-        curve: Vec::new(),
-        trace: if config.record_trace {
-            vec![session.pose()]
-        } else {
-            Vec::new()
-        },
+impl<'r, W: Write + Seek> Recording<'r, W> {
+    /// Records into `recorder`, naming the learner or controller `name` on `/learner`.
+    pub fn new(recorder: &'r mut Recorder<W>, name: &'r str) -> Self {
+        Self { recorder, name }
     }
 }
 
-fn push(result: &mut RunResult, outcome: &StepOutcome, session: &Session, record_trace: bool) {
-    if outcome.behaviour == Behaviour::Avoidance {
-        result.curve.push(CurvePoint::from(session.indicators()));
-    }
-    if record_trace {
-        result.trace.push(outcome.pose);
-    }
-    result.indicators = *session.indicators();
-}
+impl<L: Learner + ?Sized, W: Write + Seek> Observer<L> for Recording<'_, W> {
+    type Error = Error;
 
-/// Robot time at the end of control step `k` (1-based), s.
-fn time_s<W: Write + Seek>(recorder: &Recorder<W>, k: u64) -> f64 {
-    (k * recorder.step_ns()) as f64 / 1e9
+    fn start(&mut self, pose: &Pose) -> Result<(), Error> {
+        self.recorder.record_start(0, Some(pose))
+    }
+
+    fn step(&mut self, view: &StepView<'_>, learner: Option<&L>) -> Result<(), Error> {
+        let outcome = view.outcome;
+        let assessment = learner.and_then(|l| l.assess(&outcome.situation, outcome.command));
+        let state = LearnerState {
+            name: self.name,
+            phase: view.phase,
+            iterations: learner.map_or(0, |l| l.iterations()),
+            updates: view.updates,
+            explore: view.explore,
+            q_value: assessment.map(|a| a.q_value),
+            unit: assessment.map(|a| a.unit),
+        };
+        self.recorder.record_step(&StepRecord {
+            end_ns: view.step * self.recorder.step_ns(),
+            situation: &outcome.situation,
+            command: outcome.command,
+            behaviour: outcome.behaviour,
+            reward: outcome.reward,
+            pose: Some(&outcome.pose),
+            indicators: view.indicators,
+            learner: state,
+        })
+    }
 }
 
 /// [`khepera_lab::experiment::run_controller`], recorded: `controller` (named `name` on
@@ -68,16 +70,12 @@ pub fn record_controller<W: Write + Seek>(
     name: &str,
     recorder: &mut Recorder<W>,
 ) -> Result<RunResult, Error> {
-    let mut session = session(config)?;
-    let mut result = new_result(config, &session);
-    recorder.record_start(0.0, &session.pose())?;
-    let state = LearnerState::fixed(name);
-    for k in 1..=u64::from(steps) {
-        let outcome = session.step(&mut |s| controller.decide(s));
-        recorder.record_step(time_s(recorder, k), &outcome, session.indicators(), &state)?;
-        push(&mut result, &outcome, &session, config.record_trace);
-    }
-    Ok(result)
+    run_controller_observed(
+        config,
+        steps,
+        controller,
+        &mut Recording::new(recorder, name),
+    )
 }
 
 /// [`khepera_lab::experiment::run_learner`], recorded: a trained `learner` run greedily.
@@ -88,19 +86,7 @@ pub fn record_learner<L: Learner + ?Sized, W: Write + Seek>(
     name: &str,
     recorder: &mut Recorder<W>,
 ) -> Result<RunResult, Error> {
-    let mut session = session(config)?;
-    let mut result = new_result(config, &session);
-    recorder.record_start(0.0, &session.pose())?;
-    for k in 1..=u64::from(steps) {
-        let outcome = session.step(&mut |s| learner.act(s, false));
-        let state = LearnerState {
-            iterations: learner.iterations(),
-            ..LearnerState::fixed(name)
-        };
-        recorder.record_step(time_s(recorder, k), &outcome, session.indicators(), &state)?;
-        push(&mut result, &outcome, &session, config.record_trace);
-    }
-    Ok(result)
+    run_learner_observed(config, steps, learner, &mut Recording::new(recorder, name))
 }
 
 /// [`khepera_lab::experiment::train`], recorded: the learning phase, then the test (the
@@ -112,63 +98,11 @@ pub fn record_training<L: Learner + ?Sized, W: Write + Seek>(
     name: &str,
     recorder: &mut Recorder<W>,
 ) -> Result<TrainResult, Error> {
-    let mut session = session(config)?;
-    let record = config.record_trace;
-    let mut learning = new_result(config, &session);
-    recorder.record_start(0.0, &session.pose())?;
-    let mut updates = 0u64;
-    let mut k = 0u64;
-    let limit = u64::from(train.iterations) * u64::from(train.max_steps_per_move) + 1_000;
-    let mut steps = 0u64;
-    while session.indicators().avoidance_moves < train.iterations && steps < limit {
-        let outcome = session.step(&mut |s| learner.act(s, true));
-        steps += 1;
-        if outcome.behaviour == Behaviour::Avoidance {
-            updates += u64::from(learner.learn(&Experience {
-                situation: outcome.situation,
-                action: outcome.command,
-                reward: outcome.reward,
-                next: outcome.next,
-            }));
-        }
-        k += 1;
-        let state = LearnerState {
-            name,
-            phase: Phase::Learning,
-            iterations: learner.iterations(),
-            updates,
-            explore: true,
-            q_value: None,
-            winner: None,
-        };
-        recorder.record_step(time_s(recorder, k), &outcome, session.indicators(), &state)?;
-        push(&mut learning, &outcome, &session, record);
-    }
-    let memory = learner.memory();
-    session.reset_indicators();
-    let mut test = new_result(config, &session);
-    let limit = u64::from(train.test_moves) * u64::from(train.max_steps_per_move) + 1_000;
-    let mut steps = 0u64;
-    while session.indicators().avoidance_moves < train.test_moves && steps < limit {
-        let outcome = session.step(&mut |s| learner.act(s, false));
-        steps += 1;
-        k += 1;
-        let state = LearnerState {
-            name,
-            phase: Phase::Test,
-            iterations: learner.iterations(),
-            updates,
-            explore: false,
-            q_value: None,
-            winner: None,
-        };
-        recorder.record_step(time_s(recorder, k), &outcome, session.indicators(), &state)?;
-        push(&mut test, &outcome, &session, record);
-    }
-    Ok(TrainResult {
-        learning,
-        test,
-        updates,
-        memory,
-    })
+    train_observed(
+        config,
+        learner,
+        train,
+        &|| {},
+        &mut Recording::new(recorder, name),
+    )
 }

@@ -174,6 +174,37 @@ fn a_recorded_training_is_the_training() {
     assert_eq!(learner.last().unwrap().1["name"], json!("qtable"));
 }
 
+#[test]
+fn a_recorded_q_kohon_names_its_winning_neurone_and_its_q() {
+    let dir = tempfile::tempdir().unwrap();
+    let path = dir.path().join("som.mcap");
+    let config = a4(3);
+    let tc = TrainConfig {
+        iterations: 40,
+        test_moves: 20,
+        ..TrainConfig::default()
+    };
+    let json = json!({});
+    let mut recorder = Recorder::create(&path, &info(&config.arena, &config, &json)).unwrap();
+    let mut learner = LearnerKind::Som.build(3, tc.iterations);
+    record_training(&config, &mut learner, &tc, "som", &mut recorder).unwrap();
+    recorder.finish().unwrap();
+    let messages = read::messages(&path, topics::LEARNER).unwrap();
+    let units: Vec<u64> = messages
+        .iter()
+        .map(|(_, v)| v["unit"].as_u64().expect("Q-KOHON reports its neurone"))
+        .collect();
+    assert!(units.iter().all(|&u| u < 16), "16 neurones: {units:?}");
+    assert!(
+        units.iter().any(|&u| u != units[0]),
+        "more than one neurone wins over a run"
+    );
+    // The test froze the map: the last message's Q is its neurone's Q weight now.
+    let (_, last) = messages.last().unwrap();
+    let q = learner.neuron_q_values().unwrap()[last["unit"].as_u64().unwrap() as usize];
+    assert_eq!(last["q_value"].as_f64().unwrap() as f32, q);
+}
+
 /// Checks `value` against the subset of JSON Schema the schemas use: type, properties,
 /// required, items, minItems/maxItems, minimum/maximum, enum, const/oneOf.
 fn check(schema: &Value, value: &Value, path: &str) {

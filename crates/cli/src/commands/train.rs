@@ -5,6 +5,7 @@ use std::path::{Path, PathBuf};
 use anyhow::Context;
 use khepera_lab::experiment::{RunConfig, TrainConfig, TrainResult, train_many, train_observed};
 use khepera_lab::learners::{AnyLearner, LearnerKind};
+use khepera_lab::observer::OnLearn;
 use khepera_lab::stats::{MeanStd, Summary};
 use khepera_sim::Arena;
 use qlearn::Memory;
@@ -172,11 +173,11 @@ fn train_recording_q(
                 &mut learner,
                 &settings.train,
                 progress,
-                &mut |l, _| {
+                &mut OnLearn(|l: &AnyLearner, _: &_| {
                     if let Some(q) = l.neuron_q_values() {
                         history.push(q.to_vec());
                     }
-                },
+                }),
             )?;
             Ok(((learner, result), history))
         })

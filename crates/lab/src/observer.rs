@@ -1,0 +1,87 @@
+//! Watching the experiment loops step by step: recordings, per-neurone Q curves, anything that
+//! needs every control step without a second copy of the loops.
+
+use khepera_sim::Pose;
+use qlearn::Indicators;
+use serde::Serialize;
+
+use crate::error::LabError;
+use crate::session::StepOutcome;
+
+/// Which part of a run a step belongs to.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "lowercase")]
+pub enum Phase {
+    /// A fixed controller or a frozen model.
+    Run,
+    /// Learning (exploration on, learning from avoidance moves).
+    Learning,
+    /// The test after learning (exploration off, learning frozen).
+    Test,
+}
+
+/// One control step as an experiment loop made it.
+#[derive(Debug, Clone, Copy)]
+pub struct StepView<'a> {
+    /// The phase the step belongs to.
+    pub phase: Phase,
+    /// Control steps made so far in the whole run, this one included (1-based): the step ends
+    /// at robot time `step · control_step_s`. It does not restart at the test.
+    pub step: u64,
+    /// What the step did.
+    pub outcome: &'a StepOutcome,
+    /// The running indicators after the step (they restart at the test).
+    pub indicators: &'a Indicators,
+    /// Learning updates made so far (hypothetical and generalised ones included).
+    pub updates: u64,
+    /// Whether the learner learned from this step (an avoidance move while learning).
+    pub learned: bool,
+    /// Whether the command was chosen with exploration on.
+    pub explore: bool,
+}
+
+/// Something that watches every control step of [`crate::experiment`]'s loops.
+///
+/// `L` is the learner type the loop drives; a fixed-controller run passes no learner. The
+/// learner is passed after the step's learning update, so what it reports (e.g.
+/// [`qlearn::Learner::assess`]) already includes the step.
+pub trait Observer<L: ?Sized> {
+    /// What watching can fail with; the loops stop at the first error and return it.
+    type Error: From<LabError>;
+
+    /// Called once before the first step with the start pose.
+    fn start(&mut self, pose: &Pose) -> Result<(), Self::Error> {
+        let _ = pose;
+        Ok(())
+    }
+
+    /// Called after every control step.
+    fn step(&mut self, view: &StepView<'_>, learner: Option<&L>) -> Result<(), Self::Error>;
+}
+
+/// Watches nothing: the plain experiment functions.
+#[derive(Debug, Clone, Copy, Default)]
+pub struct Unobserved;
+
+impl<L: ?Sized> Observer<L> for Unobserved {
+    type Error = LabError;
+
+    fn step(&mut self, _: &StepView<'_>, _: Option<&L>) -> Result<(), LabError> {
+        Ok(())
+    }
+}
+
+/// A closure as an observer of the learning moves only (`train --record-q`'s figure 43 and 44
+/// curves): called with the learner after each learning update.
+pub struct OnLearn<F>(pub F);
+
+impl<L: ?Sized, F: FnMut(&L, &StepOutcome)> Observer<L> for OnLearn<F> {
+    type Error = LabError;
+
+    fn step(&mut self, view: &StepView<'_>, learner: Option<&L>) -> Result<(), LabError> {
+        if let (true, Some(learner)) = (view.learned, learner) {
+            (self.0)(learner, view.outcome);
+        }
+        Ok(())
+    }
+}
