@@ -1,0 +1,367 @@
+//! One (learner or reference, seed) cell of a comparison: learning with a test every few
+//! moves until the criterion passes or the budget is spent.
+
+use khepera_sim::Pose;
+use qlearn::{Behaviour, Controller, Experience, Learner, Memory};
+use serde::Serialize;
+
+use super::comparison::{CompareConfig, Horizon};
+use super::criterion::Pooled;
+use crate::error::LabError;
+use crate::experiment::{ControllerKind, CurvePoint, RunConfig};
+use crate::learners::{AnyLearner, LearnerKind};
+use crate::session::Session;
+
+/// A row of the comparison: a learner, or a fixed reference controller.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[serde(untagged)]
+pub enum Subject {
+    /// A learner.
+    Learner(LearnerKind),
+    /// A fixed controller (no learning), tested with the same protocol.
+    Reference(ControllerKind),
+}
+
+impl Subject {
+    /// The row's name.
+    pub fn name(self) -> &'static str {
+        match self {
+            Self::Learner(k) => k.name(),
+            Self::Reference(c) => c.name(),
+        }
+    }
+}
+
+/// One (subject, seed) cell.
+#[derive(Debug, Clone, Serialize)]
+pub struct Cell {
+    /// The learner or controller.
+    pub subject: Subject,
+    /// The run's seed.
+    pub seed: u64,
+    /// Real learning moves at the first passing test; `None` if no test passed within the
+    /// budget (and always `None` for a reference controller).
+    pub moves_to_learn: Option<u32>,
+    /// Real learning moves made (the budget, or fewer if learned or the step limit was hit).
+    pub moves: u32,
+    /// Learning updates (`learn()`'s return summed) when learned, or at the end.
+    pub updates: u64,
+    /// The learner's memory when learned, or at the end (`None` for a reference).
+    pub memory: Option<Memory>,
+    /// Tests run.
+    pub tests: u32,
+    /// The pooled indicators of the passing test, or of the last test if none passed (a full
+    /// test, never cut short).
+    pub after: Pooled,
+    /// Whether `after` passes the criterion (for a reference: whether it would).
+    pub passed: bool,
+    /// Simulated control steps of the cell, learning and tests.
+    pub steps: u64,
+    /// The indicators after each learning move (kept only with
+    /// [`CompareConfig::keep_details`]).
+    #[serde(skip)]
+    pub curve: Vec<CurvePoint>,
+    /// The learner when learned, or at the end (kept only with
+    /// [`CompareConfig::keep_details`]).
+    #[serde(skip)]
+    pub learner: Option<AnyLearner>,
+}
+
+impl Cell {
+    /// The learning time in robot seconds, if learned.
+    pub fn learning_time_s(&self, config: &CompareConfig) -> Option<f64> {
+        self.moves_to_learn
+            .map(|m| f64::from(m) * config.seconds_per_move)
+    }
+}
+
+/// A deterministic seed for the test session from start `index` of a run seeded `seed`.
+pub fn test_seed(seed: u64, index: usize) -> u64 {
+    let mut z = seed ^ (0x7E57_0000_0000_0000 | index as u64).wrapping_mul(0x9E37_79B9_7F4A_7C15);
+    z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
+    z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
+    z ^ (z >> 31)
+}
+
+/// A fresh test session from start `index`.
+fn test_session(
+    base: &RunConfig,
+    seed: u64,
+    index: usize,
+    start: Pose,
+) -> Result<Session, LabError> {
+    Ok(Session::new(
+        &base.arena,
+        base.sim.clone(),
+        base.arbiter,
+        base.reward,
+        start,
+        test_seed(seed, index),
+    )?)
+}
+
+/// Runs the test protocol with `controller_for(start index)` as the avoidance module. With
+/// `cut_short`, stops as soon as the criterion can no longer be met (the outcome is then
+/// `None`); otherwise runs every start to the end.
+fn run_test<'c>(
+    base: &RunConfig,
+    seed: u64,
+    config: &CompareConfig,
+    controller_for: &mut dyn FnMut(usize) -> Box<dyn Controller + 'c>,
+    cut_short: bool,
+    steps_done: &mut u64,
+) -> Result<Option<Pooled>, LabError> {
+    let c = &config.criterion;
+    let starts = &base.arena.starts;
+    let pooled_moves = c.test_moves as f32 * starts.len() as f32;
+    let limit = u64::from(c.test_moves) * u64::from(config.max_steps_per_move) + 1_000;
+    let mut pooled = Pooled::default();
+    for (index, &start) in starts.iter().enumerate() {
+        let mut session = test_session(base, seed, index, start)?;
+        let mut controller = controller_for(index);
+        let mut steps = 0u64;
+        while session.indicators().avoidance_moves < c.test_moves && steps < limit {
+            session.step(&mut |s| controller.decide(s));
+            steps += 1;
+            if cut_short {
+                let i = session.indicators();
+                let negative = (pooled.negative + i.negative) as f32;
+                let done = (pooled.avoidance_moves + i.avoidance_moves) as f32;
+                let unrewarded = done - (pooled.positive + i.positive) as f32;
+                // Final L- >= negative / pooled_moves; final L+ <= 1 - unrewarded / pooled_moves
+                // (fewer pooled moves, if a run hits its step limit, only raise L- further).
+                if negative > c.max_collisions * pooled_moves
+                    || 1.0 - unrewarded / pooled_moves < c.min_positive
+                {
+                    *steps_done += steps;
+                    return Ok(None);
+                }
+            }
+        }
+        *steps_done += steps;
+        pooled.add(session.indicators());
+    }
+    Ok(Some(pooled))
+}
+
+/// A frozen learner as a controller: greedy, no learning.
+struct Frozen<'a>(&'a mut AnyLearner);
+
+impl Controller for Frozen<'_> {
+    fn decide(&mut self, situation: &qlearn::Situation) -> qlearn::WheelCommand {
+        self.0.act(situation, false)
+    }
+}
+
+fn test_learner(
+    base: &RunConfig,
+    seed: u64,
+    config: &CompareConfig,
+    learner: &AnyLearner,
+    cut_short: bool,
+    steps: &mut u64,
+) -> Result<Option<Pooled>, LabError> {
+    // One frozen clone per start, so that no start's test depends on another's.
+    let mut clones: Vec<AnyLearner> = base.arena.starts.iter().map(|_| learner.clone()).collect();
+    let mut iter = clones.iter_mut();
+    run_test(
+        base,
+        seed,
+        config,
+        &mut |_| Box::new(Frozen(iter.next().expect("one clone per start"))),
+        cut_short,
+        steps,
+    )
+}
+
+/// Learns `kind` from seed `seed` until the criterion passes or the budget is spent.
+pub fn learner_cell(
+    base: &RunConfig,
+    kind: LearnerKind,
+    seed: u64,
+    config: &CompareConfig,
+) -> Result<Cell, LabError> {
+    let mut run = base.clone();
+    run.seed = seed;
+    let horizon = match config.horizon {
+        Horizon::Paper => kind.paper_budget(),
+        Horizon::Budget => config.budget,
+    };
+    let mut learner = kind.build(seed, horizon);
+    let mut session = Session::new(
+        &run.arena,
+        run.sim.clone(),
+        run.arbiter,
+        run.reward,
+        run.start_pose()?,
+        seed,
+    )?;
+    let every = config.criterion.every;
+    let limit = u64::from(config.budget) * u64::from(config.max_steps_per_move) + 1_000;
+    let mut learning_steps = 0u64;
+    let mut test_steps = 0u64;
+    let mut updates = 0u64;
+    let mut tests = 0u32;
+    let mut curve = Vec::new();
+    let (moves, pooled) = loop {
+        let moves = session.indicators().avoidance_moves;
+        let at_end = moves >= config.budget || learning_steps >= limit;
+        if moves > 0 && (moves % every == 0 || at_end) {
+            tests += 1;
+            // The last test is never cut short: its indicators are reported.
+            if let Some(pooled) =
+                test_learner(base, seed, config, &learner, !at_end, &mut test_steps)?
+            {
+                if config.criterion.passes(&pooled) {
+                    break (moves, pooled);
+                }
+                if at_end {
+                    return Ok(finish(
+                        kind,
+                        seed,
+                        None,
+                        moves,
+                        updates,
+                        &learner,
+                        tests,
+                        pooled,
+                        false,
+                        learning_steps + test_steps,
+                        curve,
+                        config,
+                    ));
+                }
+            }
+        }
+        if at_end {
+            // No learning move at all (a step limit hit before the first avoidance move).
+            let pooled = test_learner(base, seed, config, &learner, false, &mut test_steps)?
+                .unwrap_or_default();
+            let passed = config.criterion.passes(&pooled);
+            return Ok(finish(
+                kind,
+                seed,
+                passed.then_some(moves),
+                moves,
+                updates,
+                &learner,
+                tests + 1,
+                pooled,
+                passed,
+                learning_steps + test_steps,
+                curve,
+                config,
+            ));
+        }
+        // Learn until the next avoidance move.
+        loop {
+            let outcome = session.step(&mut |s| learner.act(s, true));
+            learning_steps += 1;
+            if outcome.behaviour == Behaviour::Avoidance {
+                updates += u64::from(learner.learn(&Experience {
+                    situation: outcome.situation,
+                    action: outcome.command,
+                    reward: outcome.reward,
+                    next: outcome.next,
+                }));
+                if config.keep_details {
+                    curve.push(CurvePoint::from(session.indicators()));
+                }
+                break;
+            }
+            if learning_steps >= limit {
+                break;
+            }
+        }
+    };
+    Ok(finish(
+        kind,
+        seed,
+        Some(moves),
+        moves,
+        updates,
+        &learner,
+        tests,
+        pooled,
+        true,
+        learning_steps + test_steps,
+        curve,
+        config,
+    ))
+}
+
+#[allow(clippy::too_many_arguments)]
+fn finish(
+    kind: LearnerKind,
+    seed: u64,
+    moves_to_learn: Option<u32>,
+    moves: u32,
+    updates: u64,
+    learner: &AnyLearner,
+    tests: u32,
+    after: Pooled,
+    passed: bool,
+    steps: u64,
+    curve: Vec<CurvePoint>,
+    config: &CompareConfig,
+) -> Cell {
+    Cell {
+        subject: Subject::Learner(kind),
+        seed,
+        moves_to_learn,
+        moves,
+        updates,
+        memory: Some(learner.memory()),
+        tests,
+        after,
+        passed,
+        steps,
+        curve,
+        learner: config.keep_details.then(|| learner.clone()),
+    }
+}
+
+/// Tests a fixed controller with the same protocol (no learning).
+pub fn reference_cell(
+    base: &RunConfig,
+    kind: ControllerKind,
+    seed: u64,
+    config: &CompareConfig,
+) -> Result<Cell, LabError> {
+    let mut steps = 0u64;
+    let pooled = run_test(
+        base,
+        seed,
+        config,
+        &mut |index| -> Box<dyn Controller> { kind.build(test_seed(seed, index)) },
+        false,
+        &mut steps,
+    )?
+    .unwrap_or_default();
+    Ok(Cell {
+        subject: Subject::Reference(kind),
+        seed,
+        moves_to_learn: None,
+        moves: 0,
+        updates: 0,
+        memory: None,
+        tests: 1,
+        after: pooled,
+        passed: config.criterion.passes(&pooled),
+        steps,
+        curve: Vec::new(),
+        learner: None,
+    })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn test_seeds_differ_by_start_and_run() {
+        assert_ne!(test_seed(1, 0), test_seed(1, 1));
+        assert_ne!(test_seed(1, 0), test_seed(2, 0));
+        assert_eq!(test_seed(7, 3), test_seed(7, 3));
+    }
+}

@@ -1,0 +1,160 @@
+//! A whole comparison: every cell in parallel, then the rows.
+
+use serde::Serialize;
+
+use super::cell::{Cell, Subject, learner_cell, reference_cell};
+use super::criterion::CriterionConfig;
+use super::summary::{Row, SpeedUp};
+use crate::error::LabError;
+use crate::experiment::{ControllerKind, RunConfig};
+use crate::learners::LearnerKind;
+
+/// Where a learner's exploration fades to zero.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "lowercase")]
+pub enum Horizon {
+    /// At the learner's paper budget ([`LearnerKind::paper_budget`]), the schedule the paper
+    /// ran it with (and `khepera train`'s default).
+    Paper,
+    /// At the comparison's budget, the same for every learner.
+    Budget,
+}
+
+/// Everything about a comparison but the arena and the seeds.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct CompareConfig {
+    /// The learning criterion.
+    pub criterion: CriterionConfig,
+    /// Maximum real learning moves per cell.
+    pub budget: u32,
+    /// The exploration schedule.
+    pub horizon: Horizon,
+    /// A phase gives up after this many control steps per requested avoidance move.
+    pub max_steps_per_move: u32,
+    /// Robot seconds per real move, for the learning time (the paper: 4000 moves in 1680 s,
+    /// 100 in 40 s, so 0.4 s).
+    pub seconds_per_move: f64,
+    /// Keep each cell's learning curve and final learner (for the figures).
+    pub keep_details: bool,
+}
+
+impl Default for CompareConfig {
+    fn default() -> Self {
+        Self {
+            criterion: CriterionConfig::default(),
+            budget: 5_000,
+            horizon: Horizon::Paper,
+            max_steps_per_move: 50,
+            seconds_per_move: 0.4,
+            keep_details: false,
+        }
+    }
+}
+
+/// A whole comparison.
+#[derive(Debug, Clone, Serialize)]
+pub struct Comparison {
+    /// The settings.
+    pub config: CompareConfig,
+    /// The arena's name.
+    pub arena: String,
+    /// The seeds.
+    pub seeds: Vec<u64>,
+    /// One row per learner, then the references (Braitenberg, random).
+    pub rows: Vec<Row>,
+    /// Each learner's speed-up over `qtable` (empty if `qtable` was not run).
+    pub speedups: Vec<(LearnerKind, SpeedUp)>,
+    /// Every cell, subject-major and seed order.
+    pub cells: Vec<Cell>,
+    /// Simulated control steps, every cell.
+    pub total_steps: u64,
+}
+
+/// The reference controllers of every comparison.
+pub const REFERENCES: [ControllerKind; 2] = [ControllerKind::Braitenberg, ControllerKind::Random];
+
+/// Runs every (learner, seed) cell and the reference rows, in parallel over the machine's
+/// cores. `progress` is told each finished cell. `checkpoint` is called before each cell
+/// starts: a caller that wants to cancel (the Python binding on Ctrl-C) unwinds from it, and
+/// since rayon finishes the jobs it has queued before it re-raises a panic, this is what lets
+/// the queued cells stop at once instead of all running first. The result does not depend on
+/// the number of threads.
+pub fn compare(
+    base: &RunConfig,
+    learners: &[LearnerKind],
+    seeds: &[u64],
+    config: &CompareConfig,
+    progress: &(dyn Fn() + Sync),
+    checkpoint: &(dyn Fn() + Sync),
+) -> Result<Comparison, LabError> {
+    use rayon::prelude::*;
+    config.criterion.validate()?;
+    if config.budget == 0 {
+        return Err(LabError::Config {
+            field: "budget",
+            reason: "must be at least 1".to_string(),
+        });
+    }
+    if base.arena.starts.is_empty() {
+        return Err(LabError::Config {
+            field: "arena",
+            reason: format!("arena `{}` has no start pose", base.arena.name),
+        });
+    }
+    let subjects: Vec<Subject> = learners
+        .iter()
+        .map(|&k| Subject::Learner(k))
+        .chain(REFERENCES.iter().map(|&c| Subject::Reference(c)))
+        .collect();
+    let jobs: Vec<(Subject, u64)> = subjects
+        .iter()
+        .flat_map(|&s| seeds.iter().map(move |&seed| (s, seed)))
+        .collect();
+    // The slow cells (learners that never learn) first, so that the pool stays busy at the end:
+    // the order of execution does not change the results, which are collected in job order.
+    let cells: Vec<Cell> = jobs
+        .par_iter()
+        .map(|&(subject, seed)| {
+            checkpoint();
+            let cell = match subject {
+                Subject::Learner(kind) => learner_cell(base, kind, seed, config),
+                Subject::Reference(kind) => reference_cell(base, kind, seed, config),
+            };
+            progress();
+            cell
+        })
+        .collect::<Result<_, _>>()?;
+    let rows: Vec<Row> = subjects
+        .iter()
+        .map(|&s| {
+            let of: Vec<&Cell> = cells.iter().filter(|c| c.subject == s).collect();
+            Row::of(s, &of, config)
+        })
+        .collect();
+    let qtable = rows
+        .iter()
+        .find(|r| r.subject == Subject::Learner(LearnerKind::Qtable))
+        .map(|r| r.moves_to_learn.median);
+    let speedups = match qtable {
+        Some(q) => rows
+            .iter()
+            .filter_map(|r| match r.subject {
+                Subject::Learner(k) => {
+                    Some((k, SpeedUp::of(q, r.moves_to_learn.median, config.budget)))
+                }
+                Subject::Reference(_) => None,
+            })
+            .collect(),
+        None => Vec::new(),
+    };
+    let total_steps = cells.iter().map(|c| c.steps).sum();
+    Ok(Comparison {
+        config: *config,
+        arena: base.arena.name.clone(),
+        seeds: seeds.to_vec(),
+        rows,
+        speedups,
+        cells,
+        total_steps,
+    })
+}

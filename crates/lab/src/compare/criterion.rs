@@ -1,0 +1,193 @@
+//! The objective learning criterion and the indicators it judges, pooled over the test runs.
+
+use qlearn::Indicators;
+use serde::Serialize;
+
+use crate::error::LabError;
+
+/// The objective learning criterion.
+///
+/// Defaults, decided from principles before any result was looked at:
+///
+/// - `every = 50` learning moves between tests: 1/100 of the default budget and half the
+///   fastest learning time the paper reports (Q-KOHON, 100 moves), so that the resolution of
+///   the moves-to-learn measure is finer than every difference the paper claims;
+/// - `test_moves = 50` avoidance moves from each start pose (250 pooled moves in the 5-start
+///   `a4` arena): enough encounters per start (typically 5-15) for the ratios to mean
+///   something, and a 250-move pool makes a 0.02 threshold equal to 5 collisions;
+/// - `max_collisions = 0.02`: "no more collisions", allowing the occasional one that the
+///   Braitenberg benchmark also has (the paper's figure 14: even its benchmark collides);
+/// - `min_positive = 0.05`: the paper's "minimum number of positive rewards" exists to reject
+///   the behaviour "that consists in stopping far from any obstacle", whose L+ is 0; any small
+///   positive floor does that, and 0.05 (one avoidance move in 20 rewarded) rejects it without
+///   requiring the robot to be good at a reward it is not asked to maximise per move.
+///
+/// L+ and L- are over the pooled test moves (sums of R+ and R- over every start, divided by the
+/// sum of the avoidance moves).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct CriterionConfig {
+    /// Real learning moves between two tests (E).
+    pub every: u32,
+    /// Avoidance moves of the test from each start pose (T).
+    pub test_moves: u32,
+    /// A test passes only if its pooled L- is at most this.
+    pub max_collisions: f32,
+    /// A test passes only if its pooled L+ is at least this.
+    pub min_positive: f32,
+}
+
+impl Default for CriterionConfig {
+    fn default() -> Self {
+        Self {
+            every: 50,
+            test_moves: 50,
+            max_collisions: 0.02,
+            min_positive: 0.05,
+        }
+    }
+}
+
+impl CriterionConfig {
+    /// Whether a test with these pooled indicators passes.
+    pub fn passes(&self, test: &Pooled) -> bool {
+        test.avoidance_moves > 0
+            && test.l_minus() <= self.max_collisions
+            && test.l_plus() >= self.min_positive
+    }
+
+    /// The index of the first passing test of a sequence, if any.
+    pub fn first_pass<'a>(&self, tests: impl IntoIterator<Item = &'a Pooled>) -> Option<usize> {
+        tests.into_iter().position(|t| self.passes(t))
+    }
+
+    /// Checks the settings.
+    pub fn validate(&self) -> Result<(), LabError> {
+        let bad = |field, reason: &str| {
+            Err(LabError::Config {
+                field,
+                reason: reason.to_string(),
+            })
+        };
+        if self.every == 0 {
+            return bad("every", "must be at least 1");
+        }
+        if self.test_moves == 0 {
+            return bad("test-moves", "must be at least 1");
+        }
+        if !(0.0..=1.0).contains(&self.max_collisions) {
+            return bad("max-collisions", "must be within [0, 1]");
+        }
+        if !(0.0..=1.0).contains(&self.min_positive) {
+            return bad("min-positive", "must be within [0, 1]");
+        }
+        Ok(())
+    }
+}
+
+/// Indicators pooled over the test runs from every start pose.
+#[derive(Debug, Clone, Copy, PartialEq, Default, Serialize)]
+pub struct Pooled {
+    /// Test runs pooled.
+    pub runs: u32,
+    /// Avoidance moves.
+    pub avoidance_moves: u32,
+    /// Control steps, both behaviours.
+    pub steps: u64,
+    /// Avoidance moves reinforced +1.
+    pub positive: u32,
+    /// Avoidance moves reinforced -1.
+    pub negative: u32,
+    /// Encounters.
+    pub encounters: u32,
+    /// Nearest approaches summed over encounters.
+    pub nearest_sum: f32,
+    /// Net forward travel summed over the runs, mm.
+    pub distance_mm: f32,
+}
+
+impl Pooled {
+    /// Adds one run's indicators.
+    pub fn add(&mut self, i: &Indicators) {
+        self.runs += 1;
+        self.avoidance_moves += i.avoidance_moves;
+        self.steps += u64::from(i.steps);
+        self.positive += i.positive;
+        self.negative += i.negative;
+        self.encounters += i.encounters;
+        self.nearest_sum += i.nearest_sum();
+        self.distance_mm += i.distance_mm;
+    }
+
+    /// Pooled L+.
+    pub fn l_plus(&self) -> f32 {
+        ratio(self.positive as f32, self.avoidance_moves)
+    }
+
+    /// Pooled L-.
+    pub fn l_minus(&self) -> f32 {
+        ratio(self.negative as f32, self.avoidance_moves)
+    }
+
+    /// Pooled G: the mean nearest approach per encounter.
+    pub fn g(&self) -> f32 {
+        ratio(self.nearest_sum, self.encounters)
+    }
+
+    /// The mean distance covered per test run, mm.
+    pub fn distance_per_run_mm(&self) -> f32 {
+        ratio(self.distance_mm, self.runs)
+    }
+}
+
+fn ratio(x: f32, n: u32) -> f32 {
+    if n == 0 { 0.0 } else { x / n as f32 }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn pooled(moves: u32, positive: u32, negative: u32) -> Pooled {
+        Pooled {
+            runs: 5,
+            avoidance_moves: moves,
+            positive,
+            negative,
+            ..Pooled::default()
+        }
+    }
+
+    #[test]
+    fn the_first_passing_test_is_found() {
+        let c = CriterionConfig::default();
+        let tests = [
+            pooled(250, 100, 30), // L- 0.12: collides
+            pooled(250, 0, 0),    // L+ 0: the do-nothing policy
+            pooled(250, 12, 6),   // L- 0.024 > 0.02
+            pooled(250, 13, 5),   // L- 0.02, L+ 0.052: passes
+            pooled(250, 200, 0),  // passes too, but later
+        ];
+        assert_eq!(c.first_pass(&tests), Some(3));
+        assert!(!c.passes(&pooled(250, 12, 0)), "L+ 0.048 < 0.05");
+        assert!(c.passes(&pooled(250, 13, 0)));
+        assert!(
+            !c.passes(&Pooled::default()),
+            "a test without avoidance moves never passes"
+        );
+    }
+
+    #[test]
+    fn a_learner_that_never_passes_is_never_learned() {
+        let c = CriterionConfig::default();
+        let tests = [pooled(250, 100, 30), pooled(250, 0, 0), pooled(250, 90, 6)];
+        assert_eq!(c.first_pass(&tests), None);
+        let strict = CriterionConfig {
+            max_collisions: 0.0,
+            ..c
+        };
+        assert_eq!(
+            strict.first_pass(&[pooled(250, 90, 1), pooled(250, 90, 0)]),
+            Some(1)
+        );
+    }
+}
