@@ -82,10 +82,13 @@ fn competitive_mlp_after_500_moves() {
 
 /// The paper's headline claim. It does not hold in our simulator with Q-KOHON as the paper
 /// specifies it (see the doc comment of `som::QKohon` and docs/REPRODUCTION.md): after 100
-/// moves it collides about as often as the random controller. The test stays, ignored and
-/// named, so that `cargo test -- --ignored` shows the discrepancy until it is explained.
+/// moves it collides about as often as the random controller (mean test L- 0.443 on these five
+/// seeds, random's 0.413, the bar 0.206), and under no reading of section 6.2's ambiguous places
+/// (docs/REPRODUCTION.md, "Q-KOHON: readings of section 6.2"; on these seeds 0.276 to 0.925).
+/// The test stays, ignored and named, so that `cargo test -- --ignored` shows the discrepancy
+/// until it is explained.
 #[test]
-#[ignore = "known discrepancy with the paper: Q-KOHON after 100 moves does not beat random here"]
+#[ignore = "known discrepancy with the paper: Q-KOHON's test L- after 100 moves is 0.443 on seeds 1..=5, random's 0.413 (bar 0.206); no reading of section 6.2 passes (docs/REPRODUCTION.md)"]
 fn q_kohon_after_100_moves() {
     assert_clearly_below_random(LearnerKind::Som, 100);
 }

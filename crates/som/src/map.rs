@@ -170,6 +170,15 @@ impl<const INPUTS: usize, const NEURONS: usize> Som<INPUTS, NEURONS> {
         }
     }
 
+    /// Moves `neuron` toward `target` with rate `rate`, every input (`w ← w + rate·(target − w)`):
+    /// figure 34's rule for one neurone, for learners that give each neighbour its own rate or
+    /// target (Q-KOHON's readings of section 6.2). A neurone off the map changes nothing.
+    pub fn move_toward(&mut self, neuron: usize, target: &[f32; INPUTS], rate: f32) {
+        if let Some(w) = self.weights.get_mut(neuron) {
+            Self::pull(w, target, rate);
+        }
+    }
+
     /// One learning step of figure 34 on example `input`: returns the winner.
     pub fn learn(&mut self, input: &[f32; INPUTS], lambda: f32, mu: f32) -> usize {
         let winner = self.winner(input);

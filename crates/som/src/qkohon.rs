@@ -1,14 +1,18 @@
 //! Q-KOHON: the self-organising map implementation of Q-learning (section 6.2).
 
-use serde::{Deserialize, Serialize};
+use serde::{Deserialize, Deserializer, Serialize, Serializer};
 
 use qlearn::rng::{SplitRng, streams};
-use qlearn::{
-    Assessment, Experience, Exploration, Learner, Memory, SENSORS, Situation, WheelCommand,
-};
+use qlearn::{Assessment, Experience, Learner, Memory, SENSORS, Situation, WheelCommand};
 
 use crate::grid::Grid;
 use crate::map::Som;
+
+mod config;
+
+pub use config::{
+    ExplorationDecay, NeighbourDecay, NeighbourQ, NextQ, QKohonConfig, QProbe, WinnerQ,
+};
 
 /// Weights per neurone: 8 sensors, the left and right motor commands, the Q value.
 pub const WEIGHTS: usize = SENSORS + 3;
@@ -38,96 +42,32 @@ fn sensor_distance(w: &[f32; WEIGHTS], situation: &Situation) -> f32 {
         .sum()
 }
 
-/// The parameters of [`QKohon`]; the defaults are the paper's where it gives them.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct QKohonConfig {
-    /// Learning coefficient λ of the selected neurone's situation and action weights.
-    /// Paper: 0.9.
-    pub lambda: f32,
-    /// Learning coefficient μ of the four neighbours at the first iteration; at iteration `t`
-    /// (1-based) it is `μ / t` ("the influence on the neighbours decreases proportionally to the
-    /// inverse of the number of iterations"). Paper: 0.5.
-    pub mu: f32,
-    /// Equation 1's β, the rate of the selected neurone's Q weight. Paper: 0.9.
-    pub beta: f32,
-    /// Equation 1's discount γ. Paper: 0.5.
-    pub gamma: f32,
-    /// Learning iterations with the rates above (paper: "100 iterations are sufficient").
-    pub budget: u32,
-    /// λ and μ after the budget (figure 43: "the learning does not completely stop after 100
-    /// (λ = μ = 0.001)"). β is not affected: equation 1 keeps updating Q values. 0 freezes the
-    /// map's prototypes after the budget.
-    pub after_budget: f32,
-    /// Noise on each motor command, in normalised units (a motor weight of ±1 is
-    /// ±`max_speed`). Every motor weight starts at 0 (stop), so the noise is what gets the robot
-    /// moving: half-width 1.0 at iteration 0 (the whole range from a stopped neurone), fading
-    /// to zero at the budget of 100.
-    pub exploration: Exploration,
-    /// Initial sensor weights are uniform in `sensor_init ± sensor_spread` ("randomly
-    /// initialised around 0.5 for sensors"). Default 0.5.
-    pub sensor_init: f32,
-    /// See `sensor_init`. Default 0.05.
-    pub sensor_spread: f32,
-    /// The speed a motor weight of 1 commands, in Khepera units. Default 10, the full speed of
-    /// the tabular learners' action set (`qlearn::actions::SPEEDS`).
-    pub max_speed: i16,
-    /// Whether the 4 × 4 grid wraps around (every neurone then has exactly the paper's four
-    /// neighbours) or is bounded (corners have two, edges three). Read by [`QKohon::new`] only.
-    pub torus: bool,
-}
-
-impl Default for QKohonConfig {
-    fn default() -> Self {
-        Self {
-            lambda: 0.9,
-            mu: 0.5,
-            beta: 0.9,
-            gamma: 0.5,
-            budget: QKohon::BUDGET,
-            after_budget: 0.001,
-            exploration: Exploration::new(1.0, QKohon::BUDGET),
-            sensor_init: 0.5,
-            sensor_spread: 0.05,
-            max_speed: 10,
-            torus: true,
-        }
-    }
-}
-
-impl QKohonConfig {
-    /// The map's rates (λ, μ) at learning iteration `t` (1-based): `(λ, μ/t)` within the
-    /// budget, `(after_budget, after_budget)` past it.
-    pub fn rates(&self, t: u32) -> (f32, f32) {
-        if t <= self.budget {
-            (self.lambda, self.mu / t.max(1) as f32)
-        } else {
-            (self.after_budget, self.after_budget)
-        }
-    }
-}
-
 /// Q-KOHON (section 6.2): a 4 × 4 self-organising map whose neurones store triplets (situation,
 /// action, Q value) — 8 sensor weights at full resolution, the left and right motor commands
 /// (normalised to [-1, 1], ±1 being ±`max_speed` units), and Q — 176 connections.
 ///
 /// **Action** (figure 37): the neurone nearest to (situation, Q = +1), by the L1 distance over
-/// the sensors and the Q weight, gives the motor commands; exploration adds uniform noise to
-/// each, clamped to [-1, 1].
+/// the sensors and the Q weight ([`QKohonConfig::q_probe`]), gives the motor commands; exploration adds uniform noise to
+/// each, clamped to [-1, 1] (its fading: [`QKohonConfig::exploration_decay`]).
 ///
 /// **Learning**, from `(i, a, r, i')`:
-/// 1. `max Q(i', a')` is the Q weight of the neurone action selection would pick in `i'`
-///    (nearest to (i', Q = +1)): the map's argmax over actions is that probe, so its Q weight
-///    is the map's estimate of the best Q in `i'`.
+/// 1. `max Q(i', a')` is by default the Q weight of the neurone action selection would pick in
+///    `i'` (nearest to (i', Q = +1)): the map's argmax over actions is that probe, so its Q weight
+///    is the map's estimate of the best Q in `i'` ([`QKohonConfig::next_q`]).
 /// 2. The selected neurone `j` is the one nearest to (i, a) over the sensor and motor weights.
 ///    The paper prints `|1 − W_action,i|` in that distance, evidently copied from the action
 ///    probe's `|1 − W_Qvalue,i|`; the performed action is what is compared, `|a − W_action,i|`.
-/// 3. `j`'s Q weight follows equation 1: `Q_j ← Q_j + β(r + γ·max Q(i', a') − Q_j)`; its
-///    sensor and motor weights move toward (i, a) with rate λ.
-/// 4. `j`'s grid neighbours move toward the example (i, a, Q_j updated), all eleven weights,
-///    with rate `μ/t`.
+/// 3. `j`'s Q weight follows equation 1: `Q_j ← Q_j + β(r + γ·max Q(i', a') − Q_j)`
+///    ([`QKohonConfig::winner_q`]); its sensor and motor weights move toward (i, a) with rate λ.
+/// 4. `j`'s grid neighbours move toward the example (i, a, Q_j updated), all eleven weights by
+///    default ([`QKohonConfig::neighbour_q`]), with rate `μ/t`, `t` the learning iteration
+///    ([`QKohonConfig::neighbour_decay`]); four of them on the default torus
+///    ([`QKohonConfig::torus`]).
 ///
 /// Past the budget λ and μ both become `after_budget` (figure 43).
+///
+/// Every default is the reading of the text argued in docs/REPRODUCTION.md ("Q-KOHON: readings
+/// of section 6.2"), which also measures each alternative.
 ///
 /// Two consequences of the rule as the paper gives it, seen on synthetic tasks: with λ = 0.9 a
 /// neurone adopts almost every action performed near it, so a good action is overwritten
@@ -138,10 +78,45 @@ impl QKohonConfig {
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct QKohon {
+    layout: Layout,
     config: QKohonConfig,
     map: QMap,
     exploration_rng: SplitRng,
     iterations: u32,
+    wins: [u16; NEURONS],
+    updates: [u16; NEURONS],
+}
+
+/// The serialised layout of [`QKohon`], a leading byte of its serde form. Layout 2 added the
+/// reading options to the configuration and the per-neurone counters; layout 1 (no tag) began
+/// with λ's four bytes, 0x66 for the default 0.9, so an older model fails to decode instead of
+/// being misread.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+struct Layout;
+
+impl Layout {
+    const VERSION: u8 = 2;
+}
+
+impl Serialize for Layout {
+    fn serialize<S: Serializer>(&self, serializer: S) -> Result<S::Ok, S::Error> {
+        serializer.serialize_u8(Self::VERSION)
+    }
+}
+
+impl<'de> Deserialize<'de> for Layout {
+    fn deserialize<D: Deserializer<'de>>(deserializer: D) -> Result<Self, D::Error> {
+        let version = u8::deserialize(deserializer)?;
+        if version == Self::VERSION {
+            Ok(Self)
+        } else {
+            Err(serde::de::Error::custom(format_args!(
+                "Q-KOHON model layout {version} is not this build's {}: a model saved before the \
+                 section 6.2 reading options must be trained again",
+                Self::VERSION
+            )))
+        }
+    }
 }
 
 impl QKohon {
@@ -175,10 +150,13 @@ impl QKohon {
     /// A learner starting from `map` (hand-built maps, resumed experiments).
     pub fn from_map(config: QKohonConfig, map: QMap, seed: u64) -> Self {
         Self {
+            layout: Layout,
             config,
             map,
             exploration_rng: SplitRng::stream(seed, streams::EXPLORATION),
             iterations: 0,
+            wins: [0; NEURONS],
+            updates: [0; NEURONS],
         }
     }
 
@@ -203,6 +181,17 @@ impl QKohon {
         self.map.grid()
     }
 
+    /// How many learning updates each neurone has won (saturating at `u16::MAX`).
+    pub fn wins(&self) -> &[u16; NEURONS] {
+        &self.wins
+    }
+
+    /// How many learning updates have moved each neurone, as winner or as neighbour
+    /// (saturating at `u16::MAX`).
+    pub fn updates(&self) -> &[u16; NEURONS] {
+        &self.updates
+    }
+
     /// Every neurone's Q weight (figure 43; their mean is figure 44).
     pub fn q_values(&self) -> [f32; NEURONS] {
         self.map.weights().map(|w| w[Q])
@@ -217,9 +206,25 @@ impl QKohon {
 
     /// The neurone action selection picks in `situation`: the nearest to (situation, Q = +1).
     pub fn select(&self, situation: &Situation) -> usize {
-        // Figure 37 a: the distance to (situation, Q = +1), over the sensors and Q only.
+        // Figure 37 a: the distance to (situation, Q = +1), over the sensors and Q only (the Q
+        // term as `q_probe` reads it).
+        let probe = self.config.q_probe;
         self.map
-            .nearest_by(|w| sensor_distance(w, situation) + (1.0 - w[Q]).abs())
+            .nearest_by(|w| sensor_distance(w, situation) + probe.distance(w[Q]))
+    }
+
+    /// The neurone whose situation weights are nearest to `situation` (sensors only).
+    pub fn nearest_situation(&self, situation: &Situation) -> usize {
+        self.map.nearest_by(|w| sensor_distance(w, situation))
+    }
+
+    /// Equation 1's `max Q(i', a')` in situation `next`, read as [`QKohonConfig::next_q`] says.
+    pub fn next_q(&self, next: &Situation) -> f32 {
+        let neuron = match self.config.next_q {
+            NextQ::ActionProbe => self.select(next),
+            NextQ::NearestSituation => self.nearest_situation(next),
+        };
+        self.map.neuron(neuron).map_or(0.0, |w| w[Q])
     }
 
     /// The neurone that learns from performing `motors` (normalised) in `situation`: the
@@ -267,32 +272,53 @@ impl Learner for QKohon {
             .neuron(neuron)
             .map_or([0.0; 2], |w| [w[LEFT], w[RIGHT]]);
         if explore {
-            let e = self.config.exploration;
-            left += e.sample(&mut self.exploration_rng, self.iterations);
-            right += e.sample(&mut self.exploration_rng, self.iterations);
+            // Both draws happen whatever the width, so the stream does not depend on the
+            // schedule (as `Exploration::sample`).
+            let width = self.config.exploration_width(self.iterations);
+            left += self.exploration_rng.symmetric(width);
+            right += self.exploration_rng.symmetric(width);
         }
         self.to_command(left, right)
     }
 
     fn learn(&mut self, experience: &Experience) -> u32 {
         self.iterations = self.iterations.saturating_add(1);
+        let t = self.iterations;
         let c = self.config;
-        let next_q = self
-            .map
-            .neuron(self.select(&experience.next))
-            .map_or(0.0, |w| w[Q]);
-        let target_q = experience.reward.value() + c.gamma * next_q;
+        let target_q = experience.reward.value() + c.gamma * self.next_q(&experience.next);
         let motors = self.normalised(experience.action);
-        let mut example = Self::input(&experience.situation, motors, 0.0);
         let winner = self.learning_winner(&experience.situation, motors);
-        let old_q = self.map.neuron(winner).map_or(0.0, |w| w[Q]);
-        let new_q = old_q + c.beta * (target_q - old_q);
-        example[Q] = new_q;
-        let (lambda, mu) = c.rates(self.iterations);
-        self.map.adapt(winner, &example, lambda, mu);
+        let Some(&old) = self.map.neuron(winner) else {
+            return 0;
+        };
+        let new_q = old[Q] + c.beta * (target_q - old[Q]);
+        let example = Self::input(&experience.situation, motors, new_q);
+        let neighbours = self.map.grid().neighbours(winner);
+        self.wins[winner] = self.wins[winner].saturating_add(1);
+        self.updates[winner] = self.updates[winner].saturating_add(1);
+        for &n in &neighbours {
+            self.updates[n] = self.updates[n].saturating_add(1);
+            let count = match c.neighbour_decay {
+                NeighbourDecay::Iterations => t,
+                NeighbourDecay::WinnerUpdates => u32::from(self.wins[winner]),
+                NeighbourDecay::NeighbourUpdates => u32::from(self.updates[n]),
+            };
+            let (_, mu) = c.rates_counted(t, count);
+            let mut towards = example;
+            towards[Q] = match c.neighbour_q {
+                NeighbourQ::Winner => new_q,
+                NeighbourQ::Target => target_q,
+                // The pull then leaves the Q weight exactly as it is.
+                NeighbourQ::Unchanged => self.map.neuron(n).map_or(0.0, |w| w[Q]),
+            };
+            self.map.move_toward(n, &towards, mu);
+        }
+        let (lambda, _) = c.rates(t);
+        self.map.move_toward(winner, &example, lambda);
         // Equation 1 sets the winner's Q weight itself, rather than λ pulling it toward the
-        // updated value a second time.
-        if let Some(w) = self.map.weights_mut().get_mut(winner) {
+        // updated value a second time (unless the configuration says so).
+        if let (WinnerQ::Equation1, Some(w)) = (c.winner_q, self.map.weights_mut().get_mut(winner))
+        {
             w[Q] = new_q;
         }
         1
@@ -317,6 +343,9 @@ impl Learner for QKohon {
         })
     }
 }
+
+#[cfg(test)]
+mod readings_tests;
 
 #[cfg(test)]
 mod tests {
@@ -402,11 +431,16 @@ mod tests {
         assert_eq!(QKohon::CONNECTIONS, 176);
         assert_eq!(fresh(0).memory(), Memory::Connections(176));
         // 176 weights and the 4 × 4 grid (6 bytes, padded to 8); the config (7 reals, the
-        // budget, the exploration, the speed and the torus flag: 44 bytes); the exploration
-        // stream (16) and the iteration counter (4, padded to 8).
+        // budget, the exploration, the speed, the torus flag and the six one-byte reading
+        // options of section 6.2: 43 + 6 = 49 bytes, padded to 52); the exploration stream (16),
+        // the iteration counter (4) and the two per-neurone counters (2 × 16 × 2); the layout tag
+        // takes no space.
         assert_eq!(core::mem::size_of::<QMap>(), 176 * 4 + 8);
-        assert_eq!(core::mem::size_of::<QKohonConfig>(), 44);
-        assert_eq!(core::mem::size_of::<QKohon>(), 176 * 4 + 8 + 44 + 16 + 4);
+        assert_eq!(core::mem::size_of::<QKohonConfig>(), 52);
+        assert_eq!(
+            core::mem::size_of::<QKohon>(),
+            176 * 4 + 8 + 52 + 16 + 4 + 64
+        );
     }
 
     #[test]

@@ -63,3 +63,13 @@ fn a_map_whose_grid_does_not_fit_is_rejected() {
     let err = serde_json::from_value::<Som<2, 4>>(v).unwrap_err();
     assert!(err.to_string().contains("does not hold"), "{err}");
 }
+
+#[test]
+fn q_kohon_names_its_layout_and_rejects_another() {
+    let k = QKohon::new(QKohonConfig::default(), 1);
+    let mut v = serde_json::to_value(&k).unwrap();
+    assert_eq!(v["layout"], 2);
+    v["layout"] = 1.into();
+    let err = serde_json::from_value::<QKohon>(v).unwrap_err();
+    assert!(err.to_string().contains("layout 1"), "{err}");
+}

@@ -1,0 +1,256 @@
+//! Q-KOHON under each reading of section 6.2 (docs/REPRODUCTION.md, "Q-KOHON: readings of
+//! section 6.2"): for every variant, the test L- after the paper's 100 learning moves (300
+//! avoidance moves, exploration off, as `tests/learning.rs`), against the random controller on
+//! the same seeds.
+//!
+//! ```sh
+//! cargo run --release -p khepera-lab --example qkohon_readings -- 20
+//! ```
+//!
+//! The argument is the number of seeds (1..=N, default 20). Every variant changes one field of
+//! `QKohonConfig::default()`; nothing else differs. Deterministic: the same seeds print the
+//! same table, whatever the number of threads.
+
+use khepera_lab::experiment::{ControllerKind, RunConfig, TrainConfig, run_controller, train};
+use khepera_lab::stats::MeanStd;
+use khepera_sim::Arena;
+use qlearn::Exploration;
+use rayon::prelude::*;
+use som::qkohon::{ExplorationDecay, NeighbourDecay, NeighbourQ, NextQ, QProbe, WinnerQ};
+use som::{QKohon, QKohonConfig};
+
+/// Learning moves: the paper's budget.
+const LEARNING_MOVES: u32 = 100;
+/// Avoidance moves of the frozen test, as `tests/learning.rs`.
+const TEST_MOVES: u32 = 300;
+
+/// One variant: a label, the reading it stands for, and its configuration.
+struct Variant {
+    label: &'static str,
+    reading: &'static str,
+    config: QKohonConfig,
+}
+
+/// The default and every single-field alternative.
+fn variants() -> Vec<Variant> {
+    let d = QKohonConfig::default();
+    let v = |label, reading, config| Variant {
+        label,
+        reading,
+        config,
+    };
+    vec![
+        v("default", "-", d),
+        v(
+            "a: mu / winner's updates",
+            "(a)",
+            QKohonConfig {
+                neighbour_decay: NeighbourDecay::WinnerUpdates,
+                ..d
+            },
+        ),
+        v(
+            "a: mu / neighbour's updates",
+            "(a)",
+            QKohonConfig {
+                neighbour_decay: NeighbourDecay::NeighbourUpdates,
+                ..d
+            },
+        ),
+        v(
+            "b: neighbours' Q toward target",
+            "(b)",
+            QKohonConfig {
+                neighbour_q: NeighbourQ::Target,
+                ..d
+            },
+        ),
+        v(
+            "b: neighbours' Q unchanged",
+            "(b)",
+            QKohonConfig {
+                neighbour_q: NeighbourQ::Unchanged,
+                ..d
+            },
+        ),
+        v(
+            "c: max Q from nearest situation",
+            "(c)",
+            QKohonConfig {
+                next_q: NextQ::NearestSituation,
+                ..d
+            },
+        ),
+        v(
+            "d: winner's Q pulled by lambda",
+            "(d)",
+            QKohonConfig {
+                winner_q: WinnerQ::Pulled,
+                ..d
+            },
+        ),
+        v(
+            "e: noise width / (1 + t)",
+            "(e)",
+            QKohonConfig {
+                exploration_decay: ExplorationDecay::Inverse,
+                ..d
+            },
+        ),
+        v(
+            "e: noise half-width 0.5",
+            "(e) sens.",
+            QKohonConfig {
+                exploration: Exploration::new(0.5, d.exploration.horizon),
+                ..d
+            },
+        ),
+        v(
+            "e: noise half-width 2.0",
+            "(e) sens.",
+            QKohonConfig {
+                exploration: Exploration::new(2.0, d.exploration.horizon),
+                ..d
+            },
+        ),
+        v(
+            "f: max_speed 5",
+            "(f) sens.",
+            QKohonConfig { max_speed: 5, ..d },
+        ),
+        v("g: bounded grid", "(g)", QKohonConfig { torus: false, ..d }),
+        v(
+            "i: probe Q term max(0, 1 - Q)",
+            "(i)",
+            QKohonConfig {
+                q_probe: QProbe::OneSided,
+                ..d
+            },
+        ),
+        v(
+            "h: sensors init 0.5 +- 0.5",
+            "(h)",
+            QKohonConfig {
+                sensor_spread: 0.5,
+                ..d
+            },
+        ),
+    ]
+}
+
+/// One seed's outcome.
+#[derive(Clone, Copy)]
+struct Outcome {
+    learning_l_minus: f64,
+    test_l_minus: f64,
+    test_l_plus: f64,
+    all_q_non_negative: bool,
+    never_won: usize,
+}
+
+fn run(arena: &Arena, config: QKohonConfig, seed: u64) -> Outcome {
+    let run_config = RunConfig::new(arena.clone(), seed);
+    let mut config = config;
+    // As `LearnerKind::build(seed, 100)`: the exploration fades over the learning budget.
+    config.exploration.horizon = LEARNING_MOVES;
+    let mut learner = QKohon::new(config, seed);
+    let train_config = TrainConfig {
+        iterations: LEARNING_MOVES,
+        test_moves: TEST_MOVES,
+        ..TrainConfig::default()
+    };
+    let result = train(&run_config, &mut learner, &train_config, &|| {}).expect("training");
+    Outcome {
+        learning_l_minus: f64::from(result.learning.indicators.l_minus()),
+        test_l_minus: f64::from(result.test.indicators.l_minus()),
+        test_l_plus: f64::from(result.test.indicators.l_plus()),
+        all_q_non_negative: learner.q_values().iter().all(|&q| q >= 0.0),
+        never_won: learner.wins().iter().filter(|&&w| w == 0).count(),
+    }
+}
+
+/// The random controller's L- over `2 × TEST_MOVES` control steps, as `tests/learning.rs`.
+fn random_l_minus(arena: &Arena, seed: u64) -> f64 {
+    let config = RunConfig::new(arena.clone(), seed);
+    let mut random = ControllerKind::Random.build(seed);
+    let result = run_controller(&config, TEST_MOVES * 2, random.as_mut()).expect("random run");
+    f64::from(result.indicators.l_minus())
+}
+
+/// The seeds `tests/learning.rs` uses.
+const TEST_SEEDS: usize = 5;
+
+/// Median and quartiles (linear interpolation between order statistics).
+fn quartiles(values: &[f64]) -> (f64, f64, f64) {
+    let mut v = values.to_vec();
+    v.sort_by(f64::total_cmp);
+    let at = |p: f64| {
+        if v.is_empty() {
+            return f64::NAN;
+        }
+        let x = p * (v.len() - 1) as f64;
+        let (lo, hi) = (x.floor() as usize, x.ceil() as usize);
+        v[lo] + (v[hi] - v[lo]) * (x - lo as f64)
+    };
+    (at(0.5), at(0.25), at(0.75))
+}
+
+fn main() {
+    let n: u64 = std::env::args()
+        .nth(1)
+        .map(|a| a.parse().expect("the number of seeds"))
+        .unwrap_or(20);
+    let seeds: Vec<u64> = (1..=n).collect();
+    let arena = Arena::resolve("a4").expect("a4");
+    let random: Vec<f64> = seeds
+        .par_iter()
+        .map(|&s| random_l_minus(&arena, s))
+        .collect();
+    let random_mean = MeanStd::of(random.iter().copied());
+    let (rm, rq1, rq3) = quartiles(&random);
+    let half = 0.5 * random_mean.mean;
+    let test_seeds = TEST_SEEDS.min(random.len());
+    let random_test = MeanStd::of(random[..test_seeds].iter().copied()).mean;
+    println!(
+        "Q-KOHON after {LEARNING_MOVES} learning moves, test {TEST_MOVES} avoidance moves \
+         (exploration off), a4, seeds 1..={n}"
+    );
+    println!(
+        "random controller, {} control steps: L- median {rm:.3} [{rq1:.3}, {rq3:.3}], mean {random_mean}; \
+         the claim: mean test L- <= half of random's = {half:.3} (seeds 1..={test_seeds}, as \
+         tests/learning.rs: random {random_test:.3}, half {:.3})",
+        TEST_MOVES * 2,
+        0.5 * random_test
+    );
+    println!();
+    println!(
+        "| variant | reading | test L- median [q1, q3] | test L- mean ± std | seeds with test L- <= {half:.3} | \
+         test L+ mean ± std | learning L- mean ± std | all Q >= 0 at the end | never-won neurones (mean) | \
+         claim, {n} seeds | test L- mean, seeds 1..={test_seeds} |"
+    );
+    println!("|---|---|---|---|---|---|---|---|---|---|---|");
+    for variant in variants() {
+        let outcomes: Vec<Outcome> = seeds
+            .par_iter()
+            .map(|&s| run(&arena, variant.config, s))
+            .collect();
+        let test: Vec<f64> = outcomes.iter().map(|o| o.test_l_minus).collect();
+        let (m, q1, q3) = quartiles(&test);
+        let mean = MeanStd::of(test.iter().copied());
+        let below = test.iter().filter(|&&l| l <= half).count();
+        let l_plus = MeanStd::of(outcomes.iter().map(|o| o.test_l_plus));
+        let learning = MeanStd::of(outcomes.iter().map(|o| o.learning_l_minus));
+        let non_negative = outcomes.iter().filter(|o| o.all_q_non_negative).count();
+        let never_won = MeanStd::of(outcomes.iter().map(|o| o.never_won as f64)).mean;
+        let verdict = |l: f64, h: f64| if l <= h { "holds" } else { "fails" };
+        let few = MeanStd::of(test[..test_seeds].iter().copied()).mean;
+        println!(
+            "| {} | {} | {m:.3} [{q1:.3}, {q3:.3}] | {mean} | {below}/{n} | {l_plus} | {learning} | \
+             {non_negative}/{n} | {never_won:.1} | {} | {few:.3} ({}) |",
+            variant.label,
+            variant.reading,
+            verdict(mean.mean, half),
+            verdict(few, 0.5 * random_test),
+        );
+    }
+}
