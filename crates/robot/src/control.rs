@@ -1,12 +1,12 @@
 //! The real-time control loop: sense, arbitrate, decide (and learn), act, once per period, on
-//! a deadline grid.
+//! a deadline grid; and a [`CycleObserver`] that sees every scored move (to record it).
 
 use std::sync::atomic::{AtomicBool, Ordering};
 use std::time::{Duration, Instant};
 
 use qlearn::{
-    Arbiter, Behaviour, Controller, Experience, Indicators, Learner, RewardConfig, Situation,
-    WheelCommand,
+    Arbiter, Behaviour, Controller, Experience, Indicators, Learner, Reward, RewardConfig,
+    Situation, WheelCommand,
 };
 
 use crate::error::RobotError;
@@ -33,6 +33,19 @@ impl Avoider<'_> {
             Self::Fixed(c) => c.decide(situation),
             Self::Learner { learner, learn } => learner.act(situation, *learn),
         }
+    }
+
+    /// The learner, if the avoidance module is one (learning or not).
+    pub fn learner(&self) -> Option<&dyn Learner> {
+        match self {
+            Self::Fixed(_) => None,
+            Self::Learner { learner, .. } => Some(&**learner),
+        }
+    }
+
+    /// Whether the module learns (and explores) online.
+    pub fn learns(&self) -> bool {
+        matches!(self, Self::Learner { learn: true, .. })
     }
 
     fn learn(&mut self, experience: &Experience) -> u32 {
@@ -80,6 +93,71 @@ pub enum Ending {
     Interrupted,
     /// The robot failed (the link, or invalid readings).
     Failed(RobotError),
+    /// The [`CycleObserver`] failed (a recording could not be written).
+    ObserverFailed(ObserverError),
+}
+
+/// What a [`CycleObserver`] reports when it fails.
+pub type ObserverError = Box<dyn std::error::Error + Send + Sync>;
+
+/// One scored move, as the loop hands it to its [`CycleObserver`]: the move commanded in one
+/// cycle, scored when the next cycle sensed where it led.
+#[derive(Clone, Copy)]
+pub struct CycleRecord<'a> {
+    /// The move's number, from 1. The loop's robot time is the cycle index times the period
+    /// (not wall time): move `k` starts at `(k - 1) × period` and ends at `k × period`.
+    pub step: u64,
+    /// Robot time at the move's end, ns: `step × period`.
+    pub end_ns: u64,
+    /// The readings the move acted on.
+    pub situation: &'a Situation,
+    /// The readings it led to (those of the cycle that scored it).
+    pub next: &'a Situation,
+    /// The command sent (clamped to the robot's range).
+    pub command: WheelCommand,
+    /// The behaviour that chose it.
+    pub behaviour: Behaviour,
+    /// Its reinforcement.
+    pub reward: Reward,
+    /// The position counters (left, right; pulses) when the move was commanded and when it
+    /// was scored: what odometry ([`crate::Odometry`]) integrates.
+    pub counters: [[i32; 2]; 2],
+    /// The indicators with this move counted.
+    pub indicators: &'a Indicators,
+    /// Learning updates so far, this move's included.
+    pub updates: u64,
+    /// Whether the avoidance module learns (and explores) online.
+    pub learning: bool,
+    /// The learner, after this move's learning update and after it chose the next move; none
+    /// for a fixed controller.
+    pub learner: Option<&'a dyn Learner>,
+}
+
+/// Sees every scored move of the loop ([`run_observed`]). It runs in the cycle that scored
+/// the move, after that cycle's speed command was acknowledged: outside the latency and
+/// compute measurements, inside the cycle (a slow observer makes overruns). An error ends the
+/// loop, which then stops the wheels.
+pub trait CycleObserver {
+    /// Called once per scored move.
+    fn scored(&mut self, record: &CycleRecord<'_>) -> Result<(), ObserverError>;
+}
+
+impl<F> CycleObserver for F
+where
+    F: FnMut(&CycleRecord<'_>) -> Result<(), ObserverError>,
+{
+    fn scored(&mut self, record: &CycleRecord<'_>) -> Result<(), ObserverError> {
+        self(record)
+    }
+}
+
+/// The observer of [`run`]: sees nothing.
+struct Unobserved;
+
+impl CycleObserver for Unobserved {
+    fn scored(&mut self, _: &CycleRecord<'_>) -> Result<(), ObserverError> {
+        Ok(())
+    }
 }
 
 /// Timing of the cycles.
@@ -98,6 +176,9 @@ pub struct CycleStats {
     pub latency: Percentiles,
     /// Deciding and learning only, without the link.
     pub compute: Percentiles,
+    /// The observer ([`CycleObserver`]; a recording), after the speed command: not part of
+    /// the latency. No samples without an observer, nor in the first cycle (nothing scored).
+    pub observe: Percentiles,
 }
 
 /// What a run of the loop gathered; complete even when it ended on an error.
@@ -126,8 +207,63 @@ pub fn run(
     config: &ControlConfig,
     stop: &AtomicBool,
 ) -> ControlReport {
+    run_observed(robot, avoider, config, stop, &mut Unobserved)
+}
+
+/// A move scored in this cycle, until the observer has seen it.
+#[derive(Clone, Copy)]
+struct Scored {
+    step: u64,
+    situation: Situation,
+    next: Situation,
+    command: WheelCommand,
+    behaviour: Behaviour,
+    reward: Reward,
+    counters: [[i32; 2]; 2],
+}
+
+impl Scored {
+    fn view<'a>(
+        &'a self,
+        config: &ControlConfig,
+        indicators: &'a Indicators,
+        updates: u64,
+        avoider: &'a Avoider<'_>,
+    ) -> CycleRecord<'a> {
+        let period_ns = u64::try_from(config.period.as_nanos()).unwrap_or(u64::MAX);
+        CycleRecord {
+            step: self.step,
+            end_ns: self.step.saturating_mul(period_ns),
+            situation: &self.situation,
+            next: &self.next,
+            command: self.command,
+            behaviour: self.behaviour,
+            reward: self.reward,
+            counters: self.counters,
+            indicators,
+            updates,
+            learning: avoider.learns(),
+            learner: avoider.learner(),
+        }
+    }
+}
+
+/// [`run`], with `observer` called once per scored move, after the cycle's speed command was
+/// acknowledged (so outside the latency and compute windows; its own time is
+/// [`CycleStats::observe`]). An observer error ends the loop like a robot failure
+/// ([`Ending::ObserverFailed`]), and the wheels are stopped. If the speed command of the
+/// cycle that scored a move fails, the loop stops the wheels first and shows the observer
+/// that move afterwards (an observer error then is dropped: the robot's is the ending).
+pub fn run_observed(
+    robot: &mut dyn Robot,
+    avoider: &mut Avoider<'_>,
+    config: &ControlConfig,
+    stop: &AtomicBool,
+    observer: &mut dyn CycleObserver,
+) -> ControlReport {
     let capacity = config.cycles.unwrap_or(4096).min(1 << 20) as usize;
-    let (mut jitter, mut latency, mut compute) = (
+    let (mut jitter, mut latency, mut compute, mut observe) = (
+        Samples::with_capacity(capacity),
         Samples::with_capacity(capacity),
         Samples::with_capacity(capacity),
         Samples::with_capacity(capacity),
@@ -135,7 +271,10 @@ pub fn run(
     let mut timing = CycleStats::default();
     let mut indicators = Indicators::new();
     let mut updates = 0u64;
+    let mut moves = 0u64;
     let mut previous: Option<(Behaviour, Situation, WheelCommand, [i32; 2])> = None;
+    // A scored move the observer has not seen because the loop broke off to stop the wheels.
+    let mut unobserved: Option<Scored> = None;
     let mut deadline = Instant::now();
     let ending = loop {
         if config.cycles.is_some_and(|n| timing.cycles >= n) {
@@ -156,6 +295,7 @@ pub fn run(
             Err(e) => break Ending::Failed(e),
         };
         let thinking = Instant::now();
+        let mut scored = None;
         if let Some((behaviour, before, action, start)) = previous {
             let forward_mm = mean_travel(start, counters) * MM_PER_PULSE;
             let reward = config.reward.reinforce(&before, &situation);
@@ -168,6 +308,16 @@ pub fn run(
                     next: situation,
                 }));
             }
+            moves += 1;
+            scored = Some(Scored {
+                step: moves,
+                situation: before,
+                next: situation,
+                command: action,
+                behaviour,
+                reward,
+                counters: [start, counters],
+            });
         }
         let behaviour = config.arbiter.behaviour(&situation);
         let command = match behaviour {
@@ -177,9 +327,18 @@ pub fn run(
         .clamped(MAX_SPEED);
         compute.push(thinking.elapsed());
         if let Err(e) = robot.set_speeds(command) {
+            unobserved = scored;
             break Ending::Failed(e);
         }
         latency.push(woke.elapsed());
+        if let Some(s) = &scored {
+            let watching = Instant::now();
+            let seen = observer.scored(&s.view(config, &indicators, updates, avoider));
+            observe.push(watching.elapsed());
+            if let Err(e) = seen {
+                break Ending::ObserverFailed(e);
+            }
+        }
         previous = Some((behaviour, situation, command, counters));
 
         deadline += config.period;
@@ -194,9 +353,14 @@ pub fn run(
     };
     // Stop the wheels whatever happened; a failed link may still take this one command.
     let stopped = robot.stop();
+    if let Some(s) = &unobserved {
+        // The robot's failure is the ending; a failing observer has nothing to add to it.
+        let _ = observer.scored(&s.view(config, &indicators, updates, avoider));
+    }
     timing.jitter = jitter.percentiles();
     timing.latency = latency.percentiles();
     timing.compute = compute.percentiles();
+    timing.observe = observe.percentiles();
     ControlReport {
         ending,
         timing,
@@ -225,5 +389,106 @@ fn sleep_until(deadline: Instant, stop: &AtomicBool) -> bool {
             return true;
         }
         std::thread::sleep((deadline - now).min(SLICE));
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use khepera_sim::{Arena, SimConfig};
+    use qlearn::Braitenberg;
+
+    use super::*;
+    use crate::SimRobot;
+
+    /// The simulated robot, remembering every speed command, the stop included.
+    struct Logged {
+        sim: SimRobot,
+        sent: Vec<WheelCommand>,
+    }
+
+    impl Robot for Logged {
+        fn proximity(&mut self) -> Result<Situation, RobotError> {
+            self.sim.proximity()
+        }
+        fn set_speeds(&mut self, command: WheelCommand) -> Result<(), RobotError> {
+            self.sent.push(command);
+            self.sim.set_speeds(command)
+        }
+        fn position(&mut self) -> Result<[i32; 2], RobotError> {
+            self.sim.position()
+        }
+    }
+
+    fn robot() -> Logged {
+        let arena = Arena::resolve("a4").unwrap();
+        Logged {
+            sim: SimRobot::new(&arena, SimConfig::default(), 2, None).unwrap(),
+            sent: Vec::new(),
+        }
+    }
+
+    #[test]
+    fn the_observer_sees_every_scored_move_at_robot_time() {
+        let mut robot = robot();
+        let mut braitenberg = Braitenberg::default();
+        let config = ControlConfig::new(Duration::from_millis(1), Some(30));
+        // Step, end time, command, counters, the indicators' steps.
+        type Seen = (u64, u64, WheelCommand, [[i32; 2]; 2], u32);
+        let mut seen: Vec<Seen> = Vec::new();
+        let mut observer = |r: &CycleRecord<'_>| -> Result<(), ObserverError> {
+            assert!(r.learner.is_none() && !r.learning);
+            seen.push((r.step, r.end_ns, r.command, r.counters, r.indicators.steps));
+            Ok(())
+        };
+        let report = run_observed(
+            &mut robot,
+            &mut Avoider::Fixed(&mut braitenberg),
+            &config,
+            &AtomicBool::new(false),
+            &mut observer,
+        );
+        assert!(matches!(report.ending, Ending::Completed));
+        // The last cycle's move is never scored.
+        assert_eq!(seen.len(), 29);
+        assert_eq!(report.timing.observe.samples, 29);
+        for (k, &(step, end_ns, command, counters, steps)) in seen.iter().enumerate() {
+            let k = k as u64 + 1;
+            assert_eq!((step, end_ns, u64::from(steps)), (k, k * 1_000_000, k));
+            // The command the cycle before sent, and the counters chain move to move.
+            assert_eq!(command, robot.sent[k as usize - 1]);
+            if k > 1 {
+                assert_eq!(counters[0], seen[k as usize - 2].3[1]);
+            }
+        }
+        assert_eq!(robot.sent.last(), Some(&WheelCommand::STOP));
+    }
+
+    #[test]
+    fn an_observer_error_ends_the_loop_with_the_wheels_stopped() {
+        let mut robot = robot();
+        let mut braitenberg = Braitenberg::default();
+        let config = ControlConfig::new(Duration::from_millis(1), Some(30));
+        let mut observer = |r: &CycleRecord<'_>| -> Result<(), ObserverError> {
+            if r.step == 5 {
+                return Err("disk full".into());
+            }
+            Ok(())
+        };
+        let report = run_observed(
+            &mut robot,
+            &mut Avoider::Fixed(&mut braitenberg),
+            &config,
+            &AtomicBool::new(false),
+            &mut observer,
+        );
+        match &report.ending {
+            Ending::ObserverFailed(e) => assert_eq!(e.to_string(), "disk full"),
+            other => panic!("ended {other:?}"),
+        }
+        assert!(report.stopped.is_ok());
+        // Move 5 is scored in cycle 6, after cycle 6's command; then the stop.
+        assert_eq!(report.timing.cycles, 6);
+        assert_eq!(robot.sent.len(), 7);
+        assert_eq!(robot.sent.last(), Some(&WheelCommand::STOP));
     }
 }

@@ -7,12 +7,15 @@
 //! - [`serial`]: [`SerialRobot`] over any [`Link`], with timeouts, flushing and retries;
 //! - [`sim_robot`]: [`SimRobot`], the simulator in the controller's process;
 //! - [`virtual_robot`]: [`VirtualRobot`], the simulator answering the protocol on a link;
-//! - [`control`]: the deadline-scheduled loop and its timing statistics.
+//! - [`control`]: the deadline-scheduled loop, its timing statistics and its per-move
+//!   observer;
+//! - [`odometry`]: a dead-reckoned pose from the wheels' position counters.
 #![warn(missing_docs)]
 
 pub mod control;
 pub mod error;
 pub mod link;
+pub mod odometry;
 pub mod protocol;
 pub mod robot;
 pub mod serial;
@@ -20,11 +23,15 @@ pub mod sim_robot;
 pub mod timing;
 pub mod virtual_robot;
 
-pub use control::{Avoider, ControlConfig, ControlReport, CycleStats, Ending};
+pub use control::{
+    Avoider, ControlConfig, ControlReport, CycleObserver, CycleRecord, CycleStats, Ending,
+    ObserverError,
+};
 pub use error::{LinkFault, ProtocolError, RobotError};
 pub use link::Link;
+pub use odometry::Odometry;
 pub use protocol::{Command, LedAction, Reply, Version};
-pub use robot::{MM_PER_PULSE, Robot};
+pub use robot::{MM_PER_PULSE, Robot, WHEEL_BASE_MM};
 pub use serial::{BAUD_RATES, LinkStats, SerialConfig, SerialRobot, open_port};
 pub use sim_robot::SimRobot;
 pub use timing::{Percentiles, Samples};

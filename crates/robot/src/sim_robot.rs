@@ -5,10 +5,9 @@ use qlearn::{Situation, WheelCommand};
 
 use crate::error::RobotError;
 use crate::protocol::MAX_SPEED;
-use crate::robot::{MM_PER_PULSE, Robot};
-
 /// The wheel base the simulated position counters assume, mm (khepera.md: 53 mm).
-pub const WHEEL_BASE_MM: f32 = 53.0;
+pub use crate::robot::WHEEL_BASE_MM;
+use crate::robot::{MM_PER_PULSE, Robot};
 
 /// A simulated Khepera in the controller's process. Each [`Robot::set_speeds`] runs one
 /// control step of the simulator (200 ms of robot time), so a control loop of any period

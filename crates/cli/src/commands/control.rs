@@ -256,6 +256,9 @@ pub fn execute(args: ControlArgs) -> anyhow::Result<()> {
             Err(anyhow::Error::new(e)
                 .context(format!("robot failed after {cycles} cycles; {motors}")))
         }
+        Ending::ObserverFailed(e) => {
+            Err(anyhow::anyhow!(e).context(format!("stopped after {cycles} cycles; {motors}")))
+        }
         Ending::Interrupted => bail!("interrupted by Ctrl-C after {cycles} cycles; {motors}"),
         Ending::Completed => {
             if let Err(e) = report.stopped {
@@ -275,7 +278,7 @@ fn ending_name(e: &Ending) -> &'static str {
     match e {
         Ending::Completed => "completed",
         Ending::Interrupted => "interrupted",
-        Ending::Failed(_) => "failed",
+        Ending::Failed(_) | Ending::ObserverFailed(_) => "failed",
     }
 }
 
