@@ -115,3 +115,61 @@ fn bad_settings_are_refused() {
         assert!(!out.status.success(), "{args:?} was accepted");
     }
 }
+
+#[test]
+fn mcap_records_every_cell_without_changing_the_results() {
+    let dir = tempfile::tempdir().expect("temp dir");
+    let out = dir.path().join("out");
+    let figures_only = dir.path().join("figures");
+    let common = ["--learners", "qtable,som"];
+    let plain = compare(
+        "2",
+        &[&common[..], &["--out", figures_only.to_str().unwrap()]].concat(),
+    );
+    let out_arg = out.to_str().unwrap();
+    let recorded = compare("2", &[&common[..], &["--out", out_arg, "--mcap"]].concat());
+    assert!(plain == recorded, "recording changed the comparison");
+    let json: serde_json::Value = serde_json::from_slice(&plain).expect("valid JSON");
+    let cells = json["cells"].as_array().expect("cells");
+    assert_eq!(cells.len(), 4 * 2);
+    for cell in cells {
+        let name = cell["subject"].as_str().unwrap();
+        let seed = cell["seed"].as_u64().unwrap();
+        let path = out.join("mcap").join(format!("{name}-seed{seed}.mcap"));
+        let rec = khepera_record::Recording::open(&path)
+            .unwrap_or_else(|e| panic!("{}: {e}", path.display()));
+        assert!(rec.complete, "{} is not finished", path.display());
+        assert_eq!(rec.metadata["command"], "compare");
+        let last = rec.indicators.expect("indicators recorded");
+        let learner = khepera_record::read::messages(&path, khepera_record::topics::LEARNER)
+            .expect("/learner");
+        let (_, state) = learner.last().expect("a /learner message per step");
+        assert_eq!(state["name"], name);
+        match name {
+            "braitenberg" | "random" => {
+                assert_eq!(last.avoidance_moves, 50, "the first start's test: {cell}");
+                assert_eq!(state["phase"], "run");
+            }
+            _ => {
+                assert_eq!(
+                    u64::from(last.avoidance_moves),
+                    cell["moves"].as_u64().unwrap(),
+                    "the learning session's moves: {cell}"
+                );
+                assert_eq!(state["phase"], "learning");
+                assert!(state["q_value"].is_number(), "{name} has Q values");
+            }
+        }
+    }
+}
+
+#[test]
+fn mcap_needs_out() {
+    let out = Command::new(env!("CARGO_BIN_EXE_khepera"))
+        .args(["compare", "--runs", "1", "--budget", "50", "--mcap"])
+        .output()
+        .expect("khepera runs");
+    assert!(!out.status.success());
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert!(stderr.contains("--out"), "{stderr}");
+}

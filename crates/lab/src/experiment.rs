@@ -190,6 +190,7 @@ pub fn run_controller_observed<O: Observer<dyn Learner>>(
         };
         observer.step(&view, None)?;
     }
+    observer.end()?;
     Ok(result)
 }
 
@@ -301,6 +302,7 @@ pub fn train_observed<L: Learner + ?Sized, O: Observer<L>>(
         };
         observer.step(&view, Some(&*learner))?;
     }
+    observer.end()?;
     Ok(TrainResult {
         learning,
         test,
@@ -342,6 +344,7 @@ pub fn run_learner_observed<L: Learner + ?Sized, O: Observer<L>>(
         };
         observer.step(&view, Some(&*learner))?;
     }
+    observer.end()?;
     Ok(result)
 }
 

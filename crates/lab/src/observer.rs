@@ -57,6 +57,12 @@ pub trait Observer<L: ?Sized> {
 
     /// Called after every control step.
     fn step(&mut self, view: &StepView<'_>, learner: Option<&L>) -> Result<(), Self::Error>;
+
+    /// Called once after the last step of a run that did not fail (an observer that owns a
+    /// file completes it here).
+    fn end(&mut self) -> Result<(), Self::Error> {
+        Ok(())
+    }
 }
 
 /// Watches nothing: the plain experiment functions.

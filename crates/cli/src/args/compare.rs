@@ -48,6 +48,12 @@ pub struct CompareArgs {
     /// Write the SVG figures (learning curves, G, learning times, distances, traces) here.
     #[arg(long, value_name = "DIR")]
     pub out: Option<PathBuf>,
+    /// Also record every run as an MCAP file for Foxglove, in DIR/mcap/NAME-seedK.mcap (needs
+    /// --out): a learner's learning session (the tests run in sessions of their own and are
+    /// not recorded), a reference's test from the arena's first start pose. Recorded while the
+    /// comparison runs; the results are the same as without it.
+    #[arg(long, requires = "out")]
+    pub mcap: bool,
 }
 
 /// `--horizon`.

@@ -7,7 +7,7 @@ use std::time::Instant;
 
 use anyhow::{Context, bail};
 use khepera_lab::compare::{
-    CompareConfig, Comparison, CriterionConfig, Horizon, Row, Subject, compare,
+    CompareConfig, Comparison, CriterionConfig, Horizon, Row, Subject, compare_watched,
 };
 use khepera_lab::experiment::RunConfig;
 use khepera_lab::learners::LearnerKind;
@@ -15,6 +15,7 @@ use khepera_sim::Arena;
 use qlearn::Memory;
 use serde_json::json;
 
+use super::cell_recording::{self, CellRecording};
 use crate::args::compare::{CompareArgs, HorizonArg};
 use crate::{output, progress};
 
@@ -27,6 +28,8 @@ struct CompareSettings {
     json: bool,
     csv: Option<PathBuf>,
     out: Option<PathBuf>,
+    /// Record every cell under `out`/mcap.
+    mcap: bool,
 }
 
 impl CompareSettings {
@@ -59,6 +62,7 @@ impl CompareSettings {
             config,
             json: args.json,
             csv: args.csv,
+            mcap: args.mcap,
             out: args.out,
         })
     }
@@ -95,13 +99,27 @@ pub fn execute(args: CompareArgs) -> anyhow::Result<()> {
         (settings.learners.len() + khepera_lab::compare::REFERENCES.len()) * settings.seeds.len();
     let bar = progress::bar(cells as u64, "comparing (runs)");
     let started = Instant::now();
-    let comparison = compare(
+    let recordings = match (&settings.out, settings.mcap) {
+        (Some(dir), true) => {
+            let dir = dir.join(cell_recording::SUBDIRECTORY);
+            std::fs::create_dir_all(&dir)
+                .with_context(|| format!("cannot create {}", dir.display()))?;
+            Some(dir)
+        }
+        _ => None,
+    };
+    let comparison = compare_watched(
         &base,
         &settings.learners,
         &settings.seeds,
         &settings.config,
         &|| bar.inc(1),
         &|| {},
+        &|subject, seed| match &recordings {
+            Some(dir) => CellRecording::create(dir, &base, &settings.config, subject, seed)
+                .map(|r| Some(r.boxed())),
+            None => Ok(None),
+        },
     )?;
     bar.finish_and_clear();
     let wall = started.elapsed().as_secs_f64();
@@ -135,6 +153,13 @@ pub fn execute(args: CompareArgs) -> anyhow::Result<()> {
             output::note(&format!(
                 "{} figures written to {}",
                 figures.len(),
+                dir.display()
+            ));
+        }
+        if let Some(dir) = &recordings {
+            output::note(&format!(
+                "{} recordings written to {}",
+                comparison.cells.len(),
                 dir.display()
             ));
         }

@@ -3,6 +3,7 @@
 
 mod arenas;
 mod bench_sim;
+mod cell_recording;
 mod compare;
 mod control;
 mod inspect;

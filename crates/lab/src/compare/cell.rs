@@ -10,6 +10,7 @@ use super::criterion::Pooled;
 use crate::error::LabError;
 use crate::experiment::{ControllerKind, CurvePoint, RunConfig};
 use crate::learners::{AnyLearner, LearnerKind};
+use crate::observer::{Observer, Phase, StepView, Unobserved};
 use crate::session::Session;
 
 /// A row of the comparison: a learner, or a fixed reference controller.
@@ -102,7 +103,8 @@ fn test_session(
 
 /// Runs the test protocol with `controller_for(start index)` as the avoidance module. With
 /// `cut_short`, stops as soon as the criterion can no longer be met (the outcome is then
-/// `None`); otherwise runs every start to the end.
+/// `None`); otherwise runs every start to the end. `watch`, if any, sees the run from the first
+/// start pose.
 fn run_test<'c>(
     base: &RunConfig,
     seed: u64,
@@ -110,6 +112,7 @@ fn run_test<'c>(
     controller_for: &mut dyn FnMut(usize) -> Box<dyn Controller + 'c>,
     cut_short: bool,
     steps_done: &mut u64,
+    mut watch: Option<&mut CellObserver<'_>>,
 ) -> Result<Option<Pooled>, LabError> {
     let c = &config.criterion;
     let starts = &base.arena.starts;
@@ -119,10 +122,26 @@ fn run_test<'c>(
     for (index, &start) in starts.iter().enumerate() {
         let mut session = test_session(base, seed, index, start)?;
         let mut controller = controller_for(index);
+        let mut watch = watch.as_deref_mut().filter(|_| index == 0);
+        if let Some(w) = watch.as_deref_mut() {
+            w.start(&start)?;
+        }
         let mut steps = 0u64;
         while session.indicators().avoidance_moves < c.test_moves && steps < limit {
-            session.step(&mut |s| controller.decide(s));
+            let outcome = session.step(&mut |s| controller.decide(s));
             steps += 1;
+            if let Some(w) = watch.as_deref_mut() {
+                let view = StepView {
+                    phase: Phase::Run,
+                    step: steps,
+                    outcome: &outcome,
+                    indicators: session.indicators(),
+                    updates: 0,
+                    learned: false,
+                    explore: false,
+                };
+                w.step(&view, None)?;
+            }
             if cut_short {
                 let i = session.indicators();
                 let negative = (pooled.negative + i.negative) as f32;
@@ -171,8 +190,12 @@ fn test_learner(
         &mut |_| Box::new(Frozen(iter.next().expect("one clone per start"))),
         cut_short,
         steps,
+        None,
     )
 }
+
+/// What watches one cell of a comparison (e.g. its recording).
+pub type CellObserver<'a> = dyn Observer<AnyLearner, Error = LabError> + Send + 'a;
 
 /// Learns `kind` from seed `seed` until the criterion passes or the budget is spent.
 pub fn learner_cell(
@@ -180,6 +203,30 @@ pub fn learner_cell(
     kind: LearnerKind,
     seed: u64,
     config: &CompareConfig,
+) -> Result<Cell, LabError> {
+    learner_cell_observed(base, kind, seed, config, &mut Unobserved)
+}
+
+/// [`learner_cell`], showing `observer` every step of the learning session (the robot's one
+/// continuous path; the tests run in sessions of their own and are not shown).
+pub fn learner_cell_observed(
+    base: &RunConfig,
+    kind: LearnerKind,
+    seed: u64,
+    config: &CompareConfig,
+    observer: &mut CellObserver<'_>,
+) -> Result<Cell, LabError> {
+    let cell = learn_until_passed(base, kind, seed, config, observer)?;
+    observer.end()?;
+    Ok(cell)
+}
+
+fn learn_until_passed(
+    base: &RunConfig,
+    kind: LearnerKind,
+    seed: u64,
+    config: &CompareConfig,
+    observer: &mut CellObserver<'_>,
 ) -> Result<Cell, LabError> {
     let mut run = base.clone();
     run.seed = seed;
@@ -196,6 +243,7 @@ pub fn learner_cell(
         run.start_pose()?,
         seed,
     )?;
+    observer.start(&session.pose())?;
     let every = config.criterion.every;
     let limit = u64::from(config.budget) * u64::from(config.max_steps_per_move) + 1_000;
     let mut learning_steps = 0u64;
@@ -257,7 +305,8 @@ pub fn learner_cell(
         loop {
             let outcome = session.step(&mut |s| learner.act(s, true));
             learning_steps += 1;
-            if outcome.behaviour == Behaviour::Avoidance {
+            let learned = outcome.behaviour == Behaviour::Avoidance;
+            if learned {
                 updates += u64::from(learner.learn(&Experience {
                     situation: outcome.situation,
                     action: outcome.command,
@@ -267,9 +316,18 @@ pub fn learner_cell(
                 if config.keep_details {
                     curve.push(CurvePoint::from(session.indicators()));
                 }
-                break;
             }
-            if learning_steps >= limit {
+            let view = StepView {
+                phase: Phase::Learning,
+                step: learning_steps,
+                outcome: &outcome,
+                indicators: session.indicators(),
+                updates,
+                learned,
+                explore: true,
+            };
+            observer.step(&view, Some(&learner))?;
+            if learned || learning_steps >= limit {
                 break;
             }
         }
@@ -328,6 +386,17 @@ pub fn reference_cell(
     seed: u64,
     config: &CompareConfig,
 ) -> Result<Cell, LabError> {
+    reference_cell_observed(base, kind, seed, config, &mut Unobserved)
+}
+
+/// [`reference_cell`], showing `observer` every step of the test from the first start pose.
+pub fn reference_cell_observed(
+    base: &RunConfig,
+    kind: ControllerKind,
+    seed: u64,
+    config: &CompareConfig,
+    observer: &mut CellObserver<'_>,
+) -> Result<Cell, LabError> {
     let mut steps = 0u64;
     let pooled = run_test(
         base,
@@ -336,8 +405,10 @@ pub fn reference_cell(
         &mut |index| -> Box<dyn Controller> { kind.build(test_seed(seed, index)) },
         false,
         &mut steps,
+        Some(&mut *observer),
     )?
     .unwrap_or_default();
+    observer.end()?;
     Ok(Cell {
         subject: Subject::Reference(kind),
         seed,

@@ -2,12 +2,13 @@
 
 use serde::Serialize;
 
-use super::cell::{Cell, Subject, learner_cell, reference_cell};
+use super::cell::{Cell, CellObserver, Subject, learner_cell_observed, reference_cell_observed};
 use super::criterion::CriterionConfig;
 use super::summary::{Row, SpeedUp};
 use crate::error::LabError;
 use crate::experiment::{ControllerKind, RunConfig};
 use crate::learners::LearnerKind;
+use crate::observer::Unobserved;
 
 /// Where a learner's exploration fades to zero.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
@@ -87,6 +88,33 @@ pub fn compare(
     progress: &(dyn Fn() + Sync),
     checkpoint: &(dyn Fn() + Sync),
 ) -> Result<Comparison, LabError> {
+    compare_watched(
+        base,
+        learners,
+        seeds,
+        config,
+        progress,
+        checkpoint,
+        &|_, _| Ok(None),
+    )
+}
+
+/// Makes the observer of one (subject, seed) cell, e.g. its recording; `None` leaves the cell
+/// unwatched. Called on the worker thread that runs the cell, just before it starts.
+pub type CellWatch<'a> =
+    dyn Fn(Subject, u64) -> Result<Option<Box<CellObserver<'static>>>, LabError> + Sync + 'a;
+
+/// [`compare`], with each cell shown to the observer `watch` makes for it: a learner's learning
+/// session, a reference's test from the first start pose. Watching does not change any result.
+pub fn compare_watched(
+    base: &RunConfig,
+    learners: &[LearnerKind],
+    seeds: &[u64],
+    config: &CompareConfig,
+    progress: &(dyn Fn() + Sync),
+    checkpoint: &(dyn Fn() + Sync),
+    watch: &CellWatch<'_>,
+) -> Result<Comparison, LabError> {
     use rayon::prelude::*;
     config.criterion.validate()?;
     if config.budget == 0 {
@@ -116,9 +144,16 @@ pub fn compare(
         .par_iter()
         .map(|&(subject, seed)| {
             checkpoint();
+            let mut observer = watch(subject, seed)?;
+            let observer: &mut CellObserver<'_> = match observer.as_deref_mut() {
+                Some(o) => o,
+                None => &mut Unobserved,
+            };
             let cell = match subject {
-                Subject::Learner(kind) => learner_cell(base, kind, seed, config),
-                Subject::Reference(kind) => reference_cell(base, kind, seed, config),
+                Subject::Learner(kind) => learner_cell_observed(base, kind, seed, config, observer),
+                Subject::Reference(kind) => {
+                    reference_cell_observed(base, kind, seed, config, observer)
+                }
             };
             progress();
             cell

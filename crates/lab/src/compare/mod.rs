@@ -17,7 +17,12 @@ mod comparison;
 mod criterion;
 mod summary;
 
-pub use cell::{Cell, Subject, learner_cell, reference_cell, test_seed};
-pub use comparison::{CompareConfig, Comparison, Horizon, REFERENCES, compare};
+pub use cell::{
+    Cell, CellObserver, Subject, learner_cell, learner_cell_observed, reference_cell,
+    reference_cell_observed, test_seed,
+};
+pub use comparison::{
+    CellWatch, CompareConfig, Comparison, Horizon, REFERENCES, compare, compare_watched,
+};
 pub use criterion::{CriterionConfig, Pooled};
 pub use summary::{After, Quartiles, Row, SpeedUp, quantile, share_never};
