@@ -121,9 +121,20 @@ def test_decoded_values(recording):
     robot = by_topic["/robot"][0][1]["entities"][0]
     assert robot["id"] == "robot" and robot["frame_id"] == "robot" and robot["frame_locked"]
     assert len(robot["lines"][0]["points"]) == 16 and robot["lines"][0]["type"] == 2
+    # Then the eight rays, unlit, one entity each; later updates replace the rays that changed.
+    rays = by_topic["/robot"][1][1]["entities"]
+    assert [e["id"] for e in rays] == [f"ray-{k}" for k in range(8)]
+    assert all(e["frame_locked"] and e["lines"][0]["points"] == [] for e in rays)
+    for _, update in by_topic["/robot"][2:]:
+        for e in update["entities"]:
+            line = e["lines"][0]
+            assert e["id"] in {f"ray-{k}" for k in range(8)} and line["type"] == 2
+            assert len(line["points"]) in (0, 2)
 
     for _, s in by_topic["/sensors"]:
         assert len(s["readings"]) == 8 and all(0 <= r <= 1 for r in s["readings"])
+        # 10-bit readings k / 1023, written to 4 decimals: k is recovered exactly.
+        assert all(round(r, 4) == r and abs(r * 1023 - round(r * 1023)) < 0.1 for r in s["readings"])
         assert s["max"] == max(s["readings"])
     behaviours = [b for _, b in by_topic["/behaviour"]]
     assert {b["behaviour"] for b in behaviours} <= {"forward", "avoidance"}

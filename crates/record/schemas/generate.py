@@ -276,8 +276,8 @@ def khepera():
         "khepera.Sensors",
         "The eight infra-red proximity readings a control step acted on, in [0, 1] (index = paper number - 1: 0-5 front left to right, 6 back right, 7 back left)",
         {
-            "readings": {"type": "array", "items": {"type": "number", "minimum": 0, "maximum": 1}, "minItems": 8, "maxItems": 8, "description": "Readings of sensors 1..8"},
-            "max": num("The largest reading"),
+            "readings": {"type": "array", "items": {"type": "number", "minimum": 0, "maximum": 1}, "minItems": 8, "maxItems": 8, "description": "Readings of sensors 1..8, rounded to the fewest decimals that still tell the quantisation levels k / levels apart (4 decimals for the robot's 10-bit k / 1023: round(reading * 1023) recovers k)"},
+            "max": num("The largest reading (rounded as the readings)"),
             "detected": {"type": "boolean", "description": "Whether a reading reached the detection threshold (the avoidance module acts)"},
         },
     )
@@ -312,8 +312,8 @@ def khepera():
             "iterations": integer("Real moves learned from so far", 0),
             "updates": integer("Learning updates so far (hypothetical and generalised ones included)", 0),
             "explore": {"type": "boolean", "description": "Whether exploration was on"},
-            "q_value": {"type": ["number", "null"], "description": "Q value of the chosen action, when the learner exposes it"},
-            "winner": {"type": ["integer", "null"], "description": "Winning neuron or unit, when the learner exposes it"},
+            "q_value": {"type": ["number", "null"], "description": "The Q value the learner holds for the performed command in the step's situation, after the step's learning update; null for fixed controllers and the competitive MLP"},
+            "unit": {"type": ["integer", "null"], "description": "Where q_value is held: Q-KOHON's winning neuron (0-15), QCON's network per action (0-24), a table entry (25 * situation code + action); null with q_value", "minimum": 0},
         },
     )
     indicators = obj(

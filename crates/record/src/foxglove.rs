@@ -456,14 +456,13 @@ fn ray_color(r: f32) -> Color {
     )
 }
 
-/// The robot in its own frame (`robot`, frame-locked, so it follows the transforms), in two
-/// entities: `robot`, the body as a cylinder, the heading as an arrow and the eight sensor rays
-/// as a faint line list (each from the sensor along its heading to the sensor's range),
-/// published once; and `rays`, the rays that read something, as a line list lit by their
-/// readings (in tenths), republished when a level changes.
+/// The robot in its own frame (`robot`, frame-locked, so it follows the transforms): the entity
+/// `robot`, the body as a cylinder, the heading as an arrow and the eight sensor rays as a faint
+/// line list (each from the sensor along its heading to the sensor's range), published once;
+/// and one entity per ray, `ray-0` to `ray-7`, the ray as a line list lit by its reading (in
+/// tenths; empty when the reading rounds to 0), republished when its level changes.
 pub struct RobotScene {
     body: SceneUpdate,
-    rays: SceneUpdate,
     /// Each ray's two ends, m.
     ends: Vec<[Vector3; 2]>,
 }
@@ -521,22 +520,17 @@ impl RobotScene {
             Vec::new(),
             1.0,
         ));
-        let mut rays = SceneEntity::new(zero, ROBOT_FRAME, "rays");
-        rays.frame_locked = true;
-        rays.lines.push(line_list(Vec::new(), Vec::new(), 3.0));
-        let update = |entity| SceneUpdate {
-            deletions: Vec::new(),
-            entities: vec![entity],
-        };
         Self {
-            body: update(robot),
-            rays: update(rays),
+            body: SceneUpdate {
+                deletions: Vec::new(),
+                entities: vec![robot],
+            },
             ends,
         }
     }
 
     /// How lit each ray is for `readings`: the reading in tenths (0-10). The recorder
-    /// republishes the rays only when these change.
+    /// republishes a ray only when its level changes.
     pub fn levels(readings: &[f32; 8]) -> [u8; 8] {
         readings.map(|r| (r.clamp(0.0, 1.0) * 10.0).round() as u8)
     }
@@ -547,21 +541,25 @@ impl RobotScene {
         &self.body
     }
 
-    /// The lit rays (entity `rays`) at `timestamp` for `levels` (see [`Self::levels`]).
-    pub fn rays(&mut self, timestamp: Time, levels: &[u8; 8]) -> &SceneUpdate {
-        let rays = &mut self.rays.entities[0];
-        rays.timestamp = timestamp;
-        let line = &mut rays.lines[0];
-        line.points.clear();
-        line.colors.clear();
-        for (ends, &level) in self.ends.iter().zip(levels) {
-            if level > 0 {
-                let c = ray_color(f32::from(level) / 10.0);
-                line.points.extend(ends);
-                line.colors.extend([c, c]);
-            }
-        }
-        &self.rays
+    /// The number of rays.
+    pub fn ray_count(&self) -> usize {
+        self.ends.len()
+    }
+
+    /// Ray `k` (entity `ray-K`) lit at `level` (see [`Self::levels`]) at `timestamp`: a line
+    /// list of the ray in its colour, no point when the level is 0.
+    pub fn ray(&self, k: usize, level: u8, timestamp: Time) -> SceneEntity {
+        let mut ray = SceneEntity::new(timestamp, ROBOT_FRAME, &format!("ray-{k}"));
+        ray.frame_locked = true;
+        let points = if level > 0 {
+            self.ends[k].to_vec()
+        } else {
+            Vec::new()
+        };
+        let mut line = line_list(points, Vec::new(), 3.0);
+        line.color = ray_color(f32::from(level.min(10)) / 10.0);
+        ray.lines.push(line);
+        ray
     }
 }
 

@@ -11,7 +11,9 @@
 //!   killed: every completed chunk is read, the torn end is ignored.
 #![warn(missing_docs)]
 
+mod encode;
 pub mod foxglove;
+mod mcap_write;
 pub mod read;
 pub mod recorder;
 pub mod replay;

@@ -5,8 +5,10 @@
 /// The arena, once at time 0: `foxglove.SceneUpdate` in frame `arena` (walls and boxes as
 /// cubes, cylinders as cylinders, polygons as triangle prisms).
 pub const ARENA: &str = "/arena";
-/// The robot, each control step: `foxglove.SceneUpdate`, one frame-locked entity in frame
-/// `robot` (body cylinder, heading arrow, the 8 sensor rays as a line list lit by the readings).
+/// The robot: `foxglove.SceneUpdate`, frame-locked entities in frame `robot`: `robot` at the
+/// start (body cylinder, heading arrow, the 8 sensor rays as a faint line list), and one entity
+/// per sensor ray, `ray-0` to `ray-7` (a line list lit by the reading), republished at a step
+/// when that ray's level changes.
 pub const ROBOT: &str = "/robot";
 /// `arena` → `robot`, each control step: `foxglove.FrameTransform`.
 pub const TF: &str = "/tf";
