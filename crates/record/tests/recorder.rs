@@ -424,3 +424,105 @@ fn the_foxglove_layout_names_recorded_fields() {
         }
     }
 }
+
+/// A writer that fails once `limit` bytes are written.
+struct Failing {
+    written: usize,
+    limit: usize,
+}
+
+impl std::io::Write for Failing {
+    fn write(&mut self, buf: &[u8]) -> std::io::Result<usize> {
+        if self.written + buf.len() > self.limit {
+            return Err(std::io::Error::other("disk full (test)"));
+        }
+        self.written += buf.len();
+        Ok(buf.len())
+    }
+    fn flush(&mut self) -> std::io::Result<()> {
+        Ok(())
+    }
+}
+
+impl std::io::Seek for Failing {
+    fn seek(&mut self, _: std::io::SeekFrom) -> std::io::Result<u64> {
+        Ok(self.written as u64)
+    }
+}
+
+#[test]
+fn a_write_error_on_the_writer_thread_surfaces() {
+    let config = a4(1);
+    let json = json!({});
+    let failing = Failing {
+        written: 0,
+        limit: 256 * 1024,
+    };
+    let mut recorder = Recorder::new(
+        failing,
+        &info(&config.arena, &config, &json),
+        RecordOptions::default(),
+    )
+    .unwrap();
+    let error = record_controller(
+        &config,
+        100_000,
+        ControllerKind::Braitenberg.build(1).as_mut(),
+        "braitenberg",
+        &mut recorder,
+    )
+    .expect_err("the writer fails");
+    assert!(error.to_string().contains("disk full (test)"), "{error}");
+    // Later calls fail too, and finish reports the failure.
+    assert!(recorder.flush().is_err());
+    let error = recorder.finish().expect_err("finish after a failure");
+    assert!(error.to_string().contains("disk full (test)"), "{error}");
+}
+
+#[test]
+fn a_dropped_recorder_finishes_its_file_and_the_summary_indexes_it() {
+    let dir = tempfile::tempdir().unwrap();
+    let path = dir.path().join("dropped.mcap");
+    let config = a4(4);
+    let json = json!({});
+    {
+        let mut recorder = Recorder::create(&path, &info(&config.arena, &config, &json)).unwrap();
+        record_controller(
+            &config,
+            333,
+            ControllerKind::Braitenberg.build(4).as_mut(),
+            "braitenberg",
+            &mut recorder,
+        )
+        .unwrap();
+        recorder.flush().unwrap();
+        // Flushed: everything so far is in the file, readable while the recorder lives.
+        let rec = Recording::open(&path).unwrap();
+        assert_eq!(rec.poses.len(), 334);
+        assert!(!rec.complete);
+    }
+    let bytes = std::fs::read(&path).unwrap();
+    let rec = Recording::from_bytes(&bytes).unwrap();
+    assert!(rec.complete && rec.torn.is_none());
+    // The summary: statistics, chunk indexes and message indexes as the mcap crate reads them.
+    let summary = mcap::read::Summary::read(&bytes).unwrap().unwrap();
+    let stats = summary.stats.as_ref().unwrap();
+    let total: u64 = rec.counts.values().sum();
+    assert_eq!(stats.message_count, total);
+    assert_eq!(stats.chunk_count as usize, summary.chunk_indexes.len());
+    assert_eq!(stats.metadata_count, 1);
+    assert_eq!(summary.channels.len(), topics::ALL.len());
+    let mut indexed = 0u64;
+    for index in &summary.chunk_indexes {
+        let offsets = summary.read_message_indexes(&bytes, index).unwrap();
+        for (channel, entries) in offsets {
+            for entry in entries {
+                let message = summary.seek_message(&bytes, index, &entry).unwrap();
+                assert_eq!(message.channel.id, channel.id);
+                assert_eq!(message.log_time, entry.log_time);
+                indexed += 1;
+            }
+        }
+    }
+    assert_eq!(indexed, total);
+}
