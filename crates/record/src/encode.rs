@@ -31,7 +31,7 @@ const POW10: [u64; 10] = [
 /// `-1`, `0`); non-finite values as JSON `null`, as serde_json writes them.
 pub(crate) fn fixed(b: &mut Vec<u8>, v: f64, decimals: usize) {
     let scale = POW10[decimals];
-    let n = (v * scale as f64).round();
+    let n = v * scale as f64;
     if !n.is_finite() {
         b.extend_from_slice(b"null");
         return;
@@ -41,7 +41,13 @@ pub(crate) fn fixed(b: &mut Vec<u8>, v: f64, decimals: usize) {
         float(b, v);
         return;
     }
-    let n = n as i64;
+    // Half away from zero, as `f64::round` (a libm call without SSE4.1; this is one
+    // truncating conversion).
+    let n = if n < 0.0 {
+        (n - 0.5) as i64
+    } else {
+        (n + 0.5) as i64
+    };
     if n < 0 {
         b.push(b'-');
     }

@@ -532,7 +532,8 @@ impl RobotScene {
     /// How lit each ray is for `readings`: the reading in tenths (0-10). The recorder
     /// republishes a ray only when its level changes.
     pub fn levels(readings: &[f32; 8]) -> [u8; 8] {
-        readings.map(|r| (r.clamp(0.0, 1.0) * 10.0).round() as u8)
+        // Non-negative: + 0.5 and truncation is `round` (a libm call without SSE4.1).
+        readings.map(|r| (r.clamp(0.0, 1.0) * 10.0 + 0.5) as u8)
     }
 
     /// The body (entity `robot`) at `timestamp`.

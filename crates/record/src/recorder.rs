@@ -327,9 +327,9 @@ impl Sink {
 
     /// `/tf` and `/robot/pose` at `ns`: metres and the quaternion to 10^-6.
     fn pose(&mut self, ns: u64, pose: &Pose) -> Result<(), Error> {
-        let fox = foxglove::FoxPose::of_robot(pose);
-        let (x, y) = (fox.position.x, fox.position.y);
-        let (qz, qw) = (fox.orientation.z, fox.orientation.w);
+        // As foxglove::FoxPose::of_robot, rounded once, here, as the text is written.
+        let (x, y) = (foxglove::m(pose.x), foxglove::m(pose.y));
+        let (qz, qw) = (f64::from(pose.heading) / 2.0).sin_cos();
         let tail = |b: &mut Vec<u8>, translation: &[u8], rotation: &[u8]| {
             b.extend_from_slice(translation);
             fixed(b, x, 6);
