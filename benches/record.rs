@@ -1,6 +1,11 @@
 //! The cost of recording: the Braitenberg vehicle in `a4` for N control steps, without and with
 //! an MCAP recording (to a file, and to memory without compression to separate the zstd and I/O
-//! costs from the JSON encoding).
+//! costs from the JSON encoding). A recorded iteration is the whole recording: the recorder
+//! created, the run, and `finish` (the writer thread joined, the file complete).
+//!
+//! The figures are wall time: the recorder's writer thread encodes, compresses and writes on
+//! the second core while the control loop runs, so a recorded run costs more CPU time than its
+//! wall time shows (docs/PERFORMANCE.md gives both).
 //!
 //! Target (the "Recording" issue): a recorded run takes at most twice as long as the run.
 
