@@ -23,7 +23,8 @@ pub struct Odometry {
 }
 
 impl Odometry {
-    /// Starts at `start` (mm, rad) with the counters reading `counters`, with the Khepera's
+    /// Starts at `start` (mm, rad; the heading is brought into (-π, π]) with the counters
+    /// reading `counters`, with the Khepera's
     /// geometry ([`WHEEL_BASE_MM`], [`MM_PER_PULSE`]).
     pub fn new(start: Pose, counters: [i32; 2]) -> Self {
         Self::with_geometry(
@@ -44,7 +45,7 @@ impl Odometry {
         Self {
             x: f64::from(start.x),
             y: f64::from(start.y),
-            heading: f64::from(start.heading),
+            heading: wrap(f64::from(start.heading)),
             counters,
             wheel_base_mm,
             mm_per_pulse,

@@ -55,6 +55,25 @@ pub struct ControlArgs {
     /// Print one JSON object instead of a table.
     #[arg(long)]
     pub json: bool,
+    /// Record the run as an MCAP file for Foxglove (`khepera trace` draws its path): every
+    /// scored move's sensors, command, behaviour, reward, indicators and learner state, and
+    /// a pose dead-reckoned from the wheels' position counters.
+    ///
+    /// Time is robot time: move k ends at k × period (the cycle grid, not wall time). The
+    /// move of the last cycle is never scored, so N cycles record N - 1 moves. With a model,
+    /// `/learner` carries its Q value for each move and the unit holding it, as `run --mcap`.
+    ///
+    /// The pose is odometry (53 mm wheel base, 0.08 mm per pulse), not a measurement: it
+    /// starts at the simulator's start pose for `sim` (the path is drawn over the arena), and
+    /// at the origin of an empty arena frame, heading +x, for a serial robot, which has no
+    /// absolute pose. Wheel slip and pushes make it drift: the path is the robot's belief.
+    ///
+    /// The file is created before the robot moves (an unwritable path fails at once); the
+    /// recording runs after each cycle's speed command, outside the measured latency. A
+    /// recording error stops the robot (D,0,0) and ends the run with an error; the file is
+    /// finished on every ending, Ctrl-C included, so what was recorded is kept.
+    #[arg(long, value_name = "FILE")]
+    pub mcap: Option<PathBuf>,
 }
 
 /// `khepera serve`.

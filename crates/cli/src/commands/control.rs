@@ -1,4 +1,7 @@
-//! `khepera control`: a controller driving a simulated or serial robot in real time.
+//! `khepera control`: a controller driving a simulated or serial robot in real time, and
+//! optionally recording it (`--mcap`, [`record`]).
+
+mod record;
 
 use std::path::PathBuf;
 use std::sync::atomic::{AtomicBool, Ordering};
@@ -11,6 +14,7 @@ use khepera_robot::control::{self, Avoider, ControlConfig, ControlReport, Ending
 use khepera_robot::{
     BAUD_RATES, LinkStats, Percentiles, Robot, SerialConfig, SerialRobot, SimRobot, open_port,
 };
+use khepera_sim::Pose;
 use khepera_sim::{Arena, SimConfig};
 use qlearn::rng::streams;
 use qlearn::{Braitenberg, Controller, RandomAvoider, SplitRng};
@@ -20,6 +24,7 @@ use serialport::TTYPort;
 use crate::args::ControllerArg;
 use crate::args::control::ControlArgs;
 use crate::output;
+use record::{ControlRecording, RecordedRun};
 
 /// Set by Ctrl-C; the control thread checks it every cycle and while it sleeps.
 static STOP: AtomicBool = AtomicBool::new(false);
@@ -90,6 +95,7 @@ struct ControlSettings {
     serial: SerialConfig,
     seed: u64,
     json: bool,
+    mcap: Option<PathBuf>,
 }
 
 impl ControlSettings {
@@ -122,13 +128,19 @@ impl ControlSettings {
             },
             seed: args.seed,
             json: args.json,
+            mcap: args.mcap,
         })
     }
 }
 
 /// The robot, concretely, so that its link statistics can be reported.
 enum RobotHandle {
-    Sim(Box<SimRobot>),
+    /// The simulator, its arena and where it started.
+    Sim {
+        robot: Box<SimRobot>,
+        arena: Box<Arena>,
+        start: Pose,
+    },
     Serial(Box<SerialRobot<TTYPort>>),
 }
 
@@ -142,7 +154,11 @@ impl RobotHandle {
                 let start = RunConfig::new(arena.clone(), settings.seed).start_pose()?;
                 let robot =
                     SimRobot::new(&arena, SimConfig::default(), settings.seed, Some(start))?;
-                Ok(Self::Sim(Box::new(robot)))
+                Ok(Self::Sim {
+                    robot: Box::new(robot),
+                    arena: Box::new(arena),
+                    start,
+                })
             }
             RobotSpec::Serial { path, baud } => {
                 let port = open_port(path, *baud, settings.serial.reply_timeout)?;
@@ -160,14 +176,14 @@ impl RobotHandle {
 
     fn robot(&mut self) -> &mut (dyn Robot + Send) {
         match self {
-            Self::Sim(r) => r.as_mut(),
+            Self::Sim { robot, .. } => robot.as_mut(),
             Self::Serial(r) => r.as_mut(),
         }
     }
 
     fn link_stats(&self) -> Option<LinkStats> {
         match self {
-            Self::Sim(_) => None,
+            Self::Sim { .. } => None,
             Self::Serial(r) => Some(r.link_stats()),
         }
     }
@@ -216,35 +232,115 @@ impl AvoiderHandle {
             Self::Model(l) => Ok(l.save(path)?),
         }
     }
+    /// The name on a recording's `/learner`: the learner's (`qtable`, `som`, ...) or the
+    /// controller's.
+    fn name(&self, settings: &ControlSettings) -> &'static str {
+        match self {
+            Self::Fixed(_) => controller_name(settings),
+            Self::Model(l) => l.kind().name(),
+        }
+    }
+}
+
+/// Starts the `--mcap` recording, before the robot moves.
+fn start_recording(
+    path: &std::path::Path,
+    settings: &ControlSettings,
+    config: &ControlConfig,
+    robot: &RobotHandle,
+    avoider: &AvoiderHandle,
+) -> anyhow::Result<ControlRecording> {
+    let unknown = record::unknown_arena();
+    let sim = SimConfig::default();
+    let (arena, sim, start) = match robot {
+        RobotHandle::Sim { arena, start, .. } => (arena.as_ref(), Some(&sim), *start),
+        RobotHandle::Serial(_) => (&unknown, None, unknown.starts[0]),
+    };
+    let model = match (&settings.model, avoider) {
+        (Some(path), AvoiderHandle::Model(l)) => json!({"path": path, "learner": l.kind().name()}),
+        _ => serde_json::Value::Null,
+    };
+    let run = RecordedRun {
+        robot: &settings.robot.describe(),
+        arena,
+        sim,
+        start,
+        period: settings.period,
+        name: avoider.name(settings),
+        seed: settings.seed,
+        settings: json!({
+            "controller": controller_name(settings),
+            "model": model,
+            "learn": settings.learn,
+            "cycles": settings.cycles,
+        }),
+    };
+    let loop_config = json!({ "arbiter": config.arbiter, "reward": config.reward });
+    ControlRecording::create(path, &run, &loop_config)
 }
 
 /// Runs the control loop on its own thread and prints what it measured; an error (the link,
-/// Ctrl-C, a failed stop) comes after the statistics, with a non-zero exit.
+/// Ctrl-C, a failed stop, a failed recording) comes after the statistics, with a non-zero
+/// exit. A recording is finished whatever happened, so what it holds survives.
 pub fn execute(args: ControlArgs) -> anyhow::Result<()> {
     let settings = ControlSettings::resolve(args)?;
     let mut avoider = AvoiderHandle::build(&settings)?;
     let mut robot = RobotHandle::connect(&settings)?;
+    let config = ControlConfig::new(settings.period, settings.cycles);
+    let mut recording = match &settings.mcap {
+        Some(path) => Some(start_recording(path, &settings, &config, &robot, &avoider)?),
+        None => None,
+    };
     // A second Ctrl-C is not needed: the loop notices the first within one period (or 50 ms).
     ctrlc::set_handler(|| STOP.store(true, Ordering::SeqCst))
         .context("cannot install the Ctrl-C handler")?;
-    let config = ControlConfig::new(settings.period, settings.cycles);
     let report = std::thread::scope(|scope| {
         let thread = std::thread::Builder::new()
             .name("control".to_owned())
             .spawn_scoped(scope, || {
                 let mut avoid = avoider.avoider(settings.learn);
-                control::run(robot.robot(), &mut avoid, &config, &STOP)
+                match recording.as_mut() {
+                    Some(observer) => {
+                        control::run_observed(robot.robot(), &mut avoid, &config, &STOP, observer)
+                    }
+                    None => control::run(robot.robot(), &mut avoid, &config, &STOP),
+                }
             })
             .context("cannot start the control thread")?;
         thread
             .join()
             .map_err(|_| anyhow::anyhow!("the control thread panicked"))
     })?;
+    // The recording is finished before anything else can fail.
+    let recorded = recording.map(|r| {
+        let (path, moves) = (r.path().to_path_buf(), r.moves());
+        let failed = r.failed().map(str::to_owned);
+        (path, moves, failed, r.finish())
+    });
     let link = robot.link_stats();
+    let mcap = recorded.as_ref().map(|(path, ..)| path.as_path());
     if settings.json {
-        output::json(&report_json(&settings, &report, link));
+        output::json(&report_json(&settings, &report, link, mcap));
     } else {
-        output::print(&report_table(&settings, &report, link));
+        output::print(&report_table(&settings, &report, link, mcap.is_some()));
+    }
+    if let Some((path, moves, failed, finished)) = &recorded {
+        match (finished, failed) {
+            (Ok(_), None) => {
+                if !settings.json {
+                    output::note(&format!(
+                        "recording of {moves} moves ({} cycles) written to {}",
+                        report.timing.cycles,
+                        path.display()
+                    ));
+                }
+            }
+            (Ok(_), Some(_)) => output::note(&format!(
+                "the recording {} holds the {moves} moves recorded before it failed",
+                path.display()
+            )),
+            (Err(e), _) => output::note(&format!("{e:#}")),
+        }
     }
     let cycles = report.timing.cycles;
     let motors = match &report.stopped {
@@ -256,14 +352,17 @@ pub fn execute(args: ControlArgs) -> anyhow::Result<()> {
             Err(anyhow::Error::new(e)
                 .context(format!("robot failed after {cycles} cycles; {motors}")))
         }
-        Ending::ObserverFailed(e) => {
-            Err(anyhow::anyhow!(e).context(format!("stopped after {cycles} cycles; {motors}")))
-        }
+        Ending::ObserverFailed(e) => Err(anyhow::anyhow!(e).context(format!(
+            "the recording failed after {cycles} cycles; {motors}"
+        ))),
         Ending::Interrupted => bail!("interrupted by Ctrl-C after {cycles} cycles; {motors}"),
         Ending::Completed => {
             if let Err(e) = report.stopped {
                 return Err(anyhow::Error::new(e)
                     .context("the run completed but the motors could not be stopped"));
+            }
+            if let Some((_, _, _, Err(e))) = recorded {
+                return Err(e.context("the run completed but its recording is incomplete"));
             }
             if let (true, Some(path)) = (settings.learn, &settings.save) {
                 avoider.save(path)?;
@@ -291,6 +390,7 @@ fn report_json(
     settings: &ControlSettings,
     r: &ControlReport,
     link: Option<LinkStats>,
+    mcap: Option<&std::path::Path>,
 ) -> serde_json::Value {
     let t = &r.timing;
     let i = &r.indicators;
@@ -300,7 +400,11 @@ fn report_json(
         "learn": settings.learn,
         "period_ms": settings.period.as_secs_f64() * 1e3,
         "ending": ending_name(&r.ending),
-        "error": match &r.ending { Ending::Failed(e) => Some(e.to_string()), _ => None },
+        "error": match &r.ending {
+            Ending::Failed(e) => Some(e.to_string()),
+            Ending::ObserverFailed(e) => Some(e.to_string()),
+            _ => None,
+        },
         "motors_stopped": r.stopped.is_ok(),
         "cycles": t.cycles,
         "overruns": t.overruns,
@@ -308,6 +412,8 @@ fn report_json(
         "latency_us": micros(&t.latency),
         "jitter_us": micros(&t.jitter),
         "compute_us": micros(&t.compute),
+        "record_us": mcap.map(|_| micros(&t.observe)),
+        "mcap": mcap,
         "indicators": {
             "l_plus": i.l_plus(),
             "l_minus": i.l_minus(),
@@ -330,7 +436,12 @@ fn controller_name(settings: &ControlSettings) -> &'static str {
     }
 }
 
-fn report_table(settings: &ControlSettings, r: &ControlReport, link: Option<LinkStats>) -> String {
+fn report_table(
+    settings: &ControlSettings,
+    r: &ControlReport,
+    link: Option<LinkStats>,
+    recorded: bool,
+) -> String {
     let t = &r.timing;
     let i = &r.indicators;
     let us = |d: Duration| format!("{:.0}", d.as_secs_f64() * 1e6);
@@ -345,7 +456,7 @@ fn report_table(settings: &ControlSettings, r: &ControlReport, link: Option<Link
     let mut text = format!(
         "{} on {}, period {} ms: {} cycles, {}\n\
          overruns {} ({} deadlines skipped)\n\n\
-         {:<34} {:>9} {:>9} {:>9}\n{}\n{}\n{}\n\n\
+         {:<34} {:>9} {:>9} {:>9}\n{}\n{}\n{}{}\n\n\
          {:<34} {:>9.3}\n{:<34} {:>9.3}\n{:<34} {:>9.3}\n{:<34} {:>9.0}\n{:<34} {:>9}",
         controller_name(settings),
         settings.robot.describe(),
@@ -361,6 +472,11 @@ fn report_table(settings: &ControlSettings, r: &ControlReport, link: Option<Link
         row("latency (sense, decide, act)", &t.latency),
         row("compute (decide, learn)", &t.compute),
         row("jitter (wake-up - deadline)", &t.jitter),
+        if recorded {
+            format!("\n{}", row("recording (after the command)", &t.observe))
+        } else {
+            String::new()
+        },
         "L+  avoiding moves / t",
         i.l_plus(),
         "L-  collision moves / t",

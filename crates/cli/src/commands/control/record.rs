@@ -1,0 +1,213 @@
+//! `khepera control --mcap`: the control loop's scored moves, recorded as they happen.
+//!
+//! The recording is a [`CycleObserver`] of the loop, so it sees exactly the moves the loop
+//! scored, from the thread that runs it, after each cycle's speed command. Its time is robot
+//! time: move `k` ends at `k × period` (the cycle grid, not wall time; a cycle that overran
+//! still counts one period). Its pose is odometry: dead-reckoned from the wheels' position
+//! counters ([`Odometry`]), from the simulator's start pose for a simulated robot (so the
+//! path is drawn over its arena) and from the origin of an empty arena frame for a serial one
+//! (the real robot has no absolute pose, and its surroundings are unknown).
+
+use std::path::{Path, PathBuf};
+use std::time::Duration;
+
+use anyhow::Context;
+use khepera_record::{LearnerState, Phase, RecordSummary, Recorder, RecordingInfo, StepRecord};
+use khepera_robot::control::{CycleObserver, CycleRecord, ObserverError};
+use khepera_robot::{MM_PER_PULSE, Odometry, WHEEL_BASE_MM};
+use khepera_sim::{Arena, Pose, SimConfig};
+use serde_json::json;
+
+/// The program's version, as written in recordings.
+const VERSION: &str = env!("CARGO_PKG_VERSION");
+
+/// What the recording says about the run, besides the loop's own configuration.
+pub struct RecordedRun<'a> {
+    /// The robot, as `--robot` names it.
+    pub robot: &'a str,
+    /// The arena the pose is drawn in: the simulated robot's, or an empty one.
+    pub arena: &'a Arena,
+    /// The simulator's parameters, for a simulated robot.
+    pub sim: Option<&'a SimConfig>,
+    /// Where the odometry starts.
+    pub start: Pose,
+    /// The control period.
+    pub period: Duration,
+    /// The learner or controller on `/learner` (`qtable`, `braitenberg`, ...).
+    pub name: &'a str,
+    /// The seed.
+    pub seed: u64,
+    /// `control`'s own settings, merged into the metadata's configuration.
+    pub settings: serde_json::Value,
+}
+
+/// The arena of a serial robot's recording: no walls, no obstacles (its surroundings are
+/// unknown), one start at the origin, heading +x.
+pub fn unknown_arena() -> Arena {
+    Arena {
+        name: "unknown".to_owned(),
+        walls: Vec::new(),
+        obstacles: Vec::new(),
+        starts: vec![Pose::new(0.0, 0.0, 0.0)],
+    }
+}
+
+/// A recording in progress: the recorder, the odometry and the first error it met.
+pub struct ControlRecording {
+    recorder: Recorder,
+    path: PathBuf,
+    name: String,
+    start: Pose,
+    odometry: Option<Odometry>,
+    moves: u64,
+    failed: Option<String>,
+}
+
+impl ControlRecording {
+    /// Creates `path` and records the start (the arena, the robot at `run.start`), before the
+    /// robot moves: an unwritable file fails here.
+    pub fn create(
+        path: &Path,
+        run: &RecordedRun<'_>,
+        loop_config: &serde_json::Value,
+    ) -> anyhow::Result<Self> {
+        // The start as the odometry holds it: its heading in (-π, π].
+        let start = Odometry::new(run.start, [0, 0]).pose();
+        let period_ms = run.period.as_secs_f64() * 1e3;
+        let simulated = run.sim.is_some();
+        let origin = if simulated {
+            "from the simulator's start pose (each cycle runs one simulator control step, \
+             config.sim.control_step_s, whatever the period)"
+        } else {
+            "from the origin of an empty arena frame (heading +x): the real robot has no \
+             absolute pose and its surroundings are unknown"
+        };
+        let note = format!(
+            "khepera control on {}: every scored move at robot time (move k ends at k × \
+             {period_ms} ms, the cycle grid, not wall time); the pose is dead-reckoned from the \
+             wheels' position counters ({WHEEL_BASE_MM} mm wheel base, {MM_PER_PULSE} mm per \
+             pulse) {origin}; odometry drifts, so it is the robot's belief, not where it went",
+            run.robot
+        );
+        let mut config = json!({
+            "command": "control",
+            "robot": run.robot,
+            "arena": run.arena.name,
+            "seed": run.seed,
+            "period_ms": period_ms,
+            "time": "robot time: move k ends at k × period_ms (not wall time)",
+            "sim": run.sim,
+            "pose": {
+                "source": "odometry",
+                "start": start,
+                "start_from": if simulated { "the simulator's start pose" } else { "the origin" },
+                "wheel_base_mm": WHEEL_BASE_MM,
+                "mm_per_pulse": MM_PER_PULSE,
+            },
+        });
+        for extra in [loop_config, &run.settings] {
+            if let (Some(map), Some(extra)) = (config.as_object_mut(), extra.as_object()) {
+                map.extend(extra.clone());
+            }
+        }
+        // The recorder stamps what a move acted on one control step before its end: here
+        // that step is the period. The simulator's own parameters are in `config.sim`.
+        let mut sim = run.sim.cloned().unwrap_or_default();
+        sim.control_step_s = run.period.as_secs_f64() as f32;
+        let info = RecordingInfo {
+            arena: run.arena,
+            sim: &sim,
+            config: &config,
+            seed: run.seed,
+            version: VERSION,
+            command: "control",
+            note: &note,
+        };
+        let mut recorder = Recorder::create(path, &info)
+            .with_context(|| format!("cannot create the recording {}", path.display()))?;
+        recorder
+            .record_start(0, Some(&start))
+            .and_then(|()| recorder.flush())
+            .with_context(|| format!("cannot record to {}", path.display()))?;
+        Ok(Self {
+            recorder,
+            path: path.to_path_buf(),
+            name: run.name.to_owned(),
+            start,
+            odometry: None,
+            moves: 0,
+            failed: None,
+        })
+    }
+
+    /// The file.
+    pub fn path(&self) -> &Path {
+        &self.path
+    }
+
+    /// Moves recorded.
+    pub fn moves(&self) -> u64 {
+        self.moves
+    }
+
+    /// The first error met while recording, if any.
+    pub fn failed(&self) -> Option<&str> {
+        self.failed.as_deref()
+    }
+
+    /// Writes the summary and the footer.
+    pub fn finish(self) -> anyhow::Result<RecordSummary> {
+        let path = self.path.clone();
+        self.recorder
+            .finish()
+            .with_context(|| format!("cannot finish the recording {}", path.display()))
+    }
+
+    fn record(&mut self, r: &CycleRecord<'_>) -> Result<(), khepera_record::Error> {
+        let start = self.start;
+        let odometry = self
+            .odometry
+            .get_or_insert_with(|| Odometry::new(start, r.counters[0]));
+        let pose = odometry.update(r.counters[1]);
+        let assessment = r.learner.and_then(|l| l.assess(r.situation, r.command));
+        let learner = LearnerState {
+            name: &self.name,
+            phase: if r.learning {
+                Phase::Learning
+            } else {
+                Phase::Run
+            },
+            iterations: r.learner.map_or(0, |l| l.iterations()),
+            updates: r.updates,
+            explore: r.learning,
+            q_value: assessment.map(|a| a.q_value),
+            unit: assessment.map(|a| a.unit),
+        };
+        self.recorder.record_step(&StepRecord {
+            end_ns: r.end_ns,
+            situation: r.situation,
+            command: r.command,
+            behaviour: r.behaviour,
+            reward: r.reward,
+            pose: Some(&pose),
+            indicators: r.indicators,
+            learner,
+        })
+    }
+}
+
+impl CycleObserver for ControlRecording {
+    fn scored(&mut self, r: &CycleRecord<'_>) -> Result<(), ObserverError> {
+        match self.record(r) {
+            Ok(()) => {
+                self.moves += 1;
+                Ok(())
+            }
+            Err(e) => {
+                let message = format!("cannot record to {}: {e}", self.path.display());
+                self.failed.get_or_insert_with(|| message.clone());
+                Err(message.into())
+            }
+        }
+    }
+}

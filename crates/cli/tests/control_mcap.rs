@@ -1,0 +1,379 @@
+//! Guards `khepera control --mcap`: a learning model driving `khepera serve --pty --lockstep`
+//! over the serial protocol is recorded move by move (every topic, one message per scored
+//! move, the learner's name, phase and Q values, robot time on the cycle grid) and the wheels
+//! are still stopped (`D,0,0` last); a simulated robot's dead-reckoned path starts at the
+//! simulator's start pose and stays on the path `khepera run` records; Ctrl-C leaves a
+//! finished file; a file that cannot be written fails before the robot moves, with the file
+//! named.
+
+use std::io::{BufRead, BufReader, Read};
+use std::path::Path;
+use std::process::{Child, ChildStdin, ChildStdout, Command, Output, Stdio};
+
+use khepera_record::read::{self, Recording};
+use khepera_record::topics;
+use serde_json::Value;
+
+const KHEPERA: &str = env!("CARGO_BIN_EXE_khepera");
+
+/// A running `khepera serve --pty --lockstep`, killed on drop if still alive.
+struct Server {
+    child: Child,
+    stdin: Option<ChildStdin>,
+    stdout: BufReader<ChildStdout>,
+    path: String,
+}
+
+impl Server {
+    fn start() -> Self {
+        let mut child = Command::new(KHEPERA)
+            .args(["serve", "--pty", "--lockstep", "--seed", "3"])
+            .stdin(Stdio::piped())
+            .stdout(Stdio::piped())
+            .stderr(Stdio::null())
+            .spawn()
+            .expect("khepera serve starts");
+        let stdin = child.stdin.take();
+        let mut stdout = BufReader::new(child.stdout.take().unwrap());
+        let mut path = String::new();
+        stdout
+            .read_line(&mut path)
+            .expect("the device path comes first");
+        let path = path.trim().to_owned();
+        assert!(path.starts_with("/dev/"), "{path:?}");
+        Self {
+            child,
+            stdin,
+            stdout,
+            path,
+        }
+    }
+
+    /// Closes stdin, waits for the server and returns its closing summary line.
+    fn finish(mut self) -> String {
+        drop(self.stdin.take());
+        let mut rest = String::new();
+        self.stdout.read_to_string(&mut rest).unwrap();
+        assert!(self.child.wait().unwrap().success());
+        rest
+    }
+}
+
+impl Drop for Server {
+    fn drop(&mut self) {
+        let _ = self.child.kill();
+        let _ = self.child.wait();
+    }
+}
+
+fn khepera(args: &[&str]) -> Output {
+    Command::new(KHEPERA)
+        .args(args)
+        .output()
+        .expect("khepera runs")
+}
+
+fn succeeded(out: &Output) -> Value {
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    serde_json::from_slice(&out.stdout).expect("one JSON object")
+}
+
+/// A Q table trained briefly in `a4`, saved to `dir/q.kmodel`.
+fn trained_model(dir: &Path) -> String {
+    let model = dir.join("q.kmodel");
+    let m = model.to_str().unwrap().to_owned();
+    let out = khepera(&[
+        "train",
+        "--learner",
+        "qtable",
+        "--runs",
+        "1",
+        "--iterations",
+        "300",
+        "--test-moves",
+        "10",
+        "--save",
+        &m,
+    ]);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    m
+}
+
+#[test]
+fn a_learning_model_on_a_serial_robot_is_recorded_move_by_move() {
+    let dir = tempfile::tempdir().unwrap();
+    let model = trained_model(dir.path());
+    let mcap = dir.path().join("control.mcap");
+    let server = Server::start();
+    let robot = format!("serial:{}", server.path);
+    let out = khepera(&[
+        "control",
+        "--robot",
+        &robot,
+        "--period-ms",
+        "20",
+        "--duration-s",
+        "1",
+        "--controller",
+        "model",
+        "--model",
+        &model,
+        "--learn",
+        "--json",
+        "--mcap",
+        mcap.to_str().unwrap(),
+    ]);
+    let report = succeeded(&out);
+    assert_eq!(report["ending"], "completed", "{report}");
+    assert_eq!(report["motors_stopped"], true, "{report}");
+    assert_eq!(report["mcap"], mcap.to_str().unwrap());
+    assert!(report["record_us"]["max"].as_f64().is_some(), "{report}");
+    let cycles = report["cycles"].as_u64().unwrap();
+    assert_eq!(cycles, 50);
+    // The stop is still the last speed command the robot got.
+    let summary = server.finish();
+    assert!(
+        summary.trim_end().ends_with("last speed command D,0,0"),
+        "{summary}"
+    );
+
+    let rec = Recording::open(&mcap).unwrap();
+    assert!(rec.complete, "the recording was finished");
+    assert_eq!(rec.metadata["command"], "control");
+    assert_eq!(rec.seed(), Some(1));
+    assert!(
+        rec.metadata["note"].contains("dead-reckoned"),
+        "{:?}",
+        rec.metadata
+    );
+    assert!(rec.metadata["note"].contains("not wall time"));
+    let config: Value = serde_json::from_str(&rec.metadata["config"]).unwrap();
+    assert_eq!(config["controller"], "model");
+    assert_eq!(config["model"]["learner"], "qtable");
+    assert_eq!(config["learn"], true);
+    assert_eq!(config["period_ms"], 20.0);
+    assert_eq!(config["pose"]["source"], "odometry");
+    assert!(
+        config["sim"].is_null(),
+        "no simulator behind a serial robot"
+    );
+    assert_eq!(rec.arena.name, "unknown");
+    assert!(rec.arena.walls.is_empty() && rec.arena.obstacles.is_empty());
+
+    // Every topic; one message per scored move (the last cycle's move is never scored), the
+    // pose once more for the start, the arena once.
+    let moves = cycles - 1;
+    for (topic, _) in topics::ALL {
+        assert!(
+            rec.counts.contains_key(topic),
+            "no {topic}: {:?}",
+            rec.counts
+        );
+    }
+    for topic in [
+        topics::SENSORS,
+        topics::COMMAND,
+        topics::REWARD,
+        topics::BEHAVIOUR,
+        topics::LEARNER,
+        topics::INDICATORS,
+    ] {
+        assert_eq!(rec.counts[topic], moves, "{topic}");
+    }
+    assert_eq!(rec.counts[topics::POSE], cycles);
+    assert_eq!(rec.counts[topics::TF], cycles);
+    assert_eq!(rec.counts[topics::ARENA], 1);
+    // The serial robot's odometry starts at the origin.
+    let first = rec.poses[0];
+    assert_eq!((first.x, first.y, first.heading), (0.0, 0.0, 0.0));
+
+    // The last indicators are the run's, the last learner state its updates.
+    let last = rec.indicators.unwrap();
+    let i = &report["indicators"];
+    assert_eq!(u64::from(last.steps), i["steps"].as_u64().unwrap());
+    assert_eq!(u64::from(last.steps), moves);
+    assert_eq!(
+        u64::from(last.avoidance_moves),
+        i["avoidance_moves"].as_u64().unwrap()
+    );
+    assert_eq!(last.distance_mm, i["distance_mm"].as_f64().unwrap() as f32);
+    let learner = read::messages(&mcap, topics::LEARNER).unwrap();
+    let (_, state) = learner.last().unwrap();
+    assert_eq!(state["name"], "qtable");
+    assert_eq!(state["phase"], "learning");
+    assert_eq!(state["explore"], true);
+    assert_eq!(state["updates"], report["learning_updates"]);
+    assert!(learner.iter().all(|(_, s)| s["q_value"].is_number()));
+
+    // Robot time: move k ends at k × 20 ms, the pose at the same stamps from 0.
+    let times: Vec<u64> = learner.iter().map(|(t, _)| *t).collect();
+    let expected: Vec<u64> = (1..=moves).map(|k| k * 20_000_000).collect();
+    assert_eq!(times, expected);
+    let poses: Vec<u64> = read::messages(&mcap, topics::POSE)
+        .unwrap()
+        .iter()
+        .map(|(t, _)| *t)
+        .collect();
+    assert_eq!(poses[0], 0);
+    assert_eq!(&poses[1..], &expected[..]);
+}
+
+#[test]
+fn a_simulated_robots_odometry_follows_the_simulated_path() {
+    let dir = tempfile::tempdir().unwrap();
+    let control = dir.path().join("control.mcap");
+    let run = dir.path().join("run.mcap");
+    let report = succeeded(&khepera(&[
+        "control",
+        "--robot",
+        "sim:a4",
+        "--seed",
+        "2",
+        "--period-ms",
+        "2",
+        "--duration-s",
+        "0.2",
+        "--json",
+        "--mcap",
+        control.to_str().unwrap(),
+    ]));
+    assert_eq!(report["cycles"], 100);
+    // The same vehicle, seed and arena, recorded by `run`: the simulator's true poses.
+    let out = khepera(&[
+        "run",
+        "--runs",
+        "1",
+        "--seed",
+        "2",
+        "--steps",
+        "99",
+        "--mcap",
+        run.to_str().unwrap(),
+    ]);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let (estimated, truth) = (
+        Recording::open(&control).unwrap(),
+        Recording::open(&run).unwrap(),
+    );
+    assert_eq!(estimated.arena, truth.arena);
+    let config: Value = serde_json::from_str(&estimated.metadata["config"]).unwrap();
+    assert_eq!(config["pose"]["start_from"], "the simulator's start pose");
+    assert_eq!(
+        config["sim"]["control_step_s"].as_f64().unwrap() as f32,
+        0.2
+    );
+    assert_eq!(estimated.poses.len(), 100);
+    assert_eq!(truth.poses.len(), 100);
+    assert_eq!(estimated.poses[0], truth.poses[0], "the start pose");
+    let learner = read::messages(&control, topics::LEARNER).unwrap();
+    assert_eq!(learner[0].1["name"], "braitenberg");
+    assert!(learner[0].1["q_value"].is_null());
+    // The simulated counters follow the simulator's heading and its travel along it, so the
+    // estimate stays on the true path (0.05 mm off at worst today); a real robot's drifts.
+    let worst = estimated
+        .poses
+        .iter()
+        .zip(&truth.poses)
+        .map(|(e, t)| (e.x - t.x).hypot(e.y - t.y))
+        .fold(0.0f32, f32::max);
+    assert!(worst < 1.0, "odometry {worst} mm off the simulated path");
+}
+
+#[test]
+fn an_unwritable_recording_fails_before_the_robot_moves() {
+    let dir = tempfile::tempdir().unwrap();
+    let missing = dir.path().join("no-such-dir").join("x.mcap");
+    // A missing directory fails to open; /dev/full opens but fails to write.
+    let mut paths = vec![missing.to_str().unwrap().to_owned()];
+    if Path::new("/dev/full").exists() {
+        paths.push("/dev/full".to_owned());
+    }
+    for path in paths {
+        let server = Server::start();
+        let robot = format!("serial:{}", server.path);
+        let out = khepera(&[
+            "control",
+            "--robot",
+            &robot,
+            "--period-ms",
+            "20",
+            "--duration-s",
+            "1",
+            "--mcap",
+            &path,
+        ]);
+        let stderr = String::from_utf8_lossy(&out.stderr);
+        assert_eq!(out.status.code(), Some(1), "{stderr}");
+        assert!(
+            stderr.contains(&format!("cannot create the recording {path}")),
+            "{stderr}"
+        );
+        assert!(out.stdout.is_empty(), "no run, no statistics");
+        // The robot was asked its version and nothing else: it never moved.
+        let summary = server.finish();
+        assert!(
+            summary.contains("0 speed commands, 0 control steps"),
+            "{summary}"
+        );
+        assert!(summary.trim_end().ends_with("last speed command none"));
+    }
+}
+
+#[test]
+fn ctrl_c_finishes_the_recording() {
+    let dir = tempfile::tempdir().unwrap();
+    let mcap = dir.path().join("interrupted.mcap");
+    let child = Command::new(KHEPERA)
+        .args([
+            "control",
+            "--robot",
+            "sim:a4",
+            "--period-ms",
+            "20",
+            "--mcap",
+        ])
+        .arg(&mcap)
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped())
+        .spawn()
+        .unwrap();
+    std::thread::sleep(std::time::Duration::from_millis(700));
+    let killed = Command::new("kill")
+        .args(["-INT", &child.id().to_string()])
+        .status()
+        .unwrap();
+    assert!(killed.success());
+    let out = child.wait_with_output().unwrap();
+    let (stdout, stderr) = (
+        String::from_utf8_lossy(&out.stdout),
+        String::from_utf8_lossy(&out.stderr),
+    );
+    assert_eq!(out.status.code(), Some(1), "{stderr}");
+    assert!(stderr.contains("interrupted by Ctrl-C"), "{stderr}");
+    let cycles: u64 = stdout
+        .split(" cycles, interrupted")
+        .next()
+        .and_then(|head| head.rsplit(' ').next())
+        .and_then(|n| n.parse().ok())
+        .unwrap_or_else(|| panic!("no cycle count in {stdout}"));
+    assert!(
+        stderr.contains(&format!("recording of {} moves", cycles - 1)),
+        "{stderr}"
+    );
+    let rec = Recording::open(&mcap).unwrap();
+    assert!(rec.complete, "finished after Ctrl-C");
+    assert_eq!(rec.counts[topics::SENSORS], cycles - 1);
+    assert_eq!(rec.poses.len() as u64, cycles);
+}
