@@ -2,11 +2,13 @@
 # The embedded budget of every learner (docs/EMBEDDED.md): state size (size_of), release code
 # size for thumbv7m-none-eabi, and host instructions per decision and per update (callgrind).
 # Needs the thumbv7m-none-eabi target, llvm-size (or any size that reads ARM ELF) and valgrind.
+# Usage: scripts/embedded-budget.sh [LEARNER...]   (default: every learner)
 set -euo pipefail
 cd "$(dirname "$0")/../tests/support/embedded"
 export CARGO_TARGET_DIR="${CARGO_TARGET_DIR:-$(pwd)/../../../target/embedded-budget}"
 SIZE="${SIZE:-llvm-size}"
 LEARNERS=(qtable hamming1 hamming2 cluster dyna qcon mlp som)
+if [ $# -gt 0 ]; then LEARNERS=("$@"); fi
 N1=1000
 N2=3000
 

@@ -85,6 +85,20 @@ pub struct TableSummary {
     pub non_null_per_action: Vec<u32>,
     /// The situations seen (those with a non-null entry), by code.
     pub situations: Vec<SituationSummary>,
+    /// Dyna-Q's world model; `None` (and absent from JSON) for the other table learners.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub world_model: Option<WorldModelSummary>,
+}
+
+/// Dyna-Q's world model, summarised.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+pub struct WorldModelSummary {
+    /// Situation-action pairs it holds.
+    pub pairs: u32,
+    /// The most it can hold.
+    pub capacity: usize,
+    /// Real moves whose new pair it could not hold, being full (0 while every pair fits).
+    pub unmodelled: u32,
 }
 
 /// One row of a table.
@@ -165,7 +179,17 @@ pub fn describe(learner: &AnyLearner) -> ModelDescription {
             Details::Table(table_summary(l.table()))
         }
         AnyLearner::Cluster(l) => Details::Table(table_summary(l.table())),
-        AnyLearner::Dyna(l) => Details::Table(table_summary(l.table())),
+        AnyLearner::Dyna(l) => {
+            let model = l.model();
+            Details::Table(TableSummary {
+                world_model: Some(WorldModelSummary {
+                    pairs: model.seen(),
+                    capacity: model.capacity(),
+                    unmodelled: model.unmodelled(),
+                }),
+                ..table_summary(l.table())
+            })
+        }
         AnyLearner::Som(l) => Details::Map(map_summary(l)),
         AnyLearner::Mlp(l) => Details::Network(mlp_summary(l)),
         AnyLearner::Qcon(l) => Details::Network(qcon_summary(l)),
@@ -215,6 +239,7 @@ fn table_summary(table: &Table) -> TableSummary {
             .collect(),
         non_null_per_action,
         situations,
+        world_model: None,
     }
 }
 
@@ -462,6 +487,23 @@ mod tests {
         };
         assert!(t.situations.is_empty());
         assert_eq!(t.non_null_per_action.len(), 25);
+        assert_eq!(t.world_model, None);
+    }
+
+    #[test]
+    fn dyna_shows_its_world_model() {
+        let d = describe(&LearnerKind::Dyna.build(3, 100));
+        let Details::Table(t) = &d.details else {
+            panic!("not a table")
+        };
+        assert_eq!(
+            t.world_model,
+            Some(WorldModelSummary {
+                pairs: 0,
+                capacity: qlearn::tabular::MODEL_PAIRS,
+                unmodelled: 0
+            })
+        );
     }
 
     #[test]

@@ -5,6 +5,7 @@ use std::path::Path;
 use qlearn::mlp::{CompetitiveConfig, CompetitiveMlp, Qcon, QconConfig};
 use qlearn::tabular::{
     Clustering, ClusteringConfig, DynaQ, DynaQConfig, Hamming, HammingConfig, QTable, QTableConfig,
+    UncheckedDynaQ,
 };
 use qlearn::{Experience, Learner, Memory, Situation, WheelCommand};
 use serde::Serialize;
@@ -209,7 +210,13 @@ impl AnyLearner {
             LearnerKind::Hamming1 => Self::Hamming1(model_file::decode_payload(&raw)?),
             LearnerKind::Hamming2 => Self::Hamming2(model_file::decode_payload(&raw)?),
             LearnerKind::Cluster => Self::Cluster(model_file::decode_payload(&raw)?),
-            LearnerKind::Dyna => Self::Dyna(model_file::decode_payload(&raw)?),
+            // Read unchecked, then checked, so that a bad world model is named: postcard drops
+            // the message of an error raised inside `DynaQ`'s own `Deserialize`.
+            LearnerKind::Dyna => Self::Dyna(Box::new(
+                model_file::decode_payload::<UncheckedDynaQ>(&raw)?
+                    .check()
+                    .map_err(|e| format!("corrupted: Dyna-Q's world model is invalid: {e}"))?,
+            )),
             LearnerKind::Qcon => Self::Qcon(model_file::decode_payload(&raw)?),
             LearnerKind::Mlp => Self::Mlp(model_file::decode_payload(&raw)?),
             LearnerKind::Som => Self::Som(model_file::decode_payload(&raw)?),
@@ -286,6 +293,105 @@ impl AnyLearner {
         match self {
             Self::Som(l) => Some(l.q_values()),
             _ => None,
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use qlearn::Reward;
+
+    use super::*;
+
+    /// Dyna-Q after `moves` moves over a fixed cycle of situations.
+    fn trained_dyna(moves: u32) -> AnyLearner {
+        let mut learner = LearnerKind::Dyna.build(5, moves);
+        let situation = |k: u32| -> Situation {
+            core::array::from_fn(|i| if (k >> i) & 1 == 1 { 0.9 } else { 0.0 })
+        };
+        for k in 0..moves {
+            let s = situation(k % 37);
+            let action = learner.act(&s, true);
+            learner.learn(&Experience {
+                situation: s,
+                action,
+                reward: [Reward::Negative, Reward::Zero, Reward::Positive][k as usize % 3],
+                next: situation((k + 1) % 37),
+            });
+        }
+        learner
+    }
+
+    #[test]
+    fn a_dyna_model_round_trips() {
+        let learner = trained_dyna(300);
+        let AnyLearner::Dyna(before) = &learner else {
+            unreachable!()
+        };
+        assert!(before.model().seen() > 20);
+        let bytes = learner.to_bytes().unwrap();
+        let AnyLearner::Dyna(after) = AnyLearner::from_bytes(&bytes).unwrap() else {
+            panic!("not a Dyna-Q")
+        };
+        assert_eq!(&after, before);
+        assert_eq!(AnyLearner::Dyna(after).to_bytes().unwrap(), bytes);
+    }
+
+    /// A model file of `learner` (a Dyna-Q) whose world model is `entries`, `unmodelled`.
+    fn with_model(learner: &AnyLearner, entries: &[(u16, u8)], unmodelled: u32) -> Vec<u8> {
+        let AnyLearner::Dyna(dyna) = learner else {
+            unreachable!()
+        };
+        // postcard writes a struct as its fields in order: the table, the model, the rest.
+        let payload = postcard::to_allocvec(dyna.as_ref()).unwrap();
+        let table = postcard::to_allocvec(dyna.table()).unwrap().len();
+        let model = postcard::to_allocvec(dyna.model()).unwrap().len();
+        let mut forged = payload[..table].to_vec();
+        forged.extend(postcard::to_allocvec(&(entries, unmodelled)).unwrap());
+        forged.extend_from_slice(&payload[table + model..]);
+        model_file::frame("dyna", &forged).unwrap()
+    }
+
+    #[test]
+    fn a_bad_dyna_model_is_a_clear_error() {
+        let learner = trained_dyna(50);
+        // The splice itself is faithful: the learner's own entries load.
+        let AnyLearner::Dyna(dyna) = &learner else {
+            unreachable!()
+        };
+        let own: Vec<(u16, u8)> = dyna
+            .model()
+            .transitions()
+            .map(|t| {
+                let pair = u16::from(t.situation) * 25 + t.action as u16;
+                let code = match t.reward {
+                    Reward::Negative => 1,
+                    Reward::Zero => 2,
+                    Reward::Positive => 3,
+                };
+                (pair << 2 | code, t.next)
+            })
+            .collect();
+        let back = AnyLearner::from_bytes(&with_model(&learner, &own, 0)).unwrap();
+        assert_eq!(back.to_bytes().unwrap(), learner.to_bytes().unwrap());
+
+        let too_many: Vec<(u16, u8)> = (0..2_049u16).map(|p| (p << 2 | 1, 0)).collect();
+        let cases: [(&[(u16, u8)], &str); 5] = [
+            (
+                &[(9 << 2 | 1, 0), (5 << 2 | 1, 0)],
+                "does not follow pair 9",
+            ),
+            (&[(5 << 2 | 1, 0), (5 << 2 | 2, 0)], "each pair once"),
+            (&[(6_400 << 2 | 1, 0)], "pair 6400, not below 6,400"),
+            (&[(5 << 2, 0)], "reward code 0"),
+            (&too_many, "2049 pairs, more than its capacity of 2048"),
+        ];
+        for (entries, expected) in cases {
+            let err = AnyLearner::from_bytes(&with_model(&learner, entries, 0)).unwrap_err();
+            assert!(
+                err.contains("Dyna-Q's world model is invalid") && err.contains(expected),
+                "{expected}: {err}"
+            );
         }
     }
 }

@@ -7,6 +7,10 @@
 //! unknown learner, undecodable) is a distinct, clear error naming the file. Saving writes a
 //! temporary file beside the target and renames it over, so a crash never leaves a half-written
 //! model.
+//!
+//! Version 2 stores Dyna-Q's world model as the sorted list of the pairs it holds (version 1
+//! stored an entry for each of the 6,400 pairs); files of another version are refused with an
+//! error naming both versions.
 
 use std::io::Write;
 use std::path::Path;
@@ -18,13 +22,19 @@ use crate::error::LabError;
 
 /// The file's first bytes.
 pub const MAGIC: &[u8; 8] = b"KHEPMODL";
-/// The format version this build writes and reads.
-pub const FORMAT_VERSION: u16 = 1;
+/// The format version this build writes and reads: 2 since Dyna-Q's world model became a
+/// sorted list of the pairs seen.
+pub const FORMAT_VERSION: u16 = 2;
 
 /// Serialises `model` of kind `kind` into the bytes of a model file.
 pub fn encode<T: Serialize>(kind: &str, model: &T) -> Result<Vec<u8>, String> {
     let payload =
         postcard::to_allocvec(model).map_err(|e| format!("cannot encode the model: {e}"))?;
+    frame(kind, &payload)
+}
+
+/// The bytes of a model file of kind `kind` holding the already serialised `payload`.
+pub fn frame(kind: &str, payload: &[u8]) -> Result<Vec<u8>, String> {
     let kind_len = u8::try_from(kind.len()).map_err(|_| "learner name too long".to_string())?;
     let payload_len = u32::try_from(payload.len()).map_err(|_| "model too large".to_string())?;
     let mut bytes = Vec::with_capacity(payload.len() + 32);
@@ -33,7 +43,7 @@ pub fn encode<T: Serialize>(kind: &str, model: &T) -> Result<Vec<u8>, String> {
     bytes.push(kind_len);
     bytes.extend_from_slice(kind.as_bytes());
     bytes.extend_from_slice(&payload_len.to_le_bytes());
-    bytes.extend_from_slice(&payload);
+    bytes.extend_from_slice(payload);
     let crc = crc32fast::hash(&bytes);
     bytes.extend_from_slice(&crc.to_le_bytes());
     Ok(bytes)
@@ -89,8 +99,14 @@ pub fn decode_raw(bytes: &[u8]) -> Result<RawModel<'_>, String> {
     };
     let version = u16::from_le_bytes(r.array("format version")?);
     if version != FORMAT_VERSION {
+        let advice = if version < FORMAT_VERSION {
+            "; it was written by an older build: train and save the learner again"
+        } else {
+            ""
+        };
         return Err(format!(
-            "model format version {version} is not supported (this build reads version {FORMAT_VERSION})"
+            "model format version {version} is not supported (this build reads version \
+             {FORMAT_VERSION}){advice}"
         ));
     }
     let [kind_len] = r.array("learner name length")?;
@@ -201,6 +217,18 @@ mod tests {
                 .unwrap_err()
                 .contains("version 9 is not supported")
         );
+    }
+
+    #[test]
+    fn an_older_version_is_named_with_advice() {
+        let mut bytes = encode("dyna", &1u8).unwrap();
+        bytes[8..10].copy_from_slice(&1u16.to_le_bytes());
+        let err = decode_raw(&bytes).unwrap_err();
+        assert!(
+            err.contains("version 1 is not supported (this build reads version 2)"),
+            "{err}"
+        );
+        assert!(err.contains("older build"), "{err}");
     }
 
     #[test]

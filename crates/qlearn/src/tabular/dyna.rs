@@ -3,7 +3,7 @@
 
 use serde::{Deserialize, Serialize};
 
-use super::model::Model;
+use super::model::{Model, ModelError, UncheckedModel};
 use super::table::{QTableConfig, Table};
 use crate::command::WheelCommand;
 use crate::exploration::Exploration;
@@ -52,17 +52,29 @@ impl DynaQConfig {
     }
 }
 
+/// The capacity of [`DynaQ`]'s world model, in situation-action pairs (of 6,400).
+///
+/// The paper's budget, 1,000 real moves, sees at most 1,000 distinct pairs (276 to 409 in
+/// `a4`, seeds 1 to 5), so within it the model is exact. Longer runs see more: 20,000 real
+/// moves with exploration fading over all of them see 1,354 to 1,738 pairs (mean 1,566, `a4`,
+/// seeds 1 to 30; 1,340 to 1,712 in `cluttered`, seeds 1 to 5), still within 2,048; 100,000
+/// moves see 2,416 to 2,702 (seeds 1 to 3), and there the pairs past the capacity go
+/// unmodelled ([`Model::unmodelled`] counts their moves: 6,052 of the 300,000). 2,048 pairs take 6,144 bytes and keep
+/// Dyna-Q within the 32 KB budget of issue 9. (Measured by
+/// `cargo test --test dyna_model -- --ignored --nocapture distinct_pairs`.)
+pub const MODEL_PAIRS: usize = 2_048;
+
 /// Dyna-Q: after each real move, its equation-1 update, then `planning_steps` hypothetical
 /// ones.
 ///
 /// Each real move is recorded in a [`Model`] (its latest reward and next situation). Each
-/// hypothetical experience is a seen situation-action pair drawn uniformly, with replacement,
-/// from stream [`streams::PLANNING`] of the seed ("the ten hypothetical actions are randomly
-/// selected using a uniform probability"), and replayed with its recorded reward and next
-/// situation ("only situation-action pairs previously seen (in the real world) will lead to a
-/// non-zero reinforcement reward. The returned reward r is the same as in the real world").
-/// Unseen pairs are never replayed: their reward would be 0 and their next situation is
-/// unknown.
+/// hypothetical experience is a modelled situation-action pair drawn uniformly, with
+/// replacement, from stream [`streams::PLANNING`] of the seed ("the ten hypothetical actions
+/// are randomly selected using a uniform probability"), and replayed with its recorded reward
+/// and next situation ("only situation-action pairs previously seen (in the real world) will
+/// lead to a non-zero reinforcement reward. The returned reward r is the same as in the real
+/// world"). Unseen pairs are never replayed: their reward would be 0 and their next situation
+/// is unknown.
 ///
 /// This follows the project's reading; the paper's own figures suggest its implementation
 /// also updated unseen pairs: 19.4% non-null entries after 1,000 real moves is 1,242 entries,
@@ -74,17 +86,53 @@ impl DynaQConfig {
 /// [`Learner::iterations`] counts real moves; [`Learner::learn`] returns every update, real
 /// and hypothetical: 1 + 10 per move by default (figure 25: 11,000 updates for 1,000 moves).
 ///
-/// Size: 33,952 bytes, above the 32 KB budget of issue 9. The f32 table takes 25,600 and an
-/// exact model of arbitrary seen pairs needs at least log2(1 + 3·256) ≈ 9.6 bits per pair
-/// (unseen, or one of 3 rewards × 256 next situations), 7,667 bytes for 6,400 pairs: no
-/// encoding of this algorithm with an f32 table fits 32,768 bytes. The packing chosen here
-/// (8,290 bytes) is within 623 bytes of that bound.
+/// The model holds at most [`MODEL_PAIRS`] (2,048) pairs. Within that every result is the one
+/// of a model of all 6,400 pairs (the `k`-th pair in pair order is drawn either way); past it a
+/// new pair's real move still updates the table but the pair is never replayed, and
+/// [`Model::unmodelled`] (through [`DynaQ::model`]) counts such moves.
+///
+/// Size: 31,816 bytes, within the 32 KB budget of issue 9: the f32 table's 25,640 bytes, the
+/// model's 6,152 (3 bytes per pair) and the planning stream.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(try_from = "UncheckedDynaQ")]
 pub struct DynaQ {
     table: Table,
-    model: Model,
+    model: Model<MODEL_PAIRS>,
     planning: SplitRng,
     planning_steps: u32,
+}
+
+/// A [`DynaQ`] as read from its serialised form, its world model not yet checked.
+/// [`DynaQ`]'s own `Deserialize` goes through it; deserialise it directly and call
+/// [`UncheckedDynaQ::check`] to learn why a saved learner is rejected, which formats that
+/// drop serde's error messages (postcard) cannot tell.
+#[derive(Debug, Clone, PartialEq, Deserialize)]
+#[serde(rename = "DynaQ")]
+pub struct UncheckedDynaQ {
+    table: Table,
+    model: UncheckedModel<MODEL_PAIRS>,
+    planning: SplitRng,
+    planning_steps: u32,
+}
+
+impl UncheckedDynaQ {
+    /// The learner, if its world model is valid (see [`UncheckedModel::check`]).
+    pub fn check(self) -> Result<DynaQ, ModelError> {
+        Ok(DynaQ {
+            table: self.table,
+            model: self.model.check()?,
+            planning: self.planning,
+            planning_steps: self.planning_steps,
+        })
+    }
+}
+
+impl TryFrom<UncheckedDynaQ> for DynaQ {
+    type Error = ModelError;
+
+    fn try_from(unchecked: UncheckedDynaQ) -> Result<Self, ModelError> {
+        unchecked.check()
+    }
 }
 
 impl DynaQ {
@@ -116,8 +164,8 @@ impl DynaQ {
         &self.table
     }
 
-    /// The world model, for inspection.
-    pub fn model(&self) -> &Model {
+    /// The world model, for inspection (its pairs, and [`Model::unmodelled`]).
+    pub fn model(&self) -> &Model<MODEL_PAIRS> {
         &self.model
     }
 }
@@ -132,7 +180,9 @@ impl Learner for DynaQ {
         // Sutton's order: learn from the real move, update the model, then plan.
         self.table
             .update(code, action, experience.reward.value(), next);
-        self.model.record(code, action, experience.reward, next);
+        // A full model refuses a new pair and counts the move (`Model::unmodelled`): the real
+        // update above stands, the pair is never replayed.
+        let _ = self.model.record(code, action, experience.reward, next);
         let mut updates = 1;
         for _ in 0..self.planning_steps {
             if let Some(t) = self.model.sample(&mut self.planning) {
@@ -166,9 +216,10 @@ mod tests {
 
     #[test]
     fn size_is_pinned() {
-        // Table 25,640 + model 8,290 + planning PCG 16 + planning steps 4 = 33,950, padded to
-        // the 8-byte alignment: 33,952.
-        assert_eq!(size_of::<DynaQ>(), 33_952);
+        // Table 25,640 + model 6,152 + planning PCG 16 + planning steps 4 = 31,812, padded to
+        // the 8-byte alignment: 31,816, within the 32,768 bytes of issue 9.
+        assert_eq!(size_of::<DynaQ>(), 31_816);
+        const { assert!(size_of::<DynaQ>() <= 32_768) };
     }
 
     #[test]
@@ -292,6 +343,33 @@ mod tests {
         assert_eq!(a, b);
         assert_eq!(la, lb);
         assert_ne!(a, run(6).0);
+    }
+
+    #[test]
+    fn a_full_model_still_learns_from_every_real_move() {
+        let mut l = DynaQ::new(DynaQConfig::default(), 4);
+        let mut moves = 0u32;
+        // Every pair of 128 situations: 3,200 distinct pairs, 1,152 more than the model holds.
+        for code in 0..128u8 {
+            for a in 0..ACTIONS {
+                let n = l.learn(&Experience {
+                    situation: situation(code),
+                    action: actions::command(a),
+                    reward: Reward::Positive,
+                    next: situation(code),
+                });
+                assert_eq!(n, 11);
+                moves += 1;
+            }
+        }
+        let model = l.model();
+        assert_eq!(model.seen() as usize, MODEL_PAIRS);
+        assert!(model.is_full());
+        assert_eq!(model.unmodelled(), moves - MODEL_PAIRS as u32);
+        // The unmodelled pairs were still learned from, by their real update.
+        assert!(model.get(127, 24).is_none());
+        assert!(l.table().q(127, 24) > 0.0);
+        assert_eq!(l.iterations(), moves);
     }
 
     #[test]

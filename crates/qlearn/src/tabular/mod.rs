@@ -14,10 +14,10 @@
 //! | [`QTable`]     | 1                       | 4,000        | 25,640       |
 //! | [`Hamming`]    | 9 (H1), 37 (H2)         | 2,000        | 25,912       |
 //! | [`Clustering`] | 1 + cluster (at most 8) | 2,000        | 25,640       |
-//! | [`DynaQ`]      | 1 + 10 hypothetical     | 1,000        | 33,952       |
+//! | [`DynaQ`]      | 1 + 10 hypothetical     | 1,000        | 31,816       |
 //!
-//! Dyna-Q is the one learner above the 32 KB target: see [`DynaQ`] for why no exact model
-//! fits beside an f32 table.
+//! All four fit the 32 KB budget of a learner; Dyna-Q's world model holds up to
+//! [`MODEL_PAIRS`] (2,048) seen pairs, enough for every run measured up to 20,000 real moves.
 
 mod clustering;
 mod coding;
@@ -31,9 +31,9 @@ mod table;
 
 pub use clustering::{Cluster, Clustering, ClusteringConfig};
 pub use coding::{BACK_BITS, ENTRIES, SITUATIONS, THRESHOLD, situation_code};
-pub use dyna::{DynaQ, DynaQConfig};
+pub use dyna::{DynaQ, DynaQConfig, MODEL_PAIRS, UncheckedDynaQ};
 pub use hamming::{Hamming, HammingConfig};
-pub use model::{Model, Transition};
+pub use model::{Model, ModelError, ModelFull, Transition, UncheckedModel};
 pub use motion::Motion;
 pub use neighbourhood::{Neighbourhood, distance};
 pub use qtable::QTable;
