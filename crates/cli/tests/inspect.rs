@@ -221,3 +221,22 @@ fn record_q_gives_sixteen_q_per_learning_move_without_changing_the_runs() {
     assert!(!out.status.success());
     assert!(String::from_utf8_lossy(&out.stderr).contains("--learner som"));
 }
+
+#[test]
+fn a_saved_dyna_shows_its_world_model() {
+    let dir = tempfile::tempdir().unwrap();
+    let model = trained(dir.path(), "dyna", "60");
+    let j = json(&["inspect", &model, "--json"]);
+    let pairs = j["details"]["world_model"]["pairs"]
+        .as_u64()
+        .unwrap_or_else(|| panic!("no world model in {j}"));
+    assert!(
+        (1..=60).contains(&pairs),
+        "60 moves see 1 to 60 pairs: {pairs}"
+    );
+    let text = ok(&["inspect", &model]);
+    assert!(
+        text.contains(&format!("world model (Dyna-Q): {pairs} situation-action pairs of at most 2048; 0 real moves not modelled")),
+        "{text}"
+    );
+}

@@ -23,6 +23,9 @@ struct Seen {
 
 struct Counter(Arc<Mutex<Seen>>);
 
+/// Every cell's observer, by subject and seed, in the order they were made.
+type Log = Arc<Mutex<Vec<(Subject, u64, Arc<Mutex<Seen>>)>>>;
+
 impl Observer<AnyLearner> for Counter {
     type Error = LabError;
 
@@ -64,7 +67,7 @@ fn a_watched_comparison_is_the_comparison_and_shows_every_session_step() {
     let kinds = [LearnerKind::Qtable, LearnerKind::Som];
     let seeds = [11, 12];
     let plain = compare(&base, &kinds, &seeds, &config, &|| {}, &|| {}).unwrap();
-    let log: Arc<Mutex<Vec<(Subject, u64, Arc<Mutex<Seen>>)>>> = Arc::default();
+    let log: Log = Arc::default();
     let watched = compare_watched(
         &base,
         &kinds,

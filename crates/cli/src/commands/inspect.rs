@@ -96,6 +96,13 @@ fn text(settings: &InspectSettings, d: &ModelDescription) -> String {
 }
 
 fn table_text(s: &mut String, t: &TableSummary) {
+    if let Some(w) = &t.world_model {
+        let _ = writeln!(
+            s,
+            "world model (Dyna-Q): {} situation-action pairs of at most {}; {} real moves not modelled for want of room\n",
+            w.pairs, w.capacity, w.unmodelled
+        );
+    }
     let _ = writeln!(s, "non-null Q values per action (left, right):");
     for (commands, counts) in t.actions.chunks(5).zip(t.non_null_per_action.chunks(5)) {
         let cells: Vec<String> = commands

@@ -7,7 +7,7 @@ use super::model::{Model, ModelError, UncheckedModel};
 use super::table::{QTableConfig, Table};
 use crate::command::WheelCommand;
 use crate::exploration::Exploration;
-use crate::learner::{Experience, Learner, Memory};
+use crate::learner::{Assessment, Experience, Learner, Memory};
 use crate::rng::{SplitRng, streams};
 use crate::situation::Situation;
 
@@ -202,6 +202,10 @@ impl Learner for DynaQ {
     fn iterations(&self) -> u32 {
         self.table.iterations()
     }
+
+    fn assess(&self, situation: &Situation, command: WheelCommand) -> Option<Assessment> {
+        Some(self.table.assess(situation, command))
+    }
 }
 
 #[cfg(test)]
@@ -220,6 +224,22 @@ mod tests {
         // the 8-byte alignment: 31,816, within the 32,768 bytes of issue 9.
         assert_eq!(size_of::<DynaQ>(), 31_816);
         const { assert!(size_of::<DynaQ>() <= 32_768) };
+    }
+
+    #[test]
+    fn assess_reads_the_real_table() {
+        let mut l = DynaQ::new(DynaQConfig::default(), 3);
+        let turn = actions::command(7);
+        l.learn(&Experience {
+            situation: situation(3),
+            action: turn,
+            reward: Reward::Negative,
+            next: situation(1),
+        });
+        let a = l.assess(&situation(3), turn).expect("tables hold Q values");
+        assert_eq!(a.unit, 3 * ACTIONS as u32 + 7);
+        assert_eq!(a.q_value, l.table().q(3, 7));
+        assert!(a.q_value < 0.0);
     }
 
     #[test]
