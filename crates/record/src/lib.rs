@@ -13,12 +13,13 @@
 
 mod encode;
 pub mod foxglove;
-mod mcap_write;
 pub mod read;
 pub mod recorder;
 pub mod replay;
 pub mod schemas;
+mod step;
 pub mod topics;
+mod writer;
 
 use std::path::PathBuf;
 
