@@ -1,4 +1,4 @@
-//! Recording a seeded run: [`khepera_lab::experiment`]'s own loops with a [`Recording`]
+//! Recording a seeded run: [`khepera_lab::experiment`]'s own loops with a [`RecordingObserver`]
 //! observer attached, so a recorded run is the run the experiment functions make with the same
 //! configuration, step for step, and returns the same result.
 
@@ -17,19 +17,19 @@ use crate::{Error, LearnerState, Recorder, StepRecord};
 /// An [`Observer`] that writes every step of an experiment loop to a [`Recorder`], the
 /// learner's state included: its Q value for the performed command and the unit holding it
 /// ([`Learner::assess`]), read after the step's learning update.
-pub struct Recording<'r, W: Write + Seek> {
+pub struct RecordingObserver<'r, W: Write + Seek> {
     recorder: &'r mut Recorder<W>,
     name: &'r str,
 }
 
-impl<'r, W: Write + Seek> Recording<'r, W> {
+impl<'r, W: Write + Seek> RecordingObserver<'r, W> {
     /// Records into `recorder`, naming the learner or controller `name` on `/learner`.
     pub fn new(recorder: &'r mut Recorder<W>, name: &'r str) -> Self {
         Self { recorder, name }
     }
 }
 
-impl<L: Learner + ?Sized, W: Write + Seek> Observer<L> for Recording<'_, W> {
+impl<L: Learner + ?Sized, W: Write + Seek> Observer<L> for RecordingObserver<'_, W> {
     type Error = Error;
 
     fn start(&mut self, pose: &Pose) -> Result<(), Error> {
@@ -74,7 +74,7 @@ pub fn record_controller<W: Write + Seek>(
         config,
         steps,
         controller,
-        &mut Recording::new(recorder, name),
+        &mut RecordingObserver::new(recorder, name),
     )
 }
 
@@ -86,7 +86,12 @@ pub fn record_learner<L: Learner + ?Sized, W: Write + Seek>(
     name: &str,
     recorder: &mut Recorder<W>,
 ) -> Result<RunResult, Error> {
-    run_learner_observed(config, steps, learner, &mut Recording::new(recorder, name))
+    run_learner_observed(
+        config,
+        steps,
+        learner,
+        &mut RecordingObserver::new(recorder, name),
+    )
 }
 
 /// [`khepera_lab::experiment::train`], recorded: the learning phase, then the test (the
@@ -103,6 +108,6 @@ pub fn record_training<L: Learner + ?Sized, W: Write + Seek>(
         learner,
         train,
         &|| {},
-        &mut Recording::new(recorder, name),
+        &mut RecordingObserver::new(recorder, name),
     )
 }

@@ -64,8 +64,9 @@ pub enum Command {
     ///
     /// Example: `khepera compare --runs 30 --out figures/`
     Compare(compare::CompareArgs),
-    /// Draw the path of a recording (from `run --mcap` or `train --mcap`) over its arena, like
-    /// the paper's figures 5, 12 and 40: from the recorded data, not from a re-run.
+    /// Draw the path of a recording (from the `--mcap` of `run`, `train`, `control` or
+    /// `compare`) over its arena, like the paper's figures 5, 12 and 40: from the recorded data,
+    /// not from a re-run.
     ///
     /// Example: `khepera trace a4.mcap --svg a4.svg`
     Trace(TraceArgs),

@@ -8,7 +8,7 @@ use khepera_lab::compare::{CellObserver, CompareConfig, Subject};
 use khepera_lab::experiment::RunConfig;
 use khepera_lab::learners::AnyLearner;
 use khepera_lab::{LabError, Observer, StepView};
-use khepera_record::replay::Recording;
+use khepera_record::replay::RecordingObserver;
 use khepera_record::{Recorder, RecordingInfo};
 use khepera_sim::Pose;
 use serde_json::json;
@@ -80,14 +80,14 @@ impl CellRecording {
     }
 
     /// The recorder as an observer, and the file's path for errors.
-    fn parts(&mut self) -> Result<(Recording<'_, File>, &Path), LabError> {
+    fn parts(&mut self) -> Result<(RecordingObserver<'_, File>, &Path), LabError> {
         let Self {
             recorder,
             name,
             path,
         } = self;
         match recorder.as_mut() {
-            Some(recorder) => Ok((Recording::new(recorder, name), path)),
+            Some(recorder) => Ok((RecordingObserver::new(recorder, name), path)),
             None => Err(failed(
                 path,
                 khepera_record::Error::Format("the recording was already finished".into()),
