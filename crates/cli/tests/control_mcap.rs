@@ -6,65 +6,16 @@
 //! finished file; a file that cannot be written fails before the robot moves, with the file
 //! named.
 
-use std::io::{BufRead, BufReader, Read};
 use std::path::Path;
-use std::process::{Child, ChildStdin, ChildStdout, Command, Output, Stdio};
+use std::process::{Command, Output, Stdio};
 
 use khepera_record::read::{self, Recording};
 use khepera_record::topics;
 use serde_json::Value;
 
-const KHEPERA: &str = env!("CARGO_BIN_EXE_khepera");
+mod common;
 
-/// A running `khepera serve --pty --lockstep`, killed on drop if still alive.
-struct Server {
-    child: Child,
-    stdin: Option<ChildStdin>,
-    stdout: BufReader<ChildStdout>,
-    path: String,
-}
-
-impl Server {
-    fn start() -> Self {
-        let mut child = Command::new(KHEPERA)
-            .args(["serve", "--pty", "--lockstep", "--seed", "3"])
-            .stdin(Stdio::piped())
-            .stdout(Stdio::piped())
-            .stderr(Stdio::null())
-            .spawn()
-            .expect("khepera serve starts");
-        let stdin = child.stdin.take();
-        let mut stdout = BufReader::new(child.stdout.take().unwrap());
-        let mut path = String::new();
-        stdout
-            .read_line(&mut path)
-            .expect("the device path comes first");
-        let path = path.trim().to_owned();
-        assert!(path.starts_with("/dev/"), "{path:?}");
-        Self {
-            child,
-            stdin,
-            stdout,
-            path,
-        }
-    }
-
-    /// Closes stdin, waits for the server and returns its closing summary line.
-    fn finish(mut self) -> String {
-        drop(self.stdin.take());
-        let mut rest = String::new();
-        self.stdout.read_to_string(&mut rest).unwrap();
-        assert!(self.child.wait().unwrap().success());
-        rest
-    }
-}
-
-impl Drop for Server {
-    fn drop(&mut self) {
-        let _ = self.child.kill();
-        let _ = self.child.wait();
-    }
-}
+use common::{KHEPERA, Server};
 
 fn khepera(args: &[&str]) -> Output {
     Command::new(KHEPERA)

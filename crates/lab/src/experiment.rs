@@ -179,15 +179,7 @@ pub fn run_controller_observed<O: Observer<dyn Learner>>(
     for step in 1..=u64::from(steps) {
         let outcome = session.step(&mut |s| controller.decide(s));
         result.record(&outcome, session.indicators(), config.record_trace);
-        let view = StepView {
-            phase: Phase::Run,
-            step,
-            outcome: &outcome,
-            indicators: session.indicators(),
-            updates: 0,
-            learned: false,
-            explore: false,
-        };
+        let view = StepView::run(step, &outcome, session.indicators());
         observer.step(&view, None)?;
     }
     observer.end()?;
@@ -333,15 +325,7 @@ pub fn run_learner_observed<L: Learner + ?Sized, O: Observer<L>>(
     for step in 1..=u64::from(steps) {
         let outcome = session.step(&mut |s| learner.act(s, false));
         result.record(&outcome, session.indicators(), config.record_trace);
-        let view = StepView {
-            phase: Phase::Run,
-            step,
-            outcome: &outcome,
-            indicators: session.indicators(),
-            updates: 0,
-            learned: false,
-            explore: false,
-        };
+        let view = StepView::run(step, &outcome, session.indicators());
         observer.step(&view, Some(&*learner))?;
     }
     observer.end()?;

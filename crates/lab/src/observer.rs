@@ -40,6 +40,22 @@ pub struct StepView<'a> {
     pub explore: bool,
 }
 
+impl<'a> StepView<'a> {
+    /// A step of a run without learning: a fixed controller's or a frozen model's
+    /// ([`Phase::Run`], no update, no exploration).
+    pub fn run(step: u64, outcome: &'a StepOutcome, indicators: &'a Indicators) -> Self {
+        Self {
+            phase: Phase::Run,
+            step,
+            outcome,
+            indicators,
+            updates: 0,
+            learned: false,
+            explore: false,
+        }
+    }
+}
+
 /// Something that watches every control step of [`crate::experiment`]'s loops.
 ///
 /// `L` is the learner type the loop drives; a fixed-controller run passes no learner. The

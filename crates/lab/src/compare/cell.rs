@@ -131,15 +131,7 @@ fn run_test<'c>(
             let outcome = session.step(&mut |s| controller.decide(s));
             steps += 1;
             if let Some(w) = watch.as_deref_mut() {
-                let view = StepView {
-                    phase: Phase::Run,
-                    step: steps,
-                    outcome: &outcome,
-                    indicators: session.indicators(),
-                    updates: 0,
-                    learned: false,
-                    explore: false,
-                };
+                let view = StepView::run(steps, &outcome, session.indicators());
                 w.step(&view, None)?;
             }
             if cut_short {
