@@ -109,6 +109,20 @@ impl PyLearner {
         Ok((c.left, c.right))
     }
 
+    /// What the learner holds for doing `action` (an index 0-24 or a `(left, right)` pair) in
+    /// `situation`: `(q_value, unit)`, the Q value and where it is held (a table entry
+    /// `25 * code + action`, QCON's network per action, Q-KOHON's neurone that the move would
+    /// update); `None` for the competitive MLP, which holds no Q values. Changes nothing.
+    fn assess(
+        &self,
+        situation: &Bound<'_, PyAny>,
+        action: &Bound<'_, PyAny>,
+    ) -> PyResult<Option<(f32, u32)>> {
+        let s = convert::situation(situation)?;
+        let command = convert::command(action, MAX_SPEED)?;
+        Ok(self.inner.assess(&s, command).map(|a| (a.q_value, a.unit)))
+    }
+
     /// Learns from one move: in `situation` the robot did `action` (an index 0-24 or a
     /// `(left, right)` pair), got `reward` (-1, 0, +1) and saw `next`. Returns the number of
     /// learning updates made.

@@ -76,6 +76,26 @@ def test_pickle_and_copy(learner_name: str) -> None:
     assert clone.iterations == 2 * learner.iterations
 
 
+def test_assess_reads_what_a_move_updates(learner_name: str) -> None:
+    learner = k.Learner(learner_name, seed=2)
+    s, action = SITUATIONS[3], (-6, 8)
+    before = learner.assess(s, action)
+    if learner_name == "mlp":
+        assert before is None
+        return
+    assert before is not None
+    learner.learn(s, action, -1.0, SITUATIONS[4])
+    after = learner.assess(s, action)
+    assert after is not None and isinstance(after[1], int)
+    assert after[0] < before[0], "a punished move lowers its Q"
+    if learner_name in TABULAR:
+        q = learner.q_table()
+        assert q is not None and q.flat[after[1]] == np.float32(after[0])
+    if learner_name == "som":
+        assert 0 <= after[1] < 16
+        assert learner.weights()["q"][after[1]] == np.float32(after[0])
+
+
 def test_q_table_of_tabular_learners(learner_name: str) -> None:
     learner = k.Learner(learner_name)
     q = learner.q_table()
