@@ -15,7 +15,7 @@ use serde_json::Value;
 
 mod common;
 
-use common::{KHEPERA, Server};
+use common::{KHEPERA, Server, interrupt_after};
 
 fn khepera(args: &[&str]) -> Output {
     Command::new(KHEPERA)
@@ -300,13 +300,7 @@ fn ctrl_c_finishes_the_recording() {
         .stderr(Stdio::piped())
         .spawn()
         .unwrap();
-    std::thread::sleep(std::time::Duration::from_millis(700));
-    let killed = Command::new("kill")
-        .args(["-INT", &child.id().to_string()])
-        .status()
-        .unwrap();
-    assert!(killed.success());
-    let out = child.wait_with_output().unwrap();
+    let out = interrupt_after(child, std::time::Duration::from_millis(700));
     let (stdout, stderr) = (
         String::from_utf8_lossy(&out.stdout),
         String::from_utf8_lossy(&out.stderr),

@@ -8,7 +8,7 @@ use std::time::Duration;
 
 mod common;
 
-use common::{KHEPERA, Server};
+use common::{KHEPERA, Server, interrupt_after};
 
 fn control(path: &str, extra: &[&str]) -> Output {
     let robot = format!("serial:{path}");
@@ -174,13 +174,7 @@ fn ctrl_c_prints_the_statistics_and_stops_the_motors() {
         .stderr(Stdio::piped())
         .spawn()
         .unwrap();
-    std::thread::sleep(Duration::from_millis(700));
-    let killed = Command::new("kill")
-        .args(["-INT", &child.id().to_string()])
-        .status()
-        .unwrap();
-    assert!(killed.success());
-    let out = child.wait_with_output().unwrap();
+    let out = interrupt_after(child, Duration::from_millis(700));
     let (stdout, stderr) = (
         String::from_utf8_lossy(&out.stdout),
         String::from_utf8_lossy(&out.stderr),

@@ -1,7 +1,8 @@
 //! What the `khepera control` tests share: the binary and a virtual robot to drive.
 
 use std::io::{BufRead, BufReader, Read};
-use std::process::{Child, ChildStdin, ChildStdout, Command, Stdio};
+use std::process::{Child, ChildStdin, ChildStdout, Command, Output, Stdio};
+use std::time::Duration;
 
 /// The `khepera` binary under test.
 pub const KHEPERA: &str = env!("CARGO_BIN_EXE_khepera");
@@ -56,4 +57,15 @@ impl Drop for Server {
         let _ = self.child.kill();
         let _ = self.child.wait();
     }
+}
+
+/// Lets `child` run for `after`, then sends it SIGINT (Ctrl-C) and collects its output.
+pub fn interrupt_after(child: Child, after: Duration) -> Output {
+    std::thread::sleep(after);
+    let killed = Command::new("kill")
+        .args(["-INT", &child.id().to_string()])
+        .status()
+        .unwrap();
+    assert!(killed.success());
+    child.wait_with_output().unwrap()
 }
