@@ -4,7 +4,7 @@ use serde::{Deserialize, Serialize};
 
 use super::coding::BACK_BITS;
 use super::motion::Motion;
-use super::table::{QTableConfig, Table};
+use super::table::{QTableConfig, Table, table_learner_methods};
 use crate::command::WheelCommand;
 use crate::exploration::Exploration;
 use crate::learner::{Assessment, Experience, Learner, Memory};
@@ -137,9 +137,7 @@ impl Clustering {
 }
 
 impl Learner for Clustering {
-    fn act(&mut self, situation: &Situation, explore: bool) -> WheelCommand {
-        self.table.select(situation, explore)
-    }
+    table_learner_methods!();
 
     fn learn(&mut self, experience: &Experience) -> u32 {
         let (code, action, next) = self.table.encode(experience);
@@ -150,18 +148,6 @@ impl Learner for Clustering {
         }
         self.table.count_move();
         cluster.codes().len() as u32
-    }
-
-    fn memory(&self) -> Memory {
-        self.table.memory()
-    }
-
-    fn iterations(&self) -> u32 {
-        self.table.iterations()
-    }
-
-    fn assess(&self, situation: &Situation, command: WheelCommand) -> Option<Assessment> {
-        Some(self.table.assess(situation, command))
     }
 }
 

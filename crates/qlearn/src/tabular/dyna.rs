@@ -4,7 +4,7 @@
 use serde::{Deserialize, Serialize};
 
 use super::model::{Model, ModelError, UncheckedModel};
-use super::table::{QTableConfig, Table};
+use super::table::{QTableConfig, Table, table_learner_methods};
 use crate::command::WheelCommand;
 use crate::exploration::Exploration;
 use crate::learner::{Assessment, Experience, Learner, Memory};
@@ -171,9 +171,7 @@ impl DynaQ {
 }
 
 impl Learner for DynaQ {
-    fn act(&mut self, situation: &Situation, explore: bool) -> WheelCommand {
-        self.table.select(situation, explore)
-    }
+    table_learner_methods!();
 
     fn learn(&mut self, experience: &Experience) -> u32 {
         let (code, action, next) = self.table.encode(experience);
@@ -193,18 +191,6 @@ impl Learner for DynaQ {
         }
         self.table.count_move();
         updates
-    }
-
-    fn memory(&self) -> Memory {
-        self.table.memory()
-    }
-
-    fn iterations(&self) -> u32 {
-        self.table.iterations()
-    }
-
-    fn assess(&self, situation: &Situation, command: WheelCommand) -> Option<Assessment> {
-        Some(self.table.assess(situation, command))
     }
 }
 

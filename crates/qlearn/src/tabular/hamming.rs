@@ -3,7 +3,7 @@
 use serde::{Deserialize, Serialize};
 
 use super::neighbourhood::Neighbourhood;
-use super::table::{QTableConfig, Table};
+use super::table::{QTableConfig, Table, table_learner_methods};
 use crate::command::WheelCommand;
 use crate::exploration::Exploration;
 use crate::learner::{Assessment, Experience, Learner, Memory};
@@ -104,9 +104,7 @@ impl Hamming {
 }
 
 impl Learner for Hamming {
-    fn act(&mut self, situation: &Situation, explore: bool) -> WheelCommand {
-        self.table.select(situation, explore)
-    }
+    table_learner_methods!();
 
     fn learn(&mut self, experience: &Experience) -> u32 {
         let (code, action, next) = self.table.encode(experience);
@@ -118,18 +116,6 @@ impl Learner for Hamming {
         }
         self.table.count_move();
         updates
-    }
-
-    fn memory(&self) -> Memory {
-        self.table.memory()
-    }
-
-    fn iterations(&self) -> u32 {
-        self.table.iterations()
-    }
-
-    fn assess(&self, situation: &Situation, command: WheelCommand) -> Option<Assessment> {
-        Some(self.table.assess(situation, command))
     }
 }
 

@@ -2,7 +2,7 @@
 
 use serde::{Deserialize, Serialize};
 
-use super::table::{QTableConfig, Table};
+use super::table::{QTableConfig, Table, table_learner_methods};
 use crate::command::WheelCommand;
 use crate::learner::{Assessment, Experience, Learner, Memory};
 use crate::situation::Situation;
@@ -39,9 +39,7 @@ impl QTable {
 }
 
 impl Learner for QTable {
-    fn act(&mut self, situation: &Situation, explore: bool) -> WheelCommand {
-        self.table.select(situation, explore)
-    }
+    table_learner_methods!();
 
     fn learn(&mut self, experience: &Experience) -> u32 {
         let (code, action, next) = self.table.encode(experience);
@@ -49,18 +47,6 @@ impl Learner for QTable {
             .update(code, action, experience.reward.value(), next);
         self.table.count_move();
         1
-    }
-
-    fn memory(&self) -> Memory {
-        self.table.memory()
-    }
-
-    fn iterations(&self) -> u32 {
-        self.table.iterations()
-    }
-
-    fn assess(&self, situation: &Situation, command: WheelCommand) -> Option<Assessment> {
-        Some(self.table.assess(situation, command))
     }
 }
 

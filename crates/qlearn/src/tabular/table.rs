@@ -53,6 +53,30 @@ impl Default for QTableConfig {
     }
 }
 
+/// The [`crate::Learner`] methods every table learner answers from its `table` field alone
+/// (acting, the memory indicator, the move count, assessments); each learner writes only its
+/// own `learn`, where they differ.
+macro_rules! table_learner_methods {
+    () => {
+        fn act(&mut self, situation: &Situation, explore: bool) -> WheelCommand {
+            self.table.select(situation, explore)
+        }
+
+        fn memory(&self) -> Memory {
+            self.table.memory()
+        }
+
+        fn iterations(&self) -> u32 {
+            self.table.iterations()
+        }
+
+        fn assess(&self, situation: &Situation, command: WheelCommand) -> Option<Assessment> {
+            Some(self.table.assess(situation, command))
+        }
+    };
+}
+pub(super) use table_learner_methods;
+
 /// A 256 × 25 table of Q values with its update rule and action selection.
 ///
 /// This is the whole of look-up-table Q-learning but the choice of which entries a move
