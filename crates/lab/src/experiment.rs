@@ -3,8 +3,8 @@
 use khepera_sim::{Arena, Pose, SimConfig};
 use qlearn::rng::streams;
 use qlearn::{
-    Arbiter, Behaviour, Braitenberg, Controller, Experience, Indicators, Learner, Memory,
-    RandomAvoider, RewardConfig, SplitRng,
+    Arbiter, Behaviour, Braitenberg, Controller, Indicators, Learner, Memory, RandomAvoider,
+    RewardConfig, SplitRng,
 };
 use serde::Serialize;
 
@@ -254,12 +254,7 @@ pub fn train_observed<L: Learner + ?Sized, O: Observer<L>>(
         steps += 1;
         let learned = outcome.behaviour == Behaviour::Avoidance;
         if learned {
-            updates += u64::from(learner.learn(&Experience {
-                situation: outcome.situation,
-                action: outcome.command,
-                reward: outcome.reward,
-                next: outcome.next,
-            }));
+            updates += u64::from(learner.learn(&outcome.experience()));
             progress();
         }
         learning.record(&outcome, session.indicators(), record);

@@ -2,7 +2,9 @@
 //! function, stepped one 200 ms control step at a time.
 
 use khepera_sim::{Arena, Pose, SimConfig, Simulator};
-use qlearn::{Arbiter, Behaviour, Indicators, Reward, RewardConfig, Situation, WheelCommand};
+use qlearn::{
+    Arbiter, Behaviour, Experience, Indicators, Reward, RewardConfig, Situation, WheelCommand,
+};
 
 /// What one control step did.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -22,6 +24,19 @@ pub struct StepOutcome {
     pub pose: Pose,
     /// Net travel along the heading during the move, mm.
     pub forward_mm: f32,
+}
+
+impl StepOutcome {
+    /// The move as a learning example: the readings it acted on, the command, the
+    /// reinforcement, the readings after.
+    pub fn experience(&self) -> Experience {
+        Experience {
+            situation: self.situation,
+            action: self.command,
+            reward: self.reward,
+            next: self.next,
+        }
+    }
 }
 
 /// The simulated robot under the paper's arbitration, with running indicators.

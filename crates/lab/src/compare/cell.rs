@@ -2,7 +2,7 @@
 //! moves until the criterion passes or the budget is spent.
 
 use khepera_sim::Pose;
-use qlearn::{Behaviour, Controller, Experience, Learner, Memory};
+use qlearn::{Behaviour, Controller, Learner, Memory};
 use serde::Serialize;
 
 use super::comparison::{CompareConfig, Horizon};
@@ -299,12 +299,7 @@ fn learn_until_passed(
             learning_steps += 1;
             let learned = outcome.behaviour == Behaviour::Avoidance;
             if learned {
-                updates += u64::from(learner.learn(&Experience {
-                    situation: outcome.situation,
-                    action: outcome.command,
-                    reward: outcome.reward,
-                    next: outcome.next,
-                }));
+                updates += u64::from(learner.learn(&outcome.experience()));
                 if config.keep_details {
                     curve.push(CurvePoint::from(session.indicators()));
                 }
