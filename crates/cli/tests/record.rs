@@ -1,5 +1,6 @@
-//! Guards `--mcap` on `khepera run` and `khepera train` (the recording is the first seed's run:
-//! same final indicators as the run prints), `khepera trace` (an SVG from the recorded poses),
+//! Guards `--mcap` on `khepera run` and `khepera train` (the recording is the first seed's run,
+//! made as it runs: same final indicators as the run prints, and the same results as without
+//! it), `khepera trace` (an SVG from the recorded poses),
 //! and a run killed mid-way (SIGKILL): its file still reads up to its last completed chunk.
 
 use std::path::Path;
@@ -42,10 +43,13 @@ fn run_mcap_records_the_first_seed_with_its_indicators() {
     let dir = tempfile::tempdir().unwrap();
     let path = dir.path().join("run.mcap");
     let p = path.to_str().unwrap();
-    let out = khepera(&[
-        "run", "--runs", "3", "--seed", "4", "--steps", "600", "--json", "--mcap", p,
-    ]);
+    let common = [
+        "run", "--runs", "3", "--seed", "4", "--steps", "600", "--json",
+    ];
+    let out = khepera(&[&common[..], &["--mcap", p]].concat());
     let json: Value = serde_json::from_str(&out).unwrap();
+    let plain: Value = serde_json::from_str(&khepera(&common)).unwrap();
+    assert_eq!(json, plain, "recording changed the runs");
     let rec = Recording::open(&path).unwrap();
     assert!(rec.complete);
     assert_eq!(rec.seed(), Some(4));
@@ -95,6 +99,35 @@ fn train_mcap_records_learning_and_test_of_the_first_seed() {
         learner.last().unwrap().1["updates"],
         json["runs"][0]["updates"]
     );
+}
+
+#[test]
+fn recording_changes_no_result_and_goes_with_record_q() {
+    let dir = tempfile::tempdir().unwrap();
+    let path = dir.path().join("som.mcap");
+    let common = [
+        "train",
+        "--learner",
+        "som",
+        "--iterations",
+        "60",
+        "--test-moves",
+        "30",
+        "--runs",
+        "3",
+        "--json",
+        "--record-q",
+    ];
+    let plain: Value = serde_json::from_str(&khepera(&common)).unwrap();
+    let recorded: Value = serde_json::from_str(&khepera(
+        &[&common[..], &["--mcap", path.to_str().unwrap()]].concat(),
+    ))
+    .unwrap();
+    assert_eq!(plain, recorded, "recording changed the training");
+    let learner = read::messages(&path, topics::LEARNER).unwrap();
+    let (_, last) = learner.last().unwrap();
+    assert_eq!(last["name"], "som");
+    assert!(last["unit"].as_u64().unwrap() < 16, "{last}");
 }
 
 #[test]

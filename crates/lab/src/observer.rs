@@ -81,6 +81,47 @@ pub trait Observer<L: ?Sized> {
     }
 }
 
+/// An observer lent to a run (so that its owner can read it afterwards).
+impl<L: ?Sized, O: Observer<L> + ?Sized> Observer<L> for &mut O {
+    type Error = O::Error;
+
+    fn start(&mut self, pose: &Pose) -> Result<(), O::Error> {
+        (**self).start(pose)
+    }
+
+    fn step(&mut self, view: &StepView<'_>, learner: Option<&L>) -> Result<(), O::Error> {
+        (**self).step(view, learner)
+    }
+
+    fn end(&mut self) -> Result<(), O::Error> {
+        (**self).end()
+    }
+}
+
+/// Two observers watching the same run (a recording and a figure's curves, say), the first's
+/// error type reporting both.
+impl<L: ?Sized, A: Observer<L>, B: Observer<L>> Observer<L> for (A, B)
+where
+    A::Error: From<B::Error>,
+{
+    type Error = A::Error;
+
+    fn start(&mut self, pose: &Pose) -> Result<(), A::Error> {
+        self.0.start(pose)?;
+        Ok(self.1.start(pose)?)
+    }
+
+    fn step(&mut self, view: &StepView<'_>, learner: Option<&L>) -> Result<(), A::Error> {
+        self.0.step(view, learner)?;
+        Ok(self.1.step(view, learner)?)
+    }
+
+    fn end(&mut self) -> Result<(), A::Error> {
+        self.0.end()?;
+        Ok(self.1.end()?)
+    }
+}
+
 /// Watches nothing: the plain experiment functions.
 #[derive(Debug, Clone, Copy, Default)]
 pub struct Unobserved;

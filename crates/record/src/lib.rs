@@ -4,9 +4,8 @@
 //!   zstd-compressed, JSON messages with JSON Schemas ([`topics`] lists the channels, [`schemas`]
 //!   embeds the schemas), at robot time, with a `khepera` metadata record holding the full
 //!   configuration, the seed and the program version;
-//! - [`replay`]: records a seeded run by running it again through [`khepera_lab::Session`], step
-//!   for step as [`khepera_lab::experiment`] runs it (runs are deterministic per seed, so the
-//!   recording is bit-identical to the run);
+//! - [`replay`]: records a run as [`khepera_lab::experiment`]'s loops make it, through their
+//!   observer hook ([`replay::RecordingObserver`]);
 //! - [`read`]: reads a recording back (arena, poses, indicators), also one whose writer was
 //!   killed: every completed chunk is read, the torn end is ignored.
 #![warn(missing_docs)]

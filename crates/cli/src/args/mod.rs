@@ -111,7 +111,8 @@ pub struct RunArgs {
     #[arg(long, value_name = "SVG")]
     pub trace: Option<PathBuf>,
     /// Record the first run (its seed) as an MCAP file for Foxglove: arena, pose, sensors,
-    /// command, reward, behaviour, indicators, at robot time. Bit-identical to that run.
+    /// command, reward, behaviour, indicators, at robot time. Recorded as it runs; the results
+    /// are the same as without it.
     #[arg(long, value_name = "FILE")]
     pub mcap: Option<PathBuf>,
     #[command(flatten)]
@@ -146,8 +147,9 @@ pub struct TrainArgs {
     /// Save the trained model here (with several runs, one file per run: NAME-run1.EXT, ...).
     #[arg(long, value_name = "FILE")]
     pub save: Option<PathBuf>,
-    /// Record the first run's training and test (its seed) as an MCAP file for Foxglove.
-    /// Bit-identical to that run.
+    /// Record the first run's training and test (its seed) as an MCAP file for Foxglove, the
+    /// learner's Q value and winning unit included. Recorded as it runs; the results are the
+    /// same as without it.
     #[arg(long, value_name = "FILE")]
     pub mcap: Option<PathBuf>,
     /// Q-KOHON only: record every neurone's Q after each learning move of every run (figures

@@ -1,11 +1,12 @@
 //! `khepera run`: seeded runs of a fixed controller or a saved model.
 
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 
 use anyhow::{Context, bail};
 use khepera_lab::experiment::{ControllerKind, RunConfig, RunResult, run_controller};
 use khepera_lab::learners::AnyLearner;
 use khepera_lab::stats::Summary;
+use khepera_record::replay::record_controller;
 use khepera_sim::Arena;
 use qlearn::Controller;
 use serde_json::json;
@@ -89,41 +90,16 @@ impl RunSettings {
 /// Runs the controller once per seed and prints the indicators.
 pub fn execute(args: RunArgs) -> anyhow::Result<()> {
     let settings = RunSettings::resolve(args)?;
-    // The recording first (so that its file grows from the start), checked against the run.
-    let recorded = match &settings.mcap {
-        Some(path) => {
-            let config = RunConfig::new(settings.arena.clone(), settings.seeds[0]);
-            let model = match &settings.controller {
-                ControllerSource::Model { path, learner } => {
-                    json!({"path": path, "learner": learner.kind().name()})
-                }
-                ControllerSource::Fixed(_) => serde_json::Value::Null,
-            };
-            let extra = json!({"command": "run", "controller": settings.controller.json_name(), "model": model,
-                "steps": settings.steps, "runs": settings.seeds.len()});
-            let mut controller = settings.controller.build(config.seed);
-            let name = settings.controller.name();
-            Some(super::trace::record_run(
-                path,
-                &config,
-                settings.steps,
-                controller.as_mut(),
-                &name,
-                extra,
-            )?)
-        }
-        None => None,
-    };
     let mut results = Vec::with_capacity(settings.seeds.len());
     for (k, &seed) in settings.seeds.iter().enumerate() {
         let mut config = RunConfig::new(settings.arena.clone(), seed);
         config.record_trace = k == 0 && settings.trace.is_some();
         let mut controller = settings.controller.build(seed);
-        results.push(run_controller(
-            &config,
-            settings.steps,
-            controller.as_mut(),
-        )?);
+        let result = match (&settings.mcap, k) {
+            (Some(path), 0) => record_first(&settings, &config, controller.as_mut(), path)?,
+            _ => run_controller(&config, settings.steps, controller.as_mut())?,
+        };
+        results.push(result);
     }
     if let (Some(path), Some(first)) = (&settings.trace, results.first()) {
         let title = format!(
@@ -134,9 +110,6 @@ pub fn execute(args: RunArgs) -> anyhow::Result<()> {
             first.seed
         );
         khepera_lab::trace_svg::write_trace(path, &settings.arena, &first.trace, &title)?;
-    }
-    if let (Some(recorded), Some(first)) = (&recorded, results.first()) {
-        super::trace::check_same(recorded, first)?;
     }
     let summary = Summary::of(results.iter().map(|r| &r.indicators));
     if settings.json {
@@ -159,6 +132,32 @@ pub fn execute(args: RunArgs) -> anyhow::Result<()> {
         }
     }
     Ok(())
+}
+
+/// The first seed's run, recorded into `path` as it runs.
+fn record_first(
+    settings: &RunSettings,
+    config: &RunConfig,
+    controller: &mut dyn Controller,
+    path: &Path,
+) -> anyhow::Result<RunResult> {
+    let model = match &settings.controller {
+        ControllerSource::Model { path, learner } => {
+            json!({"path": path, "learner": learner.kind().name()})
+        }
+        ControllerSource::Fixed(_) => serde_json::Value::Null,
+    };
+    let extra = json!({"command": "run", "controller": settings.controller.json_name(),
+        "model": model, "steps": settings.steps, "runs": settings.seeds.len()});
+    let note = format!(
+        "khepera run: the first run (seed {}), {} control steps",
+        config.seed, settings.steps
+    );
+    let mut recorder = super::trace::open_recorder(path, config, "run", &note, extra)?;
+    let name = settings.controller.name();
+    let result = record_controller(config, settings.steps, controller, &name, &mut recorder)?;
+    super::trace::finish_recorder(recorder, path)?;
+    Ok(result)
 }
 
 fn run_json(settings: &RunSettings, results: &[RunResult], summary: &Summary) -> serde_json::Value {

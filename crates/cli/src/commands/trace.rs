@@ -1,19 +1,14 @@
 //! `khepera trace`: the path of a recording over its arena; and the `--mcap` recordings of
 //! `run` and `train`.
 //!
-//! A recording holds the first run of a command (its seed), run again step by step through a
-//! session with the recorder attached ([`khepera_record::replay`]). Runs are deterministic per
-//! seed, so the recording is bit-identical to that run: the replayed result is checked against
-//! the run's before the file is finished.
+//! A recording holds the first run of a command (its seed), recorded as it runs: the experiment
+//! loop shows every step to a [`khepera_record::replay::RecordingObserver`].
 
 use std::path::Path;
 
 use anyhow::{Context, bail};
-use khepera_lab::experiment::{RunConfig, RunResult, TrainConfig, TrainResult};
-use khepera_lab::learners::LearnerKind;
-use khepera_record::replay::{record_controller, record_training};
+use khepera_lab::experiment::RunConfig;
 use khepera_record::{Recorder, Recording, RecordingInfo};
-use qlearn::Controller;
 use serde_json::json;
 
 use crate::args::TraceArgs;
@@ -38,71 +33,26 @@ fn full_config(config: &RunConfig, extra: serde_json::Value) -> serde_json::Valu
     value
 }
 
-/// Records `controller` (named `name`) in `config` for `steps` steps into `path`; returns the
-/// run, for [`check_same`] against the same seed's run.
-pub fn record_run(
+/// Opens the recording of the run `config` describes, made by `command`: the metadata holds
+/// the full configuration (`extra` plus the simulator, the arbitration and the reward) and
+/// `note`.
+pub fn open_recorder(
     path: &Path,
     config: &RunConfig,
-    steps: u32,
-    controller: &mut dyn Controller,
-    name: &str,
+    command: &str,
+    note: &str,
     extra: serde_json::Value,
-) -> anyhow::Result<RunResult> {
+) -> anyhow::Result<Recorder> {
     let full = full_config(config, extra);
-    let note = format!(
-        "khepera run: the first run (seed {}), {steps} control steps, bit-identical to it",
-        config.seed
-    );
-    let info = info(config, &full, "run", &note);
-    let mut recorder = Recorder::create(path, &info).context("cannot record")?;
-    let got = record_controller(config, steps, controller, name, &mut recorder)?;
+    Recorder::create(path, &info(config, &full, command, note))
+        .with_context(|| format!("cannot record to {}", path.display()))
+}
+
+/// Completes a recording opened by [`open_recorder`] (its summary and footer).
+pub fn finish_recorder(recorder: Recorder, path: &Path) -> anyhow::Result<()> {
     recorder
         .finish()
         .with_context(|| format!("cannot finish {}", path.display()))?;
-    Ok(got)
-}
-
-/// Fails unless the recorded run ended with the same indicators as the run.
-pub fn check_same(recorded: &RunResult, run: &RunResult) -> anyhow::Result<()> {
-    if recorded.indicators != run.indicators {
-        bail!(
-            "the recorded run (seed {}) differs from the run: not deterministic?",
-            run.seed
-        );
-    }
-    Ok(())
-}
-
-/// Records the training of a fresh `kind` learner in `config` into `path`, and checks it
-/// reproduces `expected` (the same seed's training).
-pub fn record_train(
-    path: &Path,
-    config: &RunConfig,
-    kind: LearnerKind,
-    train: &TrainConfig,
-    expected: &TrainResult,
-    extra: serde_json::Value,
-) -> anyhow::Result<()> {
-    let full = full_config(config, extra);
-    let note = format!(
-        "khepera train: the first run (seed {}), {} learning moves then {} test moves, bit-identical to it",
-        config.seed, train.iterations, train.test_moves
-    );
-    let info = info(config, &full, "train", &note);
-    let mut recorder = Recorder::create(path, &info).context("cannot record")?;
-    let mut learner = kind.build(config.seed, train.iterations);
-    let got = record_training(config, &mut learner, train, kind.name(), &mut recorder)?;
-    recorder
-        .finish()
-        .with_context(|| format!("cannot finish {}", path.display()))?;
-    if got.learning.indicators != expected.learning.indicators
-        || got.test.indicators != expected.test.indicators
-    {
-        bail!(
-            "the recorded training (seed {}) differs from the run: not deterministic?",
-            config.seed
-        );
-    }
     Ok(())
 }
 

@@ -7,6 +7,7 @@ use khepera_lab::experiment::{RunConfig, TrainConfig, TrainResult, train_many, t
 use khepera_lab::learners::{AnyLearner, LearnerKind};
 use khepera_lab::observer::OnLearn;
 use khepera_lab::stats::{MeanStd, Summary};
+use khepera_record::replay::RecordingObserver;
 use khepera_sim::Arena;
 use qlearn::Memory;
 use serde_json::json;
@@ -63,9 +64,9 @@ pub fn execute(args: TrainArgs) -> anyhow::Result<()> {
     let base = RunConfig::new(settings.arena.clone(), settings.seeds[0]);
     let total = u64::from(settings.train.iterations) * settings.seeds.len() as u64;
     let bar = progress::bar(total, &format!("training {}", settings.kind.name()));
-    let (results, q_history) = if settings.record_q {
-        let (results, history) = train_recording_q(&base, &settings, &|| bar.inc(1))?;
-        (results, Some(history))
+    let (results, q_history) = if settings.record_q || settings.mcap.is_some() {
+        let (results, history) = train_observing(&base, &settings, &|| bar.inc(1))?;
+        (results, settings.record_q.then_some(history))
     } else {
         (
             train_many(
@@ -80,13 +81,6 @@ pub fn execute(args: TrainArgs) -> anyhow::Result<()> {
     };
     bar.finish_and_clear();
     let saved = save_models(&settings, &results)?;
-    if let (Some(path), Some((_, first))) = (&settings.mcap, results.first()) {
-        let mut config = base.clone();
-        config.seed = settings.seeds[0];
-        let extra = json!({"command": "train", "learner": settings.kind.name(), "train": settings.train,
-            "runs": settings.seeds.len()});
-        super::trace::record_train(path, &config, settings.kind, &settings.train, first, extra)?;
-    }
     if settings.json {
         output::json(&train_json(&settings, &results, q_history.as_deref()));
     } else {
@@ -152,9 +146,10 @@ type QHistory = Vec<Vec<f32>>;
 /// The trained learners with their results, one per seed in seed order.
 type Trained = Vec<(AnyLearner, TrainResult)>;
 
-/// [`train_many`] for Q-KOHON, also recording every neurone's Q after each learning move: in
-/// parallel, one learner per seed, results in seed order (the runs are those of `train_many`).
-fn train_recording_q(
+/// [`train_many`], watching the runs: with `--record-q`, every neurone's Q after each learning
+/// move of every run; with `--mcap`, the first seed's run recorded as it runs. In parallel, one
+/// learner per seed, results in seed order (the runs are those of `train_many`).
+fn train_observing(
     base: &RunConfig,
     settings: &TrainSettings,
     progress: &(dyn Fn() + Sync),
@@ -163,25 +158,50 @@ fn train_recording_q(
     let runs = settings
         .seeds
         .par_iter()
-        .map(|&seed| {
+        .enumerate()
+        .map(|(k, &seed)| {
             let mut config = base.clone();
             config.seed = seed;
             let mut learner = settings.kind.build(seed, settings.train.iterations);
             let mut history = QHistory::new();
-            let result = train_observed(
-                &config,
-                &mut learner,
-                &settings.train,
-                progress,
-                &mut OnLearn(|l: &AnyLearner, _: &_| {
-                    if let Some(q) = l.neuron_q_values() {
-                        history.push(q.to_vec());
-                    }
-                }),
-            )?;
+            let mut q_curves = OnLearn(|l: &AnyLearner, _: &_| {
+                if let (true, Some(q)) = (settings.record_q, l.neuron_q_values()) {
+                    history.push(q.to_vec());
+                }
+            });
+            let result = match (&settings.mcap, k) {
+                (Some(path), 0) => {
+                    let extra = json!({"command": "train", "learner": settings.kind.name(),
+                        "train": settings.train, "runs": settings.seeds.len()});
+                    let note = format!(
+                        "khepera train: the first run (seed {seed}), {} learning moves then {} \
+                         test moves",
+                        settings.train.iterations, settings.train.test_moves
+                    );
+                    let mut recorder =
+                        super::trace::open_recorder(path, &config, "train", &note, extra)?;
+                    let recording = RecordingObserver::new(&mut recorder, settings.kind.name());
+                    let result = train_observed(
+                        &config,
+                        &mut learner,
+                        &settings.train,
+                        progress,
+                        &mut (recording, &mut q_curves),
+                    )?;
+                    super::trace::finish_recorder(recorder, path)?;
+                    result
+                }
+                _ => train_observed(
+                    &config,
+                    &mut learner,
+                    &settings.train,
+                    progress,
+                    &mut q_curves,
+                )?,
+            };
             Ok(((learner, result), history))
         })
-        .collect::<Result<Vec<_>, khepera_lab::LabError>>()?;
+        .collect::<anyhow::Result<Vec<_>>>()?;
     Ok(runs.into_iter().unzip())
 }
 
