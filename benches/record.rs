@@ -10,10 +10,10 @@
 //! Target (the "Recording" issue): a recorded run takes at most twice as long as the run.
 
 use std::hint::black_box;
-use std::io::Cursor;
+use std::io::{Cursor, Seek, Write};
 
 use criterion::{Criterion, criterion_group, criterion_main};
-use khepera_lab::experiment::{ControllerKind, RunConfig, run_controller};
+use khepera_lab::experiment::{ControllerKind, RunConfig, RunResult, run_controller};
 use khepera_record::replay::record_controller;
 use khepera_record::{RecordOptions, Recorder, RecordingInfo};
 use khepera_sim::Arena;
@@ -40,6 +40,24 @@ fn info<'a>(
     }
 }
 
+/// The Braitenberg run recorded into `recorder`, the file completed (`finish`) before it returns.
+fn recorded_run<W: Write + Seek + Send + 'static>(
+    config: &RunConfig,
+    mut recorder: Recorder<W>,
+) -> RunResult {
+    let mut controller = ControllerKind::Braitenberg.build(1);
+    let result = record_controller(
+        config,
+        STEPS,
+        controller.as_mut(),
+        "braitenberg",
+        &mut recorder,
+    )
+    .expect("recorded run");
+    recorder.finish().expect("finish");
+    result
+}
+
 fn bench(c: &mut Criterion) {
     let config = config();
     let json = khepera_record::serde_json::json!({});
@@ -55,18 +73,8 @@ fn bench(c: &mut Criterion) {
     });
     group.bench_function("run recorded to a file (zstd level 1)", |b| {
         b.iter(|| {
-            let mut recorder = Recorder::create(&path, &info(&config, &json)).expect("recorder");
-            let mut controller = ControllerKind::Braitenberg.build(1);
-            let result = record_controller(
-                &config,
-                STEPS,
-                controller.as_mut(),
-                "braitenberg",
-                &mut recorder,
-            )
-            .expect("recorded run");
-            recorder.finish().expect("finish");
-            black_box(result)
+            let recorder = Recorder::create(&path, &info(&config, &json)).expect("recorder");
+            black_box(recorded_run(&config, recorder))
         })
     });
     group.bench_function("run recorded to memory, uncompressed", |b| {
@@ -76,19 +84,8 @@ fn bench(c: &mut Criterion) {
         };
         b.iter(|| {
             let out = Cursor::new(Vec::with_capacity(8 << 20));
-            let mut recorder =
-                Recorder::new(out, &info(&config, &json), options).expect("recorder");
-            let mut controller = ControllerKind::Braitenberg.build(1);
-            let result = record_controller(
-                &config,
-                STEPS,
-                controller.as_mut(),
-                "braitenberg",
-                &mut recorder,
-            )
-            .expect("recorded run");
-            recorder.finish().expect("finish");
-            black_box(result)
+            let recorder = Recorder::new(out, &info(&config, &json), options).expect("recorder");
+            black_box(recorded_run(&config, recorder))
         })
     });
     group.finish();
