@@ -160,8 +160,17 @@ def test_decoded_values(recording):
 def test_a_file_without_summary_reads_linearly(recording, tmp_path):
     path, _ = recording
     data = path.read_bytes()
+    # Torn in the middle of the chunk that spans the file's middle, as a kill during a chunk's
+    # write leaves it (a fixed byte count would land anywhere, e.g. inside a message index).
+    with open(path, "rb") as f:
+        summary = make_reader(f).get_summary()
+    assert summary is not None
+    chunk = max(
+        (c for c in summary.chunk_indexes if c.chunk_start_offset < len(data) // 2),
+        key=lambda c: c.chunk_start_offset,
+    )
     torn = tmp_path / "torn.mcap"
-    torn.write_bytes(data[: len(data) // 2])
+    torn.write_bytes(data[: chunk.chunk_start_offset + chunk.chunk_length // 2])
     read = 0
     with open(torn, "rb") as f:
         with pytest.raises(EndOfFile):  # the torn end, after every completed chunk
