@@ -8,6 +8,10 @@
 //! wall time shows (docs/PERFORMANCE.md gives both).
 //!
 //! Target (the "Recording" issue): a recorded run takes at most twice as long as the run.
+//!
+//! The last bench is the floor under any recorder of these messages: zstd level 1 alone, one
+//! call per chunk with one reused context (no MCAP framing, no JSON encoding, no I/O), on the
+//! chunks of the uncompressed recording of the same run.
 
 use std::hint::black_box;
 use std::io::{Cursor, Seek, Write};
@@ -88,7 +92,48 @@ fn bench(c: &mut Criterion) {
             black_box(recorded_run(&config, recorder))
         })
     });
+    let chunks = uncompressed_chunks(&config, &json);
+    let bytes: usize = chunks.iter().map(Vec::len).sum();
+    eprintln!(
+        "the run's chunks: {} chunks, {bytes} bytes uncompressed, {:.0} bytes per step",
+        chunks.len(),
+        bytes as f64 / f64::from(STEPS)
+    );
+    group.bench_function("zstd level 1 alone, on the recording's chunks", |b| {
+        let mut compressor = zstd::bulk::Compressor::new(1).expect("zstd context");
+        b.iter(|| {
+            let compressed: usize = chunks
+                .iter()
+                .map(|chunk| compressor.compress(chunk).expect("compress").len())
+                .sum();
+            black_box(compressed)
+        })
+    });
     group.finish();
+}
+
+/// The uncompressed contents of every chunk of the run recorded without compression: the bytes
+/// a recorder of these messages has to compress.
+fn uncompressed_chunks(
+    config: &RunConfig,
+    json: &khepera_record::serde_json::Value,
+) -> Vec<Vec<u8>> {
+    let options = RecordOptions {
+        compress: false,
+        ..RecordOptions::default()
+    };
+    let dir = tempfile::tempdir().expect("temporary directory");
+    let path = dir.path().join("uncompressed.mcap");
+    let recorder = Recorder::create_with(&path, &info(config, json), options).expect("recorder");
+    recorded_run(config, recorder);
+    let out = std::fs::read(&path).expect("the recording");
+    mcap::read::LinearReader::new(&out)
+        .expect("a complete recording")
+        .filter_map(|record| match record.expect("a valid record") {
+            mcap::records::Record::Chunk { data, .. } => Some(data.into_owned()),
+            _ => None,
+        })
+        .collect()
 }
 
 criterion_group!(benches, bench);
