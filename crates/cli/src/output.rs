@@ -26,9 +26,76 @@ pub fn note(text: &str) {
 
 /// Prints an error and its causes to stderr.
 pub fn error(error: &anyhow::Error) {
-    let mut err = std::io::stderr().lock();
-    let _ = writeln!(err, "error: {error}");
+    let _ = std::io::stderr()
+        .lock()
+        .write_all(error_text(error).as_bytes());
+}
+
+/// An error and its causes, a line each. A cause whose message the line above already ends
+/// with is left out: several library errors (ours, with `"{path}: {source}"`, and others')
+/// both print their source and return it as the next cause.
+fn error_text(error: &anyhow::Error) -> String {
+    let mut text = format!("error: {error}\n");
+    let mut above = error.to_string();
     for cause in error.chain().skip(1) {
-        let _ = writeln!(err, "  caused by: {cause}");
+        let line = cause.to_string();
+        if !above.ends_with(&line) {
+            text.push_str(&format!("  caused by: {line}\n"));
+        }
+        above = line;
+    }
+    text
+}
+
+#[cfg(test)]
+mod tests {
+    use super::error_text;
+
+    /// An error that prints its source and also returns it, as `#[error("{path}: {source}")]`.
+    #[derive(Debug)]
+    struct Read {
+        path: &'static str,
+        source: std::io::Error,
+    }
+
+    impl std::fmt::Display for Read {
+        fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+            write!(f, "{}: {}", self.path, self.source)
+        }
+    }
+
+    impl std::error::Error for Read {
+        fn source(&self) -> Option<&(dyn std::error::Error + 'static)> {
+            Some(&self.source)
+        }
+    }
+
+    fn missing() -> std::io::Error {
+        std::io::Error::new(std::io::ErrorKind::NotFound, "no such file")
+    }
+
+    #[test]
+    fn a_cause_already_printed_above_is_not_repeated() {
+        let error = anyhow::Error::new(Read {
+            path: "a.mcap",
+            source: missing(),
+        })
+        .context("cannot read the recording a.mcap");
+        assert_eq!(
+            error_text(&error),
+            "error: cannot read the recording a.mcap\n  caused by: a.mcap: no such file\n"
+        );
+    }
+
+    #[test]
+    fn every_cause_not_printed_above_is_printed() {
+        let error = anyhow::Error::new(missing())
+            .context("a.toml: cannot read")
+            .context("cannot use arena `a.toml`");
+        assert_eq!(
+            error_text(&error),
+            "error: cannot use arena `a.toml`\n  caused by: a.toml: cannot read\n  caused by: \
+             no such file\n"
+        );
     }
 }
