@@ -1,7 +1,8 @@
 //! Guards `--mcap` on `khepera run` and `khepera train` (the recording is the first seed's run,
 //! made as it runs: same final indicators as the run prints, and the same results as without
 //! it), `khepera trace` (an SVG from the recorded poses),
-//! and a run killed mid-way (SIGKILL): its file still reads up to its last completed chunk.
+//! and a run killed mid-way (SIGKILL): its file still reads up to its last completed chunk;
+//! `khepera bench-record` (its report counts the recording it kept).
 
 use std::path::Path;
 use std::process::{Command, Stdio};
@@ -252,4 +253,38 @@ fn a_killed_run_leaves_a_readable_file() {
         svg.to_str().unwrap(),
     ]);
     assert!(size(&svg) > 0);
+}
+
+#[test]
+fn bench_record_reports_the_recording_it_kept() {
+    let dir = tempfile::tempdir().unwrap();
+    let path = dir.path().join("bench.mcap");
+    let out = khepera(&[
+        "bench-record",
+        "--steps",
+        "300",
+        "--repeats",
+        "2",
+        "--keep",
+        path.to_str().unwrap(),
+    ]);
+    for part in [
+        "plain run",
+        "recorded run",
+        "writer thread",
+        "recorded / plain",
+        "target",
+    ] {
+        assert!(out.contains(part), "no `{part}` in:\n{out}");
+    }
+    let rec = Recording::open(&path).unwrap();
+    assert!(rec.complete);
+    assert_eq!(rec.poses.len(), 301);
+    assert_eq!(rec.metadata["command"], "bench-record");
+    let messages: u64 = rec.counts.values().sum();
+    let bytes = std::fs::metadata(&path).unwrap().len();
+    assert!(
+        out.contains(&format!("{messages} messages")) && out.contains(&format!("{bytes} bytes")),
+        "the report does not count the kept file ({messages} messages, {bytes} bytes):\n{out}"
+    );
 }

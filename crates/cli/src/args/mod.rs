@@ -58,6 +58,15 @@ pub enum Command {
     SensorResponse(SensorResponseArgs),
     /// Measure the simulator's speed: the Braitenberg vehicle in `a4`, control steps per second.
     BenchSim(BenchSimArgs),
+    /// Measure what recording costs on this machine: the Braitenberg vehicle in `a4` run
+    /// plainly and recorded to an MCAP file (`--mcap`), alternately, wall and CPU time.
+    ///
+    /// The recording issue's target is a recorded run within 2x of the plain run. Prints each
+    /// median, the ratios, the CPU of the control loop and of the recorder's writer thread,
+    /// and the floor the CPU time sets on the wall time on this machine's cores.
+    ///
+    /// Example: `khepera bench-record --steps 5000 --repeats 9`
+    BenchRecord(BenchRecordArgs),
     /// Compare every learner under one objective learning criterion (figures 25, 45, 46):
     /// real moves until a frozen test passes, updates, memory, learning time, the behaviour
     /// after learning, and each learner's speed-up over look-up-table Q-learning.
@@ -191,6 +200,22 @@ pub struct TraceArgs {
     /// Draw only the first N recorded poses.
     #[arg(long, value_name = "N")]
     pub max_poses: Option<usize>,
+}
+
+/// `khepera bench-record`.
+#[derive(Debug, Args)]
+pub struct BenchRecordArgs {
+    /// Control steps per run (the criterion bench `record` uses 5,000).
+    #[arg(long, default_value_t = 5_000, value_parser = clap::value_parser!(u32).range(1..))]
+    pub steps: u32,
+    /// Plain and recorded runs to time, each (after one untimed warm-up of each); the medians
+    /// are printed.
+    #[arg(long, default_value_t = 7, value_parser = clap::value_parser!(u32).range(1..=1000))]
+    pub repeats: u32,
+    /// Keep the last recording at this path (by default it is written to the temporary
+    /// directory and removed).
+    #[arg(long, value_name = "FILE")]
+    pub keep: Option<PathBuf>,
 }
 
 /// `khepera bench-sim`.

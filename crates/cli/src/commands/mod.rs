@@ -2,6 +2,7 @@
 //! and hands the result to [`crate::output`].
 
 mod arenas;
+mod bench_record;
 mod bench_sim;
 mod cell_recording;
 mod compare;
@@ -25,6 +26,7 @@ pub fn run(cli: Cli) -> anyhow::Result<()> {
         Command::SensorResponse(args) => sensor_response::execute(args),
         Command::Arenas => arenas::execute(),
         Command::BenchSim(args) => bench_sim::execute(args),
+        Command::BenchRecord(args) => bench_record::execute(args),
         Command::Compare(args) => compare::execute(args),
         Command::Trace(args) => trace::execute(args),
         Command::Inspect(args) => inspect::execute(args),

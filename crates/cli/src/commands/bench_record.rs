@@ -1,0 +1,216 @@
+//! `khepera bench-record`: what recording costs, plain runs against recorded runs of the
+//! Braitenberg vehicle in `a4`, in wall time and in CPU time.
+//!
+//! The criterion bench `record` measures the wall time; this command also splits the CPU
+//! time between the control loop (this thread) and the recorder's writer thread (the rest of
+//! the process), which is what bounds the wall time on a machine with few cores.
+
+use std::path::{Path, PathBuf};
+use std::time::{Duration, Instant};
+
+use anyhow::Context;
+use khepera_lab::experiment::{ControllerKind, RunConfig, run_controller};
+use khepera_record::RecordSummary;
+use khepera_record::replay::record_controller;
+use khepera_sim::Arena;
+use nix::sys::resource::{UsageWho, getrusage};
+use serde_json::json;
+
+use crate::args::BenchRecordArgs;
+use crate::output;
+
+/// The issue's target: a recorded run takes at most this many times the plain run.
+const TARGET: f64 = 2.0;
+
+/// CPU time used so far by `who` (user + system).
+fn cpu(who: UsageWho) -> anyhow::Result<Duration> {
+    let usage = getrusage(who).context("getrusage")?;
+    let seconds = |t: nix::sys::time::TimeVal| {
+        Duration::from_secs(t.tv_sec().max(0).unsigned_abs())
+            + Duration::from_micros(t.tv_usec().max(0).unsigned_abs())
+    };
+    Ok(seconds(usage.user_time()) + seconds(usage.system_time()))
+}
+
+/// One timed run.
+#[derive(Debug, Clone, Copy)]
+struct Timing {
+    wall: Duration,
+    /// CPU of this thread: the control loop.
+    loop_cpu: Duration,
+    /// CPU of the whole process: the control loop and the writer thread.
+    process_cpu: Duration,
+}
+
+fn timed<T>(run: impl FnOnce() -> anyhow::Result<T>) -> anyhow::Result<(Timing, T)> {
+    let (loop_start, process_start) = (cpu(UsageWho::RUSAGE_THREAD)?, cpu(UsageWho::RUSAGE_SELF)?);
+    let start = Instant::now();
+    let value = run()?;
+    let wall = start.elapsed();
+    let timing = Timing {
+        wall,
+        loop_cpu: cpu(UsageWho::RUSAGE_THREAD)?.saturating_sub(loop_start),
+        process_cpu: cpu(UsageWho::RUSAGE_SELF)?.saturating_sub(process_start),
+    };
+    Ok((timing, value))
+}
+
+fn plain(config: &RunConfig, steps: u32) -> anyhow::Result<()> {
+    let mut controller = ControllerKind::Braitenberg.build(config.seed);
+    run_controller(config, steps, controller.as_mut())?;
+    Ok(())
+}
+
+/// The run recorded as `khepera run --mcap` records it, `finish` (the writer thread joined,
+/// the file complete) included.
+fn recorded(config: &RunConfig, steps: u32, path: &Path) -> anyhow::Result<RecordSummary> {
+    let note = format!("bench-record: the Braitenberg vehicle, {steps} steps");
+    let mut recorder = super::trace::open_recorder(
+        path,
+        config,
+        "bench-record",
+        &note,
+        json!({ "steps": steps }),
+    )?;
+    let mut controller = ControllerKind::Braitenberg.build(config.seed);
+    record_controller(
+        config,
+        steps,
+        controller.as_mut(),
+        "braitenberg",
+        &mut recorder,
+    )?;
+    recorder
+        .finish()
+        .with_context(|| format!("cannot finish {}", path.display()))
+}
+
+/// The median of `values` (the mean of the middle two for an even count).
+fn median(mut values: Vec<Duration>) -> Duration {
+    values.sort_unstable();
+    let n = values.len();
+    match n {
+        0 => Duration::ZERO,
+        _ if n % 2 == 1 => values[n / 2],
+        _ => (values[n / 2 - 1] + values[n / 2]) / 2,
+    }
+}
+
+fn ms(d: Duration) -> String {
+    format!("{:.2} ms", d.as_secs_f64() * 1e3)
+}
+
+fn ratio(a: Duration, b: Duration) -> f64 {
+    a.as_secs_f64() / b.as_secs_f64().max(f64::MIN_POSITIVE)
+}
+
+/// Times `args.repeats` plain and recorded runs, alternately, and prints the medians.
+pub fn execute(args: BenchRecordArgs) -> anyhow::Result<()> {
+    let config = RunConfig::new(Arena::resolve("a4")?, 1);
+    let (path, temporary) = match &args.keep {
+        Some(path) => (path.clone(), false),
+        None => (
+            std::env::temp_dir().join(format!("khepera-bench-record-{}.mcap", std::process::id())),
+            true,
+        ),
+    };
+    let result = measure(&config, &args, &path);
+    if temporary {
+        // The recording only served the measurement; a missing file is not an error.
+        let _ = std::fs::remove_file(&path);
+    }
+    let report = result?;
+    output::print(&report);
+    Ok(())
+}
+
+fn measure(config: &RunConfig, args: &BenchRecordArgs, path: &PathBuf) -> anyhow::Result<String> {
+    let steps = args.steps;
+    // One untimed run of each, so that page faults and lazy initialisation are not timed.
+    plain(config, steps)?;
+    recorded(config, steps, path)?;
+    let mut plain_runs = Vec::new();
+    let mut recorded_runs = Vec::new();
+    let mut summary = None;
+    for _ in 0..args.repeats {
+        plain_runs.push(timed(|| plain(config, steps))?.0);
+        let (timing, s) = timed(|| recorded(config, steps, path))?;
+        recorded_runs.push(timing);
+        summary = Some(s);
+    }
+    let bytes = std::fs::metadata(path)
+        .with_context(|| format!("cannot read {}", path.display()))?
+        .len();
+    let pick = |runs: &[Timing], f: fn(&Timing) -> Duration| median(runs.iter().map(f).collect());
+    let plain_wall = pick(&plain_runs, |t| t.wall);
+    let plain_cpu = pick(&plain_runs, |t| t.loop_cpu);
+    let wall = pick(&recorded_runs, |t| t.wall);
+    let process = pick(&recorded_runs, |t| t.process_cpu);
+    let control_loop = pick(&recorded_runs, |t| t.loop_cpu);
+    let writer = pick(&recorded_runs, |t| t.process_cpu.saturating_sub(t.loop_cpu));
+    let cores = std::thread::available_parallelism().map_or(1, |n| n.get());
+    let floor = process / u32::try_from(cores).unwrap_or(u32::MAX);
+    let wall_ratio = ratio(wall, plain_wall);
+    let verdict = if wall_ratio <= TARGET {
+        "met"
+    } else {
+        "missed"
+    };
+    let mut text = format!(
+        "the Braitenberg vehicle in a4, {steps} control steps, {} plain and {} recorded runs \
+         (alternating); medians\n",
+        args.repeats, args.repeats
+    );
+    text.push_str(&format!(
+        "  plain run     {:>10} wall  {:>10} CPU\n",
+        ms(plain_wall),
+        ms(plain_cpu)
+    ));
+    text.push_str(&format!(
+        "  recorded run  {:>10} wall  {:>10} CPU: control loop {}, writer thread {}\n",
+        ms(wall),
+        ms(process),
+        ms(control_loop),
+        ms(writer)
+    ));
+    text.push_str(&format!(
+        "  recorded / plain: {wall_ratio:.1}x wall (target: at most {TARGET}x, {verdict}), {:.1}x \
+         CPU\n",
+        ratio(process, plain_cpu)
+    ));
+    text.push_str(&format!(
+        "  on {cores} core(s) the wall time of a recorded run cannot fall below its CPU time / \
+         {cores}: {} ({:.1}x the plain run); nor below the writer thread's {} ({:.1}x)\n",
+        ms(floor),
+        ratio(floor, plain_wall),
+        ms(writer),
+        ratio(writer, plain_wall)
+    ));
+    if let Some(s) = summary {
+        text.push_str(&format!(
+            "  the recording: {} messages in {} chunks, {bytes} bytes ({:.1} messages, {:.0} \
+             bytes per step)",
+            s.messages,
+            s.chunks,
+            s.messages as f64 / f64::from(steps),
+            bytes as f64 / f64::from(steps)
+        ));
+    }
+    Ok(text)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_median_is_the_middle_value_or_the_mean_of_the_middle_two() {
+        let d = Duration::from_millis;
+        assert_eq!(median(vec![d(5), d(1), d(3)]), d(3));
+        assert_eq!(
+            median(vec![d(4), d(1), d(3), d(2)]),
+            Duration::from_micros(2_500)
+        );
+        assert_eq!(median(Vec::new()), Duration::ZERO);
+    }
+}
