@@ -6,6 +6,7 @@ use std::path::{Path, PathBuf};
 
 use khepera_sim::Arena;
 use plotters::coord::ranged1d::SegmentValue;
+use plotters::coord::types::RangedCoordf64;
 use plotters::prelude::*;
 use plotters::style::text_anchor::{HPos, Pos, VPos};
 
@@ -25,6 +26,40 @@ fn plot_err(path: &Path) -> impl Fn(&dyn std::fmt::Display) -> LabError + '_ {
         path: path.to_path_buf(),
         reason: e.to_string(),
     }
+}
+
+/// A line chart of the figures: f64 on both axes, drawn to SVG.
+type LineChart<'a, 'b> =
+    ChartContext<'a, SVGBackend<'b>, Cartesian2d<RangedCoordf64, RangedCoordf64>>;
+
+/// The drawing error of a line chart.
+type DrawError<'b> = DrawingAreaErrorKind<<SVGBackend<'b> as DrawingBackend>::ErrorType>;
+
+/// Draws `points` as a 2-pixel line of `color`, named `label` in the legend.
+fn labelled_line<'b>(
+    chart: &mut LineChart<'_, 'b>,
+    points: Vec<(f64, f64)>,
+    color: RGBAColor,
+    label: impl Into<String>,
+) -> Result<(), DrawError<'b>> {
+    chart
+        .draw_series(LineSeries::new(points, color.stroke_width(2)))?
+        .label(label)
+        .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], color.stroke_width(2)));
+    Ok(())
+}
+
+/// Draws the legend of the labelled lines at `position`, on a light box.
+fn draw_legend<'b>(
+    chart: &mut LineChart<'b, 'b>,
+    position: SeriesLabelPosition,
+) -> Result<(), DrawError<'b>> {
+    chart
+        .configure_series_labels()
+        .background_style(WHITE.mix(0.85))
+        .border_style(BLACK)
+        .position(position)
+        .draw()
 }
 
 /// Writes every figure of `comparison` into `dir` (created if needed); returns the files.
@@ -198,21 +233,9 @@ fn write_curves(
             .enumerate()
             .map(|(k, m)| ((k + 1) as f64, m.mean))
             .collect();
-        chart
-            .draw_series(LineSeries::new(line, color.stroke_width(2)))
-            .map_err(|e| err(&e))?
-            .label(kind.name())
-            .legend(move |(x, y)| {
-                PathElement::new(vec![(x, y), (x + 20, y)], color.stroke_width(2))
-            });
+        labelled_line(&mut chart, line, color, kind.name()).map_err(|e| err(&e))?;
     }
-    chart
-        .configure_series_labels()
-        .background_style(WHITE.mix(0.85))
-        .border_style(BLACK)
-        .position(SeriesLabelPosition::UpperRight)
-        .draw()
-        .map_err(|e| err(&e))?;
+    draw_legend(&mut chart, SeriesLabelPosition::UpperRight).map_err(|e| err(&e))?;
     root.present().map_err(|e| err(&e))?;
     Ok(())
 }
@@ -262,21 +285,9 @@ fn write_distances(path: &Path, kind: LearnerKind, cells: &[&Cell]) -> Result<()
             Some(m) => format!("seed {} (learned at {m})", cell.seed),
             None => format!("seed {} (never)", cell.seed),
         };
-        chart
-            .draw_series(LineSeries::new(line, color.stroke_width(2)))
-            .map_err(|e| err(&e))?
-            .label(label)
-            .legend(move |(x, y)| {
-                PathElement::new(vec![(x, y), (x + 20, y)], color.stroke_width(2))
-            });
+        labelled_line(&mut chart, line, color, label).map_err(|e| err(&e))?;
     }
-    chart
-        .configure_series_labels()
-        .background_style(WHITE.mix(0.85))
-        .border_style(BLACK)
-        .position(SeriesLabelPosition::UpperLeft)
-        .draw()
-        .map_err(|e| err(&e))?;
+    draw_legend(&mut chart, SeriesLabelPosition::UpperLeft).map_err(|e| err(&e))?;
     root.present().map_err(|e| err(&e))?;
     Ok(())
 }
