@@ -61,9 +61,10 @@ pub enum Command {
     /// Measure what recording costs on this machine: the Braitenberg vehicle in `a4` run
     /// plainly and recorded to an MCAP file (`--mcap`), alternately, wall and CPU time.
     ///
-    /// The recording issue's target is a recorded run within 2x of the plain run. Prints each
-    /// median, the ratios, the CPU of the control loop and of the recorder's writer thread,
-    /// and the floor the CPU time sets on the wall time on this machine's cores.
+    /// The project's target for recordings is a recorded run within 2x of the plain run (not
+    /// met at full simulator speed: docs/PERFORMANCE.md says why). Prints each median, the
+    /// ratios, the CPU of the control loop and of the recorder's writer thread, and the floor
+    /// the CPU time sets on the wall time on this machine's cores.
     ///
     /// Example: `khepera bench-record --steps 5000 --repeats 9`
     BenchRecord(BenchRecordArgs),
