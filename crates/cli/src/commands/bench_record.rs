@@ -5,7 +5,7 @@
 //! time between the control loop (this thread) and the recorder's writer thread (the rest of
 //! the process), which is what bounds the wall time on a machine with few cores.
 
-use std::path::{Path, PathBuf};
+use std::path::Path;
 use std::time::{Duration, Instant};
 
 use anyhow::Context;
@@ -124,7 +124,7 @@ pub fn execute(args: BenchRecordArgs) -> anyhow::Result<()> {
     Ok(())
 }
 
-fn measure(config: &RunConfig, args: &BenchRecordArgs, path: &PathBuf) -> anyhow::Result<String> {
+fn measure(config: &RunConfig, args: &BenchRecordArgs, path: &Path) -> anyhow::Result<String> {
     let steps = args.steps;
     // One untimed run of each, so that page faults and lazy initialisation are not timed.
     plain(config, steps)?;
