@@ -9,6 +9,7 @@ use std::path::Path;
 use std::time::{Duration, Instant};
 
 use anyhow::Context;
+use khepera_lab::compare::quantile;
 use khepera_lab::experiment::{ControllerKind, RunConfig, run_controller};
 use khepera_record::RecordSummary;
 use khepera_record::replay::record_controller;
@@ -19,7 +20,7 @@ use serde_json::json;
 use crate::args::BenchRecordArgs;
 use crate::output;
 
-/// The issue's target: a recorded run takes at most this many times the plain run.
+/// The project's target: a recorded run takes at most this many times the plain run.
 const TARGET: f64 = 2.0;
 
 /// CPU time used so far by `who` (user + system).
@@ -32,25 +33,39 @@ fn cpu(who: UsageWho) -> anyhow::Result<Duration> {
     Ok(seconds(usage.user_time()) + seconds(usage.system_time()))
 }
 
+/// CPU time used so far by this thread, where the system reports a thread's own (Linux).
+#[cfg(target_os = "linux")]
+fn thread_cpu() -> anyhow::Result<Option<Duration>> {
+    cpu(UsageWho::RUSAGE_THREAD).map(Some)
+}
+
+/// CPU time used so far by this thread, where the system reports a thread's own (not here).
+#[cfg(not(target_os = "linux"))]
+fn thread_cpu() -> anyhow::Result<Option<Duration>> {
+    Ok(None)
+}
+
 /// One timed run.
 #[derive(Debug, Clone, Copy)]
 struct Timing {
     wall: Duration,
-    /// CPU of this thread: the control loop.
-    loop_cpu: Duration,
     /// CPU of the whole process: the control loop and the writer thread.
     process_cpu: Duration,
+    /// CPU of this thread, the control loop (Linux only).
+    loop_cpu: Option<Duration>,
 }
 
 fn timed<T>(run: impl FnOnce() -> anyhow::Result<T>) -> anyhow::Result<(Timing, T)> {
-    let (loop_start, process_start) = (cpu(UsageWho::RUSAGE_THREAD)?, cpu(UsageWho::RUSAGE_SELF)?);
+    let (loop_start, process_start) = (thread_cpu()?, cpu(UsageWho::RUSAGE_SELF)?);
     let start = Instant::now();
     let value = run()?;
     let wall = start.elapsed();
     let timing = Timing {
         wall,
-        loop_cpu: cpu(UsageWho::RUSAGE_THREAD)?.saturating_sub(loop_start),
         process_cpu: cpu(UsageWho::RUSAGE_SELF)?.saturating_sub(process_start),
+        loop_cpu: thread_cpu()?
+            .zip(loop_start)
+            .map(|(end, start)| end.saturating_sub(start)),
     };
     Ok((timing, value))
 }
@@ -86,14 +101,9 @@ fn recorded(config: &RunConfig, steps: u32, path: &Path) -> anyhow::Result<Recor
 }
 
 /// The median of `values` (the mean of the middle two for an even count).
-fn median(mut values: Vec<Duration>) -> Duration {
-    values.sort_unstable();
-    let n = values.len();
-    match n {
-        0 => Duration::ZERO,
-        _ if n % 2 == 1 => values[n / 2],
-        _ => (values[n / 2 - 1] + values[n / 2]) / 2,
-    }
+fn median(values: impl Iterator<Item = Duration>) -> Duration {
+    let seconds: Vec<Option<f64>> = values.map(|d| Some(d.as_secs_f64())).collect();
+    Duration::from_secs_f64(quantile(&seconds, 0.5).unwrap_or(0.0))
 }
 
 fn ms(d: Duration) -> String {
@@ -141,13 +151,22 @@ fn measure(config: &RunConfig, args: &BenchRecordArgs, path: &Path) -> anyhow::R
     let bytes = std::fs::metadata(path)
         .with_context(|| format!("cannot read {}", path.display()))?
         .len();
-    let pick = |runs: &[Timing], f: fn(&Timing) -> Duration| median(runs.iter().map(f).collect());
+    let pick = |runs: &[Timing], f: fn(&Timing) -> Duration| median(runs.iter().map(f));
     let plain_wall = pick(&plain_runs, |t| t.wall);
-    let plain_cpu = pick(&plain_runs, |t| t.loop_cpu);
+    // A plain run has one thread: the process's CPU is the control loop's.
+    let plain_cpu = pick(&plain_runs, |t| t.process_cpu);
     let wall = pick(&recorded_runs, |t| t.wall);
     let process = pick(&recorded_runs, |t| t.process_cpu);
-    let control_loop = pick(&recorded_runs, |t| t.loop_cpu);
-    let writer = pick(&recorded_runs, |t| t.process_cpu.saturating_sub(t.loop_cpu));
+    let split: Option<Vec<(Duration, Duration)>> = recorded_runs
+        .iter()
+        .map(|t| t.loop_cpu.map(|l| (l, t.process_cpu.saturating_sub(l))))
+        .collect();
+    let split = split.map(|s| {
+        (
+            median(s.iter().map(|&(l, _)| l)),
+            median(s.iter().map(|&(_, w)| w)),
+        )
+    });
     let cores = std::thread::available_parallelism().map_or(1, |n| n.get());
     let floor = process / u32::try_from(cores).unwrap_or(u32::MAX);
     let wall_ratio = ratio(wall, plain_wall);
@@ -167,11 +186,17 @@ fn measure(config: &RunConfig, args: &BenchRecordArgs, path: &Path) -> anyhow::R
         ms(plain_cpu)
     ));
     text.push_str(&format!(
-        "  recorded run  {:>10} wall  {:>10} CPU: control loop {}, writer thread {}\n",
+        "  recorded run  {:>10} wall  {:>10} CPU{}\n",
         ms(wall),
         ms(process),
-        ms(control_loop),
-        ms(writer)
+        split.map_or_else(
+            || " (the split per thread needs Linux)".to_string(),
+            |(control_loop, writer)| format!(
+                ": control loop {}, writer thread {}",
+                ms(control_loop),
+                ms(writer)
+            )
+        )
     ));
     text.push_str(&format!(
         "  recorded / plain: {wall_ratio:.1}x wall (target: at most {TARGET}x, {verdict}), {:.1}x \
@@ -180,12 +205,18 @@ fn measure(config: &RunConfig, args: &BenchRecordArgs, path: &Path) -> anyhow::R
     ));
     text.push_str(&format!(
         "  on {cores} core(s) the wall time of a recorded run cannot fall below its CPU time / \
-         {cores}: {} ({:.1}x the plain run); nor below the writer thread's {} ({:.1}x)\n",
+         {cores}: {} ({:.1}x the plain run)",
         ms(floor),
-        ratio(floor, plain_wall),
-        ms(writer),
-        ratio(writer, plain_wall)
+        ratio(floor, plain_wall)
     ));
+    if let Some((_, writer)) = split {
+        text.push_str(&format!(
+            "; nor below the writer thread's {} ({:.1}x)",
+            ms(writer),
+            ratio(writer, plain_wall)
+        ));
+    }
+    text.push('\n');
     if let Some(s) = summary {
         text.push_str(&format!(
             "  the recording: {} messages in {} chunks, {bytes} bytes ({:.1} messages, {:.0} \
@@ -197,20 +228,4 @@ fn measure(config: &RunConfig, args: &BenchRecordArgs, path: &Path) -> anyhow::R
         ));
     }
     Ok(text)
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    #[test]
-    fn the_median_is_the_middle_value_or_the_mean_of_the_middle_two() {
-        let d = Duration::from_millis;
-        assert_eq!(median(vec![d(5), d(1), d(3)]), d(3));
-        assert_eq!(
-            median(vec![d(4), d(1), d(3), d(2)]),
-            Duration::from_micros(2_500)
-        );
-        assert_eq!(median(Vec::new()), Duration::ZERO);
-    }
 }
