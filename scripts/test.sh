@@ -3,6 +3,9 @@
 # This is the README's test command; CI (`.ci/run`) calls it on a clean clone.
 set -euo pipefail
 cd "$(dirname "$0")/.."
+# A clean clone gains nothing from incremental compilation, and its caches would double the
+# disk the build takes.
+export CARGO_INCREMENTAL=0
 
 step() { printf '\n==> %s\n' "$*"; }
 
