@@ -12,7 +12,9 @@ use std::time::Duration;
 
 use khepera_robot::open_pty;
 
-const KHEPERA: &str = env!("CARGO_BIN_EXE_khepera");
+mod common;
+
+use common::KHEPERA;
 
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 enum Fault {
@@ -21,6 +23,29 @@ enum Fault {
     Garble,
     Late(Duration),
     Close,
+    /// The answer with 1 to 3 of its bytes (the line ending included) replaced by random
+    /// printable ones, drawn from the command's index: line noise, the same on every run.
+    Corrupt,
+}
+
+/// SplitMix64: the noise of [`Fault::Corrupt`], a pure function of the command's index.
+fn mix(mut z: u64) -> u64 {
+    z = z.wrapping_add(0x9E37_79B9_7F4A_7C15);
+    z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
+    z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
+    z ^ (z >> 31)
+}
+
+/// `answer(line)` with 1-3 bytes replaced by printable ASCII, drawn from `k`.
+fn corrupt(k: usize, line: &str) -> Vec<u8> {
+    let mut bytes = answer(line).into_bytes();
+    let mut r = mix(k as u64);
+    for _ in 0..1 + r % 3 {
+        r = mix(r);
+        let at = (r % bytes.len() as u64) as usize;
+        bytes[at] = b'!' + ((r >> 32) % 94) as u8;
+    }
+    bytes
 }
 
 fn answer(line: &str) -> String {
@@ -69,6 +94,7 @@ fn peer(
                     Fault::Answer => served.write_all(answer(&text).as_bytes()).unwrap(),
                     Fault::Drop => {}
                     Fault::Garble => served.write_all(b"N,\xff\xfe12,,7\r\n").unwrap(),
+                    Fault::Corrupt => served.write_all(&corrupt(k, &text)).unwrap(),
                     Fault::Late(d) => {
                         std::thread::sleep(d);
                         served.write_all(answer(&text).as_bytes()).unwrap();
@@ -89,20 +115,24 @@ fn peer(
 }
 
 fn run(script: fn(usize, &str) -> Fault, duration_s: &str) -> (Output, Vec<String>) {
+    run_with(
+        script,
+        &["--period-ms", "20", "--reply-timeout-ms", "50"],
+        duration_s,
+    )
+}
+
+fn run_with(
+    script: fn(usize, &str) -> Fault,
+    timing: &[&str],
+    duration_s: &str,
+) -> (Output, Vec<String>) {
     let stop = Arc::new(AtomicBool::new(false));
     let (path, handle) = peer(script, Arc::clone(&stop));
     let robot = format!("serial:{path}@38400");
     let out = Command::new(KHEPERA)
-        .args([
-            "control",
-            "--robot",
-            &robot,
-            "--period-ms",
-            "20",
-            "--reply-timeout-ms",
-            "50",
-            "--json",
-        ])
+        .args(["control", "--robot", &robot, "--json"])
+        .args(timing)
         .args(["--duration-s", duration_s])
         .output()
         .expect("khepera control runs");
@@ -188,7 +218,7 @@ fn a_port_closed_mid_run_is_reported_without_a_panic() {
     assert_eq!(out.status.code(), Some(1), "{stderr}");
     assert!(stderr.contains("the port was closed"), "{stderr}");
     assert!(
-        stderr.contains("the motors could not be stopped"),
+        stderr.contains("D,0,0 was not acknowledged, the motors may still run"),
         "{stderr}"
     );
     let r = report(&out);
@@ -211,8 +241,85 @@ fn occasional_late_or_lost_replies_are_retried_and_counted() {
     assert!(out.status.success(), "{stderr}");
     let r = report(&out);
     assert_eq!(r["ending"], "completed");
-    assert_eq!(r["cycles"], 50);
+    // --duration-s is wall-clock: the cycles run plus the deadlines the overruns skipped
+    // fill the second's 50 slots of the 20 ms grid.
+    let slots = r["cycles"].as_u64().unwrap() + r["skipped_deadlines"].as_u64().unwrap();
+    assert_eq!(slots, 50, "{r}");
     assert!(r["link"]["failed_attempts"].as_u64().unwrap() >= 4, "{r}");
     assert!(r["overruns"].as_u64().unwrap() >= 1, "{r}");
     assert_eq!(last_speed(&commands), Some("D,0,0"));
+}
+
+#[test]
+fn a_noisy_link_is_ridden_out_within_the_duration_and_its_quality_reported() {
+    // 15 % of replies damaged (fixed by the command's index), a 100 ms period, 3 s.
+    let started = std::time::Instant::now();
+    let (out, commands) = run_with(
+        |k, _| {
+            if k > 0 && mix(k as u64 ^ 0xA5) % 100 < 15 {
+                Fault::Corrupt
+            } else {
+                Fault::Answer
+            }
+        },
+        &["--period-ms", "100", "--reply-timeout-ms", "300"],
+        "3",
+    );
+    let elapsed = started.elapsed();
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert!(out.status.success(), "{stderr}");
+    let r = report(&out);
+    assert_eq!(r["ending"], "completed", "{r}");
+    assert_eq!(r["motors_stopped"], true, "{r}");
+    assert_eq!(last_speed(&commands), Some("D,0,0"));
+    let link = &r["link"];
+    assert!(link["garbled"].as_u64().unwrap() > 0, "{r}");
+    assert!(link["quality"].as_f64().unwrap() < 1.0, "{r}");
+    // A damaged reply is known bad when it ends (or its line goes quiet), not after the
+    // 300 ms reply timeout: no cycle comes near the period, none is skipped...
+    assert!(r["latency_us"]["max"].as_f64().unwrap() < 100_000.0, "{r}");
+    assert_eq!(r["skipped_deadlines"], 0, "{r}");
+    // ... and the run is over at its wall-clock bound, start-up and stop included.
+    assert!(elapsed < Duration::from_millis(4500), "{elapsed:?}");
+}
+
+#[test]
+fn ctrl_c_with_a_silent_robot_stops_at_once_and_says_the_stop_was_not_acknowledged() {
+    let stop = Arc::new(AtomicBool::new(false));
+    // Answers the version and the first cycles, then nothing.
+    let (path, handle) = peer(
+        |k, _| if k < 10 { Fault::Answer } else { Fault::Drop },
+        Arc::clone(&stop),
+    );
+    let robot = format!("serial:{path}@38400");
+    let child = Command::new(KHEPERA)
+        .args(["control", "--robot", &robot, "--period-ms", "50"])
+        .args(["--reply-timeout-ms", "5000", "--json"])
+        .stdout(std::process::Stdio::piped())
+        .stderr(std::process::Stdio::piped())
+        .spawn()
+        .unwrap();
+    // By then the robot has been silent for several hundred milliseconds.
+    std::thread::sleep(Duration::from_millis(800));
+    let signalled = std::time::Instant::now();
+    let out = common::signal(child, "INT");
+    let took = signalled.elapsed();
+    stop.store(true, Ordering::SeqCst);
+    let commands = handle.join().unwrap();
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(130), "{stderr}");
+    // Not the 15 s of three 5 s attempts: the wait ends at once, then D,0,0 is tried for
+    // the stop budget (500 ms).
+    assert!(took < Duration::from_millis(2500), "{took:?}");
+    assert!(
+        stderr.contains("interrupted by Ctrl-C (SIGINT)")
+            && stderr.contains("D,0,0 was not acknowledged")
+            && stderr.contains("tried for 500 ms"),
+        "{stderr}"
+    );
+    let r = report(&out);
+    assert_eq!(r["ending"], "interrupted");
+    assert_eq!(r["signal"], "SIGINT");
+    assert_eq!(r["motors_stopped"], false);
+    assert_eq!(last_speed(&commands), Some("D,0,0"), "{commands:?}");
 }

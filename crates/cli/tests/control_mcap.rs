@@ -15,7 +15,7 @@ use serde_json::Value;
 
 mod common;
 
-use common::{KHEPERA, Server, interrupt_after};
+use common::{KHEPERA, Server, signal};
 
 fn khepera(args: &[&str]) -> Output {
     Command::new(KHEPERA)
@@ -71,8 +71,8 @@ fn a_learning_model_on_a_serial_robot_is_recorded_move_by_move() {
         &robot,
         "--period-ms",
         "20",
-        "--duration-s",
-        "1",
+        "--cycles",
+        "50",
         "--controller",
         "model",
         "--model",
@@ -190,8 +190,8 @@ fn a_simulated_robots_odometry_follows_the_simulated_path() {
         "2",
         "--period-ms",
         "2",
-        "--duration-s",
-        "0.2",
+        "--cycles",
+        "100",
         "--json",
         "--mcap",
         control.to_str().unwrap(),
@@ -282,8 +282,9 @@ fn an_unwritable_recording_fails_before_the_robot_moves() {
     }
 }
 
-#[test]
-fn ctrl_c_finishes_the_recording() {
+/// Runs `control --mcap` on the simulator, sends it the signal `name` and checks that the
+/// recording is finished, the report printed and the exit status 128 + the signal's number.
+fn a_signal_finishes_the_recording(name: &str, status: i32, said: &str) {
     let dir = tempfile::tempdir().unwrap();
     let mcap = dir.path().join("interrupted.mcap");
     let child = Command::new(KHEPERA)
@@ -300,13 +301,18 @@ fn ctrl_c_finishes_the_recording() {
         .stderr(Stdio::piped())
         .spawn()
         .unwrap();
-    let out = interrupt_after(child, std::time::Duration::from_millis(700));
+    std::thread::sleep(std::time::Duration::from_millis(700));
+    let out = signal(child, name);
     let (stdout, stderr) = (
         String::from_utf8_lossy(&out.stdout),
         String::from_utf8_lossy(&out.stderr),
     );
-    assert_eq!(out.status.code(), Some(1), "{stderr}");
-    assert!(stderr.contains("interrupted by Ctrl-C"), "{stderr}");
+    assert_eq!(out.status.code(), Some(status), "{stderr}");
+    assert!(
+        stderr.contains(&format!("interrupted by {said}")),
+        "{stderr}"
+    );
+    assert!(stderr.contains("motors stopped"), "{stderr}");
     let cycles: u64 = stdout
         .split(" cycles, interrupted")
         .next()
@@ -318,7 +324,22 @@ fn ctrl_c_finishes_the_recording() {
         "{stderr}"
     );
     let rec = Recording::open(&mcap).unwrap();
-    assert!(rec.complete, "finished after Ctrl-C");
+    assert!(rec.complete, "finished after {name}");
     assert_eq!(rec.counts[topics::SENSORS], cycles - 1);
     assert_eq!(rec.poses.len() as u64, cycles);
+}
+
+#[test]
+fn ctrl_c_finishes_the_recording() {
+    a_signal_finishes_the_recording("INT", 130, "Ctrl-C (SIGINT)");
+}
+
+#[test]
+fn sigterm_finishes_the_recording() {
+    a_signal_finishes_the_recording("TERM", 143, "SIGTERM");
+}
+
+#[test]
+fn sighup_finishes_the_recording() {
+    a_signal_finishes_the_recording("HUP", 129, "SIGHUP (the terminal closed)");
 }

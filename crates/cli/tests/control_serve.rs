@@ -8,7 +8,7 @@ use std::time::Duration;
 
 mod common;
 
-use common::{KHEPERA, Server, interrupt_after};
+use common::{KHEPERA, Server, signal};
 
 fn control(path: &str, extra: &[&str]) -> Output {
     let robot = format!("serial:{path}");
@@ -51,7 +51,7 @@ fn braitenberg_drives_the_virtual_robot_and_stops_it() {
     let server = Server::start();
     let out = control(
         &server.path,
-        &["--controller", "braitenberg", "--duration-s", "3"],
+        &["--controller", "braitenberg", "--cycles", "150"],
     );
     assert!(
         out.status.success(),
@@ -104,7 +104,7 @@ fn a_trained_model_drives_learns_and_is_saved() {
     let m = model.to_str().unwrap();
     let out = control(
         &server.path,
-        &["--controller", "model", "--model", m, "--duration-s", "1"],
+        &["--controller", "model", "--model", m, "--cycles", "50"],
     );
     assert!(
         out.status.success(),
@@ -164,8 +164,9 @@ fn a_trained_model_drives_learns_and_is_saved() {
     );
 }
 
-#[test]
-fn ctrl_c_prints_the_statistics_and_stops_the_motors() {
+/// Drives the virtual robot until the signal `name`; the statistics are printed, the motors
+/// stopped (`D,0,0` last) and the exit status is 128 + the signal's number.
+fn a_signal_prints_the_statistics_and_stops_the_motors(name: &str, status: i32, said: &str) {
     let server = Server::start();
     let robot = format!("serial:{}", server.path);
     let child = Command::new(KHEPERA)
@@ -174,16 +175,18 @@ fn ctrl_c_prints_the_statistics_and_stops_the_motors() {
         .stderr(Stdio::piped())
         .spawn()
         .unwrap();
-    let out = interrupt_after(child, Duration::from_millis(700));
+    std::thread::sleep(Duration::from_millis(700));
+    let out = signal(child, name);
     let (stdout, stderr) = (
         String::from_utf8_lossy(&out.stdout),
         String::from_utf8_lossy(&out.stderr),
     );
-    assert_eq!(out.status.code(), Some(1), "{stderr}");
+    assert_eq!(out.status.code(), Some(status), "{stderr}");
     assert!(stdout.contains("cycles, interrupted"), "{stdout}");
     assert!(stdout.contains("jitter"), "{stdout}");
     assert!(
-        stderr.contains("interrupted by Ctrl-C") && stderr.contains("motors stopped"),
+        stderr.contains(&format!("interrupted by {said}"))
+            && stderr.contains("motors stopped (D,0,0 acknowledged)"),
         "{stderr}"
     );
     let summary = server.finish();
@@ -191,4 +194,131 @@ fn ctrl_c_prints_the_statistics_and_stops_the_motors() {
         summary.trim_end().ends_with("last speed command D,0,0"),
         "{summary}"
     );
+}
+
+#[test]
+fn ctrl_c_prints_the_statistics_and_stops_the_motors() {
+    a_signal_prints_the_statistics_and_stops_the_motors("INT", 130, "Ctrl-C (SIGINT)");
+}
+
+#[test]
+fn sigterm_prints_the_statistics_and_stops_the_motors() {
+    a_signal_prints_the_statistics_and_stops_the_motors("TERM", 143, "SIGTERM");
+}
+
+#[test]
+fn sighup_prints_the_statistics_and_stops_the_motors() {
+    a_signal_prints_the_statistics_and_stops_the_motors("HUP", 129, "SIGHUP (the terminal closed)");
+}
+
+#[test]
+fn what_was_learned_is_saved_when_a_signal_ends_the_run() {
+    let dir = tempfile::tempdir().unwrap();
+    let model = dir.path().join("q.kmodel");
+    let learned = dir.path().join("q-online.kmodel");
+    let train = Command::new(KHEPERA)
+        .args(["train", "--learner", "qtable", "--runs", "1"])
+        .args(["--test-moves", "20", "--seed", "3", "--save"])
+        .arg(&model)
+        .output()
+        .unwrap();
+    assert!(
+        train.status.success(),
+        "{}",
+        String::from_utf8_lossy(&train.stderr)
+    );
+    let server = Server::start();
+    let robot = format!("serial:{}", server.path);
+    // No --duration-s: a signal is the only way this run ends.
+    let child = Command::new(KHEPERA)
+        .args(["control", "--robot", &robot, "--period-ms", "20"])
+        .args(["--controller", "model", "--learn", "--json", "--model"])
+        .arg(&model)
+        .arg("--save")
+        .arg(&learned)
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped())
+        .spawn()
+        .unwrap();
+    std::thread::sleep(Duration::from_millis(1000));
+    let out = signal(child, "TERM");
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(143), "{stderr}");
+    let report = json(&out);
+    assert_eq!(report["ending"], "interrupted", "{report}");
+    assert!(report["learning_updates"].as_u64().unwrap() > 0, "{report}");
+    assert!(
+        stderr.contains(&format!("learned model saved to {}", learned.display())),
+        "{stderr}"
+    );
+    // The saved model loads and runs.
+    let out = Command::new(KHEPERA)
+        .args(["control", "--robot", "sim", "--period-ms", "1"])
+        .args(["--duration-s", "0.05", "--controller", "model", "--model"])
+        .arg(&learned)
+        .output()
+        .unwrap();
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    drop(server);
+}
+
+#[test]
+fn a_save_path_that_cannot_be_written_fails_before_the_robot_moves() {
+    let dir = tempfile::tempdir().unwrap();
+    let missing = dir.path().join("no-such-folder").join("q.kmodel");
+    let out = Command::new(KHEPERA)
+        .args([
+            "control",
+            "--robot",
+            "sim",
+            "--period-ms",
+            "1",
+            "--duration-s",
+            "0.05",
+        ])
+        .args([
+            "--controller",
+            "model",
+            "--model",
+            "unused.kmodel",
+            "--learn",
+            "--save",
+        ])
+        .arg(&missing)
+        .output()
+        .unwrap();
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(1), "{stderr}");
+    assert!(
+        stderr.contains("does not exist") && stderr.contains("no-such-folder"),
+        "{stderr}"
+    );
+    let folder = dir.path().to_str().unwrap().to_owned();
+    let out = Command::new(KHEPERA)
+        .args([
+            "control",
+            "--robot",
+            "sim",
+            "--period-ms",
+            "1",
+            "--duration-s",
+            "0.05",
+        ])
+        .args([
+            "--controller",
+            "model",
+            "--model",
+            "unused.kmodel",
+            "--learn",
+            "--save",
+        ])
+        .arg(&folder)
+        .output()
+        .unwrap();
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert!(stderr.contains("is a folder, not a file"), "{stderr}");
 }

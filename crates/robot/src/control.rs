@@ -66,6 +66,10 @@ pub struct ControlConfig {
     pub period: Duration,
     /// Stop after this many cycles; `None` runs until stopped.
     pub cycles: Option<u64>,
+    /// Stop when the next cycle would start this long after the first, however many cycles
+    /// overran: a wall-clock bound (the run then lasts at most this plus one cycle and the
+    /// final stop). `None`: no bound.
+    pub time_limit: Option<Duration>,
     /// The two-behaviour arbitration.
     pub arbiter: Arbiter,
     /// The reinforcement function.
@@ -78,6 +82,7 @@ impl ControlConfig {
         Self {
             period,
             cycles,
+            time_limit: None,
             arbiter: Arbiter::default(),
             reward: RewardConfig::default(),
         }
@@ -89,7 +94,8 @@ impl ControlConfig {
 pub enum Ending {
     /// It ran the configured number of cycles.
     Completed,
-    /// The stop flag was set (Ctrl-C).
+    /// The stop flag was set (a signal, Ctrl-C), or the robot abandoned a command because of
+    /// it ([`RobotError::Interrupted`]).
     Interrupted,
     /// The robot failed (the link, or invalid readings).
     Failed(RobotError),
@@ -276,8 +282,13 @@ pub fn run_observed(
     // A scored move the observer has not seen because the loop broke off to stop the wheels.
     let mut unobserved: Option<Scored> = None;
     let mut deadline = Instant::now();
+    let first = deadline;
     let ending = loop {
-        if config.cycles.is_some_and(|n| timing.cycles >= n) {
+        if config.cycles.is_some_and(|n| timing.cycles >= n)
+            || config
+                .time_limit
+                .is_some_and(|limit| deadline.duration_since(first) >= limit)
+        {
             break Ending::Completed;
         }
         if !sleep_until(deadline, stop) {
@@ -292,7 +303,7 @@ pub fn run_observed(
             .and_then(|s| robot.position().map(|p| (s, p)));
         let (situation, counters) = match sensed {
             Ok(v) => v,
-            Err(e) => break Ending::Failed(e),
+            Err(e) => break failed(e),
         };
         let thinking = Instant::now();
         let mut scored = None;
@@ -328,7 +339,7 @@ pub fn run_observed(
         compute.push(thinking.elapsed());
         if let Err(e) = robot.set_speeds(command) {
             unobserved = scored;
-            break Ending::Failed(e);
+            break failed(e);
         }
         latency.push(woke.elapsed());
         if let Some(s) = &scored {
@@ -351,7 +362,8 @@ pub fn run_observed(
             }
         }
     };
-    // Stop the wheels whatever happened; a failed link may still take this one command.
+    // Stop the wheels whatever happened; a failed link may still take this one command, and
+    // an interrupted serial robot sends it within its stop budget.
     let stopped = robot.stop();
     if let Some(s) = &unobserved {
         // The robot's failure is the ending; a failing observer has nothing to add to it.
@@ -367,6 +379,14 @@ pub fn run_observed(
         indicators,
         updates,
         stopped,
+    }
+}
+
+/// The ending a robot error makes: an abandoned command is the interrupt's doing.
+fn failed(e: RobotError) -> Ending {
+    match e {
+        RobotError::Interrupted { .. } => Ending::Interrupted,
+        e => Ending::Failed(e),
     }
 }
 

@@ -78,6 +78,12 @@ pub enum LinkFault {
     /// A reply arrived but is not valid.
     #[error("garbled reply: {0}")]
     Garbled(#[from] ProtocolError),
+    /// Part of a reply arrived, then the line went quiet without a line ending.
+    #[error("incomplete reply {0:?} (no line ending)")]
+    Incomplete(String),
+    /// The wait was cut short by an interrupt (a signal), not by the link.
+    #[error("interrupted")]
+    Interrupted,
     /// The port was closed (end of file or hang-up).
     #[error("the port was closed")]
     Closed,
@@ -98,6 +104,12 @@ pub enum RobotError {
         attempts: u32,
         /// Why the last attempt failed.
         last: LinkFault,
+    },
+    /// A command was abandoned because the run was interrupted (a signal) while it waited.
+    #[error("command `{command}` abandoned: interrupted")]
+    Interrupted {
+        /// The command's letter.
+        command: char,
     },
     /// The serial port could not be opened or configured.
     #[error("cannot open serial port {path}: {source}")]

@@ -32,7 +32,9 @@ pub use link::Link;
 pub use odometry::Odometry;
 pub use protocol::{Command, LedAction, Reply, Version};
 pub use robot::{MM_PER_PULSE, Robot, WHEEL_BASE_MM};
-pub use serial::{BAUD_RATES, LinkStats, SerialConfig, SerialRobot, open_port};
+pub use serial::{
+    BAUD_RATES, LinkStats, MIN_IDLE_GAP, STOP_BUDGET, SerialConfig, SerialRobot, open_port,
+};
 pub use sim_robot::SimRobot;
 pub use timing::{Percentiles, Samples};
 pub use virtual_robot::{Pace, ServeStats, VirtualRobot, open_pty};

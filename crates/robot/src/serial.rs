@@ -1,6 +1,8 @@
 //! A Khepera over a serial link: commands sent, replies validated, failures retried.
 
 use std::io;
+use std::sync::Arc;
+use std::sync::atomic::{AtomicBool, Ordering};
 use std::time::{Duration, Instant};
 
 use qlearn::{Situation, WheelCommand, check_situation};
@@ -14,6 +16,14 @@ use crate::robot::Robot;
 /// The baud rates the robot's jumpers offer.
 pub const BAUD_RATES: [u32; 5] = [9600, 19200, 38400, 57600, 115200];
 
+/// How long the stop after an interrupt may take in all: one or more attempts at `D,0,0`
+/// that no longer wait for a robot that has stopped answering.
+pub const STOP_BUDGET: Duration = Duration::from_millis(500);
+
+/// The shortest [`SerialConfig::idle_gap`]: longer than any pause a serial driver or a
+/// pseudo-terminal puts inside one burst of bytes.
+pub const MIN_IDLE_GAP: Duration = Duration::from_millis(20);
+
 /// How the serial robot talks.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub struct SerialConfig {
@@ -21,6 +31,19 @@ pub struct SerialConfig {
     pub reply_timeout: Duration,
     /// Attempts per command before the link is declared failed (drivers use 3).
     pub attempts: u32,
+    /// Silence that ends a reply: the robot sends each reply in one burst, so bytes followed
+    /// by this much silence without a line ending are a damaged reply (its line ending was
+    /// lost or replaced), retried at once instead of after the rest of the reply timeout.
+    pub idle_gap: Duration,
+}
+
+impl SerialConfig {
+    /// The idle gap for `baud`: 32 character times (11 bits each: start, 8 data, 2 stop), at
+    /// least [`MIN_IDLE_GAP`].
+    pub fn idle_gap_for(baud: u32) -> Duration {
+        let chars = Duration::from_secs_f64(32.0 * 11.0 / f64::from(baud.max(1)));
+        chars.max(MIN_IDLE_GAP)
+    }
 }
 
 impl Default for SerialConfig {
@@ -28,17 +51,48 @@ impl Default for SerialConfig {
         Self {
             reply_timeout: Duration::from_millis(300),
             attempts: 3,
+            idle_gap: Self::idle_gap_for(9600),
         }
     }
 }
 
-/// Counts of what happened on the link.
+/// Counts of what happened on the link: its quality.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
 pub struct LinkStats {
     /// Commands that got a valid reply.
     pub completed: u64,
-    /// Attempts that failed and were retried or given up.
+    /// Attempts that failed and were retried or given up (the sum of the kinds below).
     pub failed_attempts: u64,
+    /// Failed attempts whose reply arrived but did not parse, or stopped short of its line
+    /// ending ([`SerialConfig::idle_gap`]).
+    pub garbled: u64,
+    /// Failed attempts that got no reply within the reply timeout.
+    pub timeouts: u64,
+    /// Failed attempts on a closed port or an i/o error.
+    pub io_errors: u64,
+}
+
+impl LinkStats {
+    /// The share of attempts that got a valid reply (1 when none were made).
+    pub fn quality(&self) -> f64 {
+        let attempts = self.completed + self.failed_attempts;
+        if attempts == 0 {
+            1.0
+        } else {
+            self.completed as f64 / attempts as f64
+        }
+    }
+
+    fn count(&mut self, fault: &LinkFault) {
+        self.failed_attempts += 1;
+        match fault {
+            LinkFault::Garbled(_) | LinkFault::Incomplete(_) => self.garbled += 1,
+            LinkFault::Timeout(_) => self.timeouts += 1,
+            LinkFault::Closed | LinkFault::Io(_) => self.io_errors += 1,
+            // Not a fault of the link: the wait was cut short.
+            LinkFault::Interrupted => self.failed_attempts -= 1,
+        }
+    }
 }
 
 /// A Khepera over `L`.
@@ -48,10 +102,13 @@ pub struct SerialRobot<L: Link> {
     pending: Vec<u8>,
     version: Version,
     stats: LinkStats,
+    interrupt: Option<Arc<AtomicBool>>,
 }
 
 /// Opens `path` as the robot's link: `baud` (one of [`BAUD_RATES`]), 8 data bits, no parity,
-/// 2 stop bits, no flow control.
+/// 2 stop bits, no flow control. `timeout` bounds one read: [`SerialRobot`] waits for a reply
+/// in reads of that length, so a short one (tens of milliseconds) lets it notice an
+/// interrupt ([`SerialRobot::with_interrupt`]) at once.
 pub fn open_port(path: &str, baud: u32, timeout: Duration) -> Result<TTYPort, RobotError> {
     serialport::new(path, baud)
         .data_bits(DataBits::Eight)
@@ -70,6 +127,24 @@ impl<L: Link> SerialRobot<L> {
     /// Connects over `link`: asks for the version (`B`) and checks the reply, which proves a
     /// Khepera (real or virtual) is answering at this baud rate.
     pub fn connect(link: L, config: SerialConfig) -> Result<Self, RobotError> {
+        Self::connect_inner(link, config, None)
+    }
+
+    /// [`SerialRobot::connect`], interruptible by `flag` from the first command on
+    /// ([`SerialRobot::with_interrupt`]).
+    pub fn connect_with_interrupt(
+        link: L,
+        config: SerialConfig,
+        flag: Arc<AtomicBool>,
+    ) -> Result<Self, RobotError> {
+        Self::connect_inner(link, config, Some(flag))
+    }
+
+    fn connect_inner(
+        link: L,
+        config: SerialConfig,
+        interrupt: Option<Arc<AtomicBool>>,
+    ) -> Result<Self, RobotError> {
         let mut robot = Self {
             link,
             config: SerialConfig {
@@ -82,6 +157,7 @@ impl<L: Link> SerialRobot<L> {
                 protocol: String::new(),
             },
             stats: LinkStats::default(),
+            interrupt,
         };
         match robot.transact(&Command::Version)? {
             Reply::Version(v) => robot.version = v,
@@ -89,6 +165,20 @@ impl<L: Link> SerialRobot<L> {
             other => unreachable!("a version reply, got {other:?}"),
         }
         Ok(robot)
+    }
+
+    /// Makes every wait for a reply end as soon as `flag` is set (a signal, Ctrl-C): the
+    /// command fails at once with [`RobotError::Interrupted`], whatever the reply timeout and
+    /// attempts left. [`Robot::stop`] still sends `D,0,0` then, within [`STOP_BUDGET`].
+    pub fn with_interrupt(mut self, flag: Arc<AtomicBool>) -> Self {
+        self.interrupt = Some(flag);
+        self
+    }
+
+    fn interrupted(&self) -> bool {
+        self.interrupt
+            .as_ref()
+            .is_some_and(|f| f.load(Ordering::Relaxed))
     }
 
     /// The version the robot reported at connection.
@@ -108,21 +198,24 @@ impl<L: Link> SerialRobot<L> {
 
     /// Sends `command` and returns its validated reply. On a timeout, a garbled reply or an
     /// i/o error the input is flushed and the command sent again, up to the configured number
-    /// of attempts.
+    /// of attempts. An interrupt ends it at once.
     pub fn transact(&mut self, command: &Command) -> Result<Reply, RobotError> {
         let bytes = command.encode();
         let mut last = LinkFault::Timeout(self.config.reply_timeout);
         for attempt in 1..=self.config.attempts {
-            // Flushing before every command, not only on a retry, keeps a reply that arrived
-            // after its attempt timed out from answering the next command.
-            self.flush_input();
-            match self.attempt(command, bytes.as_bytes()) {
+            let deadline = Instant::now() + self.config.reply_timeout;
+            match self.attempt(command, bytes.as_bytes(), deadline, true) {
                 Ok(reply) => {
                     self.stats.completed += 1;
                     return Ok(reply);
                 }
+                Err(LinkFault::Interrupted) => {
+                    return Err(RobotError::Interrupted {
+                        command: command.letter(),
+                    });
+                }
                 Err(fault) => {
-                    self.stats.failed_attempts += 1;
+                    self.stats.count(&fault);
                     let closed = matches!(fault, LinkFault::Closed);
                     last = fault;
                     if closed {
@@ -143,10 +236,52 @@ impl<L: Link> SerialRobot<L> {
         })
     }
 
-    fn attempt(&mut self, command: &Command, bytes: &[u8]) -> Result<Reply, LinkFault> {
+    /// `D,0,0` within [`STOP_BUDGET`], whatever the interrupt flag says: as many attempts as
+    /// fit, each waiting at most what is left of the budget.
+    fn stop_within_budget(&mut self) -> Result<(), RobotError> {
+        let command = Command::set_speeds(WheelCommand::STOP);
+        let bytes = command.encode();
+        let end = Instant::now() + STOP_BUDGET;
+        let mut attempts = 0;
+        let mut last = LinkFault::Timeout(STOP_BUDGET);
+        while attempts == 0 || Instant::now() < end {
+            attempts += 1;
+            let deadline = end.min(Instant::now() + self.config.reply_timeout);
+            match self.attempt(&command, bytes.as_bytes(), deadline, false) {
+                Ok(_) => {
+                    self.stats.completed += 1;
+                    return Ok(());
+                }
+                Err(fault) => {
+                    self.stats.count(&fault);
+                    let closed = matches!(fault, LinkFault::Closed);
+                    last = fault;
+                    if closed {
+                        break;
+                    }
+                }
+            }
+        }
+        Err(RobotError::Link {
+            command: command.letter(),
+            attempts,
+            last,
+        })
+    }
+
+    fn attempt(
+        &mut self,
+        command: &Command,
+        bytes: &[u8],
+        deadline: Instant,
+        interruptible: bool,
+    ) -> Result<Reply, LinkFault> {
+        // Flushing before every command, not only on a retry, keeps a reply that arrived
+        // after its attempt timed out from answering the next command.
+        self.flush_input();
         self.link.write_all(bytes).map_err(fault_of)?;
         self.link.flush().map_err(fault_of)?;
-        let line = self.read_line()?;
+        let line = self.read_line(deadline, interruptible)?;
         Ok(Reply::parse(command, &line)?)
     }
 
@@ -156,10 +291,11 @@ impl<L: Link> SerialRobot<L> {
         let _ = self.link.discard_input();
     }
 
-    /// Reads one line, ended by LF, within the reply timeout. Blank lines are skipped.
-    fn read_line(&mut self) -> Result<String, LinkFault> {
-        let deadline = Instant::now() + self.config.reply_timeout;
+    /// Reads one line, ended by LF, by `deadline`. Blank lines are skipped. Bytes followed by
+    /// [`SerialConfig::idle_gap`] of silence without a line ending are an incomplete reply.
+    fn read_line(&mut self, deadline: Instant, interruptible: bool) -> Result<String, LinkFault> {
         let mut chunk = [0u8; 64];
+        let mut last_byte = Instant::now();
         loop {
             if let Some(end) = self.pending.iter().position(|&b| b == b'\n') {
                 let line: Vec<u8> = self.pending.drain(..=end).collect();
@@ -175,12 +311,24 @@ impl<L: Link> SerialRobot<L> {
                 self.pending.clear();
                 return Err(crate::error::ProtocolError::TooLong(MAX_LINE).into());
             }
-            if Instant::now() >= deadline {
+            if interruptible && self.interrupted() {
+                return Err(LinkFault::Interrupted);
+            }
+            let now = Instant::now();
+            if !self.pending.is_empty() && now.duration_since(last_byte) >= self.config.idle_gap {
+                let partial = String::from_utf8_lossy(&self.pending).into_owned();
+                self.pending.clear();
+                return Err(LinkFault::Incomplete(partial));
+            }
+            if now >= deadline {
                 return Err(LinkFault::Timeout(self.config.reply_timeout));
             }
             match self.link.read(&mut chunk) {
                 Ok(0) => return Err(LinkFault::Closed),
-                Ok(n) => self.pending.extend_from_slice(&chunk[..n]),
+                Ok(n) => {
+                    self.pending.extend_from_slice(&chunk[..n]);
+                    last_byte = Instant::now();
+                }
                 Err(e) if is_timeout(&e) => {}
                 Err(e) => return Err(fault_of(e)),
             }
@@ -221,5 +369,18 @@ impl<L: Link> Robot for SerialRobot<L> {
             Reply::Position(p) => Ok(p),
             other => unreachable!("a position reply, got {other:?}"),
         }
+    }
+
+    /// `D,0,0` with the usual retries; once interrupted (before or during them), within
+    /// [`STOP_BUDGET`] instead, so that a robot that stopped answering cannot hold up the
+    /// exit.
+    fn stop(&mut self) -> Result<(), RobotError> {
+        if !self.interrupted() {
+            match self.set_speeds(WheelCommand::STOP) {
+                Err(RobotError::Interrupted { .. }) => {}
+                done => return done,
+            }
+        }
+        self.stop_within_budget()
     }
 }

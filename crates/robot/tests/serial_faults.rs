@@ -22,6 +22,8 @@ enum Fault {
     Late(Duration),
     /// Close the port instead of answering.
     Close,
+    /// The answer without its line ending (lost on the line).
+    Unended,
 }
 
 /// Decides the fate of the k-th command.
@@ -90,6 +92,9 @@ impl ScriptedPort {
             }
             Fault::Late(d) => self.outgoing.extend(at(d, &(Self::answer(&line) + "\r\n"))),
             Fault::Close => self.closed = true,
+            Fault::Unended => self
+                .outgoing
+                .extend(at(Duration::ZERO, &Self::answer(&line))),
         }
     }
 }
@@ -156,6 +161,7 @@ fn config() -> SerialConfig {
     SerialConfig {
         reply_timeout: Duration::from_millis(30),
         attempts: 3,
+        idle_gap: khepera_robot::MIN_IDLE_GAP,
     }
 }
 
@@ -382,4 +388,66 @@ fn the_loop_stops_when_asked() {
     assert!(matches!(report.ending, Ending::Interrupted));
     assert_eq!(report.timing.cycles, 0);
     assert_eq!(last_speed_command(&commands).as_deref(), Some("D,0,0"));
+}
+
+#[test]
+fn an_interrupt_ends_the_wait_for_a_silent_robot_and_the_stop_is_still_tried() {
+    let (port, commands) =
+        ScriptedPort::new(|k, _| if k == 0 { Fault::Answer } else { Fault::Drop });
+    let slow = SerialConfig {
+        reply_timeout: Duration::from_secs(5),
+        ..config()
+    };
+    let flag = Arc::new(AtomicBool::new(false));
+    let mut robot = SerialRobot::connect_with_interrupt(port, slow, Arc::clone(&flag)).unwrap();
+    let setter = Arc::clone(&flag);
+    let started = Instant::now();
+    std::thread::spawn(move || {
+        std::thread::sleep(Duration::from_millis(100));
+        setter.store(true, std::sync::atomic::Ordering::SeqCst);
+    });
+    let sensed = robot.proximity();
+    let waited = started.elapsed();
+    assert!(
+        matches!(sensed, Err(RobotError::Interrupted { command: 'N' })),
+        "{sensed:?}"
+    );
+    // Not the three 5 s attempts.
+    assert!(waited < Duration::from_secs(2), "{waited:?}");
+    // Still interrupted, the stop is sent, and tried for the stop budget only.
+    let started = Instant::now();
+    let stopped = robot.stop();
+    let took = started.elapsed();
+    assert!(stopped.is_err(), "nobody acknowledges");
+    assert!(
+        took >= khepera_robot::STOP_BUDGET && took < khepera_robot::STOP_BUDGET * 3,
+        "{took:?}"
+    );
+    assert_eq!(last_speed_command(&commands).as_deref(), Some("D,0,0"));
+    // An interrupt is not the link's fault: only the stop's attempts are counted against it.
+    let stats = robot.link_stats();
+    assert_eq!(stats.failed_attempts, stats.timeouts);
+}
+
+#[test]
+fn a_reply_that_lost_its_line_ending_is_retried_after_the_idle_gap_not_the_timeout() {
+    // The first proximity reply arrives without its line ending; the retry gets a whole one.
+    let (port, _) = ScriptedPort::new(|k, _| {
+        if k == 1 {
+            Fault::Unended
+        } else {
+            Fault::Answer
+        }
+    });
+    let slow = SerialConfig {
+        reply_timeout: Duration::from_secs(5),
+        ..config()
+    };
+    let mut robot = SerialRobot::connect(port, slow).unwrap();
+    let started = Instant::now();
+    robot.proximity().unwrap();
+    let took = started.elapsed();
+    assert!(took < Duration::from_secs(1), "{took:?}");
+    let stats = robot.link_stats();
+    assert_eq!((stats.garbled, stats.timeouts), (1, 0), "{stats:?}");
 }

@@ -41,10 +41,15 @@ pub struct ControlArgs {
     /// runs past the next deadline is counted as an overrun.
     #[arg(long, default_value_t = 200, value_parser = clap::value_parser!(u64).range(1..=60_000))]
     pub period_ms: u64,
-    /// Stop after this many seconds (rounded up to whole periods); without it, run until
-    /// Ctrl-C.
-    #[arg(long, value_name = "S")]
+    /// Stop after this many seconds of wall-clock time: the next cycle does not start past
+    /// it, however many cycles overran (at most ceil(S / period) cycles run). Without it or
+    /// `--cycles`, run until Ctrl-C, SIGTERM or SIGHUP.
+    #[arg(long, value_name = "S", conflicts_with = "cycles")]
     pub duration_s: Option<f64>,
+    /// Stop after exactly this many cycles, however long they take (deadlines skipped by
+    /// overruns do not count): a run whose length does not depend on the machine's load.
+    #[arg(long, value_name = "N", value_parser = clap::value_parser!(u64).range(1..))]
+    pub cycles: Option<u64>,
     /// How long to wait for each reply of a serial robot before flushing and retrying (3
     /// attempts per command).
     #[arg(long, default_value_t = 300, value_parser = clap::value_parser!(u64).range(1..=10_000))]

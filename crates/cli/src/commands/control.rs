@@ -4,7 +4,8 @@
 mod record;
 
 use std::path::PathBuf;
-use std::sync::atomic::{AtomicBool, Ordering};
+use std::sync::Arc;
+use std::sync::atomic::AtomicBool;
 use std::time::Duration;
 
 use anyhow::{Context, bail};
@@ -12,7 +13,8 @@ use khepera_lab::RunConfig;
 use khepera_lab::learners::AnyLearner;
 use khepera_robot::control::{self, Avoider, ControlConfig, ControlReport, Ending};
 use khepera_robot::{
-    BAUD_RATES, LinkStats, Percentiles, Robot, SerialConfig, SerialRobot, SimRobot, open_port,
+    BAUD_RATES, LinkStats, Percentiles, Robot, STOP_BUDGET, SerialConfig, SerialRobot, SimRobot,
+    open_port,
 };
 use khepera_sim::Pose;
 use khepera_sim::{Arena, SimConfig};
@@ -24,10 +26,12 @@ use serialport::TTYPort;
 use crate::args::ControllerArg;
 use crate::args::control::ControlArgs;
 use crate::output;
+use crate::signals::{Interrupted, Signals};
 use record::{ControlRecording, RecordedRun};
 
-/// Set by Ctrl-C; the control thread checks it every cycle and while it sleeps.
-static STOP: AtomicBool = AtomicBool::new(false);
+/// How long one read of the serial port waits: the serial robot notices an interrupt between
+/// reads, so this bounds how late it does.
+const READ_SLICE: Duration = Duration::from_millis(10);
 
 /// Where the robot is.
 #[derive(Debug, Clone, PartialEq, Eq)]
@@ -92,6 +96,8 @@ struct ControlSettings {
     save: Option<PathBuf>,
     period: Duration,
     cycles: Option<u64>,
+    /// `--duration-s`, a wall-clock bound as well as a number of cycles.
+    duration: Option<Duration>,
     serial: SerialConfig,
     seed: u64,
     json: bool,
@@ -107,24 +113,35 @@ impl ControlSettings {
             bail!("--learn needs a learner: use --controller model --model FILE");
         }
         let period = Duration::from_millis(args.period_ms);
-        let cycles = match args.duration_s {
-            None => None,
-            Some(s) if s.is_finite() && s > 0.0 && s <= 1e7 => {
-                Some((s * 1000.0 / args.period_ms as f64).ceil().max(1.0) as u64)
-            }
+        let (cycles, duration) = match args.duration_s {
+            None => (args.cycles, None),
+            Some(s) if s.is_finite() && s > 0.0 && s <= 1e7 => (
+                Some((s * 1000.0 / args.period_ms as f64).ceil().max(1.0) as u64),
+                Some(Duration::from_secs_f64(s)),
+            ),
             Some(s) => bail!("--duration-s must be a positive number of seconds, not {s}"),
         };
+        let robot = RobotSpec::parse(&args.robot)?;
+        let baud = match &robot {
+            RobotSpec::Serial { baud, .. } => *baud,
+            RobotSpec::Sim { .. } => 9600,
+        };
+        if let Some(path) = &args.save {
+            check_writable(path)?;
+        }
         Ok(Self {
-            robot: RobotSpec::parse(&args.robot)?,
+            robot,
             controller: args.controller,
             model: args.model,
             learn: args.learn,
             save: args.save,
             period,
             cycles,
+            duration,
             serial: SerialConfig {
                 reply_timeout: Duration::from_millis(args.reply_timeout_ms),
                 attempts: 3,
+                idle_gap: SerialConfig::idle_gap_for(baud),
             },
             seed: args.seed,
             json: args.json,
@@ -145,7 +162,8 @@ enum RobotHandle {
 }
 
 impl RobotHandle {
-    fn connect(settings: &ControlSettings) -> anyhow::Result<Self> {
+    /// Connects to the robot; a serial robot abandons any wait for a reply once `stop` is set.
+    fn connect(settings: &ControlSettings, stop: &Arc<AtomicBool>) -> anyhow::Result<Self> {
         match &settings.robot {
             RobotSpec::Sim { arena } => {
                 let arena =
@@ -161,9 +179,10 @@ impl RobotHandle {
                 })
             }
             RobotSpec::Serial { path, baud } => {
-                let port = open_port(path, *baud, settings.serial.reply_timeout)?;
-                let robot = SerialRobot::connect(port, settings.serial)
-                    .with_context(|| format!("no Khepera answered on {path} at {baud} baud"))?;
+                let port = open_port(path, *baud, READ_SLICE.min(settings.serial.reply_timeout))?;
+                let robot =
+                    SerialRobot::connect_with_interrupt(port, settings.serial, Arc::clone(stop))
+                        .with_context(|| format!("no Khepera answered on {path} at {baud} baud"))?;
                 let v = robot.version();
                 output::note(&format!(
                     "connected to {path}: BIOS {}, protocol {}",
@@ -279,21 +298,55 @@ fn start_recording(
     ControlRecording::create(path, &run, &loop_config)
 }
 
+/// Fails unless `path` can be written: its folder exists and is a folder, and `path` is not
+/// itself a folder. Checked before the robot moves, so that a learned model is never lost to
+/// a bad `--save`.
+fn check_writable(path: &std::path::Path) -> anyhow::Result<()> {
+    if path.is_dir() {
+        bail!("--save {}: is a folder, not a file", path.display());
+    }
+    let parent = match path.parent() {
+        Some(p) if !p.as_os_str().is_empty() => p,
+        _ => std::path::Path::new("."),
+    };
+    if !parent.is_dir() {
+        bail!(
+            "--save {}: the folder {} does not exist",
+            path.display(),
+            parent.display()
+        );
+    }
+    // The one sure test of a folder's permissions: make a file there.
+    tempfile::Builder::new()
+        .prefix(".khepera-save-check")
+        .tempfile_in(parent)
+        .with_context(|| {
+            format!(
+                "--save {}: cannot write in {}",
+                path.display(),
+                parent.display()
+            )
+        })?;
+    Ok(())
+}
+
 /// Runs the control loop on its own thread and prints what it measured; an error (the link,
-/// Ctrl-C, a failed stop, a failed recording) comes after the statistics, with a non-zero
-/// exit. A recording is finished whatever happened, so what it holds survives.
+/// a signal, a failed stop, a failed recording) comes after the statistics, with a non-zero
+/// exit (128 + the signal's number for a signal). Whatever ended the run, the motors are
+/// stopped, the recording is finished and a model learned with `--learn --save` is saved.
 pub fn execute(args: ControlArgs) -> anyhow::Result<()> {
+    // First, so that no signal can end the process with the motors running.
+    let signals = Signals::install()?;
     let settings = ControlSettings::resolve(args)?;
     let mut avoider = AvoiderHandle::build(&settings)?;
-    let mut robot = RobotHandle::connect(&settings)?;
-    let config = ControlConfig::new(settings.period, settings.cycles);
+    let mut robot = RobotHandle::connect(&settings, signals.flag())?;
+    let mut config = ControlConfig::new(settings.period, settings.cycles);
+    config.time_limit = settings.duration;
     let mut recording = match &settings.mcap {
         Some(path) => Some(start_recording(path, &settings, &config, &robot, &avoider)?),
         None => None,
     };
-    // A second Ctrl-C is not needed: the loop notices the first within one period (or 50 ms).
-    ctrlc::set_handler(|| STOP.store(true, Ordering::SeqCst))
-        .context("cannot install the Ctrl-C handler")?;
+    let stop: &AtomicBool = signals.flag();
     let report = std::thread::scope(|scope| {
         let thread = std::thread::Builder::new()
             .name("control".to_owned())
@@ -301,9 +354,9 @@ pub fn execute(args: ControlArgs) -> anyhow::Result<()> {
                 let mut avoid = avoider.avoider(settings.learn);
                 match recording.as_mut() {
                     Some(observer) => {
-                        control::run_observed(robot.robot(), &mut avoid, &config, &STOP, observer)
+                        control::run_observed(robot.robot(), &mut avoid, &config, stop, observer)
                     }
-                    None => control::run(robot.robot(), &mut avoid, &config, &STOP),
+                    None => control::run(robot.robot(), &mut avoid, &config, stop),
                 }
             })
             .context("cannot start the control thread")?;
@@ -317,10 +370,16 @@ pub fn execute(args: ControlArgs) -> anyhow::Result<()> {
         let failed = r.failed().map(str::to_owned);
         (path, moves, failed, r.finish())
     });
+    // Then what was learned, on every ending: the learner is whole between cycles.
+    let saved = match (settings.learn, &settings.save) {
+        (true, Some(path)) => Some((path, avoider.save(path))),
+        _ => None,
+    };
+    let signal = signals.received();
     let link = robot.link_stats();
     let mcap = recorded.as_ref().map(|(path, ..)| path.as_path());
     if settings.json {
-        output::json(&report_json(&settings, &report, link, mcap));
+        output::json(&report_json(&settings, &report, link, mcap, signal));
     } else {
         output::print(&report_table(&settings, &report, link, mcap.is_some()));
     }
@@ -343,33 +402,65 @@ pub fn execute(args: ControlArgs) -> anyhow::Result<()> {
         }
     }
     let cycles = report.timing.cycles;
+    if let Some((path, result)) = &saved {
+        match result {
+            Ok(()) => output::note(&format!(
+                "learned model saved to {} ({} learning updates in {cycles} cycles, run {})",
+                path.display(),
+                report.updates,
+                ending_name(&report.ending)
+            )),
+            Err(e) => output::note(&format!(
+                "the learned model could not be saved to {}: {e:#}",
+                path.display()
+            )),
+        }
+    }
     let motors = match &report.stopped {
         Ok(()) => "motors stopped (D,0,0 acknowledged)".to_owned(),
-        Err(e) => format!("the motors could not be stopped: {e}"),
+        Err(e) => format!("D,0,0 was not acknowledged, the motors may still run: {e}"),
     };
-    match report.ending {
-        Ending::Failed(e) => {
-            Err(anyhow::Error::new(e)
-                .context(format!("robot failed after {cycles} cycles; {motors}")))
-        }
-        Ending::ObserverFailed(e) => Err(anyhow::anyhow!(e).context(format!(
-            "the recording failed after {cycles} cycles; {motors}"
+    let ending =
+        match report.ending {
+            Ending::Failed(e) => Err(anyhow::Error::new(e)
+                .context(format!("robot failed after {cycles} cycles; {motors}"))),
+            Ending::ObserverFailed(e) => Err(anyhow::anyhow!(e).context(format!(
+                "the recording failed after {cycles} cycles; {motors}"
+            ))),
+            Ending::Interrupted => {
+                let Some(signal) = signal else {
+                    bail!("interrupted after {cycles} cycles; {motors}")
+                };
+                let budget = if report.stopped.is_err() {
+                    format!(" (tried for {} ms)", STOP_BUDGET.as_millis())
+                } else {
+                    String::new()
+                };
+                Err(anyhow::Error::new(Interrupted {
+                    signal,
+                    message: format!(
+                        "interrupted by {} after {cycles} cycles; {motors}{budget}",
+                        signal.describe()
+                    ),
+                }))
+            }
+            Ending::Completed => match report.stopped {
+                Err(e) => Err(anyhow::Error::new(e)
+                    .context("the run completed but the motors could not be stopped")),
+                Ok(()) => match recorded {
+                    Some((_, _, _, Err(e))) => {
+                        Err(e.context("the run completed but its recording is incomplete"))
+                    }
+                    _ => Ok(()),
+                },
+            },
+        };
+    match saved {
+        Some((path, Err(e))) if ending.is_ok() => Err(e.context(format!(
+            "cannot save the learned model to {}",
+            path.display()
         ))),
-        Ending::Interrupted => bail!("interrupted by Ctrl-C after {cycles} cycles; {motors}"),
-        Ending::Completed => {
-            if let Err(e) = report.stopped {
-                return Err(anyhow::Error::new(e)
-                    .context("the run completed but the motors could not be stopped"));
-            }
-            if let Some((_, _, _, Err(e))) = recorded {
-                return Err(e.context("the run completed but its recording is incomplete"));
-            }
-            if let (true, Some(path)) = (settings.learn, &settings.save) {
-                avoider.save(path)?;
-                output::note(&format!("learned model saved to {}", path.display()));
-            }
-            Ok(())
-        }
+        _ => ending,
     }
 }
 
@@ -391,6 +482,7 @@ fn report_json(
     r: &ControlReport,
     link: Option<LinkStats>,
     mcap: Option<&std::path::Path>,
+    signal: Option<crate::signals::Signal>,
 ) -> serde_json::Value {
     let t = &r.timing;
     let i = &r.indicators;
@@ -405,6 +497,7 @@ fn report_json(
             Ending::ObserverFailed(e) => Some(e.to_string()),
             _ => None,
         },
+        "signal": signal.map(|s| s.name()),
         "motors_stopped": r.stopped.is_ok(),
         "cycles": t.cycles,
         "overruns": t.overruns,
@@ -424,7 +517,14 @@ fn report_json(
             "encounters": i.encounters,
         },
         "learning_updates": r.updates,
-        "link": link.map(|l| json!({ "completed": l.completed, "failed_attempts": l.failed_attempts })),
+        "link": link.map(|l| json!({
+            "completed": l.completed,
+            "failed_attempts": l.failed_attempts,
+            "garbled": l.garbled,
+            "timeouts": l.timeouts,
+            "io_errors": l.io_errors,
+            "quality": l.quality(),
+        })),
     })
 }
 
@@ -493,8 +593,15 @@ fn report_table(
     }
     if let Some(l) = link {
         text.push_str(&format!(
-            "\n{:<34} {:>9}\n{:<34} {:>9}",
-            "link: commands completed", l.completed, "link: failed attempts", l.failed_attempts
+            "\n{:<34} {:>9}\n{:<34} {:>9}\n{:<34} {:>9}\n{:<34} {:>9.3}",
+            "link: commands completed",
+            l.completed,
+            "link: failed attempts",
+            l.failed_attempts,
+            "  garbled / timed out / i/o",
+            format!("{} / {} / {}", l.garbled, l.timeouts, l.io_errors),
+            "link: quality (valid replies)",
+            l.quality(),
         ));
     }
     text

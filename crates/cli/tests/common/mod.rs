@@ -1,8 +1,9 @@
 //! What the `khepera control` tests share: the binary and a virtual robot to drive.
+// Each test binary uses part of what is here.
+#![allow(dead_code)]
 
 use std::io::{BufRead, BufReader, Read};
 use std::process::{Child, ChildStdin, ChildStdout, Command, Output, Stdio};
-use std::time::Duration;
 
 /// The `khepera` binary under test.
 pub const KHEPERA: &str = env!("CARGO_BIN_EXE_khepera");
@@ -59,13 +60,12 @@ impl Drop for Server {
     }
 }
 
-/// Lets `child` run for `after`, then sends it SIGINT (Ctrl-C) and collects its output.
-pub fn interrupt_after(child: Child, after: Duration) -> Output {
-    std::thread::sleep(after);
-    let killed = Command::new("kill")
-        .args(["-INT", &child.id().to_string()])
+/// Sends `child` the signal named `name` (`INT`, `TERM`, `HUP`) and collects its output.
+pub fn signal(child: Child, name: &str) -> Output {
+    let sent = Command::new("kill")
+        .args([&format!("-{name}"), &child.id().to_string()])
         .status()
         .unwrap();
-    assert!(killed.success());
+    assert!(sent.success());
     child.wait_with_output().unwrap()
 }
