@@ -48,7 +48,7 @@ def band(ax: plt.Axes, stats: pd.DataFrame, label: str) -> None:
 
 def figure6(arena: str, steps: int, out: Path) -> None:
     result = k.run("braitenberg", arena=arena, seeds=range(7), steps=steps)
-    stats = mean_curve(pd.DataFrame(result["curves"]), "g")
+    stats = mean_curve(pd.DataFrame(result.curves), "g")
     fig, ax = plt.subplots(figsize=(6, 4))
     band(ax, stats, "Braitenberg")
     ax.set(xlabel="avoidance moves t", ylabel="G(t) (higher: closer)", ylim=(0, 1.05),
@@ -63,16 +63,16 @@ def figure14(result: k.ComparisonResults, arena: str, steps: int, out: Path) -> 
     """L-(t): the qtable learning curve of the comparison (mean over the seeds still learning),
     the random behaviour and the Braitenberg vehicle run for ``steps`` control steps; and the
     L- of the criterion's test after learning, from the comparison's cells."""
-    seeds = [int(s) for s in result["config"]["seeds"]]
-    curves = pd.DataFrame(result["curves"])
-    cells = pd.DataFrame(result["cells"])
+    seeds = [int(s) for s in result.config["seeds"]]
+    curves = pd.DataFrame(result.curves)
+    cells = pd.DataFrame(result.cells)
     fig, (ax, bars) = plt.subplots(1, 2, figsize=(11, 4), gridspec_kw={"width_ratios": [2, 1]})
     qtable = curves[curves["learner"] == "qtable"].set_index("move")
     if len(qtable):
         band(ax, qtable.rename(columns={"l_minus_mean": "mean", "l_minus_std": "std"}),
              "Q-learning (qtable), while learning")
     for name in ("random", "braitenberg"):
-        run = pd.DataFrame(k.run(name, arena=arena, seeds=seeds, steps=steps)["curves"])
+        run = pd.DataFrame(k.run(name, arena=arena, seeds=seeds, steps=steps).curves)
         band(ax, mean_curve(run, "l_minus"), name)
     ax.set(xlabel="avoidance moves t", ylabel="L-(t)", ylim=(0, 1),
            title=f"Figure 14: negative reinforcements, {len(seeds)} runs")
@@ -80,7 +80,7 @@ def figure14(result: k.ComparisonResults, arena: str, steps: int, out: Path) -> 
     after = cells[cells["learner"].isin(["qtable", "random", "braitenberg"])]
     stats = after.groupby("learner", sort=False)["l_minus"].agg(["mean", "std"]).fillna(0.0)
     bars.bar(stats.index, stats["mean"], yerr=stats["std"], color=["tab:blue", "tab:orange", "tab:green"])
-    bars.axhline(result["config"]["max_collisions"], color="grey", ls="--", label="criterion")
+    bars.axhline(result.config["max_collisions"], color="grey", ls="--", label="criterion")
     bars.set(ylabel="L- of the test after learning", title="criterion test")
     bars.legend()
     fig.tight_layout()
@@ -91,12 +91,12 @@ def figure14(result: k.ComparisonResults, arena: str, steps: int, out: Path) -> 
 def figure46(result: k.ComparisonResults, out: Path) -> None:
     """Learning time per learner: median real moves to learn with the quartiles as error bars
     (never learned drawn hatched at the budget), and the speed-up over qtable."""
-    rows = pd.DataFrame(result["rows"])
+    rows = pd.DataFrame(result)
     rows = rows[rows["kind"] == "learner"].set_index("learner")
     print(rows[["median", "q1", "q3", "share_never", "learning_time_s", "updates", "memory",
                 "l_plus_mean", "l_minus_mean", "speed_up", "speed_up_kind"]]
           .to_string(float_format=lambda v: f"{v:.3f}"))
-    budget = float(result["config"]["budget"])
+    budget = float(result.config["budget"])
     median = rows["median"].clip(upper=budget)
     low = (median - rows["q1"].clip(upper=budget)).clip(lower=0)
     high = (rows["q3"].clip(upper=budget) - median).clip(lower=0)
@@ -120,12 +120,12 @@ def figure46(result: k.ComparisonResults, out: Path) -> None:
     fig.savefig(out / "figure46.png", dpi=120)
     plt.close(fig)
     rows.to_csv(out / "figure46.csv")
-    pd.DataFrame(result["cells"]).to_csv(out / "cells.csv", index=False)
+    pd.DataFrame(result.cells).to_csv(out / "cells.csv", index=False)
 
 
 def figure6_learners(result: k.ComparisonResults, out: Path) -> None:
     """G(t) of every learner while learning, from the comparison's curves."""
-    curves = pd.DataFrame(result["curves"])
+    curves = pd.DataFrame(result.curves)
     fig, ax = plt.subplots(figsize=(7, 4))
     for name, group in curves.groupby("learner", sort=False):
         stats = group.set_index("move").rename(columns={"g_mean": "mean", "g_std": "std"})

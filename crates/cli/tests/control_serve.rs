@@ -75,8 +75,8 @@ fn braitenberg_drives_the_virtual_robot_and_stops_it() {
 #[test]
 fn a_trained_model_drives_learns_and_is_saved() {
     let dir = tempfile::tempdir().unwrap();
-    let model = dir.path().join("q.model");
-    let learned = dir.path().join("q-online.model");
+    let model = dir.path().join("q.kmodel");
+    let learned = dir.path().join("q-online.kmodel");
     let train = Command::new(KHEPERA)
         // The paper's budget (4000 learning moves): a few seconds of simulator time at most.
         .args([

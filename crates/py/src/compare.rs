@@ -13,20 +13,11 @@ use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyList, PyString};
 use qlearn::Memory;
 
+use crate::convert::{shortest_f64, within};
 use crate::envs::resolve_arena;
 use crate::errors;
 use crate::learner;
 use crate::work::interruptible;
-
-/// An integer setting within `[min, max]`, else `ConfigError`.
-fn within<T: TryFrom<i128>>(name: &str, value: i128, min: i128, max: i128) -> PyResult<T> {
-    if value < min || value > max {
-        return Err(errors::config(format!(
-            "{name} must be within [{min}, {max}], not {value}"
-        )));
-    }
-    T::try_from(value).map_err(|_| errors::config(format!("{name} is out of range: {value}")))
-}
 
 /// `"all"`, a comma-separated string of names, or a sequence of names.
 fn learners(value: &Bound<'_, PyAny>) -> PyResult<Vec<LearnerKind>> {
@@ -258,8 +249,11 @@ fn to_dict<'py>(py: Python<'py>, c: &Comparison) -> PyResult<Bound<'py, PyDict>>
     )?;
     settings.set_item("every", config.criterion.every)?;
     settings.set_item("test_moves", config.criterion.test_moves)?;
-    settings.set_item("max_collisions", config.criterion.max_collisions)?;
-    settings.set_item("min_positive", config.criterion.min_positive)?;
+    settings.set_item(
+        "max_collisions",
+        shortest_f64(config.criterion.max_collisions),
+    )?;
+    settings.set_item("min_positive", shortest_f64(config.criterion.min_positive))?;
     settings.set_item("max_steps_per_move", config.max_steps_per_move)?;
     settings.set_item("seconds_per_move", config.seconds_per_move)?;
     settings.set_item("seeds", PyList::new(py, &c.seeds)?)?;

@@ -55,8 +55,8 @@ pub fn command(value: &Bound<'_, PyAny>, max: i16) -> PyResult<WheelCommand> {
     }
     let (left, right): (i64, i64) = value.extract().map_err(|_| {
         InputError::new_err(format!(
-            "an action is an index in 0..{} or a (left, right) pair of integer speeds, not {}",
-            actions::ACTIONS,
+            "an action is an index from 0 to {} or a (left, right) pair of integer speeds, not {}",
+            actions::ACTIONS - 1,
             type_name(value)
         ))
     })?;
@@ -73,8 +73,8 @@ pub fn command(value: &Bound<'_, PyAny>, max: i16) -> PyResult<WheelCommand> {
 pub fn action_index(index: i64) -> PyResult<WheelCommand> {
     if !(0..actions::ACTIONS as i64).contains(&index) {
         return Err(InputError::new_err(format!(
-            "action {index} is outside the action set 0..{}",
-            actions::ACTIONS
+            "action {index} is outside the action set (0 to {})",
+            actions::ACTIONS - 1
         )));
     }
     Ok(actions::command(index as usize))
@@ -94,4 +94,31 @@ pub fn reward(value: f64) -> PyResult<Reward> {
             "a reinforcement is -1, 0 or +1, not {v}"
         )))
     }
+}
+
+/// An integer setting within `[min, max]`, else `ConfigError` (a `ValueError`) naming it: a
+/// negative seed is a bad value, not an `OverflowError`.
+pub fn within<T: TryFrom<i128>>(name: &str, value: i128, min: i128, max: i128) -> PyResult<T> {
+    if value < min || value > max {
+        return Err(errors::config(format!(
+            "{name} must be an integer from {min} to {max}, not {value}"
+        )));
+    }
+    T::try_from(value).map_err(|_| errors::config(format!("{name} is out of range: {value}")))
+}
+
+/// A seed: 0 to 2^64 - 1.
+pub fn seed(name: &str, value: i128) -> PyResult<u64> {
+    within(name, value, 0, i128::from(u64::MAX))
+}
+
+/// A count of moves or steps: `min` to 2^32 - 1.
+pub fn count(name: &str, value: i128, min: i128) -> PyResult<u32> {
+    within(name, value, min, i128::from(u32::MAX))
+}
+
+/// A float setting as Python shows the `f32` it is stored in: `0.02`, not the
+/// `0.019999999552965164` a plain widening gives.
+pub fn shortest_f64(value: f32) -> f64 {
+    value.to_string().parse().unwrap_or(f64::from(value))
 }

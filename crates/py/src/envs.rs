@@ -4,8 +4,7 @@ use numpy::ndarray::Array2;
 use numpy::{IntoPyArray, PyArray1, PyArray2, PyArray3, PyReadonlyArray1, PyReadonlyArray2};
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
-use qlearn::rng::streams;
-use qlearn::{SplitRng, WheelCommand, actions};
+use qlearn::{WheelCommand, actions};
 use rayon::prelude::*;
 
 use crate::convert;
@@ -27,16 +26,27 @@ fn mode(name: &str) -> PyResult<StepMode> {
     })
 }
 
-/// A continuous action, each motor in [-1, 1] (NaN stops the wheel), as a command.
-fn wheels(left: f32, right: f32) -> WheelCommand {
+/// A continuous action, each motor a fraction of full speed, as a command: values outside
+/// [-1, 1] are clipped to it (as the robot clips its speeds), a NaN is an `InputError`.
+fn wheels(left: f32, right: f32) -> PyResult<WheelCommand> {
+    if left.is_nan() || right.is_nan() {
+        return Err(InputError::new_err(format!(
+            "a continuous action is two numbers in [-1, 1], not ({left}, {right})"
+        )));
+    }
     let scale = f32::from(MAX_SPEED);
-    WheelCommand::from_f32(left * scale, right * scale, MAX_SPEED)
+    Ok(WheelCommand::from_f32(
+        left.clamp(-1.0, 1.0) * scale,
+        right.clamp(-1.0, 1.0) * scale,
+        MAX_SPEED,
+    ))
 }
 
 fn info<'py>(py: Python<'py>, env: &Core, t: Option<&Transition>) -> PyResult<Bound<'py, PyDict>> {
     let d = PyDict::new(py);
     let pose = env.pose();
-    d.set_item("pose", (pose.x, pose.y, pose.heading))?;
+    let pose = [pose.x, pose.y, pose.heading].map(f64::from);
+    d.set_item("pose", PyArray1::from_slice(py, &pose))?;
     let i = env.indicators();
     d.set_item("avoidance_moves", i.avoidance_moves)?;
     d.set_item("control_steps", i.steps)?;
@@ -125,7 +135,7 @@ impl EnvCore {
         left: f32,
         right: f32,
     ) -> PyResult<(Bound<'py, PyArray1<f32>>, f64, Bound<'py, PyDict>)> {
-        let t = self.inner.step(wheels(left, right));
+        let t = self.inner.step(wheels(left, right)?);
         self.transition(py, t)
     }
 
@@ -178,90 +188,131 @@ impl EnvCore {
 
 /// N simulated robots stepped together in Rust, with the GIL released (the Rust side of
 /// `KheperaAvoidVectorEnv`). Episodes are truncated after `max_episode_steps` steps and reset
-/// on the next step (Gymnasium's "next step" autoreset).
+/// on the next step (Gymnasium's "next step" autoreset) with the seed the caller gives for
+/// that environment.
 #[pyclass(module = "khepera_rl._core")]
 pub struct VecEnvCore {
     envs: Vec<EnvCore>,
     elapsed: Vec<u32>,
     needs_reset: Vec<bool>,
-    episodes: Vec<u64>,
-    base_seed: u64,
     max_episode_steps: u32,
     parallel: bool,
 }
 
-/// One vector step's outputs, written in place.
+/// One vector step's outputs, written in place: every key of the single environment's info,
+/// per environment.
 struct Outputs {
     obs: Array2<f32>,
-    reward: Vec<f32>,
+    reward: Vec<f64>,
     truncated: Vec<bool>,
+    /// Whether the environment was reset in this step (its info is a reset's).
+    reset: Vec<bool>,
+    pose: Array2<f64>,
+    avoidance_moves: Vec<i64>,
+    control_steps: Vec<i64>,
+    l_plus: Vec<f64>,
+    l_minus: Vec<f64>,
+    g: Vec<f64>,
+    distance_mm: Vec<f64>,
+    forward_steps: Vec<i64>,
+    forward_mm: Vec<f64>,
     avoidance: Vec<bool>,
-    forward_steps: Vec<u32>,
+    contact: Vec<bool>,
+}
+
+impl Outputs {
+    fn new(n: usize) -> Self {
+        Self {
+            obs: Array2::zeros((n, 8)),
+            reward: vec![0.0; n],
+            truncated: vec![false; n],
+            reset: vec![false; n],
+            pose: Array2::zeros((n, 3)),
+            avoidance_moves: vec![0; n],
+            control_steps: vec![0; n],
+            l_plus: vec![0.0; n],
+            l_minus: vec![0.0; n],
+            g: vec![0.0; n],
+            distance_mm: vec![0.0; n],
+            forward_steps: vec![0; n],
+            forward_mm: vec![0.0; n],
+            avoidance: vec![false; n],
+            contact: vec![false; n],
+        }
+    }
+
+    /// Environment `i`'s observation, its state's info keys and, after a step (not a reset),
+    /// the step's.
+    fn set(&mut self, i: usize, env: &Core, step: Option<(f64, bool, &Transition)>) {
+        let obs = env.obs();
+        self.obs
+            .row_mut(i)
+            .assign(&numpy::ndarray::ArrayView1::from(&obs));
+        let pose = env.pose();
+        for (j, v) in [pose.x, pose.y, pose.heading].into_iter().enumerate() {
+            self.pose[(i, j)] = f64::from(v);
+        }
+        let ind = env.indicators();
+        self.avoidance_moves[i] = i64::from(ind.avoidance_moves);
+        self.control_steps[i] = i64::from(ind.steps);
+        self.l_plus[i] = f64::from(ind.l_plus());
+        self.l_minus[i] = f64::from(ind.l_minus());
+        self.g[i] = f64::from(ind.g());
+        self.distance_mm[i] = f64::from(ind.distance_mm);
+        match step {
+            None => self.reset[i] = true,
+            Some((reward, truncated, t)) => {
+                self.reward[i] = reward;
+                self.truncated[i] = truncated;
+                self.forward_steps[i] = i64::from(t.forward_steps);
+                self.forward_mm[i] = f64::from(t.forward_mm);
+                self.avoidance[i] = t.avoidance;
+                self.contact[i] = t.contact;
+            }
+        }
+    }
 }
 
 /// One environment's share of a vector step: its core, step count and reset flag, its command
 /// and, when it must reset first, its new episode's seed.
 type Job<'a> = (
     ((&'a mut Core, &'a mut u32), &'a mut bool),
-    (WheelCommand, Option<u64>),
+    (WheelCommand, u64),
 );
 
-/// What one environment's step returns: observation, reward, truncated, avoidance, forward
-/// steps.
-type EnvStep = (qlearn::Situation, f32, bool, bool, u32);
+/// What one environment's step did: reset (`None`) or stepped (reward, truncated, transition).
+type EnvStep = Option<(f64, bool, Transition)>;
 
 impl VecEnvCore {
-    fn episode_seed(&self, i: usize) -> u64 {
-        let mut rng = SplitRng::stream(self.base_seed.wrapping_add(i as u64), streams::START);
-        for _ in 0..(self.episodes[i] % 1024) {
-            rng.next_u32();
-        }
-        (u64::from(rng.next_u32()) << 32 | u64::from(rng.next_u32())) ^ self.episodes[i]
-    }
-
-    fn step_all(&mut self, py: Python<'_>, commands: Vec<WheelCommand>) -> PyResult<Outputs> {
+    fn step_all(
+        &mut self,
+        py: Python<'_>,
+        commands: Vec<WheelCommand>,
+        reset_seeds: &[u64],
+    ) -> PyResult<Outputs> {
         let n = self.envs.len();
-        if commands.len() != n {
+        if commands.len() != n || reset_seeds.len() != n {
             return Err(InputError::new_err(format!(
-                "expected {n} actions, one per environment, not {}",
-                commands.len()
+                "expected {n} actions and {n} reset seeds, one per environment, not {} and {}",
+                commands.len(),
+                reset_seeds.len()
             )));
         }
         let max_steps = self.max_episode_steps;
-        let mut seeds = vec![None; n];
-        for (i, seed) in seeds.iter_mut().enumerate() {
-            if self.needs_reset[i] {
-                self.episodes[i] += 1;
-                *seed = Some(self.episode_seed(i));
-            }
-        }
-        let mut out = Outputs {
-            obs: Array2::zeros((n, 8)),
-            reward: vec![0.0; n],
-            truncated: vec![false; n],
-            avoidance: vec![false; n],
-            forward_steps: vec![0; n],
-        };
         let parallel = self.parallel;
         let results: Vec<PyResult<EnvStep>> = py.detach(|| {
             let one = |(((env, elapsed), needs_reset), (command, seed)): Job<'_>| {
-                if let Some(seed) = seed {
-                    let obs = env.reset(seed)?;
+                if *needs_reset {
+                    env.reset(seed)?;
                     *elapsed = 0;
                     *needs_reset = false;
-                    return Ok((obs, 0.0, false, false, 0));
+                    return Ok(None);
                 }
                 let t = env.step(command);
                 *elapsed += 1;
                 let truncated = *elapsed >= max_steps;
                 *needs_reset = truncated;
-                Ok((
-                    t.obs,
-                    t.reward.value(),
-                    truncated,
-                    t.avoidance,
-                    t.forward_steps,
-                ))
+                Ok(Some((f64::from(t.reward.value()), truncated, t)))
             };
             let work = self
                 .envs
@@ -269,22 +320,18 @@ impl VecEnvCore {
                 .map(|e| &mut e.inner)
                 .zip(self.elapsed.iter_mut())
                 .zip(self.needs_reset.iter_mut())
-                .zip(commands.into_iter().zip(seeds));
+                .zip(commands.into_iter().zip(reset_seeds.iter().copied()));
             if parallel {
                 work.collect::<Vec<_>>().into_par_iter().map(one).collect()
             } else {
                 work.map(one).collect()
             }
         });
+        let mut out = Outputs::new(n);
         for (i, r) in results.into_iter().enumerate() {
-            let (obs, reward, truncated, avoidance, forward_steps) = r?;
-            out.obs
-                .row_mut(i)
-                .assign(&numpy::ndarray::ArrayView1::from(&obs));
-            out.reward[i] = reward;
-            out.truncated[i] = truncated;
-            out.avoidance[i] = avoidance;
-            out.forward_steps[i] = forward_steps;
+            let step = r?;
+            let step = step.as_ref().map(|(r, tr, t)| (*r, *tr, t));
+            out.set(i, &self.envs[i].inner, step);
         }
         Ok(out)
     }
@@ -292,17 +339,29 @@ impl VecEnvCore {
 
 type VecStep<'py> = (
     Bound<'py, PyArray2<f32>>,
-    Bound<'py, PyArray1<f32>>,
+    Bound<'py, PyArray1<f64>>,
     Bound<'py, PyArray1<bool>>,
     Bound<'py, PyArray1<bool>>,
     Bound<'py, PyDict>,
 );
 
+/// The step's results, and its info as one numpy array per key of the single environment's
+/// info plus `reset` (the environments reset in this step, whose info has no step keys).
 fn vec_step<'py>(py: Python<'py>, out: Outputs) -> PyResult<VecStep<'py>> {
     let n = out.reward.len();
     let info = PyDict::new(py);
-    info.set_item("avoidance", out.avoidance.into_pyarray(py))?;
+    info.set_item("reset", out.reset.into_pyarray(py))?;
+    info.set_item("pose", out.pose.into_pyarray(py))?;
+    info.set_item("avoidance_moves", out.avoidance_moves.into_pyarray(py))?;
+    info.set_item("control_steps", out.control_steps.into_pyarray(py))?;
+    info.set_item("l_plus", out.l_plus.into_pyarray(py))?;
+    info.set_item("l_minus", out.l_minus.into_pyarray(py))?;
+    info.set_item("g", out.g.into_pyarray(py))?;
+    info.set_item("distance_mm", out.distance_mm.into_pyarray(py))?;
     info.set_item("forward_steps", out.forward_steps.into_pyarray(py))?;
+    info.set_item("forward_mm", out.forward_mm.into_pyarray(py))?;
+    info.set_item("avoidance", out.avoidance.into_pyarray(py))?;
+    info.set_item("contact", out.contact.into_pyarray(py))?;
     Ok((
         out.obs.into_pyarray(py),
         out.reward.into_pyarray(py),
@@ -353,8 +412,6 @@ impl VecEnvCore {
             envs,
             elapsed: vec![0; num_envs],
             needs_reset: vec![false; num_envs],
-            episodes: vec![0; num_envs],
-            base_seed: seed,
             max_episode_steps,
             // A step is a few µs: rayon pays for its overhead from about 64 environments on.
             parallel: parallel.unwrap_or(num_envs >= 64 && rayon::current_num_threads() > 1),
@@ -367,49 +424,64 @@ impl VecEnvCore {
         self.envs.len()
     }
 
-    /// Resets every environment: environment `i` is seeded with `seed + i`.
-    fn reset<'py>(&mut self, py: Python<'py>, seed: u64) -> PyResult<Bound<'py, PyArray2<f32>>> {
-        self.base_seed = seed;
+    /// Resets every environment, environment `i` with `seeds[i]`; returns the observations
+    /// and the info arrays (as `step`'s, every environment marked `reset`).
+    fn reset<'py>(
+        &mut self,
+        py: Python<'py>,
+        seeds: PyReadonlyArray1<'py, u64>,
+    ) -> PyResult<(Bound<'py, PyArray2<f32>>, Bound<'py, PyDict>)> {
+        let seeds = seeds.as_array().to_vec();
         let n = self.envs.len();
-        let mut obs = Array2::zeros((n, 8));
+        if seeds.len() != n {
+            return Err(errors::config(format!(
+                "expected {n} seeds, one per environment, not {}",
+                seeds.len()
+            )));
+        }
         let results: Vec<PyResult<qlearn::Situation>> = py.detach(|| {
             self.envs
                 .par_iter_mut()
-                .enumerate()
-                .map(|(i, e)| e.inner.reset(seed.wrapping_add(i as u64)))
+                .zip(seeds.par_iter())
+                .map(|(e, &seed)| e.inner.reset(seed))
                 .collect()
         });
+        let mut out = Outputs::new(n);
         for (i, r) in results.into_iter().enumerate() {
-            obs.row_mut(i)
-                .assign(&numpy::ndarray::ArrayView1::from(&r?));
+            r?;
+            out.set(i, &self.envs[i].inner, None);
         }
         self.elapsed.iter_mut().for_each(|e| *e = 0);
         self.needs_reset.iter_mut().for_each(|r| *r = false);
-        self.episodes.iter_mut().for_each(|e| *e = 0);
-        Ok(obs.into_pyarray(py))
+        let (obs, _, _, _, info) = vec_step(py, out)?;
+        Ok((obs, info))
     }
 
-    /// One step of every environment with discrete actions (int array of shape (N,), 0-24).
-    /// Returns (obs, rewards, terminated, truncated, info).
+    /// One step of every environment with discrete actions (int array of shape (N,), 0-24);
+    /// an environment truncated at the previous step is reset instead, with its entry of
+    /// `reset_seeds` (uint64, shape (N,); the other entries are not used). Returns (obs,
+    /// rewards, terminated, truncated, info).
     fn step<'py>(
         &mut self,
         py: Python<'py>,
         actions: PyReadonlyArray1<'py, i64>,
+        reset_seeds: PyReadonlyArray1<'py, u64>,
     ) -> PyResult<VecStep<'py>> {
         let commands = actions
             .as_array()
             .iter()
             .map(|&a| convert::action_index(a))
             .collect::<PyResult<Vec<_>>>()?;
-        let out = self.step_all(py, commands)?;
+        let out = self.step_all(py, commands, &reset_seeds.as_array().to_vec())?;
         vec_step(py, out)
     }
 
-    /// One step of every environment with continuous actions (float32 array (N, 2) in [-1, 1]).
+    /// `step` with continuous actions (float32 array (N, 2) in [-1, 1]).
     fn step_continuous<'py>(
         &mut self,
         py: Python<'py>,
         actions: PyReadonlyArray2<'py, f32>,
+        reset_seeds: PyReadonlyArray1<'py, u64>,
     ) -> PyResult<VecStep<'py>> {
         let a = actions.as_array();
         if a.ncols() != 2 {
@@ -418,8 +490,12 @@ impl VecEnvCore {
                 a.shape()
             )));
         }
-        let commands = a.rows().into_iter().map(|r| wheels(r[0], r[1])).collect();
-        let out = self.step_all(py, commands)?;
+        let commands = a
+            .rows()
+            .into_iter()
+            .map(|r| wheels(r[0], r[1]))
+            .collect::<PyResult<Vec<_>>>()?;
+        let out = self.step_all(py, commands, &reset_seeds.as_array().to_vec())?;
         vec_step(py, out)
     }
 

@@ -1,52 +1,31 @@
-//! The exception tree of `khepera_rl`, rooted at `KheperaError`: one class per Rust error kind.
+//! The Rust errors as the exceptions of `khepera_rl.errors`: one Python class per error kind,
+//! defined in Python (so that they pickle) and raised from here.
 
 use khepera_lab::LabError;
 use khepera_sim::ArenaError as SimArenaError;
 use pyo3::PyErr;
-use pyo3::create_exception;
-use pyo3::exceptions::PyException;
 
-create_exception!(
-    _core,
-    KheperaError,
-    PyException,
-    "Base class of every error raised by khepera_rl."
-);
-create_exception!(
-    _core,
-    ArenaError,
-    KheperaError,
-    "An arena could not be loaded (unknown name, bad TOML, impossible geometry) or the robot not placed."
-);
-create_exception!(
-    _core,
-    ConfigError,
-    KheperaError,
-    "A setting or argument is out of its range (unknown learner or controller name, bad size...)."
-);
-create_exception!(
-    _core,
-    ModelError,
-    KheperaError,
-    "A model file is not a valid model (bad magic, version, checksum, unknown learner...)."
-);
-create_exception!(
-    _core,
-    InputError,
-    KheperaError,
-    "A sensor vector or command a learner cannot take (wrong length, NaN, outside [0, 1])."
-);
-create_exception!(
-    _core,
-    IoError,
-    KheperaError,
-    "Reading or writing a file failed."
-);
-create_exception!(_core, PlotError, KheperaError, "Drawing a picture failed.");
+pyo3::import_exception!(khepera_rl.errors, KheperaError);
+pyo3::import_exception!(khepera_rl.errors, ArenaError);
+pyo3::import_exception!(khepera_rl.errors, ConfigError);
+pyo3::import_exception!(khepera_rl.errors, ModelError);
+pyo3::import_exception!(khepera_rl.errors, InputError);
+pyo3::import_exception!(khepera_rl.errors, IoError);
+pyo3::import_exception!(khepera_rl.errors, MissingFileError);
+pyo3::import_exception!(khepera_rl.errors, PlotError);
 
 /// A `ConfigError` with `message`.
 pub fn config(message: impl Into<String>) -> PyErr {
     ConfigError::new_err(message.into())
+}
+
+/// An i/o error: `MissingFileError` (a `FileNotFoundError`) when the file is not there, else
+/// `IoError` (an `OSError`).
+fn io(source: &std::io::Error, message: String) -> PyErr {
+    match source.kind() {
+        std::io::ErrorKind::NotFound => MissingFileError::new_err(message),
+        _ => IoError::new_err(message),
+    }
 }
 
 /// A `LabError` as the matching Python exception.
@@ -56,7 +35,7 @@ pub fn lab(error: LabError) -> PyErr {
         LabError::Arena(e) => arena(e),
         LabError::Config { .. } => ConfigError::new_err(message),
         LabError::Model { .. } => ModelError::new_err(message),
-        LabError::Io { .. } => IoError::new_err(message),
+        LabError::Io { source, .. } => io(&source, message),
         LabError::Plot { .. } => PlotError::new_err(message),
     }
 }
@@ -65,7 +44,7 @@ pub fn lab(error: LabError) -> PyErr {
 pub fn arena(error: SimArenaError) -> PyErr {
     let message = error.to_string();
     match error {
-        SimArenaError::Io { .. } => IoError::new_err(message),
+        SimArenaError::Io { source, .. } => io(&source, message),
         SimArenaError::Config(_) => ConfigError::new_err(message),
         _ => ArenaError::new_err(message),
     }

@@ -64,17 +64,84 @@ fn matrix<const IN: usize, const OUT: usize>(w: &[[f32; IN]; OUT]) -> Array2<f32
 #[derive(Clone)]
 pub struct PyLearner {
     pub(crate) inner: AnyLearner,
+    /// The seed it was built with: of its exploration, and the default of `train`'s simulator.
+    seed: u64,
+}
+
+impl PyLearner {
+    /// `learner`, remembering `seed` as its own.
+    pub(crate) fn new_with(inner: AnyLearner, seed: u64) -> Self {
+        Self { inner, seed }
+    }
+}
+
+/// The action of the tabular set (0-24) nearest to `command`, wheel by wheel: a learner whose
+/// command is not one of the 25 (QCON, the competitive MLP, Q-KOHON) maps to the one the
+/// `Discrete(25)` environment can execute.
+fn action_of(command: qlearn::WheelCommand) -> i64 {
+    qlearn::actions::nearest_index(command) as i64
+}
+
+/// One situation (8 readings) or a batch `(N, 8)`.
+enum Situations {
+    One(Situation),
+    Batch(Vec<Situation>),
+}
+
+impl Situations {
+    fn extract(value: &Bound<'_, PyAny>) -> PyResult<Self> {
+        let rows: Option<Vec<Vec<f64>>> =
+            if let Ok(a) = value.extract::<numpy::PyReadonlyArray2<'_, f32>>() {
+                Some(
+                    a.as_array()
+                        .rows()
+                        .into_iter()
+                        .map(|r| r.iter().map(|&v| f64::from(v)).collect())
+                        .collect(),
+                )
+            } else if let Ok(a) = value.extract::<numpy::PyReadonlyArray2<'_, f64>>() {
+                Some(
+                    a.as_array()
+                        .rows()
+                        .into_iter()
+                        .map(|r| r.to_vec())
+                        .collect(),
+                )
+            } else {
+                value.extract::<Vec<Vec<f64>>>().ok()
+            };
+        match rows {
+            None => Ok(Self::One(convert::situation(value)?)),
+            Some(rows) => {
+                let py = value.py();
+                rows.into_iter()
+                    .map(|r| convert::situation(&r.into_pyobject(py)?.into_any()))
+                    .collect::<PyResult<Vec<_>>>()
+                    .map(Self::Batch)
+            }
+        }
+    }
 }
 
 #[pymethods]
 impl PyLearner {
     #[new]
     #[pyo3(signature = (name, seed = 0, horizon = None))]
-    fn new(name: &str, seed: u64, horizon: Option<u32>) -> PyResult<Self> {
+    fn new(name: &str, seed: i128, horizon: Option<i128>) -> PyResult<Self> {
         let kind = kind(name)?;
-        Ok(Self {
-            inner: kind.build(seed, horizon.unwrap_or_else(|| kind.paper_budget())),
-        })
+        let seed = convert::seed("seed", seed)?;
+        let horizon = match horizon {
+            Some(h) => convert::count("horizon", h, 1)?,
+            None => kind.paper_budget(),
+        };
+        Ok(Self::new_with(kind.build(seed, horizon), seed))
+    }
+
+    /// The seed the learner was built with (0 for one loaded from a file): of its exploration,
+    /// and of the simulator of `train` unless `train` is given another.
+    #[getter]
+    fn seed(&self) -> u64 {
+        self.seed
     }
 
     /// The learner's name (`qtable`, `hamming1`, ..., `som`).
@@ -101,12 +168,55 @@ impl PyLearner {
     }
 
     /// The command proposed in `situation` (8 readings in [0, 1]): `(left, right)` speeds in
-    /// Khepera units; with `explore`, exploration noise is added.
+    /// Khepera units; with `explore`, exploration noise is added. For a batch (an `(N, 8)`
+    /// array or a list of situations), an int16 array `(N, 2)`, one row per situation, in
+    /// order.
     #[pyo3(signature = (situation, explore = false))]
-    fn act(&mut self, situation: &Bound<'_, PyAny>, explore: bool) -> PyResult<(i16, i16)> {
-        let s = convert::situation(situation)?;
-        let c = self.inner.act(&s, explore);
-        Ok((c.left, c.right))
+    fn act<'py>(
+        &mut self,
+        py: Python<'py>,
+        situation: &Bound<'py, PyAny>,
+        explore: bool,
+    ) -> PyResult<Bound<'py, PyAny>> {
+        match Situations::extract(situation)? {
+            Situations::One(s) => {
+                let c = self.inner.act(&s, explore);
+                Ok((c.left, c.right).into_pyobject(py)?.into_any())
+            }
+            Situations::Batch(batch) => {
+                let mut out = Array2::<i16>::zeros((batch.len(), 2));
+                for (i, s) in batch.iter().enumerate() {
+                    let c = self.inner.act(s, explore);
+                    out[(i, 0)] = c.left;
+                    out[(i, 1)] = c.right;
+                }
+                Ok(out.into_pyarray(py).into_any())
+            }
+        }
+    }
+
+    /// `act` as an action of the `Discrete(25)` environment: the index (0-24) of the action
+    /// nearest to the command, wheel by wheel (`khepera_rl.action_index`); for a batch, an
+    /// int64 array `(N,)`. So `env.step(learner.act_index(obs))` drives the environment.
+    #[pyo3(signature = (situation, explore = false))]
+    fn act_index<'py>(
+        &mut self,
+        py: Python<'py>,
+        situation: &Bound<'py, PyAny>,
+        explore: bool,
+    ) -> PyResult<Bound<'py, PyAny>> {
+        match Situations::extract(situation)? {
+            Situations::One(s) => Ok(action_of(self.inner.act(&s, explore))
+                .into_pyobject(py)?
+                .into_any()),
+            Situations::Batch(batch) => {
+                let out: Vec<i64> = batch
+                    .iter()
+                    .map(|s| action_of(self.inner.act(s, explore)))
+                    .collect();
+                Ok(out.into_pyarray(py).into_any())
+            }
+        }
     }
 
     /// What the learner holds for doing `action` (an index 0-24 or a `(left, right)` pair) in
@@ -143,26 +253,35 @@ impl PyLearner {
     }
 
     /// Trains in the simulator for `iterations` avoidance moves (default: the paper's budget),
-    /// then tests greedily for `test_moves`; the GIL is released and Ctrl-C stops it. Returns
-    /// the results as `run` does (`summary` with a `learning` and a `test` row, `curves`).
-    #[pyo3(signature = (arena = "a4", iterations = None, test_moves = 300, seed = 0, max_steps_per_move = 50, record_trace = false))]
+    /// then tests greedily for `test_moves`; the GIL is released and Ctrl-C stops it. The
+    /// simulator (start pose, noise) is seeded with `seed`, by default the learner's own.
+    /// Returns a `RunResults`, as `run` does: the summary (a `learning` and a `test` row),
+    /// with `curves`.
+    #[pyo3(signature = (arena = "a4", iterations = None, test_moves = 300, seed = None, max_steps_per_move = 50, record_trace = false))]
     #[allow(clippy::too_many_arguments)]
     fn train<'py>(
         &mut self,
         py: Python<'py>,
         arena: &str,
-        iterations: Option<u32>,
-        test_moves: u32,
-        seed: u64,
-        max_steps_per_move: u32,
+        iterations: Option<i128>,
+        test_moves: i128,
+        seed: Option<i128>,
+        max_steps_per_move: i128,
         record_trace: bool,
-    ) -> PyResult<Bound<'py, PyDict>> {
+    ) -> PyResult<Bound<'py, PyAny>> {
+        let seed = match seed {
+            Some(s) => convert::seed("seed", s)?,
+            None => self.seed,
+        };
         let mut config = RunConfig::new(resolve_arena(arena)?, seed);
         config.record_trace = record_trace;
         let train_config = TrainConfig {
-            iterations: iterations.unwrap_or_else(|| self.inner.kind().paper_budget()),
-            test_moves,
-            max_steps_per_move: max_steps_per_move.max(1),
+            iterations: match iterations {
+                Some(n) => convert::count("iterations", n, 0)?,
+                None => self.inner.kind().paper_budget(),
+            },
+            test_moves: convert::count("test_moves", test_moves, 0)?,
+            max_steps_per_move: convert::count("max_steps_per_move", max_steps_per_move, 1)?,
         };
         let learner = &mut self.inner;
         let result = interruptible(py, |progress| {
@@ -171,7 +290,10 @@ impl PyLearner {
         .map_err(errors::lab)?;
         let mut c = Collector::default();
         c.train(self.name(), &result);
-        c.into_dict(py)
+        let tables = c.into_dict(py)?;
+        py.import("khepera_rl.results")?
+            .getattr("RunResults")?
+            .call_method1("from_core", (tables,))
     }
 
     /// Saves the learner to a model file (the CLI's format), atomically.
@@ -183,7 +305,7 @@ impl PyLearner {
     #[staticmethod]
     fn load(path: PathBuf) -> PyResult<Self> {
         AnyLearner::load(&path)
-            .map(|inner| Self { inner })
+            .map(|inner| Self::new_with(inner, 0))
             .map_err(errors::lab)
     }
 
@@ -193,11 +315,13 @@ impl PyLearner {
         Ok(PyBytes::new(py, &bytes))
     }
 
-    /// A learner from the bytes of a model file.
+    /// A learner from the bytes of a model file, with `seed` as its own.
     #[staticmethod]
-    fn from_bytes(data: &[u8]) -> PyResult<Self> {
+    #[pyo3(signature = (data, seed = 0))]
+    fn from_bytes(data: &[u8], seed: i128) -> PyResult<Self> {
+        let seed = convert::seed("seed", seed)?;
         AnyLearner::from_bytes(data)
-            .map(|inner| Self { inner })
+            .map(|inner| Self::new_with(inner, seed))
             .map_err(|reason| {
                 errors::lab(LabError::Model {
                     path: "<bytes>".into(),
@@ -222,14 +346,20 @@ impl PyLearner {
     fn __reduce__<'py>(slf: &Bound<'py, Self>) -> PyResult<Bound<'py, PyTuple>> {
         let py = slf.py();
         let from_bytes = py.get_type::<Self>().getattr("from_bytes")?;
-        let bytes = slf.borrow().to_bytes(py)?;
-        PyTuple::new(py, [from_bytes, PyTuple::new(py, [bytes])?.into_any()])
+        let learner = slf.borrow();
+        let bytes = learner.to_bytes(py)?.into_any();
+        let seed = learner.seed.into_pyobject(py)?.into_any();
+        PyTuple::new(
+            py,
+            [from_bytes, PyTuple::new(py, [bytes, seed])?.into_any()],
+        )
     }
 
     fn __repr__(&self) -> String {
         format!(
-            "Learner({:?}, iterations={})",
+            "Learner({:?}, seed={}, iterations={})",
             self.name(),
+            self.seed,
             self.iterations()
         )
     }

@@ -119,14 +119,26 @@ fn run<'py>(
     py: Python<'py>,
     controller: &Bound<'py, PyAny>,
     arena: &str,
-    seeds: Option<Vec<u64>>,
-    steps: u32,
-    iterations: Option<u32>,
-    test_moves: u32,
-    max_steps_per_move: u32,
+    seeds: Option<Vec<i128>>,
+    steps: i128,
+    iterations: Option<i128>,
+    test_moves: i128,
+    max_steps_per_move: i128,
     record_trace: bool,
 ) -> PyResult<Bound<'py, PyDict>> {
-    let seeds = seeds.unwrap_or_else(|| (0..5).collect());
+    let seeds = match seeds {
+        Some(seeds) => seeds
+            .into_iter()
+            .map(|s| convert::seed("seeds", s))
+            .collect::<PyResult<Vec<u64>>>()?,
+        None => (0..5).collect(),
+    };
+    let steps = convert::count("steps", steps, 0)?;
+    let iterations = iterations
+        .map(|n| convert::count("iterations", n, 0))
+        .transpose()?;
+    let test_moves = convert::count("test_moves", test_moves, 0)?;
+    let max_steps_per_move = convert::count("max_steps_per_move", max_steps_per_move, 1)?;
     if seeds.is_empty() {
         return Err(errors::config("seeds must name at least one run"));
     }
@@ -202,10 +214,37 @@ fn run<'py>(
     collector.into_dict(py)
 }
 
+/// The index (0-24) of the action `(left, right)` of the tabular set (speeds -10, -5, 0, 5,
+/// 10), or with `nearest`, of the action nearest to any `(left, right)` command, wheel by wheel.
+#[pyfunction]
+#[pyo3(signature = (left, right, *, nearest = false))]
+fn action_index(left: i128, right: i128, nearest: bool) -> PyResult<usize> {
+    let wheel = |name: &str, v: i128| {
+        convert::within::<i16>(name, v, i128::from(i16::MIN), i128::from(i16::MAX))
+    };
+    let command = qlearn::WheelCommand::new(wheel("left", left)?, wheel("right", right)?);
+    if nearest {
+        return Ok(qlearn::actions::nearest_index(command));
+    }
+    qlearn::actions::index(command).ok_or_else(|| {
+        errors::InputError::new_err(format!(
+            "({left}, {right}) is not an action of the tabular set: each wheel's speed must be \
+             one of {:?} (nearest=True maps any command to its nearest action)",
+            qlearn::actions::SPEEDS
+        ))
+    })
+}
+
+/// The `(left, right)` wheel speeds of action `index` (0-24): the inverse of `action_index`.
+#[pyfunction]
+fn action_command(index: i128) -> PyResult<(i16, i16)> {
+    let c = convert::action_index(convert::within("index", index, 0, i128::from(i64::MAX))?)?;
+    Ok((c.left, c.right))
+}
+
 /// The native module.
 #[pymodule]
 fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
-    let py = m.py();
     m.add_class::<envs::EnvCore>()?;
     m.add_class::<envs::VecEnvCore>()?;
     m.add_class::<PyLearner>()?;
@@ -219,13 +258,8 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(run, m)?)?;
     m.add_function(wrap_pyfunction!(compare::compare, m)?)?;
     m.add_function(wrap_pyfunction!(envs::action_table, m)?)?;
-    m.add("KheperaError", py.get_type::<errors::KheperaError>())?;
-    m.add("ArenaError", py.get_type::<errors::ArenaError>())?;
-    m.add("ConfigError", py.get_type::<errors::ConfigError>())?;
-    m.add("ModelError", py.get_type::<errors::ModelError>())?;
-    m.add("InputError", py.get_type::<errors::InputError>())?;
-    m.add("IoError", py.get_type::<errors::IoError>())?;
-    m.add("PlotError", py.get_type::<errors::PlotError>())?;
+    m.add_function(wrap_pyfunction!(action_index, m)?)?;
+    m.add_function(wrap_pyfunction!(action_command, m)?)?;
     m.add("ACTIONS", qlearn::actions::ACTIONS)?;
     m.add("SENSORS", qlearn::SENSORS)?;
     m.add("__version__", env!("CARGO_PKG_VERSION"))?;

@@ -30,25 +30,25 @@ def small() -> k.ComparisonResults:
 
 def test_every_learner_and_reference_is_compared(small: k.ComparisonResults) -> None:
     subjects = k.learner_names() + REFERENCES
-    assert set(small) == {"cells", "rows", "curves", "config", "total_steps"}
-    cells = pd.DataFrame(small["cells"])
-    rows = pd.DataFrame(small["rows"])
-    curves = pd.DataFrame(small["curves"])
-    assert len(cells) == assert_table(small["cells"]) == 2 * len(subjects)
-    assert len(rows) == assert_table(small["rows"]) == len(subjects)
-    assert len(curves) == assert_table(small["curves"]) > 0
+    assert isinstance(small, k.ComparisonResults)
+    cells = pd.DataFrame(small.cells)
+    rows = pd.DataFrame(small.rows)
+    curves = pd.DataFrame(small.curves)
+    assert len(cells) == assert_table(small.cells) == 2 * len(subjects)
+    assert len(rows) == assert_table(small.rows) == len(subjects)
+    assert len(curves) == assert_table(small.curves) > 0
     assert list(rows["learner"]) == subjects
     assert list(rows["kind"]) == ["learner"] * len(k.learner_names()) + ["reference"] * 2
     assert list(cells["learner"]) == [s for s in subjects for _ in range(2)]
     assert list(cells["seed"]) == [1, 2] * len(subjects)
     assert set(curves["learner"]) == set(k.learner_names())
-    assert small["config"]["seeds"] == [1, 2] and small["config"]["budget"] == 200
-    assert small["total_steps"] == cells["steps"].sum() > 0
+    assert small.config["seeds"] == [1, 2] and small.config["budget"] == 200
+    assert small.total_steps == cells["steps"].sum() > 0
 
 
 def test_cells_and_rows_agree(small: k.ComparisonResults) -> None:
-    cells = pd.DataFrame(small["cells"])
-    rows = pd.DataFrame(small["rows"]).set_index("learner")
+    cells = pd.DataFrame(small.cells)
+    rows = pd.DataFrame(small.rows).set_index("learner")
     learners = cells[cells["kind"] == "learner"]
     references = cells[cells["kind"] == "reference"]
     # Never learned is NaN in the cells and +inf in the quartiles.
@@ -72,7 +72,7 @@ def test_cells_and_rows_agree(small: k.ComparisonResults) -> None:
     if rows.loc["qtable", "speed_up_kind"] == "factor":
         assert rows.loc["qtable", "speed_up"] == 1.0
     assert (rows.loc[REFERENCES, "speed_up_kind"] == "").all()
-    curves = pd.DataFrame(small["curves"])
+    curves = pd.DataFrame(small.curves)
     for name, group in curves.groupby("learner"):
         assert list(group["move"]) == list(range(1, len(group) + 1))
         assert group["n"].iloc[0] == 2 and group["n"].is_monotonic_decreasing
@@ -82,8 +82,8 @@ def test_cells_and_rows_agree(small: k.ComparisonResults) -> None:
 def test_same_seeds_same_arrays(small: k.ComparisonResults) -> None:
     again = k.compare(runs=2, budget=200, seed=1)
     for table in ("cells", "rows", "curves"):
-        a: dict[str, Any] = small[table]  # type: ignore[literal-required]
-        b: dict[str, Any] = again[table]  # type: ignore[literal-required]
+        a: dict[str, Any] = getattr(small, table)
+        b: dict[str, Any] = getattr(again, table)
         assert a.keys() == b.keys()
         for column in a:
             assert a[column].dtype == b[column].dtype, (table, column)
@@ -92,17 +92,17 @@ def test_same_seeds_same_arrays(small: k.ComparisonResults) -> None:
                 column,
             )
     other = k.compare(["qtable"], runs=2, budget=200, seed=5)
-    assert list(other["cells"]["seed"]) == [5, 6] * 3
-    assert not np.array_equal(other["cells"]["steps"][:2], small["cells"]["steps"][:2])
+    assert list(other.cells["seed"]) == [5, 6] * 3
+    assert not np.array_equal(other.cells["steps"][:2], small.cells["steps"][:2])
 
 
 def test_a_subset_of_learners_without_curves() -> None:
     result = k.compare("som, dyna,som", runs=1, budget=100, curves=False)
-    assert list(result["rows"]["learner"]) == ["som", "dyna"] + REFERENCES
-    assert assert_table(result["curves"]) == 0
+    assert list(result.rows["learner"]) == ["som", "dyna"] + REFERENCES
+    assert assert_table(result.curves) == 0
     listed = k.compare(["som"], runs=1, budget=100, horizon="budget", every=20)
-    assert list(listed["rows"]["learner"]) == ["som"] + REFERENCES
-    assert listed["config"]["horizon"] == "budget" and listed["config"]["every"] == 20
+    assert list(listed.rows["learner"]) == ["som"] + REFERENCES
+    assert listed.config["horizon"] == "budget" and listed.config["every"] == 20
 
 
 @pytest.mark.parametrize(

@@ -38,7 +38,7 @@ def rollout(env: k.KheperaAvoidEnv, seed: int, n: int) -> list[tuple[object, ...
     env.action_space.seed(seed)
     for _ in range(n):
         obs, reward, terminated, truncated, info = env.step(env.action_space.sample())
-        out.append((tuple(obs), reward, terminated, truncated, info["pose"]))
+        out.append((tuple(obs), reward, terminated, truncated, tuple(info["pose"])))
     return out
 
 
@@ -49,7 +49,7 @@ def test_seeded_resets_are_reproducible() -> None:
 
 
 def test_episodes_end_by_truncation_only() -> None:
-    env = k.KheperaAvoidEnv(max_episode_steps=30)
+    env = gym.make(k.ENV_ID, max_episode_steps=30)
     env.reset(seed=0)
     for t in range(1, 31):
         _, reward, terminated, truncated, _ = env.step(env.action_space.sample())
@@ -141,7 +141,7 @@ def test_fixed_starts_use_the_arena_start_poses() -> None:
 
 @pytest.mark.parametrize("name", k.arena_names())
 def test_every_builtin_arena(name: str) -> None:
-    env = k.KheperaAvoidEnv(arena=name, max_episode_steps=20)
+    env = k.KheperaAvoidEnv(arena=name)
     env.reset(seed=0)
     for _ in range(20):
         env.step(env.action_space.sample())

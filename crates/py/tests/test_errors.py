@@ -86,7 +86,7 @@ def test_bad_environment_arguments_are_config_errors() -> None:
     with pytest.raises(k.ConfigError):
         k.KheperaAvoidEnv(action_type="both")  # type: ignore[arg-type]
     with pytest.raises(k.ConfigError):
-        k.KheperaAvoidEnv(max_episode_steps=0)
+        k.KheperaAvoidVectorEnv(max_episode_steps=0)
     with pytest.raises(k.ConfigError):
         k.KheperaAvoidVectorEnv(num_envs=0)
     with pytest.raises(k.ConfigError):

@@ -46,18 +46,18 @@ def test_seeded_learners_are_reproducible(learner_name: str) -> None:
 def test_train(learner_name: str) -> None:
     learner = k.Learner(learner_name, seed=0)
     result = learner.train(arena="a4", iterations=60, test_moves=30, seed=0)
-    summary = result["summary"]
+    summary = result.summary
     assert list(summary["phase"]) == ["learning", "test"]
     assert summary["avoidance_moves"][0] == 60 and summary["avoidance_moves"][1] == 30
     assert learner.iterations == 60
-    assert len(result["curves"]["move"]) == 90
+    assert len(result.curves["move"]) == 90
     assert 0.0 <= summary["l_plus"][0] <= 1.0
 
 
 def test_save_load_round_trip(learner_name: str, tmp_path: Path) -> None:
     learner = k.Learner(learner_name, seed=2)
     learner.train(iterations=50, test_moves=10)
-    path = tmp_path / f"{learner_name}.model"
+    path = tmp_path / f"{learner_name}.kmodel"
     learner.save(path)
     assert path.read_bytes()[:8] == b"KHEPMODL"
     loaded = k.Learner.load(str(path))
@@ -143,7 +143,7 @@ def test_model_files_are_the_clis(tmp_path: Path) -> None:
     binary = cli()
     if binary is None:
         pytest.skip("the khepera CLI is not built")
-    path = tmp_path / "som.model"
+    path = tmp_path / "som.kmodel"
     learner = k.Learner("som", seed=0)
     learner.train(iterations=100, test_moves=10)
     learner.save(path)
@@ -153,7 +153,7 @@ def test_model_files_are_the_clis(tmp_path: Path) -> None:
         text=True,
     )
     assert done.returncode == 0, done.stderr
-    saved = tmp_path / "cli.model"
+    saved = tmp_path / "cli.kmodel"
     done = subprocess.run(
         [binary, "train", "--learner", "qtable", "--iterations", "50", "--test-moves", "10",
          "--runs", "1", "--save", str(saved)],

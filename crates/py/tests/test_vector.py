@@ -26,14 +26,15 @@ def test_make_vec_uses_the_rust_vector_env() -> None:
 def test_vector_env_matches_the_single_env_core() -> None:
     vec = k._core.VecEnvCore(3, parallel=False)
     singles = [k._core.EnvCore() for _ in range(3)]
-    obs = vec.reset(100)
+    seeds = np.array([100, 101, 102], dtype=np.uint64)
+    obs, _ = vec.reset(seeds)
     for i, s in enumerate(singles):
         o, _ = s.reset(100 + i)
         assert np.array_equal(obs[i], o)
     rng = np.random.default_rng(0)
     for _ in range(50):
         actions = rng.integers(0, 25, size=3)
-        obs, reward, _, _, _ = vec.step(actions)
+        obs, reward, _, _, _ = vec.step(actions, seeds)
         for i, s in enumerate(singles):
             o, r, _ = s.step(int(actions[i]))
             assert np.array_equal(obs[i], o) and reward[i] == r
@@ -71,7 +72,9 @@ def test_continuous_vector_env() -> None:
     obs, *_ = envs.step(envs.action_space.sample())
     assert obs.shape == (4, 8)
     with pytest.raises(k.InputError):
-        envs._core.step_continuous(np.zeros((4, 3), dtype=np.float32))
+        envs._core.step_continuous(
+            np.zeros((4, 3), dtype=np.float32), np.zeros(4, dtype=np.uint64)
+        )
 
 
 def test_wrong_number_of_actions_is_an_input_error() -> None:

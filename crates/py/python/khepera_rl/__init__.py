@@ -6,10 +6,17 @@ simulated Khepera robot, with the simulator and the paper's learners in Rust.
 - :class:`Learner`: every learner of the paper by name (``qtable hamming1 hamming2 cluster dyna
   qcon mlp som``), with the CLI's model files and its Q table or weights as numpy arrays;
 - :func:`run`: runs of the fixed controllers, or training of a learner over several seeds, as
-  plain dicts of numpy arrays for pandas;
+  :class:`RunResults` tables (``pandas.DataFrame(results)``);
 - :func:`compare`: every learner under one objective learning criterion (figures 25, 45 and
-  46), with Braitenberg and random as references, as plain dicts of numpy arrays for pandas;
-- the exception tree rooted at :class:`KheperaError`.
+  46), with Braitenberg and random as references, as :class:`ComparisonResults`;
+- :func:`action_index` and :func:`action_command`: the environment's ``Discrete(25)`` actions
+  to and from wheel speeds (:meth:`Learner.act_index` steps the environment with a learner);
+- the exceptions of :mod:`khepera_rl.errors`, rooted at :class:`KheperaError`, each also a
+  ``ValueError`` or an ``OSError``, and picklable.
+
+``gymnasium.make("khepera_rl/KheperaAvoid-v0")`` needs ``import khepera_rl`` first, or the
+module prefix Gymnasium imports for you: ``gymnasium.make("khepera_rl:khepera_rl/KheperaAvoid-v0")``
+(Gymnasium 1.x has no plugin entry points).
 """
 
 from __future__ import annotations
@@ -20,15 +27,10 @@ from khepera_rl import _core
 from khepera_rl._core import (
     ACTIONS,
     SENSORS,
-    ArenaError,
-    ConfigError,
-    InputError,
-    IoError,
-    KheperaError,
     Learner,
-    ModelError,
-    PlotError,
     __version__,
+    action_command,
+    action_index,
     action_table,
     arena,
     arena_names,
@@ -40,17 +42,33 @@ from khepera_rl._core import (
 )
 from khepera_rl.comparison import ComparisonResults, compare
 from khepera_rl.env import KheperaAvoidEnv
-from khepera_rl.results import RunResults, run
+from khepera_rl.errors import (
+    ArenaError,
+    ConfigError,
+    InputError,
+    IoError,
+    KheperaError,
+    MissingFileError,
+    ModelError,
+    PlotError,
+)
+from khepera_rl.results import RunResults, Table, run
 from khepera_rl.vector import KheperaAvoidVectorEnv
 
 ENV_ID = "khepera_rl/KheperaAvoid-v0"
 """The Gymnasium id of :class:`KheperaAvoidEnv`."""
+
+MAX_EPISODE_STEPS = 500
+"""The registered episode length: ``gymnasium.make`` truncates with ``TimeLimit`` after this
+many steps (``max_episode_steps=N`` sets another), and the vector entry point truncates after
+as many."""
 
 if ENV_ID not in registry:
     register(
         id=ENV_ID,
         entry_point="khepera_rl.env:KheperaAvoidEnv",
         vector_entry_point="khepera_rl.vector:KheperaAvoidVectorEnv",
+        max_episode_steps=MAX_EPISODE_STEPS,
     )
 
 __all__ = [
@@ -66,11 +84,16 @@ __all__ = [
     "KheperaAvoidVectorEnv",
     "KheperaError",
     "Learner",
+    "MAX_EPISODE_STEPS",
+    "MissingFileError",
     "ModelError",
     "PlotError",
     "RunResults",
+    "Table",
     "__version__",
     "_core",
+    "action_command",
+    "action_index",
     "action_table",
     "arena",
     "arena_names",

@@ -1,22 +1,35 @@
-"""The comparison of every learner under one objective learning criterion, as plain dicts of
-numpy arrays."""
+"""The comparison of every learner under one objective learning criterion, as tables of numpy
+arrays (``dict`` subclasses that ``pandas.DataFrame`` loads)."""
 
 from __future__ import annotations
 
 from collections.abc import Sequence
-from typing import Any, TypedDict
+from typing import Any
 
 import numpy as np
 import numpy.typing as npt
 
 from khepera_rl import _core
+from khepera_rl.results import Table
 
 
-class ComparisonResults(TypedDict):
-    """What :func:`compare` returns. ``cells``, ``rows`` and ``curves`` are tables, each a dict
-    of equal-length numpy arrays (``pandas.DataFrame(results["rows"])`` loads one).
+class ComparisonResults(Table):
+    """What :func:`compare` returns. The object itself is the ``rows`` table (one row per
+    subject), so ``pandas.DataFrame(results)`` is the comparison's result table; ``cells`` and
+    ``curves`` are tables too, ``config`` and ``total_steps`` plain values.
 
-    - ``cells``: one row per (subject, seed), learners first, then the references
+    - the rows (``results``, also ``results.rows``): one row per subject: ``learner``,
+      ``kind``, ``runs``, the ``median``, ``q1`` and ``q3`` of the moves to learn (never
+      learned counted as +inf, so inf means "never"), ``share_never`` (for a reference: the
+      share of seeds failing the criterion), ``learning_time_s`` (median, inf = never),
+      ``updates`` (median over the seeds that learned, NaN if none), ``memory``,
+      ``memory_is_table``, ``l_plus_mean``, ``l_plus_std``, ``l_minus_mean``, ``l_minus_std``,
+      ``g_mean``, ``g_std``, ``distance_mm_mean``, ``distance_mm_std`` (after learning, over
+      every seed), and ``speed_up`` over ``qtable`` (median moves of qtable over the learner's;
+      NaN for references or without qtable) with ``speed_up_kind``: ``factor``, ``at_least``
+      (qtable never learned), ``at_most`` (the learner never learned), ``unknown`` (both never)
+      or empty;
+    - ``results.cells``: one row per (subject, seed), learners first, then the references
       (``braitenberg``, ``random``), in seed order: ``learner`` (the subject's name), ``kind``
       (``learner`` or ``reference``), ``seed``, ``moves_to_learn`` (real learning moves at the
       first passing test; NaN if never, and always NaN for a reference), ``learned``,
@@ -26,32 +39,54 @@ class ComparisonResults(TypedDict):
       criterion), the pooled indicators of the passing test (or of the last one) ``l_plus``,
       ``l_minus``, ``g``, ``distance_mm`` (per test run), ``test_moves`` (pooled avoidance moves
       of that test), and ``steps`` (simulated control steps, learning and tests);
-    - ``rows``: one row per subject: ``learner``, ``kind``, ``runs``, the ``median``, ``q1``
-      and ``q3`` of the moves to learn (never learned counted as +inf, so inf means "never"),
-      ``share_never`` (for a reference: the share of seeds failing the criterion),
-      ``learning_time_s`` (median, inf = never), ``updates`` (median over the seeds that
-      learned, NaN if none), ``memory``, ``memory_is_table``, ``l_plus_mean``, ``l_plus_std``,
-      ``l_minus_mean``, ``l_minus_std``, ``g_mean``, ``g_std``, ``distance_mm_mean``,
-      ``distance_mm_std`` (after learning, over every seed), and ``speed_up`` over ``qtable``
-      (median moves of qtable over the learner's; NaN for references or without qtable) with
-      ``speed_up_kind``: ``factor``, ``at_least`` (qtable never learned), ``at_most`` (the
-      learner never learned), ``unknown`` (both never) or empty;
-    - ``curves`` (with ``curves=True``): one row per learner and learning move: ``learner``,
-      ``move`` (1-based), ``n`` (the seeds still learning at that move: a cell stops when it
-      has learned), and the mean and standard deviation over those seeds of the running
-      ``l_plus``, ``l_minus``, ``g`` and ``distance_mm`` of the learning session
+    - ``results.curves`` (with ``curves=True``): one row per learner and learning move:
+      ``learner``, ``move`` (1-based), ``n`` (the seeds still learning at that move: a cell
+      stops when it has learned), and the mean and standard deviation over those seeds of the
+      running ``l_plus``, ``l_minus``, ``g`` and ``distance_mm`` of the learning session
       (``l_plus_mean``, ``l_plus_std``, ...). The references do not learn and have no curve;
-    - ``config``: the settings (``arena``, ``budget``, ``horizon``, ``every``, ``test_moves``,
-      ``max_collisions``, ``min_positive``, ``max_steps_per_move``, ``seconds_per_move``,
-      ``seeds``);
-    - ``total_steps``: simulated control steps of every cell.
+    - ``results.config``: the settings (``arena``, ``budget``, ``horizon``, ``every``,
+      ``test_moves``, ``max_collisions``, ``min_positive``, ``max_steps_per_move``,
+      ``seconds_per_move``, ``seeds``);
+    - ``results.total_steps``: simulated control steps of every cell.
     """
 
-    cells: dict[str, npt.NDArray[np.generic]]
-    rows: dict[str, npt.NDArray[np.generic]]
-    curves: dict[str, npt.NDArray[np.generic]]
+    cells: Table
+    curves: Table
     config: dict[str, Any]
     total_steps: int
+
+    def __init__(
+        self,
+        rows: dict[str, npt.NDArray[Any]],
+        cells: dict[str, npt.NDArray[Any]],
+        curves: dict[str, npt.NDArray[Any]],
+        config: dict[str, Any],
+        total_steps: int,
+    ) -> None:
+        super().__init__(rows)
+        self.cells = Table(cells)
+        self.curves = Table(curves)
+        self.config = config
+        self.total_steps = total_steps
+
+    @classmethod
+    def from_core(cls, d: dict[str, Any]) -> ComparisonResults:
+        """The dict the native module returns."""
+        return cls(d["rows"], d["cells"], d["curves"], d["config"], int(d["total_steps"]))
+
+    @property
+    def rows(self) -> Table:
+        """The rows table (the object itself, as a plain :class:`Table`)."""
+        return Table(self)
+
+    def __reduce__(self) -> tuple[Any, ...]:
+        return (
+            ComparisonResults,
+            (dict(self), dict(self.cells), dict(self.curves), self.config, self.total_steps),
+        )
+
+    def __repr__(self) -> str:
+        return f"ComparisonResults({self.num_rows} subjects, {self.cells.num_rows} cells)"
 
 
 def compare(
@@ -101,18 +136,20 @@ def compare(
         ConfigError: a setting out of its range, or an unknown learner name.
         ArenaError: the arena cannot be loaded.
     """
-    return _core.compare(  # type: ignore[return-value]
-        learners,
-        arena=arena,
-        runs=runs,
-        budget=budget,
-        seed=seed,
-        every=every,
-        test_moves=test_moves,
-        max_collisions=max_collisions,
-        min_positive=min_positive,
-        horizon=horizon,
-        max_steps_per_move=max_steps_per_move,
-        seconds_per_move=seconds_per_move,
-        curves=curves,
+    return ComparisonResults.from_core(
+        _core.compare(
+            learners,
+            arena=arena,
+            runs=runs,
+            budget=budget,
+            seed=seed,
+            every=every,
+            test_moves=test_moves,
+            max_collisions=max_collisions,
+            min_positive=min_positive,
+            horizon=horizon,
+            max_steps_per_move=max_steps_per_move,
+            seconds_per_move=seconds_per_move,
+            curves=curves,
+        )
     )

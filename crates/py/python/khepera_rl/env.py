@@ -7,10 +7,10 @@ from typing import Any, Literal, SupportsFloat, cast
 import gymnasium as gym
 import numpy as np
 import numpy.typing as npt
-from gymnasium import spaces
+from gymnasium import logger, spaces
 
 from khepera_rl import _core
-from khepera_rl._core import ConfigError
+from khepera_rl.errors import ConfigError, InputError
 
 ActionType = Literal["discrete", "continuous"]
 StepMode = Literal["avoidance", "raw"]
@@ -36,6 +36,41 @@ def check_length(name: str, value: int, low: int = 1) -> int:
     if isinstance(value, bool) or not isinstance(value, (int, np.integer)) or value < low:
         raise ConfigError(f"{name} must be an integer >= {low}, not {value!r}")
     return int(value)
+
+
+def discrete_action(action: Any) -> int:
+    """A ``Discrete(25)`` action as an int: a Python or numpy integer (or a numpy array holding
+    one), 0 to 24. Floats, strings and booleans are an ``InputError``, not rounded or parsed."""
+    value = action
+    if isinstance(value, np.ndarray) and value.size == 1 and value.ndim <= 1:
+        value = value.reshape(()).item() if np.issubdtype(value.dtype, np.integer) else value
+    if isinstance(value, (bool, np.bool_)) or not isinstance(value, (int, np.integer)):
+        raise InputError(
+            f"a discrete action is an integer from 0 to {_core.ACTIONS - 1}, not {action!r}"
+        )
+    return int(value)
+
+
+def continuous_action(action: Any) -> tuple[float, float]:
+    """A ``Box(-1, 1, (2,))`` action as two floats; a NaN or a wrong shape is an
+    ``InputError`` (values outside [-1, 1] are clipped in Rust, as the robot clips speeds)."""
+    try:
+        a = np.asarray(action, dtype=np.float32).reshape(-1)
+    except (TypeError, ValueError) as e:
+        raise InputError(f"a continuous action is two numbers in [-1, 1], not {action!r}") from e
+    if a.shape != (2,):
+        raise InputError(f"a continuous action has 2 motor commands, not shape {a.shape}")
+    return float(a[0]), float(a[1])
+
+
+def reject_options(options: dict[str, Any] | None) -> None:
+    """The environment takes no reset options: anything in them is a ``ConfigError`` rather
+    than silently ignored."""
+    if options:
+        raise ConfigError(
+            f"reset() takes no options (the arena and start are constructor arguments), "
+            f"got {sorted(options)}"
+        )
 
 
 class KheperaAvoidEnv(gym.Env[npt.NDArray[np.float32], Any]):
@@ -86,8 +121,10 @@ class KheperaAvoidEnv(gym.Env[npt.NDArray[np.float32], Any]):
 
     ## Episode End
 
-    There is no terminal state (``terminated`` is always False): an episode is truncated after
-    ``max_episode_steps`` steps.
+    There is no terminal state (``terminated`` is always False) and the environment never
+    truncates itself: ``gymnasium.make`` wraps it in ``TimeLimit`` with the registered
+    ``max_episode_steps`` (500; ``gymnasium.make(ENV_ID, max_episode_steps=N)`` sets another),
+    the Gymnasium way.
 
     ## Arguments
 
@@ -98,17 +135,22 @@ class KheperaAvoidEnv(gym.Env[npt.NDArray[np.float32], Any]):
     - ``arena``: a built-in arena (``khepera_rl.arena_names()``: ``a4``, ...) or a TOML file.
     - ``step_mode``: ``"avoidance"`` or ``"raw"`` (see Description).
     - ``action_type``: ``"discrete"`` or ``"continuous"``.
-    - ``max_episode_steps``: steps before truncation (default 500).
     - ``max_forward_steps``: cap of the automatic forward moves in one avoidance step.
     - ``random_start``: start anywhere (True) or at the arena's start poses.
     - ``render_width``: width of ``rgb_array`` pictures, pixels.
 
     ## Info
 
-    ``pose`` (x mm, y mm, heading rad), the episode's indicators so far (``avoidance_moves``,
+    ``pose`` (float64 array: x mm, y mm, heading rad), the episode's indicators so far (``avoidance_moves``,
     ``control_steps``, ``l_plus``, ``l_minus``, ``g``, ``distance_mm``) and, after a step,
     ``forward_steps`` (automatic forward moves), ``forward_mm`` (net travel), ``avoidance``
     (whether the move was an avoidance move) and ``contact`` (the body touched something).
+
+    ## Copying
+
+    ``copy.deepcopy`` and ``pickle`` work: the copy is rebuilt from the constructor arguments,
+    the episode's seed and the actions taken since the reset, replayed (the simulator is
+    deterministic, so the copy is in the same state, byte for byte).
     """
 
     metadata = {"render_modes": ["rgb_array", "ansi"], "render_fps": 5}
@@ -119,7 +161,6 @@ class KheperaAvoidEnv(gym.Env[npt.NDArray[np.float32], Any]):
         arena: str = "a4",
         step_mode: StepMode = "avoidance",
         action_type: ActionType = "discrete",
-        max_episode_steps: int = 500,
         max_forward_steps: int = 200,
         random_start: bool = True,
         render_width: int = 256,
@@ -128,8 +169,16 @@ class KheperaAvoidEnv(gym.Env[npt.NDArray[np.float32], Any]):
             raise ConfigError(
                 f"render_mode must be None, 'rgb_array' or 'ansi', not {render_mode!r}"
             )
+        self._kwargs: dict[str, Any] = {
+            "render_mode": render_mode,
+            "arena": arena,
+            "step_mode": step_mode,
+            "action_type": action_type,
+            "max_forward_steps": max_forward_steps,
+            "random_start": random_start,
+            "render_width": render_width,
+        }
         self.render_mode = render_mode
-        self.max_episode_steps = check_length("max_episode_steps", max_episode_steps)
         self.render_width = check_length("render_width", render_width, 16)
         self.action_type = action_type
         self.observation_space = observation_space()
@@ -141,38 +190,73 @@ class KheperaAvoidEnv(gym.Env[npt.NDArray[np.float32], Any]):
             bool(random_start),
         )
         self._continuous = action_type == "continuous"
-        self._elapsed = 0
+        # The episode so far, to rebuild it in a copy: its seed and the actions since.
+        self._episode_seed: int | None = None
+        self._actions: list[Any] = []
 
     def reset(
         self, *, seed: int | None = None, options: dict[str, Any] | None = None
     ) -> tuple[npt.NDArray[np.float32], dict[str, Any]]:
+        reject_options(options)
         super().reset(seed=seed)
         core_seed = int(self.np_random.integers(0, 2**63 - 1))
         obs, info = self._core.reset(core_seed)
-        self._elapsed = 0
+        self._episode_seed = core_seed
+        self._actions = []
         return obs, info
 
     def step(
         self, action: Any
     ) -> tuple[npt.NDArray[np.float32], SupportsFloat, bool, bool, dict[str, Any]]:
         if self._continuous:
-            a = np.asarray(action, dtype=np.float32).reshape(-1)
-            if a.shape != (2,):
-                raise _core.InputError(f"a continuous action has 2 motor commands, not {a.shape}")
-            obs, reward, info = self._core.step_continuous(float(a[0]), float(a[1]))
+            left, right = continuous_action(action)
+            obs, reward, info = self._core.step_continuous(left, right)
+            self._actions.append((left, right))
         else:
-            obs, reward, info = self._core.step(int(action))
-        self._elapsed += 1
-        return obs, reward, False, self._elapsed >= self.max_episode_steps, info
+            index = discrete_action(action)
+            obs, reward, info = self._core.step(index)
+            self._actions.append(index)
+        return obs, reward, False, False, info
 
     def render(self) -> Any:
         if self.render_mode == "rgb_array":
             return self._core.render_rgb(self.render_width)
         if self.render_mode == "ansi":
             return self._core.render_ansi()
+        logger.warn(
+            "You are calling render method without specifying any render mode. "
+            "You can specify the render_mode at initialization, "
+            f'e.g. gym.make("{self.spec.id if self.spec else "khepera_rl/KheperaAvoid-v0"}", '
+            'render_mode="rgb_array")'
+        )
         return None
 
     @property
     def pose(self) -> tuple[float, float, float]:
         """The robot's pose: x mm, y mm, heading rad."""
         return self._core.pose()
+
+    def __getstate__(self) -> dict[str, Any]:
+        return {
+            "kwargs": self._kwargs,
+            "episode_seed": self._episode_seed,
+            "actions": list(self._actions),
+            "np_random": None if self._np_random is None else self._np_random.bit_generator.state,
+            "spec": self.spec,
+        }
+
+    def __setstate__(self, state: dict[str, Any]) -> None:
+        self.__init__(**state["kwargs"])  # type: ignore[misc]
+        self.spec = state["spec"]
+        if state["np_random"] is not None:
+            self._np_random = np.random.Generator(np.random.PCG64())
+            self._np_random.bit_generator.state = state["np_random"]
+        if state["episode_seed"] is not None:
+            self._core.reset(state["episode_seed"])
+            self._episode_seed = state["episode_seed"]
+            for action in state["actions"]:
+                if self._continuous:
+                    self._core.step_continuous(*action)
+                else:
+                    self._core.step(action)
+            self._actions = list(state["actions"])

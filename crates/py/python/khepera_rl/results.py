@@ -1,9 +1,11 @@
-"""Runs and training over several seeds, as plain dicts of numpy arrays."""
+"""Runs and training over several seeds, as tables of numpy arrays (``dict`` subclasses that
+``pandas.DataFrame`` loads)."""
 
 from __future__ import annotations
 
+import importlib
 from collections.abc import Sequence
-from typing import TypedDict
+from typing import Any
 
 import numpy as np
 import numpy.typing as npt
@@ -11,24 +13,69 @@ import numpy.typing as npt
 from khepera_rl import _core
 
 
-class RunResults(TypedDict):
-    """What :func:`run` returns: three tables, each a dict of equal-length numpy arrays
-    (``pandas.DataFrame(results["curves"])`` loads one).
+class Table(dict[str, npt.NDArray[Any]]):
+    """A table: column names to equal-length numpy arrays. It is a ``dict``, so
+    ``pandas.DataFrame(table)`` loads it; :meth:`to_pandas` does the same."""
 
-    - ``summary``: one row per run phase: ``name``, ``seed``, ``phase`` (``run`` for a fixed
-      controller or a trained learner, ``learning`` and ``test`` for a training), the final
-      ``avoidance_moves``, ``steps``, ``positive``, ``negative``, ``encounters``, ``l_plus``,
-      ``l_minus``, ``g``, ``distance_mm``, learning ``updates`` and ``memory`` (the paper's
-      memory figure: % of non-null table entries, or connections; NaN for fixed controllers);
-    - ``curves``: one row per avoidance move: ``name``, ``seed``, ``phase``, ``move`` (1-based),
-      and the running ``l_plus``, ``l_minus``, ``g``, ``distance_mm``;
-    - ``traces``: one row per recorded pose (``record_trace=True``): ``name``, ``seed``,
-      ``phase``, ``step``, ``x``, ``y`` (mm), ``heading`` (rad).
+    @property
+    def num_rows(self) -> int:
+        """The number of rows (0 for a table without columns)."""
+        return len(next(iter(self.values()))) if self else 0
+
+    def to_pandas(self) -> Any:
+        """The table as a ``pandas.DataFrame`` (pandas, not a dependency of the package, is
+        imported only here)."""
+        return importlib.import_module("pandas").DataFrame(self)
+
+
+class RunResults(Table):
+    """What :func:`run` and :meth:`Learner.train` return. The object itself is the
+    ``summary`` table, so ``pandas.DataFrame(results)`` is one row per run phase; the two
+    other tables are attributes.
+
+    - the summary (``results``, also ``results.summary``): ``name``, ``seed``, ``phase``
+      (``run`` for a fixed controller or a trained learner, ``learning`` and ``test`` for a
+      training), the final ``avoidance_moves``, ``steps``, ``positive``, ``negative``,
+      ``encounters``, ``l_plus``, ``l_minus``, ``g``, ``distance_mm``, learning ``updates`` and
+      ``memory`` (the paper's memory figure: % of non-null table entries, or connections; NaN
+      for fixed controllers);
+    - ``results.curves``: one row per avoidance move: ``name``, ``seed``, ``phase``, ``move``
+      (1-based), and the running ``l_plus``, ``l_minus``, ``g``, ``distance_mm``;
+    - ``results.traces``: one row per recorded pose (``record_trace=True``): ``name``,
+      ``seed``, ``phase``, ``step``, ``x``, ``y`` (mm), ``heading`` (rad).
     """
 
-    summary: dict[str, npt.NDArray[np.generic]]
-    curves: dict[str, npt.NDArray[np.generic]]
-    traces: dict[str, npt.NDArray[np.generic]]
+    curves: Table
+    traces: Table
+
+    def __init__(
+        self,
+        summary: dict[str, npt.NDArray[Any]],
+        curves: dict[str, npt.NDArray[Any]],
+        traces: dict[str, npt.NDArray[Any]],
+    ) -> None:
+        super().__init__(summary)
+        self.curves = Table(curves)
+        self.traces = Table(traces)
+
+    @classmethod
+    def from_core(cls, tables: dict[str, dict[str, npt.NDArray[Any]]]) -> RunResults:
+        """The tables the native module returns (``summary``, ``curves``, ``traces``)."""
+        return cls(tables["summary"], tables["curves"], tables["traces"])
+
+    @property
+    def summary(self) -> Table:
+        """The summary table (the object itself, as a plain :class:`Table`)."""
+        return Table(self)
+
+    def __reduce__(self) -> tuple[Any, ...]:
+        return (RunResults, (dict(self), dict(self.curves), dict(self.traces)))
+
+    def __repr__(self) -> str:
+        return (
+            f"RunResults({self.num_rows} summary rows, {self.curves.num_rows} curve rows, "
+            f"{self.traces.num_rows} trace rows)"
+        )
 
 
 def run(
@@ -60,14 +107,25 @@ def run(
         max_steps_per_move: a training phase gives up after this many control steps per
             requested avoidance move.
         record_trace: keep every pose in ``traces``.
+
+    Returns:
+        A :class:`RunResults`: the summary table, with ``curves`` and ``traces``.
+
+    Raises:
+        ConfigError: an unknown controller, a seed or count outside its range (a
+            ``ValueError``).
+        ArenaError: the arena cannot be loaded.
+        MissingFileError: the arena file does not exist (a ``FileNotFoundError``).
     """
-    return _core.run(
-        controller,
-        arena=arena,
-        seeds=None if seeds is None else [int(s) for s in seeds],
-        steps=steps,
-        iterations=iterations,
-        test_moves=test_moves,
-        max_steps_per_move=max_steps_per_move,
-        record_trace=record_trace,
-    )  # type: ignore[return-value]
+    return RunResults.from_core(
+        _core.run(
+            controller,
+            arena=arena,
+            seeds=None if seeds is None else [int(s) for s in seeds],
+            steps=steps,
+            iterations=iterations,
+            test_moves=test_moves,
+            max_steps_per_move=max_steps_per_move,
+            record_trace=record_trace,
+        )
+    )

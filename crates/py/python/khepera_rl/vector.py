@@ -6,24 +6,59 @@ from typing import Any
 
 import numpy as np
 import numpy.typing as npt
+from gymnasium.utils import seeding
 from gymnasium.vector import AutoresetMode, VectorEnv
 from gymnasium.vector.utils import batch_space
 
 from khepera_rl import _core
-from khepera_rl._core import ConfigError
-from khepera_rl.env import ActionType, StepMode, action_space, check_length, observation_space
+from khepera_rl.env import (
+    ActionType,
+    StepMode,
+    action_space,
+    check_length,
+    observation_space,
+    reject_options,
+)
+from khepera_rl.errors import ConfigError, InputError
+
+# The info keys every step and reset has (the robot's state), and those only a step has.
+_STATE_KEYS = ("pose", "avoidance_moves", "control_steps", "l_plus", "l_minus", "g", "distance_mm")
+_STEP_KEYS = ("forward_steps", "forward_mm", "avoidance", "contact")
+
+
+def _gym_info(raw: dict[str, Any]) -> dict[str, Any]:
+    """The Rust arrays as Gymnasium's vector info: each key of the single environment's info
+    with its ``_key`` mask, the step's keys masked off for the environments reset in this step
+    (and left out when every one was)."""
+    reset = raw["reset"]
+    n = len(reset)
+    info: dict[str, Any] = {}
+    for key in _STATE_KEYS:
+        info[key] = raw[key]
+        info[f"_{key}"] = np.ones(n, dtype=np.bool_)
+    stepped = ~reset
+    if stepped.any():
+        for key in _STEP_KEYS:
+            info[key] = np.where(stepped if raw[key].ndim == 1 else stepped[:, None], raw[key], 0)
+            info[key] = info[key].astype(raw[key].dtype)
+            info[f"_{key}"] = stepped.copy()
+    return info
 
 
 class KheperaAvoidVectorEnv(VectorEnv[npt.NDArray[np.float32], npt.NDArray[Any], npt.NDArray[Any]]):
     """``num_envs`` copies of :class:`~khepera_rl.KheperaAvoidEnv` stepped in one Rust call with
-    the GIL released (in parallel over the cores from 64 environments on: below that a step is too short for threads to pay).
+    the GIL released (in parallel over the cores from 64 environments on: below that a step is
+    too short for threads to pay).
 
-    Same spaces, rewards and arguments as the single environment (``render_mode`` may only be
-    ``None`` or ``"rgb_array"``; ``parallel`` forces the parallel stepping on or off). Episodes
-    are truncated after ``max_episode_steps`` steps and reset on the following step, which
-    returns the new first observation with reward 0 (Gymnasium's ``NEXT_STEP`` autoreset).
-    ``reset(seed=s)`` seeds environment ``i`` with ``s + i``; the seeds of later episodes
-    follow from it.
+    It behaves as ``gymnasium.make_vec(ENV_ID, num_envs, vectorization_mode="sync")`` does,
+    value for value: the same spaces and rewards (float64), episodes truncated after
+    ``max_episode_steps`` steps and reset on the following step, which returns the new first
+    observation with reward 0 (Gymnasium's ``NEXT_STEP`` autoreset), the single environment's
+    info keys with Gymnasium's ``_key`` masks, and the same seeding: ``reset(seed=s)`` seeds
+    environment ``i`` with ``s + i`` and ``reset(seed=[s0, s1, ...])`` with ``s_i``, exactly as
+    a single environment ``reset(seed=s_i)`` is seeded; later episodes draw their seeds from
+    that environment's generator. ``render_mode`` may only be ``None`` or ``"rgb_array"``;
+    ``parallel`` forces the parallel stepping on or off.
     """
 
     metadata = {"render_modes": ["rgb_array"], "autoreset_mode": AutoresetMode.NEXT_STEP}
@@ -60,6 +95,18 @@ class KheperaAvoidVectorEnv(VectorEnv[npt.NDArray[np.float32], npt.NDArray[Any],
             check_length("max_episode_steps", max_episode_steps),
             parallel,
         )
+        # One generator per environment, as each sub-environment of a sync vector env has.
+        self._rngs: list[np.random.Generator | None] = [None] * self.num_envs
+        self._autoreset = np.zeros(self.num_envs, dtype=np.bool_)
+
+    def _episode_seed(self, i: int) -> int:
+        """The core seed of environment ``i``'s next episode, drawn as the single environment
+        draws it from its generator."""
+        rng = self._rngs[i]
+        if rng is None:
+            rng, _ = seeding.np_random(None)
+            self._rngs[i] = rng
+        return int(rng.integers(0, 2**63 - 1))
 
     def reset(
         self,
@@ -67,25 +114,54 @@ class KheperaAvoidVectorEnv(VectorEnv[npt.NDArray[np.float32], npt.NDArray[Any],
         seed: int | list[int | None] | None = None,
         options: dict[str, Any] | None = None,
     ) -> tuple[npt.NDArray[np.float32], dict[str, Any]]:
-        if isinstance(seed, list):
-            seed = seed[0] if seed else None
-        super().reset(seed=seed)
-        base = int(self.np_random.integers(0, 2**63 - 1)) if seed is None else int(seed)
-        return self._core.reset(base), {}
+        reject_options(options)
+        if seed is None:
+            seeds: list[int | None] = [None] * self.num_envs
+        elif isinstance(seed, (int, np.integer)) and not isinstance(seed, bool):
+            seeds = [int(seed) + i for i in range(self.num_envs)]
+        elif isinstance(seed, (list, tuple)):
+            seeds = list(seed)
+            if len(seeds) != self.num_envs:
+                raise ConfigError(
+                    f"reset(seed=[...]) needs one seed per environment ({self.num_envs}), "
+                    f"not {len(seeds)}"
+                )
+        else:
+            raise ConfigError(f"seed must be None, an int or a list of ints, not {seed!r}")
+        for i, s in enumerate(seeds):
+            if s is not None:
+                self._rngs[i], _ = seeding.np_random(s)
+        core = np.array([self._episode_seed(i) for i in range(self.num_envs)], dtype=np.uint64)
+        obs, raw = self._core.reset(core)
+        self._autoreset[:] = False
+        return obs, _gym_info(raw)
 
     def step(
         self, actions: npt.NDArray[Any]
     ) -> tuple[
         npt.NDArray[np.float32],
-        npt.NDArray[np.float32],
+        npt.NDArray[np.float64],
         npt.NDArray[np.bool_],
         npt.NDArray[np.bool_],
         dict[str, Any],
     ]:
+        reset_seeds = np.zeros(self.num_envs, dtype=np.uint64)
+        for i in np.flatnonzero(self._autoreset):
+            reset_seeds[i] = self._episode_seed(int(i))
         if self._continuous:
             a = np.ascontiguousarray(actions, dtype=np.float32).reshape(self.num_envs, 2)
-            return self._core.step_continuous(a)
-        return self._core.step(np.ascontiguousarray(actions, dtype=np.int64).reshape(-1))
+            obs, rewards, terminated, truncated, raw = self._core.step_continuous(a, reset_seeds)
+        else:
+            a = np.asarray(actions)
+            if not np.issubdtype(a.dtype, np.integer):
+                raise InputError(
+                    f"discrete actions are integers from 0 to {_core.ACTIONS - 1}, "
+                    f"not an array of {a.dtype}"
+                )
+            ints = np.ascontiguousarray(a, dtype=np.int64).reshape(-1)
+            obs, rewards, terminated, truncated, raw = self._core.step(ints, reset_seeds)
+        self._autoreset = truncated.copy()
+        return obs, rewards, terminated, truncated, _gym_info(raw)
 
     def render(self) -> tuple[npt.NDArray[np.uint8], ...] | None:
         if self.render_mode != "rgb_array":
