@@ -2,7 +2,7 @@
 
 use std::path::PathBuf;
 
-/// Everything that can go wrong in an experiment, a model file or a picture.
+/// Everything that can go wrong in an experiment or a model file.
 #[derive(Debug, thiserror::Error)]
 pub enum LabError {
     /// The arena could not be loaded or the robot not placed.
@@ -31,13 +31,5 @@ pub enum LabError {
         path: PathBuf,
         /// The operating system's error.
         source: std::io::Error,
-    },
-    /// Drawing a picture failed.
-    #[error("{}: cannot draw: {reason}", path.display())]
-    Plot {
-        /// The picture file.
-        path: PathBuf,
-        /// What failed.
-        reason: String,
     },
 }

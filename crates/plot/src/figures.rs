@@ -10,23 +10,17 @@ use plotters::coord::types::RangedCoordf64;
 use plotters::prelude::*;
 use plotters::style::text_anchor::{HPos, Pos, VPos};
 
-use crate::compare::{Cell, Comparison, Subject};
-use crate::error::LabError;
-use crate::experiment::{CurvePoint, RunConfig, run_learner};
-use crate::learners::LearnerKind;
-use crate::stats::MeanStd;
+use khepera_lab::compare::{Cell, Comparison, Subject};
+use khepera_lab::experiment::{CurvePoint, RunConfig, run_learner};
+use khepera_lab::learners::LearnerKind;
+use khepera_lab::stats::MeanStd;
+
+use crate::error::PlotError;
 
 /// Control steps of the traces after learning.
 pub const TRACE_STEPS: u32 = 150;
 /// Runs drawn in each distance figure (the paper's figure 47 shows four).
 pub const DISTANCE_RUNS: usize = 4;
-
-fn plot_err(path: &Path) -> impl Fn(&dyn std::fmt::Display) -> LabError + '_ {
-    move |e| LabError::Plot {
-        path: path.to_path_buf(),
-        reason: e.to_string(),
-    }
-}
 
 /// A line chart of the figures: f64 on both axes, drawn to SVG.
 type LineChart<'a, 'b> =
@@ -66,15 +60,15 @@ fn draw_legend<'b>(
 ///
 /// The learning curves average, at each learning move, the seeds still learning at that move
 /// (a seed stops once it has learned), and stop where fewer than half the seeds remain.
-/// Comparisons made without [`crate::compare::CompareConfig::keep_details`] have no curves
+/// Comparisons made without [`khepera_lab::compare::CompareConfig::keep_details`] have no curves
 /// or learners to draw: only the learning-time chart is written.
 pub fn write_all(
     dir: &Path,
     arena: &Arena,
     base: &RunConfig,
     comparison: &Comparison,
-) -> Result<Vec<PathBuf>, LabError> {
-    std::fs::create_dir_all(dir).map_err(|source| LabError::Io {
+) -> Result<Vec<PathBuf>, PlotError> {
+    std::fs::create_dir_all(dir).map_err(|source| PlotError::Io {
         path: dir.to_path_buf(),
         source,
     })?;
@@ -187,8 +181,8 @@ fn write_curves(
     y_desc: &str,
     y_max: f64,
     curves: &[(LearnerKind, Vec<MeanStd>)],
-) -> Result<(), LabError> {
-    let err = plot_err(path);
+) -> Result<(), PlotError> {
+    let err = PlotError::draw(path);
     let x_max = curves
         .iter()
         .map(|(_, c)| c.len())
@@ -240,8 +234,8 @@ fn write_curves(
     Ok(())
 }
 
-fn write_distances(path: &Path, kind: LearnerKind, cells: &[&Cell]) -> Result<(), LabError> {
-    let err = plot_err(path);
+fn write_distances(path: &Path, kind: LearnerKind, cells: &[&Cell]) -> Result<(), PlotError> {
+    let err = PlotError::draw(path);
     let runs: Vec<&&Cell> = cells.iter().take(DISTANCE_RUNS).collect();
     let x_max = runs.iter().map(|c| c.curve.len()).max().unwrap_or(1).max(1) as f64;
     let (lo, hi) = runs
@@ -292,8 +286,8 @@ fn write_distances(path: &Path, kind: LearnerKind, cells: &[&Cell]) -> Result<()
     Ok(())
 }
 
-fn write_learning_times(path: &Path, comparison: &Comparison) -> Result<(), LabError> {
-    let err = plot_err(path);
+fn write_learning_times(path: &Path, comparison: &Comparison) -> Result<(), PlotError> {
+    let err = PlotError::draw(path);
     let cap = f64::from(comparison.config.budget) * comparison.config.seconds_per_move;
     let bars: Vec<(&'static str, Option<f64>)> = comparison
         .rows

@@ -7,7 +7,7 @@ use khepera_sim::SimConfig;
 use khepera_sim::sensor_response::PenResponse;
 use plotters::prelude::*;
 
-use crate::error::LabError;
+use crate::error::PlotError;
 
 /// Picture size, pixels.
 const SIZE: u32 = 520;
@@ -19,11 +19,8 @@ const UNIT_MM: f64 = 25.0;
 /// Writes figure 2 for `pen` as an SVG: the robot body, the eight sensors, a segment per sensor
 /// towards the bearing of its maximum whose length is the reading, and a grey circle marking a
 /// reading of 1.0.
-pub fn write_figure_2(path: &Path, config: &SimConfig, pen: &PenResponse) -> Result<(), LabError> {
-    let fail = |e: &dyn std::fmt::Display| LabError::Plot {
-        path: path.to_path_buf(),
-        reason: e.to_string(),
-    };
+pub fn write_figure_2(path: &Path, config: &SimConfig, pen: &PenResponse) -> Result<(), PlotError> {
+    let fail = PlotError::draw(path);
     let root = SVGBackend::new(path, (SIZE, SIZE + 40)).into_drawing_area();
     root.fill(&WHITE).map_err(|e| fail(&e))?;
     let centre = (f64::from(SIZE) / 2.0, f64::from(SIZE) / 2.0 + 40.0);

@@ -5,7 +5,7 @@ use std::path::Path;
 use khepera_sim::{Arena, Obstacle, Pose};
 use plotters::prelude::*;
 
-use crate::error::LabError;
+use crate::error::PlotError;
 
 /// Pixels per millimetre.
 const SCALE: f64 = 2.0;
@@ -61,11 +61,8 @@ pub fn write_trace(
     arena: &Arena,
     trace: &[Pose],
     title: &str,
-) -> Result<(), LabError> {
-    let plot_err = |e: &dyn std::fmt::Display| LabError::Plot {
-        path: path.to_path_buf(),
-        reason: e.to_string(),
-    };
+) -> Result<(), PlotError> {
+    let plot_err = PlotError::draw(path);
     let frame = Frame::of(arena);
     let root = SVGBackend::new(path, frame.size()).into_drawing_area();
     root.fill(&WHITE).map_err(|e| plot_err(&e))?;

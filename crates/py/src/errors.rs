@@ -57,7 +57,6 @@ pub fn lab(error: LabError) -> PyErr {
         LabError::Config { .. } => ConfigError::new_err(message),
         LabError::Model { .. } => ModelError::new_err(message),
         LabError::Io { .. } => IoError::new_err(message),
-        LabError::Plot { .. } => PlotError::new_err(message),
     }
 }
 

@@ -134,7 +134,7 @@ pub fn execute(args: CompareArgs) -> anyhow::Result<()> {
             .with_context(|| format!("cannot write {}", path.display()))?;
     }
     let figures = match &settings.out {
-        Some(dir) => khepera_lab::figures::write_all(dir, &settings.arena, &base, &comparison)?,
+        Some(dir) => khepera_plot::figures::write_all(dir, &settings.arena, &base, &comparison)?,
         None => Vec::new(),
     };
     if settings.json {

@@ -6,9 +6,9 @@ use std::path::PathBuf;
 use anyhow::Context;
 use khepera_lab::inspect::{
     Details, LayerWeights, MapSummary, MemoryDescription, ModelDescription, TableSummary, describe,
-    write_prototypes,
 };
 use khepera_lab::learners::AnyLearner;
+use khepera_plot::prototypes_svg::write_prototypes;
 use qlearn::Learner;
 
 use crate::args::inspect::InspectArgs;

@@ -109,7 +109,7 @@ pub fn execute(args: RunArgs) -> anyhow::Result<()> {
             settings.steps,
             first.seed
         );
-        khepera_lab::trace_svg::write_trace(path, &settings.arena, &first.trace, &title)?;
+        khepera_plot::trace_svg::write_trace(path, &settings.arena, &first.trace, &title)?;
     }
     let summary = Summary::of(results.iter().map(|r| &r.indicators));
     if settings.json {

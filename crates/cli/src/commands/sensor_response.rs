@@ -75,7 +75,7 @@ pub fn execute(args: SensorResponseArgs) -> anyhow::Result<()> {
     };
     output::print(&text);
     if let Some(path) = &args.svg {
-        khepera_lab::sensor_svg::write_figure_2(path, &config, &pen)?;
+        khepera_plot::sensor_svg::write_figure_2(path, &config, &pen)?;
         output::note(&format!("figure 2 written to {}", path.display()));
     }
     Ok(())

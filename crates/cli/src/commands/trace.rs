@@ -97,7 +97,7 @@ pub fn execute(args: TraceArgs) -> anyhow::Result<()> {
         recording.arena.name,
         poses.len().saturating_sub(1)
     );
-    khepera_lab::trace_svg::write_trace(&args.svg, &recording.arena, poses, &title)?;
+    khepera_plot::trace_svg::write_trace(&args.svg, &recording.arena, poses, &title)?;
     if let Some(reason) = &recording.torn {
         output::note(&format!(
             "the recording is torn ({reason}): read up to its last complete chunk"

@@ -1,0 +1,39 @@
+//! Errors of the pictures.
+
+use std::path::PathBuf;
+
+use khepera_lab::LabError;
+
+/// Everything that can go wrong while drawing a picture.
+#[derive(Debug, thiserror::Error)]
+pub enum PlotError {
+    /// Drawing the picture failed.
+    #[error("{}: cannot draw: {reason}", path.display())]
+    Draw {
+        /// The picture file.
+        path: PathBuf,
+        /// What failed.
+        reason: String,
+    },
+    /// Creating the directory of the pictures failed.
+    #[error("{}: {source}", path.display())]
+    Io {
+        /// The directory.
+        path: PathBuf,
+        /// The operating system's error.
+        source: std::io::Error,
+    },
+    /// The run a picture shows failed.
+    #[error(transparent)]
+    Lab(#[from] LabError),
+}
+
+impl PlotError {
+    /// A function turning a drawing error on `path` into [`PlotError::Draw`].
+    pub(crate) fn draw(path: &std::path::Path) -> impl Fn(&dyn std::fmt::Display) -> Self + '_ {
+        move |e| Self::Draw {
+            path: path.to_path_buf(),
+            reason: e.to_string(),
+        }
+    }
+}
