@@ -12,7 +12,7 @@
 //! same table, whatever the number of threads.
 
 use khepera_lab::experiment::{ControllerKind, RunConfig, TrainConfig, run_controller, train};
-use khepera_lab::stats::MeanStd;
+use khepera_lab::stats::{MeanStd, quantile};
 use khepera_sim::Arena;
 use qlearn::Exploration;
 use rayon::prelude::*;
@@ -180,18 +180,10 @@ fn random_l_minus(arena: &Arena, seed: u64) -> f64 {
 /// The seeds `tests/learning.rs` uses.
 const TEST_SEEDS: usize = 5;
 
-/// Median and quartiles (linear interpolation between order statistics).
+/// Median and quartiles (linear interpolation between order statistics; NaN without values).
 fn quartiles(values: &[f64]) -> (f64, f64, f64) {
-    let mut v = values.to_vec();
-    v.sort_by(f64::total_cmp);
-    let at = |p: f64| {
-        if v.is_empty() {
-            return f64::NAN;
-        }
-        let x = p * (v.len() - 1) as f64;
-        let (lo, hi) = (x.floor() as usize, x.ceil() as usize);
-        v[lo] + (v[hi] - v[lo]) * (x - lo as f64)
-    };
+    let v: Vec<Option<f64>> = values.iter().copied().map(Some).collect();
+    let at = |p: f64| quantile(&v, p).unwrap_or(f64::NAN);
     (at(0.5), at(0.25), at(0.75))
 }
 

@@ -9,8 +9,8 @@ use std::path::Path;
 use std::time::{Duration, Instant};
 
 use anyhow::Context;
-use khepera_lab::compare::quantile;
 use khepera_lab::experiment::{ControllerKind, RunConfig, run_controller};
+use khepera_lab::stats::quantile;
 use khepera_record::RecordSummary;
 use khepera_record::replay::record_controller;
 use khepera_sim::Arena;

@@ -25,4 +25,4 @@ pub use comparison::{
     CellWatch, CompareConfig, Comparison, Horizon, REFERENCES, compare, compare_watched,
 };
 pub use criterion::{CriterionConfig, Pooled};
-pub use summary::{After, Quartiles, Row, SpeedUp, quantile, share_never};
+pub use summary::{After, Row, SpeedUp};

@@ -7,60 +7,7 @@ use serde::Serialize;
 use super::cell::{Cell, Subject};
 use super::comparison::CompareConfig;
 use super::criterion::Pooled;
-use crate::stats::MeanStd;
-
-/// The `p`-quantile (0 ≤ p ≤ 1) of `values` with never-learned (`None`) counted as +infinity,
-/// by linear interpolation between order statistics (Hyndman and Fan's type 7, the default of
-/// R and numpy). `None` when the quantile is infinite ("never") or `values` is empty.
-pub fn quantile(values: &[Option<f64>], p: f64) -> Option<f64> {
-    if values.is_empty() {
-        return None;
-    }
-    let mut sorted: Vec<f64> = values.iter().map(|v| v.unwrap_or(f64::INFINITY)).collect();
-    sorted.sort_by(f64::total_cmp);
-    let h = (sorted.len() - 1) as f64 * p.clamp(0.0, 1.0);
-    let lo = h.floor() as usize;
-    let hi = h.ceil() as usize;
-    let frac = h - lo as f64;
-    let (a, b) = (sorted[lo], sorted[hi]);
-    let q = if frac == 0.0 || a == b {
-        a
-    } else {
-        a + frac * (b - a)
-    };
-    q.is_finite().then_some(q)
-}
-
-/// Median and quartiles of the moves to learn, never-learned counted as +infinity.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
-pub struct Quartiles {
-    /// First quartile; `None` = never.
-    pub q1: Option<f64>,
-    /// Median; `None` = never.
-    pub median: Option<f64>,
-    /// Third quartile; `None` = never.
-    pub q3: Option<f64>,
-}
-
-impl Quartiles {
-    /// The quartiles of `values`.
-    pub fn of(values: &[Option<f64>]) -> Self {
-        Self {
-            q1: quantile(values, 0.25),
-            median: quantile(values, 0.5),
-            q3: quantile(values, 0.75),
-        }
-    }
-}
-
-/// The share (0 to 1) of `values` that never learned.
-pub fn share_never(values: &[Option<f64>]) -> f64 {
-    if values.is_empty() {
-        0.0
-    } else {
-        values.iter().filter(|v| v.is_none()).count() as f64 / values.len() as f64
-    }
-}
+use crate::stats::{MeanStd, Quartiles, quantile, share_never};
 
 /// The after-learning indicators over seeds.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
@@ -202,46 +149,6 @@ impl std::fmt::Display for SpeedUp {
 #[cfg(test)]
 mod tests {
     use super::*;
-
-    #[test]
-    fn quartiles_count_never_as_infinity() {
-        let v = |xs: &[Option<f64>]| xs.to_vec();
-        let all = v(&[
-            Some(100.0),
-            Some(200.0),
-            Some(300.0),
-            Some(400.0),
-            Some(500.0),
-        ]);
-        assert_eq!(
-            Quartiles::of(&all),
-            Quartiles {
-                q1: Some(200.0),
-                median: Some(300.0),
-                q3: Some(400.0)
-            }
-        );
-        // Two of five never: the median is still finite, the third quartile is not.
-        let some = v(&[Some(100.0), None, Some(300.0), None, Some(200.0)]);
-        assert_eq!(
-            Quartiles::of(&some),
-            Quartiles {
-                q1: Some(200.0),
-                median: Some(300.0),
-                q3: None
-            }
-        );
-        assert!((share_never(&some) - 0.4).abs() < 1e-12);
-        // Half never with an even count: the median interpolates towards infinity, so "never".
-        let half = v(&[Some(100.0), None, Some(300.0), None]);
-        assert_eq!(quantile(&half, 0.5), None);
-        assert_eq!(quantile(&half, 0.25), Some(250.0)); // 100 + 0.75 x (300 - 100)
-        assert_eq!(Quartiles::of(&[None, None]).median, None);
-        assert_eq!(share_never(&[None, None]), 1.0);
-        assert_eq!(quantile(&[], 0.5), None);
-        assert_eq!(share_never(&[]), 0.0);
-        assert_eq!(quantile(&v(&[Some(100.0), Some(200.0)]), 0.5), Some(150.0));
-    }
 
     #[test]
     fn speed_ups_bound_what_never_hides() {
