@@ -9,9 +9,19 @@ export CARGO_INCREMENTAL=0
 
 step() { printf '\n==> %s\n' "$*"; }
 
-step "toolchain: the bare-metal target the no_std learners must build for, clippy"
-rustup target add thumbv7m-none-eabi
-rustup component add clippy
+step "toolchain: rust-toolchain.toml's, with clippy, rustfmt and the bare-metal target"
+rustup toolchain install
+
+step "formatting"
+cargo fmt --all --check
+
+step "clippy, warnings denied"
+# Clippy checks the dependencies without code generation: those artifacts are its own (and
+# cargo doc's below), never the test build's.
+cargo clippy --workspace --all-targets -- -D warnings
+
+step "API documentation, warnings denied"
+RUSTDOCFLAGS=-Dwarnings cargo doc --no-deps --workspace
 
 step "Rust tests: every crate, the workspace tests, and each benchmark run once as a test"
 # The default members: everything but crates/py, whose tests are the Python suite below.
@@ -20,9 +30,6 @@ cargo test --all-targets
 step "no_std learners build for thumbv7m-none-eabi (no heap, no std)"
 cargo build -p qlearn -p som --no-default-features --target thumbv7m-none-eabi
 
-step "clippy, warnings denied"
-cargo clippy --workspace --all-targets -- -D warnings
-
 step "Python: the khepera_rl package (crates/py): venv, wheel, stubs, pytest"
 # Everything Python needs goes into a venv under target/, made here on a clean machine.
 py_venv=target/py-venv
@@ -30,10 +37,10 @@ if [ ! -x "$py_venv/bin/python" ]; then
     "${PYTHON:-python3}" -m venv "$py_venv"
 fi
 py="$py_venv/bin/python"
-"$py" -m pip install --quiet --disable-pip-version-check \
-    "maturin>=1.9,<2" "pytest>=7" "gymnasium>=1.0" numpy "mypy>=1.10" pandas
+"$py" -m pip install --quiet --disable-pip-version-check -r crates/py/requirements-test.txt
 # One build of the extension, in the dev profile: every dependency at opt-level 3 (the root
-# manifest), and the workspace's artifacts from `cargo test` above are reused.
+# manifest). Rapier and its dependencies resolve as in `cargo test` above (khepera-sim's
+# feature pins), so their artifacts are reused.
 rm -rf target/py-wheels
 "$py_venv/bin/maturin" build --profile dev --manifest-path crates/py/Cargo.toml \
     --out target/py-wheels
@@ -54,7 +61,6 @@ fi
 
 # --- Recording (crates/record): a `khepera run --mcap` file read by the official mcap reader ---
 step "Python: MCAP recordings read by the official mcap reader (tests/python/test_mcap.py)"
-"$py" -m pip install --quiet --disable-pip-version-check "mcap>=1.2,<2"
 # `cargo test` above built the binary its integration tests run; rebuilding it alone would
 # resolve other features and recompile half the dependency tree.
 test -x target/debug/khepera || { echo "target/debug/khepera is missing: cargo test did not build it" >&2; exit 1; }
