@@ -1,7 +1,7 @@
 //! One control cycle's compute on the host, without the link's wait: parse an `n,...` reply,
 //! decide (Braitenberg, and a Q-table learner acting and learning), format the `D` command.
 //!
-//! Target (the Control issue): under 50 µs per cycle.
+//! Target: under 50 µs per cycle.
 
 use std::hint::black_box;
 

@@ -7,7 +7,8 @@
 //! the second core while the control loop runs, so a recorded run costs more CPU time than its
 //! wall time shows (docs/PERFORMANCE.md gives both).
 //!
-//! Target (the "Recording" issue): a recorded run takes at most twice as long as the run.
+//! Target: a recorded run takes at most twice as long as the run (docs/PERFORMANCE.md says
+//! where it stands).
 //!
 //! The last bench is the floor under any recorder of these messages: zstd level 1 alone, one
 //! call per chunk with one reused context (no MCAP framing, no JSON encoding, no I/O), on the

@@ -1,7 +1,7 @@
 //! The simulator's hot path: one full control step (sense, decide with the paper's Braitenberg
 //! vehicle, move) and one reading of the eight sensors, in the `a4` arena.
 //!
-//! Target (simulator issue): at least 200,000 control steps per second on one core, i.e. a
+//! Target: at least 200,000 control steps per second on one core, i.e. a
 //! full step under 5 µs.
 
 use std::hint::black_box;

@@ -1,7 +1,7 @@
 //! One action selection plus one learning step of each tabular learner, on a stream of
 //! situations shaped like the avoidance module's (an obstacle drifting around the robot).
 //!
-//! Target (issue 9): under 1 µs per step on the host, Dyna-Q's ten planning updates included.
+//! Target: under 1 µs per step on the host, Dyna-Q's ten planning updates included.
 
 use criterion::{Criterion, criterion_group, criterion_main};
 use qlearn::tabular::{

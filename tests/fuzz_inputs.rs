@@ -1,4 +1,4 @@
-//! Fuzz-style tests of every loader and parser of foreign input (the "Hardening" issue, part 2):
+//! Fuzz-style tests of every loader and parser of foreign input:
 //! the arena TOML loader, the model-file loader, the `serve` side's command parser and the
 //! client side's reply parser. Each gets arbitrary bytes and structured mutations of the valid
 //! examples of its seed corpus (`fuzz/corpus/<target>/`), and must return `Ok` or an `Err` with

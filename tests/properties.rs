@@ -1,4 +1,4 @@
-//! Property tests of the learners (the "Hardening" issue, part 1).
+//! Property tests of the learners.
 //!
 //! For every sensor vector in [0, 1]^8, every learner of [`LearnerKind::ALL`] proposes a wheel
 //! command in the robot's range (|left|, |right| <= 127; the 25-action set of the table learners

@@ -60,7 +60,7 @@ impl DynaQConfig {
 /// seeds 1 to 30; 1,340 to 1,712 in `cluttered`, seeds 1 to 5), still within 2,048; 100,000
 /// moves see 2,416 to 2,702 (seeds 1 to 3), and there the pairs past the capacity go
 /// unmodelled ([`Model::unmodelled`] counts their moves: 6,052 of the 300,000). 2,048 pairs take 6,144 bytes and keep
-/// Dyna-Q within the 32 KB budget of issue 9. (Measured by
+/// Dyna-Q within its 32 KB budget (docs/EMBEDDED.md). (Measured by
 /// `cargo test --test dyna_model -- --ignored --nocapture distinct_pairs`.)
 pub const MODEL_PAIRS: usize = 2_048;
 
@@ -91,7 +91,7 @@ pub const MODEL_PAIRS: usize = 2_048;
 /// new pair's real move still updates the table but the pair is never replayed, and
 /// [`Model::unmodelled`] (through [`DynaQ::model`]) counts such moves.
 ///
-/// Size: 31,816 bytes, within the 32 KB budget of issue 9: the f32 table's 25,640 bytes, the
+/// Size: 31,816 bytes, within the 32 KB budget of a learner on the robot: the f32 table's 25,640 bytes, the
 /// model's 6,152 (3 bytes per pair) and the planning stream.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(try_from = "UncheckedDynaQ")]
@@ -207,7 +207,7 @@ mod tests {
     #[test]
     fn size_is_pinned() {
         // Table 25,640 + model 6,152 + planning PCG 16 + planning steps 4 = 31,812, padded to
-        // the 8-byte alignment: 31,816, within the 32,768 bytes of issue 9.
+        // the 8-byte alignment: 31,816, within the 32,768-byte budget.
         assert_eq!(size_of::<DynaQ>(), 31_816);
         const { assert!(size_of::<DynaQ>() <= 32_768) };
     }
