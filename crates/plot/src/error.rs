@@ -15,15 +15,7 @@ pub enum PlotError {
         /// What failed.
         reason: String,
     },
-    /// Creating the directory of the pictures failed.
-    #[error("{}: {source}", path.display())]
-    Io {
-        /// The directory.
-        path: PathBuf,
-        /// The operating system's error.
-        source: std::io::Error,
-    },
-    /// The run a picture shows failed.
+    /// The run a picture shows, or the directory of the pictures, failed.
     #[error(transparent)]
     Lab(#[from] LabError),
 }

@@ -4,16 +4,16 @@
 
 use std::path::{Path, PathBuf};
 
+use khepera_lab::LabError;
+use khepera_lab::compare::{Cell, Comparison, Subject};
+use khepera_lab::experiment::{CurvePoint, RunConfig, run_learner};
+use khepera_lab::learners::LearnerKind;
+use khepera_lab::stats::MeanStd;
 use khepera_sim::Arena;
 use plotters::coord::ranged1d::SegmentValue;
 use plotters::coord::types::RangedCoordf64;
 use plotters::prelude::*;
 use plotters::style::text_anchor::{HPos, Pos, VPos};
-
-use khepera_lab::compare::{Cell, Comparison, Subject};
-use khepera_lab::experiment::{CurvePoint, RunConfig, run_learner};
-use khepera_lab::learners::LearnerKind;
-use khepera_lab::stats::MeanStd;
 
 use crate::error::PlotError;
 
@@ -68,7 +68,7 @@ pub fn write_all(
     base: &RunConfig,
     comparison: &Comparison,
 ) -> Result<Vec<PathBuf>, PlotError> {
-    std::fs::create_dir_all(dir).map_err(|source| PlotError::Io {
+    std::fs::create_dir_all(dir).map_err(|source| LabError::Io {
         path: dir.to_path_buf(),
         source,
     })?;
