@@ -129,7 +129,6 @@ def test_async_vector_env_reports_a_bad_action_to_the_parent() -> None:
         (k.InputError, ValueError),
         (k.IoError, OSError),
         (k.MissingFileError, FileNotFoundError),
-        (k.PlotError, RuntimeError),
     ],
 )
 def test_every_exception_pickles_and_sits_in_the_builtin_hierarchy(

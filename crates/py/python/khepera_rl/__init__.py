@@ -50,7 +50,6 @@ from khepera_rl.errors import (
     KheperaError,
     MissingFileError,
     ModelError,
-    PlotError,
 )
 from khepera_rl.results import RunResults, Table, run
 from khepera_rl.vector import KheperaAvoidVectorEnv
@@ -87,7 +86,6 @@ __all__ = [
     "MAX_EPISODE_STEPS",
     "MissingFileError",
     "ModelError",
-    "PlotError",
     "RunResults",
     "Table",
     "__version__",
