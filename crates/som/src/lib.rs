@@ -1,5 +1,6 @@
 //! A no_std Kohonen self-organising map ([`Som`], section 6.1) and Q-KOHON ([`QKohon`],
-//! section 6.2), the paper's self-organising map implementation of Q-learning.
+//! section 6.2), the paper's self-organising map implementation of Q-learning, and [`QVecKohon`]
+//! (`som-qvec`), a Q-KOHON whose neurones hold a Q value per action (docs/REPRODUCTION.md).
 //!
 //! Nothing here allocates: the map's weights are a fixed array, pinned by `size_of` tests, and
 //! the crate builds for `thumbv7m-none-eabi`.
@@ -9,7 +10,9 @@
 pub mod grid;
 pub mod map;
 pub mod qkohon;
+pub mod qvec;
 
 pub use grid::{Grid, Neighbours};
 pub use map::{ShapeError, Som};
 pub use qkohon::{QKohon, QKohonConfig};
+pub use qvec::{QVecConfig, QVecKohon};
