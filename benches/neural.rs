@@ -1,5 +1,5 @@
-//! One action selection plus one learning step of each neural learner — Q-KOHON, the
-//! competitive multilayer perceptron and QCON — on a stream of situations shaped like the
+//! One action selection plus one learning step of each neural learner — Q-KOHON, its variant
+//! som-qvec, the competitive multilayer perceptron and QCON — on a stream of situations shaped like the
 //! avoidance module's (an obstacle drifting around the robot).
 //!
 //! Target: Q-KOHON under 300 ns per step on the host.
@@ -7,7 +7,7 @@
 use criterion::{Criterion, criterion_group, criterion_main};
 use qlearn::mlp::{CompetitiveConfig, CompetitiveMlp, Qcon, QconConfig};
 
-use som::{QKohon, QKohonConfig};
+use som::{QKohon, QKohonConfig, QVecConfig, QVecKohon};
 
 /// Moves learned before timing: past every learner's exploration horizon but QCON's, so the
 /// timed steps are the steady state.
@@ -23,6 +23,12 @@ fn neural(c: &mut Criterion) {
         "qkohon",
         WARM_UP,
         QKohon::new(QKohonConfig::default(), 1),
+    );
+    bench_learner(
+        c,
+        "som_qvec",
+        WARM_UP,
+        QVecKohon::new(QVecConfig::default(), 1),
     );
     bench_learner(
         c,

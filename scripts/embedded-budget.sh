@@ -7,7 +7,7 @@ set -euo pipefail
 cd "$(dirname "$0")/../tests/support/embedded"
 export CARGO_TARGET_DIR="${CARGO_TARGET_DIR:-$(pwd)/../../../target/embedded-budget}"
 SIZE="${SIZE:-llvm-size}"
-LEARNERS=(qtable hamming1 hamming2 cluster dyna qcon mlp som)
+LEARNERS=(qtable hamming1 hamming2 cluster dyna qcon mlp som som_qvec)
 if [ $# -gt 0 ]; then LEARNERS=("$@"); fi
 N1=1000
 N2=3000

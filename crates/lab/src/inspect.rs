@@ -10,8 +10,8 @@ use qlearn::mlp::{CompetitiveMlp, Dense, Qcon};
 use qlearn::tabular::Table;
 use qlearn::{Learner, Memory, SENSORS, actions};
 use serde::Serialize;
-use som::QKohon;
 use som::qkohon::{LEFT, NEURONS, Q, RIGHT};
+use som::{QKohon, QVecKohon};
 
 use crate::error::LabError;
 use crate::learners::{AnyLearner, LearnerKind};
@@ -191,6 +191,7 @@ pub fn describe(learner: &AnyLearner) -> ModelDescription {
             })
         }
         AnyLearner::Som(l) => Details::Map(map_summary(l)),
+        AnyLearner::SomQvec(l) => Details::Map(qvec_map_summary(l)),
         AnyLearner::Mlp(l) => Details::Network(mlp_summary(l)),
         AnyLearner::Qcon(l) => Details::Network(qcon_summary(l)),
     };
@@ -270,6 +271,39 @@ fn map_summary(learner: &QKohon) -> MapSummary {
     MapSummary {
         columns,
         rows,
+        all_q_non_negative: q.iter().all(|&v| v >= 0.0),
+        mean_q: q.iter().sum::<f32>() / NEURONS as f32,
+        neurons,
+    }
+}
+
+/// `som-qvec`'s map: each neurone's prototype, its greedy action (the first of its vector's
+/// maxima) and that action's Q.
+fn qvec_map_summary(learner: &QVecKohon) -> MapSummary {
+    let grid = learner.grid();
+    let q = learner.q_values();
+    let scale = f32::from(actions::SPEEDS[actions::SPEEDS.len() - 1]);
+    let neurons: Vec<NeuronSummary> = learner
+        .prototypes()
+        .iter()
+        .enumerate()
+        .map(|(n, sensors)| {
+            let (column, row) = grid.position(n);
+            let command = learner.command(n).unwrap_or(qlearn::WheelCommand::STOP);
+            NeuronSummary {
+                index: n,
+                column,
+                row,
+                sensors: *sensors,
+                motors: [command.left, command.right].map(|v| f32::from(v) / scale),
+                command: command_pair(command),
+                q: q[n],
+            }
+        })
+        .collect();
+    MapSummary {
+        columns: usize::from(grid.columns),
+        rows: usize::from(grid.rows),
         all_q_non_negative: q.iter().all(|&v| v >= 0.0),
         mean_q: q.iter().sum::<f32>() / NEURONS as f32,
         neurons,
@@ -360,11 +394,16 @@ const UNIT_MM: f64 = 30.0;
 /// sensor whose length is the neurone's weight for it (grey circle: 1.0), the neurone's action
 /// in speed units and its Q (green when non-negative, red otherwise).
 pub fn write_prototypes(path: &Path, learner: &QKohon, title: &str) -> Result<(), LabError> {
+    write_map(path, &map_summary(learner), title)
+}
+
+/// Draws a map learner's [`MapSummary`] (Q-KOHON's or `som-qvec`'s) as figure 42: see
+/// [`write_prototypes`].
+pub fn write_map(path: &Path, map: &MapSummary, title: &str) -> Result<(), LabError> {
     let fail = |e: &dyn std::fmt::Display| LabError::Plot {
         path: path.to_path_buf(),
         reason: e.to_string(),
     };
-    let map = map_summary(learner);
     let (columns, rows) = (map.columns.max(1) as u32, map.rows.max(1) as u32);
     let root = SVGBackend::new(path, (columns * PANEL, rows * PANEL + TITLE)).into_drawing_area();
     root.fill(&WHITE).map_err(|e| fail(&e))?;
@@ -540,5 +579,13 @@ mod tests {
                 .count(),
             16
         );
+        // som-qvec's map is drawn the same way, from its description.
+        let Details::Map(map) = describe(&LearnerKind::SomQvec.build(3, 100)).details else {
+            panic!("som-qvec has a map")
+        };
+        assert_eq!(map.neurons.len(), 16);
+        write_map(&path, &map, "test").unwrap();
+        let svg = std::fs::read_to_string(&path).unwrap();
+        assert!(svg.contains("\nN16\n</text>"));
     }
 }

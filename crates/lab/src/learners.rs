@@ -9,7 +9,7 @@ use qlearn::tabular::{
 };
 use qlearn::{Experience, Learner, Memory, Situation, WheelCommand};
 use serde::Serialize;
-use som::{QKohon, QKohonConfig};
+use som::{QKohon, QKohonConfig, QVecConfig, QVecKohon};
 
 use crate::error::LabError;
 use crate::model_file;
@@ -34,11 +34,15 @@ pub enum LearnerKind {
     Mlp,
     /// Q-KOHON: the self-organising map (section 6).
     Som,
+    /// Q-KOHON with a Q value per action in each neurone and figure 48's recruitment
+    /// (docs/REPRODUCTION.md, "A Q-KOHON that learns").
+    #[serde(rename = "som-qvec")]
+    SomQvec,
 }
 
 impl LearnerKind {
     /// Every learner, in the paper's order.
-    pub const ALL: [Self; 8] = [
+    pub const ALL: [Self; 9] = [
         Self::Qtable,
         Self::Hamming1,
         Self::Hamming2,
@@ -47,6 +51,7 @@ impl LearnerKind {
         Self::Qcon,
         Self::Mlp,
         Self::Som,
+        Self::SomQvec,
     ];
 
     /// The learner's name.
@@ -60,6 +65,7 @@ impl LearnerKind {
             Self::Qcon => "qcon",
             Self::Mlp => "mlp",
             Self::Som => "som",
+            Self::SomQvec => "som-qvec",
         }
     }
 
@@ -79,6 +85,9 @@ impl LearnerKind {
             Self::Qcon => "QCON, one perceptron per action (section 4.2)",
             Self::Mlp => "competitive multilayer perceptron, 84 connections (section 5)",
             Self::Som => "Q-KOHON, 4x4 self-organising map, 176 connections (section 6)",
+            Self::SomQvec => {
+                "Q-KOHON variant: 4x4 map of situations, 25 Q values per neurone, 528 connections"
+            }
         }
     }
 
@@ -90,7 +99,7 @@ impl LearnerKind {
             Self::Hamming1 | Self::Hamming2 | Self::Cluster => 2_000,
             Self::Dyna => 1_000,
             Self::Mlp => 500,
-            Self::Som => 100,
+            Self::Som | Self::SomQvec => 100,
         }
     }
 
@@ -139,6 +148,10 @@ impl LearnerKind {
                 with_horizon!(QKohonConfig::default()),
                 seed,
             ))),
+            Self::SomQvec => AnyLearner::SomQvec(Box::new(QVecKohon::new(
+                with_horizon!(QVecConfig::default()),
+                seed,
+            ))),
         }
     }
 }
@@ -162,6 +175,8 @@ pub enum AnyLearner {
     Mlp(Box<CompetitiveMlp>),
     /// See [`LearnerKind::Som`].
     Som(Box<QKohon>),
+    /// See [`LearnerKind::SomQvec`].
+    SomQvec(Box<QVecKohon>),
 }
 
 /// Runs `$body` with `$l` bound to the learner inside `$any`, whatever its type.
@@ -175,6 +190,7 @@ macro_rules! dispatch {
             AnyLearner::Qcon($l) => $body,
             AnyLearner::Mlp($l) => $body,
             AnyLearner::Som($l) => $body,
+            AnyLearner::SomQvec($l) => $body,
         }
     };
 }
@@ -191,6 +207,7 @@ impl AnyLearner {
             Self::Qcon(_) => LearnerKind::Qcon,
             Self::Mlp(_) => LearnerKind::Mlp,
             Self::Som(_) => LearnerKind::Som,
+            Self::SomQvec(_) => LearnerKind::SomQvec,
         }
     }
 
@@ -220,6 +237,7 @@ impl AnyLearner {
             LearnerKind::Qcon => Self::Qcon(model_file::decode_payload(&raw)?),
             LearnerKind::Mlp => Self::Mlp(model_file::decode_payload(&raw)?),
             LearnerKind::Som => Self::Som(model_file::decode_payload(&raw)?),
+            LearnerKind::SomQvec => Self::SomQvec(model_file::decode_payload(&raw)?),
         };
         learner.checked()
     }
@@ -288,10 +306,12 @@ impl qlearn::Controller for AnyLearner {
 }
 
 impl AnyLearner {
-    /// Q-KOHON's per-neuron Q weights (figure 43), `None` for the other learners.
+    /// The map learners' per-neurone Q (figure 43): Q-KOHON's Q weights, `som-qvec`'s Q of each
+    /// neurone's greedy action. `None` for the other learners.
     pub fn neuron_q_values(&self) -> Option<[f32; som::qkohon::NEURONS]> {
         match self {
             Self::Som(l) => Some(l.q_values()),
+            Self::SomQvec(l) => Some(l.q_values()),
             _ => None,
         }
     }

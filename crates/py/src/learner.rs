@@ -245,7 +245,7 @@ impl PyLearner {
     }
 
     /// The 25 Q values of `situation`, for the learners that have one per action (the tabular
-    /// ones and QCON); `None` for the others.
+    /// ones, QCON, and som-qvec's acting neurone); `None` for the others.
     fn q_values<'py>(
         &self,
         py: Python<'py>,
@@ -262,12 +262,19 @@ impl PyLearner {
         if let AnyLearner::Qcon(l) = &self.inner {
             return Ok(Some(PyArray1::from_slice(py, &l.q_values(&s))));
         }
+        if let AnyLearner::SomQvec(l) = &self.inner {
+            return Ok(Some(PyArray1::from_slice(
+                py,
+                &l.action_values()[l.select(&s)],
+            )));
+        }
         Ok(None)
     }
 
     /// The learner's parameters as numpy arrays: `q` (256, 25) for the tables; `hidden` and
     /// `output` layer weights `[neurone, input]` for the perceptrons (stacked per action for
-    /// QCON); `neurons` (16, 11: 8 sensors, left, right, Q) and `q` for Q-KOHON.
+    /// QCON); `neurons` (16, 11: 8 sensors, left, right, Q) and `q` for Q-KOHON; `prototypes`
+    /// (16, 8) and `q` (16, 25: a Q per neurone and action) for som-qvec.
     fn weights<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
         let d = PyDict::new(py);
         if let Some(q) = self.q_table(py) {
@@ -298,6 +305,10 @@ impl PyLearner {
             AnyLearner::Som(l) => {
                 d.set_item("neurons", matrix(l.neurons()).into_pyarray(py))?;
                 d.set_item("q", Array1::from(l.q_values().to_vec()).into_pyarray(py))?;
+            }
+            AnyLearner::SomQvec(l) => {
+                d.set_item("prototypes", matrix(l.prototypes()).into_pyarray(py))?;
+                d.set_item("q", matrix(l.action_values()).into_pyarray(py))?;
             }
             _ => {}
         }

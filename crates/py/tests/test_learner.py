@@ -19,7 +19,7 @@ SITUATIONS = np.random.default_rng(0).uniform(0.0, 1.0, size=(20, 8)).astype(np.
 
 
 def test_names_and_budgets() -> None:
-    assert k.learner_names() == ["qtable", "hamming1", "hamming2", "cluster", "dyna", "qcon", "mlp", "som"]
+    assert k.learner_names() == ["qtable", "hamming1", "hamming2", "cluster", "dyna", "qcon", "mlp", "som", "som-qvec"]
     assert k.paper_budget("som") == 100 and k.paper_budget("qtable") == 4000
     assert "Q-KOHON" in k.describe("som")
 
@@ -94,6 +94,8 @@ def test_assess_reads_what_a_move_updates(learner_name: str) -> None:
     if learner_name == "som":
         assert 0 <= after[1] < 16
         assert learner.weights()["q"][after[1]] == np.float32(after[0])
+    if learner_name == "som-qvec":
+        assert learner.weights()["q"].flat[after[1]] == np.float32(after[0])
 
 
 def test_q_table_of_tabular_learners(learner_name: str) -> None:
@@ -124,6 +126,8 @@ def test_weights(learner_name: str) -> None:
     elif learner_name == "som":
         assert weights["neurons"].shape == (16, 11) and weights["q"].shape == (16,)
         assert np.array_equal(weights["q"], weights["neurons"][:, 10])
+    elif learner_name == "som-qvec":
+        assert weights["prototypes"].shape == (16, 8) and weights["q"].shape == (16, 25)
 
 
 def cli() -> str | None:

@@ -1,4 +1,4 @@
-//! `khepera inspect`: what a saved model holds, as text or JSON, and Q-KOHON's figure 42.
+//! `khepera inspect`: what a saved model holds, as text or JSON, and a map learner's figure 42.
 
 use std::fmt::Write as _;
 use std::path::PathBuf;
@@ -6,7 +6,7 @@ use std::path::PathBuf;
 use anyhow::Context;
 use khepera_lab::inspect::{
     Details, LayerWeights, MapSummary, MemoryDescription, ModelDescription, TableSummary, describe,
-    write_prototypes,
+    write_map,
 };
 use khepera_lab::learners::AnyLearner;
 use qlearn::Learner;
@@ -36,20 +36,21 @@ pub fn execute(args: InspectArgs) -> anyhow::Result<()> {
     let settings = InspectSettings::resolve(args);
     let learner = AnyLearner::load(&settings.model)?;
     if let Some(svg) = &settings.svg {
-        let AnyLearner::Som(map) = &learner else {
+        let Details::Map(map) = describe(&learner).details else {
             anyhow::bail!(
-                "--svg draws Q-KOHON's map (figure 42); {} holds a `{}` model, which has no map",
+                "--svg draws a map learner's prototypes (figure 42: `som` or `som-qvec`); {} \
+                 holds a `{}` model, which has no map",
                 settings.model.display(),
                 learner.kind().name()
             );
         };
         let title = format!(
-            "Q-KOHON prototypes (figure 42): {}, after {} learning moves",
+            "{} prototypes (figure 42): {}, after {} learning moves",
+            learner.kind().name(),
             settings.model.display(),
             learner.iterations()
         );
-        write_prototypes(svg, map, &title)
-            .with_context(|| format!("cannot draw {}", svg.display()))?;
+        write_map(svg, &map, &title).with_context(|| format!("cannot draw {}", svg.display()))?;
     }
     let description = describe(&learner);
     if settings.json {

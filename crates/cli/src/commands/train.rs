@@ -3,7 +3,9 @@
 use std::path::{Path, PathBuf};
 
 use anyhow::Context;
-use khepera_lab::experiment::{RunConfig, TrainConfig, TrainResult, train_many, train_observed};
+use khepera_lab::experiment::{
+    ControllerKind, RunConfig, TrainConfig, TrainResult, run_controller, train_many, train_observed,
+};
 use khepera_lab::learners::{AnyLearner, LearnerKind};
 use khepera_lab::observer::OnLearn;
 use khepera_lab::stats::{MeanStd, Summary};
@@ -34,10 +36,10 @@ impl TrainSettings {
         let arena =
             Arena::resolve(&e.arena).with_context(|| format!("cannot use arena `{}`", e.arena))?;
         let kind = args.learner;
-        if args.record_q && kind != LearnerKind::Som {
+        if args.record_q && !matches!(kind, LearnerKind::Som | LearnerKind::SomQvec) {
             anyhow::bail!(
-                "--record-q records Q-KOHON's per-neurone Q (figures 43 and 44): use it with \
-                 --learner som; `{}` has no neurones with a Q",
+                "--record-q records a map's per-neurone Q (figures 43 and 44): use it with \
+                 --learner som or som-qvec; `{}` has no neurones with a Q",
                 kind.name()
             );
         }
@@ -85,6 +87,9 @@ pub fn execute(args: TrainArgs) -> anyhow::Result<()> {
         output::json(&train_json(&settings, &results, q_history.as_deref()));
     } else {
         output::print(&train_table(&settings, &results));
+        if settings.kind == LearnerKind::Som {
+            output::print(&variant_tables(&base, &settings, &results)?);
+        }
         for path in saved {
             output::note(&format!("model saved to {}", path.display()));
         }
@@ -205,7 +210,7 @@ fn train_observing(
     Ok(runs.into_iter().unzip())
 }
 
-/// For Q-KOHON: in how many runs every neurone ends with a non-negative Q (section 6.2: "the
+/// For the map learners: in how many runs every neurone ends with a non-negative Q (section 6.2: "the
 /// Q values become positive for all neurones"), and of how many. `None` for other learners.
 fn q_non_negative(results: &[(AnyLearner, TrainResult)]) -> Option<(usize, usize)> {
     let finals: Option<Vec<_>> = results.iter().map(|(l, _)| l.neuron_q_values()).collect();
@@ -262,6 +267,68 @@ fn train_json(
             json!({"runs": good, "of": runs, "share": good as f64 / runs.max(1) as f64});
     }
     out
+}
+
+/// After the literal Q-KOHON's table: the random controller's L- on the same seeds, what stops
+/// the literal learner, and `som-qvec` trained and tested the same way, so that one command shows
+/// the paper's learner, the finding and the variant that learns.
+fn variant_tables(
+    base: &RunConfig,
+    settings: &TrainSettings,
+    literal: &[(AnyLearner, TrainResult)],
+) -> anyhow::Result<String> {
+    use rayon::prelude::*;
+    let variant_kind = LearnerKind::SomQvec;
+    let bar = progress::bar(
+        u64::from(settings.train.iterations) * settings.seeds.len() as u64,
+        &format!("training {}", variant_kind.name()),
+    );
+    let variant = train_many(
+        base,
+        variant_kind,
+        &settings.seeds,
+        &settings.train,
+        &|| bar.inc(1),
+    )?;
+    bar.finish_and_clear();
+    // As tests/learning.rs: the random controller for twice the test's avoidance moves in
+    // control steps (L- is a rate).
+    let random = settings
+        .seeds
+        .par_iter()
+        .map(|&seed| {
+            let mut config = base.clone();
+            config.seed = seed;
+            let mut controller = ControllerKind::Random.build(seed);
+            run_controller(&config, 2 * settings.train.test_moves, controller.as_mut())
+                .map(|r| f64::from(r.indicators.l_minus()))
+        })
+        .collect::<Result<Vec<_>, _>>()?;
+    let random = MeanStd::of(random);
+    let test_l_minus =
+        |r: &[(AnyLearner, TrainResult)]| Summary::of(r.iter().map(|(_, r)| &r.test.indicators));
+    let variant_settings = TrainSettings {
+        kind: variant_kind,
+        arena: settings.arena.clone(),
+        train: settings.train,
+        seeds: settings.seeds.clone(),
+        save: None,
+        mcap: None,
+        record_q: false,
+        json: false,
+    };
+    Ok(format!(
+        "\nthe random controller on the same seeds ({} control steps): L- {random:.3}\n\
+         the literal Q-KOHON's test L- is {:.3}: section 6.2 as written does not learn here \
+         (docs/REPRODUCTION.md). Most of its neurones never win an update, and a neurone's \
+         motor weights copy the last action performed, punished or not.\n\
+         {} replaces those two rules: each neurone holds a Q value per action, and a situation no \
+         neurone matches gets a new one (figure 48):\n\n{}",
+        2 * settings.train.test_moves,
+        test_l_minus(literal).l_minus,
+        variant_kind.name(),
+        train_table(&variant_settings, &variant),
+    ))
 }
 
 fn train_table(settings: &TrainSettings, results: &[(AnyLearner, TrainResult)]) -> String {

@@ -213,6 +213,17 @@ pub fn learner_cell_observed(
     Ok(cell)
 }
 
+/// Learns `learner` (built by the caller, e.g. with a configuration of its own) from seed `seed`
+/// until the criterion passes or the budget is spent: a cell of `learner`'s kind.
+pub fn learner_cell_from(
+    base: &RunConfig,
+    learner: AnyLearner,
+    seed: u64,
+    config: &CompareConfig,
+) -> Result<Cell, LabError> {
+    learn_from(base, learner, seed, config, &mut Unobserved)
+}
+
 fn learn_until_passed(
     base: &RunConfig,
     kind: LearnerKind,
@@ -220,13 +231,23 @@ fn learn_until_passed(
     config: &CompareConfig,
     observer: &mut CellObserver<'_>,
 ) -> Result<Cell, LabError> {
-    let mut run = base.clone();
-    run.seed = seed;
     let horizon = match config.horizon {
         Horizon::Paper => kind.paper_budget(),
         Horizon::Budget => config.budget,
     };
-    let mut learner = kind.build(seed, horizon);
+    learn_from(base, kind.build(seed, horizon), seed, config, observer)
+}
+
+fn learn_from(
+    base: &RunConfig,
+    mut learner: AnyLearner,
+    seed: u64,
+    config: &CompareConfig,
+    observer: &mut CellObserver<'_>,
+) -> Result<Cell, LabError> {
+    let kind = learner.kind();
+    let mut run = base.clone();
+    run.seed = seed;
     let mut session = Session::new(
         &run.arena,
         run.sim.clone(),

@@ -18,8 +18,8 @@ mod criterion;
 mod summary;
 
 pub use cell::{
-    Cell, CellObserver, Subject, learner_cell, learner_cell_observed, reference_cell,
-    reference_cell_observed, test_seed,
+    Cell, CellObserver, Subject, learner_cell, learner_cell_from, learner_cell_observed,
+    reference_cell, reference_cell_observed, test_seed,
 };
 pub use comparison::{
     CellWatch, CompareConfig, Comparison, Horizon, REFERENCES, compare, compare_watched,

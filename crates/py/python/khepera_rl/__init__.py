@@ -4,7 +4,7 @@ simulated Khepera robot, with the simulator and the paper's learners in Rust.
 - :class:`KheperaAvoidEnv` (``gymnasium.make("khepera_rl/KheperaAvoid-v0")``) and its vector
   version :class:`KheperaAvoidVectorEnv` (``gymnasium.make_vec(..., num_envs=16)``);
 - :class:`Learner`: every learner of the paper by name (``qtable hamming1 hamming2 cluster dyna
-  qcon mlp som``), with the CLI's model files and its Q table or weights as numpy arrays;
+  qcon mlp som som-qvec``), with the CLI's model files and its Q table or weights as numpy arrays;
 - :func:`run`: runs of the fixed controllers, or training of a learner over several seeds, as
   plain dicts of numpy arrays for pandas;
 - :func:`compare`: every learner under one objective learning criterion (figures 25, 45 and

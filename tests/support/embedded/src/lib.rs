@@ -6,7 +6,7 @@ use qlearn::mlp::{CompetitiveConfig, QconConfig};
 use qlearn::tabular::{
     ClusteringConfig, DynaQConfig, HammingConfig, QTableConfig,
 };
-use som::QKohonConfig;
+use som::{QKohonConfig, QVecConfig};
 
 /// Exploration horizon of every learner built here.
 pub const HORIZON: u32 = 1_000;
@@ -23,13 +23,14 @@ macro_rules! for_each_learner {
         $m!(qcon, $crate::Qcon, $crate::qcon);
         $m!(mlp, $crate::CompetitiveMlp, $crate::mlp);
         $m!(som, $crate::QKohon, $crate::som);
+        $m!(som_qvec, $crate::QVecKohon, $crate::som_qvec);
     };
 }
 
 pub use qlearn::{Experience, Learner, Reward, Situation, WheelCommand};
 pub use qlearn::mlp::{CompetitiveMlp, Qcon};
 pub use qlearn::tabular::{Clustering, DynaQ, Hamming, QTable};
-pub use som::QKohon;
+pub use som::{QKohon, QVecKohon};
 
 
 /// Look-up-table Q-learning.
@@ -89,6 +90,13 @@ pub fn som(seed: u64) -> QKohon {
     let mut c = QKohonConfig::default();
     c.exploration.horizon = HORIZON;
     QKohon::new(c, seed)
+}
+
+/// som-qvec, the Q-KOHON variant with a Q per action in each neurone.
+pub fn som_qvec(seed: u64) -> QVecKohon {
+    let mut c = QVecConfig::default();
+    c.exploration.horizon = HORIZON;
+    QVecKohon::new(c, seed)
 }
 
 /// A fixed pseudo-random sensor vector for step `i` (xorshift; no float division by zero).

@@ -46,6 +46,10 @@ fn learner() -> budget::CompetitiveMlp {
 fn learner() -> budget::QKohon {
     budget::som(black_box(7))
 }
+#[cfg(feature = "som_qvec")]
+fn learner() -> budget::QVecKohon {
+    budget::som_qvec(black_box(7))
+}
 
 /// The entry point: build the learner, then decide and learn forever.
 #[unsafe(no_mangle)]
