@@ -92,3 +92,11 @@ fn competitive_mlp_after_500_moves() {
 fn q_kohon_after_100_moves() {
     assert_clearly_below_random(LearnerKind::Som, 100);
 }
+
+/// `som-qvec`, the Q-KOHON variant whose neurones hold a Q per action (docs/REPRODUCTION.md, "A
+/// Q-KOHON that learns"), after the same 100 moves: mean test L- 0.169 on these seeds (0.000 to
+/// 0.523), the bar 0.206; on seeds 1..=30, 0.164 against a bar of 0.182.
+#[test]
+fn som_qvec_after_100_moves() {
+    assert_clearly_below_random(LearnerKind::SomQvec, 100);
+}
