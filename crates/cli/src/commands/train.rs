@@ -317,17 +317,27 @@ fn variant_tables(
         record_q: false,
         json: false,
     };
+    let half = 0.5 * random.mean;
+    let verdict = |r: &[(AnyLearner, TrainResult)]| {
+        let l_minus = test_l_minus(r).l_minus.mean;
+        let side = if l_minus <= half { "within" } else { "above" };
+        format!("test L- {l_minus:.3}, {side} half the random controller's ({half:.3})")
+    };
     Ok(format!(
-        "\nthe random controller on the same seeds ({} control steps): L- {random:.3}\n\
-         the literal Q-KOHON's test L- is {:.3}: section 6.2 as written does not learn here \
-         (docs/REPRODUCTION.md). Most of its neurones never win an update, and a neurone's \
-         motor weights copy the last action performed, punished or not.\n\
-         {} replaces those two rules: each neurone holds a Q value per action, and a situation no \
-         neurone matches gets a new one (figure 48):\n\n{}",
+        "\nthe random controller on the same seeds ({} control steps): L- {random:.3}\n\n\
+         the literal Q-KOHON: {}.\n\
+         Most of its neurones never win an update, and a neurone's motor weights copy the last\n\
+         action performed, punished or not (docs/REPRODUCTION.md).\n\
+         {} replaces those two rules: each neurone holds a Q value per action, and a situation\n\
+         no neurone matches gets a neurone of its own (figure 48). On the same seeds:\n\n{}\n\n\
+         {}: {}.\n\
+         `khepera compare --learners som,som-qvec` measures both against the learned criterion.",
         2 * settings.train.test_moves,
-        test_l_minus(literal).l_minus,
+        verdict(literal),
         variant_kind.name(),
         train_table(&variant_settings, &variant),
+        variant_kind.name(),
+        verdict(&variant),
     ))
 }
 
