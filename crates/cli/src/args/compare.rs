@@ -8,7 +8,7 @@ use clap::{Args, ValueEnum};
 #[derive(Debug, Args)]
 pub struct CompareArgs {
     /// The learners: `all`, or a comma-separated list of names (qtable, hamming1, hamming2,
-    /// cluster, dyna, qcon, mlp, som).
+    /// cluster, dyna, qcon, mlp, som, som-qvec).
     #[arg(long, default_value = "all", value_name = "all|LIST")]
     pub learners: String,
     /// A built-in arena (see `khepera arenas`) or the path of an arena TOML file.
@@ -60,7 +60,7 @@ pub struct CompareArgs {
 #[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
 pub enum HorizonArg {
     /// At the learner's paper budget (qtable 4000, hamming/cluster 2000, dyna 1000, mlp 500,
-    /// som 100, qcon 4000), as `khepera train`.
+    /// som and som-qvec 100, qcon 4000), as `khepera train`.
     Paper,
     /// At --budget, for every learner.
     Budget,

@@ -13,8 +13,9 @@ pub struct InspectArgs {
     /// Print one JSON object instead of text.
     #[arg(long)]
     pub json: bool,
-    /// Q-KOHON only: draw the map's prototypes as an SVG like the paper's figure 42 (one
-    /// panel per neurone, laid out as the 4 x 4 grid: its eight sensor weights, action and Q).
+    /// Map learners only (som, som-qvec): draw the map's prototypes as an SVG like the paper's
+    /// figure 42 (one panel per neurone, laid out as the 4 x 4 grid: its eight sensor weights,
+    /// action and Q).
     #[arg(long, value_name = "OUT.svg")]
     pub svg: Option<PathBuf>,
 }

@@ -39,7 +39,8 @@ pub enum Command {
     Run(RunArgs),
     /// Train a learner in the simulator, test it with exploration off, and save it.
     ///
-    /// Example: `khepera train --learner som` (Q-KOHON, 100 learning moves, 7 runs).
+    /// Example: `khepera train --learner som` (Q-KOHON, 100 learning moves, 7 runs; then its
+    /// variant som-qvec, trained the same way, and the random controller's L-).
     Train(TrainArgs),
     /// Drive a robot in real time: every period read the sensors, move forward or avoid,
     /// (optionally) learn, and command the wheels; then print the timing and the indicators.
@@ -81,7 +82,7 @@ pub enum Command {
     /// Example: `khepera trace a4.mcap --svg a4.svg`
     Trace(TraceArgs),
     /// Print what a model file (from `khepera train --save`) holds: the learner, its learned
-    /// moves and memory, then its table (the greedy action per situation seen), Q-KOHON's
+    /// moves and memory, then its table (the greedy action per situation seen), a map learner's
     /// 4 x 4 map (each neurone's sensor weights, action and Q) or the networks' weights.
     ///
     /// Example: `khepera inspect som.kmodel --svg som-map.svg` (figure 42 for Q-KOHON).
@@ -148,7 +149,7 @@ pub struct TrainArgs {
     pub learner: LearnerKind,
     /// Learning moves (avoidance moves learned from) per run; exploration fades to zero over
     /// them. Default: the paper's budget for the learner (qtable 4000, hamming/cluster 2000,
-    /// dyna 1000, mlp 500, som 100, qcon 4000).
+    /// dyna 1000, mlp 500, som and som-qvec 100, qcon 4000).
     #[arg(long, value_parser = clap::value_parser!(u32).range(1..))]
     pub iterations: Option<u32>,
     /// Avoidance moves of the test after learning (exploration off, learning frozen).
@@ -162,8 +163,8 @@ pub struct TrainArgs {
     /// same as without it.
     #[arg(long, value_name = "FILE")]
     pub mcap: Option<PathBuf>,
-    /// Q-KOHON only: record every neurone's Q after each learning move of every run (figures
-    /// 43 and 44); with --json each run gets `neuron_q` (16 values per move) and `mean_q`.
+    /// Map learners only (som, som-qvec): record every neurone's Q after each learning move of
+    /// every run (figures 43 and 44; som-qvec's Q of a neurone is that of its greedy action); with --json each run gets `neuron_q` (16 values per move) and `mean_q`.
     #[arg(long)]
     pub record_q: bool,
     #[command(flatten)]
