@@ -89,6 +89,10 @@ fn check_finite(learner: &AnyLearner, probes: &[Situation]) -> Result<(), TestCa
                 })
         }
         AnyLearner::Som(l) => finite(l.neurons().iter().flatten().copied()),
+        AnyLearner::SomQvec(l) => {
+            finite(l.prototypes().iter().flatten().copied())
+                && finite(l.action_values().iter().flatten().copied())
+        }
     };
     prop_assert!(ok, "{name}: a parameter or activation is not finite");
     Ok(())

@@ -42,12 +42,13 @@ fn json_has_every_learner_and_does_not_depend_on_the_threads() {
             "qcon",
             "mlp",
             "som",
+            "som-qvec",
             "braitenberg",
             "random"
         ]
     );
-    assert_eq!(json["cells"].as_array().expect("cells").len(), 10 * 2);
-    assert_eq!(json["speedups"].as_array().expect("speed-ups").len(), 8);
+    assert_eq!(json["cells"].as_array().expect("cells").len(), 11 * 2);
+    assert_eq!(json["speedups"].as_array().expect("speed-ups").len(), 9);
     for cell in json["cells"].as_array().unwrap() {
         let moves = cell["moves"].as_u64().unwrap();
         assert!(moves <= 200, "a cell learned beyond the budget: {cell}");

@@ -126,6 +126,13 @@ fn svg_draws_the_som_prototypes_and_refuses_a_table() {
     assert_eq!(panels, 16, "one labelled panel per neurone");
     assert_eq!(text.matches("\nQ ").count(), 16, "one Q per panel");
 
+    // The variant's map is drawn the same way.
+    let qvec = trained(dir.path(), "som-qvec", "30");
+    let qvec_svg = dir.path().join("qvec.svg");
+    ok(&["inspect", &qvec, "--svg", qvec_svg.to_str().unwrap()]);
+    let text = std::fs::read_to_string(&qvec_svg).expect("the SVG is written");
+    assert_eq!(text.matches("\nQ ").count(), 16, "one Q per panel");
+
     let table = trained(dir.path(), "qtable", "30");
     let refused = dir.path().join("table.svg");
     let out = khepera(&["inspect", &table, "--svg", refused.to_str().unwrap()]);
