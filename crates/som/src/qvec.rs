@@ -3,7 +3,7 @@
 
 use serde::{Deserialize, Serialize};
 
-use qlearn::actions::{self, ACTIONS, SPEEDS};
+use qlearn::actions::{self, ACTIONS, row_max};
 use qlearn::rng::{SplitRng, streams};
 use qlearn::{Assessment, Experience, Learner, Memory, SENSORS, Situation, WheelCommand};
 
@@ -21,17 +21,9 @@ pub type SituationMap = Som<SENSORS, NEURONS>;
 /// Q values of one neurone, one per action of [`qlearn::actions`].
 pub type ActionValues = [f32; ACTIONS];
 
-/// The highest speed rank of [`SPEEDS`], as a real.
-const TOP_RANK: f32 = (SPEEDS.len() - 1) as f32;
-
 /// Equation 2's L1 distance over the sensors.
 fn distance(w: &[f32; SENSORS], situation: &Situation) -> f32 {
     w.iter().zip(situation).map(|(w, x)| (x - w).abs()).sum()
-}
-
-/// The largest value of `row`.
-fn row_max(row: &ActionValues) -> f32 {
-    row.iter().copied().fold(f32::NEG_INFINITY, f32::max)
 }
 
 /// A 4 × 4 torus self-organising map of situations whose every neurone holds 25 Q values, one
@@ -185,48 +177,17 @@ impl QVecKohon {
     pub fn next_q(&self, next: &Situation) -> f32 {
         row_max(&self.q[self.select(next)])
     }
-
-    /// The action of highest Q of `neuron`, ties uniformly at random (a draw only if there are
-    /// several), as the tabular learners.
-    fn greedy(&mut self, neuron: usize) -> usize {
-        let row = &self.q[neuron];
-        let best = row_max(row);
-        let ties = row.iter().filter(|&&q| q == best).count() as u32;
-        let mut pick = if ties > 1 { self.rng.below(ties) } else { 0 };
-        for (action, &q) in row.iter().enumerate() {
-            if q == best {
-                if pick == 0 {
-                    return action;
-                }
-                pick -= 1;
-            }
-        }
-        // Only reachable with a NaN Q: stay put.
-        actions::index(WheelCommand::STOP).unwrap_or(0)
-    }
-
-    /// Section 2.2's exploration on each wheel's speed rank, as the tabular learners: uniform
-    /// noise of the scheduled half-width, rounded to the nearest rank and clamped.
-    fn explore(&mut self, action: usize) -> usize {
-        let width = self.config.exploration.width_at(self.iterations);
-        let per_wheel = SPEEDS.len();
-        let mut rank = |r: usize| -> usize {
-            let noisy = (r as f32 + self.rng.symmetric(width)).clamp(0.0, TOP_RANK);
-            // Non-negative, so adding a half and truncating rounds to nearest; NaN gives 0.
-            (noisy + 0.5) as usize
-        };
-        let left = rank(action / per_wheel);
-        let right = rank(action % per_wheel);
-        left * per_wheel + right
-    }
 }
 
 impl Learner for QVecKohon {
     fn act(&mut self, situation: &Situation, explore: bool) -> WheelCommand {
+        // The tabular learners' evaluation function on the acting neurone's row: its greedy
+        // action (ties at random), plus section 2.2's noise on each wheel's speed rank.
         let neuron = self.select(situation);
-        let greedy = self.greedy(neuron);
+        let greedy = actions::greedy(&self.q[neuron], &mut self.rng);
         let action = if explore {
-            self.explore(greedy)
+            let width = self.config.exploration.width_at(self.iterations);
+            actions::explore(greedy, width, &mut self.rng)
         } else {
             greedy
         };

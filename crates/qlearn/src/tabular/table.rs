@@ -5,15 +5,12 @@ use serde::{Deserialize, Serialize};
 use serde_big_array::BigArray;
 
 use super::coding::{ENTRIES, SITUATIONS, situation_code};
-use crate::actions::{self, ACTIONS, SPEEDS};
+use crate::actions::{self, ACTIONS};
 use crate::command::WheelCommand;
 use crate::exploration::Exploration;
 use crate::learner::{Experience, Memory};
 use crate::rng::{SplitRng, streams};
 use crate::situation::Situation;
-
-/// Highest speed rank of a wheel (ranks index [`SPEEDS`]).
-const TOP_RANK: f32 = (SPEEDS.len() - 1) as f32;
 
 /// The learning parameters of a look-up table. The defaults are the paper's, with the
 /// exploration budget of plain Q-learning.
@@ -166,7 +163,7 @@ impl Table {
 
     /// `max_a' Q(code, a')`.
     pub fn max(&self, code: u8) -> f32 {
-        row_max(&self.q[usize::from(code)])
+        actions::row_max(&self.q[usize::from(code)])
     }
 
     /// The target of equation 1 for a move that received `reward` and led to situation code
@@ -210,20 +207,7 @@ impl Table {
     /// uniformly at random. A fresh table is all ties, so its greedy action is uniformly
     /// random; a draw is made only when there is more than one maximum.
     pub fn greedy(&mut self, code: u8) -> usize {
-        let row = &self.q[usize::from(code)];
-        let best = row_max(row);
-        let ties = row.iter().filter(|&&q| q == best).count() as u32;
-        let mut pick = if ties > 1 { self.rng.below(ties) } else { 0 };
-        for (action, &q) in row.iter().enumerate() {
-            if q == best {
-                if pick == 0 {
-                    return action;
-                }
-                pick -= 1;
-            }
-        }
-        // Only reachable if a Q value is NaN (no q equals the fold's result): stay put.
-        actions::index(WheelCommand::STOP).unwrap_or(0)
+        actions::greedy(&self.q[usize::from(code)], &mut self.rng)
     }
 
     /// The exploration function of section 2.2 applied to action `action`: uniform noise
@@ -239,19 +223,8 @@ impl Table {
     /// actions is reachable at the start. A half-width above 3.5 would reach every rank from
     /// every rank, at the price of nearly random moves.
     pub fn explore(&mut self, action: usize) -> usize {
-        let per_wheel = SPEEDS.len();
-        let mut rank = |r: usize| -> usize {
-            let noisy = r as f32
-                + self
-                    .config
-                    .exploration
-                    .sample(&mut self.rng, self.iterations);
-            // A NaN (from a NaN width) survives the clamp and casts to rank 0.
-            libm::roundf(noisy).clamp(0.0, TOP_RANK) as usize
-        };
-        let left = rank(action % ACTIONS / per_wheel);
-        let right = rank(action % per_wheel);
-        left * per_wheel + right
+        let width = self.config.exploration.width_at(self.iterations);
+        actions::explore(action, width, &mut self.rng)
     }
 
     /// The evaluation function (figure 8, step 2b): the greedy action in `situation`, modified
@@ -265,21 +238,6 @@ impl Table {
         };
         actions::command(action)
     }
-}
-
-/// The largest of the 25 values of a row.
-///
-/// Five interleaved maxima rather than one fold: `max` is associative and commutative, so the
-/// result is the same, but the five chains run in parallel (this is the inner loop of every
-/// update, eleven times per Dyna-Q move).
-fn row_max(row: &[f32; ACTIONS]) -> f32 {
-    let mut lanes = [f32::NEG_INFINITY; SPEEDS.len()];
-    for chunk in row.chunks_exact(SPEEDS.len()) {
-        for (lane, &q) in lanes.iter_mut().zip(chunk) {
-            *lane = lane.max(q);
-        }
-    }
-    lanes.into_iter().fold(f32::NEG_INFINITY, f32::max)
 }
 
 /// A check shared by the learners' tests: on a two-situation toy task (turn away from the
