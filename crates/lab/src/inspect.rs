@@ -6,8 +6,8 @@ use qlearn::mlp::{CompetitiveMlp, Dense, Qcon};
 use qlearn::tabular::Table;
 use qlearn::{Learner, Memory, SENSORS, actions};
 use serde::Serialize;
-use som::QKohon;
 use som::qkohon::{LEFT, NEURONS, Q, RIGHT};
+use som::{QKohon, QVecKohon};
 
 use crate::learners::{AnyLearner, LearnerKind};
 
@@ -186,6 +186,7 @@ pub fn describe(learner: &AnyLearner) -> ModelDescription {
             })
         }
         AnyLearner::Som(l) => Details::Map(map_summary(l)),
+        AnyLearner::SomQvec(l) => Details::Map(qvec_map_summary(l)),
         AnyLearner::Mlp(l) => Details::Network(mlp_summary(l)),
         AnyLearner::Qcon(l) => Details::Network(qcon_summary(l)),
     };
@@ -266,6 +267,39 @@ pub fn map_summary(learner: &QKohon) -> MapSummary {
     MapSummary {
         columns,
         rows,
+        all_q_non_negative: q.iter().all(|&v| v >= 0.0),
+        mean_q: q.iter().sum::<f32>() / NEURONS as f32,
+        neurons,
+    }
+}
+
+/// `som-qvec`'s map: each neurone's prototype, its greedy action (the first of its vector's
+/// maxima) and that action's Q.
+fn qvec_map_summary(learner: &QVecKohon) -> MapSummary {
+    let grid = learner.grid();
+    let q = learner.q_values();
+    let scale = f32::from(actions::SPEEDS[actions::SPEEDS.len() - 1]);
+    let neurons: Vec<NeuronSummary> = learner
+        .prototypes()
+        .iter()
+        .enumerate()
+        .map(|(n, sensors)| {
+            let (column, row) = grid.position(n);
+            let command = learner.command(n).unwrap_or(qlearn::WheelCommand::STOP);
+            NeuronSummary {
+                index: n,
+                column,
+                row,
+                sensors: *sensors,
+                motors: [command.left, command.right].map(|v| f32::from(v) / scale),
+                command: command_pair(command),
+                q: q[n],
+            }
+        })
+        .collect();
+    MapSummary {
+        columns: usize::from(grid.columns),
+        rows: usize::from(grid.rows),
         all_q_non_negative: q.iter().all(|&v| v >= 0.0),
         mean_q: q.iter().sum::<f32>() / NEURONS as f32,
         neurons,
