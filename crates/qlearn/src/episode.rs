@@ -1,0 +1,188 @@
+//! The step kernel: the paper's avoidance step (arbitrate, then score the move by the
+//! reinforcement function and count it in the indicators) for one episode. Every loop of the
+//! project (the simulator's experiments, the Python environments, the real-time controller)
+//! senses and acts in its own way and leaves the rest of the step to an [`Episode`].
+
+use crate::arbitration::{Arbiter, Behaviour};
+use crate::command::WheelCommand;
+use crate::indicators::Indicators;
+use crate::learner::Experience;
+use crate::reward::{Reward, RewardConfig};
+use crate::situation::Situation;
+
+/// A move chosen for one control step: the behaviour that acts, the readings it acts on and
+/// the command.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Move {
+    /// The behaviour that acts.
+    pub behaviour: Behaviour,
+    /// The readings it acts on.
+    pub situation: Situation,
+    /// The command (a loop may clamp it to its robot's range before sending it).
+    pub command: WheelCommand,
+}
+
+impl Move {
+    /// The move as a learning example, once it led to `next` and was reinforced `reward`.
+    pub fn experience(&self, reward: Reward, next: Situation) -> Experience {
+        Experience {
+            situation: self.situation,
+            action: self.command,
+            reward,
+            next,
+        }
+    }
+}
+
+/// One episode under the paper's two-behaviour arbitration and reinforcement function, with its
+/// running indicators.
+///
+/// A loop asks [`Episode::decide`] what to do in the readings it sensed, executes the command,
+/// senses again and hands both readings to [`Episode::score`], which returns the
+/// reinforcement and counts the move. Nothing here senses, moves or allocates.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Episode {
+    arbiter: Arbiter,
+    reward: RewardConfig,
+    indicators: Indicators,
+}
+
+impl Default for Episode {
+    /// The paper's arbitration and reinforcement function.
+    fn default() -> Self {
+        Self::new(Arbiter::default(), RewardConfig::default())
+    }
+}
+
+impl Episode {
+    /// A fresh episode (no move counted yet).
+    pub fn new(arbiter: Arbiter, reward: RewardConfig) -> Self {
+        Self {
+            arbiter,
+            reward,
+            indicators: Indicators::new(),
+        }
+    }
+
+    /// The forward behaviour's move in `situation`, if it acts there (nothing detected).
+    pub fn forward(&self, situation: &Situation) -> Option<Move> {
+        (self.arbiter.behaviour(situation) == Behaviour::Forward).then_some(Move {
+            behaviour: Behaviour::Forward,
+            situation: *situation,
+            command: self.arbiter.forward,
+        })
+    }
+
+    /// What to do in `situation`: the forward behaviour's command when nothing is detected,
+    /// otherwise the avoidance module's, `avoid(situation)` (called only then).
+    pub fn decide(
+        &self,
+        situation: &Situation,
+        avoid: impl FnOnce(&Situation) -> WheelCommand,
+    ) -> Move {
+        self.forward(situation).unwrap_or_else(|| Move {
+            behaviour: Behaviour::Avoidance,
+            situation: *situation,
+            command: avoid(situation),
+        })
+    }
+
+    /// A move whose command was chosen elsewhere (an agent stepping an environment), under the
+    /// behaviour the arbitration gives `situation`.
+    pub fn commanded(&self, situation: &Situation, command: WheelCommand) -> Move {
+        Move {
+            behaviour: self.arbiter.behaviour(situation),
+            situation: *situation,
+            command,
+        }
+    }
+
+    /// Scores `done`, which led to the readings `next` and travelled `forward_mm` along the
+    /// heading: its reinforcement, counted in the indicators (forward moves count in the steps
+    /// and the distance only).
+    pub fn score(&mut self, done: &Move, next: &Situation, forward_mm: f32) -> Reward {
+        let reward = self.reward.reinforce(&done.situation, next);
+        self.indicators
+            .record(done.behaviour, &done.situation, reward, forward_mm);
+        reward
+    }
+
+    /// The indicators so far.
+    pub fn indicators(&self) -> &Indicators {
+        &self.indicators
+    }
+
+    /// Restarts the indicators (between learning and testing, say).
+    pub fn reset_indicators(&mut self) {
+        self.indicators = Indicators::new();
+    }
+
+    /// The arbitration.
+    pub fn arbiter(&self) -> &Arbiter {
+        &self.arbiter
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn near(v: f32) -> Situation {
+        [0.0, 0.0, v, v, 0.0, 0.0, 0.0, 0.0]
+    }
+
+    #[test]
+    fn the_avoidance_module_is_asked_only_when_something_is_detected() {
+        let episode = Episode::default();
+        let mut asked = 0;
+        let clear = episode.decide(&[0.0; 8], |_| {
+            asked += 1;
+            WheelCommand::STOP
+        });
+        assert_eq!(asked, 0);
+        assert_eq!(clear.behaviour, Behaviour::Forward);
+        assert_eq!(clear.command, Arbiter::default().forward);
+        let avoid = episode.decide(&near(0.5), |s| {
+            asked += 1;
+            assert_eq!(*s, near(0.5));
+            WheelCommand::new(-5, 5)
+        });
+        assert_eq!(asked, 1);
+        assert_eq!(avoid.behaviour, Behaviour::Avoidance);
+        assert_eq!(avoid.command, WheelCommand::new(-5, 5));
+        assert_eq!(episode.forward(&near(0.5)), None);
+    }
+
+    #[test]
+    fn scoring_reinforces_and_counts_the_move() {
+        let mut episode = Episode::default();
+        let mv = episode.commanded(&near(0.5), WheelCommand::new(-5, 5));
+        assert_eq!(mv.behaviour, Behaviour::Avoidance);
+        // The reading sum drops by 0.6: avoiding.
+        assert_eq!(episode.score(&mv, &near(0.2), -3.0), Reward::Positive);
+        let forward = episode.forward(&[0.0; 8]).unwrap();
+        assert_eq!(episode.score(&forward, &[0.0; 8], 16.0), Reward::Zero);
+        let i = *episode.indicators();
+        assert_eq!((i.steps, i.avoidance_moves, i.positive), (2, 1, 1));
+        assert_eq!(i.distance_mm, 13.0);
+        let reference = {
+            let mut r = Indicators::new();
+            r.record(Behaviour::Avoidance, &near(0.5), Reward::Positive, -3.0);
+            r.record(Behaviour::Forward, &[0.0; 8], Reward::Zero, 16.0);
+            r
+        };
+        assert_eq!(i, reference);
+        episode.reset_indicators();
+        assert_eq!(*episode.indicators(), Indicators::new());
+    }
+
+    #[test]
+    fn a_move_becomes_a_learning_example() {
+        let mv = Episode::default().commanded(&near(0.5), WheelCommand::new(-5, 5));
+        let e = mv.experience(Reward::Negative, near(0.9));
+        assert_eq!(
+            (e.situation, e.action, e.reward, e.next),
+            (near(0.5), mv.command, Reward::Negative, near(0.9))
+        );
+    }
+}
