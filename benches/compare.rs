@@ -22,12 +22,17 @@ fn cells(c: &mut Criterion) {
     group.sample_size(10);
     for kind in [LearnerKind::Som, LearnerKind::Qcon, LearnerKind::Qtable] {
         group.bench_function(kind.name(), |b| {
-            b.iter(|| black_box(learner_cell(&base, kind, black_box(3), &config).expect("cell")))
+            b.iter(|| {
+                black_box(learner_cell(&base, kind, black_box(3), &config, &mut ()).expect("cell"))
+            })
         });
     }
     group.bench_function("braitenberg", |b| {
         b.iter(|| {
-            black_box(reference_cell(&base, ControllerKind::Braitenberg, 3, &config).expect("cell"))
+            black_box(
+                reference_cell(&base, ControllerKind::Braitenberg, 3, &config, &mut ())
+                    .expect("cell"),
+            )
         })
     });
     group.finish();

@@ -72,7 +72,7 @@ fn bench(c: &mut Criterion) {
     group.bench_function("run", |b| {
         b.iter(|| {
             let mut controller = ControllerKind::Braitenberg.build(1);
-            black_box(run_controller(&config, STEPS, controller.as_mut()).expect("run"))
+            black_box(run_controller(&config, STEPS, controller.as_mut(), &mut ()).expect("run"))
         })
     });
     group.bench_function("run recorded to a file (zstd level 1)", |b| {

@@ -63,7 +63,7 @@ fn trained(arena: &str, seed: u64, moves: u32, test_moves: u32) -> (AnyLearner, 
         ..TrainConfig::default()
     };
     let mut learner = LearnerKind::Dyna.build(seed, moves);
-    let result = train(&config, &mut learner, &train_config, &|| {}).expect("training");
+    let result = train(&config, &mut learner, &train_config, &mut ()).expect("training");
     (learner, result)
 }
 
@@ -174,7 +174,7 @@ fn distinct_pairs_of_long_runs() {
                 inner: LearnerKind::Dyna.build(seed, moves),
                 pairs: HashSet::new(),
             };
-            train(&config, &mut learner, &train_config, &|| {}).expect("training");
+            train(&config, &mut learner, &train_config, &mut ()).expect("training");
             let AnyLearner::Dyna(dyna) = &learner.inner else {
                 unreachable!("LearnerKind::Dyna builds a Dyna-Q")
             };

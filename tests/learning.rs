@@ -20,7 +20,8 @@ fn random_l_minus(arena: &Arena) -> f64 {
         let mut random = ControllerKind::Random.build(seed);
         // Enough control steps for about TEST_MOVES avoidance moves; L- is a rate, so the exact
         // count does not matter.
-        let result = run_controller(&config, TEST_MOVES * 2, random.as_mut()).expect("random run");
+        let result =
+            run_controller(&config, TEST_MOVES * 2, random.as_mut(), &mut ()).expect("random run");
         total += f64::from(result.indicators.l_minus());
     }
     total / SEEDS.len() as f64
@@ -37,7 +38,7 @@ fn learner_l_minus(arena: &Arena, kind: LearnerKind, iterations: u32) -> f64 {
     for seed in SEEDS {
         let config = RunConfig::new(arena.clone(), seed);
         let mut learner = kind.build(seed, iterations);
-        let result = train(&config, &mut learner, &train_config, &|| {}).expect("training");
+        let result = train(&config, &mut learner, &train_config, &mut ()).expect("training");
         total += f64::from(result.test.indicators.l_minus());
     }
     total / SEEDS.len() as f64

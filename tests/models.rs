@@ -14,7 +14,7 @@ fn trained(kind: LearnerKind, seed: u64) -> (AnyLearner, khepera_lab::experiment
         ..TrainConfig::default()
     };
     let mut learner = kind.build(seed, train_config.iterations);
-    let result = train(&config, &mut learner, &train_config, &|| {}).unwrap();
+    let result = train(&config, &mut learner, &train_config, &mut ()).unwrap();
     (learner, result)
 }
 

@@ -42,9 +42,16 @@ pub struct BodyConfig {
     pub radius_mm: f32,
 }
 
+impl BodyConfig {
+    /// The Khepera's body radius, mm: the 55 mm disc of `khepera.md` (the default).
+    pub const KHEPERA_RADIUS_MM: f32 = 27.5;
+}
+
 impl Default for BodyConfig {
     fn default() -> Self {
-        Self { radius_mm: 27.5 }
+        Self {
+            radius_mm: Self::KHEPERA_RADIUS_MM,
+        }
     }
 }
 

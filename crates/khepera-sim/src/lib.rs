@@ -23,12 +23,14 @@ mod pose;
 mod sensor;
 pub mod sensor_response;
 mod simulator;
+mod start;
 mod world;
 
 pub use arena::Arena;
 pub use config::{BodyConfig, DriveConfig, SensorConfig, SimConfig};
 pub use error::{ArenaError, ConfigError};
 pub use obstacle::Obstacle;
-pub use pose::Pose;
+pub use pose::{Pose, wrap_angle};
 pub use qlearn::{Situation, WheelCommand};
 pub use simulator::{Simulator, StepReport};
+pub use start::FreeStart;

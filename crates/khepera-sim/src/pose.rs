@@ -24,8 +24,28 @@ impl Pose {
         Self::new(x, y, heading_deg.to_radians())
     }
 
+    /// The same pose with its heading in (-π, π], as the simulator holds it once placed.
+    pub fn wrapped(self) -> Self {
+        Self {
+            heading: wrap_angle(self.heading),
+            ..self
+        }
+    }
+
     /// Whether every component is finite.
     pub fn is_finite(&self) -> bool {
         self.x.is_finite() && self.y.is_finite() && self.heading.is_finite()
+    }
+}
+
+/// `angle` (radians) in (-π, π]: headings never grow without bound over long runs. An angle
+/// already in range is returned exactly.
+pub fn wrap_angle(angle: f32) -> f32 {
+    use core::f32::consts::{PI, TAU};
+    if angle > -PI && angle <= PI {
+        angle
+    } else {
+        let h = (angle + PI).rem_euclid(TAU) - PI;
+        if h <= -PI { h + TAU } else { h }
     }
 }

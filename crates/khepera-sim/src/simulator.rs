@@ -8,7 +8,7 @@ use crate::arena::Arena;
 use crate::config::SimConfig;
 use crate::drive;
 use crate::error::ArenaError;
-use crate::pose::Pose;
+use crate::pose::{Pose, wrap_angle};
 use crate::sensor::ProximitySensors;
 use crate::world::World;
 
@@ -90,7 +90,7 @@ impl Simulator {
             return Err(ArenaError::Blocked { pose, reason });
         }
         self.position = Vector::new(pose.x, pose.y);
-        self.heading = wrap(pose.heading);
+        self.heading = wrap_angle(pose.heading);
         self.sense();
         Ok(())
     }
@@ -120,7 +120,7 @@ impl Simulator {
             right,
         );
         self.position = motion.position;
-        self.heading = wrap(motion.heading);
+        self.heading = wrap_angle(motion.heading);
         self.sense();
         StepReport {
             forward_mm: motion.forward_mm,
@@ -156,16 +156,5 @@ impl Simulator {
             &mut self.rng,
         );
         self.situation
-    }
-}
-
-/// `heading` in (-π, π], so that it never grows without bound over long runs.
-fn wrap(heading: f32) -> f32 {
-    use core::f32::consts::{PI, TAU};
-    if heading > -PI && heading <= PI {
-        heading
-    } else {
-        let h = (heading + PI).rem_euclid(TAU) - PI;
-        if h <= -PI { h + TAU } else { h }
     }
 }

@@ -159,7 +159,7 @@ fn run(arena: &Arena, config: QKohonConfig, seed: u64) -> Outcome {
         test_moves: TEST_MOVES,
         ..TrainConfig::default()
     };
-    let result = train(&run_config, &mut learner, &train_config, &|| {}).expect("training");
+    let result = train(&run_config, &mut learner, &train_config, &mut ()).expect("training");
     Outcome {
         learning_l_minus: f64::from(result.learning.indicators.l_minus()),
         test_l_minus: f64::from(result.test.indicators.l_minus()),
@@ -173,7 +173,8 @@ fn run(arena: &Arena, config: QKohonConfig, seed: u64) -> Outcome {
 fn random_l_minus(arena: &Arena, seed: u64) -> f64 {
     let config = RunConfig::new(arena.clone(), seed);
     let mut random = ControllerKind::Random.build(seed);
-    let result = run_controller(&config, TEST_MOVES * 2, random.as_mut()).expect("random run");
+    let result =
+        run_controller(&config, TEST_MOVES * 2, random.as_mut(), &mut ()).expect("random run");
     f64::from(result.indicators.l_minus())
 }
 

@@ -3,13 +3,14 @@
 use khepera_sim::{Arena, Pose, SimConfig};
 use qlearn::rng::streams;
 use qlearn::{
-    Arbiter, Behaviour, Braitenberg, Controller, Indicators, Learner, Memory, RandomAvoider,
-    RewardConfig, SplitRng,
+    Arbiter, Behaviour, Braitenberg, Controller, Indicators, Learner, Memory, Observer,
+    RandomAvoider, RewardConfig, SplitRng,
 };
 use serde::Serialize;
 
 use crate::error::LabError;
-use crate::observer::{Observer, Phase, StepView, Unobserved};
+use crate::learners::{AnyLearner, LearnerKind};
+use crate::observer::{OnLearn, Phase, StepView};
 use crate::session::{Session, StepOutcome};
 
 /// Everything that defines a run but the controller.
@@ -45,15 +46,18 @@ impl RunConfig {
 
     /// The start pose of this run: one of the arena's start poses, drawn from the seed.
     pub fn start_pose(&self) -> Result<Pose, LabError> {
-        let starts = &self.arena.starts;
-        if starts.is_empty() {
-            return Err(LabError::Config {
+        self.arena
+            .draw_start(self.seed, None)
+            .ok_or_else(|| LabError::Config {
                 field: "arena",
                 reason: format!("arena `{}` has no start pose", self.arena.name),
-            });
-        }
-        let index = SplitRng::stream(self.seed, streams::START).below(starts.len() as u32);
-        Ok(starts[index as usize])
+            })
+    }
+
+    /// The start pose as the simulator holds it once the robot is placed (heading in
+    /// (-π, π]): where a recording of the run starts.
+    pub fn placed_start(&self) -> Result<Pose, LabError> {
+        Ok(self.start_pose()?.wrapped())
     }
 
     fn session(&self) -> Result<Session, LabError> {
@@ -157,29 +161,23 @@ impl ControllerKind {
     }
 }
 
-/// Runs `controller` for `steps` control steps.
-pub fn run_controller(
-    config: &RunConfig,
-    steps: u32,
-    controller: &mut dyn Controller,
-) -> Result<RunResult, LabError> {
-    run_controller_observed(config, steps, controller, &mut Unobserved)
-}
-
-/// [`run_controller`], showing every step to `observer` (phase [`Phase::Run`], no learner).
-pub fn run_controller_observed<O: Observer<dyn Learner>>(
+/// Runs `controller` for `steps` control steps, showing every step to `observer` (phase
+/// [`Phase::Run`], no learner; `&mut ()` watches nothing).
+pub fn run_controller<O: Observer<StepView, dyn Learner> + ?Sized>(
     config: &RunConfig,
     steps: u32,
     controller: &mut dyn Controller,
     observer: &mut O,
-) -> Result<RunResult, O::Error> {
+) -> Result<RunResult, O::Error>
+where
+    O::Error: From<LabError>,
+{
     let mut session = config.session()?;
     let mut result = RunResult::new(config.seed, session.pose(), config.record_trace);
-    observer.start(&session.pose())?;
     for step in 1..=u64::from(steps) {
         let outcome = session.step(&mut |s| controller.decide(s));
         result.record(&outcome, session.indicators(), config.record_trace);
-        let view = StepView::run(step, &outcome, session.indicators());
+        let view = StepView::run(step, outcome, *session.indicators());
         observer.step(&view, None)?;
     }
     observer.end()?;
@@ -223,29 +221,20 @@ pub struct TrainResult {
 
 /// Trains `learner` for `train.iterations` avoidance moves in the simulator, then tests it for
 /// `train.test_moves` avoidance moves with exploration off and learning frozen, continuing
-/// from where the learning left the robot. `progress` is told each learning move.
-pub fn train<L: Learner + ?Sized>(
+/// from where the learning left the robot. Every control step of both phases is shown to
+/// `observer` (a progress bar, a recording), with the learner after the step's learning update.
+pub fn train<L: Learner + ?Sized, O: Observer<StepView, L> + ?Sized>(
     config: &RunConfig,
     learner: &mut L,
     train: &TrainConfig,
-    progress: &(dyn Fn() + Sync),
-) -> Result<TrainResult, LabError> {
-    train_observed(config, learner, train, progress, &mut Unobserved)
-}
-
-/// [`train`], showing every control step of both phases to `observer`, with the learner after
-/// the step's learning update.
-pub fn train_observed<L: Learner + ?Sized, O: Observer<L>>(
-    config: &RunConfig,
-    learner: &mut L,
-    train: &TrainConfig,
-    progress: &(dyn Fn() + Sync),
     observer: &mut O,
-) -> Result<TrainResult, O::Error> {
+) -> Result<TrainResult, O::Error>
+where
+    O::Error: From<LabError>,
+{
     let mut session = config.session()?;
     let record = config.record_trace;
     let mut learning = RunResult::new(config.seed, session.pose(), record);
-    observer.start(&session.pose())?;
     let mut updates = 0u64;
     let limit = u64::from(train.iterations) * u64::from(train.max_steps_per_move) + 1_000;
     let mut steps = 0u64;
@@ -255,14 +244,13 @@ pub fn train_observed<L: Learner + ?Sized, O: Observer<L>>(
         let learned = outcome.behaviour == Behaviour::Avoidance;
         if learned {
             updates += u64::from(learner.learn(&outcome.experience()));
-            progress();
         }
         learning.record(&outcome, session.indicators(), record);
         let view = StepView {
             phase: Phase::Learning,
             step: steps,
-            outcome: &outcome,
-            indicators: session.indicators(),
+            outcome,
+            indicators: *session.indicators(),
             updates,
             learned,
             explore: true,
@@ -281,8 +269,8 @@ pub fn train_observed<L: Learner + ?Sized, O: Observer<L>>(
         let view = StepView {
             phase: Phase::Test,
             step: steps + test_steps,
-            outcome: &outcome,
-            indicators: session.indicators(),
+            outcome,
+            indicators: *session.indicators(),
             updates,
             learned: false,
             explore: false,
@@ -298,29 +286,23 @@ pub fn train_observed<L: Learner + ?Sized, O: Observer<L>>(
     })
 }
 
-/// Runs a trained `learner` greedily (exploration off, no learning) for `steps` control steps.
-pub fn run_learner<L: Learner + ?Sized>(
-    config: &RunConfig,
-    steps: u32,
-    learner: &mut L,
-) -> Result<RunResult, LabError> {
-    run_learner_observed(config, steps, learner, &mut Unobserved)
-}
-
-/// [`run_learner`], showing every step to `observer` (phase [`Phase::Run`]).
-pub fn run_learner_observed<L: Learner + ?Sized, O: Observer<L>>(
+/// Runs a trained `learner` greedily (exploration off, no learning) for `steps` control steps,
+/// showing every step to `observer` (phase [`Phase::Run`]).
+pub fn run_learner<L: Learner + ?Sized, O: Observer<StepView, L> + ?Sized>(
     config: &RunConfig,
     steps: u32,
     learner: &mut L,
     observer: &mut O,
-) -> Result<RunResult, O::Error> {
+) -> Result<RunResult, O::Error>
+where
+    O::Error: From<LabError>,
+{
     let mut session = config.session()?;
     let mut result = RunResult::new(config.seed, session.pose(), config.record_trace);
-    observer.start(&session.pose())?;
     for step in 1..=u64::from(steps) {
         let outcome = session.step(&mut |s| learner.act(s, false));
         result.record(&outcome, session.indicators(), config.record_trace);
-        let view = StepView::run(step, &outcome, session.indicators());
+        let view = StepView::run(step, outcome, *session.indicators());
         observer.step(&view, Some(&*learner))?;
     }
     observer.end()?;
@@ -332,11 +314,11 @@ pub fn run_learner_observed<L: Learner + ?Sized, O: Observer<L>>(
 /// its simulator and learner, seeded from its own seed.
 pub fn train_many(
     base: &RunConfig,
-    kind: crate::learners::LearnerKind,
+    kind: LearnerKind,
     seeds: &[u64],
     train_config: &TrainConfig,
     progress: &(dyn Fn() + Sync),
-) -> Result<Vec<(crate::learners::AnyLearner, TrainResult)>, LabError> {
+) -> Result<Vec<(AnyLearner, TrainResult)>, LabError> {
     use rayon::prelude::*;
     seeds
         .par_iter()
@@ -344,7 +326,8 @@ pub fn train_many(
             let mut config = base.clone();
             config.seed = seed;
             let mut learner = kind.build(seed, train_config.iterations);
-            let result = train(&config, &mut learner, train_config, progress)?;
+            let mut ticks = OnLearn(|_: &AnyLearner, _: &StepOutcome| progress());
+            let result = train(&config, &mut learner, train_config, &mut ticks)?;
             Ok((learner, result))
         })
         .collect()

@@ -144,7 +144,7 @@ pub fn write_all(
         config.seed = cell.seed;
         config.record_trace = true;
         let mut frozen = learner.clone();
-        let run = run_learner(&config, TRACE_STEPS, &mut frozen)?;
+        let run = run_learner(&config, TRACE_STEPS, &mut frozen, &mut ())?;
         let state = match cell.moves_to_learn {
             Some(m) => format!("learned after {m} moves"),
             None => format!("not learned after {} moves", cell.moves),

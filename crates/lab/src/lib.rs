@@ -18,6 +18,7 @@ pub mod trace_svg;
 
 pub use error::LabError;
 pub use experiment::{ControllerKind, RunConfig, RunResult, run_controller};
-pub use observer::{Observer, Phase, StepView};
+pub use observer::{OnLearn, Phase, StepView};
+pub use qlearn::Observer;
 pub use session::{Session, StepOutcome};
 pub use stats::{MeanStd, Summary};

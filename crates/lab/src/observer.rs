@@ -1,8 +1,8 @@
-//! Watching the experiment loops step by step: recordings, per-neurone Q curves, anything that
-//! needs every control step without a second copy of the loops.
+//! What the experiment loops show an [`Observer`] of each control step: recordings,
+//! per-neurone Q curves, progress bars, anything that needs every step without a second copy
+//! of the loops.
 
-use khepera_sim::Pose;
-use qlearn::Indicators;
+use qlearn::{Indicators, Observer};
 use serde::Serialize;
 
 use crate::error::LabError;
@@ -20,18 +20,20 @@ pub enum Phase {
     Test,
 }
 
-/// One control step as an experiment loop made it.
+/// One control step as an experiment loop made it: what [`crate::experiment`]'s loops show
+/// their observer (an `impl Observer<StepView, L>`, `L` the learner type the loop drives; a
+/// fixed-controller run passes no learner).
 #[derive(Debug, Clone, Copy)]
-pub struct StepView<'a> {
+pub struct StepView {
     /// The phase the step belongs to.
     pub phase: Phase,
     /// Control steps made so far in the whole run, this one included (1-based): the step ends
     /// at robot time `step · control_step_s`. It does not restart at the test.
     pub step: u64,
     /// What the step did.
-    pub outcome: &'a StepOutcome,
+    pub outcome: StepOutcome,
     /// The running indicators after the step (they restart at the test).
-    pub indicators: &'a Indicators,
+    pub indicators: Indicators,
     /// Learning updates made so far (hypothetical and generalised ones included).
     pub updates: u64,
     /// Whether the learner learned from this step (an avoidance move while learning).
@@ -40,10 +42,10 @@ pub struct StepView<'a> {
     pub explore: bool,
 }
 
-impl<'a> StepView<'a> {
+impl StepView {
     /// A step of a run without learning: a fixed controller's or a frozen model's
     /// ([`Phase::Run`], no update, no exploration).
-    pub fn run(step: u64, outcome: &'a StepOutcome, indicators: &'a Indicators) -> Self {
+    pub fn run(step: u64, outcome: StepOutcome, indicators: Indicators) -> Self {
         Self {
             phase: Phase::Run,
             step,
@@ -56,94 +58,25 @@ impl<'a> StepView<'a> {
     }
 }
 
-/// Something that watches every control step of [`crate::experiment`]'s loops.
-///
-/// `L` is the learner type the loop drives; a fixed-controller run passes no learner. The
-/// learner is passed after the step's learning update, so what it reports (e.g.
-/// [`qlearn::Learner::assess`]) already includes the step.
-pub trait Observer<L: ?Sized> {
-    /// What watching can fail with; the loops stop at the first error and return it.
-    type Error: From<LabError>;
-
-    /// Called once before the first step with the start pose.
-    fn start(&mut self, pose: &Pose) -> Result<(), Self::Error> {
-        let _ = pose;
-        Ok(())
-    }
-
-    /// Called after every control step.
-    fn step(&mut self, view: &StepView<'_>, learner: Option<&L>) -> Result<(), Self::Error>;
-
-    /// Called once after the last step of a run that did not fail (an observer that owns a
-    /// file completes it here).
-    fn end(&mut self) -> Result<(), Self::Error> {
-        Ok(())
-    }
-}
-
-/// An observer lent to a run (so that its owner can read it afterwards).
-impl<L: ?Sized, O: Observer<L> + ?Sized> Observer<L> for &mut O {
-    type Error = O::Error;
-
-    fn start(&mut self, pose: &Pose) -> Result<(), O::Error> {
-        (**self).start(pose)
-    }
-
-    fn step(&mut self, view: &StepView<'_>, learner: Option<&L>) -> Result<(), O::Error> {
-        (**self).step(view, learner)
-    }
-
-    fn end(&mut self) -> Result<(), O::Error> {
-        (**self).end()
-    }
-}
-
-/// Two observers watching the same run (a recording and a figure's curves, say), the first's
-/// error type reporting both.
-impl<L: ?Sized, A: Observer<L>, B: Observer<L>> Observer<L> for (A, B)
-where
-    A::Error: From<B::Error>,
-{
-    type Error = A::Error;
-
-    fn start(&mut self, pose: &Pose) -> Result<(), A::Error> {
-        self.0.start(pose)?;
-        Ok(self.1.start(pose)?)
-    }
-
-    fn step(&mut self, view: &StepView<'_>, learner: Option<&L>) -> Result<(), A::Error> {
-        self.0.step(view, learner)?;
-        Ok(self.1.step(view, learner)?)
-    }
-
-    fn end(&mut self) -> Result<(), A::Error> {
-        self.0.end()?;
-        Ok(self.1.end()?)
-    }
-}
-
-/// Watches nothing: the plain experiment functions.
-#[derive(Debug, Clone, Copy, Default)]
-pub struct Unobserved;
-
-impl<L: ?Sized> Observer<L> for Unobserved {
+/// Watches nothing: the plain experiment runs.
+impl<L: ?Sized> Observer<StepView, L> for () {
     type Error = LabError;
 
-    fn step(&mut self, _: &StepView<'_>, _: Option<&L>) -> Result<(), LabError> {
+    fn step(&mut self, _: &StepView, _: Option<&L>) -> Result<(), LabError> {
         Ok(())
     }
 }
 
-/// A closure as an observer of the learning moves only (`train --record-q`'s figure 43 and 44
-/// curves): called with the learner after each learning update.
+/// A closure as an observer of the learning moves only (a progress bar; `train --record-q`'s
+/// figure 43 and 44 curves): called with the learner after each learning update.
 pub struct OnLearn<F>(pub F);
 
-impl<L: ?Sized, F: FnMut(&L, &StepOutcome)> Observer<L> for OnLearn<F> {
+impl<L: ?Sized, F: FnMut(&L, &StepOutcome)> Observer<StepView, L> for OnLearn<F> {
     type Error = LabError;
 
-    fn step(&mut self, view: &StepView<'_>, learner: Option<&L>) -> Result<(), LabError> {
+    fn step(&mut self, view: &StepView, learner: Option<&L>) -> Result<(), LabError> {
         if let (true, Some(learner)) = (view.learned, learner) {
-            (self.0)(learner, view.outcome);
+            (self.0)(learner, &view.outcome);
         }
         Ok(())
     }

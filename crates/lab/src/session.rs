@@ -1,9 +1,11 @@
-//! A control session: the simulated robot, the two-behaviour arbitration and the reinforcement
-//! function, stepped one 200 ms control step at a time.
+//! A control session: the simulated robot under the step kernel ([`qlearn::Episode`]: the
+//! two-behaviour arbitration, the reinforcement function, the indicators), stepped one 200 ms
+//! control step at a time.
 
 use khepera_sim::{Arena, Pose, SimConfig, Simulator};
 use qlearn::{
-    Arbiter, Behaviour, Experience, Indicators, Reward, RewardConfig, Situation, WheelCommand,
+    Arbiter, Behaviour, Episode, Experience, Indicators, Reward, RewardConfig, Situation,
+    WheelCommand,
 };
 
 /// What one control step did.
@@ -42,9 +44,7 @@ impl StepOutcome {
 /// The simulated robot under the paper's arbitration, with running indicators.
 pub struct Session {
     sim: Simulator,
-    arbiter: Arbiter,
-    reward: RewardConfig,
-    indicators: Indicators,
+    episode: Episode,
 }
 
 impl Session {
@@ -61,30 +61,21 @@ impl Session {
         sim.place(start)?;
         Ok(Self {
             sim,
-            arbiter,
-            reward,
-            indicators: Indicators::new(),
+            episode: Episode::new(arbiter, reward),
         })
     }
 
     /// Runs one control step: the forward behaviour when nothing is detected, otherwise the
     /// avoidance module `avoid`.
     pub fn step(&mut self, avoid: &mut dyn FnMut(&Situation) -> WheelCommand) -> StepOutcome {
-        let situation = self.sim.sensors();
-        let behaviour = self.arbiter.behaviour(&situation);
-        let command = match behaviour {
-            Behaviour::Forward => self.arbiter.forward,
-            Behaviour::Avoidance => avoid(&situation),
-        };
-        let report = self.sim.step(command);
+        let chosen = self.episode.decide(&self.sim.sensors(), avoid);
+        let report = self.sim.step(chosen.command);
         let next = self.sim.sensors();
-        let reward = self.reward.reinforce(&situation, &next);
-        self.indicators
-            .record(behaviour, &situation, reward, report.forward_mm);
+        let reward = self.episode.score(&chosen, &next, report.forward_mm);
         StepOutcome {
-            behaviour,
-            situation,
-            command,
+            behaviour: chosen.behaviour,
+            situation: chosen.situation,
+            command: chosen.command,
             reward,
             next,
             pose: self.sim.pose(),
@@ -94,12 +85,12 @@ impl Session {
 
     /// The running indicators.
     pub fn indicators(&self) -> &Indicators {
-        &self.indicators
+        self.episode.indicators()
     }
 
     /// Restarts the indicators (e.g. between learning and testing), keeping the robot where it is.
     pub fn reset_indicators(&mut self) {
-        self.indicators = Indicators::new();
+        self.episode.reset_indicators();
     }
 
     /// The robot's pose.

@@ -3,16 +3,15 @@
 
 use std::sync::{Arc, Mutex};
 
-use khepera_lab::compare::{CellObserver, CompareConfig, Subject, compare, compare_watched};
+use khepera_lab::compare::{CellObserver, CompareConfig, Subject, compare, unwatched};
 use khepera_lab::experiment::RunConfig;
 use khepera_lab::learners::{AnyLearner, LearnerKind};
 use khepera_lab::{LabError, Observer, Phase, StepView};
-use khepera_sim::{Arena, Pose};
+use khepera_sim::Arena;
 
 /// What one cell's observer saw.
 #[derive(Debug, Default, Clone, PartialEq)]
 struct Seen {
-    starts: u32,
     steps: u64,
     learned: u32,
     last_step: u64,
@@ -26,15 +25,10 @@ struct Counter(Arc<Mutex<Seen>>);
 /// Every cell's observer, by subject and seed, in the order they were made.
 type Log = Arc<Mutex<Vec<(Subject, u64, Arc<Mutex<Seen>>)>>>;
 
-impl Observer<AnyLearner> for Counter {
+impl Observer<StepView, AnyLearner> for Counter {
     type Error = LabError;
 
-    fn start(&mut self, _: &Pose) -> Result<(), LabError> {
-        self.0.lock().unwrap().starts += 1;
-        Ok(())
-    }
-
-    fn step(&mut self, view: &StepView<'_>, learner: Option<&AnyLearner>) -> Result<(), LabError> {
+    fn step(&mut self, view: &StepView, learner: Option<&AnyLearner>) -> Result<(), LabError> {
         let mut seen = self.0.lock().unwrap();
         seen.steps += 1;
         seen.learned += u32::from(view.learned);
@@ -66,9 +60,9 @@ fn a_watched_comparison_is_the_comparison_and_shows_every_session_step() {
     };
     let kinds = [LearnerKind::Qtable, LearnerKind::Som];
     let seeds = [11, 12];
-    let plain = compare(&base, &kinds, &seeds, &config, &|| {}, &|| {}).unwrap();
+    let plain = compare(&base, &kinds, &seeds, &config, &|| {}, &|| {}, &unwatched).unwrap();
     let log: Log = Arc::default();
-    let watched = compare_watched(
+    let watched = compare(
         &base,
         &kinds,
         &seeds,
@@ -95,7 +89,7 @@ fn a_watched_comparison_is_the_comparison_and_shows_every_session_step() {
             .find(|(s, seed, _)| *s == cell.subject && *seed == cell.seed)
             .expect("the cell was watched");
         let seen = seen.lock().unwrap().clone();
-        assert_eq!((seen.starts, seen.ended), (1, 1), "{cell:?}");
+        assert_eq!(seen.ended, 1, "{cell:?}");
         match cell.subject {
             Subject::Learner(_) => {
                 assert_eq!(seen.learned, cell.moves, "every learning move is shown");

@@ -4,7 +4,7 @@
 use khepera_lab::MeanStd;
 use khepera_lab::compare::{
     Cell, CompareConfig, Comparison, CriterionConfig, Horizon, REFERENCES, SpeedUp, Subject,
-    compare as lab_compare,
+    compare as lab_compare, unwatched,
 };
 use khepera_lab::experiment::RunConfig;
 use khepera_lab::learners::LearnerKind;
@@ -332,7 +332,10 @@ pub fn compare<'py>(
     let seeds: Vec<u64> = (0..runs).map(|k| seed + k).collect();
     let base = RunConfig::new(resolve_arena(arena)?, seeds[0]);
     let comparison = interruptible(py, |progress| {
-        lab_compare(&base, &kinds, &seeds, &config, progress, progress).map(|mut c| {
+        lab_compare(
+            &base, &kinds, &seeds, &config, progress, progress, &unwatched,
+        )
+        .map(|mut c| {
             // The learners are kept only for their curves; drop them on the worker thread.
             for cell in &mut c.cells {
                 cell.learner = None;

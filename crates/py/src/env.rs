@@ -1,16 +1,14 @@
 //! The environment core behind `KheperaAvoidEnv` and its vector version: the simulator under
-//! the paper's arbitration and reinforcement function, stepped from Python.
+//! the step kernel ([`qlearn::Episode`]: the paper's arbitration, reinforcement function and
+//! indicators), stepped from Python.
 
-use khepera_sim::{Arena, Pose, SimConfig, Simulator};
-use qlearn::rng::streams;
-use qlearn::{
-    Arbiter, Behaviour, Indicators, Reward, RewardConfig, Situation, SplitRng, WheelCommand,
-};
+use khepera_sim::{Arena, FreeStart, Pose, SimConfig, Simulator};
+use qlearn::{Behaviour, Episode, Indicators, Reward, Situation, WheelCommand};
 
 use pyo3::PyResult;
 
 use crate::errors;
-use crate::render::{Canvas, ROBOT_RADIUS_MM};
+use crate::render::Canvas;
 
 /// What one environment step is.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -55,13 +53,11 @@ pub struct EnvCore {
     arena: Arena,
     sim_config: SimConfig,
     sim: Simulator,
-    arbiter: Arbiter,
-    reward: RewardConfig,
+    episode: Episode,
     mode: StepMode,
     max_forward_steps: u32,
     random_start: bool,
     obs: Situation,
-    indicators: Indicators,
     canvas: Option<Canvas>,
 }
 
@@ -80,13 +76,11 @@ impl EnvCore {
             arena,
             sim_config,
             sim,
-            arbiter: Arbiter::default(),
-            reward: RewardConfig::default(),
+            episode: Episode::default(),
             mode,
             max_forward_steps,
             random_start,
             obs: [0.0; 8],
-            indicators: Indicators::new(),
             canvas: None,
         };
         env.reset(seed)?;
@@ -98,42 +92,24 @@ impl EnvCore {
         &self.arena
     }
 
-    /// The start pose of an episode seeded with `seed`.
-    fn start_pose(&self, seed: u64) -> Pose {
-        let mut rng = SplitRng::stream(seed, streams::START);
-        if self.random_start {
-            let b = crate::render::bounds(&self.arena);
-            for _ in 0..10_000 {
-                let p = [rng.uniform(b[0], b[2]), rng.uniform(b[1], b[3])];
-                let heading = rng.uniform(-std::f32::consts::PI, std::f32::consts::PI);
-                // A clearance margin over the body so the first sensor reading is not a crash.
-                if self.arena.blocked(ROBOT_RADIUS_MM + 2.0, p).is_none() {
-                    return Pose {
-                        x: p[0],
-                        y: p[1],
-                        heading,
-                    };
-                }
-            }
-        }
-        let starts = &self.arena.starts;
-        starts[rng.below(starts.len().max(1) as u32) as usize % starts.len().max(1)]
-    }
-
     /// Starts a new episode: a fresh simulator seeded with `seed`, the robot at a start pose
     /// drawn from it, and, in avoidance mode, the forward behaviour run until something is
     /// detected. Returns the first observation.
     pub fn reset(&mut self, seed: u64) -> PyResult<Situation> {
-        if self.arena.starts.is_empty() && !self.random_start {
+        // Anywhere in the picture's bounds where the body fits, with `random_start`.
+        let free = self.random_start.then(|| FreeStart {
+            within: crate::render::bounds(&self.arena),
+            radius_mm: self.sim_config.body.radius_mm,
+        });
+        let Some(pose) = self.arena.draw_start(seed, free) else {
             return Err(errors::ArenaError::new_err(format!(
                 "arena `{}` has no start pose",
                 self.arena.name
             )));
-        }
+        };
         self.sim = Simulator::new(&self.arena, self.sim_config.clone(), seed);
-        let pose = self.start_pose(seed);
         self.sim.place(pose).map_err(errors::arena)?;
-        self.indicators = Indicators::new();
+        self.episode.reset_indicators();
         self.obs = self.sim.sensors();
         if self.mode == StepMode::Avoidance {
             self.run_forward();
@@ -144,15 +120,13 @@ impl EnvCore {
     /// Runs the forward behaviour while nothing is detected; returns its steps and travel.
     fn run_forward(&mut self) -> (u32, f32, bool) {
         let (mut steps, mut travel, mut contact) = (0, 0.0, false);
-        while steps < self.max_forward_steps
-            && self.arbiter.behaviour(&self.obs) == Behaviour::Forward
-        {
-            let before = self.obs;
-            let report = self.sim.step(self.arbiter.forward);
+        while steps < self.max_forward_steps {
+            let Some(forward) = self.episode.forward(&self.obs) else {
+                break;
+            };
+            let report = self.sim.step(forward.command);
             self.obs = self.sim.sensors();
-            let reward = self.reward.reinforce(&before, &self.obs);
-            self.indicators
-                .record(Behaviour::Forward, &before, reward, report.forward_mm);
+            self.episode.score(&forward, &self.obs, report.forward_mm);
             steps += 1;
             travel += report.forward_mm;
             contact |= report.contact;
@@ -163,13 +137,10 @@ impl EnvCore {
     /// Executes `command` for one control step and, in avoidance mode, the forward behaviour
     /// after it.
     pub fn step(&mut self, command: WheelCommand) -> Transition {
-        let before = self.obs;
-        let behaviour = self.arbiter.behaviour(&before);
-        let report = self.sim.step(command);
+        let commanded = self.episode.commanded(&self.obs, command);
+        let report = self.sim.step(commanded.command);
         self.obs = self.sim.sensors();
-        let reward = self.reward.reinforce(&before, &self.obs);
-        self.indicators
-            .record(behaviour, &before, reward, report.forward_mm);
+        let reward = self.episode.score(&commanded, &self.obs, report.forward_mm);
         let (forward_steps, travel, contact) = match self.mode {
             StepMode::Avoidance => self.run_forward(),
             StepMode::Raw => (0, 0.0, false),
@@ -179,7 +150,7 @@ impl EnvCore {
             reward,
             forward_steps,
             forward_mm: report.forward_mm + travel,
-            avoidance: behaviour == Behaviour::Avoidance,
+            avoidance: commanded.behaviour == Behaviour::Avoidance,
             contact: report.contact || contact,
         }
     }
@@ -196,7 +167,7 @@ impl EnvCore {
 
     /// The episode's indicators so far.
     pub fn indicators(&self) -> &Indicators {
-        &self.indicators
+        self.episode.indicators()
     }
 
     /// A top-down RGB picture, `width` pixels wide: `(height, width, bytes)`.

@@ -4,7 +4,7 @@ use std::path::PathBuf;
 
 use khepera_lab::experiment::{TrainConfig, train};
 use khepera_lab::learners::{AnyLearner, LearnerKind};
-use khepera_lab::{LabError, RunConfig};
+use khepera_lab::{LabError, OnLearn, RunConfig, StepOutcome};
 use numpy::ndarray::{Array1, Array2, Array3};
 use numpy::{IntoPyArray, PyArray1, PyArray2};
 use pyo3::prelude::*;
@@ -166,7 +166,8 @@ impl PyLearner {
         };
         let learner = &mut self.inner;
         let result = interruptible(py, |progress| {
-            train(&config, learner, &train_config, progress)
+            let mut ticks = OnLearn(|_: &AnyLearner, _: &StepOutcome| progress());
+            train(&config, learner, &train_config, &mut ticks)
         })?
         .map_err(errors::lab)?;
         let mut c = Collector::default();

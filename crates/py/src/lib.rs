@@ -146,7 +146,7 @@ fn run<'py>(
                 .par_iter()
                 .map(|&seed| {
                     progress();
-                    run_learner(&at(seed), steps, &mut learner.clone())
+                    run_learner(&at(seed), steps, &mut learner.clone(), &mut ())
                 })
                 .collect::<Result<Vec<_>, _>>()
         })?
@@ -171,7 +171,7 @@ fn run<'py>(
                 .par_iter()
                 .map(|&seed| {
                     progress();
-                    run_controller(&at(seed), steps, &mut *kind.build(seed))
+                    run_controller(&at(seed), steps, &mut *kind.build(seed), &mut ())
                 })
                 .collect::<Result<Vec<_>, _>>()
         })?

@@ -1,11 +1,11 @@
 //! Top-down pictures of an arena and the robot, drawn in Rust: an RGB raster for
 //! `render_mode="rgb_array"` and a character map for `render_mode="ansi"`.
 
-use khepera_sim::{Arena, Obstacle, Pose};
+use khepera_sim::{Arena, BodyConfig, Obstacle, Pose};
 use qlearn::Situation;
 
-/// The Khepera I's body radius, mm (a 55 mm disc).
-pub const ROBOT_RADIUS_MM: f32 = 27.5;
+/// The body drawn: the Khepera's, as the environments simulate it.
+const ROBOT_RADIUS_MM: f32 = BodyConfig::KHEPERA_RADIUS_MM;
 
 /// Where each sensor sits on the body, degrees counter-clockwise from the heading, by paper
 /// number minus one (0-5 the front six from left to right, 6 back right, 7 back left).

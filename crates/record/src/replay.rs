@@ -4,13 +4,12 @@
 
 use std::io::{Seek, Write};
 
+use khepera_lab::StepView;
 use khepera_lab::experiment::{
-    RunConfig, RunResult, TrainConfig, TrainResult, run_controller_observed, run_learner_observed,
-    train_observed,
+    RunConfig, RunResult, TrainConfig, TrainResult, run_controller, run_learner,
 };
-use khepera_lab::{Observer, StepView};
 use khepera_sim::Pose;
-use qlearn::{Controller, Learner};
+use qlearn::{Controller, Learner, Observer};
 
 use crate::{Error, LearnerState, Recorder, StepRecord};
 
@@ -23,21 +22,26 @@ pub struct RecordingObserver<'r, W: Write + Seek> {
 }
 
 impl<'r, W: Write + Seek> RecordingObserver<'r, W> {
-    /// Records into `recorder`, naming the learner or controller `name` on `/learner`.
-    pub fn new(recorder: &'r mut Recorder<W>, name: &'r str) -> Self {
+    /// Records a run starting at `start` into `recorder` (the start first, at time 0), naming
+    /// the learner or controller `name` on `/learner`. The start of a seeded run is
+    /// [`RunConfig::placed_start`].
+    pub fn new(recorder: &'r mut Recorder<W>, name: &'r str, start: &Pose) -> Result<Self, Error> {
+        recorder.record_start(0, Some(start))?;
+        Ok(Self::watching(recorder, name))
+    }
+
+    /// Goes on recording into `recorder`, whose start is recorded already (an observer made
+    /// again for each step, say).
+    pub fn watching(recorder: &'r mut Recorder<W>, name: &'r str) -> Self {
         Self { recorder, name }
     }
 }
 
-impl<L: Learner + ?Sized, W: Write + Seek> Observer<L> for RecordingObserver<'_, W> {
+impl<L: Learner + ?Sized, W: Write + Seek> Observer<StepView, L> for RecordingObserver<'_, W> {
     type Error = Error;
 
-    fn start(&mut self, pose: &Pose) -> Result<(), Error> {
-        self.recorder.record_start(0, Some(pose))
-    }
-
-    fn step(&mut self, view: &StepView<'_>, learner: Option<&L>) -> Result<(), Error> {
-        let outcome = view.outcome;
+    fn step(&mut self, view: &StepView, learner: Option<&L>) -> Result<(), Error> {
+        let outcome = &view.outcome;
         let assessment = learner.and_then(|l| l.assess(&outcome.situation, outcome.command));
         let state = LearnerState {
             name: self.name,
@@ -55,7 +59,7 @@ impl<L: Learner + ?Sized, W: Write + Seek> Observer<L> for RecordingObserver<'_,
             behaviour: outcome.behaviour,
             reward: outcome.reward,
             pose: Some(&outcome.pose),
-            indicators: view.indicators,
+            indicators: &view.indicators,
             learner: state,
         })
     }
@@ -70,11 +74,12 @@ pub fn record_controller<W: Write + Seek>(
     name: &str,
     recorder: &mut Recorder<W>,
 ) -> Result<RunResult, Error> {
-    run_controller_observed(
+    let start = config.placed_start()?;
+    run_controller(
         config,
         steps,
         controller,
-        &mut RecordingObserver::new(recorder, name),
+        &mut RecordingObserver::new(recorder, name, &start)?,
     )
 }
 
@@ -86,11 +91,12 @@ pub fn record_learner<L: Learner + ?Sized, W: Write + Seek>(
     name: &str,
     recorder: &mut Recorder<W>,
 ) -> Result<RunResult, Error> {
-    run_learner_observed(
+    let start = config.placed_start()?;
+    run_learner(
         config,
         steps,
         learner,
-        &mut RecordingObserver::new(recorder, name),
+        &mut RecordingObserver::new(recorder, name, &start)?,
     )
 }
 
@@ -103,11 +109,11 @@ pub fn record_training<L: Learner + ?Sized, W: Write + Seek>(
     name: &str,
     recorder: &mut Recorder<W>,
 ) -> Result<TrainResult, Error> {
-    train_observed(
+    let start = config.placed_start()?;
+    khepera_lab::experiment::train(
         config,
         learner,
         train,
-        &|| {},
-        &mut RecordingObserver::new(recorder, name),
+        &mut RecordingObserver::new(recorder, name, &start)?,
     )
 }

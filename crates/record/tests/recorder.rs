@@ -40,6 +40,7 @@ fn a_recorded_run_is_the_run_and_reads_back() {
         &config,
         steps,
         ControllerKind::Braitenberg.build(3).as_mut(),
+        &mut (),
     )
     .unwrap();
     let json = json!({"steps": steps});
@@ -141,7 +142,7 @@ fn a_recorded_training_is_the_training() {
         &config,
         &mut LearnerKind::Qtable.build(5, tc.iterations),
         &tc,
-        &|| {},
+        &mut (),
     )
     .unwrap();
     let json = json!({});

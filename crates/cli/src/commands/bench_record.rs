@@ -72,7 +72,7 @@ fn timed<T>(run: impl FnOnce() -> anyhow::Result<T>) -> anyhow::Result<(Timing, 
 
 fn plain(config: &RunConfig, steps: u32) -> anyhow::Result<()> {
     let mut controller = ControllerKind::Braitenberg.build(config.seed);
-    run_controller(config, steps, controller.as_mut())?;
+    run_controller(config, steps, controller.as_mut(), &mut ())?;
     Ok(())
 }
 

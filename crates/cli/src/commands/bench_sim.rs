@@ -19,7 +19,12 @@ pub fn execute(args: BenchSimArgs) -> anyhow::Result<()> {
     let runs = args.steps.div_ceil(STEPS_PER_RUN);
     // A short warm-up so that page faults and lazy initialisation are not timed.
     let warm = RunConfig::new(arena.clone(), 0);
-    run_controller(&warm, 1_000, ControllerKind::Braitenberg.build(0).as_mut())?;
+    run_controller(
+        &warm,
+        1_000,
+        ControllerKind::Braitenberg.build(0).as_mut(),
+        &mut (),
+    )?;
     let configs: Vec<RunConfig> = (0..u64::from(runs))
         .map(|seed| RunConfig::new(arena.clone(), seed + 1))
         .collect();
@@ -28,7 +33,7 @@ pub fn execute(args: BenchSimArgs) -> anyhow::Result<()> {
     let start = Instant::now();
     for config in &configs {
         let mut controller = ControllerKind::Braitenberg.build(config.seed);
-        let result = run_controller(config, STEPS_PER_RUN, controller.as_mut())?;
+        let result = run_controller(config, STEPS_PER_RUN, controller.as_mut(), &mut ())?;
         moved_mm += f64::from(result.indicators.distance_mm.abs());
         steps += u64::from(result.indicators.steps);
     }

@@ -4,13 +4,12 @@
 use std::fs::File;
 use std::path::{Path, PathBuf};
 
-use khepera_lab::compare::{CellObserver, CompareConfig, Subject};
+use khepera_lab::compare::{CellObserver, CompareConfig, Subject, watched_start};
 use khepera_lab::experiment::RunConfig;
 use khepera_lab::learners::AnyLearner;
 use khepera_lab::{LabError, Observer, StepView};
 use khepera_record::replay::RecordingObserver;
 use khepera_record::{Recorder, RecordingInfo};
-use khepera_sim::Pose;
 use serde_json::json;
 
 /// The directory under `--out` that holds the recordings.
@@ -66,7 +65,10 @@ impl CellRecording {
             command: "compare",
             note: &note,
         };
-        let recorder = Recorder::create(&path, &info).map_err(|e| failed(&path, e))?;
+        let start = watched_start(base, subject, seed)?;
+        let mut recorder = Recorder::create(&path, &info).map_err(|e| failed(&path, e))?;
+        RecordingObserver::new(&mut recorder, subject.name(), &start)
+            .map_err(|e| failed(&path, e))?;
         Ok(Self {
             recorder: Some(recorder),
             name: subject.name(),
@@ -74,25 +76,9 @@ impl CellRecording {
         })
     }
 
-    /// As the observer [`khepera_lab::compare::compare_watched`] takes.
+    /// As the observer [`khepera_lab::compare::compare`] takes.
     pub fn boxed(self) -> Box<CellObserver<'static>> {
         Box::new(self)
-    }
-
-    /// The recorder as an observer, and the file's path for errors.
-    fn parts(&mut self) -> Result<(RecordingObserver<'_, File>, &Path), LabError> {
-        let Self {
-            recorder,
-            name,
-            path,
-        } = self;
-        match recorder.as_mut() {
-            Some(recorder) => Ok((RecordingObserver::new(recorder, name), path)),
-            None => Err(failed(
-                path,
-                khepera_record::Error::Format("the recording was already finished".into()),
-            )),
-        }
     }
 }
 
@@ -108,17 +94,19 @@ fn failed(path: &Path, e: khepera_record::Error) -> LabError {
     }
 }
 
-impl Observer<AnyLearner> for CellRecording {
+impl Observer<StepView, AnyLearner> for CellRecording {
     type Error = LabError;
 
-    fn start(&mut self, pose: &Pose) -> Result<(), LabError> {
-        let (mut recording, path) = self.parts()?;
-        Observer::<AnyLearner>::start(&mut recording, pose).map_err(|e| failed(path, e))
-    }
-
-    fn step(&mut self, view: &StepView<'_>, learner: Option<&AnyLearner>) -> Result<(), LabError> {
-        let (mut recording, path) = self.parts()?;
-        recording.step(view, learner).map_err(|e| failed(path, e))
+    fn step(&mut self, view: &StepView, learner: Option<&AnyLearner>) -> Result<(), LabError> {
+        let Some(recorder) = self.recorder.as_mut() else {
+            return Err(failed(
+                &self.path,
+                khepera_record::Error::Format("the recording was already finished".into()),
+            ));
+        };
+        RecordingObserver::watching(recorder, self.name)
+            .step(view, learner)
+            .map_err(|e| failed(&self.path, e))
     }
 
     fn end(&mut self) -> Result<(), LabError> {

@@ -7,7 +7,7 @@ use std::time::Instant;
 
 use anyhow::{Context, bail};
 use khepera_lab::compare::{
-    CompareConfig, Comparison, CriterionConfig, Horizon, Row, Subject, compare_watched,
+    CompareConfig, Comparison, CriterionConfig, Horizon, Row, Subject, compare,
 };
 use khepera_lab::experiment::RunConfig;
 use khepera_lab::learners::LearnerKind;
@@ -108,7 +108,7 @@ pub fn execute(args: CompareArgs) -> anyhow::Result<()> {
         }
         _ => None,
     };
-    let comparison = compare_watched(
+    let comparison = compare(
         &base,
         &settings.learners,
         &settings.seeds,

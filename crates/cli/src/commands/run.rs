@@ -97,7 +97,7 @@ pub fn execute(args: RunArgs) -> anyhow::Result<()> {
         let mut controller = settings.controller.build(seed);
         let result = match (&settings.mcap, k) {
             (Some(path), 0) => record_first(&settings, &config, controller.as_mut(), path)?,
-            _ => run_controller(&config, settings.steps, controller.as_mut())?,
+            _ => run_controller(&config, settings.steps, controller.as_mut(), &mut ())?,
         };
         results.push(result);
     }

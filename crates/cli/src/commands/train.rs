@@ -3,7 +3,7 @@
 use std::path::{Path, PathBuf};
 
 use anyhow::Context;
-use khepera_lab::experiment::{RunConfig, TrainConfig, TrainResult, train_many, train_observed};
+use khepera_lab::experiment::{RunConfig, TrainConfig, TrainResult, train, train_many};
 use khepera_lab::learners::{AnyLearner, LearnerKind};
 use khepera_lab::observer::OnLearn;
 use khepera_lab::stats::{MeanStd, Summary};
@@ -164,6 +164,7 @@ fn train_observing(
             config.seed = seed;
             let mut learner = settings.kind.build(seed, settings.train.iterations);
             let mut history = QHistory::new();
+            let mut ticks = OnLearn(|_: &AnyLearner, _: &_| progress());
             let mut q_curves = OnLearn(|l: &AnyLearner, _: &_| {
                 if let (true, Some(q)) = (settings.record_q, l.neuron_q_values()) {
                     history.push(q.to_vec());
@@ -180,23 +181,23 @@ fn train_observing(
                     );
                     let mut recorder =
                         super::trace::open_recorder(path, &config, "train", &note, extra)?;
-                    let recording = RecordingObserver::new(&mut recorder, settings.kind.name());
-                    let result = train_observed(
+                    let start = config.placed_start()?;
+                    let recording =
+                        RecordingObserver::new(&mut recorder, settings.kind.name(), &start)?;
+                    let result = train(
                         &config,
                         &mut learner,
                         &settings.train,
-                        progress,
-                        &mut (recording, &mut q_curves),
+                        &mut (recording, (&mut q_curves, &mut ticks)),
                     )?;
                     super::trace::finish_recorder(recorder, path)?;
                     result
                 }
-                _ => train_observed(
+                _ => train(
                     &config,
                     &mut learner,
                     &settings.train,
-                    progress,
-                    &mut q_curves,
+                    &mut (&mut q_curves, &mut ticks),
                 )?,
             };
             Ok(((learner, result), history))

@@ -2,7 +2,7 @@
 //! moves until the criterion passes or the budget is spent.
 
 use khepera_sim::Pose;
-use qlearn::{Behaviour, Controller, Learner, Memory};
+use qlearn::{Behaviour, Controller, Learner, Memory, Observer};
 use serde::Serialize;
 
 use super::comparison::{CompareConfig, Horizon};
@@ -10,7 +10,7 @@ use super::criterion::Pooled;
 use crate::error::LabError;
 use crate::experiment::{ControllerKind, CurvePoint, RunConfig};
 use crate::learners::{AnyLearner, LearnerKind};
-use crate::observer::{Observer, Phase, StepView, Unobserved};
+use crate::observer::{Phase, StepView};
 use crate::session::Session;
 
 /// A row of the comparison: a learner, or a fixed reference controller.
@@ -123,15 +123,12 @@ fn run_test<'c>(
         let mut session = test_session(base, seed, index, start)?;
         let mut controller = controller_for(index);
         let mut watch = watch.as_deref_mut().filter(|_| index == 0);
-        if let Some(w) = watch.as_deref_mut() {
-            w.start(&start)?;
-        }
         let mut steps = 0u64;
         while session.indicators().avoidance_moves < c.test_moves && steps < limit {
             let outcome = session.step(&mut |s| controller.decide(s));
             steps += 1;
             if let Some(w) = watch.as_deref_mut() {
-                let view = StepView::run(steps, &outcome, session.indicators());
+                let view = StepView::run(steps, outcome, *session.indicators());
                 w.step(&view, None)?;
             }
             if cut_short {
@@ -186,22 +183,35 @@ fn test_learner(
     )
 }
 
-/// What watches one cell of a comparison (e.g. its recording).
-pub type CellObserver<'a> = dyn Observer<AnyLearner, Error = LabError> + Send + 'a;
+/// What watches one cell of a comparison (e.g. its recording); `&mut ()` watches nothing.
+pub type CellObserver<'a> = dyn Observer<StepView, AnyLearner, Error = LabError> + Send + 'a;
 
-/// Learns `kind` from seed `seed` until the criterion passes or the budget is spent.
-pub fn learner_cell(
-    base: &RunConfig,
-    kind: LearnerKind,
-    seed: u64,
-    config: &CompareConfig,
-) -> Result<Cell, LabError> {
-    learner_cell_observed(base, kind, seed, config, &mut Unobserved)
+/// Where the part of cell (`subject`, `seed`) an observer sees starts, as the simulator holds
+/// it (see [`RunConfig::placed_start`]): the learning session's start pose for a learner, the
+/// arena's first start pose for a reference.
+pub fn watched_start(base: &RunConfig, subject: Subject, seed: u64) -> Result<Pose, LabError> {
+    match subject {
+        Subject::Learner(_) => RunConfig {
+            seed,
+            ..base.clone()
+        }
+        .placed_start(),
+        Subject::Reference(_) => base
+            .arena
+            .starts
+            .first()
+            .map(|p| p.wrapped())
+            .ok_or_else(|| LabError::Config {
+                field: "arena",
+                reason: format!("arena `{}` has no start pose", base.arena.name),
+            }),
+    }
 }
 
-/// [`learner_cell`], showing `observer` every step of the learning session (the robot's one
-/// continuous path; the tests run in sessions of their own and are not shown).
-pub fn learner_cell_observed(
+/// Learns `kind` from seed `seed` until the criterion passes or the budget is spent, showing
+/// `observer` every step of the learning session (the robot's one continuous path; the tests
+/// run in sessions of their own and are not shown).
+pub fn learner_cell(
     base: &RunConfig,
     kind: LearnerKind,
     seed: u64,
@@ -235,7 +245,6 @@ fn learn_until_passed(
         run.start_pose()?,
         seed,
     )?;
-    observer.start(&session.pose())?;
     let every = config.criterion.every;
     let limit = u64::from(config.budget) * u64::from(config.max_steps_per_move) + 1_000;
     let mut learning_steps = 0u64;
@@ -307,8 +316,8 @@ fn learn_until_passed(
             let view = StepView {
                 phase: Phase::Learning,
                 step: learning_steps,
-                outcome: &outcome,
-                indicators: session.indicators(),
+                outcome,
+                indicators: *session.indicators(),
                 updates,
                 learned,
                 explore: true,
@@ -366,18 +375,9 @@ fn finish(
     }
 }
 
-/// Tests a fixed controller with the same protocol (no learning).
+/// Tests a fixed controller with the same protocol (no learning), showing `observer` every
+/// step of the test from the first start pose.
 pub fn reference_cell(
-    base: &RunConfig,
-    kind: ControllerKind,
-    seed: u64,
-    config: &CompareConfig,
-) -> Result<Cell, LabError> {
-    reference_cell_observed(base, kind, seed, config, &mut Unobserved)
-}
-
-/// [`reference_cell`], showing `observer` every step of the test from the first start pose.
-pub fn reference_cell_observed(
     base: &RunConfig,
     kind: ControllerKind,
     seed: u64,

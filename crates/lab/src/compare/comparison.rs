@@ -2,13 +2,12 @@
 
 use serde::Serialize;
 
-use super::cell::{Cell, CellObserver, Subject, learner_cell_observed, reference_cell_observed};
+use super::cell::{Cell, CellObserver, Subject, learner_cell, reference_cell};
 use super::criterion::CriterionConfig;
 use super::summary::{Row, SpeedUp};
 use crate::error::LabError;
 use crate::experiment::{ControllerKind, RunConfig};
 use crate::learners::LearnerKind;
-use crate::observer::Unobserved;
 
 /// Where a learner's exploration fades to zero.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
@@ -74,39 +73,25 @@ pub struct Comparison {
 /// The reference controllers of every comparison.
 pub const REFERENCES: [ControllerKind; 2] = [ControllerKind::Braitenberg, ControllerKind::Random];
 
-/// Runs every (learner, seed) cell and the reference rows, in parallel over the machine's
-/// cores. `progress` is told each finished cell. `checkpoint` is called before each cell
-/// starts: a caller that wants to cancel (the Python binding on Ctrl-C) unwinds from it, and
-/// since rayon finishes the jobs it has queued before it re-raises a panic, this is what lets
-/// the queued cells stop at once instead of all running first. The result does not depend on
-/// the number of threads.
-pub fn compare(
-    base: &RunConfig,
-    learners: &[LearnerKind],
-    seeds: &[u64],
-    config: &CompareConfig,
-    progress: &(dyn Fn() + Sync),
-    checkpoint: &(dyn Fn() + Sync),
-) -> Result<Comparison, LabError> {
-    compare_watched(
-        base,
-        learners,
-        seeds,
-        config,
-        progress,
-        checkpoint,
-        &|_, _| Ok(None),
-    )
-}
-
 /// Makes the observer of one (subject, seed) cell, e.g. its recording; `None` leaves the cell
 /// unwatched. Called on the worker thread that runs the cell, just before it starts.
 pub type CellWatch<'a> =
     dyn Fn(Subject, u64) -> Result<Option<Box<CellObserver<'static>>>, LabError> + Sync + 'a;
 
-/// [`compare`], with each cell shown to the observer `watch` makes for it: a learner's learning
-/// session, a reference's test from the first start pose. Watching does not change any result.
-pub fn compare_watched(
+/// The [`CellWatch`] of a comparison nobody watches.
+pub fn unwatched(_: Subject, _: u64) -> Result<Option<Box<CellObserver<'static>>>, LabError> {
+    Ok(None)
+}
+
+/// Runs every (learner, seed) cell and the reference rows, in parallel over the machine's
+/// cores, each cell shown to the observer `watch` makes for it ([`unwatched`] makes none): a
+/// learner's learning session, a reference's test from the first start pose. Watching does not
+/// change any result. `progress` is told each finished cell. `checkpoint` is called before each
+/// cell starts: a caller that wants to cancel (the Python binding on Ctrl-C) unwinds from it,
+/// and since rayon finishes the jobs it has queued before it re-raises a panic, this is what
+/// lets the queued cells stop at once instead of all running first. The result does not depend
+/// on the number of threads.
+pub fn compare(
     base: &RunConfig,
     learners: &[LearnerKind],
     seeds: &[u64],
@@ -147,13 +132,11 @@ pub fn compare_watched(
             let mut observer = watch(subject, seed)?;
             let observer: &mut CellObserver<'_> = match observer.as_deref_mut() {
                 Some(o) => o,
-                None => &mut Unobserved,
+                None => &mut (),
             };
             let cell = match subject {
-                Subject::Learner(kind) => learner_cell_observed(base, kind, seed, config, observer),
-                Subject::Reference(kind) => {
-                    reference_cell_observed(base, kind, seed, config, observer)
-                }
+                Subject::Learner(kind) => learner_cell(base, kind, seed, config, observer),
+                Subject::Reference(kind) => reference_cell(base, kind, seed, config, observer),
             };
             progress();
             cell

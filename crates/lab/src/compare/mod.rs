@@ -18,11 +18,10 @@ mod criterion;
 mod summary;
 
 pub use cell::{
-    Cell, CellObserver, Subject, learner_cell, learner_cell_observed, reference_cell,
-    reference_cell_observed, test_seed,
+    Cell, CellObserver, Subject, learner_cell, reference_cell, test_seed, watched_start,
 };
 pub use comparison::{
-    CellWatch, CompareConfig, Comparison, Horizon, REFERENCES, compare, compare_watched,
+    CellWatch, CompareConfig, Comparison, Horizon, REFERENCES, compare, unwatched,
 };
 pub use criterion::{CriterionConfig, Pooled};
 pub use summary::{After, Quartiles, Row, SpeedUp, quantile, share_never};
