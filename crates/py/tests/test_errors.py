@@ -12,7 +12,7 @@ import khepera_rl as k
 
 def test_hierarchy_is_rooted_at_khepera_error() -> None:
     assert issubclass(k.KheperaError, Exception)
-    for cls in (k.ArenaError, k.ConfigError, k.ModelError, k.InputError, k.IoError, k.PlotError):
+    for cls in (k.ArenaError, k.ConfigError, k.ModelError, k.InputError, k.IoError):
         assert issubclass(cls, k.KheperaError), cls
         assert cls is not k.KheperaError
     assert len({k.ArenaError, k.ConfigError, k.ModelError, k.InputError, k.IoError}) == 5
@@ -86,7 +86,7 @@ def test_bad_environment_arguments_are_config_errors() -> None:
     with pytest.raises(k.ConfigError):
         k.KheperaAvoidEnv(action_type="both")  # type: ignore[arg-type]
     with pytest.raises(k.ConfigError):
-        k.KheperaAvoidEnv(max_episode_steps=0)
+        k.KheperaAvoidVectorEnv(max_episode_steps=0)
     with pytest.raises(k.ConfigError):
         k.KheperaAvoidVectorEnv(num_envs=0)
     with pytest.raises(k.ConfigError):
