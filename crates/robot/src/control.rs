@@ -1,12 +1,13 @@
 //! The real-time control loop: sense, arbitrate, decide (and learn), act, once per period, on
-//! a deadline grid; and a [`CycleObserver`] that sees every scored move (to record it).
+//! a deadline grid, the step itself left to the step kernel ([`qlearn::Episode`]); an
+//! [`Observer`] sees every scored move (to record it).
 
 use std::sync::atomic::{AtomicBool, Ordering};
 use std::time::{Duration, Instant};
 
 use qlearn::{
-    Arbiter, Behaviour, Controller, Experience, Indicators, Learner, Reward, RewardConfig,
-    Situation, WheelCommand,
+    Arbiter, Behaviour, Controller, Episode, Experience, Indicators, Learner, Move, Observer,
+    Reward, RewardConfig, Situation, WheelCommand,
 };
 
 use crate::error::RobotError;
@@ -21,7 +22,7 @@ pub enum Avoider<'a> {
     /// A learner: greedy, or exploring and learning online from each reinforcement.
     Learner {
         /// The learner.
-        learner: &'a mut (dyn Learner + Send),
+        learner: &'a mut (dyn Learner + Send + 'static),
         /// Learn from every avoidance move (and explore while doing so).
         learn: bool,
     },
@@ -36,7 +37,7 @@ impl Avoider<'_> {
     }
 
     /// The learner, if the avoidance module is one (learning or not).
-    pub fn learner(&self) -> Option<&dyn Learner> {
+    pub fn learner(&self) -> Option<&(dyn Learner + 'static)> {
         match self {
             Self::Fixed(_) => None,
             Self::Learner { learner, .. } => Some(&**learner),
@@ -99,26 +100,32 @@ pub enum Ending {
     Interrupted,
     /// The robot failed (the link, or invalid readings).
     Failed(RobotError),
-    /// The [`CycleObserver`] failed (a recording could not be written).
+    /// The observer failed (a recording could not be written).
     ObserverFailed(ObserverError),
 }
 
-/// What a [`CycleObserver`] reports when it fails.
+/// What the loop's observer reports when it fails.
 pub type ObserverError = Box<dyn std::error::Error + Send + Sync>;
 
-/// One scored move, as the loop hands it to its [`CycleObserver`]: the move commanded in one
-/// cycle, scored when the next cycle sensed where it led.
-#[derive(Clone, Copy)]
-pub struct CycleRecord<'a> {
+/// One scored move, as the loop shows it to its observer (an
+/// `impl Observer<CycleRecord, Error = ObserverError>`, with the learner after this move's
+/// learning update and after it chose the next move; none for a fixed controller): the move
+/// commanded in one cycle, scored when the next cycle sensed where it led.
+///
+/// The observer runs in the cycle that scored the move, after that cycle's speed command was
+/// acknowledged: outside the latency and compute measurements, inside the cycle (a slow
+/// observer makes overruns). An error ends the loop, which then stops the wheels.
+#[derive(Debug, Clone, Copy)]
+pub struct CycleRecord {
     /// The move's number, from 1. The loop's robot time is the cycle index times the period
     /// (not wall time): move `k` starts at `(k - 1) × period` and ends at `k × period`.
     pub step: u64,
     /// Robot time at the move's end, ns: `step × period`.
     pub end_ns: u64,
     /// The readings the move acted on.
-    pub situation: &'a Situation,
+    pub situation: Situation,
     /// The readings it led to (those of the cycle that scored it).
-    pub next: &'a Situation,
+    pub next: Situation,
     /// The command sent (clamped to the robot's range).
     pub command: WheelCommand,
     /// The behaviour that chose it.
@@ -129,39 +136,18 @@ pub struct CycleRecord<'a> {
     /// was scored: what odometry ([`crate::Odometry`]) integrates.
     pub counters: [[i32; 2]; 2],
     /// The indicators with this move counted.
-    pub indicators: &'a Indicators,
+    pub indicators: Indicators,
     /// Learning updates so far, this move's included.
     pub updates: u64,
     /// Whether the avoidance module learns (and explores) online.
     pub learning: bool,
-    /// The learner, after this move's learning update and after it chose the next move; none
-    /// for a fixed controller.
-    pub learner: Option<&'a dyn Learner>,
 }
 
-/// Sees every scored move of the loop ([`run_observed`]). It runs in the cycle that scored
-/// the move, after that cycle's speed command was acknowledged: outside the latency and
-/// compute measurements, inside the cycle (a slow observer makes overruns). An error ends the
-/// loop, which then stops the wheels.
-pub trait CycleObserver {
-    /// Called once per scored move.
-    fn scored(&mut self, record: &CycleRecord<'_>) -> Result<(), ObserverError>;
-}
+/// Watches nothing: a run without a recording.
+impl Observer<CycleRecord> for () {
+    type Error = ObserverError;
 
-impl<F> CycleObserver for F
-where
-    F: FnMut(&CycleRecord<'_>) -> Result<(), ObserverError>,
-{
-    fn scored(&mut self, record: &CycleRecord<'_>) -> Result<(), ObserverError> {
-        self(record)
-    }
-}
-
-/// The observer of [`run`]: sees nothing.
-struct Unobserved;
-
-impl CycleObserver for Unobserved {
-    fn scored(&mut self, _: &CycleRecord<'_>) -> Result<(), ObserverError> {
+    fn step(&mut self, _: &CycleRecord, _: Option<&dyn Learner>) -> Result<(), ObserverError> {
         Ok(())
     }
 }
@@ -182,7 +168,7 @@ pub struct CycleStats {
     pub latency: Percentiles,
     /// Deciding and learning only, without the link.
     pub compute: Percentiles,
-    /// The observer ([`CycleObserver`]; a recording), after the speed command: not part of
+    /// The observer (a recording), after the speed command: not part of
     /// the latency. No samples without an observer, nor in the first cycle (nothing scored).
     pub observe: Percentiles,
 }
@@ -204,68 +190,23 @@ pub struct ControlReport {
 
 /// Runs the control loop on the calling thread until `config.cycles` are done, `stop` is set
 /// or the robot fails; then stops the wheels. Every cycle: read the proximity sensors and the
-/// position counters; score the previous move (reinforcement, indicators, learning); choose
-/// the behaviour; send the wheel speeds. Deadlines are `start + k × period`, so the loop does
-/// not drift; a cycle that overruns is counted and the deadlines it missed are skipped.
-pub fn run(
-    robot: &mut dyn Robot,
-    avoider: &mut Avoider<'_>,
-    config: &ControlConfig,
-    stop: &AtomicBool,
-) -> ControlReport {
-    run_observed(robot, avoider, config, stop, &mut Unobserved)
-}
-
-/// A move scored in this cycle, until the observer has seen it.
-#[derive(Clone, Copy)]
-struct Scored {
-    step: u64,
-    situation: Situation,
-    next: Situation,
-    command: WheelCommand,
-    behaviour: Behaviour,
-    reward: Reward,
-    counters: [[i32; 2]; 2],
-}
-
-impl Scored {
-    fn view<'a>(
-        &'a self,
-        config: &ControlConfig,
-        indicators: &'a Indicators,
-        updates: u64,
-        avoider: &'a Avoider<'_>,
-    ) -> CycleRecord<'a> {
-        let period_ns = u64::try_from(config.period.as_nanos()).unwrap_or(u64::MAX);
-        CycleRecord {
-            step: self.step,
-            end_ns: self.step.saturating_mul(period_ns),
-            situation: &self.situation,
-            next: &self.next,
-            command: self.command,
-            behaviour: self.behaviour,
-            reward: self.reward,
-            counters: self.counters,
-            indicators,
-            updates,
-            learning: avoider.learns(),
-            learner: avoider.learner(),
-        }
-    }
-}
-
-/// [`run`], with `observer` called once per scored move, after the cycle's speed command was
-/// acknowledged (so outside the latency and compute windows; its own time is
+/// position counters; score the previous move (the step kernel, [`Episode`]: reinforcement and
+/// indicators; then learning); choose the behaviour; send the wheel speeds. Deadlines are
+/// `start + k × period`, so the loop does not drift; a cycle that overruns is counted and the
+/// deadlines it missed are skipped.
+///
+/// `observer` (`&mut ()` for none) sees each scored move ([`CycleRecord`]) after the cycle's
+/// speed command was acknowledged (so outside the latency and compute windows; its own time is
 /// [`CycleStats::observe`]). An observer error ends the loop like a robot failure
 /// ([`Ending::ObserverFailed`]), and the wheels are stopped. If the speed command of the
 /// cycle that scored a move fails, the loop stops the wheels first and shows the observer
 /// that move afterwards (an observer error then is dropped: the robot's is the ending).
-pub fn run_observed(
+pub fn run<O: Observer<CycleRecord, Error = ObserverError> + ?Sized>(
     robot: &mut dyn Robot,
     avoider: &mut Avoider<'_>,
     config: &ControlConfig,
     stop: &AtomicBool,
-    observer: &mut dyn CycleObserver,
+    observer: &mut O,
 ) -> ControlReport {
     let capacity = config.cycles.unwrap_or(4096).min(1 << 20) as usize;
     let (mut jitter, mut latency, mut compute, mut observe) = (
@@ -275,12 +216,14 @@ pub fn run_observed(
         Samples::with_capacity(capacity),
     );
     let mut timing = CycleStats::default();
-    let mut indicators = Indicators::new();
+    let mut episode = Episode::new(config.arbiter, config.reward);
+    let period_ns = u64::try_from(config.period.as_nanos()).unwrap_or(u64::MAX);
     let mut updates = 0u64;
     let mut moves = 0u64;
-    let mut previous: Option<(Behaviour, Situation, WheelCommand, [i32; 2])> = None;
+    // The move commanded last cycle and the counters when it was.
+    let mut previous: Option<(Move, [i32; 2])> = None;
     // A scored move the observer has not seen because the loop broke off to stop the wheels.
-    let mut unobserved: Option<Scored> = None;
+    let mut unobserved: Option<CycleRecord> = None;
     let mut deadline = Instant::now();
     let first = deadline;
     let ending = loop {
@@ -307,50 +250,44 @@ pub fn run_observed(
         };
         let thinking = Instant::now();
         let mut scored = None;
-        if let Some((behaviour, before, action, start)) = previous {
+        if let Some((done, start)) = previous {
             let forward_mm = mean_travel(start, counters) * MM_PER_PULSE;
-            let reward = config.reward.reinforce(&before, &situation);
-            indicators.record(behaviour, &before, reward, forward_mm);
-            if behaviour == Behaviour::Avoidance {
-                updates += u64::from(avoider.learn(&Experience {
-                    situation: before,
-                    action,
-                    reward,
-                    next: situation,
-                }));
+            let reward = episode.score(&done, &situation, forward_mm);
+            if done.behaviour == Behaviour::Avoidance {
+                updates += u64::from(avoider.learn(&done.experience(reward, situation)));
             }
             moves += 1;
-            scored = Some(Scored {
+            scored = Some(CycleRecord {
                 step: moves,
-                situation: before,
+                end_ns: moves.saturating_mul(period_ns),
+                situation: done.situation,
                 next: situation,
-                command: action,
-                behaviour,
+                command: done.command,
+                behaviour: done.behaviour,
                 reward,
                 counters: [start, counters],
+                indicators: *episode.indicators(),
+                updates,
+                learning: avoider.learns(),
             });
         }
-        let behaviour = config.arbiter.behaviour(&situation);
-        let command = match behaviour {
-            Behaviour::Forward => config.arbiter.forward,
-            Behaviour::Avoidance => avoider.decide(&situation),
-        }
-        .clamped(MAX_SPEED);
+        let mut chosen = episode.decide(&situation, |s| avoider.decide(s));
+        chosen.command = chosen.command.clamped(MAX_SPEED);
         compute.push(thinking.elapsed());
-        if let Err(e) = robot.set_speeds(command) {
+        if let Err(e) = robot.set_speeds(chosen.command) {
             unobserved = scored;
             break failed(e);
         }
         latency.push(woke.elapsed());
         if let Some(s) = &scored {
             let watching = Instant::now();
-            let seen = observer.scored(&s.view(config, &indicators, updates, avoider));
+            let seen = observer.step(s, avoider.learner());
             observe.push(watching.elapsed());
             if let Err(e) = seen {
                 break Ending::ObserverFailed(e);
             }
         }
-        previous = Some((behaviour, situation, command, counters));
+        previous = Some((chosen, counters));
 
         deadline += config.period;
         let now = Instant::now();
@@ -367,7 +304,7 @@ pub fn run_observed(
     let stopped = robot.stop();
     if let Some(s) = &unobserved {
         // The robot's failure is the ending; a failing observer has nothing to add to it.
-        let _ = observer.scored(&s.view(config, &indicators, updates, avoider));
+        let _ = observer.step(s, avoider.learner());
     }
     timing.jitter = jitter.percentiles();
     timing.latency = latency.percentiles();
@@ -376,7 +313,7 @@ pub fn run_observed(
     ControlReport {
         ending,
         timing,
-        indicators,
+        indicators: *episode.indicators(),
         updates,
         stopped,
     }
@@ -447,6 +384,20 @@ mod tests {
         }
     }
 
+    /// A closure as an observer.
+    struct Watch<F>(F);
+
+    impl<F> Observer<CycleRecord> for Watch<F>
+    where
+        F: FnMut(&CycleRecord, Option<&dyn Learner>) -> Result<(), ObserverError>,
+    {
+        type Error = ObserverError;
+
+        fn step(&mut self, r: &CycleRecord, l: Option<&dyn Learner>) -> Result<(), ObserverError> {
+            (self.0)(r, l)
+        }
+    }
+
     #[test]
     fn the_observer_sees_every_scored_move_at_robot_time() {
         let mut robot = robot();
@@ -455,12 +406,12 @@ mod tests {
         // Step, end time, command, counters, the indicators' steps.
         type Seen = (u64, u64, WheelCommand, [[i32; 2]; 2], u32);
         let mut seen: Vec<Seen> = Vec::new();
-        let mut observer = |r: &CycleRecord<'_>| -> Result<(), ObserverError> {
-            assert!(r.learner.is_none() && !r.learning);
+        let mut observer = Watch(|r: &CycleRecord, learner: Option<&dyn Learner>| {
+            assert!(learner.is_none() && !r.learning);
             seen.push((r.step, r.end_ns, r.command, r.counters, r.indicators.steps));
             Ok(())
-        };
-        let report = run_observed(
+        });
+        let report = run(
             &mut robot,
             &mut Avoider::Fixed(&mut braitenberg),
             &config,
@@ -488,13 +439,13 @@ mod tests {
         let mut robot = robot();
         let mut braitenberg = Braitenberg::default();
         let config = ControlConfig::new(Duration::from_millis(1), Some(30));
-        let mut observer = |r: &CycleRecord<'_>| -> Result<(), ObserverError> {
+        let mut observer = Watch(|r: &CycleRecord, _: Option<&dyn Learner>| {
             if r.step == 5 {
                 return Err("disk full".into());
             }
             Ok(())
-        };
-        let report = run_observed(
+        });
+        let report = run(
             &mut robot,
             &mut Avoider::Fixed(&mut braitenberg),
             &config,

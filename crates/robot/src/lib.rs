@@ -24,8 +24,7 @@ pub mod timing;
 pub mod virtual_robot;
 
 pub use control::{
-    Avoider, ControlConfig, ControlReport, CycleObserver, CycleRecord, CycleStats, Ending,
-    ObserverError,
+    Avoider, ControlConfig, ControlReport, CycleRecord, CycleStats, Ending, ObserverError,
 };
 pub use error::{LinkFault, ProtocolError, RobotError};
 pub use link::Link;

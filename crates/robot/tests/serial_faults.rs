@@ -292,6 +292,7 @@ fn run_loop(
         &mut Avoider::Fixed(&mut braitenberg),
         &config,
         &stop,
+        &mut (),
     );
     (report, commands)
 }
@@ -384,6 +385,7 @@ fn the_loop_stops_when_asked() {
         &mut Avoider::Fixed(&mut braitenberg),
         &config,
         &stop,
+        &mut (),
     );
     assert!(matches!(report.ending, Ending::Interrupted));
     assert_eq!(report.timing.cycles, 0);

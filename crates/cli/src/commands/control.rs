@@ -354,9 +354,9 @@ pub fn execute(args: ControlArgs) -> anyhow::Result<()> {
                 let mut avoid = avoider.avoider(settings.learn);
                 match recording.as_mut() {
                     Some(observer) => {
-                        control::run_observed(robot.robot(), &mut avoid, &config, stop, observer)
+                        control::run(robot.robot(), &mut avoid, &config, stop, observer)
                     }
-                    None => control::run(robot.robot(), &mut avoid, &config, stop),
+                    None => control::run(robot.robot(), &mut avoid, &config, stop, &mut ()),
                 }
             })
             .context("cannot start the control thread")?;

@@ -1,6 +1,6 @@
 //! `khepera control --mcap`: the control loop's scored moves, recorded as they happen.
 //!
-//! The recording is a [`CycleObserver`] of the loop, so it sees exactly the moves the loop
+//! The recording is an [`Observer`] of the loop, so it sees exactly the moves the loop
 //! scored, from the thread that runs it, after each cycle's speed command. Its time is robot
 //! time: move `k` ends at `k × period` (the cycle grid, not wall time; a cycle that overran
 //! still counts one period). Its pose is odometry: dead-reckoned from the wheels' position
@@ -13,9 +13,10 @@ use std::time::Duration;
 
 use anyhow::Context;
 use khepera_record::{LearnerState, Phase, RecordSummary, Recorder, RecordingInfo, StepRecord};
-use khepera_robot::control::{CycleObserver, CycleRecord, ObserverError};
+use khepera_robot::control::{CycleRecord, ObserverError};
 use khepera_robot::{MM_PER_PULSE, Odometry, WHEEL_BASE_MM};
 use khepera_sim::{Arena, Pose, SimConfig};
+use qlearn::{Learner, Observer};
 use serde_json::json;
 
 /// The program's version, as written in recordings.
@@ -163,21 +164,25 @@ impl ControlRecording {
             .with_context(|| format!("cannot finish the recording {}", path.display()))
     }
 
-    fn record(&mut self, r: &CycleRecord<'_>) -> Result<(), khepera_record::Error> {
+    fn record(
+        &mut self,
+        r: &CycleRecord,
+        learner: Option<&dyn Learner>,
+    ) -> Result<(), khepera_record::Error> {
         let start = self.start;
         let odometry = self
             .odometry
             .get_or_insert_with(|| Odometry::new(start, r.counters[0]));
         let pose = odometry.update(r.counters[1]);
-        let assessment = r.learner.and_then(|l| l.assess(r.situation, r.command));
-        let learner = LearnerState {
+        let assessment = learner.and_then(|l| l.assess(&r.situation, r.command));
+        let state = LearnerState {
             name: &self.name,
             phase: if r.learning {
                 Phase::Learning
             } else {
                 Phase::Run
             },
-            iterations: r.learner.map_or(0, |l| l.iterations()),
+            iterations: learner.map_or(0, |l| l.iterations()),
             updates: r.updates,
             explore: r.learning,
             q_value: assessment.map(|a| a.q_value),
@@ -185,20 +190,26 @@ impl ControlRecording {
         };
         self.recorder.record_step(&StepRecord {
             end_ns: r.end_ns,
-            situation: r.situation,
+            situation: &r.situation,
             command: r.command,
             behaviour: r.behaviour,
             reward: r.reward,
             pose: Some(&pose),
-            indicators: r.indicators,
-            learner,
+            indicators: &r.indicators,
+            learner: state,
         })
     }
 }
 
-impl CycleObserver for ControlRecording {
-    fn scored(&mut self, r: &CycleRecord<'_>) -> Result<(), ObserverError> {
-        match self.record(r) {
+impl Observer<CycleRecord> for ControlRecording {
+    type Error = ObserverError;
+
+    fn step(
+        &mut self,
+        r: &CycleRecord,
+        learner: Option<&dyn Learner>,
+    ) -> Result<(), ObserverError> {
+        match self.record(r, learner) {
             Ok(()) => {
                 self.moves += 1;
                 Ok(())
