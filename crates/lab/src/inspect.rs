@@ -295,7 +295,7 @@ fn layer<const IN: usize, const OUT: usize>(
 }
 
 fn mlp_summary(mlp: &CompetitiveMlp) -> NetworkSummary {
-    use qlearn::mlp::competitive::HIDDEN;
+    use qlearn::mlp::COMPETITIVE_HIDDEN as HIDDEN;
     let mut hidden_in = sensor_names();
     hidden_in.push("1".into());
     let mut output_in = names("h", HIDDEN);
@@ -317,7 +317,7 @@ fn mlp_summary(mlp: &CompetitiveMlp) -> NetworkSummary {
 }
 
 fn qcon_summary(qcon: &Qcon) -> NetworkSummary {
-    use qlearn::mlp::qcon::QCON_HIDDEN;
+    use qlearn::mlp::QCON_HIDDEN;
     let mut hidden_in = sensor_names();
     hidden_in.push("1".into());
     let mut output_in = names("h", QCON_HIDDEN);

@@ -1,14 +1,16 @@
 //! The no_std core of khepera-rl: everything that would run on the Khepera's own 68331 CPU.
 //!
-//! - [`reward`]: the reinforcement function of the paper's section 1.2;
-//! - [`indicators`]: the paper's L+, L-, G and distance-covered indicators;
-//! - [`arbitration`]: the two-behaviour arbitration of section 1.1;
+//! - [`RewardConfig`]: the reinforcement function of the paper's section 1.2;
+//! - [`Indicators`]: the paper's L+, L-, G and distance-covered indicators;
+//! - [`Arbiter`]: the two-behaviour arbitration of section 1.1;
 //! - [`Episode`]: the step kernel every control loop runs (arbitrate, score the move, count it
 //!   in the indicators), and [`Observer`], what watches a loop step by step;
-//! - [`braitenberg`] and [`random`]: the benchmark controllers (figures 3 and 14);
-//! - [`learner`]: the [`Learner`] contract every learner implements, and [`exploration`];
+//! - [`Braitenberg`] and [`RandomAvoider`]: the benchmark controllers (figures 3 and 14);
+//! - [`Learner`]: the contract every learner implements, and [`Exploration`];
 //! - [`tabular`]: look-up-table Q-learning and its Hamming, clustering and Dyna-Q enhancements;
-//! - [`mlp`]: QCON and the competitive multilayer perceptron.
+//! - [`mlp`]: QCON and the competitive multilayer perceptron;
+//! - [`actions`], [`command`], [`rng`]: the 25-action set, wheel commands, the seeded streams;
+//!   [`serde_matrix`]: the serialised form of every network's weight matrices.
 //!
 //! Nothing here allocates: every learner has a fixed size, pinned by `size_of` tests, and the
 //! crate builds for `thumbv7m-none-eabi`.
@@ -18,21 +20,24 @@
 #[cfg(feature = "std")]
 extern crate std;
 
+// The modules that name a namespace of their own are public; everything else is used
+// through the flat re-exports below.
 pub mod actions;
-pub mod arbitration;
-pub mod braitenberg;
+mod arbitration;
+mod braitenberg;
 pub mod command;
-pub mod episode;
-pub mod error;
-pub mod exploration;
-pub mod indicators;
-pub mod learner;
+mod episode;
+mod error;
+mod exploration;
+mod indicators;
+mod learner;
 pub mod mlp;
-pub mod observer;
-pub mod random;
-pub mod reward;
+mod observer;
+mod random;
+mod reward;
 pub mod rng;
-pub mod situation;
+pub mod serde_matrix;
+mod situation;
 pub mod tabular;
 
 pub use arbitration::{Arbiter, Behaviour};

@@ -49,7 +49,7 @@ pub struct Som<const INPUTS: usize, const NEURONS: usize> {
 #[derive(Clone, Copy, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 struct Parts<const INPUTS: usize, const NEURONS: usize> {
-    #[serde(with = "qlearn::mlp::matrix")]
+    #[serde(with = "qlearn::serde_matrix")]
     weights: [[f32; INPUTS]; NEURONS],
     grid: Grid,
 }

@@ -108,7 +108,7 @@ impl Activations {
 /// into the outputs, which leaves none for output thresholds.
 ///
 /// Action (step 3): in each motor's pair the neurone of larger output wins; the winner's output
-/// plus exploration noise codes the speed (0..9 units, see [`speed_value`]) and the winner's
+/// plus exploration noise codes the speed (0..9 units, see `speed_value`) and the winner's
 /// direction its sign. Learning (figure 31 c), from the executed command:
 /// - r = 0: nothing;
 /// - r = +1: each motor's selected neurone (the one whose direction the executed speed has;

@@ -18,7 +18,7 @@ use crate::rng::SplitRng;
 #[serde(deny_unknown_fields)]
 pub struct Dense<const IN: usize, const OUT: usize> {
     /// `weights[o][i]`: from input `i` to neurone `o`.
-    #[serde(with = "super::matrix")]
+    #[serde(with = "crate::serde_matrix")]
     weights: [[f32; IN]; OUT],
 }
 

@@ -4,11 +4,10 @@
 //! Thresholds are weights of an input held at 1, so every stored weight is a connection of the
 //! paper's count (figure 45): 84 for the competitive perceptron, 25 × 41 for QCON.
 
-pub mod competitive;
-pub mod dense;
-pub mod matrix;
-pub mod qcon;
+mod competitive;
+mod dense;
+mod qcon;
 
-pub use competitive::{CompetitiveConfig, CompetitiveMlp};
+pub use competitive::{CompetitiveConfig, CompetitiveMlp, HIDDEN as COMPETITIVE_HIDDEN};
 pub use dense::{Dense, tanh_slope};
-pub use qcon::{QNet, Qcon, QconConfig};
+pub use qcon::{QCON_HIDDEN, QNet, Qcon, QconConfig};

@@ -2,7 +2,7 @@
 //!
 //! serde derives arrays only up to 32 elements and only for literal lengths, so a struct
 //! generic over its matrix shape cannot derive them. Use with
-//! `#[serde(with = "qlearn::mlp::matrix")]`: a matrix is written as a tuple of rows, each a
+//! `#[serde(with = "qlearn::serde_matrix")]`: a matrix is written as a tuple of rows, each a
 //! tuple of reals (row-major, as it is stored), and read back without a heap. The Kohonen map
 //! of the `som` crate uses it too, so every network of the project serialises its weights the
 //! same way.
