@@ -11,7 +11,8 @@
 //! The argument is the number of seeds (1..=N, default 30). Deterministic: the same seeds print
 //! the same table, whatever the number of threads.
 
-use khepera_lab::compare::{CompareConfig, Quartiles, learner_cell_from, quantile};
+use khepera_lab::compare::{CompareConfig, learner_cell_from};
+use khepera_lab::stats::{Quartiles, quantile};
 use khepera_lab::experiment::{ControllerKind, RunConfig, TrainConfig, run_controller, train};
 use khepera_lab::learners::AnyLearner;
 use khepera_lab::stats::MeanStd;
@@ -52,6 +53,7 @@ fn run(arena: &Arena, config: QVecConfig, seed: u64) -> Outcome {
         AnyLearner::SomQvec(Box::new(QVecKohon::new(config, seed))),
         seed,
         &CompareConfig::default(),
+        &mut (),
     )
     .expect("compare cell");
     let mut learner = QVecKohon::new(config, seed);
@@ -60,7 +62,7 @@ fn run(arena: &Arena, config: QVecConfig, seed: u64) -> Outcome {
         test_moves: TEST_MOVES,
         ..TrainConfig::default()
     };
-    let result = train(&base, &mut learner, &train_config, &|| {}).expect("training");
+    let result = train(&base, &mut learner, &train_config, &mut ()).expect("training");
     let q = learner.q_values();
     let won = learner.wins().map(|w| w > 0);
     Outcome {
@@ -76,7 +78,8 @@ fn run(arena: &Arena, config: QVecConfig, seed: u64) -> Outcome {
 fn random_l_minus(arena: &Arena, seed: u64) -> f64 {
     let config = RunConfig::new(arena.clone(), seed);
     let mut random = ControllerKind::Random.build(seed);
-    let result = run_controller(&config, TEST_MOVES * 2, random.as_mut()).expect("random run");
+    let result =
+        run_controller(&config, TEST_MOVES * 2, random.as_mut(), &mut ()).expect("random run");
     f64::from(result.indicators.l_minus())
 }
 
