@@ -106,6 +106,9 @@ fn bad_settings_are_refused() {
         &["--learners", "nope"][..],
         &["--max-collisions", "2"],
         &["--learners", ","],
+        &["--dyna-planning", "nope"],
+        &["--wheel-noise", "1.5"],
+        &["--sensor-offset-noise", "-0.1"],
     ] {
         let out = Command::new(env!("CARGO_BIN_EXE_khepera"))
             .args(["compare", "--runs", "1", "--budget", "50"])
@@ -172,4 +175,33 @@ fn mcap_needs_out() {
     assert!(!out.status.success());
     let stderr = String::from_utf8_lossy(&out.stderr);
     assert!(stderr.contains("--out"), "{stderr}");
+}
+
+#[test]
+fn a_reading_changes_only_its_learner() {
+    let cells = |extra: &[&str]| -> Vec<serde_json::Value> {
+        let mut args = vec!["--learners", "qtable,dyna,cluster"];
+        args.extend_from_slice(extra);
+        let json: serde_json::Value =
+            serde_json::from_slice(&compare("2", &args)).expect("valid JSON");
+        json["cells"].as_array().expect("cells").clone()
+    };
+    let subject = |c: &serde_json::Value| c["subject"].as_str().unwrap().to_owned();
+    let base = cells(&[]);
+    let dyna = cells(&["--dyna-planning", "actions-stay"]);
+    let cluster = cells(&["--cluster-forward", "all-fewer"]);
+    assert_eq!(base.len(), dyna.len());
+    for ((b, d), c) in base.iter().zip(&dyna).zip(&cluster) {
+        match subject(b).as_str() {
+            "dyna" => {
+                assert_ne!(b, d, "--dyna-planning changed nothing");
+                assert_eq!(b, c);
+            }
+            "cluster" => {
+                assert_ne!(b, c, "--cluster-forward changed nothing");
+                assert_eq!(b, d);
+            }
+            _ => assert!(b == d && b == c, "{} changed", subject(b)),
+        }
+    }
 }

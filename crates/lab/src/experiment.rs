@@ -10,6 +10,7 @@ use serde::Serialize;
 
 use crate::error::LabError;
 use crate::observer::{Observer, Phase, StepView, Unobserved};
+use crate::readings::Readings;
 use crate::session::{Session, StepOutcome};
 
 /// Everything that defines a run but the controller.
@@ -28,6 +29,8 @@ pub struct RunConfig {
     pub seed: u64,
     /// Keep every pose (for traces and recordings).
     pub record_trace: bool,
+    /// The readings of the text the run's learner or controller follows.
+    pub readings: Readings,
 }
 
 impl RunConfig {
@@ -40,6 +43,7 @@ impl RunConfig {
             reward: RewardConfig::default(),
             seed,
             record_trace: false,
+            readings: Readings::default(),
         }
     }
 
@@ -145,10 +149,18 @@ impl ControllerKind {
         }
     }
 
-    /// The controller, seeded from the run's seed.
+    /// The controller, seeded from the run's seed, with the default readings.
     pub fn build(self, seed: u64) -> Box<dyn Controller + Send> {
+        self.build_with(seed, &Readings::default())
+    }
+
+    /// The controller, seeded from the run's seed, following `readings`.
+    pub fn build_with(self, seed: u64, readings: &Readings) -> Box<dyn Controller + Send> {
         match self {
-            Self::Braitenberg => Box::new(Braitenberg::default()),
+            Self::Braitenberg => Box::new(Braitenberg {
+                rounding: readings.braitenberg_rounding,
+                ..Braitenberg::default()
+            }),
             Self::Random => Box::new(RandomAvoider::new(SplitRng::stream(
                 seed,
                 streams::EXPLORATION,
@@ -343,7 +355,7 @@ pub fn train_many(
         .map(|&seed| {
             let mut config = base.clone();
             config.seed = seed;
-            let mut learner = kind.build(seed, train_config.iterations);
+            let mut learner = kind.build_with(seed, train_config.iterations, &config.readings);
             let result = train(&config, &mut learner, train_config, progress)?;
             Ok((learner, result))
         })

@@ -13,6 +13,7 @@ use som::{QKohon, QKohonConfig};
 
 use crate::error::LabError;
 use crate::model_file;
+use crate::readings::Readings;
 
 /// The learners, by the names the CLI and Python use.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize)]
@@ -97,6 +98,12 @@ impl LearnerKind {
     /// A fresh learner with the paper's parameters, seeded with `seed`, whose exploration fades
     /// to zero at `horizon` learning moves (the training budget).
     pub fn build(self, seed: u64, horizon: u32) -> AnyLearner {
+        self.build_with(seed, horizon, &Readings::default())
+    }
+
+    /// [`LearnerKind::build`], following `readings` where the text is ambiguous (the options
+    /// that do not concern this learner are ignored).
+    pub fn build_with(self, seed: u64, horizon: u32, readings: &Readings) -> AnyLearner {
         macro_rules! with_horizon {
             ($config:expr) => {{
                 let mut config = $config;
@@ -120,11 +127,19 @@ impl LearnerKind {
                 }
             }
             Self::Cluster => AnyLearner::Cluster(Box::new(Clustering::new(
-                with_horizon!(ClusteringConfig::default()),
+                with_horizon!(ClusteringConfig {
+                    forward: readings.cluster_forward,
+                    motion: readings.cluster_motion,
+                    spread: readings.cluster_spread,
+                    ..ClusteringConfig::default()
+                }),
                 seed,
             ))),
             Self::Dyna => AnyLearner::Dyna(Box::new(DynaQ::new(
-                with_horizon!(DynaQConfig::default()),
+                with_horizon!(DynaQConfig {
+                    planning: readings.dyna_planning,
+                    ..DynaQConfig::default()
+                }),
                 seed,
             ))),
             Self::Qcon => AnyLearner::Qcon(Box::new(Qcon::new(
@@ -350,6 +365,34 @@ mod tests {
         forged.extend(postcard::to_allocvec(&(entries, unmodelled)).unwrap());
         forged.extend_from_slice(&payload[table + model..]);
         model_file::frame("dyna", &forged).unwrap()
+    }
+
+    #[test]
+    fn readings_reach_the_learners_and_their_model_files() {
+        use qlearn::tabular::{DynaPlanning, ForwardCluster, MotionRule};
+        let readings = Readings {
+            dyna_planning: DynaPlanning::ActionsLikeReal,
+            cluster_forward: ForwardCluster::AllFewer,
+            cluster_motion: MotionRule::NetTranslation,
+            ..Readings::default()
+        };
+        let dyna = LearnerKind::Dyna.build_with(5, 1_000, &readings);
+        let cluster = LearnerKind::Cluster.build_with(5, 2_000, &readings);
+        let (AnyLearner::Dyna(d), AnyLearner::Cluster(c)) = (&dyna, &cluster) else {
+            unreachable!()
+        };
+        assert_eq!(d.config().planning, DynaPlanning::ActionsLikeReal);
+        assert_eq!(d.config().exploration.horizon, 1_000);
+        assert_eq!(c.config().forward, ForwardCluster::AllFewer);
+        assert_eq!(c.config().motion, MotionRule::NetTranslation);
+        for learner in [dyna, cluster] {
+            let back = AnyLearner::from_bytes(&learner.to_bytes().unwrap()).unwrap();
+            assert_eq!(back.to_bytes().unwrap(), learner.to_bytes().unwrap());
+        }
+        let AnyLearner::Dyna(d) = LearnerKind::Dyna.build(5, 1_000) else {
+            unreachable!()
+        };
+        assert_eq!(d.config().planning, DynaPlanning::SeenPairs);
     }
 
     #[test]

@@ -9,8 +9,9 @@
 //! model.
 //!
 //! Version 2 stores Dyna-Q's world model as the sorted list of the pairs it holds (version 1
-//! stored an entry for each of the 6,400 pairs); files of another version are refused with an
-//! error naming both versions.
+//! stored an entry for each of the 6,400 pairs); version 3 adds Dyna-Q's planning reading and
+//! clustering's two cluster rules to their payloads. Files of another version are refused
+//! with an error naming both versions.
 
 use std::io::Write;
 use std::path::Path;
@@ -22,9 +23,10 @@ use crate::error::LabError;
 
 /// The file's first bytes.
 pub const MAGIC: &[u8; 8] = b"KHEPMODL";
-/// The format version this build writes and reads: 2 since Dyna-Q's world model became a
-/// sorted list of the pairs seen.
-pub const FORMAT_VERSION: u16 = 2;
+/// The format version this build writes and reads: 3 since Dyna-Q's and clustering's payloads
+/// carry their reading options (2: Dyna-Q's world model became a sorted list of the pairs
+/// seen).
+pub const FORMAT_VERSION: u16 = 3;
 
 /// Serialises `model` of kind `kind` into the bytes of a model file.
 pub fn encode<T: Serialize>(kind: &str, model: &T) -> Result<Vec<u8>, String> {
@@ -225,7 +227,7 @@ mod tests {
         bytes[8..10].copy_from_slice(&1u16.to_le_bytes());
         let err = decode_raw(&bytes).unwrap_err();
         assert!(
-            err.contains("version 1 is not supported (this build reads version 2)"),
+            err.contains("version 1 is not supported (this build reads version 3)"),
             "{err}"
         );
         assert!(err.contains("older build"), "{err}");

@@ -276,7 +276,7 @@ fn to_dict<'py>(py: Python<'py>, c: &Comparison) -> PyResult<Bound<'py, PyDict>>
 /// Every learner under one objective learning criterion, with Braitenberg and random as
 /// references. See the package's `compare` for the arguments.
 #[pyfunction]
-#[pyo3(signature = (learners = None, *, arena = "a4", runs = 30, budget = 5000, seed = 1, every = 50, test_moves = 50, max_collisions = 0.02, min_positive = 0.05, horizon = "paper", max_steps_per_move = 50, seconds_per_move = 0.4, curves = true))]
+#[pyo3(signature = (learners = None, *, arena = "a4", runs = 30, budget = 5000, seed = 1, every = 50, test_moves = 50, max_collisions = 0.02, min_positive = 0.05, horizon = "paper", max_steps_per_move = 50, seconds_per_move = 0.4, curves = true, dyna_planning = "seen-pairs", cluster_forward = "one-fewer", cluster_motion = "wheel-signs", cluster_spread = "target", braitenberg_rounding = "nearest", wheel_noise = None, sensor_gain_noise = None, sensor_offset_noise = None))]
 #[allow(clippy::too_many_arguments)]
 pub fn compare<'py>(
     py: Python<'py>,
@@ -293,6 +293,14 @@ pub fn compare<'py>(
     max_steps_per_move: i128,
     seconds_per_move: f64,
     curves: bool,
+    dyna_planning: &str,
+    cluster_forward: &str,
+    cluster_motion: &str,
+    cluster_spread: &str,
+    braitenberg_rounding: &str,
+    wheel_noise: Option<f32>,
+    sensor_gain_noise: Option<f32>,
+    sensor_offset_noise: Option<f32>,
 ) -> PyResult<Bound<'py, PyDict>> {
     let kinds = match learners {
         None => LearnerKind::ALL.to_vec(),
@@ -330,7 +338,15 @@ pub fn compare<'py>(
     };
     config.criterion.validate().map_err(errors::lab)?;
     let seeds: Vec<u64> = (0..runs).map(|k| seed + k).collect();
-    let base = RunConfig::new(resolve_arena(arena)?, seeds[0]);
+    let mut base = RunConfig::new(resolve_arena(arena)?, seeds[0]);
+    base.readings = crate::readings::learner_readings(
+        dyna_planning,
+        cluster_forward,
+        cluster_motion,
+        cluster_spread,
+    )?;
+    base.readings.braitenberg_rounding = crate::readings::rounding(braitenberg_rounding)?;
+    base.sim = crate::readings::sim(wheel_noise, sensor_gain_noise, sensor_offset_noise)?;
     let comparison = interruptible(py, |progress| {
         lab_compare(&base, &kinds, &seeds, &config, progress, progress).map(|mut c| {
             // The learners are kept only for their curves; drop them on the worker thread.

@@ -69,11 +69,29 @@ pub struct PyLearner {
 #[pymethods]
 impl PyLearner {
     #[new]
-    #[pyo3(signature = (name, seed = 0, horizon = None))]
-    fn new(name: &str, seed: u64, horizon: Option<u32>) -> PyResult<Self> {
+    #[pyo3(signature = (name, seed = 0, horizon = None, *, dyna_planning = "seen-pairs", cluster_forward = "one-fewer", cluster_motion = "wheel-signs", cluster_spread = "target"))]
+    fn new(
+        name: &str,
+        seed: u64,
+        horizon: Option<u32>,
+        dyna_planning: &str,
+        cluster_forward: &str,
+        cluster_motion: &str,
+        cluster_spread: &str,
+    ) -> PyResult<Self> {
         let kind = kind(name)?;
+        let readings = crate::readings::learner_readings(
+            dyna_planning,
+            cluster_forward,
+            cluster_motion,
+            cluster_spread,
+        )?;
         Ok(Self {
-            inner: kind.build(seed, horizon.unwrap_or_else(|| kind.paper_budget())),
+            inner: kind.build_with(
+                seed,
+                horizon.unwrap_or_else(|| kind.paper_budget()),
+                &readings,
+            ),
         })
     }
 

@@ -8,6 +8,7 @@ mod env;
 mod envs;
 mod errors;
 mod learner;
+mod readings;
 mod render;
 mod results;
 mod work;
@@ -113,7 +114,7 @@ fn check_situation(situation: &Bound<'_, PyAny>) -> PyResult<()> {
 /// Runs a controller or trains a learner over `seeds`, in parallel, without the GIL. See the
 /// package's `run` for the arguments.
 #[pyfunction]
-#[pyo3(signature = (controller, *, arena = "a4", seeds = None, steps = 1000, iterations = None, test_moves = 300, max_steps_per_move = 50, record_trace = false))]
+#[pyo3(signature = (controller, *, arena = "a4", seeds = None, steps = 1000, iterations = None, test_moves = 300, max_steps_per_move = 50, record_trace = false, dyna_planning = "seen-pairs", cluster_forward = "one-fewer", cluster_motion = "wheel-signs", cluster_spread = "target", braitenberg_rounding = "nearest", wheel_noise = None, sensor_gain_noise = None, sensor_offset_noise = None))]
 #[allow(clippy::too_many_arguments)]
 fn run<'py>(
     py: Python<'py>,
@@ -125,6 +126,14 @@ fn run<'py>(
     test_moves: u32,
     max_steps_per_move: u32,
     record_trace: bool,
+    dyna_planning: &str,
+    cluster_forward: &str,
+    cluster_motion: &str,
+    cluster_spread: &str,
+    braitenberg_rounding: &str,
+    wheel_noise: Option<f32>,
+    sensor_gain_noise: Option<f32>,
+    sensor_offset_noise: Option<f32>,
 ) -> PyResult<Bound<'py, PyDict>> {
     let seeds = seeds.unwrap_or_else(|| (0..5).collect());
     if seeds.is_empty() {
@@ -132,6 +141,14 @@ fn run<'py>(
     }
     let mut base = RunConfig::new(resolve_arena(arena)?, seeds[0]);
     base.record_trace = record_trace;
+    base.readings = readings::learner_readings(
+        dyna_planning,
+        cluster_forward,
+        cluster_motion,
+        cluster_spread,
+    )?;
+    base.readings.braitenberg_rounding = readings::rounding(braitenberg_rounding)?;
+    base.sim = readings::sim(wheel_noise, sensor_gain_noise, sensor_offset_noise)?;
     let at = |seed: u64| {
         let mut c = base.clone();
         c.seed = seed;
@@ -171,7 +188,11 @@ fn run<'py>(
                 .par_iter()
                 .map(|&seed| {
                     progress();
-                    run_controller(&at(seed), steps, &mut *kind.build(seed))
+                    run_controller(
+                        &at(seed),
+                        steps,
+                        &mut *kind.build_with(seed, &base.readings),
+                    )
                 })
                 .collect::<Result<Vec<_>, _>>()
         })?

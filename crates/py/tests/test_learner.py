@@ -163,3 +163,39 @@ def test_model_files_are_the_clis(tmp_path: Path) -> None:
     assert done.returncode == 0, done.stderr
     loaded = k.Learner.load(saved)
     assert loaded.name == "qtable" and loaded.iterations == 50
+
+
+def test_readings_change_what_a_learner_updates() -> None:
+    # One rewarded move: seen pairs replay only it; actions tried in its situation (an unseen
+    # one staying there) fill the situation's row with gamma * max Q.
+    s = np.zeros(8, dtype=np.float32)
+    s[2] = s[3] = 0.8
+    counts = {}
+    for planning in ("seen-pairs", "actions-stay", "actions-like-real"):
+        learner = k.Learner("dyna", seed=8, dyna_planning=planning)
+        assert learner.learn(s, (10, 10), 1.0, np.zeros(8, dtype=np.float32)) == 11
+        counts[planning] = learner.memory()["non_null"]
+        back = k.Learner.from_bytes(learner.to_bytes())
+        assert back.to_bytes() == learner.to_bytes()
+    assert counts["seen-pairs"] == 1 and counts["actions-like-real"] == 1
+    assert counts["actions-stay"] >= 10
+    wide = k.Learner("cluster", seed=1, cluster_forward="all-fewer")
+    s[7] = 0.8  # three obstacles: 7 strict subsets
+    assert wide.learn(s, (10, 10), 1.0, np.zeros(8, dtype=np.float32)) == 8
+    assert k.Learner("cluster", seed=1).learn(s, (10, 10), 1.0, np.zeros(8, dtype=np.float32)) == 4
+    with pytest.raises(k.ConfigError, match="dyna_planning must be one of"):
+        k.Learner("dyna", dyna_planning="nope")
+    with pytest.raises(k.ConfigError, match="cluster_spread"):
+        k.Learner("cluster", cluster_spread="nope")
+
+
+def test_noise_and_rounding_reach_the_simulator() -> None:
+    quiet = k.run("braitenberg", seeds=[1, 2], steps=300, sensor_gain_noise=0.0, sensor_offset_noise=0.0)
+    noisy = k.run("braitenberg", seeds=[1, 2], steps=300, sensor_gain_noise=0.1)
+    assert not np.array_equal(quiet["summary"]["distance_mm"], noisy["summary"]["distance_mm"])
+    again = k.run("braitenberg", seeds=[1, 2], steps=300, sensor_gain_noise=0.1)
+    assert np.array_equal(noisy["summary"]["distance_mm"], again["summary"]["distance_mm"])
+    with pytest.raises(k.ConfigError, match="noise"):
+        k.run("braitenberg", seeds=[1], steps=10, wheel_noise=1.5)
+    with pytest.raises(k.ConfigError, match="braitenberg_rounding"):
+        k.run("braitenberg", seeds=[1], steps=10, braitenberg_rounding="up")

@@ -15,6 +15,22 @@ pub struct Braitenberg {
     pub weights: [f32; 3],
     /// Offset: the cruising speed with nothing in sight (paper: 10).
     pub offset: f32,
+    /// How figure 3's real-valued speeds become the whole units the wheels take (the paper
+    /// does not say). Default: [`Rounding::Nearest`].
+    pub rounding: Rounding,
+}
+
+/// How a real-valued wheel speed becomes a whole command unit.
+#[derive(
+    Debug, Clone, Copy, Default, PartialEq, Eq, Hash, serde::Serialize, serde::Deserialize,
+)]
+#[serde(rename_all = "kebab-case")]
+pub enum Rounding {
+    /// To the nearest unit: speeds within ±0.5 of 0 stop the wheel.
+    #[default]
+    Nearest,
+    /// Toward zero, as C's conversion from float to int: speeds within ±1 of 0 stop the wheel.
+    TowardZero,
 }
 
 impl Default for Braitenberg {
@@ -22,17 +38,24 @@ impl Default for Braitenberg {
         Self {
             weights: [-17.0, -11.0, -7.0],
             offset: 10.0,
+            rounding: Rounding::Nearest,
         }
     }
 }
 
 impl Braitenberg {
-    /// The command of figure 3 for `situation`, rounded to whole speed units.
+    /// The command of figure 3 for `situation`, in whole speed units by [`Self::rounding`].
     pub fn command(&self, s: &Situation) -> WheelCommand {
         let [c1, c2, c3] = self.weights;
         let right = c1 * s[0] + c2 * s[1] + c3 * s[2] + self.offset;
         let left = c3 * s[3] + c2 * s[4] + c1 * s[5] + self.offset;
-        WheelCommand::from_f32(left, right, i16::MAX)
+        match self.rounding {
+            Rounding::Nearest => WheelCommand::from_f32(left, right, i16::MAX),
+            // Truncated speeds are whole, so `from_f32`'s rounding leaves them as they are.
+            Rounding::TowardZero => {
+                WheelCommand::from_f32(libm::truncf(left), libm::truncf(right), i16::MAX)
+            }
+        }
     }
 }
 
@@ -86,5 +109,27 @@ mod tests {
         );
         // Everything in front: both wheels reverse at -25.
         assert_eq!(b.command(&[1.0; 8]), WheelCommand::new(-25, -25));
+    }
+
+    #[test]
+    fn toward_zero_widens_the_dead_band() {
+        let nearest = Braitenberg::default();
+        let toward_zero = Braitenberg {
+            rounding: Rounding::TowardZero,
+            ..nearest
+        };
+        // Sensor 3 at 0.2: right = 10 - 1.4 = 8.6; at 0.5 in front of sensors 3 and 4 with
+        // 0.1 on sensor 2: right = 10 - 3.5 - 1.1 = 5.4, left = 10 - 3.5 = 6.5.
+        let s = [0.0, 0.0, 0.2, 0.0, 0.0, 0.0, 0.0, 0.0];
+        assert_eq!(nearest.command(&s), WheelCommand::new(10, 9));
+        assert_eq!(toward_zero.command(&s), WheelCommand::new(10, 8));
+        let s = [0.0, 0.1, 0.5, 0.5, 0.0, 0.0, 0.0, 0.0];
+        assert_eq!(nearest.command(&s), WheelCommand::new(7, 5));
+        assert_eq!(toward_zero.command(&s), WheelCommand::new(6, 5));
+        // Sensor 6 at 0.63: left = 10 - 10.71 = -0.71, stopped toward zero, -1 to nearest.
+        let s = [0.0, 0.0, 1.0, 0.0, 0.0, 0.63, 0.0, 0.0];
+        assert_eq!(nearest.command(&s).left, -1);
+        assert_eq!(toward_zero.command(&s).left, 0);
+        assert_eq!(toward_zero.command(&[1.0; 8]), WheelCommand::new(-25, -25));
     }
 }

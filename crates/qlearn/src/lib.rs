@@ -32,7 +32,7 @@ pub mod situation;
 pub mod tabular;
 
 pub use arbitration::{Arbiter, Behaviour};
-pub use braitenberg::Braitenberg;
+pub use braitenberg::{Braitenberg, Rounding};
 pub use command::WheelCommand;
 pub use error::InputError;
 pub use exploration::Exploration;

@@ -4,6 +4,8 @@ use std::path::PathBuf;
 
 use clap::{Args, ValueEnum};
 
+use super::readings::{LearnerReadingArgs, RoundingArg, SimArgs};
+
 /// `khepera compare`.
 #[derive(Debug, Args)]
 pub struct CompareArgs {
@@ -54,6 +56,13 @@ pub struct CompareArgs {
     /// comparison runs; the results are the same as without it.
     #[arg(long, requires = "out")]
     pub mcap: bool,
+    #[command(flatten)]
+    pub readings: LearnerReadingArgs,
+    /// How the Braitenberg reference's real-valued speeds (figure 3) become whole units.
+    #[arg(long, value_enum, default_value_t = RoundingArg::Nearest)]
+    pub braitenberg_rounding: RoundingArg,
+    #[command(flatten)]
+    pub sim: SimArgs,
 }
 
 /// `--horizon`.

@@ -4,11 +4,13 @@
 pub mod compare;
 pub mod control;
 pub mod inspect;
+pub mod readings;
 
 use std::path::PathBuf;
 
 use clap::{Args, Parser, Subcommand, ValueEnum};
 use khepera_lab::learners::LearnerKind;
+use readings::{LearnerReadingArgs, RoundingArg, SimArgs};
 
 /// Reproduce Touzet's "Neural reinforcement learning for behaviour synthesis" with a
 /// simulated (or real) Khepera robot.
@@ -103,6 +105,8 @@ pub struct ExperimentArgs {
     /// Print one JSON object instead of a table.
     #[arg(long)]
     pub json: bool,
+    #[command(flatten)]
+    pub sim: SimArgs,
 }
 
 /// `khepera run`.
@@ -125,6 +129,9 @@ pub struct RunArgs {
     /// are the same as without it.
     #[arg(long, value_name = "FILE")]
     pub mcap: Option<PathBuf>,
+    /// How the Braitenberg vehicle's real-valued speeds (figure 3) become whole units.
+    #[arg(long, value_enum, default_value_t = RoundingArg::Nearest)]
+    pub braitenberg_rounding: RoundingArg,
     #[command(flatten)]
     pub experiment: ExperimentArgs,
 }
@@ -166,6 +173,8 @@ pub struct TrainArgs {
     /// 43 and 44); with --json each run gets `neuron_q` (16 values per move) and `mean_q`.
     #[arg(long)]
     pub record_q: bool,
+    #[command(flatten)]
+    pub readings: LearnerReadingArgs,
     #[command(flatten)]
     pub experiment: ExperimentArgs,
 }

@@ -6,12 +6,13 @@ use std::path::PathBuf;
 use std::time::Instant;
 
 use anyhow::{Context, bail};
+use khepera_lab::Readings;
 use khepera_lab::compare::{
     CompareConfig, Comparison, CriterionConfig, Horizon, Row, Subject, compare_watched,
 };
 use khepera_lab::experiment::RunConfig;
 use khepera_lab::learners::LearnerKind;
-use khepera_sim::Arena;
+use khepera_sim::{Arena, SimConfig};
 use qlearn::Memory;
 use serde_json::json;
 
@@ -30,6 +31,8 @@ struct CompareSettings {
     out: Option<PathBuf>,
     /// Record every cell under `out`/mcap.
     mcap: bool,
+    sim: SimConfig,
+    readings: Readings,
 }
 
 impl CompareSettings {
@@ -55,7 +58,16 @@ impl CompareSettings {
             keep_details: args.out.is_some(),
             ..CompareConfig::default()
         };
+        let mut sim = SimConfig::default();
+        args.sim.apply(&mut sim)?;
+        let mut readings = Readings {
+            braitenberg_rounding: args.braitenberg_rounding.into(),
+            ..Readings::default()
+        };
+        args.readings.apply(&mut readings);
         Ok(Self {
+            sim,
+            readings,
             arena,
             learners,
             seeds: (0..u64::from(args.runs)).map(|k| args.seed + k).collect(),
@@ -94,7 +106,9 @@ fn parse_learners(list: &str) -> anyhow::Result<Vec<LearnerKind>> {
 /// Runs the comparison and prints it.
 pub fn execute(args: CompareArgs) -> anyhow::Result<()> {
     let settings = CompareSettings::resolve(args)?;
-    let base = RunConfig::new(settings.arena.clone(), settings.seeds[0]);
+    let mut base = RunConfig::new(settings.arena.clone(), settings.seeds[0]);
+    base.sim = settings.sim.clone();
+    base.readings = settings.readings;
     let cells =
         (settings.learners.len() + khepera_lab::compare::REFERENCES.len()) * settings.seeds.len();
     let bar = progress::bar(cells as u64, "comparing (runs)");
@@ -214,6 +228,28 @@ fn tables(settings: &CompareSettings, c: &Comparison) -> String {
         k.max_collisions,
         k.min_positive,
     );
+    if !settings.readings.is_default() {
+        let r = &settings.readings;
+        let _ = writeln!(
+            out,
+            "readings: dyna planning {:?}, cluster forward {:?}, cluster motion {:?}, cluster \
+             spread {:?}, braitenberg rounding {:?}\n",
+            r.dyna_planning,
+            r.cluster_forward,
+            r.cluster_motion,
+            r.cluster_spread,
+            r.braitenberg_rounding
+        );
+    }
+    if settings.sim != SimConfig::default() {
+        let _ = writeln!(
+            out,
+            "simulator noise: wheel {}, sensor gain {}, sensor offset {}\n",
+            settings.sim.drive.speed_noise,
+            settings.sim.sensor.gain_noise,
+            settings.sim.sensor.offset_noise
+        );
+    }
     let _ = writeln!(
         out,
         "{:<12} {:>24} {:>6} {:>9} {:>11} {:>9} | {:>13} {:>13} {:>13} {:>15}",
@@ -279,6 +315,13 @@ fn tables(settings: &CompareSettings, c: &Comparison) -> String {
         for (kind, s) in &c.speedups {
             let _ = writeln!(out, "  {:<10} {s}", kind.name());
         }
+        let _ = writeln!(
+            out,
+            "\nThese speed-ups are criterion to criterion. Figure 25's own ratios (1.65x Hamming, 1.95x clustering, 3.1x \
+             Dyna-Q) divide Q-learning's 1680 s, its chosen budget of 4000 moves (2/3 of the situation-action \
+             pairs, figure 13), by the others' measured times; the paper's budgets give 2x, 2x and 4x. Its \
+             iteration and memory columns are counts at the budgets (`khepera train`)."
+        );
     }
     out
 }

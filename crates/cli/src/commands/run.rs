@@ -3,11 +3,12 @@
 use std::path::{Path, PathBuf};
 
 use anyhow::{Context, bail};
+use khepera_lab::Readings;
 use khepera_lab::experiment::{ControllerKind, RunConfig, RunResult, run_controller};
 use khepera_lab::learners::AnyLearner;
 use khepera_lab::stats::Summary;
 use khepera_record::replay::record_controller;
-use khepera_sim::Arena;
+use khepera_sim::{Arena, SimConfig};
 use qlearn::Controller;
 use serde_json::json;
 
@@ -37,9 +38,9 @@ impl ControllerSource {
         }
     }
 
-    fn build(&self, seed: u64) -> Box<dyn Controller + Send> {
+    fn build(&self, seed: u64, readings: &Readings) -> Box<dyn Controller + Send> {
         match self {
-            Self::Fixed(kind) => kind.build(seed),
+            Self::Fixed(kind) => kind.build_with(seed, readings),
             Self::Model { learner, .. } => Box::new(learner.clone()),
         }
     }
@@ -54,6 +55,8 @@ struct RunSettings {
     json: bool,
     trace: Option<PathBuf>,
     mcap: Option<PathBuf>,
+    sim: SimConfig,
+    readings: Readings,
 }
 
 impl RunSettings {
@@ -75,6 +78,12 @@ impl RunSettings {
         let e = args.experiment;
         let arena =
             Arena::resolve(&e.arena).with_context(|| format!("cannot use arena `{}`", e.arena))?;
+        let mut sim = SimConfig::default();
+        e.sim.apply(&mut sim)?;
+        let readings = Readings {
+            braitenberg_rounding: args.braitenberg_rounding.into(),
+            ..Readings::default()
+        };
         Ok(Self {
             arena,
             controller,
@@ -83,6 +92,8 @@ impl RunSettings {
             json: e.json,
             trace: args.trace,
             mcap: args.mcap,
+            sim,
+            readings,
         })
     }
 }
@@ -94,7 +105,9 @@ pub fn execute(args: RunArgs) -> anyhow::Result<()> {
     for (k, &seed) in settings.seeds.iter().enumerate() {
         let mut config = RunConfig::new(settings.arena.clone(), seed);
         config.record_trace = k == 0 && settings.trace.is_some();
-        let mut controller = settings.controller.build(seed);
+        config.sim = settings.sim.clone();
+        config.readings = settings.readings;
+        let mut controller = settings.controller.build(seed, &settings.readings);
         let result = match (&settings.mcap, k) {
             (Some(path), 0) => record_first(&settings, &config, controller.as_mut(), path)?,
             _ => run_controller(&config, settings.steps, controller.as_mut())?,

@@ -3,12 +3,13 @@
 use std::path::{Path, PathBuf};
 
 use anyhow::Context;
+use khepera_lab::Readings;
 use khepera_lab::experiment::{RunConfig, TrainConfig, TrainResult, train_many, train_observed};
 use khepera_lab::learners::{AnyLearner, LearnerKind};
 use khepera_lab::observer::OnLearn;
 use khepera_lab::stats::{MeanStd, Summary};
 use khepera_record::replay::RecordingObserver;
-use khepera_sim::Arena;
+use khepera_sim::{Arena, SimConfig};
 use qlearn::Memory;
 use serde_json::json;
 
@@ -26,6 +27,8 @@ struct TrainSettings {
     mcap: Option<PathBuf>,
     record_q: bool,
     json: bool,
+    sim: SimConfig,
+    readings: Readings,
 }
 
 impl TrainSettings {
@@ -41,7 +44,13 @@ impl TrainSettings {
                 kind.name()
             );
         }
+        let mut sim = SimConfig::default();
+        e.sim.apply(&mut sim)?;
+        let mut readings = Readings::default();
+        args.readings.apply(&mut readings);
         Ok(Self {
+            sim,
+            readings,
             arena,
             kind,
             train: TrainConfig {
@@ -61,7 +70,9 @@ impl TrainSettings {
 /// Trains one learner per seed, tests each, prints the summary and saves the models.
 pub fn execute(args: TrainArgs) -> anyhow::Result<()> {
     let settings = TrainSettings::resolve(args)?;
-    let base = RunConfig::new(settings.arena.clone(), settings.seeds[0]);
+    let mut base = RunConfig::new(settings.arena.clone(), settings.seeds[0]);
+    base.sim = settings.sim.clone();
+    base.readings = settings.readings;
     let total = u64::from(settings.train.iterations) * settings.seeds.len() as u64;
     let bar = progress::bar(total, &format!("training {}", settings.kind.name()));
     let (results, q_history) = if settings.record_q || settings.mcap.is_some() {
@@ -162,7 +173,10 @@ fn train_observing(
         .map(|(k, &seed)| {
             let mut config = base.clone();
             config.seed = seed;
-            let mut learner = settings.kind.build(seed, settings.train.iterations);
+            let mut learner =
+                settings
+                    .kind
+                    .build_with(seed, settings.train.iterations, &settings.readings);
             let mut history = QHistory::new();
             let mut q_curves = OnLearn(|l: &AnyLearner, _: &_| {
                 if let (true, Some(q)) = (settings.record_q, l.neuron_q_values()) {

@@ -226,7 +226,7 @@ fn learn_until_passed(
         Horizon::Paper => kind.paper_budget(),
         Horizon::Budget => config.budget,
     };
-    let mut learner = kind.build(seed, horizon);
+    let mut learner = kind.build_with(seed, horizon, &base.readings);
     let mut session = Session::new(
         &run.arena,
         run.sim.clone(),
@@ -389,7 +389,9 @@ pub fn reference_cell_observed(
         base,
         seed,
         config,
-        &mut |index| -> Box<dyn Controller> { kind.build(test_seed(seed, index)) },
+        &mut |index| -> Box<dyn Controller> {
+            kind.build_with(test_seed(seed, index), &base.readings)
+        },
         false,
         &mut steps,
         Some(&mut *observer),

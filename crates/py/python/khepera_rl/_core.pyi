@@ -99,7 +99,17 @@ _Situation = npt.ArrayLike
 
 @final
 class Learner:
-    def __new__(cls, name: str, seed: int = 0, horizon: int | None = None) -> Learner: ...
+    def __new__(
+        cls,
+        name: str,
+        seed: int = 0,
+        horizon: int | None = None,
+        *,
+        dyna_planning: str = "seen-pairs",
+        cluster_forward: str = "one-fewer",
+        cluster_motion: str = "wheel-signs",
+        cluster_spread: str = "target",
+    ) -> Learner: ...
     @property
     def name(self) -> str: ...
     @property
@@ -155,6 +165,14 @@ def run(
     test_moves: int = 300,
     max_steps_per_move: int = 50,
     record_trace: bool = False,
+    dyna_planning: str = "seen-pairs",
+    cluster_forward: str = "one-fewer",
+    cluster_motion: str = "wheel-signs",
+    cluster_spread: str = "target",
+    braitenberg_rounding: str = "nearest",
+    wheel_noise: float | None = None,
+    sensor_gain_noise: float | None = None,
+    sensor_offset_noise: float | None = None,
 ) -> dict[str, dict[str, npt.NDArray[Any]]]: ...
 def compare(
     learners: str | Sequence[str] | None = None,
@@ -171,4 +189,12 @@ def compare(
     max_steps_per_move: int = 50,
     seconds_per_move: float = 0.4,
     curves: bool = True,
+    dyna_planning: str = "seen-pairs",
+    cluster_forward: str = "one-fewer",
+    cluster_motion: str = "wheel-signs",
+    cluster_spread: str = "target",
+    braitenberg_rounding: str = "nearest",
+    wheel_noise: float | None = None,
+    sensor_gain_noise: float | None = None,
+    sensor_offset_noise: float | None = None,
 ) -> dict[str, Any]: ...

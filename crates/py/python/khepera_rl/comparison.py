@@ -69,6 +69,14 @@ def compare(
     max_steps_per_move: int = 50,
     seconds_per_move: float = 0.4,
     curves: bool = True,
+    dyna_planning: str = "seen-pairs",
+    cluster_forward: str = "one-fewer",
+    cluster_motion: str = "wheel-signs",
+    cluster_spread: str = "target",
+    braitenberg_rounding: str = "nearest",
+    wheel_noise: float | None = None,
+    sensor_gain_noise: float | None = None,
+    sensor_offset_noise: float | None = None,
 ) -> ComparisonResults:
     """Learns every learner from ``runs`` seeds under one objective learning criterion, and
     tests Braitenberg and random with the same protocol (``khepera compare``; the paper's
@@ -96,6 +104,19 @@ def compare(
         max_steps_per_move: a phase gives up after this many control steps per avoidance move.
         seconds_per_move: robot seconds per real move, for ``learning_time_s`` (the paper: 0.4).
         curves: keep the learning curves (``curves`` is empty without).
+        dyna_planning: Dyna-Q's hypothetical experiences: ``"seen-pairs"`` (replayed seen
+            pairs), ``"actions-stay"`` or ``"actions-like-real"`` (distinct actions tried in the
+            real move's situation; an unseen pair gets reward 0 and stays in the situation, or
+            leads where the real move led). As ``khepera compare --dyna-planning``.
+        cluster_forward: clustering's forward clusters: ``"one-fewer"`` (one obstacle fewer) or
+            ``"all-fewer"`` (any number fewer).
+        cluster_motion: which actions have clusters: ``"wheel-signs"`` or ``"net-translation"``
+            (only spins on the spot are rotations).
+        braitenberg_rounding: the Braitenberg reference's rounding of its speeds:
+            ``"nearest"`` or ``"toward-zero"``.
+        wheel_noise: each wheel's speed is multiplied by U(1 - f, 1 + f) (default 0.05).
+        sensor_gain_noise: each reading is multiplied by U(1 - f, 1 + f) (default 0.05).
+        sensor_offset_noise: then U(-f, f) is added (default 0.002).
 
     Raises:
         ConfigError: a setting out of its range, or an unknown learner name.
@@ -115,4 +136,12 @@ def compare(
         max_steps_per_move=max_steps_per_move,
         seconds_per_move=seconds_per_move,
         curves=curves,
+        dyna_planning=dyna_planning,
+        cluster_forward=cluster_forward,
+        cluster_motion=cluster_motion,
+        cluster_spread=cluster_spread,
+        braitenberg_rounding=braitenberg_rounding,
+        wheel_noise=wheel_noise,
+        sensor_gain_noise=sensor_gain_noise,
+        sensor_offset_noise=sensor_offset_noise,
     )

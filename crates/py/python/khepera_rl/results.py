@@ -41,6 +41,14 @@ def run(
     test_moves: int = 300,
     max_steps_per_move: int = 50,
     record_trace: bool = False,
+    dyna_planning: str = "seen-pairs",
+    cluster_forward: str = "one-fewer",
+    cluster_motion: str = "wheel-signs",
+    cluster_spread: str = "target",
+    braitenberg_rounding: str = "nearest",
+    wheel_noise: float | None = None,
+    sensor_gain_noise: float | None = None,
+    sensor_offset_noise: float | None = None,
 ) -> RunResults:
     """Runs a controller, or trains a learner, once per seed, in parallel in Rust with the GIL
     released (Ctrl-C stops it).
@@ -60,6 +68,11 @@ def run(
         max_steps_per_move: a training phase gives up after this many control steps per
             requested avoidance move.
         record_trace: keep every pose in ``traces``.
+        dyna_planning, cluster_forward, cluster_motion: the readings of a learner trained
+            afresh (as :func:`compare`'s; a trained :class:`Learner` keeps its own).
+        braitenberg_rounding: ``"nearest"`` or ``"toward-zero"`` (figure 3's speeds to units).
+        wheel_noise, sensor_gain_noise, sensor_offset_noise: the simulator's noise (as
+            :func:`compare`'s; ``None``: the default).
     """
     return _core.run(
         controller,
@@ -70,4 +83,12 @@ def run(
         test_moves=test_moves,
         max_steps_per_move=max_steps_per_move,
         record_trace=record_trace,
+        dyna_planning=dyna_planning,
+        cluster_forward=cluster_forward,
+        cluster_motion=cluster_motion,
+        cluster_spread=cluster_spread,
+        braitenberg_rounding=braitenberg_rounding,
+        wheel_noise=wheel_noise,
+        sensor_gain_noise=sensor_gain_noise,
+        sensor_offset_noise=sensor_offset_noise,
     )  # type: ignore[return-value]

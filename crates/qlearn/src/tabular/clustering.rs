@@ -3,7 +3,8 @@
 use serde::{Deserialize, Serialize};
 
 use super::coding::BACK_BITS;
-use super::motion::Motion;
+use super::coding::SITUATIONS;
+use super::motion::{Motion, MotionRule};
 use super::table::{QTableConfig, Table, table_learner_methods};
 use crate::command::WheelCommand;
 use crate::exploration::Exploration;
@@ -21,6 +22,44 @@ pub struct ClusteringConfig {
     /// Exploration on the speed ranks, as for [`super::QTable`]. Default: half-width 2.5
     /// ranks fading to 0 at 2,000 iterations, the paper's budget here (figures 20, 21).
     pub exploration: Exploration,
+    /// Which situations a forward action's cluster holds. Default: [`ForwardCluster::OneFewer`].
+    #[serde(default)]
+    pub forward: ForwardCluster,
+    /// Which actions count as forwards, backwards or rotations. Default:
+    /// [`MotionRule::WheelSigns`].
+    #[serde(default)]
+    pub motion: MotionRule,
+    /// How the move's reinforcement reaches the other members. Default: [`Spread::Target`].
+    #[serde(default)]
+    pub spread: Spread,
+}
+
+/// How a move updates the members of its cluster besides the world situation.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum Spread {
+    /// Each member moves toward the world situation's equation-1 target, by β, from its own Q
+    /// (figure 19: each `Q(a2, i_k)` "is updated"), as Hamming's members do.
+    #[default]
+    Target,
+    /// Each member takes the world situation's updated Q: the cluster holds one value (the
+    /// statistical clustering of Mahadevan and Connell, where a cluster carries the Q).
+    Share,
+}
+
+/// Which situations a forward action's cluster holds, besides the world situation ("each
+/// forwards action associated with situations involving less obstacles than the present
+/// situation is a cluster (a Hamming distance of 1 is used)").
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum ForwardCluster {
+    /// Every code with one set bit of the present one cleared: the parenthesis bounds the
+    /// distance between members. At most 8 members.
+    #[default]
+    OneFewer,
+    /// Every code whose set bits are a strict subset of the present one's ("less obstacles",
+    /// any number fewer). Up to 255 members.
+    AllFewer,
 }
 
 impl Default for ClusteringConfig {
@@ -30,6 +69,9 @@ impl Default for ClusteringConfig {
             beta: q.beta,
             gamma: q.gamma,
             exploration: q.exploration,
+            forward: ForwardCluster::OneFewer,
+            motion: MotionRule::WheelSigns,
+            spread: Spread::Target,
         }
     }
 }
@@ -46,15 +88,16 @@ impl ClusteringConfig {
 }
 
 /// The situation codes a move updates: the world situation first, then the rest of its
-/// cluster. At most 1 + 8 codes.
+/// cluster. At most 1 + 8 codes by default, every code with [`ForwardCluster::AllFewer`].
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub struct Cluster {
-    codes: [u8; 1 + SENSORS],
-    len: u8,
+    codes: [u8; SITUATIONS],
+    len: u16,
 }
 
 impl Cluster {
-    /// The cluster of action index `action` around situation code `code`:
+    /// The cluster of action index `action` around situation code `code`, by the default rules
+    /// ([`ForwardCluster::OneFewer`], [`MotionRule::WheelSigns`]):
     ///
     /// - a forward action: `code` and every code with one obstacle fewer, i.e. one set bit of
     ///   `code` cleared ("each forwards action associated with situations involving less
@@ -69,11 +112,32 @@ impl Cluster {
     /// The world situation is always updated, as in plain Q-learning, even when it has
     /// obstacles behind and the action is backward.
     pub fn of(code: u8, action: usize) -> Self {
+        Self::with(
+            code,
+            action,
+            ForwardCluster::OneFewer,
+            MotionRule::WheelSigns,
+        )
+    }
+
+    /// The cluster of action index `action` around `code` under the given rules. With
+    /// [`ForwardCluster::AllFewer`] a forward action's members are every strict subset of
+    /// `code`'s obstacles; the backward and rotation rules are those of [`Cluster::of`].
+    pub fn with(code: u8, action: usize, forward: ForwardCluster, rule: MotionRule) -> Self {
         let mut cluster = Self {
-            codes: [code; 1 + SENSORS],
+            codes: [code; SITUATIONS],
             len: 1,
         };
-        let motion = Motion::of(action);
+        let motion = rule.motion(action);
+        if motion == Motion::Forward && forward == ForwardCluster::AllFewer {
+            // Every strict subset of `code`'s bits, largest first.
+            let mut subset = code;
+            while subset != 0 {
+                subset = (subset - 1) & code;
+                cluster.push(subset);
+            }
+            return cluster;
+        }
         for bit in (0..SENSORS).map(|k| 1u8 << k) {
             let member = code ^ bit;
             let joins = match motion {
@@ -82,13 +146,17 @@ impl Cluster {
                 Motion::Rotation | Motion::Stop => false,
             };
             if joins {
-                if let Some(slot) = cluster.codes.get_mut(usize::from(cluster.len)) {
-                    *slot = member;
-                }
-                cluster.len += 1;
+                cluster.push(member);
             }
         }
         cluster
+    }
+
+    fn push(&mut self, member: u8) {
+        if let Some(slot) = self.codes.get_mut(usize::from(self.len)) {
+            *slot = member;
+            self.len += 1;
+        }
     }
 
     /// The member codes, the world situation first.
@@ -110,6 +178,9 @@ impl Cluster {
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct Clustering {
     table: Table,
+    forward: ForwardCluster,
+    motion: MotionRule,
+    spread: Spread,
 }
 
 impl Clustering {
@@ -117,6 +188,9 @@ impl Clustering {
     pub fn new(config: ClusteringConfig, seed: u64) -> Self {
         Self {
             table: Table::new(config.table(), seed),
+            forward: config.forward,
+            motion: config.motion,
+            spread: config.spread,
         }
     }
 
@@ -127,6 +201,9 @@ impl Clustering {
             beta: q.beta,
             gamma: q.gamma,
             exploration: q.exploration,
+            forward: self.forward,
+            motion: self.motion,
+            spread: self.spread,
         }
     }
 
@@ -142,9 +219,20 @@ impl Learner for Clustering {
     fn learn(&mut self, experience: &Experience) -> u32 {
         let (code, action, next) = self.table.encode(experience);
         let target = self.table.target(experience.reward.value(), next);
-        let cluster = Cluster::of(code, action);
-        for &member in cluster.codes() {
-            self.table.move_towards(member, action, target);
+        let cluster = Cluster::with(code, action, self.forward, self.motion);
+        match self.spread {
+            Spread::Target => {
+                for &member in cluster.codes() {
+                    self.table.move_towards(member, action, target);
+                }
+            }
+            Spread::Share => {
+                self.table.move_towards(code, action, target);
+                let q = self.table.q(code, action);
+                for &member in cluster.codes().iter().skip(1) {
+                    self.table.set(member, action, q);
+                }
+            }
         }
         self.table.count_move();
         cluster.codes().len() as u32
@@ -161,6 +249,13 @@ mod tests {
         actions::index(WheelCommand::new(left, right)).expect("a grid action")
     }
 
+    fn sorted9(c: Cluster) -> ([u8; 8], usize) {
+        let mut out = [0; 8];
+        out[..c.codes().len()].copy_from_slice(c.codes());
+        out.sort_unstable();
+        (out, c.codes().len())
+    }
+
     fn sorted(c: Cluster) -> ([u8; 9], usize) {
         let mut out = [0; 9];
         out[..c.codes().len()].copy_from_slice(c.codes());
@@ -170,8 +265,9 @@ mod tests {
 
     #[test]
     fn size_is_pinned() {
-        // The table alone: 25,640 (see QTable).
-        assert_eq!(size_of::<Clustering>(), 25_640);
+        // The table, 25,640 (see QTable), and the three one-byte rules, padded to the table's
+        // 8-byte alignment.
+        assert_eq!(size_of::<Clustering>(), 25_648);
     }
 
     #[test]
@@ -270,6 +366,139 @@ mod tests {
         assert_eq!(n, 1);
         assert_eq!(l.iterations(), 2);
         assert_eq!(l.table().non_null(), 4);
+    }
+
+    #[test]
+    fn all_fewer_holds_every_subset() {
+        let fwd = action(10, 10);
+        let c = Cluster::with(
+            0b1000_1100,
+            fwd,
+            ForwardCluster::AllFewer,
+            MotionRule::WheelSigns,
+        );
+        assert_eq!(c.codes()[0], 0b1000_1100);
+        let (codes, len) = sorted9(c);
+        assert_eq!(len, 8);
+        assert_eq!(
+            codes,
+            [
+                0,
+                0b100,
+                0b1000,
+                0b1100,
+                0b1000_0000,
+                0b1000_0100,
+                0b1000_1000,
+                0b1000_1100
+            ]
+        );
+        let all = Cluster::with(0xFF, fwd, ForwardCluster::AllFewer, MotionRule::WheelSigns);
+        assert_eq!(all.codes().len(), SITUATIONS);
+        // Only forward clusters change; one obstacle: the same as one-fewer.
+        let back = action(-10, -10);
+        assert_eq!(
+            Cluster::with(
+                0b110,
+                back,
+                ForwardCluster::AllFewer,
+                MotionRule::WheelSigns
+            ),
+            Cluster::of(0b110, back)
+        );
+        assert_eq!(
+            sorted(Cluster::with(
+                1,
+                fwd,
+                ForwardCluster::AllFewer,
+                MotionRule::WheelSigns
+            )),
+            sorted(Cluster::of(1, fwd))
+        );
+    }
+
+    #[test]
+    fn net_translation_gives_drifting_rotations_a_cluster() {
+        let drift = action(10, -5);
+        assert_eq!(Cluster::of(0b1100, drift).codes(), &[0b1100]);
+        let c = Cluster::with(
+            0b1100,
+            drift,
+            ForwardCluster::OneFewer,
+            MotionRule::NetTranslation,
+        );
+        assert_eq!(sorted(c), sorted(Cluster::of(0b1100, action(10, 10))));
+        let spin = action(10, -10);
+        let c = Cluster::with(
+            0b1100,
+            spin,
+            ForwardCluster::OneFewer,
+            MotionRule::NetTranslation,
+        );
+        assert_eq!(c.codes(), &[0b1100]);
+    }
+
+    #[test]
+    fn the_rules_reach_the_learner() {
+        let config = ClusteringConfig {
+            forward: ForwardCluster::AllFewer,
+            ..ClusteringConfig::default()
+        };
+        let mut l = Clustering::new(config, 4);
+        let s = [0.0, 0.0, 0.5, 0.5, 0.0, 0.0, 0.0, 0.5]; // 0b1000_1100
+        let n = l.learn(&Experience {
+            situation: s,
+            action: WheelCommand::new(10, 10),
+            reward: Reward::Positive,
+            next: [0.0; 8],
+        });
+        assert_eq!(n, 8);
+        assert_eq!(l.table().non_null(), 8);
+        assert_eq!(l.config(), config);
+    }
+
+    #[test]
+    fn a_shared_cluster_holds_one_value() {
+        let config = ClusteringConfig {
+            spread: Spread::Share,
+            ..ClusteringConfig::default()
+        };
+        let mut l = Clustering::new(config, 4);
+        let s = [0.0, 0.0, 0.5, 0.5, 0.0, 0.0, 0.0, 0.0]; // 0b1100
+        let fwd = action(10, 10);
+        let learn = |l: &mut Clustering, reward, next: Situation| {
+            l.learn(&Experience {
+                situation: s,
+                action: WheelCommand::new(10, 10),
+                reward,
+                next,
+            })
+        };
+        assert_eq!(learn(&mut l, Reward::Positive, [0.0; 8]), 3);
+        // A zero-reward move from 0b1100 itself: with Target the members would move from 0.9
+        // to 0.09 by their own Q; with Share they copy the world situation's new value.
+        l.learn(&Experience {
+            situation: [0.0, 0.0, 0.0, 0.5, 0.0, 0.0, 0.0, 0.0], // 0b1000, a member
+            action: WheelCommand::new(10, 10),
+            reward: Reward::Zero,
+            next: [0.0; 8],
+        });
+        learn(&mut l, Reward::Negative, [0.0; 8]);
+        let world = l.table().q(0b1100, fwd);
+        assert!(world < 0.0);
+        assert_eq!(l.table().q(0b0100, fwd), world);
+        assert_eq!(l.table().q(0b1000, fwd), world);
+        let mut target = Clustering::new(ClusteringConfig::default(), 4);
+        learn(&mut target, Reward::Positive, [0.0; 8]);
+        target.learn(&Experience {
+            situation: [0.0, 0.0, 0.0, 0.5, 0.0, 0.0, 0.0, 0.0],
+            action: WheelCommand::new(10, 10),
+            reward: Reward::Zero,
+            next: [0.0; 8],
+        });
+        learn(&mut target, Reward::Negative, [0.0; 8]);
+        assert_ne!(target.table().q(0b1000, fwd), target.table().q(0b1100, fwd));
+        assert_eq!(l.config(), config);
     }
 
     #[test]

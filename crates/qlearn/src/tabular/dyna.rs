@@ -5,6 +5,7 @@ use serde::{Deserialize, Serialize};
 
 use super::model::{Model, ModelError, UncheckedModel};
 use super::table::{QTableConfig, Table, table_learner_methods};
+use crate::actions::ACTIONS;
 use crate::command::WheelCommand;
 use crate::exploration::Exploration;
 use crate::learner::{Assessment, Experience, Learner, Memory};
@@ -27,6 +28,35 @@ pub struct DynaQConfig {
     /// Hypothetical experiences after each real move. Paper: "there are ten hypothetical
     /// experiences for each real world action".
     pub planning_steps: u32,
+    /// Which pairs the hypothetical experiences carry out (see [`DynaPlanning`]). Default:
+    /// [`DynaPlanning::SeenPairs`].
+    #[serde(default)]
+    pub planning: DynaPlanning,
+}
+
+/// Which situation-action pairs Dyna-Q's hypothetical experiences carry out in its model of
+/// the world, the one place of section 3.4 that admits several readings.
+///
+/// The text: "only situation-action pairs previously seen (in the real world) will lead to a
+/// non-zero reinforcement reward", "for an experience in the modelled world the exploration
+/// function is a random selection of actions", "ten hypothetical experiences for each real
+/// world action (the maximum possible number is 25: the number of possible actions)". It does
+/// not say what an unseen pair leads to; the two per-situation readings differ only there.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum DynaPlanning {
+    /// Seen pairs drawn uniformly with replacement from the model, replayed with their
+    /// recorded reward and next situation (Sutton's Dyna-Q). Unseen pairs are never updated.
+    #[default]
+    SeenPairs,
+    /// Distinct actions drawn uniformly without replacement (so at most 25) in the real move's
+    /// situation `i`. A seen pair replays its recorded reward and next situation; an unseen
+    /// one gives reward 0 and next situation `i` itself: a model that knows nothing of the
+    /// action predicts no change, the commonest outcome of one move in the 1-bit coding.
+    ActionsStay,
+    /// As [`DynaPlanning::ActionsStay`], but an unseen pair's next situation is the real
+    /// move's next situation `i'`, the only outcome the model has observed from `i` this move.
+    ActionsLikeReal,
 }
 
 impl Default for DynaQConfig {
@@ -37,6 +67,7 @@ impl Default for DynaQConfig {
             gamma: q.gamma,
             exploration: q.exploration,
             planning_steps: 10,
+            planning: DynaPlanning::SeenPairs,
         }
     }
 }
@@ -67,21 +98,23 @@ pub const MODEL_PAIRS: usize = 2_048;
 /// Dyna-Q: after each real move, its equation-1 update, then `planning_steps` hypothetical
 /// ones.
 ///
-/// Each real move is recorded in a [`Model`] (its latest reward and next situation). Each
-/// hypothetical experience is a modelled situation-action pair drawn uniformly, with
-/// replacement, from stream [`streams::PLANNING`] of the seed ("the ten hypothetical actions
-/// are randomly selected using a uniform probability"), and replayed with its recorded reward
-/// and next situation ("only situation-action pairs previously seen (in the real world) will
-/// lead to a non-zero reinforcement reward. The returned reward r is the same as in the real
-/// world"). Unseen pairs are never replayed: their reward would be 0 and their next situation
-/// is unknown.
+/// Each real move is recorded in a [`Model`] (its latest reward and next situation). By
+/// default ([`DynaPlanning::SeenPairs`]) each hypothetical experience is a modelled
+/// situation-action pair drawn uniformly, with replacement, from stream [`streams::PLANNING`]
+/// of the seed ("the ten hypothetical actions are randomly selected using a uniform
+/// probability"), and replayed with its recorded reward and next situation ("only
+/// situation-action pairs previously seen (in the real world) will lead to a non-zero
+/// reinforcement reward. The returned reward r is the same as in the real world"). Unseen pairs
+/// are never replayed: their reward would be 0 and their next situation is unknown.
 ///
-/// This follows the project's reading; the paper's own figures suggest its implementation
-/// also updated unseen pairs: 19.4% non-null entries after 1,000 real moves is 1,242 entries,
-/// more than the at most 1,000 pairs 1,000 moves can visit, and "the maximum possible number
-/// is 25: the number of possible actions" hints that the hypothetical experiences were
-/// actions tried in a situation rather than seen pairs. With only seen pairs replayed, the
-/// non-null share cannot exceed the share of seen pairs.
+/// The paper's own figures suggest its implementation also updated unseen pairs: 19.4%
+/// non-null entries after 1,000 real moves is 1,242 entries, more than the at most 1,000 pairs
+/// 1,000 moves can visit, and "the maximum possible number is 25: the number of possible
+/// actions" hints that the hypothetical experiences were actions tried in a situation rather
+/// than seen pairs. With only seen pairs replayed, the non-null share cannot exceed the share
+/// of seen pairs. [`DynaPlanning::ActionsStay`] and [`DynaPlanning::ActionsLikeReal`] are
+/// that reading, with the two successors an unseen pair can be given; the action draws come
+/// from the same stream.
 ///
 /// [`Learner::iterations`] counts real moves; [`Learner::learn`] returns every update, real
 /// and hypothetical: 1 + 10 per move by default (figure 25: 11,000 updates for 1,000 moves).
@@ -100,6 +133,7 @@ pub struct DynaQ {
     model: Model<MODEL_PAIRS>,
     planning: SplitRng,
     planning_steps: u32,
+    mode: DynaPlanning,
 }
 
 /// A [`DynaQ`] as read from its serialised form, its world model not yet checked.
@@ -113,6 +147,7 @@ pub struct UncheckedDynaQ {
     model: UncheckedModel<MODEL_PAIRS>,
     planning: SplitRng,
     planning_steps: u32,
+    mode: DynaPlanning,
 }
 
 impl UncheckedDynaQ {
@@ -123,6 +158,7 @@ impl UncheckedDynaQ {
             model: self.model.check()?,
             planning: self.planning,
             planning_steps: self.planning_steps,
+            mode: self.mode,
         })
     }
 }
@@ -145,6 +181,7 @@ impl DynaQ {
             model: Model::new(),
             planning: SplitRng::stream(seed, streams::PLANNING),
             planning_steps: config.planning_steps,
+            mode: config.planning,
         }
     }
 
@@ -156,6 +193,7 @@ impl DynaQ {
             gamma: q.gamma,
             exploration: q.exploration,
             planning_steps: self.planning_steps,
+            planning: self.mode,
         }
     }
 
@@ -181,7 +219,20 @@ impl Learner for DynaQ {
         // A full model refuses a new pair and counts the move (`Model::unmodelled`): the real
         // update above stands, the pair is never replayed.
         let _ = self.model.record(code, action, experience.reward, next);
-        let mut updates = 1;
+        let updates = 1 + match self.mode {
+            DynaPlanning::SeenPairs => self.replay_seen_pairs(),
+            DynaPlanning::ActionsStay => self.try_actions(code, code),
+            DynaPlanning::ActionsLikeReal => self.try_actions(code, next),
+        };
+        self.table.count_move();
+        updates
+    }
+}
+
+impl DynaQ {
+    /// [`DynaPlanning::SeenPairs`]: `planning_steps` seen pairs, drawn with replacement.
+    fn replay_seen_pairs(&mut self) -> u32 {
+        let mut updates = 0;
         for _ in 0..self.planning_steps {
             if let Some(t) = self.model.sample(&mut self.planning) {
                 self.table
@@ -189,8 +240,26 @@ impl Learner for DynaQ {
                 updates += 1;
             }
         }
-        self.table.count_move();
         updates
+    }
+
+    /// The per-situation readings: `planning_steps` distinct actions (at most 25) in situation
+    /// `code`, drawn by a partial Fisher-Yates shuffle; an unseen pair gets reward 0 and next
+    /// situation `unseen_next`. (A pair the full model could not record counts as unseen.)
+    fn try_actions(&mut self, code: u8, unseen_next: u8) -> u32 {
+        let mut order: [u8; ACTIONS] = core::array::from_fn(|a| a as u8);
+        let tries = (self.planning_steps as usize).min(ACTIONS);
+        for k in 0..tries {
+            let pick = k + self.planning.below((ACTIONS - k) as u32) as usize;
+            order.swap(k, pick);
+            let action = usize::from(order[k]);
+            let (reward, next) = match self.model.get(code, action) {
+                Some(t) => (t.reward.value(), t.next),
+                None => (0.0, unseen_next),
+            };
+            self.table.update(code, action, reward, next);
+        }
+        tries as u32
     }
 }
 
@@ -378,8 +447,64 @@ mod tests {
         assert_eq!(l.iterations(), moves);
     }
 
+    fn per_situation(planning: DynaPlanning, planning_steps: u32) -> DynaQ {
+        DynaQ::new(
+            DynaQConfig {
+                planning,
+                planning_steps,
+                ..DynaQConfig::default()
+            },
+            8,
+        )
+    }
+
+    fn rewarded_move(l: &mut DynaQ) -> u32 {
+        l.learn(&Experience {
+            situation: situation(3),
+            action: actions::command(24),
+            reward: Reward::Positive,
+            next: situation(0),
+        })
+    }
+
+    #[test]
+    fn actions_stay_fills_the_situation_row() {
+        // One rewarded move in situation 3: Q(3, 24) > 0, so each unseen action tried in 3 gets
+        // the target γ·max Q(3, ·) > 0 (its next situation is 3 itself).
+        let mut l = per_situation(DynaPlanning::ActionsStay, 10);
+        assert_eq!(rewarded_move(&mut l), 11);
+        let row = l.table().q_values()[3];
+        let tried = row.iter().filter(|&&q| q != 0.0).count();
+        assert!((10..=11).contains(&tried), "{tried} non-null in row 3");
+        assert!(row.iter().all(|&q| q >= 0.0));
+        assert_eq!(l.table().non_null() as usize, tried);
+        assert_eq!(l.config().planning, DynaPlanning::ActionsStay);
+    }
+
+    #[test]
+    fn actions_like_real_bootstraps_from_the_real_next_situation() {
+        // The real move led to situation 0, whose row is all zero: the unseen actions tried in
+        // 3 get the target 0 and stay null; only the real pair is non-null.
+        let mut l = per_situation(DynaPlanning::ActionsLikeReal, 10);
+        assert_eq!(rewarded_move(&mut l), 11);
+        assert_eq!(l.table().non_null(), 1);
+        assert!(l.table().q(3, 24) > 0.9);
+    }
+
+    #[test]
+    fn at_most_every_action_once_per_real_move() {
+        let mut l = per_situation(DynaPlanning::ActionsStay, 40);
+        assert_eq!(rewarded_move(&mut l), 1 + ACTIONS as u32);
+        // Each of the 25 actions was tried exactly once: all of row 3 is non-null.
+        assert!(l.table().q_values()[3].iter().all(|&q| q > 0.0));
+        assert_eq!(l.table().non_null(), ACTIONS as u32);
+    }
+
     #[test]
     fn learns_a_toy_task() {
         crate::tabular::table::learns_to_turn_away(DynaQ::new(DynaQConfig::default(), 21), 1000);
+        for planning in [DynaPlanning::ActionsStay, DynaPlanning::ActionsLikeReal] {
+            crate::tabular::table::learns_to_turn_away(per_situation(planning, 10), 1000);
+        }
     }
 }

@@ -13,7 +13,7 @@
 //! |--------------|-------------------------|--------------|--------------|
 //! | [`QTable`]     | 1                       | 4,000        | 25,640       |
 //! | [`Hamming`]    | 9 (H1), 37 (H2)         | 2,000        | 25,912       |
-//! | [`Clustering`] | 1 + cluster (at most 8) | 2,000        | 25,640       |
+//! | [`Clustering`] | 1 + cluster (at most 8) | 2,000        | 25,648       |
 //! | [`DynaQ`]      | 1 + 10 hypothetical     | 1,000        | 31,816       |
 //!
 //! All four fit the 32 KB budget of a learner; Dyna-Q's world model holds up to
@@ -29,12 +29,12 @@ mod neighbourhood;
 mod qtable;
 mod table;
 
-pub use clustering::{Cluster, Clustering, ClusteringConfig};
+pub use clustering::{Cluster, Clustering, ClusteringConfig, ForwardCluster, Spread};
 pub use coding::{BACK_BITS, ENTRIES, SITUATIONS, THRESHOLD, situation_code};
-pub use dyna::{DynaQ, DynaQConfig, MODEL_PAIRS, UncheckedDynaQ};
+pub use dyna::{DynaPlanning, DynaQ, DynaQConfig, MODEL_PAIRS, UncheckedDynaQ};
 pub use hamming::{Hamming, HammingConfig};
 pub use model::{Model, ModelError, ModelFull, Transition, UncheckedModel};
-pub use motion::Motion;
+pub use motion::{Motion, MotionRule};
 pub use neighbourhood::{Neighbourhood, distance};
 pub use qtable::QTable;
 pub use table::{EXPLORATION_WIDTH, QTableConfig, Table};

@@ -34,6 +34,40 @@ impl Motion {
     }
 }
 
+/// How [`Motion::of`]'s classes are drawn, which decides which actions have statistical
+/// clusters (section 3.3: "it is not legitimate to have cluster associated with rotational
+/// actions").
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq, Hash, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum MotionRule {
+    /// By the signs of the wheel speeds ([`Motion::of`]): 8 forward, 8 backward, 8 rotations
+    /// (wheels in opposite directions, with or without drift) and the stop.
+    #[default]
+    WheelSigns,
+    /// By the sign of the mean wheel speed: only the spins on the spot (equal and opposite
+    /// speeds) are rotations; the drifting rotations join the forward or backward actions:
+    /// 10 forward, 10 backward, 4 rotations and the stop.
+    NetTranslation,
+}
+
+impl MotionRule {
+    /// The motion of action index `action` (wrapping past 24) under this rule.
+    pub fn motion(self, action: usize) -> Motion {
+        match self {
+            Self::WheelSigns => Motion::of(action),
+            Self::NetTranslation => {
+                let c = actions::command(action);
+                match (c.left + c.right).signum() {
+                    1 => Motion::Forward,
+                    -1 => Motion::Backward,
+                    _ if c.left == 0 => Motion::Stop,
+                    _ => Motion::Rotation,
+                }
+            }
+        }
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -65,5 +99,31 @@ mod tests {
             ],
             [8, 8, 8, 1]
         );
+    }
+
+    #[test]
+    fn net_translation_keeps_only_spins_as_rotations() {
+        let rule = MotionRule::NetTranslation;
+        let of = |l, r| rule.motion(actions::index(WheelCommand::new(l, r)).expect("grid"));
+        assert_eq!(of(10, -5), Motion::Forward);
+        assert_eq!(of(-5, 10), Motion::Forward);
+        assert_eq!(of(-10, 5), Motion::Backward);
+        assert_eq!(of(10, 0), Motion::Forward);
+        assert_eq!(of(10, -10), Motion::Rotation);
+        assert_eq!(of(-5, 5), Motion::Rotation);
+        assert_eq!(of(0, 0), Motion::Stop);
+        let count = |m| (0..ACTIONS).filter(|&a| rule.motion(a) == m).count();
+        assert_eq!(
+            [
+                count(Motion::Forward),
+                count(Motion::Backward),
+                count(Motion::Rotation),
+                count(Motion::Stop)
+            ],
+            [10, 10, 4, 1]
+        );
+        for a in 0..ACTIONS {
+            assert_eq!(MotionRule::WheelSigns.motion(a), Motion::of(a));
+        }
     }
 }

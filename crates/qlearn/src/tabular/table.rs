@@ -178,10 +178,15 @@ impl Table {
     /// Moves `Q(code, action)` a fraction β of the way to `target`:
     /// `Q += β·(target - Q)`, keeping the non-null count.
     pub fn move_towards(&mut self, code: u8, action: usize, target: f32) {
-        let beta = self.config.beta;
+        let q = self.q(code, action);
+        self.set(code, action, q + self.config.beta * (target - q));
+    }
+
+    /// Sets `Q(code, action)` to `value`, keeping the non-null count.
+    pub fn set(&mut self, code: u8, action: usize, value: f32) {
         let entry = &mut self.q[usize::from(code)][action % ACTIONS];
         let before = *entry != 0.0;
-        *entry += beta * (target - *entry);
+        *entry = value;
         let after = *entry != 0.0;
         match (before, after) {
             (false, true) => self.non_null = self.non_null.saturating_add(1),

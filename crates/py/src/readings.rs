@@ -1,0 +1,100 @@
+//! The reading options and the simulator's noise, from Python's keyword arguments (the names
+//! of `khepera --help`: `seen-pairs`, `actions-stay`, ...).
+
+use khepera_lab::Readings;
+use khepera_sim::SimConfig;
+use pyo3::PyResult;
+use qlearn::Rounding;
+use qlearn::tabular::{DynaPlanning, ForwardCluster, MotionRule, Spread};
+
+use crate::errors;
+
+/// `value` as one of `options` (name, value), or a `ConfigError` naming `field` and the names.
+fn pick<T: Copy>(field: &str, value: &str, options: &[(&str, T)]) -> PyResult<T> {
+    options
+        .iter()
+        .find(|(name, _)| *name == value)
+        .map(|&(_, v)| v)
+        .ok_or_else(|| {
+            let names: Vec<String> = options.iter().map(|(n, _)| format!("{n:?}")).collect();
+            errors::config(format!(
+                "{field} must be one of {}, not {value:?}",
+                names.join(", ")
+            ))
+        })
+}
+
+/// The learners' readings.
+pub fn learner_readings(
+    dyna_planning: &str,
+    cluster_forward: &str,
+    cluster_motion: &str,
+    cluster_spread: &str,
+) -> PyResult<Readings> {
+    Ok(Readings {
+        dyna_planning: pick(
+            "dyna_planning",
+            dyna_planning,
+            &[
+                ("seen-pairs", DynaPlanning::SeenPairs),
+                ("actions-stay", DynaPlanning::ActionsStay),
+                ("actions-like-real", DynaPlanning::ActionsLikeReal),
+            ],
+        )?,
+        cluster_forward: pick(
+            "cluster_forward",
+            cluster_forward,
+            &[
+                ("one-fewer", ForwardCluster::OneFewer),
+                ("all-fewer", ForwardCluster::AllFewer),
+            ],
+        )?,
+        cluster_motion: pick(
+            "cluster_motion",
+            cluster_motion,
+            &[
+                ("wheel-signs", MotionRule::WheelSigns),
+                ("net-translation", MotionRule::NetTranslation),
+            ],
+        )?,
+        cluster_spread: pick(
+            "cluster_spread",
+            cluster_spread,
+            &[("target", Spread::Target), ("share", Spread::Share)],
+        )?,
+        ..Readings::default()
+    })
+}
+
+/// The Braitenberg vehicle's rounding.
+pub fn rounding(value: &str) -> PyResult<Rounding> {
+    pick(
+        "braitenberg_rounding",
+        value,
+        &[
+            ("nearest", Rounding::Nearest),
+            ("toward-zero", Rounding::TowardZero),
+        ],
+    )
+}
+
+/// The default simulator with the noise levels given (None: the default).
+pub fn sim(
+    wheel_noise: Option<f32>,
+    sensor_gain_noise: Option<f32>,
+    sensor_offset_noise: Option<f32>,
+) -> PyResult<SimConfig> {
+    let mut sim = SimConfig::default();
+    if let Some(f) = wheel_noise {
+        sim.drive.speed_noise = f;
+    }
+    if let Some(f) = sensor_gain_noise {
+        sim.sensor.gain_noise = f;
+    }
+    if let Some(f) = sensor_offset_noise {
+        sim.sensor.offset_noise = f;
+    }
+    sim.validate()
+        .map_err(|e| errors::config(format!("noise: {e}")))?;
+    Ok(sim)
+}
