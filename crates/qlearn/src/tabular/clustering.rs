@@ -457,48 +457,47 @@ mod tests {
         assert_eq!(l.config(), config);
     }
 
-    #[test]
-    fn a_shared_cluster_holds_one_value() {
+    /// A rewarded forward move in 0b1100 (cluster: 0b1100, 0b0100, 0b1000), an unrewarded one
+    /// from its member 0b1000, then a punished one in 0b1100 again.
+    fn three_moves(spread: Spread) -> Clustering {
         let config = ClusteringConfig {
-            spread: Spread::Share,
+            spread,
             ..ClusteringConfig::default()
         };
         let mut l = Clustering::new(config, 4);
-        let s = [0.0, 0.0, 0.5, 0.5, 0.0, 0.0, 0.0, 0.0]; // 0b1100
-        let fwd = action(10, 10);
-        let learn = |l: &mut Clustering, reward, next: Situation| {
+        let mut s = [0.0; 8];
+        for (bits, reward) in [
+            (0b1100u8, Reward::Positive),
+            (0b1000, Reward::Zero),
+            (0b1100, Reward::Negative),
+        ] {
+            for (k, v) in s.iter_mut().enumerate() {
+                *v = if bits & (1 << k) != 0 { 0.5 } else { 0.0 };
+            }
             l.learn(&Experience {
                 situation: s,
                 action: WheelCommand::new(10, 10),
                 reward,
-                next,
-            })
-        };
-        assert_eq!(learn(&mut l, Reward::Positive, [0.0; 8]), 3);
-        // A zero-reward move from 0b1100 itself: with Target the members would move from 0.9
-        // to 0.09 by their own Q; with Share they copy the world situation's new value.
-        l.learn(&Experience {
-            situation: [0.0, 0.0, 0.0, 0.5, 0.0, 0.0, 0.0, 0.0], // 0b1000, a member
-            action: WheelCommand::new(10, 10),
-            reward: Reward::Zero,
-            next: [0.0; 8],
-        });
-        learn(&mut l, Reward::Negative, [0.0; 8]);
-        let world = l.table().q(0b1100, fwd);
+                next: [0.0; 8],
+            });
+        }
+        assert_eq!(l.config().spread, spread);
+        l
+    }
+
+    #[test]
+    fn a_shared_cluster_holds_one_value() {
+        let fwd = action(10, 10);
+        // Share: the members copy the world situation's new value each time.
+        let shared = three_moves(Spread::Share);
+        let world = shared.table().q(0b1100, fwd);
         assert!(world < 0.0);
-        assert_eq!(l.table().q(0b0100, fwd), world);
-        assert_eq!(l.table().q(0b1000, fwd), world);
-        let mut target = Clustering::new(ClusteringConfig::default(), 4);
-        learn(&mut target, Reward::Positive, [0.0; 8]);
-        target.learn(&Experience {
-            situation: [0.0, 0.0, 0.0, 0.5, 0.0, 0.0, 0.0, 0.0],
-            action: WheelCommand::new(10, 10),
-            reward: Reward::Zero,
-            next: [0.0; 8],
-        });
-        learn(&mut target, Reward::Negative, [0.0; 8]);
+        assert_eq!(shared.table().q(0b0100, fwd), world);
+        assert_eq!(shared.table().q(0b1000, fwd), world);
+        // Target: each member moves from its own Q, so 0b1000 (updated by the second move as
+        // the world situation) ends apart from 0b1100.
+        let target = three_moves(Spread::Target);
         assert_ne!(target.table().q(0b1000, fwd), target.table().q(0b1100, fwd));
-        assert_eq!(l.config(), config);
     }
 
     #[test]

@@ -89,16 +89,18 @@ mod tests {
         assert_eq!(of(10, -5), Motion::Rotation);
         assert_eq!(of(-5, 5), Motion::Rotation);
         assert_eq!(of(0, 0), Motion::Stop);
-        let count = |m| (0..ACTIONS).filter(|&a| Motion::of(a) == m).count();
-        assert_eq!(
-            [
-                count(Motion::Forward),
-                count(Motion::Backward),
-                count(Motion::Rotation),
-                count(Motion::Stop)
-            ],
-            [8, 8, 8, 1]
-        );
+        assert_eq!(counts(MotionRule::WheelSigns), [8, 8, 8, 1]);
+    }
+
+    /// How many of the 25 actions are forward, backward, rotations and the stop under `rule`.
+    fn counts(rule: MotionRule) -> [usize; 4] {
+        [
+            Motion::Forward,
+            Motion::Backward,
+            Motion::Rotation,
+            Motion::Stop,
+        ]
+        .map(|m| (0..ACTIONS).filter(|&a| rule.motion(a) == m).count())
     }
 
     #[test]
@@ -112,16 +114,7 @@ mod tests {
         assert_eq!(of(10, -10), Motion::Rotation);
         assert_eq!(of(-5, 5), Motion::Rotation);
         assert_eq!(of(0, 0), Motion::Stop);
-        let count = |m| (0..ACTIONS).filter(|&a| rule.motion(a) == m).count();
-        assert_eq!(
-            [
-                count(Motion::Forward),
-                count(Motion::Backward),
-                count(Motion::Rotation),
-                count(Motion::Stop)
-            ],
-            [10, 10, 4, 1]
-        );
+        assert_eq!(counts(rule), [10, 10, 4, 1]);
         for a in 0..ACTIONS {
             assert_eq!(MotionRule::WheelSigns.motion(a), Motion::of(a));
         }
