@@ -52,7 +52,7 @@ pub enum DynaPlanning {
     /// Distinct actions drawn uniformly without replacement (so at most 25) in the real move's
     /// situation `i`. A seen pair replays its recorded reward and next situation; an unseen
     /// one gives reward 0 and next situation `i` itself: a model that knows nothing of the
-    /// action predicts no change, the commonest outcome of one move in the 1-bit coding.
+    /// action predicts no change.
     ActionsStay,
     /// As [`DynaPlanning::ActionsStay`], but an unseen pair's next situation is the real
     /// move's next situation `i'`, the only outcome the model has observed from `i` this move.
