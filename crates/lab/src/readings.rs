@@ -24,8 +24,8 @@ pub struct Readings {
 }
 
 impl Readings {
-    /// Whether every option is its default (kept out of JSON output then, so that default
-    /// results print as they always have).
+    /// Whether every option is its default (then `khepera compare` prints no readings line, and
+    /// default results print as they always have).
     pub fn is_default(&self) -> bool {
         *self == Self::default()
     }
