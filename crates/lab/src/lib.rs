@@ -11,6 +11,7 @@ pub mod inspect;
 pub mod learners;
 pub mod model_file;
 pub mod observer;
+pub mod readings;
 pub mod session;
 pub mod stats;
 
@@ -18,5 +19,6 @@ pub use error::LabError;
 pub use experiment::{ControllerKind, RunConfig, RunResult, run_controller};
 pub use observer::{OnLearn, Phase, StepView};
 pub use qlearn::Observer;
+pub use readings::Readings;
 pub use session::{Session, StepOutcome};
 pub use stats::{MeanStd, Summary};

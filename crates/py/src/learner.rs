@@ -126,15 +126,29 @@ impl Situations {
 #[pymethods]
 impl PyLearner {
     #[new]
-    #[pyo3(signature = (name, seed = 0, horizon = None))]
-    fn new(name: &str, seed: i128, horizon: Option<i128>) -> PyResult<Self> {
+    #[pyo3(signature = (name, seed = 0, horizon = None, *, dyna_planning = "seen-pairs", cluster_forward = "one-fewer", cluster_motion = "wheel-signs", cluster_spread = "target"))]
+    fn new(
+        name: &str,
+        seed: i128,
+        horizon: Option<i128>,
+        dyna_planning: &str,
+        cluster_forward: &str,
+        cluster_motion: &str,
+        cluster_spread: &str,
+    ) -> PyResult<Self> {
         let kind = kind(name)?;
         let seed = convert::seed("seed", seed)?;
         let horizon = match horizon {
             Some(h) => convert::count("horizon", h, 1)?,
             None => kind.paper_budget(),
         };
-        Ok(Self::new_with(kind.build(seed, horizon), seed))
+        let readings = crate::readings::learner_readings(
+            dyna_planning,
+            cluster_forward,
+            cluster_motion,
+            cluster_spread,
+        )?;
+        Ok(Self::new_with(kind.build_with(seed, horizon, &readings), seed))
     }
 
     /// The seed the learner was built with (0 for one loaded from a file): of its exploration,

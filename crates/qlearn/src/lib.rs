@@ -41,7 +41,7 @@ mod situation;
 pub mod tabular;
 
 pub use arbitration::{Arbiter, Behaviour};
-pub use braitenberg::Braitenberg;
+pub use braitenberg::{Braitenberg, Rounding};
 pub use command::WheelCommand;
 pub use episode::{Episode, Move};
 pub use error::InputError;

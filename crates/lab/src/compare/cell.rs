@@ -248,7 +248,7 @@ fn learn_until_passed(
         Horizon::Paper => kind.paper_budget(),
         Horizon::Budget => config.budget,
     };
-    learn_from(base, kind.build(seed, horizon), seed, config, observer)
+    learn_from(base, kind.build_with(seed, horizon, &base.readings), seed, config, observer)
 }
 
 fn learn_from(
@@ -413,7 +413,9 @@ pub fn reference_cell(
         base,
         seed,
         config,
-        &mut |index| -> Box<dyn Controller> { kind.build(test_seed(seed, index)) },
+        &mut |index| -> Box<dyn Controller> {
+            kind.build_with(test_seed(seed, index), &base.readings)
+        },
         false,
         &mut steps,
         Some(&mut *observer),
