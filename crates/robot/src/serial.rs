@@ -62,8 +62,29 @@ pub fn open_port(path: &str, baud: u32, timeout: Duration) -> Result<TTYPort, Ro
         .open_native()
         .map_err(|source| RobotError::Open {
             path: path.to_owned(),
-            source,
+            source: not_a_port(path, source),
         })
+}
+
+/// `source`, or a clearer error when `path` is not a serial port at all: a regular file, a
+/// directory, or a device that is not a terminal (`/dev/null`), which the driver reports as
+/// the bare `ENOTTY` ("Not a typewriter").
+fn not_a_port(path: &str, source: serialport::Error) -> serialport::Error {
+    use std::os::unix::fs::FileTypeExt;
+    let what = match std::fs::metadata(path) {
+        Ok(m) if m.is_file() => "a regular file",
+        Ok(m) if m.is_dir() => "a directory",
+        Ok(m) if m.file_type().is_fifo() => "a FIFO",
+        Ok(m) if m.file_type().is_socket() => "a socket",
+        Ok(_) if source.description == nix::errno::Errno::ENOTTY.desc() => {
+            "a device that is not a terminal"
+        }
+        _ => return source,
+    };
+    serialport::Error::new(
+        serialport::ErrorKind::NoDevice,
+        format!("not a serial port: {path} is {what} (give the robot's tty, e.g. /dev/ttyUSB0)"),
+    )
 }
 
 impl<L: Link> SerialRobot<L> {
