@@ -1,0 +1,81 @@
+//! Why a file could not be read or written.
+
+use std::path::PathBuf;
+
+/// Why a file could not be read or written; every variant names the file.
+#[derive(Debug, thiserror::Error)]
+pub enum FileError {
+    /// The path exists but is not a regular file (a directory, a device, a FIFO, a socket).
+    #[error("{}: is {kind}, not a regular file{hint}", path.display())]
+    NotRegular {
+        /// The path.
+        path: PathBuf,
+        /// What it is, e.g. `a directory`.
+        kind: &'static str,
+        /// Advice, empty or starting with `; `.
+        hint: &'static str,
+    },
+    /// The file is larger than its kind's limit.
+    #[error("{}: larger than the {} limit for {} ({} bytes): refusing to read it", path.display(), limit.human(), limit.what, limit.bytes)]
+    TooLarge {
+        /// The file.
+        path: PathBuf,
+        /// The limit it exceeds.
+        limit: crate::Limit,
+    },
+    /// An output's directory does not exist or is not a directory.
+    #[error("{}: cannot be written: {reason}", path.display())]
+    NoDirectory {
+        /// The output path.
+        path: PathBuf,
+        /// What is wrong with its directory.
+        reason: String,
+    },
+    /// An output directory is something else.
+    #[error("{}: is {kind}, not a directory", path.display())]
+    NotDirectory {
+        /// The path.
+        path: PathBuf,
+        /// What it is.
+        kind: &'static str,
+    },
+    /// Two of a command's files are the same file.
+    #[error("{first} and {second} are the same file ({}): refusing to overwrite one with the other", path.display())]
+    Same {
+        /// The first role, e.g. `--save`.
+        first: String,
+        /// The second role, e.g. `--mcap`.
+        second: String,
+        /// The path, as given for the second.
+        path: PathBuf,
+    },
+    /// A symbolic link whose target does not exist.
+    #[error("{}: a symbolic link to a missing file: refusing to write through it", path.display())]
+    DanglingLink {
+        /// The link.
+        path: PathBuf,
+    },
+    /// The operating system refused.
+    #[error("{}: cannot {action}: {source}", path.display())]
+    Io {
+        /// The file.
+        path: PathBuf,
+        /// What was tried, e.g. `read` or `create a file in the directory`.
+        action: &'static str,
+        /// The operating system's error.
+        source: std::io::Error,
+    },
+}
+
+impl FileError {
+    pub(crate) fn io<'a>(
+        path: &'a std::path::Path,
+        action: &'static str,
+    ) -> impl FnOnce(std::io::Error) -> Self + 'a {
+        move |source| Self::Io {
+            path: path.to_path_buf(),
+            action,
+            source,
+        }
+    }
+}
