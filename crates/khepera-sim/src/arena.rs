@@ -4,10 +4,15 @@ use std::path::Path;
 
 use serde::{Deserialize, Serialize};
 
+use rapier2d::parry::partitioning::{Bvh, BvhBuildStrategy};
+use rapier2d::prelude::Aabb;
+
 use crate::arena_file;
 use crate::config::BodyConfig;
+use crate::edge_index::{self, EdgeIndex};
 use crate::error::ArenaError;
 use crate::geometry;
+use crate::limits;
 use crate::obstacle::Obstacle;
 use crate::pose::Pose;
 
@@ -67,23 +72,26 @@ impl Arena {
             return Self::from_toml(text, &format!("{name}.toml"), name);
         }
         let path = Path::new(name_or_path);
-        match std::fs::read_to_string(path) {
-            Ok(text) => {
+        match khepera_files::read_limited(path, khepera_files::Limit::ARENA) {
+            Ok(bytes) => {
+                let text = String::from_utf8(bytes).map_err(|e| ArenaError::Parse {
+                    file: name_or_path.to_owned(),
+                    line: None,
+                    message: format!("not UTF-8 text (byte {})", e.utf8_error().valid_up_to()),
+                })?;
                 let stem = path.file_stem().and_then(|s| s.to_str()).unwrap_or("arena");
                 Self::from_toml(&text, name_or_path, stem)
             }
-            Err(e)
-                if e.kind() == std::io::ErrorKind::NotFound && !looks_like_path(name_or_path) =>
+            Err(khepera_files::FileError::Io { source, .. })
+                if source.kind() == std::io::ErrorKind::NotFound
+                    && !looks_like_path(name_or_path) =>
             {
                 Err(ArenaError::Unknown {
                     name: name_or_path.to_owned(),
                     builtin: Self::BUILTIN.join(", "),
                 })
             }
-            Err(source) => Err(ArenaError::Io {
-                path: path.to_owned(),
-                source,
-            }),
+            Err(e) => Err(ArenaError::File(e)),
         }
     }
 
@@ -103,7 +111,8 @@ impl Arena {
 
     /// Checks that the arena is possible for a robot of `body`: finite numbers, positive sizes,
     /// a simple wall polygon, convex polygons, obstacles inside the walls, and at least one
-    /// start pose, each inside the walls with the whole body clear of every obstacle.
+    /// start pose, each inside the walls with the whole body clear of every obstacle; and
+    /// that it is within the size [`crate::limits`]. Near-linear in the arena's size.
     pub fn validate(&self, body: &BodyConfig) -> Result<(), ArenaError> {
         self.problem(body.radius_mm).map_or(Ok(()), |p| {
             Err(ArenaError::Invalid {
@@ -127,20 +136,46 @@ impl Arena {
 
     /// Why the robot (of radius `radius`) cannot stand at `(x, y)`, if it cannot.
     pub fn blocked(&self, radius: f32, p: [f32; 2]) -> Option<String> {
+        self.blocked_near(radius, p, None)
+    }
+
+    /// [`Self::blocked`], with the walls and obstacles `index`ed when validating many starts.
+    fn blocked_near(&self, radius: f32, p: [f32; 2], index: Option<&Index<'_>>) -> Option<String> {
         if !p.iter().all(|v| v.is_finite()) {
             return Some("the position is not finite".to_owned());
         }
-        if !geometry::contains(&self.walls, p) {
+        let inside = match index {
+            Some(index) => index.walls.contains(p),
+            None => geometry::contains(&self.walls, p),
+        };
+        if !inside {
             return Some("it lies outside the walls".to_owned());
         }
-        let clearance = geometry::distance_to_boundary(&self.walls, p);
+        let clearance = match index {
+            Some(index) => index.walls.distance_below(p, radius),
+            None => geometry::distance_to_boundary(&self.walls, p),
+        };
         if clearance < radius - TOLERANCE_MM {
             return Some(format!(
                 "the body (radius {radius} mm) overlaps the walls ({clearance:.1} mm from the centre)"
             ));
         }
-        for (i, obstacle) in self.obstacles.iter().enumerate() {
-            let d = obstacle.signed_distance(p);
+        // Only obstacles whose box meets the body's square can be closer than its radius;
+        // taken in file order, so the first one named is the same as without the index.
+        let nearby: Vec<usize> = match index {
+            Some(index) => {
+                let mut near: Vec<usize> = index
+                    .obstacles
+                    .intersect_aabb(&edge_index::square(p, radius))
+                    .map(|i| i as usize)
+                    .collect();
+                near.sort_unstable();
+                near
+            }
+            None => (0..self.obstacles.len()).collect(),
+        };
+        for i in nearby {
+            let d = self.obstacles[i].signed_distance(p);
             if d < 0.0 {
                 return Some(format!("it lies inside {}", self.obstacle_label(i)));
             }
@@ -162,12 +197,19 @@ impl Arena {
                 reason,
             })
         };
+        let too_many = |what: &str, n: usize, limit: usize| {
+            format!("{n} {what}, more than the limit of {limit}")
+        };
         if self.walls.len() < 3 {
             return problem(
                 Entry::Walls,
                 "walls".into(),
                 "need at least 3 points".into(),
             );
+        }
+        if self.walls.len() > limits::MAX_POLYGON_POINTS {
+            let reason = too_many("points", self.walls.len(), limits::MAX_POLYGON_POINTS);
+            return problem(Entry::Walls, "walls".into(), reason);
         }
         if !self.walls.as_flattened().iter().all(|v| v.is_finite()) {
             return problem(
@@ -183,13 +225,37 @@ impl Arena {
                 "must form a simple polygon of positive area (no crossing edges)".into(),
             );
         }
+        if self.obstacles.len() > limits::MAX_OBSTACLES {
+            let reason = too_many("obstacles", self.obstacles.len(), limits::MAX_OBSTACLES);
+            return problem(Entry::Whole, "obstacles".into(), reason);
+        }
+        let mut points = 0;
         for (i, obstacle) in self.obstacles.iter().enumerate() {
-            let label = self.obstacle_label(i);
-            if let Err((field, reason)) = obstacle.check_shape() {
-                return problem(Entry::Obstacle(i), format!("{label}.{field}"), reason);
+            if let Obstacle::Polygon { points: p } = obstacle {
+                points += p.len();
+                if p.len() > limits::MAX_POLYGON_POINTS {
+                    let reason = too_many("points", p.len(), limits::MAX_POLYGON_POINTS);
+                    let field = format!("{}.points", self.obstacle_label(i));
+                    return problem(Entry::Obstacle(i), field, reason);
+                }
             }
-            if let Some(reason) = self.outside_walls(obstacle) {
-                return problem(Entry::Obstacle(i), label, reason);
+        }
+        if points > limits::MAX_OBSTACLE_POINTS {
+            let reason = too_many("polygon points", points, limits::MAX_OBSTACLE_POINTS);
+            return problem(Entry::Whole, "polygon".into(), reason);
+        }
+        if self.starts.len() > limits::MAX_STARTS {
+            let reason = too_many("start poses", self.starts.len(), limits::MAX_STARTS);
+            return problem(Entry::Whole, "start".into(), reason);
+        }
+        let walls = EdgeIndex::new(&self.walls);
+        for (i, obstacle) in self.obstacles.iter().enumerate() {
+            if let Err((field, reason)) = obstacle.check_shape() {
+                let field = format!("{}.{field}", self.obstacle_label(i));
+                return problem(Entry::Obstacle(i), field, reason);
+            }
+            if let Some(reason) = self.outside_walls(obstacle, &walls) {
+                return problem(Entry::Obstacle(i), self.obstacle_label(i), reason);
             }
         }
         if self.starts.is_empty() {
@@ -199,12 +265,13 @@ impl Arena {
                 "at least one start pose is needed".into(),
             );
         }
+        let index = Index::new(self, walls);
         for (i, start) in self.starts.iter().enumerate() {
             let field = format!("start[{i}]");
             if !start.is_finite() {
                 return problem(Entry::Start(i), field, "must be finite numbers".into());
             }
-            if let Some(reason) = self.blocked(radius, [start.x, start.y]) {
+            if let Some(reason) = self.blocked_near(radius, [start.x, start.y], Some(&index)) {
                 return problem(
                     Entry::Start(i),
                     field,
@@ -218,30 +285,58 @@ impl Arena {
         None
     }
 
-    fn outside_walls(&self, obstacle: &Obstacle) -> Option<String> {
+    fn outside_walls(&self, obstacle: &Obstacle, walls: &EdgeIndex<'_>) -> Option<String> {
         let inside = |p: [f32; 2]| {
-            geometry::contains(&self.walls, p)
-                || geometry::distance_to_boundary(&self.walls, p) <= TOLERANCE_MM
+            walls.contains(p) || walls.distance_below(p, TOLERANCE_MM) <= TOLERANCE_MM
         };
         match obstacle {
             Obstacle::Cylinder { center, radius } => {
                 if !inside(*center)
-                    || geometry::distance_to_boundary(&self.walls, *center) < radius - TOLERANCE_MM
+                    || walls.distance_below(*center, *radius) < radius - TOLERANCE_MM
                 {
                     return Some("lies (partly) outside the walls".to_owned());
                 }
             }
             _ => {
                 let vertices = obstacle.vertices().unwrap_or_default();
-                let crosses = geometry::edges(&vertices).any(|(a, b)| {
-                    geometry::edges(&self.walls).any(|(c, d)| geometry::segments_cross(a, b, c, d))
-                });
+                let crosses = geometry::edges(&vertices).any(|(a, b)| walls.crossed_by(a, b));
                 if crosses || !vertices.iter().all(|&p| inside(p)) {
                     return Some("lies (partly) outside the walls".to_owned());
                 }
             }
         }
         None
+    }
+}
+
+/// An arena's walls and obstacles indexed for validation: the walls' edges, and each
+/// obstacle's bounding box (leaf `i` is `obstacles[i]`).
+struct Index<'a> {
+    walls: EdgeIndex<'a>,
+    obstacles: Bvh,
+}
+
+impl<'a> Index<'a> {
+    fn new(arena: &Arena, walls: EdgeIndex<'a>) -> Self {
+        let boxes: Vec<Aabb> = arena
+            .obstacles
+            .iter()
+            .map(|o| match o {
+                Obstacle::Cylinder { center, radius } => {
+                    edge_index::segment_box(*center, *center, *radius)
+                }
+                _ => {
+                    let v = o.vertices().unwrap_or_default();
+                    let min = |k: usize| v.iter().map(|p| p[k]).fold(f32::INFINITY, f32::min);
+                    let max = |k: usize| v.iter().map(|p| p[k]).fold(f32::NEG_INFINITY, f32::max);
+                    edge_index::segment_box([min(0), min(1)], [max(0), max(1)], 0.0)
+                }
+            })
+            .collect();
+        Self {
+            walls,
+            obstacles: Bvh::from_leaves(BvhBuildStrategy::Binned, &boxes),
+        }
     }
 }
 

@@ -21,7 +21,8 @@
 //! ```
 //!
 //! Every table rejects unknown keys. All lengths are millimetres in the arena frame (x right,
-//! y up, headings counter-clockwise from +x).
+//! y up, headings counter-clockwise from +x), each within ±[`MAX_COORDINATE_MM`]; the sizes
+//! of [`crate::limits`] bound the rest.
 
 use std::ops::Range;
 
@@ -31,8 +32,41 @@ use toml::Spanned;
 use crate::arena::{Arena, Entry};
 use crate::config::BodyConfig;
 use crate::error::ArenaError;
+use crate::limits::MAX_COORDINATE_MM;
 use crate::obstacle::Obstacle;
 use crate::pose::Pose;
+
+/// A length or coordinate in mm: read as f64 so that a number too large for the arena is
+/// refused as written (`1e300`), where it stands in the file, instead of as an infinity.
+/// Not-a-number passes, for the arena's own checks to name.
+#[derive(Clone, Copy)]
+struct Mm(f32);
+
+impl<'de> Deserialize<'de> for Mm {
+    fn deserialize<D: serde::Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
+        let v = f64::deserialize(d)?;
+        if v.abs() > MAX_COORDINATE_MM {
+            let shown = if v.abs() < 1e9 {
+                v.to_string()
+            } else {
+                format!("{v:e}")
+            };
+            return Err(serde::de::Error::custom(format!(
+                "{shown} mm is out of range: lengths and coordinates are limited to \
+                 ±{MAX_COORDINATE_MM} mm"
+            )));
+        }
+        Ok(Self(v as f32))
+    }
+}
+
+fn mm2(p: [Mm; 2]) -> [f32; 2] {
+    p.map(|v| v.0)
+}
+
+fn mm_points(points: Vec<[Mm; 2]>) -> Vec<[f32; 2]> {
+    points.into_iter().map(mm2).collect()
+}
 
 #[derive(Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -52,22 +86,22 @@ struct ArenaFile {
 #[derive(Deserialize)]
 #[serde(deny_unknown_fields)]
 struct WallsFile {
-    size: Option<[f32; 2]>,
-    points: Option<Vec<[f32; 2]>>,
+    size: Option<[Mm; 2]>,
+    points: Option<Vec<[Mm; 2]>>,
 }
 
 #[derive(Deserialize)]
 #[serde(deny_unknown_fields)]
 struct CylinderFile {
-    center: [f32; 2],
-    radius: f32,
+    center: [Mm; 2],
+    radius: Mm,
 }
 
 #[derive(Deserialize)]
 #[serde(deny_unknown_fields)]
 struct BoxFile {
-    center: [f32; 2],
-    size: [f32; 2],
+    center: [Mm; 2],
+    size: [Mm; 2],
     #[serde(default)]
     angle_deg: f32,
 }
@@ -75,14 +109,14 @@ struct BoxFile {
 #[derive(Deserialize)]
 #[serde(deny_unknown_fields)]
 struct PolygonFile {
-    points: Vec<[f32; 2]>,
+    points: Vec<[Mm; 2]>,
 }
 
 #[derive(Deserialize)]
 #[serde(deny_unknown_fields)]
 struct StartFile {
-    x: f32,
-    y: f32,
+    x: Mm,
+    y: Mm,
     #[serde(default)]
     heading_deg: f32,
 }
@@ -113,7 +147,7 @@ pub(crate) fn parse(text: &str, file: &str, default_name: &str) -> Result<Arena,
     let walls_span = parsed.walls.span();
     let walls = match parsed.walls.into_inner() {
         WallsFile {
-            size: Some([w, h]),
+            size: Some([Mm(w), Mm(h)]),
             points: None,
         } => {
             if !(w.is_finite() && h.is_finite() && w > 0.0 && h > 0.0) {
@@ -128,7 +162,7 @@ pub(crate) fn parse(text: &str, file: &str, default_name: &str) -> Result<Arena,
         WallsFile {
             size: None,
             points: Some(points),
-        } => points,
+        } => mm_points(points),
         _ => {
             return Err(invalid(
                 walls_span,
@@ -144,23 +178,23 @@ pub(crate) fn parse(text: &str, file: &str, default_name: &str) -> Result<Arena,
         spans.push(c.span());
         let c = c.into_inner();
         obstacles.push(Obstacle::Cylinder {
-            center: c.center,
-            radius: c.radius,
+            center: mm2(c.center),
+            radius: c.radius.0,
         });
     }
     for b in parsed.boxes {
         spans.push(b.span());
         let b = b.into_inner();
         obstacles.push(Obstacle::Box {
-            center: b.center,
-            size: b.size,
+            center: mm2(b.center),
+            size: mm2(b.size),
             angle_deg: b.angle_deg,
         });
     }
     for p in parsed.polygon {
         spans.push(p.span());
         obstacles.push(Obstacle::Polygon {
-            points: p.into_inner().points,
+            points: mm_points(p.into_inner().points),
         });
     }
     let start_spans: Vec<_> = parsed.start.iter().map(|s| s.span()).collect();
@@ -169,7 +203,7 @@ pub(crate) fn parse(text: &str, file: &str, default_name: &str) -> Result<Arena,
         .into_iter()
         .map(|s| {
             let s = s.into_inner();
-            Pose::from_degrees(s.x, s.y, s.heading_deg)
+            Pose::from_degrees(s.x.0, s.y.0, s.heading_deg)
         })
         .collect();
 

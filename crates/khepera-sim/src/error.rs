@@ -1,7 +1,5 @@
 //! Errors of arena loading, robot placement and configuration.
 
-use std::path::PathBuf;
-
 use crate::pose::Pose;
 
 /// A configuration parameter out of its domain.
@@ -34,14 +32,10 @@ pub enum ArenaError {
         /// The built-in names, comma-separated.
         builtin: String,
     },
-    /// The file exists but could not be read.
-    #[error("{}: cannot read: {source}", path.display())]
-    Io {
-        /// The file.
-        path: PathBuf,
-        /// The cause.
-        source: std::io::Error,
-    },
+    /// The file could not be read: missing, not a regular file, larger than
+    /// [`khepera_files::Limit::ARENA`].
+    #[error(transparent)]
+    File(#[from] khepera_files::FileError),
     /// The file is not valid TOML, or does not match the arena schema (unknown key, wrong
     /// type, missing field).
     #[error("{}: {message}", location(file, *line))]

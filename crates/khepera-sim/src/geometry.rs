@@ -1,5 +1,6 @@
 //! Small planar geometry helpers for arena validation, independent of the physics engine so
-//! that an arena is checked the same way whatever the simulator does with it.
+//! that an arena is checked the same way whatever the simulator does with it (parry's BVH in
+//! [`crate::edge_index`] only chooses which edges these predicates look at).
 
 /// `a - b`.
 fn sub(a: [f32; 2], b: [f32; 2]) -> [f32; 2] {
@@ -69,8 +70,15 @@ pub(crate) fn segments_cross(a: [f32; 2], b: [f32; 2], c: [f32; 2], d: [f32; 2])
     d1 * d2 < 0.0 && d3 * d4 < 0.0
 }
 
-/// Whether the closed polygon has no two non-adjacent edges crossing each other.
+/// Whether the closed polygon has no two non-adjacent edges crossing each other: near-linear,
+/// each edge tested against the edges whose boxes it meets.
 pub(crate) fn is_simple(points: &[[f32; 2]]) -> bool {
+    crate::edge_index::EdgeIndex::new(points).is_simple()
+}
+
+/// [`is_simple`] by testing every pair: the reference the index is tested against.
+#[cfg(test)]
+pub(crate) fn is_simple_plain(points: &[[f32; 2]]) -> bool {
     let n = points.len();
     let all: Vec<_> = edges(points).collect();
     for i in 0..n {

@@ -91,7 +91,7 @@ fn unknown_names_and_missing_files() {
     assert!(matches!(e, ArenaError::Unknown { .. }));
     assert!(e.to_string().contains("a4"), "{e}");
     let e = Arena::resolve("/no/such/arena.toml").unwrap_err();
-    assert!(matches!(e, ArenaError::Io { .. }), "{e}");
+    assert!(matches!(e, ArenaError::File(_)), "{e}");
     assert!(e.to_string().contains("/no/such/arena.toml"), "{e}");
 }
 

@@ -65,7 +65,7 @@ pub fn lab(error: LabError) -> PyErr {
 pub fn arena(error: SimArenaError) -> PyErr {
     let message = error.to_string();
     match error {
-        SimArenaError::Io { .. } => IoError::new_err(message),
+        SimArenaError::File(_) => IoError::new_err(message),
         SimArenaError::Config(_) => ConfigError::new_err(message),
         _ => ArenaError::new_err(message),
     }
