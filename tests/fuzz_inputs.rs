@@ -283,7 +283,7 @@ fn check_model(bytes: &[u8]) -> Result<(), TestCaseError> {
                 next: situations[1],
             });
         }
-        Err(e) => prop_assert!(!e.is_empty(), "a model error without a message"),
+        Err(e) => prop_assert!(!e.to_string().is_empty(), "a model error without a message"),
     }
     Ok(())
 }

@@ -17,13 +17,16 @@ pub enum LabError {
         reason: String,
     },
     /// A model file is not a valid model.
-    #[error("{}: {reason}", path.display())]
+    #[error("{}: {source}", path.display())]
     Model {
         /// The file.
         path: PathBuf,
         /// What is wrong with it.
-        reason: String,
+        source: crate::model_file::ModelFileError,
     },
+    /// A file could not be read or written (not a regular file, over its size limit, ...).
+    #[error(transparent)]
+    File(#[from] khepera_files::FileError),
     /// Reading or writing a file failed.
     #[error("{}: {source}", path.display())]
     Io {

@@ -195,7 +195,10 @@ fn write_curves(
         .max()
         .unwrap_or(1)
         .max(1) as f64;
-    let root = SVGBackend::new(path, (900, 560)).into_drawing_area();
+    // Drawn in memory, then written (and checked) as one file: plotters' own file
+    // output does not report a failed write.
+    let mut svg = String::new();
+    let root = SVGBackend::with_string(&mut svg, (900, 560)).into_drawing_area();
     root.fill(&WHITE).map_err(|e| err(&e))?;
     let mut chart = ChartBuilder::on(&root)
         .caption(title, ("sans-serif", 18))
@@ -237,6 +240,9 @@ fn write_curves(
     }
     draw_legend(&mut chart, SeriesLabelPosition::UpperRight).map_err(|e| err(&e))?;
     root.present().map_err(|e| err(&e))?;
+    drop(chart);
+    drop(root);
+    khepera_files::write_atomic(path, svg.as_bytes())?;
     Ok(())
 }
 
@@ -253,7 +259,10 @@ fn write_distances(path: &Path, kind: LearnerKind, cells: &[&Cell]) -> Result<()
                 hi.max(f64::from(p.distance_mm)),
             )
         });
-    let root = SVGBackend::new(path, (900, 560)).into_drawing_area();
+    // Drawn in memory, then written (and checked) as one file: plotters' own file
+    // output does not report a failed write.
+    let mut svg = String::new();
+    let root = SVGBackend::with_string(&mut svg, (900, 560)).into_drawing_area();
     root.fill(&WHITE).map_err(|e| err(&e))?;
     let title = format!(
         "{}: distance covered during learning, {} runs (figure 47)",
@@ -289,6 +298,9 @@ fn write_distances(path: &Path, kind: LearnerKind, cells: &[&Cell]) -> Result<()
     }
     draw_legend(&mut chart, SeriesLabelPosition::UpperLeft).map_err(|e| err(&e))?;
     root.present().map_err(|e| err(&e))?;
+    drop(chart);
+    drop(root);
+    khepera_files::write_atomic(path, svg.as_bytes())?;
     Ok(())
 }
 
@@ -302,7 +314,10 @@ fn write_learning_times(path: &Path, comparison: &Comparison) -> Result<(), LabE
         .map(|r| (r.subject.name(), r.learning_time_s))
         .collect();
     let n = bars.len().max(1) as u32;
-    let root = SVGBackend::new(path, (900, 560)).into_drawing_area();
+    // Drawn in memory, then written (and checked) as one file: plotters' own file
+    // output does not report a failed write.
+    let mut svg = String::new();
+    let root = SVGBackend::with_string(&mut svg, (900, 560)).into_drawing_area();
     root.fill(&WHITE).map_err(|e| err(&e))?;
     let mut chart = ChartBuilder::on(&root)
         .caption(
@@ -358,5 +373,8 @@ fn write_learning_times(path: &Path, comparison: &Comparison) -> Result<(), LabE
         }))
         .map_err(|e| err(&e))?;
     root.present().map_err(|e| err(&e))?;
+    drop(chart);
+    drop(root);
+    khepera_files::write_atomic(path, svg.as_bytes())?;
     Ok(())
 }

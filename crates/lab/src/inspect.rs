@@ -366,7 +366,11 @@ pub fn write_prototypes(path: &Path, learner: &QKohon, title: &str) -> Result<()
     };
     let map = map_summary(learner);
     let (columns, rows) = (map.columns.max(1) as u32, map.rows.max(1) as u32);
-    let root = SVGBackend::new(path, (columns * PANEL, rows * PANEL + TITLE)).into_drawing_area();
+    // Drawn in memory, then written (and checked) as one file: plotters' own file
+    // output does not report a failed write.
+    let mut svg = String::new();
+    let root = SVGBackend::with_string(&mut svg, (columns * PANEL, rows * PANEL + TITLE))
+        .into_drawing_area();
     root.fill(&WHITE).map_err(|e| fail(&e))?;
     root.draw(&Text::new(title.to_string(), (10, 10), ("sans-serif", 15)))
         .map_err(|e| fail(&e))?;
@@ -457,6 +461,8 @@ pub fn write_prototypes(path: &Path, learner: &QKohon, title: &str) -> Result<()
             .map_err(|e| fail(&e))?;
     }
     root.present().map_err(|e| fail(&e))?;
+    drop(root);
+    khepera_files::write_atomic(path, svg.as_bytes())?;
     Ok(())
 }
 

@@ -12,7 +12,7 @@ use serde::Serialize;
 use som::{QKohon, QKohonConfig};
 
 use crate::error::LabError;
-use crate::model_file;
+use crate::model_file::{self, ModelFileError};
 
 /// The learners, by the names the CLI and Python use.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize)]
@@ -195,16 +195,18 @@ impl AnyLearner {
     }
 
     /// The bytes of this learner's model file.
-    pub fn to_bytes(&self) -> Result<Vec<u8>, String> {
+    pub fn to_bytes(&self) -> Result<Vec<u8>, ModelFileError> {
         let kind = self.kind().name();
         dispatch!(self, l => model_file::encode(kind, l.as_ref()))
     }
 
     /// A learner from the bytes of a model file.
-    pub fn from_bytes(bytes: &[u8]) -> Result<Self, String> {
+    pub fn from_bytes(bytes: &[u8]) -> Result<Self, ModelFileError> {
         let raw = model_file::decode_raw(bytes)?;
-        let kind = LearnerKind::from_name(raw.kind)
-            .ok_or_else(|| format!("unknown learner `{}` in the model file", raw.kind))?;
+        let kind =
+            LearnerKind::from_name(raw.kind).ok_or_else(|| ModelFileError::UnknownLearner {
+                name: raw.kind.to_owned(),
+            })?;
         let learner = match kind {
             LearnerKind::Qtable => Self::Qtable(model_file::decode_payload(&raw)?),
             LearnerKind::Hamming1 => Self::Hamming1(model_file::decode_payload(&raw)?),
@@ -215,7 +217,9 @@ impl AnyLearner {
             LearnerKind::Dyna => Self::Dyna(Box::new(
                 model_file::decode_payload::<UncheckedDynaQ>(&raw)?
                     .check()
-                    .map_err(|e| format!("corrupted: Dyna-Q's world model is invalid: {e}"))?,
+                    .map_err(|e| {
+                        ModelFileError::corrupted(format!("Dyna-Q's world model is invalid: {e}"))
+                    })?,
             )),
             LearnerKind::Qcon => Self::Qcon(model_file::decode_payload(&raw)?),
             LearnerKind::Mlp => Self::Mlp(model_file::decode_payload(&raw)?),
@@ -226,14 +230,14 @@ impl AnyLearner {
 
     /// Rejects decoded settings no learner could have been built with: a checksum only proves
     /// the file is the one written, not that it was written by this program.
-    fn checked(self) -> Result<Self, String> {
+    fn checked(self) -> Result<Self, ModelFileError> {
         if let Self::Som(l) = &self {
             let max = l.config().max_speed;
             if !(1..=qlearn::command::MAX_SPEED).contains(&max) {
-                return Err(format!(
-                    "corrupted: Q-KOHON's max_speed is {max}, outside 1..={}",
+                return Err(ModelFileError::corrupted(format!(
+                    "Q-KOHON's max_speed is {max}, outside 1..={}",
                     qlearn::command::MAX_SPEED
-                ));
+                )));
             }
         }
         Ok(self)
@@ -241,9 +245,9 @@ impl AnyLearner {
 
     /// Saves the learner to `path`, atomically.
     pub fn save(&self, path: &Path) -> Result<(), LabError> {
-        let bytes = self.to_bytes().map_err(|reason| LabError::Model {
+        let bytes = self.to_bytes().map_err(|source| LabError::Model {
             path: path.to_path_buf(),
-            reason,
+            source,
         })?;
         model_file::write_atomic(path, &bytes)
     }
@@ -251,9 +255,9 @@ impl AnyLearner {
     /// Loads a learner from `path`.
     pub fn load(path: &Path) -> Result<Self, LabError> {
         let bytes = model_file::read(path)?;
-        Self::from_bytes(&bytes).map_err(|reason| LabError::Model {
+        Self::from_bytes(&bytes).map_err(|source| LabError::Model {
             path: path.to_path_buf(),
-            reason,
+            source,
         })
     }
 }
@@ -387,7 +391,9 @@ mod tests {
             (&too_many, "2049 pairs, more than its capacity of 2048"),
         ];
         for (entries, expected) in cases {
-            let err = AnyLearner::from_bytes(&with_model(&learner, entries, 0)).unwrap_err();
+            let err = AnyLearner::from_bytes(&with_model(&learner, entries, 0))
+                .unwrap_err()
+                .to_string();
             assert!(
                 err.contains("Dyna-Q's world model is invalid") && err.contains(expected),
                 "{expected}: {err}"

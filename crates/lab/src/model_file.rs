@@ -11,8 +11,10 @@
 //! Version 2 stores Dyna-Q's world model as the sorted list of the pairs it holds (version 1
 //! stored an entry for each of the 6,400 pairs); files of another version are refused with an
 //! error naming both versions.
+//!
+//! Files are read through [`khepera_files::read_limited`] (regular files of at most
+//! [`khepera_files::Limit::MODEL`]) and written through [`khepera_files::write_atomic`].
 
-use std::io::Write;
 use std::path::Path;
 
 use serde::Serialize;
@@ -26,17 +28,79 @@ pub const MAGIC: &[u8; 8] = b"KHEPMODL";
 /// sorted list of the pairs seen.
 pub const FORMAT_VERSION: u16 = 2;
 
+/// Why bytes are not a valid model file, or a model cannot be made into one.
+#[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
+pub enum ModelFileError {
+    /// The file does not start with [`MAGIC`].
+    #[error("not a khepera-rl model file (bad magic bytes)")]
+    NotAModel,
+    /// The file is of another format version.
+    #[error(
+        "model format version {found} is not supported (this build reads version \
+         {FORMAT_VERSION}){}",
+        if *found < FORMAT_VERSION {
+            "; it was written by an older build: train and save the learner again"
+        } else {
+            ""
+        }
+    )]
+    Version {
+        /// The version the file holds.
+        found: u16,
+    },
+    /// The file ends early.
+    #[error("truncated: the file ends ({len} bytes) inside the {part}")]
+    Truncated {
+        /// The file's length.
+        len: usize,
+        /// The part it ends in, e.g. `model payload`.
+        part: &'static str,
+    },
+    /// The file is damaged: a checksum mismatch, bytes after the end, a payload that does not
+    /// decode or decodes to settings no learner has.
+    #[error("corrupted: {reason}")]
+    Corrupted {
+        /// What is wrong.
+        reason: String,
+    },
+    /// The learner's name is none this build knows.
+    #[error("unknown learner `{name}` in the model file")]
+    UnknownLearner {
+        /// The name the file holds.
+        name: String,
+    },
+    /// The model could not be serialised, or is too large for the format.
+    #[error("cannot encode the model: {reason}")]
+    Encode {
+        /// Why.
+        reason: String,
+    },
+}
+
+impl ModelFileError {
+    /// A [`Self::Corrupted`] for `reason`.
+    pub fn corrupted(reason: impl Into<String>) -> Self {
+        Self::Corrupted {
+            reason: reason.into(),
+        }
+    }
+}
+
 /// Serialises `model` of kind `kind` into the bytes of a model file.
-pub fn encode<T: Serialize>(kind: &str, model: &T) -> Result<Vec<u8>, String> {
-    let payload =
-        postcard::to_allocvec(model).map_err(|e| format!("cannot encode the model: {e}"))?;
+pub fn encode<T: Serialize>(kind: &str, model: &T) -> Result<Vec<u8>, ModelFileError> {
+    let payload = postcard::to_allocvec(model).map_err(|e| ModelFileError::Encode {
+        reason: e.to_string(),
+    })?;
     frame(kind, &payload)
 }
 
 /// The bytes of a model file of kind `kind` holding the already serialised `payload`.
-pub fn frame(kind: &str, payload: &[u8]) -> Result<Vec<u8>, String> {
-    let kind_len = u8::try_from(kind.len()).map_err(|_| "learner name too long".to_string())?;
-    let payload_len = u32::try_from(payload.len()).map_err(|_| "model too large".to_string())?;
+pub fn frame(kind: &str, payload: &[u8]) -> Result<Vec<u8>, ModelFileError> {
+    let encode = |reason: &str| ModelFileError::Encode {
+        reason: reason.to_owned(),
+    };
+    let kind_len = u8::try_from(kind.len()).map_err(|_| encode("learner name too long"))?;
+    let payload_len = u32::try_from(payload.len()).map_err(|_| encode("model too large"))?;
     let mut bytes = Vec::with_capacity(payload.len() + 32);
     bytes.extend_from_slice(MAGIC);
     bytes.extend_from_slice(&FORMAT_VERSION.to_le_bytes());
@@ -65,23 +129,21 @@ struct Reader<'a> {
 }
 
 impl<'a> Reader<'a> {
-    fn take(&mut self, n: usize, what: &str) -> Result<&'a [u8], String> {
+    fn take(&mut self, n: usize, part: &'static str) -> Result<&'a [u8], ModelFileError> {
         let end = self
             .at
             .checked_add(n)
             .filter(|&e| e <= self.bytes.len())
-            .ok_or_else(|| {
-                format!(
-                    "truncated: the file ends ({} bytes) inside the {what}",
-                    self.bytes.len()
-                )
+            .ok_or(ModelFileError::Truncated {
+                len: self.bytes.len(),
+                part,
             })?;
         let slice = &self.bytes[self.at..end];
         self.at = end;
         Ok(slice)
     }
 
-    fn array<const N: usize>(&mut self, what: &str) -> Result<[u8; N], String> {
+    fn array<const N: usize>(&mut self, what: &'static str) -> Result<[u8; N], ModelFileError> {
         let mut out = [0u8; N];
         out.copy_from_slice(self.take(N, what)?);
         Ok(out)
@@ -89,9 +151,9 @@ impl<'a> Reader<'a> {
 }
 
 /// Splits and checks the bytes of a model file.
-pub fn decode_raw(bytes: &[u8]) -> Result<RawModel<'_>, String> {
+pub fn decode_raw(bytes: &[u8]) -> Result<RawModel<'_>, ModelFileError> {
     if bytes.len() < MAGIC.len() || &bytes[..MAGIC.len()] != MAGIC {
-        return Err("not a khepera-rl model file (bad magic bytes)".into());
+        return Err(ModelFileError::NotAModel);
     }
     let mut r = Reader {
         bytes,
@@ -99,76 +161,46 @@ pub fn decode_raw(bytes: &[u8]) -> Result<RawModel<'_>, String> {
     };
     let version = u16::from_le_bytes(r.array("format version")?);
     if version != FORMAT_VERSION {
-        let advice = if version < FORMAT_VERSION {
-            "; it was written by an older build: train and save the learner again"
-        } else {
-            ""
-        };
-        return Err(format!(
-            "model format version {version} is not supported (this build reads version \
-             {FORMAT_VERSION}){advice}"
-        ));
+        return Err(ModelFileError::Version { found: version });
     }
     let [kind_len] = r.array("learner name length")?;
     let kind = std::str::from_utf8(r.take(usize::from(kind_len), "learner name")?)
-        .map_err(|_| "corrupted: the learner name is not UTF-8".to_string())?;
+        .map_err(|_| ModelFileError::corrupted("the learner name is not UTF-8"))?;
     let payload_len = u32::from_le_bytes(r.array("payload length")?) as usize;
     let payload = r.take(payload_len, "model payload")?;
     let body_end = r.at;
     let crc = u32::from_le_bytes(r.array("checksum")?);
     if r.at != bytes.len() {
-        return Err(format!(
-            "corrupted: {} unexpected bytes after the checksum",
+        return Err(ModelFileError::corrupted(format!(
+            "{} unexpected bytes after the checksum",
             bytes.len() - r.at
-        ));
+        )));
     }
     if crc32fast::hash(&bytes[..body_end]) != crc {
-        return Err("corrupted: checksum mismatch".into());
+        return Err(ModelFileError::corrupted("checksum mismatch"));
     }
     Ok(RawModel { kind, payload })
 }
 
 /// Decodes a checked payload.
-pub fn decode_payload<T: DeserializeOwned>(raw: &RawModel<'_>) -> Result<T, String> {
-    postcard::from_bytes(raw.payload)
-        .map_err(|e| format!("corrupted: the `{}` model does not decode: {e}", raw.kind))
-}
-
-/// Writes `bytes` to `path` atomically: a temporary file in the same directory, flushed and
-/// synced, then renamed over `path`.
-pub fn write_atomic(path: &Path, bytes: &[u8]) -> Result<(), LabError> {
-    let io = |source| LabError::Io {
-        path: path.to_path_buf(),
-        source,
-    };
-    let dir = match path.parent() {
-        Some(d) if !d.as_os_str().is_empty() => d,
-        _ => Path::new("."),
-    };
-    let name = path
-        .file_name()
-        .map(|n| n.to_string_lossy().into_owned())
-        .unwrap_or_default();
-    let tmp = dir.join(format!(".{name}.tmp-{}", std::process::id()));
-    let result = (|| {
-        let mut file = std::fs::File::create(&tmp)?;
-        file.write_all(bytes)?;
-        file.sync_all()?;
-        std::fs::rename(&tmp, path)
-    })();
-    if result.is_err() {
-        // Nothing half-written stays behind; the original file, if any, is untouched.
-        let _ = std::fs::remove_file(&tmp);
-    }
-    result.map_err(io)
-}
-
-/// Reads a whole file.
-pub fn read(path: &Path) -> Result<Vec<u8>, LabError> {
-    std::fs::read(path).map_err(|source| LabError::Io {
-        path: path.to_path_buf(),
-        source,
+pub fn decode_payload<T: DeserializeOwned>(raw: &RawModel<'_>) -> Result<T, ModelFileError> {
+    postcard::from_bytes(raw.payload).map_err(|e| {
+        ModelFileError::corrupted(format!("the `{}` model does not decode: {e}", raw.kind))
     })
+}
+
+/// Writes `bytes` to `path` atomically (see [`khepera_files::write_atomic`] for the rules:
+/// links followed, special files refused, the mode kept, stale temporaries removed).
+pub fn write_atomic(path: &Path, bytes: &[u8]) -> Result<(), LabError> {
+    Ok(khepera_files::write_atomic(path, bytes)?)
+}
+
+/// Reads a whole model file: a regular file of at most [`khepera_files::Limit::MODEL`].
+pub fn read(path: &Path) -> Result<Vec<u8>, LabError> {
+    Ok(khepera_files::read_limited(
+        path,
+        khepera_files::Limit::MODEL,
+    )?)
 }
 
 #[cfg(test)]
@@ -189,11 +221,16 @@ mod tests {
         let bytes = encode("demo", &[7u32; 30]).unwrap();
         for len in MAGIC.len()..bytes.len() {
             let err = decode_raw(&bytes[..len]).unwrap_err();
-            assert!(err.starts_with("truncated"), "{len}: {err}");
+            assert!(
+                matches!(err, ModelFileError::Truncated { .. }),
+                "{len}: {err}"
+            );
+            assert!(err.to_string().starts_with("truncated"), "{len}: {err}");
         }
         assert!(
             decode_raw(&bytes[..3])
                 .unwrap_err()
+                .to_string()
                 .contains("not a khepera-rl model")
         );
     }
@@ -215,6 +252,7 @@ mod tests {
         assert!(
             decode_raw(&bytes)
                 .unwrap_err()
+                .to_string()
                 .contains("version 9 is not supported")
         );
     }
@@ -223,12 +261,18 @@ mod tests {
     fn an_older_version_is_named_with_advice() {
         let mut bytes = encode("dyna", &1u8).unwrap();
         bytes[8..10].copy_from_slice(&1u16.to_le_bytes());
-        let err = decode_raw(&bytes).unwrap_err();
+        let err = decode_raw(&bytes).unwrap_err().to_string();
         assert!(
             err.contains("version 1 is not supported (this build reads version 2)"),
             "{err}"
         );
         assert!(err.contains("older build"), "{err}");
+    }
+
+    #[test]
+    fn a_model_at_dev_zero_is_refused_without_reading_it() {
+        let err = read(Path::new("/dev/zero")).unwrap_err().to_string();
+        assert_eq!(err, "/dev/zero: is a character device, not a regular file");
     }
 
     #[test]
@@ -242,7 +286,7 @@ mod tests {
         let missing = dir.path().join("no/such/dir/m.kmodel");
         assert!(matches!(
             write_atomic(&missing, b"x"),
-            Err(LabError::Io { .. })
+            Err(LabError::File(khepera_files::FileError::Io { .. }))
         ));
     }
 }

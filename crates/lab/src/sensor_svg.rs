@@ -24,7 +24,10 @@ pub fn write_figure_2(path: &Path, config: &SimConfig, pen: &PenResponse) -> Res
         path: path.to_path_buf(),
         reason: e.to_string(),
     };
-    let root = SVGBackend::new(path, (SIZE, SIZE + 40)).into_drawing_area();
+    // Drawn in memory, then written (and checked) as one file: plotters' own file
+    // output does not report a failed write.
+    let mut svg = String::new();
+    let root = SVGBackend::with_string(&mut svg, (SIZE, SIZE + 40)).into_drawing_area();
     root.fill(&WHITE).map_err(|e| fail(&e))?;
     let centre = (f64::from(SIZE) / 2.0, f64::from(SIZE) / 2.0 + 40.0);
     // Robot frame: x forward is drawn upwards, y (left) to the left.
@@ -74,5 +77,7 @@ pub fn write_figure_2(path: &Path, config: &SimConfig, pen: &PenResponse) -> Res
     root.draw(&Text::new(title, (10, 10), ("sans-serif", 13)))
         .map_err(|e| fail(&e))?;
     root.present().map_err(|e| fail(&e))?;
+    drop(root);
+    khepera_files::write_atomic(path, svg.as_bytes())?;
     Ok(())
 }

@@ -67,7 +67,10 @@ pub fn write_trace(
         reason: e.to_string(),
     };
     let frame = Frame::of(arena);
-    let root = SVGBackend::new(path, frame.size()).into_drawing_area();
+    // Drawn in memory, then written (and checked) as one file: plotters' own file
+    // output does not report a failed write.
+    let mut svg = String::new();
+    let root = SVGBackend::with_string(&mut svg, frame.size()).into_drawing_area();
     root.fill(&WHITE).map_err(|e| plot_err(&e))?;
     draw_arena(&root, &frame, arena).map_err(|e| plot_err(&e))?;
     let body = RGBColor(150, 150, 150).stroke_width(1);
@@ -93,6 +96,8 @@ pub fn write_trace(
     ))
     .map_err(|e| plot_err(&e))?;
     root.present().map_err(|e| plot_err(&e))?;
+    drop(root);
+    khepera_files::write_atomic(path, svg.as_bytes())?;
     Ok(())
 }
 

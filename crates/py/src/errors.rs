@@ -56,7 +56,7 @@ pub fn lab(error: LabError) -> PyErr {
         LabError::Arena(e) => arena(e),
         LabError::Config { .. } => ConfigError::new_err(message),
         LabError::Model { .. } => ModelError::new_err(message),
-        LabError::Io { .. } => IoError::new_err(message),
+        LabError::Io { .. } | LabError::File(_) => IoError::new_err(message),
         LabError::Plot { .. } => PlotError::new_err(message),
     }
 }

@@ -189,7 +189,10 @@ impl PyLearner {
 
     /// The bytes of the model file.
     fn to_bytes<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyBytes>> {
-        let bytes = self.inner.to_bytes().map_err(ModelError::new_err)?;
+        let bytes = self
+            .inner
+            .to_bytes()
+            .map_err(|e| ModelError::new_err(e.to_string()))?;
         Ok(PyBytes::new(py, &bytes))
     }
 
@@ -198,10 +201,10 @@ impl PyLearner {
     fn from_bytes(data: &[u8]) -> PyResult<Self> {
         AnyLearner::from_bytes(data)
             .map(|inner| Self { inner })
-            .map_err(|reason| {
+            .map_err(|source| {
                 errors::lab(LabError::Model {
                     path: "<bytes>".into(),
-                    reason,
+                    source,
                 })
             })
     }
