@@ -53,6 +53,26 @@ pub enum Error {
     /// The recording lacks something or holds something unexpected.
     #[error("not a khepera recording: {0}")]
     Format(String),
+    /// The file ends before the recording's description (a writer killed at once, a partial
+    /// copy).
+    #[error("truncated: the file ends ({len} bytes) before {before}")]
+    Truncated {
+        /// The file's length.
+        len: usize,
+        /// What is missing.
+        before: &'static str,
+    },
+    /// The file is damaged: a checksum fails, or a record or message does not parse.
+    #[error("damaged {at}: {reason}")]
+    Damaged {
+        /// Where: the record or message, e.g. `after message 12 (/robot/pose at log time ...)`.
+        at: String,
+        /// What is wrong.
+        reason: String,
+    },
+    /// The file could not be read (missing, not a regular file, over its size limit).
+    #[error(transparent)]
+    File(#[from] khepera_files::FileError),
     /// The replayed run failed.
     #[error(transparent)]
     Lab(#[from] khepera_lab::LabError),

@@ -3,6 +3,11 @@
 //! The reader is linear (record after record from the start) and needs neither the summary
 //! nor the footer: a file whose writer was killed reads up to its last completed chunk, and
 //! [`Recording::complete`] tells whether the summary was there.
+//!
+//! Files are read through [`khepera_files::read_limited`]: regular files of at most
+//! [`khepera_files::Limit::RECORDING`], and no record longer than [`RECORD_LIMIT`]. A file
+//! that ends before its `khepera` metadata is [`Error::Truncated`]; one whose chunk or data
+//! checksums fail, or whose records do not parse, is [`Error::Damaged`], with the place.
 
 use std::collections::BTreeMap;
 use std::path::Path;
@@ -83,33 +88,109 @@ struct PoseMsg {
     pose: FoxPose,
 }
 
-/// The metadata records of `bytes`, read linearly up to the first unreadable record.
-fn metadata_records(bytes: &[u8]) -> Result<Vec<mcap::records::Metadata>, Error> {
-    let mut found = Vec::new();
+/// The longest record read, bytes: far above the recorder's chunks (128 KiB by default), so
+/// that a damaged length cannot make the reader allocate more.
+pub const RECORD_LIMIT: usize = 64 << 20;
+
+/// The `khepera` metadata record of `bytes`, read linearly up to the first unreadable record;
+/// a file that stops before it is truncated or damaged, and says which.
+fn khepera_metadata(bytes: &[u8]) -> Result<mcap::records::Metadata, Error> {
+    if bytes.len() < mcap::MAGIC.len() || bytes[..mcap::MAGIC.len()] != mcap::MAGIC[..] {
+        return Err(if mcap::MAGIC.starts_with(bytes) {
+            Error::Truncated {
+                len: bytes.len(),
+                before: "the MCAP magic bytes",
+            }
+        } else {
+            Error::Format("not an MCAP file (bad magic bytes)".into())
+        });
+    }
+    let mut stop = None;
     for record in LinearReader::new_with_options(bytes, Options::IgnoreEndMagic.into())? {
         match record {
-            Ok(Record::Metadata(m)) => found.push(m),
+            Ok(Record::Metadata(m)) if m.name == METADATA_NAME => return Ok(m),
             Ok(_) => {}
-            Err(_) => break,
+            Err(e) => {
+                stop = Some(e);
+                break;
+            }
         }
     }
-    Ok(found)
+    Err(match stop {
+        // Reading from memory, a record longer than the bytes left is one the file cut short.
+        Some(mcap::McapError::UnexpectedEof | mcap::McapError::RecordTooLarge { .. }) => {
+            Error::Truncated {
+                len: bytes.len(),
+                before: "its `khepera` metadata record",
+            }
+        }
+        Some(e) => Error::Damaged {
+            at: "before its `khepera` metadata record".into(),
+            reason: e.to_string(),
+        },
+        None => Error::Format(format!("no `{METADATA_NAME}` metadata record")),
+    })
 }
 
-/// Calls `f` with each message of `bytes` (channel, log time, data), linearly, up to the first
-/// unreadable record; returns the error that stopped it, if any.
+/// Calls `f` with each message of `bytes` (channel, log time, data), linearly, checking every
+/// chunk's and the data section's checksum. A file that ends in the middle of a record (a
+/// killed writer) stops there: the reason is returned. Any other unreadable record is
+/// [`Error::Damaged`], placed after the last message read.
 pub fn for_each_message(
     bytes: &[u8],
     mut f: impl FnMut(&mcap::Channel<'_>, u64, &[u8]) -> Result<(), Error>,
 ) -> Result<Option<String>, Error> {
     let reader = mcap::io::MessageReader::new_with_options(
         bytes,
-        LinearReaderOptions::default().with_skip_end_magic(true),
+        LinearReaderOptions::default()
+            .with_skip_end_magic(true)
+            .with_validate_chunk_crcs(true)
+            .with_validate_data_section_crc(true)
+            .with_record_length_limit(RECORD_LIMIT),
     );
+    let mut read = 0u64;
+    let mut last: Option<(String, u64)> = None;
     for message in reader {
         match message {
-            Ok(m) => f(&m.channel, m.log_time, &m.data)?,
-            Err(e) => return Ok(Some(e.to_string())),
+            Ok(m) => {
+                f(&m.channel, m.log_time, &m.data).map_err(|e| match e {
+                    Error::Json(e) => Error::Damaged {
+                        at: format!(
+                            "in message {} ({} at log time {} ns)",
+                            read + 1,
+                            m.channel.topic,
+                            m.log_time
+                        ),
+                        reason: format!("it does not parse: {e}"),
+                    },
+                    other => other,
+                })?;
+                read += 1;
+                last = Some((m.channel.topic.clone(), m.log_time));
+            }
+            Err(mcap::McapError::UnexpectedEof) => {
+                return Ok(Some(mcap::McapError::UnexpectedEof.to_string()));
+            }
+            Err(e @ mcap::McapError::BadDataCrc { .. }) => {
+                return Err(Error::Damaged {
+                    at: "in its data section".into(),
+                    reason: format!(
+                        "{e}: some byte changed after the {read} messages read (their records \
+                         parse; their content may be wrong)"
+                    ),
+                });
+            }
+            Err(e) => {
+                return Err(Error::Damaged {
+                    at: match last {
+                        Some((topic, time)) => {
+                            format!("after message {read} ({topic} at log time {time} ns)")
+                        }
+                        None => "before its first message".into(),
+                    },
+                    reason: e.to_string(),
+                });
+            }
         }
     }
     Ok(None)
@@ -117,10 +198,7 @@ pub fn for_each_message(
 
 /// Every message on `topic` of the file at `path`: log time (ns) and decoded JSON.
 pub fn messages(path: &Path, topic: &str) -> Result<Vec<(u64, serde_json::Value)>, Error> {
-    let bytes = std::fs::read(path).map_err(|e| Error::Io {
-        path: path.to_path_buf(),
-        source: e,
-    })?;
+    let bytes = khepera_files::read_limited(path, khepera_files::Limit::RECORDING)?;
     let mut out = Vec::new();
     for_each_message(&bytes, |channel, time, data| {
         if channel.topic == topic {
@@ -131,27 +209,48 @@ pub fn messages(path: &Path, topic: &str) -> Result<Vec<(u64, serde_json::Value)
     Ok(out)
 }
 
+/// Why the summary section of a finished file fails its checksum, if it does: the message
+/// reader stops at the data end, so the summary (which only [`Recording::complete`] uses) is
+/// checked here, by the footer's CRC of every byte from the summary's start to the CRC itself.
+fn summary_damage(bytes: &[u8]) -> Option<String> {
+    let footer = mcap::read::footer(bytes).ok()?;
+    if footer.summary_crc == 0 || footer.summary_start == 0 {
+        return None;
+    }
+    // The footer's CRC field is the 4 bytes before the closing magic.
+    let end = bytes.len() - mcap::MAGIC.len() - 4;
+    let Some(summary) = bytes.get(footer.summary_start as usize..end) else {
+        return Some(format!(
+            "the footer places the summary at byte {}, past the end",
+            footer.summary_start
+        ));
+    };
+    let calculated = crc32fast::hash(summary);
+    (calculated != footer.summary_crc).then(|| {
+        format!(
+            "Summary section CRC failed (expected {:08X}, got {calculated:08X})",
+            footer.summary_crc
+        )
+    })
+}
+
 impl Recording {
     /// Reads the recording at `path`.
     pub fn open(path: &Path) -> Result<Self, Error> {
-        let bytes = std::fs::read(path).map_err(|e| Error::Io {
-            path: path.to_path_buf(),
-            source: e,
-        })?;
+        let bytes = khepera_files::read_limited(path, khepera_files::Limit::RECORDING)?;
         Self::from_bytes(&bytes)
     }
 
     /// Reads a recording from its bytes.
     pub fn from_bytes(bytes: &[u8]) -> Result<Self, Error> {
-        let metadata = metadata_records(bytes)?
-            .into_iter()
-            .find(|m| m.name == METADATA_NAME)
-            .ok_or_else(|| Error::Format(format!("no `{METADATA_NAME}` metadata record")))?
-            .metadata;
+        let metadata = khepera_metadata(bytes)?.metadata;
         let arena_json = metadata
             .get("arena")
             .ok_or_else(|| Error::Format("the metadata has no `arena`".into()))?;
-        let arena: Arena = serde_json::from_str(arena_json)?;
+        let arena: Arena = serde_json::from_str(arena_json).map_err(|e| Error::Damaged {
+            at: "in its `khepera` metadata record (the arena)".into(),
+            reason: format!("it does not parse: {e}"),
+        })?;
         let mut poses = Vec::new();
         let mut indicators = None;
         let mut counts = BTreeMap::new();
@@ -180,6 +279,14 @@ impl Recording {
             }
             Ok(())
         })?;
+        if torn.is_none()
+            && let Some(reason) = summary_damage(bytes)
+        {
+            return Err(Error::Damaged {
+                at: "in its summary section (the index after the messages)".into(),
+                reason: format!("{reason}; the {} poses read check out", poses.len()),
+            });
+        }
         let complete = matches!(mcap::read::Summary::read(bytes), Ok(Some(_)));
         Ok(Self {
             metadata,
