@@ -1,27 +1,44 @@
-//! The one place that prints: results to stdout, errors to stderr.
+//! The one place that prints: results to stdout, errors to stderr. Every write and flush is
+//! checked: a full disk or a closed file is an error naming the stream, so that a result is
+//! never reported as written when it was not.
 
 use std::io::Write;
 
-/// Prints `text` to stdout. A closed pipe (e.g. `khepera run | head`) ends the output quietly.
-pub fn print(text: &str) {
+use anyhow::Context;
+
+/// Prints `text` to stdout (with a final newline). A closed pipe (e.g. `khepera run | head`)
+/// ends the output quietly; any other failure (`> /dev/full`, a full disk) is an error.
+pub fn print(text: &str) -> anyhow::Result<()> {
     let mut out = std::io::stdout().lock();
-    let _ = out.write_all(text.as_bytes());
-    if !text.ends_with('\n') {
-        let _ = out.write_all(b"\n");
+    let written = out
+        .write_all(text.as_bytes())
+        .and_then(|()| match text.ends_with('\n') {
+            true => Ok(()),
+            false => out.write_all(b"\n"),
+        })
+        .and_then(|()| out.flush());
+    quiet_on_closed_pipe(written).context("cannot write the results to stdout")
+}
+
+/// Prints `value` as pretty JSON to stdout, as [`print`].
+pub fn json(value: &serde_json::Value) -> anyhow::Result<()> {
+    print(&serde_json::to_string_pretty(value)?)
+}
+
+/// Prints an informational line to stderr (not part of the result); a failure is an error, as
+/// for [`print`].
+pub fn note(text: &str) -> anyhow::Result<()> {
+    let mut err = std::io::stderr().lock();
+    let written = writeln!(err, "{text}").and_then(|()| err.flush());
+    quiet_on_closed_pipe(written).context("cannot write to stderr")
+}
+
+/// `result`, with a closed pipe counted as success: the reader has all it wanted.
+fn quiet_on_closed_pipe(result: std::io::Result<()>) -> std::io::Result<()> {
+    match result {
+        Err(e) if e.kind() == std::io::ErrorKind::BrokenPipe => Ok(()),
+        other => other,
     }
-    let _ = out.flush();
-}
-
-/// Prints `value` as pretty JSON to stdout.
-pub fn json(value: &serde_json::Value) {
-    print(
-        &serde_json::to_string_pretty(value).unwrap_or_else(|e| format!("{{\"error\": \"{e}\"}}")),
-    );
-}
-
-/// Prints an informational line to stderr (not part of the result).
-pub fn note(text: &str) {
-    let _ = writeln!(std::io::stderr().lock(), "{text}");
 }
 
 /// Prints an error and its causes to stderr.

@@ -26,6 +26,6 @@ pub fn execute() -> anyhow::Result<()> {
         );
     }
     text += "\nUse a name with --arena, or give the path of your own arena TOML file.";
-    output::print(&text);
+    output::print(&text)?;
     Ok(())
 }

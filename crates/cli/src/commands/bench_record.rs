@@ -118,7 +118,10 @@ fn ratio(a: Duration, b: Duration) -> f64 {
 pub fn execute(args: BenchRecordArgs) -> anyhow::Result<()> {
     let config = RunConfig::new(Arena::resolve("a4")?, 1);
     let (path, temporary) = match &args.keep {
-        Some(path) => (path.clone(), false),
+        Some(path) => {
+            super::outputs::file("--keep", path)?;
+            (path.clone(), false)
+        }
         None => (
             std::env::temp_dir().join(format!("khepera-bench-record-{}.mcap", std::process::id())),
             true,
@@ -130,7 +133,7 @@ pub fn execute(args: BenchRecordArgs) -> anyhow::Result<()> {
         let _ = std::fs::remove_file(&path);
     }
     let report = result?;
-    output::print(&report);
+    output::print(&report)?;
     Ok(())
 }
 

@@ -40,6 +40,6 @@ pub fn execute(args: BenchSimArgs) -> anyhow::Result<()> {
          step; mean |distance| per run {:.0} mm)",
         1e6 / rate,
         moved_mm / f64::from(runs)
-    ));
+    ))?;
     Ok(())
 }

@@ -2,7 +2,7 @@
 //! and 46), with Braitenberg and random as references.
 
 use std::fmt::Write as _;
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 use std::time::Instant;
 
 use anyhow::{Context, bail};
@@ -34,6 +34,8 @@ struct CompareSettings {
 
 impl CompareSettings {
     fn resolve(args: CompareArgs) -> anyhow::Result<Self> {
+        let seeds = super::outputs::seeds(args.seed, args.runs)?;
+        check_files(&args)?;
         let arena = Arena::resolve(&args.arena)
             .with_context(|| format!("cannot use arena `{}`", args.arena))?;
         let learners = parse_learners(&args.learners)?;
@@ -58,7 +60,7 @@ impl CompareSettings {
         Ok(Self {
             arena,
             learners,
-            seeds: (0..u64::from(args.runs)).map(|k| args.seed + k).collect(),
+            seeds,
             config,
             json: args.json,
             csv: args.csv,
@@ -68,12 +70,52 @@ impl CompareSettings {
     }
 }
 
+/// Checks `--csv` and `--out` before the comparison: each can be written, and the CSV is
+/// neither the arena file nor one of the figures `--out` receives.
+fn check_files(args: &CompareArgs) -> anyhow::Result<()> {
+    let arena = Path::new(&args.arena);
+    let inputs: Vec<(&str, &Path)> = match arena.is_file() {
+        true => vec![("--arena", arena)],
+        false => Vec::new(),
+    };
+    let mut outputs: Vec<(&str, &Path)> = Vec::new();
+    if let Some(csv) = &args.csv {
+        super::outputs::file("--csv", csv)?;
+        outputs.push(("--csv", csv));
+    }
+    let mut figures = Vec::new();
+    if let Some(dir) = &args.out {
+        super::outputs::dir("--out", dir)?;
+        // The files `figures::write_all` writes, for every learner and reference.
+        let subjects = LearnerKind::ALL
+            .iter()
+            .map(|k| k.name())
+            .chain(["braitenberg", "random"]);
+        figures = ["l_plus.svg", "l_minus.svg", "g.svg", "learning_time.svg"]
+            .map(String::from)
+            .into_iter()
+            .chain(subjects.flat_map(|n| [format!("distance_{n}.svg"), format!("trace_{n}.svg")]))
+            .map(|name| dir.join(name))
+            .collect();
+    }
+    for figure in &figures {
+        outputs.push(("a figure of --out", figure));
+    }
+    super::outputs::distinct(&inputs, &outputs)
+}
+
 fn parse_learners(list: &str) -> anyhow::Result<Vec<LearnerKind>> {
     if list.trim() == "all" {
         return Ok(LearnerKind::ALL.to_vec());
     }
     let mut learners = Vec::new();
     for name in list.split(',').map(str::trim).filter(|n| !n.is_empty()) {
+        if name == "all" {
+            bail!(
+                "--learners {list}: `all` stands alone (it means every learner); give either \
+                 `all` or a comma-separated list of names"
+            );
+        }
         let Some(kind) = LearnerKind::from_name(name) else {
             let names: Vec<&str> = LearnerKind::ALL.iter().map(|k| k.name()).collect();
             bail!(
@@ -130,38 +172,38 @@ pub fn execute(args: CompareArgs) -> anyhow::Result<()> {
         comparison.total_steps as f64 / wall.max(1e-9)
     );
     if let Some(path) = &settings.csv {
-        std::fs::write(path, csv(&comparison))
-            .with_context(|| format!("cannot write {}", path.display()))?;
+        khepera_files::write_atomic(path, csv(&comparison).as_bytes())
+            .with_context(|| format!("cannot write --csv {}", path.display()))?;
     }
     let figures = match &settings.out {
         Some(dir) => khepera_lab::figures::write_all(dir, &settings.arena, &base, &comparison)?,
         None => Vec::new(),
     };
     if settings.json {
-        output::json(&comparison_json(&comparison));
-        output::note(&timing);
+        output::json(&comparison_json(&comparison))?;
+        output::note(&timing)?;
     } else {
-        output::print(&tables(&settings, &comparison));
-        output::print(&timing);
+        output::print(&tables(&settings, &comparison))?;
+        output::print(&timing)?;
         if let Some(path) = &settings.csv {
             output::note(&format!(
                 "one row per (learner, seed) written to {}",
                 path.display()
-            ));
+            ))?;
         }
         if let Some(dir) = &settings.out {
             output::note(&format!(
                 "{} figures written to {}",
                 figures.len(),
                 dir.display()
-            ));
+            ))?;
         }
         if let Some(dir) = &recordings {
             output::note(&format!(
                 "{} recordings written to {}",
                 comparison.cells.len(),
                 dir.display()
-            ));
+            ))?;
         }
     }
     Ok(())

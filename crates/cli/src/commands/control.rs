@@ -168,7 +168,7 @@ impl RobotHandle {
                 output::note(&format!(
                     "connected to {path}: BIOS {}, protocol {}",
                     v.bios, v.protocol
-                ));
+                ))?;
                 Ok(Self::Serial(Box::new(robot)))
             }
         }
@@ -319,28 +319,27 @@ pub fn execute(args: ControlArgs) -> anyhow::Result<()> {
     });
     let link = robot.link_stats();
     let mcap = recorded.as_ref().map(|(path, ..)| path.as_path());
-    if settings.json {
-        output::json(&report_json(&settings, &report, link, mcap));
+    // A failed print is reported once the robot's own ending (and the save) is dealt with.
+    let mut printed = if settings.json {
+        output::json(&report_json(&settings, &report, link, mcap))
     } else {
-        output::print(&report_table(&settings, &report, link, mcap.is_some()));
-    }
+        output::print(&report_table(&settings, &report, link, mcap.is_some()))
+    };
     if let Some((path, moves, failed, finished)) = &recorded {
-        match (finished, failed) {
-            (Ok(_), None) => {
-                if !settings.json {
-                    output::note(&format!(
-                        "recording of {moves} moves ({} cycles) written to {}",
-                        report.timing.cycles,
-                        path.display()
-                    ));
-                }
-            }
+        let noted = match (finished, failed) {
+            (Ok(_), None) if settings.json => Ok(()),
+            (Ok(_), None) => output::note(&format!(
+                "recording of {moves} moves ({} cycles) written to {}",
+                report.timing.cycles,
+                path.display()
+            )),
             (Ok(_), Some(_)) => output::note(&format!(
                 "the recording {} holds the {moves} moves recorded before it failed",
                 path.display()
             )),
             (Err(e), _) => output::note(&format!("{e:#}")),
-        }
+        };
+        printed = printed.and(noted);
     }
     let cycles = report.timing.cycles;
     let motors = match &report.stopped {
@@ -366,9 +365,9 @@ pub fn execute(args: ControlArgs) -> anyhow::Result<()> {
             }
             if let (true, Some(path)) = (settings.learn, &settings.save) {
                 avoider.save(path)?;
-                output::note(&format!("learned model saved to {}", path.display()));
+                output::note(&format!("learned model saved to {}", path.display()))?;
             }
-            Ok(())
+            printed
         }
     }
 }

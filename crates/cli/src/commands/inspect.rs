@@ -34,6 +34,10 @@ impl InspectSettings {
 /// Loads the model, prints its description and draws its map when asked.
 pub fn execute(args: InspectArgs) -> anyhow::Result<()> {
     let settings = InspectSettings::resolve(args);
+    if let Some(svg) = &settings.svg {
+        super::outputs::file("--svg", svg)?;
+        super::outputs::distinct(&[("the model", &settings.model)], &[("--svg", svg)])?;
+    }
     let learner = AnyLearner::load(&settings.model)?;
     if let Some(svg) = &settings.svg {
         let AnyLearner::Som(map) = &learner else {
@@ -53,11 +57,11 @@ pub fn execute(args: InspectArgs) -> anyhow::Result<()> {
     }
     let description = describe(&learner);
     if settings.json {
-        output::json(&serde_json::to_value(&description)?);
+        output::json(&serde_json::to_value(&description)?)?;
     } else {
-        output::print(&text(&settings, &description));
+        output::print(&text(&settings, &description))?;
         if let Some(svg) = &settings.svg {
-            output::note(&format!("map prototypes drawn to {}", svg.display()));
+            output::note(&format!("map prototypes drawn to {}", svg.display()))?;
         }
     }
     Ok(())

@@ -8,6 +8,7 @@ mod cell_recording;
 mod compare;
 mod control;
 mod inspect;
+mod outputs;
 mod run;
 mod sensor_response;
 mod serve;

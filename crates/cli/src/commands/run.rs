@@ -58,6 +58,26 @@ struct RunSettings {
 
 impl RunSettings {
     fn resolve(args: RunArgs) -> anyhow::Result<Self> {
+        let e = args.experiment;
+        let seeds = super::outputs::seeds(e.seed, e.runs)?;
+        let mut inputs: Vec<(&str, &Path)> = Vec::new();
+        if let Some(model) = &args.model {
+            inputs.push(("--model", model));
+        }
+        let arena_path = Path::new(&e.arena);
+        if arena_path.is_file() {
+            inputs.push(("--arena", arena_path));
+        }
+        let mut outputs: Vec<(&str, &Path)> = Vec::new();
+        if let Some(trace) = &args.trace {
+            super::outputs::file("--trace", trace)?;
+            outputs.push(("--trace", trace));
+        }
+        if let Some(mcap) = &args.mcap {
+            super::outputs::file("--mcap", mcap)?;
+            outputs.push(("--mcap", mcap));
+        }
+        super::outputs::distinct(&inputs, &outputs)?;
         let controller = match (args.controller, args.model) {
             (ControllerArg::Braitenberg, None) => {
                 ControllerSource::Fixed(ControllerKind::Braitenberg)
@@ -72,14 +92,13 @@ impl RunSettings {
             }
             (_, Some(_)) => bail!("--model goes with --controller model"),
         };
-        let e = args.experiment;
         let arena =
             Arena::resolve(&e.arena).with_context(|| format!("cannot use arena `{}`", e.arena))?;
         Ok(Self {
             arena,
             controller,
             steps: args.steps,
-            seeds: (0..u64::from(e.runs)).map(|k| e.seed + k).collect(),
+            seeds,
             json: e.json,
             trace: args.trace,
             mcap: args.mcap,
@@ -113,22 +132,22 @@ pub fn execute(args: RunArgs) -> anyhow::Result<()> {
     }
     let summary = Summary::of(results.iter().map(|r| &r.indicators));
     if settings.json {
-        output::json(&run_json(&settings, &results, &summary));
+        output::json(&run_json(&settings, &results, &summary))?;
     } else {
-        output::print(&run_table(&settings, &summary));
+        output::print(&run_table(&settings, &summary))?;
         if let Some(path) = &settings.trace {
             output::note(&format!(
                 "trace of seed {} written to {}",
                 settings.seeds[0],
                 path.display()
-            ));
+            ))?;
         }
         if let Some(path) = &settings.mcap {
             output::note(&format!(
                 "recording of seed {} written to {}",
                 settings.seeds[0],
                 path.display()
-            ));
+            ))?;
         }
     }
     Ok(())

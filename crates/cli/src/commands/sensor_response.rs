@@ -9,6 +9,9 @@ use crate::output;
 
 /// Prints (and with `--svg` draws) figure 2, the wall table and what "collision" means in mm.
 pub fn execute(args: SensorResponseArgs) -> anyhow::Result<()> {
+    if let Some(path) = &args.svg {
+        super::outputs::file("--svg", path)?;
+    }
     let config = SimConfig::default();
     let pen = pen_response(&config);
     let mut text = format!(
@@ -73,10 +76,10 @@ pub fn execute(args: SensorResponseArgs) -> anyhow::Result<()> {
             "\nFacing a wall, the front sum never exceeds the collision threshold ({threshold}).\n"
         ),
     };
-    output::print(&text);
+    output::print(&text)?;
     if let Some(path) = &args.svg {
         khepera_lab::sensor_svg::write_figure_2(path, &config, &pen)?;
-        output::note(&format!("figure 2 written to {}", path.display()));
+        output::note(&format!("figure 2 written to {}", path.display()))?;
     }
     Ok(())
 }

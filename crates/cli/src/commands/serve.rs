@@ -30,7 +30,7 @@ pub fn execute(args: ServeArgs) -> anyhow::Result<()> {
     // no controller has the terminal open.
     let (mut served, _client, path) = open_pty().context("cannot create a pseudo-terminal")?;
     // The first line of stdout, flushed, so that a parent process can read it and connect.
-    output::print(&path);
+    output::print(&path)?;
     output::note(&format!(
         "serving a virtual Khepera in `{}` ({}) on {path}; close stdin to stop",
         arena.name,
@@ -39,7 +39,7 @@ pub fn execute(args: ServeArgs) -> anyhow::Result<()> {
         } else {
             "realtime: one control step per 200 ms"
         }
-    ));
+    ))?;
     let stop = Arc::new(AtomicBool::new(false));
     let watcher = Arc::clone(&stop);
     std::thread::spawn(move || {
@@ -59,6 +59,6 @@ pub fn execute(args: ServeArgs) -> anyhow::Result<()> {
     output::print(&format!(
         "served {} commands ({} rejected), {} speed commands, {} control steps; last speed command {last}",
         s.commands, s.errors, s.speed_commands, s.steps
-    ));
+    ))?;
     Ok(())
 }

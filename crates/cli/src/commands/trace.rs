@@ -75,6 +75,11 @@ fn info<'a>(
 
 /// Draws the recorded path over the recorded arena.
 pub fn execute(args: TraceArgs) -> anyhow::Result<()> {
+    super::outputs::file("--svg", &args.svg)?;
+    super::outputs::distinct(
+        &[("the recording", &args.recording)],
+        &[("--svg", &args.svg)],
+    )?;
     let recording = Recording::open(&args.recording)
         .with_context(|| format!("cannot read the recording {}", args.recording.display()))?;
     if recording.poses.is_empty() {
@@ -101,12 +106,12 @@ pub fn execute(args: TraceArgs) -> anyhow::Result<()> {
     if let Some(reason) = &recording.torn {
         output::note(&format!(
             "the recording is torn ({reason}): read up to its last complete chunk"
-        ));
+        ))?;
     }
     output::note(&format!(
         "trace of {} poses written to {}",
         poses.len(),
         args.svg.display()
-    ));
+    ))?;
     Ok(())
 }

@@ -31,6 +31,28 @@ struct TrainSettings {
 impl TrainSettings {
     fn resolve(args: TrainArgs) -> anyhow::Result<Self> {
         let e = args.experiment;
+        let seeds = super::outputs::seeds(e.seed, e.runs)?;
+        let mut inputs: Vec<(&str, &Path)> = Vec::new();
+        let arena_path = Path::new(&e.arena);
+        if arena_path.is_file() {
+            inputs.push(("--arena", arena_path));
+        }
+        let saves: Vec<PathBuf> = match &args.save {
+            Some(path) => (0..seeds.len())
+                .map(|k| run_path(path, k, seeds.len()))
+                .collect(),
+            None => Vec::new(),
+        };
+        let mut outputs: Vec<(&str, &Path)> = Vec::new();
+        for path in &saves {
+            super::outputs::file("--save", path)?;
+            outputs.push(("--save", path));
+        }
+        if let Some(mcap) = &args.mcap {
+            super::outputs::file("--mcap", mcap)?;
+            outputs.push(("--mcap", mcap));
+        }
+        super::outputs::distinct(&inputs, &outputs)?;
         let arena =
             Arena::resolve(&e.arena).with_context(|| format!("cannot use arena `{}`", e.arena))?;
         let kind = args.learner;
@@ -49,7 +71,7 @@ impl TrainSettings {
                 test_moves: args.test_moves,
                 ..TrainConfig::default()
             },
-            seeds: (0..u64::from(e.runs)).map(|k| e.seed + k).collect(),
+            seeds,
             save: args.save,
             mcap: args.mcap,
             record_q: args.record_q,
@@ -82,18 +104,18 @@ pub fn execute(args: TrainArgs) -> anyhow::Result<()> {
     bar.finish_and_clear();
     let saved = save_models(&settings, &results)?;
     if settings.json {
-        output::json(&train_json(&settings, &results, q_history.as_deref()));
+        output::json(&train_json(&settings, &results, q_history.as_deref()))?;
     } else {
-        output::print(&train_table(&settings, &results));
+        output::print(&train_table(&settings, &results))?;
         for path in saved {
-            output::note(&format!("model saved to {}", path.display()));
+            output::note(&format!("model saved to {}", path.display()))?;
         }
         if let Some(path) = &settings.mcap {
             output::note(&format!(
                 "recording of seed {} written to {}",
                 settings.seeds[0],
                 path.display()
-            ));
+            ))?;
         }
     }
     Ok(())

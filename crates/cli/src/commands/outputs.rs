@@ -1,0 +1,51 @@
+//! A command's files checked before its work starts: every output can be written, and no
+//! output is an input or another output (the rules are [`khepera_files`]'s, in
+//! docs/LIMITS.md).
+
+use std::path::Path;
+
+use anyhow::Context;
+
+/// Checks that the file `path` given to `flag` can be written.
+pub fn file(flag: &str, path: &Path) -> anyhow::Result<()> {
+    khepera_files::check_output_file(path)
+        .with_context(|| format!("cannot write {flag} {}", path.display()))
+}
+
+/// Checks that the directory `path` given to `flag` can be written into (or created).
+pub fn dir(flag: &str, path: &Path) -> anyhow::Result<()> {
+    khepera_files::check_output_dir(path)
+        .with_context(|| format!("cannot write {flag} {}", path.display()))
+}
+
+/// Checks that no output (`flag`, path) is an input or another output.
+pub fn distinct(inputs: &[(&str, &Path)], outputs: &[(&str, &Path)]) -> anyhow::Result<()> {
+    Ok(khepera_files::check_distinct(inputs, outputs)?)
+}
+
+/// The seeds `seed`, `seed + 1`, ..., of `runs` runs; refused when the last would pass
+/// `u64::MAX` (it would silently wrap around to 0).
+pub fn seeds(seed: u64, runs: u32) -> anyhow::Result<Vec<u64>> {
+    let last = u64::MAX - u64::from(runs - 1);
+    if seed > last {
+        anyhow::bail!(
+            "--seed {seed} with {runs} runs would pass the largest seed, {}: run k uses seed + k, \
+             so --seed must be at most {last} (0..={last})",
+            u64::MAX
+        );
+    }
+    Ok((0..u64::from(runs)).map(|k| seed + k).collect())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::seeds;
+
+    #[test]
+    fn seeds_up_to_the_top_of_the_range() {
+        assert_eq!(seeds(u64::MAX - 1, 2).unwrap(), [u64::MAX - 1, u64::MAX]);
+        assert_eq!(seeds(u64::MAX, 1).unwrap(), [u64::MAX]);
+        let err = seeds(u64::MAX, 2).unwrap_err().to_string();
+        assert!(err.contains("at most 18446744073709551614"), "{err}");
+    }
+}
