@@ -17,28 +17,7 @@ use crate::{FileError, kind_of};
 /// Nothing is left behind and an existing file is not touched.
 pub fn check_output_file(path: &Path) -> Result<(), FileError> {
     let target = resolve_link(path)?;
-    match std::fs::metadata(&target) {
-        Ok(meta) if meta.is_file() => {}
-        Ok(meta) => {
-            return Err(FileError::NotRegular {
-                path: path.to_path_buf(),
-                kind: kind_of(&meta),
-                hint: if meta.is_dir() {
-                    "; give the name of a file (inside it, if you like)"
-                } else {
-                    "; outputs are written to regular files only"
-                },
-            });
-        }
-        Err(e) if missing(&e) => {}
-        Err(source) => {
-            return Err(FileError::Io {
-                path: path.to_path_buf(),
-                action: "inspect",
-                source,
-            });
-        }
-    }
+    existing_file(path, &target)?;
     let dir = directory_of(&target);
     match std::fs::metadata(&dir) {
         Ok(meta) if meta.is_dir() => probe(path, &dir),
@@ -85,6 +64,32 @@ pub fn check_output_dir(path: &Path) -> Result<(), FileError> {
             Some(p) if !p.as_os_str().is_empty() => p.to_path_buf(),
             _ => PathBuf::from("."),
         };
+    }
+}
+
+/// The metadata of `target` (the resolved `path`) if it exists, which must then be a regular
+/// file: a directory, a device, a FIFO or a socket is refused.
+pub(crate) fn existing_file(
+    path: &Path,
+    target: &Path,
+) -> Result<Option<std::fs::Metadata>, FileError> {
+    match std::fs::metadata(target) {
+        Ok(meta) if meta.is_file() => Ok(Some(meta)),
+        Ok(meta) => Err(FileError::NotRegular {
+            path: path.to_path_buf(),
+            kind: kind_of(&meta),
+            hint: if meta.is_dir() {
+                "; give the name of a file (inside it, if you like)"
+            } else {
+                "; outputs are written to regular files only"
+            },
+        }),
+        Err(e) if missing(&e) => Ok(None),
+        Err(source) => Err(FileError::Io {
+            path: path.to_path_buf(),
+            action: "inspect",
+            source,
+        }),
     }
 }
 

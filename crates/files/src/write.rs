@@ -3,8 +3,8 @@
 use std::io::Write;
 use std::path::Path;
 
-use crate::output::{directory_of, resolve_link};
-use crate::{FileError, kind_of};
+use crate::FileError;
+use crate::output::{directory_of, existing_file, resolve_link};
 
 /// What a temporary's name holds between the target's name and the writer's process id:
 /// `.NAME.tmp-PID` beside `NAME`.
@@ -21,24 +21,7 @@ pub const TEMPORARY_MARK: &str = ".tmp-";
 ///   the next save of `NAME` removes every `.NAME.tmp-PID` whose process is no longer alive.
 pub fn write_atomic(path: &Path, bytes: &[u8]) -> Result<(), FileError> {
     let target = resolve_link(path)?;
-    let mode = match std::fs::metadata(&target) {
-        Ok(meta) if meta.is_file() => Some(meta.permissions()),
-        Ok(meta) => {
-            return Err(FileError::NotRegular {
-                path: path.to_path_buf(),
-                kind: kind_of(&meta),
-                hint: "; outputs are written to regular files only",
-            });
-        }
-        Err(e) if e.kind() == std::io::ErrorKind::NotFound => None,
-        Err(source) => {
-            return Err(FileError::Io {
-                path: path.to_path_buf(),
-                action: "inspect",
-                source,
-            });
-        }
-    };
+    let mode = existing_file(path, &target)?.map(|meta| meta.permissions());
     let dir = directory_of(&target);
     let name = target
         .file_name()

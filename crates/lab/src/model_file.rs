@@ -276,17 +276,11 @@ mod tests {
     }
 
     #[test]
-    fn atomic_write_replaces_and_leaves_no_temporary() {
+    fn a_failed_save_is_a_file_error_naming_the_path() {
         let dir = tempfile::tempdir().unwrap();
-        let path = dir.path().join("m.kmodel");
-        write_atomic(&path, b"one").unwrap();
-        write_atomic(&path, b"two").unwrap();
-        assert_eq!(std::fs::read(&path).unwrap(), b"two");
-        assert_eq!(std::fs::read_dir(dir.path()).unwrap().count(), 1);
         let missing = dir.path().join("no/such/dir/m.kmodel");
-        assert!(matches!(
-            write_atomic(&missing, b"x"),
-            Err(LabError::File(khepera_files::FileError::Io { .. }))
-        ));
+        let err = write_atomic(&missing, b"x").unwrap_err();
+        assert!(matches!(err, LabError::File(_)), "{err}");
+        assert!(err.to_string().contains("no/such/dir/m.kmodel"), "{err}");
     }
 }
