@@ -15,6 +15,9 @@ pub enum PlotError {
         /// What failed.
         reason: String,
     },
+    /// The picture could not be written.
+    #[error(transparent)]
+    File(#[from] khepera_files::FileError),
     /// The run a picture shows, or the directory of the pictures, failed.
     #[error(transparent)]
     Lab(#[from] LabError),

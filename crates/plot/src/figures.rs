@@ -189,7 +189,10 @@ fn write_curves(
         .max()
         .unwrap_or(1)
         .max(1) as f64;
-    let root = SVGBackend::new(path, (900, 560)).into_drawing_area();
+    // Drawn in memory, then written (and checked) as one file: plotters' own file
+    // output does not report a failed write.
+    let mut svg = String::new();
+    let root = SVGBackend::with_string(&mut svg, (900, 560)).into_drawing_area();
     root.fill(&WHITE).map_err(|e| err(&e))?;
     let mut chart = ChartBuilder::on(&root)
         .caption(title, ("sans-serif", 18))
@@ -231,6 +234,9 @@ fn write_curves(
     }
     draw_legend(&mut chart, SeriesLabelPosition::UpperRight).map_err(|e| err(&e))?;
     root.present().map_err(|e| err(&e))?;
+    drop(chart);
+    drop(root);
+    khepera_files::write_atomic(path, svg.as_bytes())?;
     Ok(())
 }
 
@@ -247,7 +253,10 @@ fn write_distances(path: &Path, kind: LearnerKind, cells: &[&Cell]) -> Result<()
                 hi.max(f64::from(p.distance_mm)),
             )
         });
-    let root = SVGBackend::new(path, (900, 560)).into_drawing_area();
+    // Drawn in memory, then written (and checked) as one file: plotters' own file
+    // output does not report a failed write.
+    let mut svg = String::new();
+    let root = SVGBackend::with_string(&mut svg, (900, 560)).into_drawing_area();
     root.fill(&WHITE).map_err(|e| err(&e))?;
     let title = format!(
         "{}: distance covered during learning, {} runs (figure 47)",
@@ -283,6 +292,9 @@ fn write_distances(path: &Path, kind: LearnerKind, cells: &[&Cell]) -> Result<()
     }
     draw_legend(&mut chart, SeriesLabelPosition::UpperLeft).map_err(|e| err(&e))?;
     root.present().map_err(|e| err(&e))?;
+    drop(chart);
+    drop(root);
+    khepera_files::write_atomic(path, svg.as_bytes())?;
     Ok(())
 }
 
@@ -296,7 +308,10 @@ fn write_learning_times(path: &Path, comparison: &Comparison) -> Result<(), Plot
         .map(|r| (r.subject.name(), r.learning_time_s))
         .collect();
     let n = bars.len().max(1) as u32;
-    let root = SVGBackend::new(path, (900, 560)).into_drawing_area();
+    // Drawn in memory, then written (and checked) as one file: plotters' own file
+    // output does not report a failed write.
+    let mut svg = String::new();
+    let root = SVGBackend::with_string(&mut svg, (900, 560)).into_drawing_area();
     root.fill(&WHITE).map_err(|e| err(&e))?;
     let mut chart = ChartBuilder::on(&root)
         .caption(
@@ -352,5 +367,8 @@ fn write_learning_times(path: &Path, comparison: &Comparison) -> Result<(), Plot
         }))
         .map_err(|e| err(&e))?;
     root.present().map_err(|e| err(&e))?;
+    drop(chart);
+    drop(root);
+    khepera_files::write_atomic(path, svg.as_bytes())?;
     Ok(())
 }

@@ -21,7 +21,10 @@ const UNIT_MM: f64 = 25.0;
 /// reading of 1.0.
 pub fn write_figure_2(path: &Path, config: &SimConfig, pen: &PenResponse) -> Result<(), PlotError> {
     let fail = PlotError::draw(path);
-    let root = SVGBackend::new(path, (SIZE, SIZE + 40)).into_drawing_area();
+    // Drawn in memory, then written (and checked) as one file: plotters' own file
+    // output does not report a failed write.
+    let mut svg = String::new();
+    let root = SVGBackend::with_string(&mut svg, (SIZE, SIZE + 40)).into_drawing_area();
     root.fill(&WHITE).map_err(|e| fail(&e))?;
     let centre = (f64::from(SIZE) / 2.0, f64::from(SIZE) / 2.0 + 40.0);
     // Robot frame: x forward is drawn upwards, y (left) to the left.
@@ -71,5 +74,7 @@ pub fn write_figure_2(path: &Path, config: &SimConfig, pen: &PenResponse) -> Res
     root.draw(&Text::new(title, (10, 10), ("sans-serif", 13)))
         .map_err(|e| fail(&e))?;
     root.present().map_err(|e| fail(&e))?;
+    drop(root);
+    khepera_files::write_atomic(path, svg.as_bytes())?;
     Ok(())
 }

@@ -27,6 +27,14 @@ fn io(source: &std::io::Error, message: String) -> PyErr {
     }
 }
 
+/// A file error: a missing file is a `MissingFileError`, any other an `IoError`.
+fn file(error: &khepera_files::FileError, message: String) -> PyErr {
+    match error {
+        khepera_files::FileError::Io { source, .. } => io(source, message),
+        _ => IoError::new_err(message),
+    }
+}
+
 /// A `LabError` as the matching Python exception.
 pub fn lab(error: LabError) -> PyErr {
     let message = error.to_string();
@@ -35,6 +43,7 @@ pub fn lab(error: LabError) -> PyErr {
         LabError::Config { .. } => ConfigError::new_err(message),
         LabError::Model { .. } => ModelError::new_err(message),
         LabError::Io { source, .. } => io(&source, message),
+        LabError::File(e) => file(&e, message),
     }
 }
 
@@ -42,7 +51,7 @@ pub fn lab(error: LabError) -> PyErr {
 pub fn arena(error: SimArenaError) -> PyErr {
     let message = error.to_string();
     match error {
-        SimArenaError::Io { source, .. } => io(&source, message),
+        SimArenaError::File(e) => file(&e, message),
         SimArenaError::Config(_) => ConfigError::new_err(message),
         _ => ArenaError::new_err(message),
     }

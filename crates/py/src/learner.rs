@@ -326,7 +326,10 @@ impl PyLearner {
 
     /// The bytes of the model file.
     fn to_bytes<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyBytes>> {
-        let bytes = self.inner.to_bytes().map_err(ModelError::new_err)?;
+        let bytes = self
+            .inner
+            .to_bytes()
+            .map_err(|e| ModelError::new_err(e.to_string()))?;
         Ok(PyBytes::new(py, &bytes))
     }
 
@@ -337,10 +340,10 @@ impl PyLearner {
         let seed = convert::seed("seed", seed)?;
         AnyLearner::from_bytes(data)
             .map(|inner| Self::new_with(inner, seed))
-            .map_err(|reason| {
+            .map_err(|source| {
                 errors::lab(LabError::Model {
                     path: "<bytes>".into(),
-                    reason,
+                    source,
                 })
             })
     }

@@ -187,7 +187,7 @@ impl RobotHandle {
                 output::note(&format!(
                     "connected to {path}: BIOS {}, protocol {}",
                     v.bios, v.protocol
-                ));
+                ))?;
                 Ok(Self::Serial(Box::new(robot)))
             }
         }
@@ -378,32 +378,31 @@ pub fn execute(args: ControlArgs) -> anyhow::Result<()> {
     let signal = signals.received();
     let link = robot.link_stats();
     let mcap = recorded.as_ref().map(|(path, ..)| path.as_path());
-    if settings.json {
-        output::json(&report_json(&settings, &report, link, mcap, signal));
+    // A failed print is reported once the robot's own ending (and the save) is dealt with.
+    let mut printed = if settings.json {
+        output::json(&report_json(&settings, &report, link, mcap, signal))
     } else {
-        output::print(&report_table(&settings, &report, link, mcap.is_some()));
-    }
+        output::print(&report_table(&settings, &report, link, mcap.is_some()))
+    };
     if let Some((path, moves, failed, finished)) = &recorded {
-        match (finished, failed) {
-            (Ok(_), None) => {
-                if !settings.json {
-                    output::note(&format!(
-                        "recording of {moves} moves ({} cycles) written to {}",
-                        report.timing.cycles,
-                        path.display()
-                    ));
-                }
-            }
+        let noted = match (finished, failed) {
+            (Ok(_), None) if settings.json => Ok(()),
+            (Ok(_), None) => output::note(&format!(
+                "recording of {moves} moves ({} cycles) written to {}",
+                report.timing.cycles,
+                path.display()
+            )),
             (Ok(_), Some(_)) => output::note(&format!(
                 "the recording {} holds the {moves} moves recorded before it failed",
                 path.display()
             )),
             (Err(e), _) => output::note(&format!("{e:#}")),
-        }
+        };
+        printed = printed.and(noted);
     }
     let cycles = report.timing.cycles;
     if let Some((path, result)) = &saved {
-        match result {
+        let noted = match result {
             Ok(()) => output::note(&format!(
                 "learned model saved to {} ({} learning updates in {cycles} cycles, run {})",
                 path.display(),
@@ -414,7 +413,8 @@ pub fn execute(args: ControlArgs) -> anyhow::Result<()> {
                 "the learned model could not be saved to {}: {e:#}",
                 path.display()
             )),
-        }
+        };
+        printed = printed.and(noted);
     }
     let motors = match &report.stopped {
         Ok(()) => "motors stopped (D,0,0 acknowledged)".to_owned(),
@@ -460,7 +460,7 @@ pub fn execute(args: ControlArgs) -> anyhow::Result<()> {
             "cannot save the learned model to {}",
             path.display()
         ))),
-        _ => ending,
+        _ => ending.and(printed),
     }
 }
 
