@@ -7,6 +7,7 @@ mod convert;
 mod env;
 mod envs;
 mod errors;
+mod judge;
 mod learner;
 mod render;
 mod results;
@@ -257,6 +258,7 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(check_situation, m)?)?;
     m.add_function(wrap_pyfunction!(run, m)?)?;
     m.add_function(wrap_pyfunction!(compare::compare, m)?)?;
+    m.add_function(wrap_pyfunction!(judge::judge, m)?)?;
     m.add_function(wrap_pyfunction!(envs::action_table, m)?)?;
     m.add_function(wrap_pyfunction!(action_index, m)?)?;
     m.add_function(wrap_pyfunction!(action_command, m)?)?;

@@ -412,6 +412,35 @@ pub fn reference_cell_observed(
     })
 }
 
+/// The criterion's frozen test for any avoidance controller: `controller_for(start index)`
+/// drives [`CriterionConfig::test_moves`](super::CriterionConfig) avoidance moves from each
+/// start pose, in the sessions (seeds, start poses, step limits) of a [`Cell`]'s tests. Returns
+/// the pooled indicators and the control steps simulated; the test is never cut short.
+pub fn test_controller<'c>(
+    base: &RunConfig,
+    seed: u64,
+    config: &CompareConfig,
+    controller_for: &mut dyn FnMut(usize) -> Box<dyn Controller + 'c>,
+) -> Result<(Pooled, u64), LabError> {
+    let mut steps = 0u64;
+    let pooled = run_test(base, seed, config, controller_for, false, &mut steps, None)?
+        .unwrap_or_default();
+    Ok((pooled, steps))
+}
+
+/// [`test_controller`] with a frozen clone of `learner` from each start pose, as a learner's
+/// cell tests it.
+pub fn test_frozen(
+    base: &RunConfig,
+    seed: u64,
+    config: &CompareConfig,
+    learner: &AnyLearner,
+) -> Result<(Pooled, u64), LabError> {
+    let mut steps = 0u64;
+    let pooled = test_learner(base, seed, config, learner, false, &mut steps)?.unwrap_or_default();
+    Ok((pooled, steps))
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

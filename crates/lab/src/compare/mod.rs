@@ -19,7 +19,7 @@ mod summary;
 
 pub use cell::{
     Cell, CellObserver, Subject, learner_cell, learner_cell_observed, reference_cell,
-    reference_cell_observed, test_seed,
+    reference_cell_observed, test_controller, test_frozen, test_seed,
 };
 pub use comparison::{
     CellWatch, CompareConfig, Comparison, Horizon, REFERENCES, compare, compare_watched,

@@ -9,6 +9,9 @@ simulated Khepera robot, with the simulator and the paper's learners in Rust.
   :class:`RunResults` tables (``pandas.DataFrame(results)``);
 - :func:`compare`: every learner under one objective learning criterion (figures 25, 45 and
   46), with Braitenberg and random as references, as :class:`ComparisonResults`;
+- :func:`judge`: that criterion's frozen test for any policy (a Rust learner, a reference, or
+  a Python callable such as a Stable-Baselines3 agent); :mod:`khepera_rl.baselines` trains
+  such agents under it and :func:`khepera_rl.sweep.sweep` runs many cells on Ray;
 - :func:`action_index` and :func:`action_command`: the environment's ``Discrete(25)`` actions
   to and from wheel speeds (:meth:`Learner.act_index` steps the environment with a learner);
 - the exceptions of :mod:`khepera_rl.errors`, rooted at :class:`KheperaError`, each also a
@@ -40,7 +43,7 @@ from khepera_rl._core import (
     paper_budget,
     reinforce,
 )
-from khepera_rl.comparison import ComparisonResults, compare
+from khepera_rl.comparison import ComparisonResults, compare, judge
 from khepera_rl.env import KheperaAvoidEnv
 from khepera_rl.errors import (
     ArenaError,
@@ -100,6 +103,7 @@ __all__ = [
     "check_situation",
     "compare",
     "describe",
+    "judge",
     "learner_names",
     "paper_budget",
     "reinforce",

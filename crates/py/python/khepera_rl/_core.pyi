@@ -22,6 +22,7 @@ __all__ = [
     "check_situation",
     "run",
     "compare",
+    "judge",
     "action_table",
     "action_index",
     "action_command",
@@ -172,4 +173,14 @@ def compare(
     max_steps_per_move: int = 50,
     seconds_per_move: float = 0.4,
     curves: bool = True,
+) -> dict[str, Any]: ...
+def judge(
+    policy: Any,
+    *,
+    arena: str = "a4",
+    seed: int = 1,
+    test_moves: int = 50,
+    max_collisions: float = 0.02,
+    min_positive: float = 0.05,
+    max_steps_per_move: int = 50,
 ) -> dict[str, Any]: ...

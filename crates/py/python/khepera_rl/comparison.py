@@ -3,7 +3,7 @@ arrays (``dict`` subclasses that ``pandas.DataFrame`` loads)."""
 
 from __future__ import annotations
 
-from collections.abc import Sequence
+from collections.abc import Callable, Sequence
 from typing import Any
 
 import numpy as np
@@ -152,4 +152,58 @@ def compare(
             seconds_per_move=seconds_per_move,
             curves=curves,
         )
+    )
+
+
+Policy = Callable[[npt.NDArray[np.float32]], Any]
+"""A policy: maps a situation (float32 array of the 8 readings) to an action index (0-24) or
+``(left, right)`` wheel speeds."""
+
+
+def judge(
+    policy: str | _core.Learner | Policy,
+    *,
+    arena: str = "a4",
+    seed: int = 1,
+    test_moves: int = 50,
+    max_collisions: float = 0.02,
+    min_positive: float = 0.05,
+    max_steps_per_move: int = 50,
+) -> dict[str, Any]:
+    """Runs the frozen test of :func:`compare`'s criterion on any policy: a test of
+    ``test_moves`` avoidance moves from every start pose of the arena, in the sessions (seeds,
+    start poses, step limits) that :func:`compare` tests a learner of seed ``seed`` in, and
+    the criterion's verdict. The same numbers as :func:`compare` for the same policy and seed.
+
+    Args:
+        policy: a :class:`Learner` (a frozen clone from each start pose, as :func:`compare`
+            tests it; in Rust), ``"braitenberg"`` or ``"random"`` (the references), or a
+            callable mapping a situation to an action index or ``(left, right)`` speeds (called
+            from Rust for every avoidance move, e.g. ``lambda s: model.predict(s,
+            deterministic=True)[0]`` for a Stable-Baselines3 agent).
+        arena: a built-in arena name (:func:`arena_names`) or a TOML file.
+        seed: the seed of the cell whose test this is.
+        test_moves: avoidance moves from each start pose (T).
+        max_collisions: the test passes only if its pooled L- is at most this.
+        min_positive: the test passes only if its pooled L+ is at least this.
+        max_steps_per_move: a test run gives up after this many control steps per move.
+
+    Returns:
+        ``passed``, ``runs`` (start poses), ``test_moves`` (pooled avoidance moves),
+        ``positive``, ``negative``, ``encounters``, the pooled ``l_plus``, ``l_minus``, ``g``,
+        ``distance_mm`` (per test run), ``steps`` (control steps simulated) and the thresholds.
+
+    Raises:
+        ConfigError: a setting out of its range, or an unknown reference name.
+        InputError: the callable returned something that is not an action.
+        Exception: whatever the callable raised (the test stops there).
+    """
+    return _core.judge(
+        policy,
+        arena=arena,
+        seed=seed,
+        test_moves=test_moves,
+        max_collisions=max_collisions,
+        min_positive=min_positive,
+        max_steps_per_move=max_steps_per_move,
     )

@@ -1,0 +1,281 @@
+"""Stable-Baselines3 agents under the paper's learned criterion: DQN, PPO and A2C learn the
+avoidance environment and are stopped, like the paper's learners in :func:`khepera_rl.compare`,
+at the first frozen test that passes the criterion (:func:`khepera_rl.judge`).
+
+Needs the ``baselines`` extra (``pip install "khepera_rl[baselines]"``: stable-baselines3 and
+torch); the rest of the package does not.
+
+The protocol, fixed before any agent was run:
+
+- the environment is ``KheperaAvoid-v0`` in the arena, ``step_mode="avoidance"`` (one step is
+  one avoidance move, the paper's learning move), fixed start poses (``random_start=False``,
+  the start drawn from the seed, as a learner's session starts), and one episode as long as the
+  budget (``max_episode_steps=budget``): the paper's learners also learn in one continuous run;
+- every ``every`` moves the current policy, deterministic (``predict(...,
+  deterministic=True)``: no exploration) and not learning, is tested by :func:`judge` with the
+  cell's seed; the agent has learned at the first passing test, and stops there or at the
+  budget ("never");
+- the cell's fields are :func:`khepera_rl.compare`'s: ``moves_to_learn``, ``updates``
+  (gradient steps), ``memory`` (the number of parameters of the network that acts: DQN's
+  Q-network without its target copy, PPO's and A2C's shared actor-critic), the pooled L+, L-,
+  G and distance of the passing (or last) test, ``steps`` (control steps of learning and
+  tests);
+- the hyper-parameters are SB3's defaults except where they do not fit a 5,000-move budget
+  (:data:`HYPERPARAMETERS` says which and why); the CPU device, one torch thread per process
+  (so that a seed gives the same numbers whatever the machine's cores).
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Sequence
+from dataclasses import dataclass, field
+from typing import Any
+
+import numpy as np
+
+from khepera_rl.comparison import ComparisonResults, judge
+from khepera_rl.errors import ConfigError
+
+AGENTS = ("dqn", "ppo", "a2c")
+"""The Stable-Baselines3 algorithms: their names in a table are ``sb3-dqn``, ``sb3-ppo``,
+``sb3-a2c``."""
+
+HYPERPARAMETERS: dict[str, dict[str, Any]] = {
+    # SB3's default target_update_interval (10,000 steps) exceeds the 5,000-move budget: the
+    # target network would never be updated. 250 gives 20 updates within the budget. The
+    # replay buffer is cut from 1e6 to the budget, which changes nothing (it never fills).
+    "dqn": {"target_update_interval": 250, "buffer_size": 5_000},
+    # SB3's default n_steps (2,048) leaves two policy updates in 5,000 moves, so most tests
+    # would judge the initial policy. 256 gives 19 updates; batch_size 64 divides it.
+    "ppo": {"n_steps": 256, "batch_size": 64},
+    # A2C's defaults (n_steps 5) update every 5 moves: sane for the budget, unchanged.
+    "a2c": {},
+}
+"""What differs from SB3's defaults for each agent, and why (the comments above). Everything
+else (learning rates, network size [64, 64], discount 0.99, exploration schedule) is SB3's."""
+
+
+@dataclass(frozen=True)
+class AgentConfig:
+    """One agent's learning protocol (the criterion's settings are :func:`compare`'s)."""
+
+    algorithm: str
+    arena: str = "a4"
+    budget: int = 5_000
+    every: int = 50
+    test_moves: int = 50
+    max_collisions: float = 0.02
+    min_positive: float = 0.05
+    max_steps_per_move: int = 50
+    seconds_per_move: float = 0.4
+    overrides: dict[str, Any] = field(default_factory=dict)
+
+    @property
+    def name(self) -> str:
+        """The agent's name in a table."""
+        return f"sb3-{self.algorithm}"
+
+
+def _algorithm(name: str) -> Any:
+    try:
+        import stable_baselines3 as sb3
+    except ImportError as e:  # pragma: no cover - depends on the installation
+        raise ImportError(
+            'khepera_rl.baselines needs the baselines extra: pip install "khepera_rl[baselines]"'
+        ) from e
+    classes = {"dqn": sb3.DQN, "ppo": sb3.PPO, "a2c": sb3.A2C}
+    if name not in classes:
+        raise ConfigError(f"unknown agent {name!r} (agents: {', '.join(AGENTS)})")
+    return classes[name]
+
+
+def _acting_parameters(model: Any) -> int:
+    """The parameters of the network that acts (DQN: without its target network)."""
+    net = model.q_net if hasattr(model, "q_net") else model.policy
+    return int(sum(p.numel() for p in net.parameters()))
+
+
+def agent_cell(config: AgentConfig, seed: int) -> dict[str, Any]:
+    """Trains one agent from ``seed`` under the criterion; returns its cell, with the fields
+    of :func:`khepera_rl.compare`'s ``cells`` table.
+
+    Args:
+        config: the agent and the protocol.
+        seed: the seed of the agent (SB3's ``seed``: torch, numpy, the environment) and of the
+            criterion's tests, as a learner's cell of that seed.
+
+    Returns:
+        A dict of one cell: ``learner``, ``kind`` (``agent``), ``seed``, ``moves_to_learn``
+        (NaN if never), ``learned``, ``learning_time_s``, ``moves``, ``updates``, ``memory``,
+        ``memory_is_table`` (False), ``tests``, ``passed``, ``l_plus``, ``l_minus``, ``g``,
+        ``distance_mm``, ``test_moves``, ``steps``.
+    """
+    import gymnasium as gym
+    import torch
+    from stable_baselines3.common.callbacks import BaseCallback
+
+    algorithm = _algorithm(config.algorithm)
+    torch.set_num_threads(1)
+    env = gym.make(
+        "khepera_rl/KheperaAvoid-v0",
+        arena=config.arena,
+        random_start=False,
+        max_episode_steps=config.budget,
+    )
+    params = {**HYPERPARAMETERS[config.algorithm], **config.overrides}
+    model = algorithm("MlpPolicy", env, seed=seed, device="cpu", verbose=0, **params)
+
+    test_steps = 0
+
+    def test() -> dict[str, Any]:
+        nonlocal test_steps
+        out = judge(
+            lambda s: int(model.predict(s, deterministic=True)[0]),
+            arena=config.arena,
+            seed=seed,
+            test_moves=config.test_moves,
+            max_collisions=config.max_collisions,
+            min_positive=config.min_positive,
+            max_steps_per_move=config.max_steps_per_move,
+        )
+        test_steps += int(out["steps"])
+        return out
+
+    class Criterion(BaseCallback):
+        """Tests the frozen policy every ``every`` moves; stops at the first pass."""
+
+        def __init__(self) -> None:
+            super().__init__()
+            self.tests = 0
+            self.last: dict[str, Any] | None = None
+            self.learned_at: int | None = None
+            self.learning_steps = 0
+
+        def _on_step(self) -> bool:
+            info = self.locals["infos"][0]
+            self.learning_steps += 1 + int(info.get("forward_steps", 0))
+            if self.num_timesteps % config.every != 0:
+                return True
+            self.tests += 1
+            self.last = test()
+            if self.last["passed"]:
+                self.learned_at = self.num_timesteps
+                return False
+            return True
+
+    criterion = Criterion()
+    model.learn(total_timesteps=config.budget, callback=criterion)
+    moves = int(model.num_timesteps)
+    if criterion.last is None or (criterion.learned_at is None and moves % config.every != 0):
+        # The budget ended between two tests: the final test is at the end, as for a learner.
+        criterion.tests += 1
+        criterion.last = test()
+        if criterion.last["passed"]:
+            criterion.learned_at = moves
+    after = criterion.last
+    learned_at = criterion.learned_at
+    learned = learned_at is not None
+    env.close()
+    return {
+        "learner": config.name,
+        "kind": "agent",
+        "seed": seed,
+        "moves_to_learn": math.nan if learned_at is None else float(learned_at),
+        "learned": learned,
+        "learning_time_s": (
+            math.nan if learned_at is None else learned_at * config.seconds_per_move
+        ),
+        "moves": moves,
+        "updates": int(getattr(model, "_n_updates", 0)),
+        "memory": float(_acting_parameters(model)),
+        "memory_is_table": False,
+        "tests": criterion.tests,
+        "passed": bool(after["passed"]),
+        "l_plus": after["l_plus"],
+        "l_minus": after["l_minus"],
+        "g": after["g"],
+        "distance_mm": after["distance_mm"],
+        "test_moves": after["test_moves"],
+        "steps": criterion.learning_steps + test_steps,
+    }
+
+
+def quantile(values: Sequence[float], p: float) -> float:
+    """The ``p``-quantile with NaN (never learned) counted as +inf, by linear interpolation
+    (type 7), exactly as :func:`khepera_rl.compare`'s rows compute it; inf means "never"."""
+    ordered = sorted(math.inf if math.isnan(v) else v for v in values)
+    if not ordered:
+        return math.nan
+    h = (len(ordered) - 1) * min(max(p, 0.0), 1.0)
+    lo, hi = math.floor(h), math.ceil(h)
+    a, b = ordered[lo], ordered[hi]
+    return a if h == lo or a == b else a + (h - lo) * (b - a)
+
+
+def summarize(cells: Sequence[dict[str, Any]]) -> dict[str, Any]:
+    """One row of :func:`khepera_rl.compare`'s ``rows`` table from one subject's cells."""
+    moves = [float(c["moves_to_learn"]) for c in cells]
+    learned = [c for c in cells if c["learned"]]
+    times = [float(c["learning_time_s"]) for c in cells]
+    row: dict[str, Any] = {
+        "learner": cells[0]["learner"],
+        "kind": cells[0]["kind"],
+        "runs": len(cells),
+        "median": quantile(moves, 0.5),
+        "q1": quantile(moves, 0.25),
+        "q3": quantile(moves, 0.75),
+        "share_never": sum(1 for c in cells if not c["learned"]) / len(cells),
+        "learning_time_s": quantile(times, 0.5),
+        "updates": quantile([float(c["updates"]) for c in learned], 0.5) if learned else math.nan,
+        "memory": float(np.median([c["memory"] for c in cells])),
+        "memory_is_table": bool(cells[0]["memory_is_table"]),
+    }
+    for key in ("l_plus", "l_minus", "g", "distance_mm"):
+        values = np.array([c[key] for c in cells], dtype=np.float64)
+        row[f"{key}_mean"] = float(values.mean())
+        row[f"{key}_std"] = float(values.std(ddof=1)) if len(values) > 1 else 0.0
+    return row
+
+
+def compare_agents(
+    agents: Sequence[str] = ("dqn", "ppo"),
+    *,
+    runs: int = 30,
+    seed: int = 1,
+    backend: str = "local",
+    address: str | None = None,
+    **protocol: Any,
+) -> ComparisonResults:
+    """Trains every agent from ``runs`` seeds (``seed``, ``seed + 1``, ...) under the criterion,
+    in this process (``backend="local"``) or on Ray (``backend="ray"``, see
+    :func:`khepera_rl.sweep.sweep`); returns a :class:`ComparisonResults` whose rows and cells
+    have :func:`khepera_rl.compare`'s fields (no curves).
+
+    Args:
+        agents: names from :data:`AGENTS`.
+        runs: seeds per agent.
+        seed: the first seed.
+        backend: ``"local"`` or ``"ray"``.
+        address: a Ray cluster's address (``backend="ray"``; default: ``RAY_ADDRESS`` or a
+            local Ray started in-process).
+        **protocol: :class:`AgentConfig` fields (``budget``, ``every``, ``test_moves``,
+            ``arena``, ...).
+    """
+    from khepera_rl.sweep import SweepCell, sweep
+
+    cells = [
+        SweepCell(f"sb3-{a}", s, protocol) for a in agents for s in range(seed, seed + runs)
+    ]
+    return sweep(cells, backend=backend, address=address)
+
+
+__all__ = [
+    "AGENTS",
+    "HYPERPARAMETERS",
+    "AgentConfig",
+    "agent_cell",
+    "compare_agents",
+    "quantile",
+    "summarize",
+]

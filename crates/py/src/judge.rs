@@ -1,0 +1,140 @@
+//! `judge`: the criterion's frozen test of `compare` for any policy, a Rust learner, a
+//! reference controller or a Python callable (a Stable-Baselines3 agent, a hand-written rule).
+
+use std::cell::RefCell;
+
+use khepera_lab::RunConfig;
+use khepera_lab::compare::{
+    CompareConfig, CriterionConfig, Pooled, test_controller, test_frozen, test_seed,
+};
+use khepera_lab::experiment::ControllerKind;
+use numpy::PyArray1;
+use pyo3::prelude::*;
+use pyo3::types::PyDict;
+use qlearn::{Controller, Situation, WheelCommand};
+
+use crate::convert::{self, shortest_f64, within};
+use crate::envs::{MAX_SPEED, resolve_arena};
+use crate::errors;
+use crate::learner::PyLearner;
+
+/// A Python callable as the avoidance module: called with the situation (float32 array of 8
+/// readings), it returns an action index (0-24) or `(left, right)` speeds. Its first error is
+/// kept in `error` and the robot stopped for the rest of the test, which then fails with it.
+struct Callable<'a, 'py> {
+    policy: &'a Bound<'py, PyAny>,
+    error: &'a RefCell<Option<PyErr>>,
+}
+
+impl Controller for Callable<'_, '_> {
+    fn decide(&mut self, situation: &Situation) -> WheelCommand {
+        if self.error.borrow().is_some() {
+            return WheelCommand::STOP;
+        }
+        let obs = PyArray1::from_slice(self.policy.py(), situation);
+        let decided = self
+            .policy
+            .call1((obs,))
+            .and_then(|action| convert::command(&action, MAX_SPEED));
+        decided.unwrap_or_else(|e| {
+            *self.error.borrow_mut() = Some(e);
+            WheelCommand::STOP
+        })
+    }
+}
+
+/// What the test found, as `compare`'s cells report it.
+fn outcome<'py>(
+    py: Python<'py>,
+    pooled: &Pooled,
+    steps: u64,
+    criterion: &CriterionConfig,
+) -> PyResult<Bound<'py, PyDict>> {
+    let d = PyDict::new(py);
+    d.set_item("passed", criterion.passes(pooled))?;
+    d.set_item("runs", pooled.runs)?;
+    d.set_item("test_moves", pooled.avoidance_moves)?;
+    d.set_item("positive", pooled.positive)?;
+    d.set_item("negative", pooled.negative)?;
+    d.set_item("encounters", pooled.encounters)?;
+    d.set_item("l_plus", pooled.l_plus())?;
+    d.set_item("l_minus", pooled.l_minus())?;
+    d.set_item("g", pooled.g())?;
+    d.set_item("distance_mm", pooled.distance_per_run_mm())?;
+    d.set_item("steps", steps)?;
+    d.set_item("max_collisions", shortest_f64(criterion.max_collisions))?;
+    d.set_item("min_positive", shortest_f64(criterion.min_positive))?;
+    Ok(d)
+}
+
+/// Runs the frozen test of `compare`'s criterion on `policy`. See the package's `judge`.
+#[pyfunction]
+#[pyo3(signature = (policy, *, arena = "a4", seed = 1, test_moves = 50, max_collisions = 0.02, min_positive = 0.05, max_steps_per_move = 50))]
+#[allow(clippy::too_many_arguments)]
+pub fn judge<'py>(
+    py: Python<'py>,
+    policy: &Bound<'py, PyAny>,
+    arena: &str,
+    seed: i128,
+    test_moves: i128,
+    max_collisions: f64,
+    min_positive: f64,
+    max_steps_per_move: i128,
+) -> PyResult<Bound<'py, PyDict>> {
+    let big = i128::from(u32::MAX);
+    let criterion = CriterionConfig {
+        test_moves: within("test_moves", test_moves, 1, big)?,
+        max_collisions: max_collisions as f32,
+        min_positive: min_positive as f32,
+        ..CriterionConfig::default()
+    };
+    criterion.validate().map_err(errors::lab)?;
+    let config = CompareConfig {
+        criterion,
+        max_steps_per_move: within("max_steps_per_move", max_steps_per_move, 1, big)?,
+        ..CompareConfig::default()
+    };
+    let seed = convert::seed("seed", seed)?;
+    let base = RunConfig::new(resolve_arena(arena)?, seed);
+    let (pooled, steps) = if let Ok(learner) = policy.cast::<PyLearner>() {
+        let learner = learner.borrow().inner.clone();
+        py.detach(|| test_frozen(&base, seed, &config, &learner))
+            .map_err(errors::lab)?
+    } else if let Ok(name) = policy.extract::<String>() {
+        let kind = match name.as_str() {
+            "braitenberg" => ControllerKind::Braitenberg,
+            "random" => ControllerKind::Random,
+            other => {
+                return Err(errors::config(format!(
+                    "policy {other:?} is not a reference controller (braitenberg or random); \
+                     pass a Learner or a callable"
+                )));
+            }
+        };
+        py.detach(|| {
+            test_controller(&base, seed, &config, &mut |index| -> Box<dyn Controller> {
+                kind.build(test_seed(seed, index))
+            })
+        })
+        .map_err(errors::lab)?
+    } else if policy.is_callable() {
+        // The callable runs with the GIL held, one wrapper per start pose.
+        let error = RefCell::new(None);
+        let result = test_controller(&base, seed, &config, &mut |_| {
+            Box::new(Callable {
+                policy,
+                error: &error,
+            })
+        });
+        if let Some(e) = error.into_inner() {
+            return Err(e);
+        }
+        result.map_err(errors::lab)?
+    } else {
+        return Err(errors::config(
+            "policy must be a Learner, \"braitenberg\", \"random\" or a callable \
+             (situation -> action index or (left, right))",
+        ));
+    };
+    outcome(py, &pooled, steps, &config.criterion)
+}
