@@ -12,7 +12,6 @@ pyo3::import_exception!(khepera_rl.errors, ModelError);
 pyo3::import_exception!(khepera_rl.errors, InputError);
 pyo3::import_exception!(khepera_rl.errors, IoError);
 pyo3::import_exception!(khepera_rl.errors, MissingFileError);
-pyo3::import_exception!(khepera_rl.errors, PlotError);
 
 /// A `ConfigError` with `message`.
 pub fn config(message: impl Into<String>) -> PyErr {
@@ -36,7 +35,6 @@ pub fn lab(error: LabError) -> PyErr {
         LabError::Config { .. } => ConfigError::new_err(message),
         LabError::Model { .. } => ModelError::new_err(message),
         LabError::Io { source, .. } => io(&source, message),
-        LabError::Plot { .. } => PlotError::new_err(message),
     }
 }
 

@@ -12,7 +12,7 @@ import khepera_rl as k
 
 def test_hierarchy_is_rooted_at_khepera_error() -> None:
     assert issubclass(k.KheperaError, Exception)
-    for cls in (k.ArenaError, k.ConfigError, k.ModelError, k.InputError, k.IoError, k.PlotError):
+    for cls in (k.ArenaError, k.ConfigError, k.ModelError, k.InputError, k.IoError):
         assert issubclass(cls, k.KheperaError), cls
         assert cls is not k.KheperaError
     assert len({k.ArenaError, k.ConfigError, k.ModelError, k.InputError, k.IoError}) == 5

@@ -53,7 +53,6 @@ from khepera_rl.errors import (
     KheperaError,
     MissingFileError,
     ModelError,
-    PlotError,
 )
 from khepera_rl.results import RunResults, Table, run
 from khepera_rl.vector import KheperaAvoidVectorEnv
@@ -90,7 +89,6 @@ __all__ = [
     "MAX_EPISODE_STEPS",
     "MissingFileError",
     "ModelError",
-    "PlotError",
     "RunResults",
     "Table",
     "__version__",

@@ -41,10 +41,6 @@ class MissingFileError(IoError, FileNotFoundError):
     """A file to read does not exist."""
 
 
-class PlotError(KheperaError, RuntimeError):
-    """Drawing a picture failed."""
-
-
 __all__ = [
     "ArenaError",
     "ConfigError",
@@ -53,5 +49,4 @@ __all__ = [
     "KheperaError",
     "MissingFileError",
     "ModelError",
-    "PlotError",
 ]
