@@ -20,7 +20,8 @@ fn random_l_minus(arena: &Arena) -> f64 {
         let mut random = ControllerKind::Random.build(seed);
         // Enough control steps for about TEST_MOVES avoidance moves; L- is a rate, so the exact
         // count does not matter.
-        let result = run_controller(&config, TEST_MOVES * 2, random.as_mut()).expect("random run");
+        let result =
+            run_controller(&config, TEST_MOVES * 2, random.as_mut(), &mut ()).expect("random run");
         total += f64::from(result.indicators.l_minus());
     }
     total / SEEDS.len() as f64
@@ -37,7 +38,7 @@ fn learner_l_minus(arena: &Arena, kind: LearnerKind, iterations: u32) -> f64 {
     for seed in SEEDS {
         let config = RunConfig::new(arena.clone(), seed);
         let mut learner = kind.build(seed, iterations);
-        let result = train(&config, &mut learner, &train_config, &|| {}).expect("training");
+        let result = train(&config, &mut learner, &train_config, &mut ()).expect("training");
         total += f64::from(result.test.indicators.l_minus());
     }
     total / SEEDS.len() as f64
@@ -91,4 +92,12 @@ fn competitive_mlp_after_500_moves() {
 #[ignore = "known discrepancy with the paper: Q-KOHON's test L- after 100 moves is 0.443 on seeds 1..=5, random's 0.413 (bar 0.206); no reading of section 6.2 passes (docs/REPRODUCTION.md)"]
 fn q_kohon_after_100_moves() {
     assert_clearly_below_random(LearnerKind::Som, 100);
+}
+
+/// `som-qvec`, the Q-KOHON variant whose neurones hold a Q per action (docs/REPRODUCTION.md, "A
+/// Q-KOHON that learns"), after the same 100 moves: mean test L- 0.169 on these seeds (0.000 to
+/// 0.523), the bar 0.206; on seeds 1..=30, 0.164 against a bar of 0.182.
+#[test]
+fn som_qvec_after_100_moves() {
+    assert_clearly_below_random(LearnerKind::SomQvec, 100);
 }

@@ -6,8 +6,8 @@ use qlearn::mlp::{CompetitiveMlp, Dense, Qcon};
 use qlearn::tabular::Table;
 use qlearn::{Learner, Memory, SENSORS, actions};
 use serde::Serialize;
-use som::QKohon;
 use som::qkohon::{LEFT, NEURONS, Q, RIGHT};
+use som::{QKohon, QVecKohon};
 
 use crate::learners::{AnyLearner, LearnerKind};
 
@@ -186,6 +186,7 @@ pub fn describe(learner: &AnyLearner) -> ModelDescription {
             })
         }
         AnyLearner::Som(l) => Details::Map(map_summary(l)),
+        AnyLearner::SomQvec(l) => Details::Map(qvec_map_summary(l)),
         AnyLearner::Mlp(l) => Details::Network(mlp_summary(l)),
         AnyLearner::Qcon(l) => Details::Network(qcon_summary(l)),
     };
@@ -272,6 +273,39 @@ pub fn map_summary(learner: &QKohon) -> MapSummary {
     }
 }
 
+/// `som-qvec`'s map: each neurone's prototype, its greedy action (the first of its vector's
+/// maxima) and that action's Q.
+fn qvec_map_summary(learner: &QVecKohon) -> MapSummary {
+    let grid = learner.grid();
+    let q = learner.q_values();
+    let scale = f32::from(actions::SPEEDS[actions::SPEEDS.len() - 1]);
+    let neurons: Vec<NeuronSummary> = learner
+        .prototypes()
+        .iter()
+        .enumerate()
+        .map(|(n, sensors)| {
+            let (column, row) = grid.position(n);
+            let command = learner.command(n).unwrap_or(qlearn::WheelCommand::STOP);
+            NeuronSummary {
+                index: n,
+                column,
+                row,
+                sensors: *sensors,
+                motors: [command.left, command.right].map(|v| f32::from(v) / scale),
+                command: command_pair(command),
+                q: q[n],
+            }
+        })
+        .collect();
+    MapSummary {
+        columns: usize::from(grid.columns),
+        rows: usize::from(grid.rows),
+        all_q_non_negative: q.iter().all(|&v| v >= 0.0),
+        mean_q: q.iter().sum::<f32>() / NEURONS as f32,
+        neurons,
+    }
+}
+
 fn names(prefix: &str, n: usize) -> Vec<String> {
     (1..=n).map(|k| format!("{prefix}{k}")).collect()
 }
@@ -295,7 +329,7 @@ fn layer<const IN: usize, const OUT: usize>(
 }
 
 fn mlp_summary(mlp: &CompetitiveMlp) -> NetworkSummary {
-    use qlearn::mlp::competitive::HIDDEN;
+    use qlearn::mlp::COMPETITIVE_HIDDEN as HIDDEN;
     let mut hidden_in = sensor_names();
     hidden_in.push("1".into());
     let mut output_in = names("h", HIDDEN);
@@ -317,7 +351,7 @@ fn mlp_summary(mlp: &CompetitiveMlp) -> NetworkSummary {
 }
 
 fn qcon_summary(qcon: &Qcon) -> NetworkSummary {
-    use qlearn::mlp::qcon::QCON_HIDDEN;
+    use qlearn::mlp::QCON_HIDDEN;
     let mut hidden_in = sensor_names();
     hidden_in.push("1".into());
     let mut output_in = names("h", QCON_HIDDEN);

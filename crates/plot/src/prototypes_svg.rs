@@ -3,7 +3,7 @@
 
 use std::path::Path;
 
-use khepera_lab::inspect::map_summary;
+use khepera_lab::inspect::{MapSummary, map_summary};
 use khepera_sim::SimConfig;
 use plotters::prelude::*;
 use som::QKohon;
@@ -24,8 +24,13 @@ const UNIT_MM: f64 = 30.0;
 /// sensor whose length is the neurone's weight for it (grey circle: 1.0), the neurone's action
 /// in speed units and its Q (green when non-negative, red otherwise).
 pub fn write_prototypes(path: &Path, learner: &QKohon, title: &str) -> Result<(), PlotError> {
+    write_map(path, &map_summary(learner), title)
+}
+
+/// Draws a map learner's [`MapSummary`] (Q-KOHON's or `som-qvec`'s) as figure 42: see
+/// [`write_prototypes`].
+pub fn write_map(path: &Path, map: &MapSummary, title: &str) -> Result<(), PlotError> {
     let fail = PlotError::draw(path);
-    let map = map_summary(learner);
     let (columns, rows) = (map.columns.max(1) as u32, map.rows.max(1) as u32);
     let root = SVGBackend::new(path, (columns * PANEL, rows * PANEL + TITLE)).into_drawing_area();
     root.fill(&WHITE).map_err(|e| fail(&e))?;
@@ -123,6 +128,7 @@ pub fn write_prototypes(path: &Path, learner: &QKohon, title: &str) -> Result<()
 
 #[cfg(test)]
 mod tests {
+    use khepera_lab::inspect::{Details, describe};
     use khepera_lab::learners::{AnyLearner, LearnerKind};
 
     use super::*;
@@ -142,5 +148,13 @@ mod tests {
                 .count(),
             16
         );
+        // som-qvec's map is drawn the same way, from its description.
+        let Details::Map(map) = describe(&LearnerKind::SomQvec.build(3, 100)).details else {
+            panic!("som-qvec has a map")
+        };
+        assert_eq!(map.neurons.len(), 16);
+        write_map(&path, &map, "test").unwrap();
+        let svg = std::fs::read_to_string(&path).unwrap();
+        assert!(svg.contains("\nN16\n</text>"));
     }
 }

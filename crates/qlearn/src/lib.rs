@@ -1,12 +1,16 @@
 //! The no_std core of khepera-rl: everything that would run on the Khepera's own 68331 CPU.
 //!
-//! - [`reward`]: the reinforcement function of the paper's section 1.2;
-//! - [`indicators`]: the paper's L+, L-, G and distance-covered indicators;
-//! - [`arbitration`]: the two-behaviour arbitration of section 1.1;
-//! - [`braitenberg`] and [`random`]: the benchmark controllers (figures 3 and 14);
-//! - [`learner`]: the [`Learner`] contract every learner implements, and [`exploration`];
+//! - [`RewardConfig`]: the reinforcement function of the paper's section 1.2;
+//! - [`Indicators`]: the paper's L+, L-, G and distance-covered indicators;
+//! - [`Arbiter`]: the two-behaviour arbitration of section 1.1;
+//! - [`Episode`]: the step kernel every control loop runs (arbitrate, score the move, count it
+//!   in the indicators), and [`Observer`], what watches a loop step by step;
+//! - [`Braitenberg`] and [`RandomAvoider`]: the benchmark controllers (figures 3 and 14);
+//! - [`Learner`]: the contract every learner implements, and [`Exploration`];
 //! - [`tabular`]: look-up-table Q-learning and its Hamming, clustering and Dyna-Q enhancements;
-//! - [`mlp`]: QCON and the competitive multilayer perceptron.
+//! - [`mlp`]: QCON and the competitive multilayer perceptron;
+//! - [`actions`], [`command`], [`rng`]: the 25-action set, wheel commands, the seeded streams;
+//!   [`serde_matrix`]: the serialised form of every network's weight matrices.
 //!
 //! Nothing here allocates: every learner has a fixed size, pinned by `size_of` tests, and the
 //! crate builds for `thumbv7m-none-eabi`.
@@ -16,28 +20,35 @@
 #[cfg(feature = "std")]
 extern crate std;
 
+// The modules that name a namespace of their own are public; everything else is used
+// through the flat re-exports below.
 pub mod actions;
-pub mod arbitration;
-pub mod braitenberg;
+mod arbitration;
+mod braitenberg;
 pub mod command;
-pub mod error;
-pub mod exploration;
-pub mod indicators;
-pub mod learner;
+mod episode;
+mod error;
+mod exploration;
+mod indicators;
+mod learner;
 pub mod mlp;
-pub mod random;
-pub mod reward;
+mod observer;
+mod random;
+mod reward;
 pub mod rng;
-pub mod situation;
+pub mod serde_matrix;
+mod situation;
 pub mod tabular;
 
 pub use arbitration::{Arbiter, Behaviour};
 pub use braitenberg::Braitenberg;
 pub use command::WheelCommand;
+pub use episode::{Episode, Move};
 pub use error::InputError;
 pub use exploration::Exploration;
 pub use indicators::Indicators;
 pub use learner::{Assessment, Controller, Experience, Learner, Memory};
+pub use observer::Observer;
 pub use random::RandomAvoider;
 pub use reward::{Reward, RewardConfig};
 pub use rng::SplitRng;
