@@ -18,8 +18,8 @@ mod criterion;
 mod summary;
 
 pub use cell::{
-    Cell, CellObserver, Subject, learner_cell, learner_cell_from, reference_cell, test_seed,
-    watched_start,
+    Cell, CellObserver, Subject, learner_cell, learner_cell_from, reference_cell, test_controller,
+    test_frozen, test_seed, watched_start,
 };
 pub use comparison::{
     CellWatch, CompareConfig, Comparison, Horizon, REFERENCES, compare, unwatched,
