@@ -12,10 +12,10 @@
 //! the same table, whatever the number of threads.
 
 use khepera_lab::compare::{CompareConfig, learner_cell_from};
-use khepera_lab::stats::{Quartiles, quantile};
 use khepera_lab::experiment::{ControllerKind, RunConfig, TrainConfig, run_controller, train};
 use khepera_lab::learners::AnyLearner;
 use khepera_lab::stats::MeanStd;
+use khepera_lab::stats::{Quartiles, quantile};
 use khepera_sim::Arena;
 use rayon::prelude::*;
 use som::{QVecConfig, QVecKohon};

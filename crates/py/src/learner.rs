@@ -148,7 +148,10 @@ impl PyLearner {
             cluster_motion,
             cluster_spread,
         )?;
-        Ok(Self::new_with(kind.build_with(seed, horizon, &readings), seed))
+        Ok(Self::new_with(
+            kind.build_with(seed, horizon, &readings),
+            seed,
+        ))
     }
 
     /// The seed the learner was built with (0 for one loaded from a file): of its exploration,

@@ -337,8 +337,13 @@ fn variant_tables(
             let mut config = base.clone();
             config.seed = seed;
             let mut controller = ControllerKind::Random.build(seed);
-            run_controller(&config, 2 * settings.train.test_moves, controller.as_mut(), &mut ())
-                .map(|r| f64::from(r.indicators.l_minus()))
+            run_controller(
+                &config,
+                2 * settings.train.test_moves,
+                controller.as_mut(),
+                &mut (),
+            )
+            .map(|r| f64::from(r.indicators.l_minus()))
         })
         .collect::<Result<Vec<_>, _>>()?;
     let random = MeanStd::of(random);

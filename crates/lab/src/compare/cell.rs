@@ -248,7 +248,13 @@ fn learn_until_passed(
         Horizon::Paper => kind.paper_budget(),
         Horizon::Budget => config.budget,
     };
-    learn_from(base, kind.build_with(seed, horizon, &base.readings), seed, config, observer)
+    learn_from(
+        base,
+        kind.build_with(seed, horizon, &base.readings),
+        seed,
+        config,
+        observer,
+    )
 }
 
 fn learn_from(
@@ -449,8 +455,8 @@ pub fn test_controller<'c>(
     controller_for: &mut dyn FnMut(usize) -> Box<dyn Controller + 'c>,
 ) -> Result<(Pooled, u64), LabError> {
     let mut steps = 0u64;
-    let pooled = run_test(base, seed, config, controller_for, false, &mut steps, None)?
-        .unwrap_or_default();
+    let pooled =
+        run_test(base, seed, config, controller_for, false, &mut steps, None)?.unwrap_or_default();
     Ok((pooled, steps))
 }
 
