@@ -20,13 +20,13 @@ pub fn print(text: &str) -> anyhow::Result<()> {
     quiet_on_closed_pipe(written).context("cannot write the results to stdout")
 }
 
-/// Prints `value` as pretty JSON to stdout, as [`print`].
+/// Prints `value` as pretty JSON to stdout, as [`print()`].
 pub fn json(value: &serde_json::Value) -> anyhow::Result<()> {
     print(&serde_json::to_string_pretty(value)?)
 }
 
 /// Prints an informational line to stderr (not part of the result); a failure is an error, as
-/// for [`print`].
+/// for [`print()`].
 pub fn note(text: &str) -> anyhow::Result<()> {
     let mut err = std::io::stderr().lock();
     let written = writeln!(err, "{text}").and_then(|()| err.flush());
