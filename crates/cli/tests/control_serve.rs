@@ -266,10 +266,8 @@ fn what_was_learned_is_saved_when_a_signal_ends_the_run() {
     drop(server);
 }
 
-#[test]
-fn a_save_path_that_cannot_be_written_fails_before_the_robot_moves() {
-    let dir = tempfile::tempdir().unwrap();
-    let missing = dir.path().join("no-such-folder").join("q.kmodel");
+/// `control --learn --save SAVE` on the simulator: it must fail before loading the model.
+fn learn_and_save(save: &Path) -> (Option<i32>, String) {
     let out = Command::new(KHEPERA)
         .args([
             "control",
@@ -288,37 +286,25 @@ fn a_save_path_that_cannot_be_written_fails_before_the_robot_moves() {
             "--learn",
             "--save",
         ])
-        .arg(&missing)
+        .arg(save)
         .output()
         .unwrap();
-    let stderr = String::from_utf8_lossy(&out.stderr);
-    assert_eq!(out.status.code(), Some(1), "{stderr}");
+    (
+        out.status.code(),
+        String::from_utf8_lossy(&out.stderr).into_owned(),
+    )
+}
+
+#[test]
+fn a_save_path_that_cannot_be_written_fails_before_the_robot_moves() {
+    let dir = tempfile::tempdir().unwrap();
+    let (status, stderr) = learn_and_save(&dir.path().join("no-such-folder").join("q.kmodel"));
+    assert_eq!(status, Some(1), "{stderr}");
     assert!(
         stderr.contains("does not exist") && stderr.contains("no-such-folder"),
         "{stderr}"
     );
-    let folder = dir.path().to_str().unwrap().to_owned();
-    let out = Command::new(KHEPERA)
-        .args([
-            "control",
-            "--robot",
-            "sim",
-            "--period-ms",
-            "1",
-            "--duration-s",
-            "0.05",
-        ])
-        .args([
-            "--controller",
-            "model",
-            "--model",
-            "unused.kmodel",
-            "--learn",
-            "--save",
-        ])
-        .arg(&folder)
-        .output()
-        .unwrap();
-    let stderr = String::from_utf8_lossy(&out.stderr);
+    let (status, stderr) = learn_and_save(dir.path());
+    assert_eq!(status, Some(1), "{stderr}");
     assert!(stderr.contains("is a folder, not a file"), "{stderr}");
 }

@@ -196,9 +196,9 @@ def test_readings_change_what_a_learner_updates() -> None:
 def test_noise_and_rounding_reach_the_simulator() -> None:
     quiet = k.run("braitenberg", seeds=[1, 2], steps=300, sensor_gain_noise=0.0, sensor_offset_noise=0.0)
     noisy = k.run("braitenberg", seeds=[1, 2], steps=300, sensor_gain_noise=0.1)
-    assert not np.array_equal(quiet["summary"]["distance_mm"], noisy["summary"]["distance_mm"])
+    assert not np.array_equal(quiet.summary["distance_mm"], noisy.summary["distance_mm"])
     again = k.run("braitenberg", seeds=[1, 2], steps=300, sensor_gain_noise=0.1)
-    assert np.array_equal(noisy["summary"]["distance_mm"], again["summary"]["distance_mm"])
+    assert np.array_equal(noisy.summary["distance_mm"], again.summary["distance_mm"])
     with pytest.raises(k.ConfigError, match="noise"):
         k.run("braitenberg", seeds=[1], steps=10, wheel_noise=1.5)
     with pytest.raises(k.ConfigError, match="braitenberg_rounding"):
