@@ -306,5 +306,8 @@ fn a_save_path_that_cannot_be_written_fails_before_the_robot_moves() {
     );
     let (status, stderr) = learn_and_save(dir.path());
     assert_eq!(status, Some(1), "{stderr}");
-    assert!(stderr.contains("is a folder, not a file"), "{stderr}");
+    assert!(
+        stderr.contains("is a directory, not a regular file"),
+        "{stderr}"
+    );
 }

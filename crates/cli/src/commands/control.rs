@@ -126,8 +126,10 @@ impl ControlSettings {
             RobotSpec::Serial { baud, .. } => *baud,
             RobotSpec::Sim { .. } => 9600,
         };
+        // Checked before the robot moves, so that a learned model is never lost to a bad
+        // `--save`.
         if let Some(path) = &args.save {
-            check_writable(path)?;
+            super::outputs::file("--save", path)?;
         }
         Ok(Self {
             robot,
@@ -296,38 +298,6 @@ fn start_recording(
     };
     let loop_config = json!({ "arbiter": config.arbiter, "reward": config.reward });
     ControlRecording::create(path, &run, &loop_config)
-}
-
-/// Fails unless `path` can be written: its folder exists and is a folder, and `path` is not
-/// itself a folder. Checked before the robot moves, so that a learned model is never lost to
-/// a bad `--save`.
-fn check_writable(path: &std::path::Path) -> anyhow::Result<()> {
-    if path.is_dir() {
-        bail!("--save {}: is a folder, not a file", path.display());
-    }
-    let parent = match path.parent() {
-        Some(p) if !p.as_os_str().is_empty() => p,
-        _ => std::path::Path::new("."),
-    };
-    if !parent.is_dir() {
-        bail!(
-            "--save {}: the folder {} does not exist",
-            path.display(),
-            parent.display()
-        );
-    }
-    // The one sure test of a folder's permissions: make a file there.
-    tempfile::Builder::new()
-        .prefix(".khepera-save-check")
-        .tempfile_in(parent)
-        .with_context(|| {
-            format!(
-                "--save {}: cannot write in {}",
-                path.display(),
-                parent.display()
-            )
-        })?;
-    Ok(())
 }
 
 /// Runs the control loop on its own thread and prints what it measured; an error (the link,
