@@ -11,7 +11,7 @@ import numpy as np
 import pytest
 
 import khepera_rl as k
-from khepera_rl.baselines import HYPERPARAMETERS, AgentConfig, agent_cell, quantile
+from khepera_rl.baselines import AgentConfig, agent_cell, quantile
 from khepera_rl.sweep import SweepCell, sweep, to_json
 
 SMALL = {"budget": 200, "every": 50, "test_moves": 20}
@@ -80,10 +80,12 @@ def test_an_agent_trains_for_real_and_is_stopped_by_the_criterion() -> None:
     # The acting Q-network: 8 inputs, two hidden layers of 64, 25 outputs.
     assert cell["memory"] == (8 * 64 + 64) + (64 * 64 + 64) + (64 * 25 + 25)
     learned = agent_cell(AgentConfig("a2c", budget=2_000, every=50, test_moves=20), seed=1)
+    # Stopped at its first passing test (a multiple of `every`), or at the budget.
     if learned["learned"]:
         assert learned["moves_to_learn"] == learned["moves"] and learned["passed"]
-        assert learned["moves_to_learn"] % 50 == 0
-    assert set(HYPERPARAMETERS) == {"dqn", "ppo", "a2c"}
+        assert learned["moves"] % 50 == 0 and learned["tests"] == learned["moves"] // 50
+    else:
+        assert learned["moves"] == 2_000 and math.isnan(learned["moves_to_learn"])
 
 
 def test_a_ray_sweep_gives_the_in_process_bytes_and_compares_cells(
