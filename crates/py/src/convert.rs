@@ -25,7 +25,16 @@ pub fn situation(value: &Bound<'_, PyAny>) -> PyResult<Situation> {
         })?;
         values.into_iter().map(|v| v as f32).collect()
     };
+    // Widening to f64 and back is exact.
+    checked_situation(&values.iter().map(|&v| f64::from(v)).collect::<Vec<_>>())
+}
+
+/// A situation from one row of readings, checked as [`situation`] checks it.
+pub fn checked_situation(values: &[f64]) -> PyResult<Situation> {
     let situation: Situation = values
+        .iter()
+        .map(|&v| v as f32)
+        .collect::<Vec<f32>>()
         .as_slice()
         .try_into()
         .map_err(|_| wrong_length(values.len()))?;

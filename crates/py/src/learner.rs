@@ -112,13 +112,11 @@ impl Situations {
             };
         match rows {
             None => Ok(Self::One(convert::situation(value)?)),
-            Some(rows) => {
-                let py = value.py();
-                rows.into_iter()
-                    .map(|r| convert::situation(&r.into_pyobject(py)?.into_any()))
-                    .collect::<PyResult<Vec<_>>>()
-                    .map(Self::Batch)
-            }
+            Some(rows) => rows
+                .iter()
+                .map(|r| convert::checked_situation(r))
+                .collect::<PyResult<Vec<_>>>()
+                .map(Self::Batch),
         }
     }
 }
