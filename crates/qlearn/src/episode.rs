@@ -5,8 +5,10 @@
 
 use crate::arbitration::{Arbiter, Behaviour};
 use crate::command::WheelCommand;
+use crate::forbidden::Recent;
 use crate::indicators::Indicators;
 use crate::learner::Experience;
+use crate::manoeuvre::Manoeuvre;
 use crate::reward::{Reward, RewardConfig};
 use crate::situation::Situation;
 
@@ -40,11 +42,18 @@ impl Move {
 /// A loop asks [`Episode::decide`] what to do in the readings it sensed, executes the command,
 /// senses again and hands both readings to [`Episode::score`], which returns the
 /// reinforcement and counts the move. Nothing here senses, moves or allocates.
+///
+/// The indicators always count section 1.2's reinforcement, so that L+ and L- measure the same
+/// task whatever the learner is taught; the signal [`Episode::score`] returns, the one to
+/// learn from, is that reinforcement under the function's [`crate::RewardRule`] and
+/// forbidden sequences.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Episode {
     arbiter: Arbiter,
     reward: RewardConfig,
     indicators: Indicators,
+    /// The current run of avoidance moves, for the forbidden sequences.
+    recent: Recent<4>,
 }
 
 impl Default for Episode {
@@ -61,6 +70,7 @@ impl Episode {
             arbiter,
             reward,
             indicators: Indicators::new(),
+            recent: Recent::default(),
         }
     }
 
@@ -98,13 +108,25 @@ impl Episode {
     }
 
     /// Scores `done`, which led to the readings `next` and travelled `forward_mm` along the
-    /// heading: its reinforcement, counted in the indicators (forward moves count in the steps
-    /// and the distance only).
+    /// heading: its section-1.2 reinforcement is counted in the indicators (forward moves count
+    /// in the steps and the distance only), and the signal to learn from is returned: the
+    /// reinforcement under the reward rule, then -1 if the move is an avoidance move that
+    /// completes a forbidden sequence.
     pub fn score(&mut self, done: &Move, next: &Situation, forward_mm: f32) -> Reward {
-        let reward = self.reward.reinforce(&done.situation, next);
+        let paper = self.reward.reinforce(&done.situation, next);
         self.indicators
-            .record(done.behaviour, &done.situation, reward, forward_mm);
-        reward
+            .record(done.behaviour, &done.situation, paper, forward_mm);
+        let reward = self.reward.rule.apply(paper, done.command);
+        if done.behaviour != Behaviour::Avoidance {
+            self.recent.clear();
+            return reward;
+        }
+        self.recent.push(Manoeuvre::of(done.command));
+        if self.reward.forbidden.completed_by(&self.recent) {
+            Reward::Negative
+        } else {
+            reward
+        }
     }
 
     /// The indicators so far.
@@ -174,6 +196,59 @@ mod tests {
         assert_eq!(i, reference);
         episode.reset_indicators();
         assert_eq!(*episode.indicators(), Indicators::new());
+    }
+
+    #[test]
+    fn a_forbidden_sequence_is_punished_but_counted_as_it_was() {
+        use crate::ForbiddenSequences;
+        let mut episode = Episode::new(
+            Arbiter::default(),
+            RewardConfig {
+                forbidden: ForbiddenSequences::shuttle(),
+                ..RewardConfig::default()
+            },
+        );
+        let ahead = episode.commanded(&near(0.5), WheelCommand::new(5, 5));
+        // Closer: 0 for the paper, and the run of avoidance moves is [forward].
+        assert_eq!(episode.score(&ahead, &near(0.6), 4.0), Reward::Zero);
+        let back = episode.commanded(&near(0.6), WheelCommand::new(-5, -5));
+        // Backing away is avoiding (+1 for the paper), but it completes forward-backward.
+        assert_eq!(episode.score(&back, &near(0.3), -4.0), Reward::Negative);
+        let i = *episode.indicators();
+        assert_eq!(
+            (i.positive, i.negative),
+            (1, 0),
+            "the indicators count section 1.2"
+        );
+        // A forward-behaviour step ends the run: backing then moving forward again later is
+        // not a shuttle.
+        let clear = episode.forward(&[0.0; 8]).unwrap();
+        episode.score(&clear, &near(0.5), 16.0);
+        let back = episode.commanded(&near(0.6), WheelCommand::new(-5, -5));
+        assert_eq!(episode.score(&back, &near(0.3), -4.0), Reward::Positive);
+        // Turning away after backing is allowed; backing then advancing is not.
+        let turn = episode.commanded(&near(0.3), WheelCommand::new(-5, 5));
+        assert_eq!(episode.score(&turn, &near(0.2), 0.0), Reward::Positive);
+        let on = episode.commanded(&near(0.2), WheelCommand::new(5, 5));
+        assert_eq!(episode.score(&on, &near(0.0), 4.0), Reward::Positive);
+        let off = episode.commanded(&near(0.5), WheelCommand::new(-5, -5));
+        assert_eq!(episode.score(&off, &near(0.2), -4.0), Reward::Negative);
+    }
+
+    #[test]
+    fn the_forward_rule_does_not_reward_backing_away() {
+        let mut episode = Episode::new(
+            Arbiter::default(),
+            RewardConfig {
+                rule: crate::RewardRule::Forward,
+                ..RewardConfig::default()
+            },
+        );
+        let back = episode.commanded(&near(0.6), WheelCommand::new(-5, -5));
+        assert_eq!(episode.score(&back, &near(0.3), -4.0), Reward::Zero);
+        let turn = episode.commanded(&near(0.6), WheelCommand::new(5, -5));
+        assert_eq!(episode.score(&turn, &near(0.3), 0.0), Reward::Positive);
+        assert_eq!(episode.indicators().positive, 2);
     }
 
     #[test]

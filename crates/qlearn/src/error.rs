@@ -18,3 +18,30 @@ pub enum InputError {
         value: f32,
     },
 }
+
+/// A list of forbidden sequences that does not fit [`crate::Forbidden`]'s capacity.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, thiserror::Error)]
+pub enum ForbiddenError {
+    /// More sequences than the capacity.
+    #[error("more than {max} forbidden sequences")]
+    TooMany {
+        /// The capacity.
+        max: usize,
+    },
+    /// A sequence longer than the capacity.
+    #[error("forbidden sequence {} has {len} moves, more than {max}", sequence + 1)]
+    TooLong {
+        /// Zero-based index of the sequence.
+        sequence: usize,
+        /// Its length.
+        len: usize,
+        /// The capacity.
+        max: usize,
+    },
+    /// An empty sequence (it would forbid every move).
+    #[error("forbidden sequence {} is empty", sequence + 1)]
+    Empty {
+        /// Zero-based index of the sequence.
+        sequence: usize,
+    },
+}

@@ -84,6 +84,23 @@ pub trait Learner {
         let _ = (situation, command);
         None
     }
+
+    /// Whether this learner's memory holds anything for `situation`; where it holds nothing, a
+    /// [`crate::Reflexes`] controller acts for it (figure 48). Default: always, for a learner
+    /// with no unit that stands for one situation (the perceptrons generalise everywhere from
+    /// their first weights), which a reflex therefore never relieves.
+    fn knows(&self, situation: &Situation) -> bool {
+        let _ = situation;
+        true
+    }
+
+    /// Associates `command` with `situation` in one step, so that the learner proposes it there
+    /// from now on (figure 48: "the connectionist controller associates the selected reflex
+    /// with the situation in one step"); the move's own learning update then tunes it.
+    /// Default: nothing, for a learner that always [`Learner::knows`].
+    fn associate(&mut self, situation: &Situation, command: WheelCommand) {
+        let _ = (situation, command);
+    }
 }
 
 /// A fixed avoidance controller: the Braitenberg vehicle, the random baseline, or a frozen

@@ -2,6 +2,8 @@
 
 use serde::{Deserialize, Serialize};
 
+use crate::forbidden::ForbiddenSequences;
+use crate::reward_rule::RewardRule;
 use crate::situation::{Situation, total};
 
 /// A qualitative reinforcement signal.
@@ -35,8 +37,9 @@ impl Reward {
     }
 }
 
-/// The thresholds of the reinforcement function (section 1.2: "determined after extensive
-/// experiments"). The defaults are the paper's.
+/// The reinforcement function: the thresholds of section 1.2 ("determined after extensive
+/// experiments") and the two biases of section 8 a learner may be given, a local reward rule
+/// and forbidden sequences of actions. The defaults are the paper's function, unbiased.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct RewardConfig {
@@ -49,6 +52,12 @@ pub struct RewardConfig {
     /// A collision when the sum of the two back readings (paper #7-8) exceeds this.
     /// Paper: 1.95.
     pub back_collision: f32,
+    /// Which moves are rewarded. Default: [`RewardRule::Paper`].
+    #[serde(default)]
+    pub rule: RewardRule,
+    /// Sequences of avoidance moves reinforced -1 (see [`crate::forbidden`]). Default: none.
+    #[serde(skip)]
+    pub forbidden: ForbiddenSequences,
 }
 
 impl Default for RewardConfig {
@@ -57,6 +66,8 @@ impl Default for RewardConfig {
             avoid_margin: 0.10,
             front_collision: 2.90,
             back_collision: 1.95,
+            rule: RewardRule::Paper,
+            forbidden: ForbiddenSequences::none(),
         }
     }
 }
@@ -90,6 +101,8 @@ mod tests {
         avoid_margin: 0.10,
         front_collision: 2.90,
         back_collision: 1.95,
+        rule: RewardRule::Paper,
+        forbidden: ForbiddenSequences::none(),
     };
 
     fn front(sum: f32) -> Situation {

@@ -50,6 +50,12 @@ impl Default for QTableConfig {
     }
 }
 
+/// The Q value a reflex's action gets when a table associates it with an unknown situation:
+/// +1, the reinforcement of an avoiding move, the reflex being presumed to avoid. The move's
+/// own update then moves it by β toward its target, so a reflex that collided ends negative
+/// (and the row's other actions, at 0, take over) while one that avoided stays greedy.
+pub const REFLEX_Q: f32 = 1.0;
+
 /// The [`crate::Learner`] methods every table learner answers from its `table` field alone
 /// (acting, the memory indicator, the move count, assessments); each learner writes only its
 /// own `learn`, where they differ.
@@ -69,6 +75,14 @@ macro_rules! table_learner_methods {
 
         fn assess(&self, situation: &Situation, command: WheelCommand) -> Option<Assessment> {
             Some(self.table.assess(situation, command))
+        }
+
+        fn knows(&self, situation: &Situation) -> bool {
+            self.table.knows(situation)
+        }
+
+        fn associate(&mut self, situation: &Situation, command: WheelCommand) {
+            self.table.associate(situation, command)
         }
     };
 }
@@ -136,6 +150,22 @@ impl Table {
     /// The code of `situation` (see [`situation_code`]).
     pub fn situation_code(&self, situation: &Situation) -> u8 {
         situation_code(situation)
+    }
+
+    /// Whether the row of `situation` holds anything: a table entry never visited is 0, and a
+    /// row of zeros is a situation the table knows nothing about (neither a real move nor a
+    /// generalised or hypothetical update reached it, or they all cancelled out).
+    pub fn knows(&self, situation: &Situation) -> bool {
+        self.q[usize::from(situation_code(situation))]
+            .iter()
+            .any(|&q| q != 0.0)
+    }
+
+    /// Figure 48's one-step association: `Q(situation, command)` (the nearest grid action) is
+    /// set to [`REFLEX_Q`], which makes it the row's greedy action if the row was unknown.
+    pub fn associate(&mut self, situation: &Situation, command: WheelCommand) {
+        let code = situation_code(situation);
+        self.set(code, actions::nearest_index(command), REFLEX_Q);
     }
 
     /// Entries whose Q value is not 0.

@@ -1,0 +1,139 @@
+//! A learner that starts from a reflex controller (the paper's section 8, figure 48).
+
+use crate::actions;
+use crate::braitenberg::Braitenberg;
+use crate::command::WheelCommand;
+use crate::learner::{Assessment, Experience, Learner, Memory};
+use crate::situation::Situation;
+
+/// `learner` relieved by a reflex, the Braitenberg vehicle of figure 3, wherever its memory
+/// holds nothing for the situation ([`Learner::knows`]).
+///
+/// There the reflex's command, on the 25-action grid so that every learner can hold exactly
+/// what was executed, is executed whether or not the learner explores. When the move is
+/// learned from, the learner first associates it with the situation in one step
+/// ([`Learner::associate`]), then learns the move as usual, which tunes the association
+/// ("this new association is tuned subsequently through reinforcement learning"); the
+/// association counts as one learning update. A frozen learner (one that is not learned from)
+/// keeps calling on the reflex.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Reflexes<L> {
+    learner: L,
+    reflex: Braitenberg,
+}
+
+impl<L: Learner> Reflexes<L> {
+    /// `learner` with `reflex`.
+    pub fn new(learner: L, reflex: Braitenberg) -> Self {
+        Self { learner, reflex }
+    }
+
+    /// The learner.
+    pub fn learner(&self) -> &L {
+        &self.learner
+    }
+
+    /// The learner, without its reflex.
+    pub fn into_learner(self) -> L {
+        self.learner
+    }
+
+    /// The reflex's command in `situation`, on the action grid.
+    pub fn reflex(&self, situation: &Situation) -> WheelCommand {
+        actions::command(actions::nearest_index(self.reflex.command(situation)))
+    }
+}
+
+impl<L: Learner> Learner for Reflexes<L> {
+    fn act(&mut self, situation: &Situation, explore: bool) -> WheelCommand {
+        if self.learner.knows(situation) {
+            self.learner.act(situation, explore)
+        } else {
+            self.reflex(situation)
+        }
+    }
+
+    fn learn(&mut self, experience: &Experience) -> u32 {
+        let new = !self.learner.knows(&experience.situation);
+        if new {
+            self.learner
+                .associate(&experience.situation, experience.action);
+        }
+        self.learner.learn(experience) + u32::from(new)
+    }
+
+    fn memory(&self) -> Memory {
+        self.learner.memory()
+    }
+
+    fn iterations(&self) -> u32 {
+        self.learner.iterations()
+    }
+
+    fn assess(&self, situation: &Situation, command: WheelCommand) -> Option<Assessment> {
+        self.learner.assess(situation, command)
+    }
+
+    fn knows(&self, situation: &Situation) -> bool {
+        self.learner.knows(situation)
+    }
+
+    fn associate(&mut self, situation: &Situation, command: WheelCommand) {
+        self.learner.associate(situation, command);
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::Reward;
+    use crate::tabular::{QTable, QTableConfig};
+
+    const LEFT: Situation = [0.9, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0];
+    const RIGHT: Situation = [0.0, 0.0, 0.0, 0.0, 0.0, 0.9, 0.0, 0.0];
+
+    #[test]
+    fn the_reflex_acts_where_the_table_knows_nothing_and_is_learned_in_one_step() {
+        let mut l = Reflexes::new(
+            QTable::new(QTableConfig::default(), 7),
+            Braitenberg::default(),
+        );
+        // Figure 3 on sensor 1 at 0.9: right wheel 10 - 15.3, left 10: (10, -5) on the grid.
+        let reflex = WheelCommand::new(10, -5);
+        assert_eq!(l.reflex(&LEFT), reflex);
+        for _ in 0..20 {
+            assert_eq!(l.act(&LEFT, true), reflex, "no exploration while unknown");
+        }
+        let n = l.learn(&Experience {
+            situation: LEFT,
+            action: reflex,
+            reward: Reward::Zero,
+            next: LEFT,
+        });
+        assert_eq!(n, 2, "the association and the move's update");
+        assert!(l.knows(&LEFT) && !l.knows(&RIGHT));
+        // 1 + 0.9 · (0 + 0.5 · 1 - 1) = 0.55: still the greedy action, now the learner's.
+        let q = l.assess(&LEFT, reflex).unwrap().q_value;
+        assert!((q - 0.55).abs() < 1e-6, "{q}");
+        assert_eq!(l.act(&LEFT, false), reflex);
+        assert_eq!(l.learner().table().non_null(), 1);
+        // A reflex that collided is unlearned in the same step: Q < 0, another action wins.
+        let other = l.reflex(&RIGHT);
+        l.learn(&Experience {
+            situation: RIGHT,
+            action: other,
+            reward: Reward::Negative,
+            next: RIGHT,
+        });
+        assert!(l.assess(&RIGHT, other).unwrap().q_value < 0.0);
+        assert_ne!(l.act(&RIGHT, false), other);
+    }
+
+    #[test]
+    fn a_learner_that_always_knows_is_never_relieved() {
+        let mut qcon = crate::mlp::Qcon::new(crate::mlp::QconConfig::default(), 3);
+        let greedy = qcon.act(&LEFT, false);
+        let mut l = Reflexes::new(qcon, Braitenberg::default());
+        assert_eq!(l.act(&LEFT, false), greedy);
+    }
+}

@@ -1,0 +1,80 @@
+//! Which moves the reinforcement function rewards: the paper's rule, or a local variant that
+//! rewards only forward avoidance (section 8: "give local reinforcement signals, rewarding
+//! local actions").
+
+use serde::{Deserialize, Serialize};
+
+use crate::command::WheelCommand;
+use crate::reward::Reward;
+
+/// How the reinforcement of section 1.2 is turned into the signal a learner learns from.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq, Hash, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum RewardRule {
+    /// Section 1.2 as written: +1 avoiding, -1 collision, 0 otherwise.
+    #[default]
+    Paper,
+    /// Section 1.2, except that an avoiding move whose command backs the robot's centre
+    /// (`left + right < 0`) gets 0 instead of +1: only turning away, on the spot or while
+    /// advancing, is rewarded. This is the local signal against the shuttle of section 8, whose
+    /// +1s all come from backing away; collisions are -1 as before.
+    Forward,
+}
+
+impl RewardRule {
+    /// The rule's name on the command line.
+    pub const fn name(self) -> &'static str {
+        match self {
+            Self::Paper => "paper",
+            Self::Forward => "forward",
+        }
+    }
+
+    /// The signal to learn from for a move that executed `command` and was reinforced `paper`
+    /// by section 1.2's function.
+    pub fn apply(self, paper: Reward, command: WheelCommand) -> Reward {
+        match self {
+            Self::Paper => paper,
+            Self::Forward => {
+                let backs = i32::from(command.left) + i32::from(command.right) < 0;
+                if paper == Reward::Positive && backs {
+                    Reward::Zero
+                } else {
+                    paper
+                }
+            }
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn forward_avoidance_alone_is_rewarded() {
+        let rule = RewardRule::Forward;
+        let back = WheelCommand::new(-10, -5);
+        assert_eq!(rule.apply(Reward::Positive, back), Reward::Zero);
+        assert_eq!(rule.apply(Reward::Negative, back), Reward::Negative);
+        for turn in [
+            WheelCommand::new(10, 5),
+            WheelCommand::new(-10, 10),
+            WheelCommand::new(10, -5),
+        ] {
+            assert_eq!(rule.apply(Reward::Positive, turn), Reward::Positive);
+        }
+        // A turn that backs a little (-10 + 5 < 0) is not forward.
+        assert_eq!(
+            rule.apply(Reward::Positive, WheelCommand::new(-10, 5)),
+            Reward::Zero
+        );
+    }
+
+    #[test]
+    fn the_paper_rule_changes_nothing() {
+        for r in [Reward::Negative, Reward::Zero, Reward::Positive] {
+            assert_eq!(RewardRule::Paper.apply(r, WheelCommand::new(-10, -10)), r);
+        }
+    }
+}
