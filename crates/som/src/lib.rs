@@ -16,3 +16,10 @@ pub use grid::{Grid, Neighbours};
 pub use map::{ShapeError, Som};
 pub use qkohon::{QKohon, QKohonConfig};
 pub use qvec::{QVecConfig, QVecKohon};
+
+/// A map knows a situation, and a reflex need not act for it (figure 48: "the evaluation
+/// function does not find an input neurone matching the current situation"), when a neurone's
+/// sensor weights are within this L1 distance of it: 1.0, the novelty threshold `som-qvec`
+/// recruits neurones at (docs/REPRODUCTION.md, "A Q-KOHON that learns"), so that both maps and
+/// both uses of figure 48 share one notion of "matching".
+pub const MATCH_DISTANCE: f32 = 1.0;

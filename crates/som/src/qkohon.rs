@@ -328,6 +328,32 @@ impl Learner for QKohon {
         Memory::Connections(Self::CONNECTIONS as u32)
     }
 
+    /// Some neurone's sensor weights lie within [`crate::MATCH_DISTANCE`] of `situation`.
+    fn knows(&self, situation: &Situation) -> bool {
+        self.map
+            .neuron(self.nearest_situation(situation))
+            .is_some_and(|w| sensor_distance(w, situation) <= crate::MATCH_DISTANCE)
+    }
+
+    /// Figure 48's new unit: the nearest neurone learning has never updated (or, when every
+    /// one has been, the nearest) becomes (situation, command, Q = +1), which the move's own
+    /// learning update then tunes (its learning winner is that neurone, at distance 0).
+    fn associate(&mut self, situation: &Situation, command: WheelCommand) {
+        let distance = |w: &[f32; WEIGHTS]| sensor_distance(w, situation);
+        let unit = self
+            .map
+            .weights()
+            .iter()
+            .enumerate()
+            .filter(|&(n, _)| self.updates[n] == 0)
+            .min_by(|(_, a), (_, b)| distance(a).total_cmp(&distance(b)))
+            .map_or_else(|| self.nearest_situation(situation), |(n, _)| n);
+        let example = Self::input(situation, self.normalised(command), 1.0);
+        if let Some(w) = self.map.weights_mut().get_mut(unit) {
+            *w = example;
+        }
+    }
+
     fn iterations(&self) -> u32 {
         self.iterations
     }

@@ -222,6 +222,32 @@ impl Learner for QVecKohon {
         Memory::Connections(Self::CONNECTIONS as u32)
     }
 
+    /// A neurone that takes part in action selection lies within [`crate::MATCH_DISTANCE`] of
+    /// `situation` (before any recruitment, no neurone takes part under R2).
+    fn knows(&self, situation: &Situation) -> bool {
+        let recruiting = matches!(self.config.recruitment, Recruitment::Novelty { .. });
+        if recruiting && !self.recruited_only() {
+            return false;
+        }
+        self.map
+            .neuron(self.select(situation))
+            .is_some_and(|w| distance(w, situation) <= crate::MATCH_DISTANCE)
+    }
+
+    /// Figure 48's new unit: the neurone the move would recruit (or, when none is left, the
+    /// acting one) takes the situation as its prototype and +1 as the Q of `command`'s nearest
+    /// action; a recruited neurone counts as having won, so the move's own learning update
+    /// lands on it.
+    fn associate(&mut self, situation: &Situation, command: WheelCommand) {
+        let (neuron, recruited) = self.learning_winner(situation);
+        let action = actions::nearest_index(command);
+        if recruited || self.wins[neuron] == 0 {
+            self.map.weights_mut()[neuron] = *situation;
+            self.wins[neuron] = self.wins[neuron].saturating_add(1);
+        }
+        self.q[neuron][action] = 1.0;
+    }
+
     fn iterations(&self) -> u32 {
         self.iterations
     }
