@@ -27,6 +27,9 @@ pub enum LabError {
     /// A file could not be read or written (not a regular file, over its size limit, ...).
     #[error(transparent)]
     File(#[from] khepera_files::FileError),
+    /// A forbidden-sequence file is not valid.
+    #[error(transparent)]
+    Forbid(#[from] crate::remedy::ForbidFileError),
     /// Reading or writing a file failed.
     #[error("{}: {source}", path.display())]
     Io {

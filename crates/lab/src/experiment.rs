@@ -12,6 +12,7 @@ use crate::error::LabError;
 use crate::learners::{AnyLearner, LearnerKind};
 use crate::observer::{OnLearn, Phase, StepView};
 use crate::readings::Readings;
+use crate::remedy::Reflex;
 use crate::session::{Session, StepOutcome};
 
 /// Everything that defines a run but the controller.
@@ -32,6 +33,9 @@ pub struct RunConfig {
     pub record_trace: bool,
     /// The readings of the text the run's learner or controller follows.
     pub readings: Readings,
+    /// The reflex the run's learners start from ([`crate::remedy`]; the reward rule and the
+    /// forbidden sequences are in `reward`).
+    pub reflexes: Reflex,
 }
 
 impl RunConfig {
@@ -45,6 +49,7 @@ impl RunConfig {
             seed,
             record_trace: false,
             readings: Readings::default(),
+            reflexes: Reflex::None,
         }
     }
 
@@ -62,6 +67,15 @@ impl RunConfig {
     /// (-π, π]): where a recording of the run starts.
     pub fn placed_start(&self) -> Result<Pose, LabError> {
         Ok(self.start_pose()?.wrapped())
+    }
+
+    /// A fresh `kind` learner for this run (seeded `seed`, exploration fading at `horizon`),
+    /// following its readings and relieved by its reflex.
+    pub fn build_learner(&self, kind: LearnerKind, seed: u64, horizon: u32) -> AnyLearner {
+        self.reflexes.wrap(
+            kind.build_with(seed, horizon, &self.readings),
+            &self.readings,
+        )
     }
 
     fn session(&self) -> Result<Session, LabError> {
@@ -337,7 +351,7 @@ pub fn train_many(
         .map(|&seed| {
             let mut config = base.clone();
             config.seed = seed;
-            let mut learner = kind.build_with(seed, train_config.iterations, &config.readings);
+            let mut learner = config.build_learner(kind, seed, train_config.iterations);
             let mut ticks = OnLearn(|_: &AnyLearner, _: &StepOutcome| progress());
             let result = train(&config, &mut learner, train_config, &mut ticks)?;
             Ok((learner, result))

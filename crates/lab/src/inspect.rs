@@ -167,6 +167,7 @@ pub struct LayerWeights {
 
 /// Describes `learner`.
 pub fn describe(learner: &AnyLearner) -> ModelDescription {
+    let learner = learner.without_reflexes();
     let kind = learner.kind();
     let details = match learner {
         AnyLearner::Qtable(l) => Details::Table(table_summary(l.table())),
@@ -189,6 +190,7 @@ pub fn describe(learner: &AnyLearner) -> ModelDescription {
         AnyLearner::SomQvec(l) => Details::Map(qvec_map_summary(l)),
         AnyLearner::Mlp(l) => Details::Network(mlp_summary(l)),
         AnyLearner::Qcon(l) => Details::Network(qcon_summary(l)),
+        AnyLearner::Reflexive(r) => return describe(r.learner()),
     };
     ModelDescription {
         learner: kind,

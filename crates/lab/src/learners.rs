@@ -7,7 +7,7 @@ use qlearn::tabular::{
     Clustering, ClusteringConfig, DynaQ, DynaQConfig, Hamming, HammingConfig, QTable, QTableConfig,
     UncheckedDynaQ,
 };
-use qlearn::{Experience, Learner, Memory, Situation, WheelCommand};
+use qlearn::{Experience, Learner, Memory, Reflexes, Situation, WheelCommand};
 use serde::Serialize;
 use som::{QKohon, QKohonConfig, QVecConfig, QVecKohon};
 
@@ -192,6 +192,10 @@ pub enum AnyLearner {
     Som(Box<QKohon>),
     /// See [`LearnerKind::SomQvec`].
     SomQvec(Box<QVecKohon>),
+    /// A learner relieved by a reflex where its memory holds nothing (section 8, figure 48;
+    /// see [`crate::remedy::Reflex`]). Its kind, model file and description are the inner
+    /// learner's: the reflex is a setting of the run, as the forbidden sequences are.
+    Reflexive(Box<Reflexes<AnyLearner>>),
 }
 
 /// Runs `$body` with `$l` bound to the learner inside `$any`, whatever its type.
@@ -206,6 +210,7 @@ macro_rules! dispatch {
             AnyLearner::Mlp($l) => $body,
             AnyLearner::Som($l) => $body,
             AnyLearner::SomQvec($l) => $body,
+            AnyLearner::Reflexive($l) => $body,
         }
     };
 }
@@ -223,13 +228,32 @@ impl AnyLearner {
             Self::Mlp(_) => LearnerKind::Mlp,
             Self::Som(_) => LearnerKind::Som,
             Self::SomQvec(_) => LearnerKind::SomQvec,
+            Self::Reflexive(r) => r.learner().kind(),
         }
     }
 
-    /// The bytes of this learner's model file.
+    /// The learner itself, without the reflex that may relieve it.
+    pub fn without_reflexes(&self) -> &Self {
+        match self {
+            Self::Reflexive(r) => r.learner().without_reflexes(),
+            other => other,
+        }
+    }
+
+    /// The bytes of this learner's model file (a reflex is not saved).
     pub fn to_bytes(&self) -> Result<Vec<u8>, ModelFileError> {
         let kind = self.kind().name();
-        dispatch!(self, l => model_file::encode(kind, l.as_ref()))
+        match self {
+            Self::Qtable(l) => model_file::encode(kind, l.as_ref()),
+            Self::Hamming1(l) | Self::Hamming2(l) => model_file::encode(kind, l.as_ref()),
+            Self::Cluster(l) => model_file::encode(kind, l.as_ref()),
+            Self::Dyna(l) => model_file::encode(kind, l.as_ref()),
+            Self::Qcon(l) => model_file::encode(kind, l.as_ref()),
+            Self::Mlp(l) => model_file::encode(kind, l.as_ref()),
+            Self::Som(l) => model_file::encode(kind, l.as_ref()),
+            Self::SomQvec(l) => model_file::encode(kind, l.as_ref()),
+            Self::Reflexive(r) => r.learner().to_bytes(),
+        }
     }
 
     /// A learner from the bytes of a model file.
@@ -315,6 +339,14 @@ impl Learner for AnyLearner {
     fn assess(&self, situation: &Situation, command: WheelCommand) -> Option<qlearn::Assessment> {
         dispatch!(self, l => l.assess(situation, command))
     }
+
+    fn knows(&self, situation: &Situation) -> bool {
+        dispatch!(self, l => l.knows(situation))
+    }
+
+    fn associate(&mut self, situation: &Situation, command: WheelCommand) {
+        dispatch!(self, l => l.associate(situation, command))
+    }
 }
 
 impl qlearn::Controller for AnyLearner {
@@ -328,7 +360,7 @@ impl AnyLearner {
     /// The map learners' per-neurone Q (figure 43): Q-KOHON's Q weights, `som-qvec`'s Q of each
     /// neurone's greedy action. `None` for the other learners.
     pub fn neuron_q_values(&self) -> Option<[f32; som::qkohon::NEURONS]> {
-        match self {
+        match self.without_reflexes() {
             Self::Som(l) => Some(l.q_values()),
             Self::SomQvec(l) => Some(l.q_values()),
             _ => None,

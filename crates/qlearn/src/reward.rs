@@ -52,8 +52,9 @@ pub struct RewardConfig {
     /// A collision when the sum of the two back readings (paper #7-8) exceeds this.
     /// Paper: 1.95.
     pub back_collision: f32,
-    /// Which moves are rewarded. Default: [`RewardRule::Paper`].
-    #[serde(default)]
+    /// Which moves are rewarded. Default: [`RewardRule::Paper`] (not written when it is, so
+    /// that the paper's function serialises as it always has).
+    #[serde(default, skip_serializing_if = "RewardRule::is_paper")]
     pub rule: RewardRule,
     /// Sequences of avoidance moves reinforced -1 (see [`crate::forbidden`]). Default: none.
     #[serde(skip)]

@@ -30,6 +30,11 @@ impl RewardRule {
         }
     }
 
+    /// Whether this is the paper's rule.
+    pub fn is_paper(&self) -> bool {
+        *self == Self::Paper
+    }
+
     /// The signal to learn from for a move that executed `command` and was reinforced `paper`
     /// by section 1.2's function.
     pub fn apply(self, paper: Reward, command: WheelCommand) -> Reward {

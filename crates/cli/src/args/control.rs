@@ -60,6 +60,8 @@ pub struct ControlArgs {
     /// Print one JSON object instead of a table.
     #[arg(long)]
     pub json: bool,
+    #[command(flatten)]
+    pub remedies: super::remedy::RemedyArgs,
     /// Record the run as an MCAP file for Foxglove (`khepera trace` draws its path): every
     /// scored move's sensors, command, behaviour, reward, indicators and learner state, and
     /// a pose dead-reckoned from the wheels' position counters.

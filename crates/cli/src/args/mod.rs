@@ -5,6 +5,7 @@ pub mod compare;
 pub mod control;
 pub mod inspect;
 pub mod readings;
+pub mod remedy;
 
 use std::path::PathBuf;
 
@@ -134,6 +135,8 @@ pub struct RunArgs {
     #[arg(long, value_enum, default_value_t = RoundingArg::Nearest)]
     pub braitenberg_rounding: RoundingArg,
     #[command(flatten)]
+    pub remedies: remedy::RemedyArgs,
+    #[command(flatten)]
     pub experiment: ExperimentArgs,
 }
 
@@ -176,6 +179,8 @@ pub struct TrainArgs {
     pub record_q: bool,
     #[command(flatten)]
     pub readings: LearnerReadingArgs,
+    #[command(flatten)]
+    pub remedies: remedy::RemedyArgs,
     #[command(flatten)]
     pub experiment: ExperimentArgs,
 }

@@ -12,6 +12,7 @@ use khepera_lab::compare::{
 };
 use khepera_lab::experiment::RunConfig;
 use khepera_lab::learners::LearnerKind;
+use khepera_lab::remedy::Remedies;
 use khepera_sim::{Arena, SimConfig};
 use qlearn::Memory;
 use serde_json::json;
@@ -33,6 +34,7 @@ struct CompareSettings {
     mcap: bool,
     sim: SimConfig,
     readings: Readings,
+    remedies: Remedies,
 }
 
 impl CompareSettings {
@@ -67,9 +69,11 @@ impl CompareSettings {
             ..Readings::default()
         };
         args.readings.apply(&mut readings);
+        let remedies = args.remedies.remedies();
         Ok(Self {
             sim,
             readings,
+            remedies,
             arena,
             learners,
             seeds,
@@ -151,6 +155,7 @@ pub fn execute(args: CompareArgs) -> anyhow::Result<()> {
     let mut base = RunConfig::new(settings.arena.clone(), settings.seeds[0]);
     base.sim = settings.sim.clone();
     base.readings = settings.readings;
+    settings.remedies.apply(&mut base)?;
     let cells =
         (settings.learners.len() + khepera_lab::compare::REFERENCES.len()) * settings.seeds.len();
     let bar = progress::bar(cells as u64, "comparing (runs)");
@@ -282,6 +287,9 @@ fn tables(settings: &CompareSettings, c: &Comparison) -> String {
             r.cluster_spread,
             r.braitenberg_rounding
         );
+    }
+    if !settings.remedies.is_default() {
+        let _ = writeln!(out, "remedies: {}\n", settings.remedies.summary());
     }
     if settings.sim != SimConfig::default() {
         let _ = writeln!(

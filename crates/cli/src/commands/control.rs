@@ -11,6 +11,7 @@ use std::time::Duration;
 use anyhow::{Context, bail};
 use khepera_lab::RunConfig;
 use khepera_lab::learners::AnyLearner;
+use khepera_lab::remedy::Remedies;
 use khepera_robot::control::{self, Avoider, ControlConfig, ControlReport, Ending};
 use khepera_robot::{
     BAUD_RATES, LinkStats, Percentiles, Robot, STOP_BUDGET, SerialConfig, SerialRobot, SimRobot,
@@ -102,6 +103,7 @@ struct ControlSettings {
     seed: u64,
     json: bool,
     mcap: Option<PathBuf>,
+    remedies: Remedies,
 }
 
 impl ControlSettings {
@@ -148,6 +150,7 @@ impl ControlSettings {
             seed: args.seed,
             json: args.json,
             mcap: args.mcap,
+            remedies: args.remedies.remedies(),
         })
     }
 }
@@ -232,6 +235,10 @@ impl AvoiderHandle {
                 };
                 let learner = AnyLearner::load(path)
                     .with_context(|| format!("cannot load the model {}", path.display()))?;
+                let learner = settings
+                    .remedies
+                    .reflexes
+                    .wrap(learner, &Default::default());
                 Self::Model(Box::new(learner))
             }
         })
@@ -312,6 +319,7 @@ pub fn execute(args: ControlArgs) -> anyhow::Result<()> {
     let mut robot = RobotHandle::connect(&settings, signals.flag())?;
     let mut config = ControlConfig::new(settings.period, settings.cycles);
     config.time_limit = settings.duration;
+    config.reward = settings.remedies.reward(config.reward)?;
     let mut recording = match &settings.mcap {
         Some(path) => Some(start_recording(path, &settings, &config, &robot, &avoider)?),
         None => None,

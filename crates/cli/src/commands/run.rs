@@ -6,6 +6,7 @@ use anyhow::{Context, bail};
 use khepera_lab::Readings;
 use khepera_lab::experiment::{ControllerKind, RunConfig, RunResult, run_controller};
 use khepera_lab::learners::AnyLearner;
+use khepera_lab::remedy::Remedies;
 use khepera_lab::stats::Summary;
 use khepera_record::replay::record_controller;
 use khepera_sim::{Arena, SimConfig};
@@ -57,6 +58,7 @@ struct RunSettings {
     mcap: Option<PathBuf>,
     sim: SimConfig,
     readings: Readings,
+    remedies: Remedies,
 }
 
 impl RunSettings {
@@ -103,6 +105,16 @@ impl RunSettings {
             braitenberg_rounding: args.braitenberg_rounding.into(),
             ..Readings::default()
         };
+        let remedies = args.remedies.remedies();
+        // Read a forbidden-sequence file once, before any run.
+        remedies.apply(&mut RunConfig::new(arena.clone(), 0))?;
+        let controller = match controller {
+            ControllerSource::Model { learner, path } => ControllerSource::Model {
+                learner: remedies.reflexes.wrap(learner, &readings),
+                path,
+            },
+            fixed => fixed,
+        };
         Ok(Self {
             arena,
             controller,
@@ -113,6 +125,7 @@ impl RunSettings {
             mcap: args.mcap,
             sim,
             readings,
+            remedies,
         })
     }
 }
@@ -126,6 +139,7 @@ pub fn execute(args: RunArgs) -> anyhow::Result<()> {
         config.record_trace = k == 0 && settings.trace.is_some();
         config.sim = settings.sim.clone();
         config.readings = settings.readings;
+        settings.remedies.apply(&mut config)?;
         let mut controller = settings.controller.build(seed, &settings.readings);
         let result = match (&settings.mcap, k) {
             (Some(path), 0) => record_first(&settings, &config, controller.as_mut(), path)?,

@@ -9,6 +9,7 @@ use khepera_lab::experiment::{
 };
 use khepera_lab::learners::{AnyLearner, LearnerKind};
 use khepera_lab::observer::OnLearn;
+use khepera_lab::remedy::Remedies;
 use khepera_lab::stats::{MeanStd, Summary};
 use khepera_record::replay::RecordingObserver;
 use khepera_sim::{Arena, SimConfig};
@@ -31,6 +32,7 @@ struct TrainSettings {
     json: bool,
     sim: SimConfig,
     readings: Readings,
+    remedies: Remedies,
 }
 
 impl TrainSettings {
@@ -72,9 +74,11 @@ impl TrainSettings {
         e.sim.apply(&mut sim)?;
         let mut readings = Readings::default();
         args.readings.apply(&mut readings);
+        let remedies = args.remedies.remedies();
         Ok(Self {
             sim,
             readings,
+            remedies,
             arena,
             kind,
             train: TrainConfig {
@@ -97,6 +101,7 @@ pub fn execute(args: TrainArgs) -> anyhow::Result<()> {
     let mut base = RunConfig::new(settings.arena.clone(), settings.seeds[0]);
     base.sim = settings.sim.clone();
     base.readings = settings.readings;
+    settings.remedies.apply(&mut base)?;
     let total = u64::from(settings.train.iterations) * settings.seeds.len() as u64;
     let bar = progress::bar(total, &format!("training {}", settings.kind.name()));
     let (results, q_history) = if settings.record_q || settings.mcap.is_some() {
@@ -200,10 +205,7 @@ fn train_observing(
         .map(|(k, &seed)| {
             let mut config = base.clone();
             config.seed = seed;
-            let mut learner =
-                settings
-                    .kind
-                    .build_with(seed, settings.train.iterations, &settings.readings);
+            let mut learner = config.build_learner(settings.kind, seed, settings.train.iterations);
             let mut history = QHistory::new();
             let mut ticks = OnLearn(|_: &AnyLearner, _: &_| progress());
             let mut q_curves = OnLearn(|l: &AnyLearner, _: &_| {
@@ -354,6 +356,7 @@ fn variant_tables(
         arena: settings.arena.clone(),
         sim: settings.sim.clone(),
         readings: settings.readings,
+        remedies: settings.remedies.clone(),
         train: settings.train,
         seeds: settings.seeds.clone(),
         save: None,

@@ -250,7 +250,7 @@ fn learn_until_passed(
     };
     learn_from(
         base,
-        kind.build_with(seed, horizon, &base.readings),
+        base.build_learner(kind, seed, horizon),
         seed,
         config,
         observer,
