@@ -63,6 +63,47 @@ fn json_has_every_learner_and_does_not_depend_on_the_threads() {
 }
 
 #[test]
+fn the_travel_requirement_only_delays_learning() {
+    let travel: serde_json::Value =
+        serde_json::from_slice(&compare("2", &["--learners", "qtable,hamming1,mlp"])).unwrap();
+    let old: serde_json::Value = serde_json::from_slice(&compare(
+        "2",
+        &["--learners", "qtable,hamming1,mlp", "--min-travel", "0"],
+    ))
+    .unwrap();
+    assert_eq!(travel["config"]["criterion"]["min_travel"], 0.5);
+    assert_eq!(old["config"]["criterion"]["min_travel"], 0.0);
+    let cells = |j: &serde_json::Value| j["cells"].as_array().unwrap().clone();
+    for (new, old) in cells(&travel).iter().zip(cells(&old)) {
+        assert_eq!(new["subject"], old["subject"]);
+        assert_eq!(
+            new["reference_mm"], old["reference_mm"],
+            "the same reference"
+        );
+        let reference = new["reference_mm"].as_f64().unwrap();
+        assert!(reference > 0.0, "the vehicle travels in a4: {new}");
+        // The first test passing with travel also passes without it.
+        let learned = |c: &serde_json::Value| c["moves_to_learn"].as_u64().unwrap_or(u64::MAX);
+        assert!(learned(&old) <= learned(new), "{old}\n{new}");
+        if new["moves_to_learn"].is_u64() {
+            let after = &new["after"];
+            let per_run = after["distance_mm"].as_f64().unwrap() / after["runs"].as_f64().unwrap();
+            assert!(per_run >= 0.5 * reference - 1e-3, "{new}");
+        }
+        let class = new["class"].as_str().unwrap();
+        assert!(["forward", "backward", "small", "changes"].contains(&class));
+    }
+    for row in travel["rows"].as_array().unwrap() {
+        let k = &row["classes"];
+        let seeds: u64 = ["forward", "backward", "small", "changes"]
+            .iter()
+            .map(|c| k[*c].as_u64().unwrap())
+            .sum();
+        assert_eq!(seeds, 2, "every seed has one class: {row}");
+    }
+}
+
+#[test]
 fn csv_and_figures_are_written() {
     let dir = tempfile::tempdir().expect("temp dir");
     let csv = dir.path().join("cells.csv");
@@ -106,6 +147,8 @@ fn bad_settings_are_refused() {
     for args in [
         &["--learners", "nope"][..],
         &["--max-collisions", "2"],
+        &["--min-travel", "1.5"],
+        &["--min-travel", "-0.1"],
         &["--learners", ","],
         &["--dyna-planning", "nope"],
         &["--wheel-noise", "1.5"],

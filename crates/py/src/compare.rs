@@ -4,7 +4,7 @@
 use khepera_lab::MeanStd;
 use khepera_lab::compare::{
     Cell, CompareConfig, Comparison, CriterionConfig, Horizon, REFERENCES, SpeedUp, Subject,
-    compare as lab_compare, unwatched,
+    TravelClass, compare as lab_compare, unwatched,
 };
 use khepera_lab::experiment::RunConfig;
 use khepera_lab::learners::LearnerKind;
@@ -119,6 +119,14 @@ fn to_dict<'py>(py: Python<'py>, c: &Comparison) -> PyResult<Bound<'py, PyDict>>
         "distance_mm",
         cell_f32(|x| x.after.distance_per_run_mm()).into_pyarray(py),
     )?;
+    cells.set_item(
+        "reference_mm",
+        cell_f32(|x| x.reference_mm).into_pyarray(py),
+    )?;
+    cells.set_item(
+        "class",
+        strings(py, c.cells.iter().map(|x| x.class.name()).collect())?,
+    )?;
     let test_moves: Vec<u32> = c.cells.iter().map(|x| x.after.avoidance_moves).collect();
     cells.set_item("test_moves", test_moves.into_pyarray(py))?;
     let steps: Vec<u64> = c.cells.iter().map(|x| x.steps).collect();
@@ -173,6 +181,11 @@ fn to_dict<'py>(py: Python<'py>, c: &Comparison) -> PyResult<Bound<'py, PyDict>>
     stat("l_minus", |a| a.l_minus)?;
     stat("g", |a| a.g)?;
     stat("distance_mm", |a| a.distance_mm)?;
+    stat("reference_mm", |a| a.reference_mm)?;
+    for class in TravelClass::ALL {
+        let counts: Vec<u32> = r.iter().map(|x| x.classes.get(class)).collect();
+        rows.set_item(format!("class_{}", class.name()), counts.into_pyarray(py))?;
+    }
     let speedup_of = |x: &khepera_lab::compare::Row| match x.subject {
         Subject::Learner(k) => c.speedups.iter().find(|(l, _)| *l == k).map(|(_, s)| *s),
         Subject::Reference(_) => None,
@@ -254,6 +267,7 @@ fn to_dict<'py>(py: Python<'py>, c: &Comparison) -> PyResult<Bound<'py, PyDict>>
         shortest_f64(config.criterion.max_collisions),
     )?;
     settings.set_item("min_positive", shortest_f64(config.criterion.min_positive))?;
+    settings.set_item("min_travel", shortest_f64(config.criterion.min_travel))?;
     settings.set_item("max_steps_per_move", config.max_steps_per_move)?;
     settings.set_item("seconds_per_move", config.seconds_per_move)?;
     settings.set_item("seeds", PyList::new(py, &c.seeds)?)?;
@@ -270,7 +284,7 @@ fn to_dict<'py>(py: Python<'py>, c: &Comparison) -> PyResult<Bound<'py, PyDict>>
 /// Every learner under one objective learning criterion, with Braitenberg and random as
 /// references. See the package's `compare` for the arguments.
 #[pyfunction]
-#[pyo3(signature = (learners = None, *, arena = "a4", runs = 30, budget = 5000, seed = 1, every = 50, test_moves = 50, max_collisions = 0.02, min_positive = 0.05, horizon = "paper", max_steps_per_move = 50, seconds_per_move = 0.4, curves = true, dyna_planning = "seen-pairs", cluster_forward = "one-fewer", cluster_motion = "wheel-signs", cluster_spread = "target", braitenberg_rounding = "nearest", wheel_noise = None, sensor_gain_noise = None, sensor_offset_noise = None))]
+#[pyo3(signature = (learners = None, *, arena = "a4", runs = 30, budget = 5000, seed = 1, every = 50, test_moves = 50, max_collisions = 0.02, min_positive = 0.05, min_travel = 0.5, horizon = "paper", max_steps_per_move = 50, seconds_per_move = 0.4, curves = true, dyna_planning = "seen-pairs", cluster_forward = "one-fewer", cluster_motion = "wheel-signs", cluster_spread = "target", braitenberg_rounding = "nearest", wheel_noise = None, sensor_gain_noise = None, sensor_offset_noise = None))]
 #[allow(clippy::too_many_arguments)]
 pub fn compare<'py>(
     py: Python<'py>,
@@ -283,6 +297,7 @@ pub fn compare<'py>(
     test_moves: i128,
     max_collisions: f64,
     min_positive: f64,
+    min_travel: f64,
     horizon: &str,
     max_steps_per_move: i128,
     seconds_per_move: f64,
@@ -323,6 +338,7 @@ pub fn compare<'py>(
             test_moves: within("test_moves", test_moves, 1, big)?,
             max_collisions: max_collisions as f32,
             min_positive: min_positive as f32,
+            min_travel: min_travel as f32,
         },
         budget: within("budget", budget, 1, big)?,
         horizon,

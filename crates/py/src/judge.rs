@@ -5,7 +5,8 @@ use std::cell::RefCell;
 
 use khepera_lab::RunConfig;
 use khepera_lab::compare::{
-    CompareConfig, CriterionConfig, Pooled, test_controller, test_frozen, test_seed,
+    CompareConfig, CriterionConfig, Pooled, TravelClass, test_controller, test_frozen, test_seed,
+    travel_reference,
 };
 use khepera_lab::experiment::ControllerKind;
 use numpy::PyArray1;
@@ -49,9 +50,10 @@ fn outcome<'py>(
     pooled: &Pooled,
     steps: u64,
     criterion: &CriterionConfig,
+    reference_mm: f32,
 ) -> PyResult<Bound<'py, PyDict>> {
     let d = PyDict::new(py);
-    d.set_item("passed", criterion.passes(pooled))?;
+    d.set_item("passed", criterion.passes(pooled, reference_mm))?;
     d.set_item("runs", pooled.runs)?;
     d.set_item("test_moves", pooled.avoidance_moves)?;
     d.set_item("positive", pooled.positive)?;
@@ -61,15 +63,18 @@ fn outcome<'py>(
     d.set_item("l_minus", pooled.l_minus())?;
     d.set_item("g", pooled.g())?;
     d.set_item("distance_mm", pooled.distance_per_run_mm())?;
+    d.set_item("reference_mm", reference_mm)?;
+    d.set_item("class", TravelClass::of(pooled, reference_mm).name())?;
     d.set_item("steps", steps)?;
     d.set_item("max_collisions", shortest_f64(criterion.max_collisions))?;
     d.set_item("min_positive", shortest_f64(criterion.min_positive))?;
+    d.set_item("min_travel", shortest_f64(criterion.min_travel))?;
     Ok(d)
 }
 
 /// Runs the frozen test of `compare`'s criterion on `policy`. See the package's `judge`.
 #[pyfunction]
-#[pyo3(signature = (policy, *, arena = "a4", seed = 1, test_moves = 50, max_collisions = 0.02, min_positive = 0.05, max_steps_per_move = 50))]
+#[pyo3(signature = (policy, *, arena = "a4", seed = 1, test_moves = 50, max_collisions = 0.02, min_positive = 0.05, min_travel = 0.5, max_steps_per_move = 50))]
 #[allow(clippy::too_many_arguments)]
 pub fn judge<'py>(
     py: Python<'py>,
@@ -79,6 +84,7 @@ pub fn judge<'py>(
     test_moves: i128,
     max_collisions: f64,
     min_positive: f64,
+    min_travel: f64,
     max_steps_per_move: i128,
 ) -> PyResult<Bound<'py, PyDict>> {
     let big = i128::from(u32::MAX);
@@ -86,6 +92,7 @@ pub fn judge<'py>(
         test_moves: within("test_moves", test_moves, 1, big)?,
         max_collisions: max_collisions as f32,
         min_positive: min_positive as f32,
+        min_travel: min_travel as f32,
         ..CriterionConfig::default()
     };
     criterion.validate().map_err(errors::lab)?;
@@ -136,5 +143,8 @@ pub fn judge<'py>(
              (situation -> action index or (left, right))",
         ));
     };
-    outcome(py, &pooled, steps, &config.criterion)
+    let reference_mm = py
+        .detach(|| travel_reference(&base, seed, &config))
+        .map_err(errors::lab)?;
+    outcome(py, &pooled, steps, &config.criterion, reference_mm)
 }

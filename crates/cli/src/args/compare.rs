@@ -38,6 +38,12 @@ pub struct CompareArgs {
     /// A test passes only if its L+ (rewarded avoidance moves) is at least this. Default 0.05.
     #[arg(long, value_name = "L+")]
     pub min_positive: Option<f32>,
+    /// A test passes only if the robot's mean net forward distance per test run (signed
+    /// odometry along its heading: backing off counts negative, so a shuttle scores about 0) is
+    /// at least this share of the Braitenberg vehicle's in the same test sessions. 0 drops the
+    /// requirement: the criterion of L- and L+ alone. Default 0.5.
+    #[arg(long, value_name = "SHARE")]
+    pub min_travel: Option<f32>,
     /// Where each learner's exploration fades to zero.
     #[arg(long, value_enum, default_value_t = HorizonArg::Paper)]
     pub horizon: HorizonArg,

@@ -48,6 +48,7 @@ impl CompareSettings {
             test_moves: args.test_moves.unwrap_or(defaults.test_moves),
             max_collisions: args.max_collisions.unwrap_or(defaults.max_collisions),
             min_positive: args.min_positive.unwrap_or(defaults.min_positive),
+            min_travel: args.min_travel.unwrap_or(defaults.min_travel),
         };
         criterion.validate()?;
         let config = CompareConfig {
@@ -249,6 +250,27 @@ fn memory_cell(row: &Row) -> String {
     }
 }
 
+/// A row's mean distance as a share of the Braitenberg vehicle's in the same tests.
+fn travel_share(row: &Row) -> String {
+    let a = &row.after;
+    if a.reference_mm.mean == 0.0 {
+        "-".to_string()
+    } else {
+        format!("{:.2}", a.distance_mm.mean / a.reference_mm.mean)
+    }
+}
+
+/// A row's seeds per behaviour class, forward/backward/small/changes.
+fn classes_cell(row: &Row) -> String {
+    let k = &row.classes;
+    format!("{}/{}/{}/{}", k.forward, k.backward, k.small, k.changes)
+}
+
+/// The Braitenberg vehicle's mean distance per test run over every seed, mm.
+fn reference_mm(c: &Comparison) -> f64 {
+    c.rows.first().map_or(0.0, |r| r.after.reference_mm.mean)
+}
+
 fn tables(settings: &CompareSettings, c: &Comparison) -> String {
     let k = &c.config.criterion;
     let mut out = String::new();
@@ -256,7 +278,7 @@ fn tables(settings: &CompareSettings, c: &Comparison) -> String {
         out,
         "{} learners x {} seeds ({}..={}) in {}, budget {} real moves, exploration horizon {:?}\n\
          criterion: every {} learning moves, a frozen test of {} avoidance moves from each of the \
-         {} start poses passes if L- <= {} and L+ >= {}\n",
+         {} start poses passes if L- <= {} and L+ >= {}{}\n",
         settings.learners.len(),
         c.seeds.len(),
         c.seeds[0],
@@ -269,6 +291,14 @@ fn tables(settings: &CompareSettings, c: &Comparison) -> String {
         settings.arena.starts.len(),
         k.max_collisions,
         k.min_positive,
+        if k.min_travel == 0.0 {
+            String::new()
+        } else {
+            format!(
+                " and its distance per run >= {} x the Braitenberg vehicle's in the same test",
+                k.min_travel
+            )
+        },
     );
     if !settings.readings.is_default() {
         let r = &settings.readings;
@@ -294,7 +324,7 @@ fn tables(settings: &CompareSettings, c: &Comparison) -> String {
     }
     let _ = writeln!(
         out,
-        "{:<12} {:>24} {:>6} {:>9} {:>11} {:>9} | {:>13} {:>13} {:>13} {:>15}",
+        "{:<12} {:>24} {:>6} {:>9} {:>11} {:>9} | {:>13} {:>13} {:>13} {:>15} {:>6} {:>12}",
         "learner",
         "moves to learn [q1, q3]",
         "never",
@@ -304,7 +334,9 @@ fn tables(settings: &CompareSettings, c: &Comparison) -> String {
         "L+",
         "L-",
         "G",
-        "distance (mm)"
+        "distance (mm)",
+        "travel",
+        "F/B/S/C"
     );
     for row in &c.rows {
         let q = row.moves_to_learn;
@@ -328,7 +360,7 @@ fn tables(settings: &CompareSettings, c: &Comparison) -> String {
         let a = &row.after;
         let _ = writeln!(
             out,
-            "{:<12} {:>24} {:>6} {:>9} {:>11} {:>9} | {:>13} {:>13} {:>13} {:>15}",
+            "{:<12} {:>24} {:>6} {:>9} {:>11} {:>9} | {:>13} {:>13} {:>13} {:>15} {:>6} {:>12}",
             row.subject.name(),
             moves,
             never,
@@ -339,6 +371,8 @@ fn tables(settings: &CompareSettings, c: &Comparison) -> String {
             format!("{:.3}", a.l_minus),
             format!("{:.2}", a.g),
             format!("{:.0}", a.distance_mm),
+            travel_share(row),
+            classes_cell(row),
         );
     }
     let _ = writeln!(
@@ -346,8 +380,13 @@ fn tables(settings: &CompareSettings, c: &Comparison) -> String {
         "\nmoves to learn: median [quartiles] over seeds, never-learned counted as infinite; never: share of \
          seeds that never passed (for a reference: that fail the criterion); updates and memory: medians at \
          the passing test of the seeds that learned; time: median moves x {} s; L+, L-, G, distance (per \
-         test run): mean ± std over seeds, of the passing test or the last one.",
-        c.config.seconds_per_move
+         test run): mean ± std over seeds, of the passing test or the last one; travel: mean distance / the \
+         Braitenberg vehicle's mean distance in the same tests ({:.0} mm per run); F/B/S/C: seeds whose test \
+         moves mostly forward / mostly backward / in small movements / changes policy (figure 47; each half \
+         of the test's distance curve against {} of the vehicle's pace).",
+        c.config.seconds_per_move,
+        reference_mm(c),
+        khepera_lab::compare::SMALL_SHARE,
     );
     if !c.speedups.is_empty() {
         let _ = writeln!(
@@ -370,7 +409,7 @@ fn tables(settings: &CompareSettings, c: &Comparison) -> String {
 
 fn csv(c: &Comparison) -> String {
     let mut out = String::from(
-        "subject,seed,moves_to_learn,moves,updates,memory_kind,memory,tests,passed,l_plus,l_minus,g,distance_mm_per_run,steps\n",
+        "subject,seed,moves_to_learn,moves,updates,memory_kind,memory,tests,passed,l_plus,l_minus,g,distance_mm_per_run,reference_mm_per_run,class,steps\n",
     );
     for cell in &c.cells {
         let (memory_kind, memory) = match cell.memory {
@@ -380,7 +419,7 @@ fn csv(c: &Comparison) -> String {
         };
         let _ = writeln!(
             out,
-            "{},{},{},{},{},{},{},{},{},{},{},{},{},{}",
+            "{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{}",
             cell.subject.name(),
             cell.seed,
             cell.moves_to_learn
@@ -395,6 +434,8 @@ fn csv(c: &Comparison) -> String {
             cell.after.l_minus(),
             cell.after.g(),
             cell.after.distance_per_run_mm(),
+            cell.reference_mm,
+            cell.class.name(),
             cell.steps,
         );
     }

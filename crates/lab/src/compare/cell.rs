@@ -7,6 +7,7 @@ use serde::Serialize;
 
 use super::comparison::{CompareConfig, Horizon};
 use super::criterion::Pooled;
+use super::travel_class::TravelClass;
 use crate::error::LabError;
 use crate::experiment::{ControllerKind, CurvePoint, RunConfig};
 use crate::learners::{AnyLearner, LearnerKind};
@@ -56,6 +57,11 @@ pub struct Cell {
     pub after: Pooled,
     /// Whether `after` passes the criterion (for a reference: whether it would).
     pub passed: bool,
+    /// The Braitenberg vehicle's mean net forward distance per run in this seed's test (the
+    /// same sessions), mm: what the travel requirement is a share of.
+    pub reference_mm: f32,
+    /// The behaviour class of `after`'s distance curve (figure 47).
+    pub class: TravelClass,
     /// Simulated control steps of the cell, learning and tests.
     pub steps: u64,
     /// The indicators after each learning move (kept only with
@@ -124,9 +130,14 @@ fn run_test<'c>(
         let mut controller = controller_for(index);
         let mut watch = watch.as_deref_mut().filter(|_| index == 0);
         let mut steps = 0u64;
+        let mut half_mm = None;
         while session.indicators().avoidance_moves < c.test_moves && steps < limit {
             let outcome = session.step(&mut |s| controller.decide(s));
             steps += 1;
+            let i = session.indicators();
+            if half_mm.is_none() && i.avoidance_moves >= Pooled::half_moves(c.test_moves) {
+                half_mm = Some(i.distance_mm);
+            }
             if let Some(w) = watch.as_deref_mut() {
                 let view = StepView::run(steps, outcome, *session.indicators());
                 w.step(&view, None)?;
@@ -147,7 +158,8 @@ fn run_test<'c>(
             }
         }
         *steps_done += steps;
-        pooled.add(session.indicators());
+        let i = session.indicators();
+        pooled.add(i, half_mm.unwrap_or(i.distance_mm));
     }
     Ok(Some(pooled))
 }
@@ -181,6 +193,20 @@ fn test_learner(
         steps,
         None,
     )
+}
+
+/// The Braitenberg vehicle's mean net forward distance per run in the test of seed `seed`:
+/// the same arena, start poses, session seeds and test length as every cell's test of that
+/// seed, so the travel requirement compares the two controllers on the same ground.
+pub fn travel_reference(
+    base: &RunConfig,
+    seed: u64,
+    config: &CompareConfig,
+) -> Result<f32, LabError> {
+    let (pooled, _) = test_controller(base, seed, config, &mut |index| {
+        ControllerKind::Braitenberg.build_with(test_seed(seed, index), &base.readings)
+    })?;
+    Ok(pooled.distance_per_run_mm())
 }
 
 /// What watches one cell of a comparison (e.g. its recording); `&mut ()` watches nothing.
@@ -265,6 +291,7 @@ fn learn_from(
     observer: &mut CellObserver<'_>,
 ) -> Result<Cell, LabError> {
     let kind = learner.kind();
+    let reference_mm = travel_reference(base, seed, config)?;
     let mut run = base.clone();
     run.seed = seed;
     let mut session = Session::new(
@@ -291,7 +318,7 @@ fn learn_from(
             if let Some(pooled) =
                 test_learner(base, seed, config, &learner, !at_end, &mut test_steps)?
             {
-                if config.criterion.passes(&pooled) {
+                if config.criterion.passes(&pooled, reference_mm) {
                     break (moves, pooled);
                 }
                 if at_end {
@@ -303,7 +330,7 @@ fn learn_from(
                         updates,
                         &learner,
                         tests,
-                        pooled,
+                        (pooled, reference_mm),
                         false,
                         learning_steps + test_steps,
                         curve,
@@ -316,7 +343,7 @@ fn learn_from(
             // No learning move at all (a step limit hit before the first avoidance move).
             let pooled = test_learner(base, seed, config, &learner, false, &mut test_steps)?
                 .unwrap_or_default();
-            let passed = config.criterion.passes(&pooled);
+            let passed = config.criterion.passes(&pooled, reference_mm);
             return Ok(finish(
                 kind,
                 seed,
@@ -325,7 +352,7 @@ fn learn_from(
                 updates,
                 &learner,
                 tests + 1,
-                pooled,
+                (pooled, reference_mm),
                 passed,
                 learning_steps + test_steps,
                 curve,
@@ -366,7 +393,7 @@ fn learn_from(
         updates,
         &learner,
         tests,
-        pooled,
+        (pooled, reference_mm),
         true,
         learning_steps + test_steps,
         curve,
@@ -383,7 +410,7 @@ fn finish(
     updates: u64,
     learner: &AnyLearner,
     tests: u32,
-    after: Pooled,
+    (after, reference_mm): (Pooled, f32),
     passed: bool,
     steps: u64,
     curve: Vec<CurvePoint>,
@@ -399,6 +426,8 @@ fn finish(
         tests,
         after,
         passed,
+        reference_mm,
+        class: TravelClass::of(&after, reference_mm),
         steps,
         curve,
         learner: config.keep_details.then(|| learner.clone()),
@@ -428,6 +457,10 @@ pub fn reference_cell(
     )?
     .unwrap_or_default();
     observer.end()?;
+    let reference_mm = match kind {
+        ControllerKind::Braitenberg => pooled.distance_per_run_mm(),
+        ControllerKind::Random => travel_reference(base, seed, config)?,
+    };
     Ok(Cell {
         subject: Subject::Reference(kind),
         seed,
@@ -437,7 +470,9 @@ pub fn reference_cell(
         memory: None,
         tests: 1,
         after: pooled,
-        passed: config.criterion.passes(&pooled),
+        passed: config.criterion.passes(&pooled, reference_mm),
+        reference_mm,
+        class: TravelClass::of(&pooled, reference_mm),
         steps,
         curve: Vec::new(),
         learner: None,

@@ -7,7 +7,8 @@
 //! (exploration off, no learning) drives [`CriterionConfig::test_moves`] avoidance moves from
 //! each of the arena's start poses, in fresh sessions seeded from the run's seed and the start
 //! index, and the learner has learned at the first test whose pooled L- and L+ pass the
-//! thresholds. A cell (one learner, one seed) stops at that test or at the budget of real moves.
+//! thresholds and its mean net forward distance per run reaches a share of the Braitenberg
+//! vehicle's in the same test sessions ([`travel_reference`]). A cell (one learner, one seed) stops at that test or at the budget of real moves.
 //!
 //! Every cell owns its simulators and its learner, seeded from its own seed, so the results do
 //! not depend on the number of threads that ran them.
@@ -16,13 +17,15 @@ mod cell;
 mod comparison;
 mod criterion;
 mod summary;
+mod travel_class;
 
 pub use cell::{
     Cell, CellObserver, Subject, learner_cell, learner_cell_from, reference_cell, test_controller,
-    test_frozen, test_seed, watched_start,
+    test_frozen, test_seed, travel_reference, watched_start,
 };
 pub use comparison::{
     CellWatch, CompareConfig, Comparison, Horizon, REFERENCES, compare, unwatched,
 };
 pub use criterion::{CriterionConfig, Pooled};
 pub use summary::{After, Row, SpeedUp};
+pub use travel_class::{SMALL_SHARE, TravelClass, TravelClasses};

@@ -7,6 +7,7 @@ use serde::Serialize;
 use super::cell::{Cell, Subject};
 use super::comparison::CompareConfig;
 use super::criterion::Pooled;
+use super::travel_class::TravelClasses;
 use crate::stats::{MeanStd, Quartiles, quantile, share_never};
 
 /// The after-learning indicators over seeds.
@@ -20,6 +21,8 @@ pub struct After {
     pub g: MeanStd,
     /// Distance covered per test run (T avoidance moves), mm.
     pub distance_mm: MeanStd,
+    /// The Braitenberg vehicle's distance per run in the same tests, mm.
+    pub reference_mm: MeanStd,
 }
 
 /// One row of the comparison table, over seeds.
@@ -44,6 +47,8 @@ pub struct Row {
     pub learning_time_s: Option<f64>,
     /// After learning (the passing test, or the last one), over every seed.
     pub after: After,
+    /// The seeds in each behaviour class of figure 47, after learning.
+    pub classes: TravelClasses,
 }
 
 impl Row {
@@ -102,7 +107,9 @@ impl Row {
                 l_minus: take(Pooled::l_minus),
                 g: take(Pooled::g),
                 distance_mm: take(Pooled::distance_per_run_mm),
+                reference_mm: MeanStd::of(cells.iter().map(|c| f64::from(c.reference_mm))),
             },
+            classes: TravelClasses::of(cells.iter().map(|c| c.class)),
         }
     }
 }

@@ -190,6 +190,7 @@ def compare(
     test_moves: int = 50,
     max_collisions: float = 0.02,
     min_positive: float = 0.05,
+    min_travel: float = 0.5,
     horizon: str = "paper",
     max_steps_per_move: int = 50,
     seconds_per_move: float = 0.4,
@@ -211,5 +212,6 @@ def judge(
     test_moves: int = 50,
     max_collisions: float = 0.02,
     min_positive: float = 0.05,
+    min_travel: float = 0.5,
     max_steps_per_move: int = 50,
 ) -> dict[str, Any]: ...

@@ -25,7 +25,10 @@ class ComparisonResults(Table):
       ``updates`` (median over the seeds that learned, NaN if none), ``memory``,
       ``memory_is_table``, ``l_plus_mean``, ``l_plus_std``, ``l_minus_mean``, ``l_minus_std``,
       ``g_mean``, ``g_std``, ``distance_mm_mean``, ``distance_mm_std`` (after learning, over
-      every seed), and ``speed_up`` over ``qtable`` (median moves of qtable over the learner's;
+      every seed), ``reference_mm_mean``, ``reference_mm_std`` (the Braitenberg vehicle's
+      distance per run in the same tests), ``class_forward``, ``class_backward``,
+      ``class_small``, ``class_changes`` (seeds in each behaviour class of figure 47), and
+      ``speed_up`` over ``qtable`` (median moves of qtable over the learner's;
       NaN for references or without qtable) with ``speed_up_kind``: ``factor``, ``at_least``
       (qtable never learned), ``at_most`` (the learner never learned), ``unknown`` (both never)
       or empty;
@@ -37,15 +40,17 @@ class ComparisonResults(Table):
       ``updates``, ``memory`` (% of non-null table entries or connections, NaN for a
       reference), ``memory_is_table``, ``tests``, ``passed`` (the reported test passes the
       criterion), the pooled indicators of the passing test (or of the last one) ``l_plus``,
-      ``l_minus``, ``g``, ``distance_mm`` (per test run), ``test_moves`` (pooled avoidance moves
-      of that test), and ``steps`` (simulated control steps, learning and tests);
+      ``l_minus``, ``g``, ``distance_mm`` (per test run), ``reference_mm`` (the Braitenberg
+      vehicle's distance per run in the same test sessions), ``class`` (the test's behaviour
+      class of figure 47: ``forward``, ``backward``, ``small`` or ``changes``), ``test_moves``
+      (pooled avoidance moves of that test), and ``steps`` (simulated control steps, learning and tests);
     - ``results.curves`` (with ``curves=True``): one row per learner and learning move:
       ``learner``, ``move`` (1-based), ``n`` (the seeds still learning at that move: a cell
       stops when it has learned), and the mean and standard deviation over those seeds of the
       running ``l_plus``, ``l_minus``, ``g`` and ``distance_mm`` of the learning session
       (``l_plus_mean``, ``l_plus_std``, ...). The references do not learn and have no curve;
     - ``results.config``: the settings (``arena``, ``budget``, ``horizon``, ``every``,
-      ``test_moves``, ``max_collisions``, ``min_positive``, ``max_steps_per_move``,
+      ``test_moves``, ``max_collisions``, ``min_positive``, ``min_travel``, ``max_steps_per_move``,
       ``seconds_per_move``, ``seeds``);
     - ``results.total_steps``: simulated control steps of every cell.
     """
@@ -100,6 +105,7 @@ def compare(
     test_moves: int = 50,
     max_collisions: float = 0.02,
     min_positive: float = 0.05,
+    min_travel: float = 0.5,
     horizon: str = "paper",
     max_steps_per_move: int = 50,
     seconds_per_move: float = 0.4,
@@ -120,8 +126,10 @@ def compare(
 
     Every ``every`` learning moves, a frozen copy of the learner (no exploration, no learning)
     drives ``test_moves`` avoidance moves from each start pose of the arena; the learner has
-    learned at the first test whose pooled L- is at most ``max_collisions`` and whose pooled L+
-    is at least ``min_positive``. A cell stops there or after ``budget`` real moves ("never").
+    learned at the first test whose pooled L- is at most ``max_collisions``, whose pooled L+
+    is at least ``min_positive`` and whose mean net forward distance per test run is at least
+    ``min_travel`` times the Braitenberg vehicle's in the same test sessions. A cell stops there
+    or after ``budget`` real moves ("never").
 
     Args:
         learners: ``"all"``, a comma-separated string, or a list of learner names
@@ -134,6 +142,9 @@ def compare(
         test_moves: avoidance moves of a test from each start pose (T).
         max_collisions: a test passes only if its L- is at most this (within [0, 1]).
         min_positive: a test passes only if its L+ is at least this (within [0, 1]).
+        min_travel: a test passes only if its mean net forward distance per run (signed
+            odometry along the heading; a shuttle scores about 0) is at least this share of the
+            Braitenberg vehicle's in the same tests (within [0, 1]; 0 drops the requirement).
         horizon: where a learner's exploration fades to zero: ``"paper"`` (at its paper budget,
             :func:`paper_budget`) or ``"budget"`` (at ``budget``, for every learner).
         max_steps_per_move: a phase gives up after this many control steps per avoidance move.
@@ -168,6 +179,7 @@ def compare(
             test_moves=test_moves,
             max_collisions=max_collisions,
             min_positive=min_positive,
+            min_travel=min_travel,
             horizon=horizon,
             max_steps_per_move=max_steps_per_move,
             seconds_per_move=seconds_per_move,
@@ -197,6 +209,7 @@ def judge(
     test_moves: int = 50,
     max_collisions: float = 0.02,
     min_positive: float = 0.05,
+    min_travel: float = 0.5,
     max_steps_per_move: int = 50,
 ) -> dict[str, Any]:
     """Runs the frozen test of :func:`compare`'s criterion on any policy: a test of
@@ -215,12 +228,16 @@ def judge(
         test_moves: avoidance moves from each start pose (T).
         max_collisions: the test passes only if its pooled L- is at most this.
         min_positive: the test passes only if its pooled L+ is at least this.
+        min_travel: the test passes only if its mean net forward distance per run is at least
+            this share of the Braitenberg vehicle's in the same sessions (0: not asked).
         max_steps_per_move: a test run gives up after this many control steps per move.
 
     Returns:
         ``passed``, ``runs`` (start poses), ``test_moves`` (pooled avoidance moves),
         ``positive``, ``negative``, ``encounters``, the pooled ``l_plus``, ``l_minus``, ``g``,
-        ``distance_mm`` (per test run), ``steps`` (control steps simulated) and the thresholds.
+        ``distance_mm`` (per test run), ``reference_mm`` (the Braitenberg vehicle's in the same
+        sessions), ``class`` (figure 47's behaviour class: ``forward``, ``backward``, ``small``
+        or ``changes``), ``steps`` (control steps simulated) and the thresholds.
 
     Raises:
         ConfigError: a setting out of its range, or an unknown reference name.
@@ -234,5 +251,6 @@ def judge(
         test_moves=test_moves,
         max_collisions=max_collisions,
         min_positive=min_positive,
+        min_travel=min_travel,
         max_steps_per_move=max_steps_per_move,
     )

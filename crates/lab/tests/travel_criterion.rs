@@ -1,0 +1,87 @@
+//! The travel requirement of the learned criterion, on real controllers in the simulator: it
+//! rejects the shuttle of section 8 (forward to an obstacle, straight back, again), which the
+//! criterion of L- and L+ alone accepts, and accepts the Braitenberg vehicle.
+
+use khepera_lab::compare::{
+    CompareConfig, CriterionConfig, TravelClass, test_controller, travel_reference,
+};
+use khepera_lab::experiment::{ControllerKind, RunConfig};
+use khepera_sim::Arena;
+use qlearn::{Controller, Situation, WheelCommand};
+
+/// The avoidance module of the section 8 shuttle: never turns; straight away from whichever
+/// end senses more (the six front readings or the two back ones) at half tabular speed, until
+/// the forward behaviour takes over and drives to the obstacle again.
+struct Shuttle;
+
+impl Controller for Shuttle {
+    fn decide(&mut self, s: &Situation) -> WheelCommand {
+        let front: f32 = s[..6].iter().sum::<f32>() / 6.0;
+        let back: f32 = s[6..].iter().sum::<f32>() / 2.0;
+        let speed = if back > front { 5 } else { -5 };
+        WheelCommand::new(speed, speed)
+    }
+}
+
+const SEEDS: [u64; 5] = [1, 2, 3, 4, 5];
+
+fn arena() -> Arena {
+    Arena::resolve("a4").expect("built-in arena")
+}
+
+#[test]
+fn the_shuttle_passes_the_old_criterion_but_not_the_travel_requirement() {
+    let config = CompareConfig::default();
+    let old = CriterionConfig {
+        min_travel: 0.0,
+        ..config.criterion
+    };
+    for seed in SEEDS {
+        let base = RunConfig::new(arena(), seed);
+        let reference = travel_reference(&base, seed, &config).expect("reference");
+        let (test, _) =
+            test_controller(&base, seed, &config, &mut |_| Box::new(Shuttle)).expect("test");
+        assert!(
+            old.passes(&test, reference),
+            "seed {seed}: the shuttle avoids collisions and is rewarded (L- {}, L+ {})",
+            test.l_minus(),
+            test.l_plus()
+        );
+        assert!(
+            !config.criterion.passes(&test, reference),
+            "seed {seed}: the shuttle covers {} mm per run, the vehicle {reference} mm",
+            test.distance_per_run_mm()
+        );
+        assert!(
+            test.distance_per_run_mm().abs() < 0.1 * reference,
+            "seed {seed}: a shuttle covers about nothing net ({} mm)",
+            test.distance_per_run_mm()
+        );
+        assert_eq!(TravelClass::of(&test, reference), TravelClass::Small);
+    }
+}
+
+#[test]
+fn the_braitenberg_vehicle_passes_the_travel_criterion() {
+    let config = CompareConfig::default();
+    for seed in SEEDS {
+        let base = RunConfig::new(arena(), seed);
+        let reference = travel_reference(&base, seed, &config).expect("reference");
+        let (test, _) = test_controller(&base, seed, &config, &mut |index| {
+            ControllerKind::Braitenberg.build(khepera_lab::compare::test_seed(seed, index))
+        })
+        .expect("test");
+        assert!(
+            reference > 50.0,
+            "seed {seed}: the vehicle travels ({reference} mm)"
+        );
+        assert_eq!(test.distance_per_run_mm(), reference, "the same sessions");
+        assert!(
+            config.criterion.passes(&test, reference),
+            "seed {seed}: L- {}, L+ {}",
+            test.l_minus(),
+            test.l_plus()
+        );
+        assert_eq!(TravelClass::of(&test, reference), TravelClass::Forward);
+    }
+}
