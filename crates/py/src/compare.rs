@@ -284,7 +284,7 @@ fn to_dict<'py>(py: Python<'py>, c: &Comparison) -> PyResult<Bound<'py, PyDict>>
 /// Every learner under one objective learning criterion, with Braitenberg and random as
 /// references. See the package's `compare` for the arguments.
 #[pyfunction]
-#[pyo3(signature = (learners = None, *, arena = "a4", runs = 30, budget = 5000, seed = 1, every = 50, test_moves = 50, max_collisions = 0.02, min_positive = 0.05, min_travel = 0.5, horizon = "paper", max_steps_per_move = 50, seconds_per_move = 0.4, curves = true, dyna_planning = "seen-pairs", cluster_forward = "one-fewer", cluster_motion = "wheel-signs", cluster_spread = "target", braitenberg_rounding = "nearest", wheel_noise = None, sensor_gain_noise = None, sensor_offset_noise = None))]
+#[pyo3(signature = (learners = None, *, arena = "a4", runs = 30, budget = 5000, seed = 1, every = 50, test_moves = 50, max_collisions = 0.02, min_positive = 0.05, min_travel = 0.5, horizon = "paper", max_steps_per_move = 50, seconds_per_move = 0.4, curves = true, dyna_planning = "seen-pairs", cluster_forward = "one-fewer", cluster_motion = "wheel-signs", cluster_spread = "target", braitenberg_rounding = "nearest", wheel_noise = None, sensor_gain_noise = None, sensor_offset_noise = None, forbid = "none", reward = "paper", reflexes = "none"))]
 #[allow(clippy::too_many_arguments)]
 pub fn compare<'py>(
     py: Python<'py>,
@@ -310,6 +310,9 @@ pub fn compare<'py>(
     wheel_noise: Option<f32>,
     sensor_gain_noise: Option<f32>,
     sensor_offset_noise: Option<f32>,
+    forbid: &str,
+    reward: &str,
+    reflexes: &str,
 ) -> PyResult<Bound<'py, PyDict>> {
     let kinds = match learners {
         None => LearnerKind::ALL.to_vec(),
@@ -357,6 +360,9 @@ pub fn compare<'py>(
     )?;
     base.readings.braitenberg_rounding = crate::readings::rounding(braitenberg_rounding)?;
     base.sim = crate::readings::sim(wheel_noise, sensor_gain_noise, sensor_offset_noise)?;
+    crate::readings::remedies(forbid, reward, reflexes)?
+        .apply(&mut base)
+        .map_err(errors::lab)?;
     let comparison = interruptible(py, |progress| {
         lab_compare(
             &base, &kinds, &seeds, &config, progress, progress, &unwatched,

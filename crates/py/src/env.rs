@@ -87,6 +87,11 @@ impl EnvCore {
         Ok(env)
     }
 
+    /// Teaches with `reward` (its rule and forbidden sequences) from the next step on.
+    pub fn set_reward(&mut self, reward: qlearn::RewardConfig) {
+        self.episode = Episode::new(*self.episode.arbiter(), reward);
+    }
+
     /// The arena.
     pub fn arena(&self) -> &Arena {
         &self.arena
@@ -109,7 +114,7 @@ impl EnvCore {
         };
         self.sim = Simulator::new(&self.arena, self.sim_config.clone(), seed);
         self.sim.place(pose).map_err(errors::arena)?;
-        self.episode.reset_indicators();
+        self.episode.restart();
         self.obs = self.sim.sensors();
         if self.mode == StepMode::Avoidance {
             self.run_forward();

@@ -86,24 +86,27 @@ impl EnvCore {
 #[pymethods]
 impl EnvCore {
     #[new]
-    #[pyo3(signature = (arena = "a4", step_mode = "avoidance", max_forward_steps = 200, random_start = true, seed = 0))]
+    #[pyo3(signature = (arena = "a4", step_mode = "avoidance", max_forward_steps = 200, random_start = true, seed = 0, forbid = "none", reward = "paper"))]
+    #[allow(clippy::too_many_arguments)]
     fn new(
         arena: &str,
         step_mode: &str,
         max_forward_steps: u32,
         random_start: bool,
         seed: u64,
+        forbid: &str,
+        reward: &str,
     ) -> PyResult<Self> {
         let arena = resolve_arena(arena)?;
-        Ok(Self {
-            inner: Core::new(
-                arena,
-                mode(step_mode)?,
-                max_forward_steps,
-                random_start,
-                seed,
-            )?,
-        })
+        let mut inner = Core::new(
+            arena,
+            mode(step_mode)?,
+            max_forward_steps,
+            random_start,
+            seed,
+        )?;
+        inner.set_reward(crate::readings::reward(forbid, reward)?);
+        Ok(Self { inner })
     }
 
     /// Starts an episode seeded with `seed`; returns the first observation and the info dict.
@@ -374,7 +377,7 @@ fn vec_step<'py>(py: Python<'py>, out: Outputs) -> PyResult<VecStep<'py>> {
 #[pymethods]
 impl VecEnvCore {
     #[new]
-    #[pyo3(signature = (num_envs, arena = "a4", step_mode = "avoidance", max_forward_steps = 200, random_start = true, max_episode_steps = 500, parallel = None, seed = 0))]
+    #[pyo3(signature = (num_envs, arena = "a4", step_mode = "avoidance", max_forward_steps = 200, random_start = true, max_episode_steps = 500, parallel = None, seed = 0, forbid = "none", reward = "paper"))]
     #[allow(clippy::too_many_arguments)]
     fn new(
         num_envs: usize,
@@ -385,6 +388,8 @@ impl VecEnvCore {
         max_episode_steps: u32,
         parallel: Option<bool>,
         seed: u64,
+        forbid: &str,
+        reward: &str,
     ) -> PyResult<Self> {
         if num_envs == 0 || num_envs > 65_536 {
             return Err(errors::config(format!(
@@ -396,6 +401,7 @@ impl VecEnvCore {
         }
         let arena = resolve_arena(arena)?;
         let mode = mode(step_mode)?;
+        let reward = crate::readings::reward(forbid, reward)?;
         let envs = (0..num_envs)
             .map(|i| {
                 Core::new(
@@ -405,7 +411,10 @@ impl VecEnvCore {
                     random_start,
                     seed.wrapping_add(i as u64),
                 )
-                .map(|inner| EnvCore { inner })
+                .map(|mut inner| {
+                    inner.set_reward(reward);
+                    EnvCore { inner }
+                })
             })
             .collect::<PyResult<Vec<_>>>()?;
         Ok(Self {

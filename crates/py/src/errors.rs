@@ -40,7 +40,7 @@ pub fn lab(error: LabError) -> PyErr {
     let message = error.to_string();
     match error {
         LabError::Arena(e) => arena(e),
-        LabError::Config { .. } => ConfigError::new_err(message),
+        LabError::Config { .. } | LabError::Forbid(_) => ConfigError::new_err(message),
         LabError::Model { .. } => ModelError::new_err(message),
         LabError::Io { source, .. } => io(&source, message),
         LabError::File(e) => file(&e, message),

@@ -46,7 +46,7 @@ pub(crate) fn memory_dict<'py>(py: Python<'py>, memory: Memory) -> PyResult<Boun
 }
 
 fn table_of(learner: &AnyLearner) -> Option<&Table> {
-    match learner {
+    match learner.without_reflexes() {
         AnyLearner::Qtable(l) => Some(l.table()),
         AnyLearner::Hamming1(l) | AnyLearner::Hamming2(l) => Some(l.table()),
         AnyLearner::Cluster(l) => Some(l.table()),
@@ -124,7 +124,8 @@ impl Situations {
 #[pymethods]
 impl PyLearner {
     #[new]
-    #[pyo3(signature = (name, seed = 0, horizon = None, *, dyna_planning = "seen-pairs", cluster_forward = "one-fewer", cluster_motion = "wheel-signs", cluster_spread = "target"))]
+    #[pyo3(signature = (name, seed = 0, horizon = None, *, dyna_planning = "seen-pairs", cluster_forward = "one-fewer", cluster_motion = "wheel-signs", cluster_spread = "target", reflexes = "none"))]
+    #[allow(clippy::too_many_arguments)]
     fn new(
         name: &str,
         seed: i128,
@@ -133,6 +134,7 @@ impl PyLearner {
         cluster_forward: &str,
         cluster_motion: &str,
         cluster_spread: &str,
+        reflexes: &str,
     ) -> PyResult<Self> {
         let kind = kind(name)?;
         let seed = convert::seed("seed", seed)?;
@@ -146,8 +148,9 @@ impl PyLearner {
             cluster_motion,
             cluster_spread,
         )?;
+        let reflex = crate::readings::reflex(reflexes)?;
         Ok(Self::new_with(
-            kind.build_with(seed, horizon, &readings),
+            reflex.wrap(kind.build_with(seed, horizon, &readings), &readings),
             seed,
         ))
     }
@@ -272,7 +275,7 @@ impl PyLearner {
     /// simulator (start pose, noise) is seeded with `seed`, by default the learner's own.
     /// Returns a `RunResults`, as `run` does: the summary (a `learning` and a `test` row),
     /// with `curves`.
-    #[pyo3(signature = (arena = "a4", iterations = None, test_moves = 300, seed = None, max_steps_per_move = 50, record_trace = false))]
+    #[pyo3(signature = (arena = "a4", iterations = None, test_moves = 300, seed = None, max_steps_per_move = 50, record_trace = false, *, forbid = "none", reward = "paper"))]
     #[allow(clippy::too_many_arguments)]
     fn train<'py>(
         &mut self,
@@ -283,6 +286,8 @@ impl PyLearner {
         seed: Option<i128>,
         max_steps_per_move: i128,
         record_trace: bool,
+        forbid: &str,
+        reward: &str,
     ) -> PyResult<Bound<'py, PyAny>> {
         let seed = match seed {
             Some(s) => convert::seed("seed", s)?,
@@ -290,6 +295,7 @@ impl PyLearner {
         };
         let mut config = RunConfig::new(resolve_arena(arena)?, seed);
         config.record_trace = record_trace;
+        config.reward = crate::readings::reward(forbid, reward)?;
         let train_config = TrainConfig {
             iterations: match iterations {
                 Some(n) => convert::count("iterations", n, 0)?,
@@ -408,10 +414,10 @@ impl PyLearner {
                 &t.q_values()[usize::from(code)],
             )));
         }
-        if let AnyLearner::Qcon(l) = &self.inner {
+        if let AnyLearner::Qcon(l) = self.inner.without_reflexes() {
             return Ok(Some(PyArray1::from_slice(py, &l.q_values(&s))));
         }
-        if let AnyLearner::SomQvec(l) = &self.inner {
+        if let AnyLearner::SomQvec(l) = self.inner.without_reflexes() {
             return Ok(Some(PyArray1::from_slice(
                 py,
                 &l.action_values()[l.select(&s)],
@@ -429,7 +435,7 @@ impl PyLearner {
         if let Some(q) = self.q_table(py) {
             d.set_item("q", q)?;
         }
-        match &self.inner {
+        match self.inner.without_reflexes() {
             AnyLearner::Mlp(l) => {
                 d.set_item("hidden", matrix(l.hidden().weights()).into_pyarray(py))?;
                 d.set_item("output", matrix(l.output().weights()).into_pyarray(py))?;

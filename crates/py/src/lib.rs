@@ -115,7 +115,7 @@ fn check_situation(situation: &Bound<'_, PyAny>) -> PyResult<()> {
 /// Runs a controller or trains a learner over `seeds`, in parallel, without the GIL. See the
 /// package's `run` for the arguments.
 #[pyfunction]
-#[pyo3(signature = (controller, *, arena = "a4", seeds = None, steps = 1000, iterations = None, test_moves = 300, max_steps_per_move = 50, record_trace = false, dyna_planning = "seen-pairs", cluster_forward = "one-fewer", cluster_motion = "wheel-signs", cluster_spread = "target", braitenberg_rounding = "nearest", wheel_noise = None, sensor_gain_noise = None, sensor_offset_noise = None))]
+#[pyo3(signature = (controller, *, arena = "a4", seeds = None, steps = 1000, iterations = None, test_moves = 300, max_steps_per_move = 50, record_trace = false, dyna_planning = "seen-pairs", cluster_forward = "one-fewer", cluster_motion = "wheel-signs", cluster_spread = "target", braitenberg_rounding = "nearest", wheel_noise = None, sensor_gain_noise = None, sensor_offset_noise = None, forbid = "none", reward = "paper", reflexes = "none"))]
 #[allow(clippy::too_many_arguments)]
 fn run<'py>(
     py: Python<'py>,
@@ -135,6 +135,9 @@ fn run<'py>(
     wheel_noise: Option<f32>,
     sensor_gain_noise: Option<f32>,
     sensor_offset_noise: Option<f32>,
+    forbid: &str,
+    reward: &str,
+    reflexes: &str,
 ) -> PyResult<Bound<'py, PyDict>> {
     let seeds = match seeds {
         Some(seeds) => seeds
@@ -162,6 +165,9 @@ fn run<'py>(
     )?;
     base.readings.braitenberg_rounding = readings::rounding(braitenberg_rounding)?;
     base.sim = readings::sim(wheel_noise, sensor_gain_noise, sensor_offset_noise)?;
+    readings::remedies(forbid, reward, reflexes)?
+        .apply(&mut base)
+        .map_err(errors::lab)?;
     let at = |seed: u64| {
         let mut c = base.clone();
         c.seed = seed;
@@ -169,7 +175,9 @@ fn run<'py>(
     };
     let mut collector = Collector::default();
     if let Ok(learner) = controller.cast::<PyLearner>() {
-        let learner = learner.borrow().inner.clone();
+        let learner = base
+            .reflexes
+            .wrap(learner.borrow().inner.clone(), &base.readings);
         let name = learner.kind().name();
         let results = interruptible(py, |progress| {
             seeds

@@ -2,8 +2,10 @@
 //! of `khepera --help`: `seen-pairs`, `actions-stay`, ...).
 
 use khepera_lab::Readings;
+use khepera_lab::remedy::{Forbid, Reflex, Remedies};
 use khepera_sim::SimConfig;
 use pyo3::PyResult;
+use qlearn::RewardRule;
 use qlearn::Rounding;
 use qlearn::tabular::{DynaPlanning, ForwardCluster, MotionRule, Spread};
 
@@ -97,4 +99,37 @@ pub fn sim(
     sim.validate()
         .map_err(|e| errors::config(format!("noise: {e}")))?;
     Ok(sim)
+}
+
+/// Section 8's remedies (`forbid`: "none", "shuttle" or a file; `reward`: "paper" or
+/// "forward"; `reflexes`: "none" or "braitenberg").
+pub fn remedies(forbid: &str, reward: &str, reflexes: &str) -> PyResult<Remedies> {
+    Ok(Remedies {
+        forbid: Forbid::parse(forbid),
+        reward: pick(
+            "reward",
+            reward,
+            &[
+                ("paper", RewardRule::Paper),
+                ("forward", RewardRule::Forward),
+            ],
+        )?,
+        reflexes: reflex(reflexes)?,
+    })
+}
+
+/// The reflex a learner starts from.
+pub fn reflex(reflexes: &str) -> PyResult<Reflex> {
+    pick(
+        "reflexes",
+        reflexes,
+        &[("none", Reflex::None), ("braitenberg", Reflex::Braitenberg)],
+    )
+}
+
+/// The reinforcement function with `forbid` and `reward` (a file is read here).
+pub fn reward(forbid: &str, reward: &str) -> PyResult<qlearn::RewardConfig> {
+    remedies(forbid, reward, "none")?
+        .reward(qlearn::RewardConfig::default())
+        .map_err(errors::lab)
 }

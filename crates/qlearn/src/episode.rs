@@ -143,6 +143,17 @@ impl Episode {
     pub fn arbiter(&self) -> &Arbiter {
         &self.arbiter
     }
+
+    /// The reinforcement function.
+    pub fn reward(&self) -> &RewardConfig {
+        &self.reward
+    }
+
+    /// A fresh episode under the same arbitration and reinforcement function: no move counted,
+    /// no run of avoidance moves under way.
+    pub fn restart(&mut self) {
+        *self = Self::new(self.arbiter, self.reward);
+    }
 }
 
 #[cfg(test)]

@@ -46,6 +46,8 @@ class EnvCore:
         max_forward_steps: int = 200,
         random_start: bool = True,
         seed: int = 0,
+        forbid: str = "none",
+        reward: str = "paper",
     ) -> EnvCore: ...
     def reset(self, seed: int) -> tuple[_Obs, dict[str, Any]]: ...
     def step(self, action: int) -> tuple[_Obs, float, dict[str, Any]]: ...
@@ -77,6 +79,8 @@ class VecEnvCore:
         max_episode_steps: int = 500,
         parallel: bool | None = None,
         seed: int = 0,
+        forbid: str = "none",
+        reward: str = "paper",
     ) -> VecEnvCore: ...
     @property
     def num_envs(self) -> int: ...
@@ -105,6 +109,7 @@ class Learner:
         cluster_forward: str = "one-fewer",
         cluster_motion: str = "wheel-signs",
         cluster_spread: str = "target",
+        reflexes: str = "none",
     ) -> Learner: ...
     @property
     def name(self) -> str: ...
@@ -132,6 +137,9 @@ class Learner:
         seed: int | None = None,
         max_steps_per_move: int = 50,
         record_trace: bool = False,
+        *,
+        forbid: str = "none",
+        reward: str = "paper",
     ) -> RunResults: ...
     def save(self, path: str | os.PathLike[str]) -> None: ...
     @staticmethod
@@ -178,6 +186,9 @@ def run(
     wheel_noise: float | None = None,
     sensor_gain_noise: float | None = None,
     sensor_offset_noise: float | None = None,
+    forbid: str = "none",
+    reward: str = "paper",
+    reflexes: str = "none",
 ) -> dict[str, dict[str, npt.NDArray[Any]]]: ...
 def compare(
     learners: str | Sequence[str] | None = None,
@@ -203,6 +214,9 @@ def compare(
     wheel_noise: float | None = None,
     sensor_gain_noise: float | None = None,
     sensor_offset_noise: float | None = None,
+    forbid: str = "none",
+    reward: str = "paper",
+    reflexes: str = "none",
 ) -> dict[str, Any]: ...
 def judge(
     policy: Any,

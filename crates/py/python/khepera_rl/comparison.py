@@ -118,6 +118,9 @@ def compare(
     wheel_noise: float | None = None,
     sensor_gain_noise: float | None = None,
     sensor_offset_noise: float | None = None,
+    forbid: str = "none",
+    reward: str = "paper",
+    reflexes: str = "none",
 ) -> ComparisonResults:
     """Learns every learner from ``runs`` seeds under one objective learning criterion, and
     tests Braitenberg and random with the same protocol (``khepera compare``; the paper's
@@ -163,9 +166,18 @@ def compare(
         wheel_noise: each wheel's speed is multiplied by U(1 - f, 1 + f) (default 0.05).
         sensor_gain_noise: each reading is multiplied by U(1 - f, 1 + f) (default 0.05).
         sensor_offset_noise: then U(-f, f) is added (default 0.002).
+        forbid: section 8's forbidden sequences of avoidance moves, each completing move
+            reinforced -1: ``"none"``, ``"shuttle"`` (forward then backward or the reverse) or
+            the path of a TOML file (as ``khepera compare --forbid``).
+        reward: ``"paper"`` (section 1.2) or ``"forward"`` (an avoiding move that backs the
+            robot gets 0 instead of +1).
+        reflexes: ``"none"`` or ``"braitenberg"``: figure 3's vehicle acts wherever the learner's
+            memory holds nothing for the situation and is learned in one step (figure 48).
+        L+, L-, G and the distance always count section 1.2's reinforcement.
 
     Raises:
-        ConfigError: a setting out of its range, or an unknown learner name.
+        ConfigError: a setting out of its range, an unknown learner name, or a forbidden-sequence
+            file that is not valid (the message names its line and field).
         ArenaError: the arena cannot be loaded.
     """
     return ComparisonResults.from_core(
@@ -192,6 +204,9 @@ def compare(
             wheel_noise=wheel_noise,
             sensor_gain_noise=sensor_gain_noise,
             sensor_offset_noise=sensor_offset_noise,
+            forbid=forbid,
+            reward=reward,
+            reflexes=reflexes,
         )
     )
 

@@ -138,6 +138,11 @@ class KheperaAvoidEnv(gym.Env[npt.NDArray[np.float32], Any]):
     - ``max_forward_steps``: cap of the automatic forward moves in one avoidance step.
     - ``random_start``: start anywhere (True) or at the arena's start poses.
     - ``render_width``: width of ``rgb_array`` pictures, pixels.
+    - ``forbid``: section 8's forbidden sequences of avoidance moves, the completing move's
+      reward set to -1: ``"none"``, ``"shuttle"`` or the path of a TOML file (as ``khepera
+      train --forbid``).
+    - ``reward``: ``"paper"`` (section 1.2) or ``"forward"`` (an avoiding move that backs the
+      robot is rewarded 0, not +1). The ``info`` indicators count section 1.2's reward.
 
     ## Info
 
@@ -164,6 +169,8 @@ class KheperaAvoidEnv(gym.Env[npt.NDArray[np.float32], Any]):
         max_forward_steps: int = 200,
         random_start: bool = True,
         render_width: int = 256,
+        forbid: str = "none",
+        reward: str = "paper",
     ) -> None:
         if render_mode is not None and render_mode not in self.metadata["render_modes"]:
             raise ConfigError(
@@ -177,6 +184,8 @@ class KheperaAvoidEnv(gym.Env[npt.NDArray[np.float32], Any]):
             "max_forward_steps": max_forward_steps,
             "random_start": random_start,
             "render_width": render_width,
+            "forbid": forbid,
+            "reward": reward,
         }
         self.render_mode = render_mode
         self.render_width = check_length("render_width", render_width, 16)
@@ -188,6 +197,8 @@ class KheperaAvoidEnv(gym.Env[npt.NDArray[np.float32], Any]):
             step_mode,
             check_length("max_forward_steps", max_forward_steps, 0),
             bool(random_start),
+            forbid=forbid,
+            reward=reward,
         )
         self._continuous = action_type == "continuous"
         # The episode so far, to rebuild it in a copy: its seed and the actions since.

@@ -96,6 +96,9 @@ def run(
     wheel_noise: float | None = None,
     sensor_gain_noise: float | None = None,
     sensor_offset_noise: float | None = None,
+    forbid: str = "none",
+    reward: str = "paper",
+    reflexes: str = "none",
 ) -> RunResults:
     """Runs a controller, or trains a learner, once per seed, in parallel in Rust with the GIL
     released (Ctrl-C stops it).
@@ -120,6 +123,8 @@ def run(
         braitenberg_rounding: ``"nearest"`` or ``"toward-zero"`` (figure 3's speeds to units).
         wheel_noise, sensor_gain_noise, sensor_offset_noise: the simulator's noise (as
             :func:`compare`'s; ``None``: the default).
+        forbid, reward, reflexes: section 8's remedies, as :func:`compare`'s (a trained
+            :class:`Learner` may be given ``reflexes`` here too).
 
     Returns:
         A :class:`RunResults`: the summary table, with ``curves`` and ``traces``.
@@ -148,5 +153,8 @@ def run(
             wheel_noise=wheel_noise,
             sensor_gain_noise=sensor_gain_noise,
             sensor_offset_noise=sensor_offset_noise,
+            forbid=forbid,
+            reward=reward,
+            reflexes=reflexes,
         )
     )

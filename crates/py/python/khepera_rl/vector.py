@@ -58,7 +58,8 @@ class KheperaAvoidVectorEnv(VectorEnv[npt.NDArray[np.float32], npt.NDArray[Any],
     environment ``i`` with ``s + i`` and ``reset(seed=[s0, s1, ...])`` with ``s_i``, exactly as
     a single environment ``reset(seed=s_i)`` is seeded; later episodes draw their seeds from
     that environment's generator. ``render_mode`` may only be ``None`` or ``"rgb_array"``;
-    ``parallel`` forces the parallel stepping on or off.
+    ``parallel`` forces the parallel stepping on or off; ``forbid`` and ``reward`` are the
+    single environment's.
     """
 
     metadata = {"render_modes": ["rgb_array"], "autoreset_mode": AutoresetMode.NEXT_STEP}
@@ -75,6 +76,8 @@ class KheperaAvoidVectorEnv(VectorEnv[npt.NDArray[np.float32], npt.NDArray[Any],
         random_start: bool = True,
         render_width: int = 256,
         parallel: bool | None = None,
+        forbid: str = "none",
+        reward: str = "paper",
     ) -> None:
         if render_mode not in (None, "rgb_array"):
             raise ConfigError(f"render_mode must be None or 'rgb_array', not {render_mode!r}")
@@ -94,6 +97,8 @@ class KheperaAvoidVectorEnv(VectorEnv[npt.NDArray[np.float32], npt.NDArray[Any],
             bool(random_start),
             check_length("max_episode_steps", max_episode_steps),
             parallel,
+            forbid=forbid,
+            reward=reward,
         )
         # One generator per environment, as each sub-environment of a sync vector env has.
         self._rngs: list[np.random.Generator | None] = [None] * self.num_envs
