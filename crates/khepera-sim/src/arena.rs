@@ -22,6 +22,8 @@ const BUILTIN_FILES: &[(&str, &str)] = &[
     ("empty", include_str!("../arenas/empty.toml")),
     ("cluttered", include_str!("../arenas/cluttered.toml")),
     ("corridor", include_str!("../arenas/corridor.toml")),
+    ("maze", include_str!("../arenas/maze.toml")),
+    ("table", include_str!("../arenas/table.toml")),
 ];
 
 /// A closed arena: the robot moves inside `walls` among `obstacles`, starting at one of
@@ -64,7 +66,8 @@ const TOLERANCE_MM: f32 = 1e-3;
 
 impl Arena {
     /// The built-in arena names.
-    pub const BUILTIN: &'static [&'static str] = &["a4", "empty", "cluttered", "corridor"];
+    pub const BUILTIN: &'static [&'static str] =
+        &["a4", "empty", "cluttered", "corridor", "maze", "table"];
 
     /// A built-in arena by name, or the arena of a TOML file at `name_or_path`.
     pub fn resolve(name_or_path: &str) -> Result<Self, ArenaError> {

@@ -72,6 +72,38 @@ fn every_builtin_arena_loads_and_hosts_the_robot_at_every_start() {
     assert_eq!(kinds(&cluttered), ["box", "cylinder", "polygon"]);
     assert!(Arena::resolve("empty").unwrap().obstacles.is_empty());
     assert!(Arena::resolve("corridor").unwrap().walls.len() > 4);
+    let maze = Arena::resolve("maze").unwrap();
+    assert!(maze.obstacles.len() >= 3 && maze.starts.len() >= 5);
+    let table = Arena::resolve("table").unwrap();
+    assert_eq!(table.obstacles.len(), 1, "one big obstacle");
+    assert!(table.starts.len() >= 5);
+}
+
+#[test]
+fn every_start_pose_of_every_builtin_arena_is_clear() {
+    let config = SimConfig::default();
+    let reward = qlearn::RewardConfig::default();
+    let radius = config.body.radius_mm;
+    for name in Arena::BUILTIN {
+        let arena = Arena::resolve(name).unwrap();
+        for (i, start) in arena.starts.iter().enumerate() {
+            // The body with a 2 mm margin touches nothing.
+            if let Some(why) = arena.blocked(radius + 2.0, [start.x, start.y]) {
+                panic!("{name}: start[{i}] {start:?} is not clear: {why}");
+            }
+            // The robot does not start facing into a collision of the reinforcement function.
+            // (Only the front: `cluttered` has starts with their back 12.5 mm from a wall,
+            // where the back pair reads about the back threshold.)
+            let mut sim = Simulator::new(&arena, config.clone(), 1);
+            sim.place(*start).unwrap();
+            let s = sim.sensors();
+            let front: f32 = s[..6].iter().sum();
+            assert!(
+                front <= reward.front_collision,
+                "{name}: start[{i}] {start:?} faces a collision ({s:?})"
+            );
+        }
+    }
 }
 
 #[test]

@@ -17,8 +17,11 @@ use crate::session::{Session, StepOutcome};
 /// Everything that defines a run but the controller.
 #[derive(Debug, Clone)]
 pub struct RunConfig {
-    /// The arena.
+    /// The arena the run learns (or runs) in.
     pub arena: Arena,
+    /// The arena of the frozen tests (`train`'s test, `compare`'s criterion tests and its
+    /// references), when it is not `arena`: a learner tested where it never learned.
+    pub test_arena: Option<Arena>,
     /// Simulator parameters.
     pub sim: SimConfig,
     /// The two-behaviour arbitration.
@@ -39,6 +42,7 @@ impl RunConfig {
     pub fn new(arena: Arena, seed: u64) -> Self {
         Self {
             arena,
+            test_arena: None,
             sim: SimConfig::default(),
             arbiter: Arbiter::default(),
             reward: RewardConfig::default(),
@@ -48,14 +52,14 @@ impl RunConfig {
         }
     }
 
+    /// The arena of the frozen tests: [`RunConfig::test_arena`], or the learning arena.
+    pub fn tested_in(&self) -> &Arena {
+        self.test_arena.as_ref().unwrap_or(&self.arena)
+    }
+
     /// The start pose of this run: one of the arena's start poses, drawn from the seed.
     pub fn start_pose(&self) -> Result<Pose, LabError> {
-        self.arena
-            .draw_start(self.seed, None)
-            .ok_or_else(|| LabError::Config {
-                field: "arena",
-                reason: format!("arena `{}` has no start pose", self.arena.name),
-            })
+        draw_start(&self.arena, "arena", self.seed)
     }
 
     /// The start pose as the simulator holds it once the robot is placed (heading in
@@ -74,6 +78,16 @@ impl RunConfig {
             self.seed,
         )?)
     }
+}
+
+/// One of `arena`'s start poses, drawn from `seed`.
+fn draw_start(arena: &Arena, field: &'static str, seed: u64) -> Result<Pose, LabError> {
+    arena
+        .draw_start(seed, None)
+        .ok_or_else(|| LabError::Config {
+            field,
+            reason: format!("arena `{}` has no start pose", arena.name),
+        })
 }
 
 /// The indicators after each avoidance move, for the paper's curves.
@@ -233,7 +247,9 @@ pub struct TrainResult {
 
 /// Trains `learner` for `train.iterations` avoidance moves in the simulator, then tests it for
 /// `train.test_moves` avoidance moves with exploration off and learning frozen, continuing
-/// from where the learning left the robot. Every control step of both phases is shown to
+/// from where the learning left the robot; with a [`RunConfig::test_arena`], the test starts
+/// afresh there instead, from one of its start poses drawn from the seed (in a session seeded
+/// from the run's seed, like a compare test's). Every control step of both phases is shown to
 /// `observer` (a progress bar, a recording), with the learner after the step's learning update.
 pub fn train<L: Learner + ?Sized, O: Observer<StepView, L> + ?Sized>(
     config: &RunConfig,
@@ -271,6 +287,17 @@ where
     }
     let memory = learner.memory();
     session.reset_indicators();
+    if let Some(arena) = &config.test_arena {
+        session = Session::new(
+            arena,
+            config.sim.clone(),
+            config.arbiter,
+            config.reward,
+            draw_start(arena, "test-arena", config.seed)?,
+            crate::compare::test_seed(config.seed, 0),
+        )
+        .map_err(LabError::from)?;
+    }
     let mut test = RunResult::new(config.seed, session.pose(), record);
     let limit = u64::from(train.test_moves) * u64::from(train.max_steps_per_move) + 1_000;
     let mut test_steps = 0u64;

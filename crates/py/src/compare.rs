@@ -252,6 +252,7 @@ fn to_dict<'py>(py: Python<'py>, c: &Comparison) -> PyResult<Bound<'py, PyDict>>
 
     let settings = PyDict::new(py);
     settings.set_item("arena", &c.arena)?;
+    settings.set_item("test_arena", &c.test_arena)?;
     settings.set_item("budget", config.budget)?;
     settings.set_item(
         "horizon",
@@ -284,12 +285,13 @@ fn to_dict<'py>(py: Python<'py>, c: &Comparison) -> PyResult<Bound<'py, PyDict>>
 /// Every learner under one objective learning criterion, with Braitenberg and random as
 /// references. See the package's `compare` for the arguments.
 #[pyfunction]
-#[pyo3(signature = (learners = None, *, arena = "a4", runs = 30, budget = 5000, seed = 1, every = 50, test_moves = 50, max_collisions = 0.02, min_positive = 0.05, min_travel = 0.5, horizon = "paper", max_steps_per_move = 50, seconds_per_move = 0.4, curves = true, dyna_planning = "seen-pairs", cluster_forward = "one-fewer", cluster_motion = "wheel-signs", cluster_spread = "target", braitenberg_rounding = "nearest", wheel_noise = None, sensor_gain_noise = None, sensor_offset_noise = None))]
+#[pyo3(signature = (learners = None, *, arena = "a4", test_arena = None, runs = 30, budget = 5000, seed = 1, every = 50, test_moves = 50, max_collisions = 0.02, min_positive = 0.05, min_travel = 0.5, horizon = "paper", max_steps_per_move = 50, seconds_per_move = 0.4, curves = true, dyna_planning = "seen-pairs", cluster_forward = "one-fewer", cluster_motion = "wheel-signs", cluster_spread = "target", braitenberg_rounding = "nearest", wheel_noise = None, sensor_gain_noise = None, sensor_offset_noise = None))]
 #[allow(clippy::too_many_arguments)]
 pub fn compare<'py>(
     py: Python<'py>,
     learners: Option<&Bound<'py, PyAny>>,
     arena: &str,
+    test_arena: Option<&str>,
     runs: i128,
     budget: i128,
     seed: i128,
@@ -349,6 +351,7 @@ pub fn compare<'py>(
     config.criterion.validate().map_err(errors::lab)?;
     let seeds: Vec<u64> = (0..runs).map(|k| seed + k).collect();
     let mut base = RunConfig::new(resolve_arena(arena)?, seeds[0]);
+    base.test_arena = test_arena.map(resolve_arena).transpose()?;
     base.readings = crate::readings::learner_readings(
         dyna_planning,
         cluster_forward,

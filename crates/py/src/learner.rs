@@ -269,10 +269,13 @@ impl PyLearner {
 
     /// Trains in the simulator for `iterations` avoidance moves (default: the paper's budget),
     /// then tests greedily for `test_moves`; the GIL is released and Ctrl-C stops it. The
-    /// simulator (start pose, noise) is seeded with `seed`, by default the learner's own.
+    /// simulator (start pose, noise) is seeded with `seed`, by default the learner's own. With
+    /// `test_arena` (a name or a TOML file) the test starts afresh there, from one of its
+    /// start poses, where the learner has never been; `judge(learner, arena=...)` gives the
+    /// learned criterion's verdict on it (`min_travel=0` for the criterion of L- and L+ alone).
     /// Returns a `RunResults`, as `run` does: the summary (a `learning` and a `test` row),
     /// with `curves`.
-    #[pyo3(signature = (arena = "a4", iterations = None, test_moves = 300, seed = None, max_steps_per_move = 50, record_trace = false))]
+    #[pyo3(signature = (arena = "a4", iterations = None, test_moves = 300, seed = None, max_steps_per_move = 50, record_trace = false, test_arena = None))]
     #[allow(clippy::too_many_arguments)]
     fn train<'py>(
         &mut self,
@@ -283,12 +286,14 @@ impl PyLearner {
         seed: Option<i128>,
         max_steps_per_move: i128,
         record_trace: bool,
+        test_arena: Option<&str>,
     ) -> PyResult<Bound<'py, PyAny>> {
         let seed = match seed {
             Some(s) => convert::seed("seed", s)?,
             None => self.seed,
         };
         let mut config = RunConfig::new(resolve_arena(arena)?, seed);
+        config.test_arena = test_arena.map(resolve_arena).transpose()?;
         config.record_trace = record_trace;
         let train_config = TrainConfig {
             iterations: match iterations {

@@ -121,6 +121,8 @@ def test_a_subset_of_learners_without_curves() -> None:
         {"max_collisions": 1.5},
         {"max_collisions": float("nan")},
         {"min_positive": -0.1},
+        {"min_travel": 1.5},
+        {"min_travel": -0.1},
         {"horizon": "forever"},
         {"max_steps_per_move": 0},
         {"seconds_per_move": 0.0},
@@ -131,9 +133,36 @@ def test_bad_settings_raise_config_error(settings: dict[str, Any]) -> None:
         k.compare(**{"runs": 1, "budget": 10, **settings})
 
 
+def test_learning_in_a4_and_testing_on_the_table() -> None:
+    away = k.compare(["qtable"], runs=2, budget=100, test_arena="table", curves=False)
+    home = k.compare(["qtable"], runs=2, budget=100, min_travel=0.0, curves=False)
+    assert (away.config["arena"], away.config["test_arena"]) == ("a4", "table")
+    assert (home.config["test_arena"], home.config["min_travel"]) == ("a4", 0.0)
+    assert away.config["min_travel"] == 0.5
+    # The vehicle covers more ground on the 1000 x 800 mm table than on the A4 sheet.
+    assert (away.cells["reference_mm"] > 2 * home.cells["reference_mm"]).all()
+    assert set(away.cells["class"]) <= {"forward", "backward", "small", "changes"}
+    classes = sum(away[f"class_{c}"] for c in ("forward", "backward", "small", "changes"))
+    assert (classes == away["runs"]).all()
+
+
+def test_judge_reports_the_travel_reference() -> None:
+    out = k.judge("braitenberg", seed=2)
+    assert out["passed"] and out["min_travel"] == 0.5
+    assert out["reference_mm"] == out["distance_mm"] > 0 and out["class"] == "forward"
+    learner = k.Learner("qtable", seed=2)
+    learner.train(iterations=100, test_moves=20, test_arena="maze")
+    strict = k.judge(learner, seed=2, arena="maze")
+    loose = k.judge(learner, seed=2, arena="maze", min_travel=0.0)
+    assert strict["reference_mm"] == loose["reference_mm"]
+    assert strict["passed"] <= loose["passed"]
+
+
 def test_an_unknown_arena_raises_an_arena_error() -> None:
     with pytest.raises(k.KheperaError):
         k.compare(["som"], arena="no-such-arena", runs=1, budget=10)
+    with pytest.raises(k.KheperaError):
+        k.compare(["som"], test_arena="no-such-arena", runs=1, budget=10)
 
 
 def test_ctrl_c_interrupts_a_comparison() -> None:

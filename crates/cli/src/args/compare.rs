@@ -16,6 +16,11 @@ pub struct CompareArgs {
     /// A built-in arena (see `khepera arenas`) or the path of an arena TOML file.
     #[arg(long, default_value = "a4", value_name = "NAME|PATH")]
     pub arena: String,
+    /// Test frozen in this arena instead (a built-in name or a TOML file): every learner learns
+    /// in --arena, and the criterion's tests, the travel reference and the Braitenberg and
+    /// random rows run from this arena's start poses, where no learner has been.
+    #[arg(long, value_name = "NAME|PATH")]
+    pub test_arena: Option<String>,
     /// Seeds per learner; run k uses seed + k.
     #[arg(long, default_value_t = 30, value_parser = clap::value_parser!(u32).range(1..=10_000))]
     pub runs: u32,

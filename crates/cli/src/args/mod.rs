@@ -162,6 +162,16 @@ pub struct TrainArgs {
     /// Avoidance moves of the test after learning (exploration off, learning frozen).
     #[arg(long, default_value_t = 300, value_parser = clap::value_parser!(u32).range(1..))]
     pub test_moves: u32,
+    /// Test frozen in this arena instead (a built-in name or a TOML file): the learner learns
+    /// in --arena, then its test, and the learned criterion's test, start from this arena's
+    /// start poses, where it has never been.
+    #[arg(long, value_name = "NAME|PATH")]
+    pub test_arena: Option<String>,
+    /// The learned criterion (as `khepera compare`'s, reported after the test for each run) asks
+    /// for a mean net forward distance per test run of at least this share of the Braitenberg
+    /// vehicle's in the same sessions; 0 drops the requirement (L- and L+ alone). Default 0.5.
+    #[arg(long, value_name = "SHARE")]
+    pub min_travel: Option<f32>,
     /// Save the trained model here (with several runs, one file per run: NAME-run1.EXT, ...).
     #[arg(long, value_name = "FILE")]
     pub save: Option<PathBuf>,

@@ -40,16 +40,21 @@ impl CellRecording {
         let path = path_of(dir, subject, seed);
         let what = match subject {
             Subject::Learner(_) => "its learning session (the tests run in sessions of their own)",
-            Subject::Reference(_) => "its test from the arena's first start pose",
+            Subject::Reference(_) => "its test from the test arena's first start pose",
         };
         let note = format!(
             "khepera compare: {} with seed {seed}, {what}",
             subject.name()
         );
+        // A reference runs in the test arena, a learner's learning session in the arena.
+        let arena = match subject {
+            Subject::Learner(_) => &base.arena,
+            Subject::Reference(_) => base.tested_in(),
+        };
         let full = json!({
             "command": "compare",
             "subject": subject.name(),
-            "arena": base.arena.name,
+            "arena": arena.name,
             "seed": seed,
             "compare": config,
             "sim": base.sim,
@@ -57,7 +62,7 @@ impl CellRecording {
             "reward": base.reward,
         });
         let info = RecordingInfo {
-            arena: &base.arena,
+            arena,
             sim: &base.sim,
             config: &full,
             seed,

@@ -23,6 +23,8 @@ use crate::{output, progress};
 /// `compare`'s arguments, resolved.
 struct CompareSettings {
     arena: Arena,
+    /// The arena of the frozen tests, if not `arena`.
+    test_arena: Option<Arena>,
     learners: Vec<LearnerKind>,
     seeds: Vec<u64>,
     config: CompareConfig,
@@ -41,6 +43,13 @@ impl CompareSettings {
         check_files(&args)?;
         let arena = Arena::resolve(&args.arena)
             .with_context(|| format!("cannot use arena `{}`", args.arena))?;
+        let test_arena = match &args.test_arena {
+            Some(name) => Some(
+                Arena::resolve(name)
+                    .with_context(|| format!("cannot use --test-arena `{name}`"))?,
+            ),
+            None => None,
+        };
         let learners = parse_learners(&args.learners)?;
         let defaults = CriterionConfig::default();
         let criterion = CriterionConfig {
@@ -72,6 +81,7 @@ impl CompareSettings {
             sim,
             readings,
             arena,
+            test_arena,
             learners,
             seeds,
             config,
@@ -86,11 +96,16 @@ impl CompareSettings {
 /// Checks `--csv` and `--out` before the comparison: each can be written, and the CSV is
 /// neither the arena file nor one of the figures `--out` receives.
 fn check_files(args: &CompareArgs) -> anyhow::Result<()> {
-    let arena = Path::new(&args.arena);
-    let inputs: Vec<(&str, &Path)> = match arena.is_file() {
-        true => vec![("--arena", arena)],
-        false => Vec::new(),
-    };
+    let mut inputs: Vec<(&str, &Path)> = Vec::new();
+    let arenas = [
+        ("--arena", Some(&args.arena)),
+        ("--test-arena", args.test_arena.as_ref()),
+    ];
+    for (flag, name) in arenas {
+        if let Some(path) = name.map(Path::new).filter(|p| p.is_file()) {
+            inputs.push((flag, path));
+        }
+    }
     let mut outputs: Vec<(&str, &Path)> = Vec::new();
     if let Some(csv) = &args.csv {
         super::outputs::file("--csv", csv)?;
@@ -150,6 +165,7 @@ fn parse_learners(list: &str) -> anyhow::Result<Vec<LearnerKind>> {
 pub fn execute(args: CompareArgs) -> anyhow::Result<()> {
     let settings = CompareSettings::resolve(args)?;
     let mut base = RunConfig::new(settings.arena.clone(), settings.seeds[0]);
+    base.test_arena = settings.test_arena.clone();
     base.sim = settings.sim.clone();
     base.readings = settings.readings;
     let cells =
@@ -276,7 +292,7 @@ fn tables(settings: &CompareSettings, c: &Comparison) -> String {
     let mut out = String::new();
     let _ = writeln!(
         out,
-        "{} learners x {} seeds ({}..={}) in {}, budget {} real moves, exploration horizon {:?}\n\
+        "{} learners x {} seeds ({}..={}) in {}{}, budget {} real moves, exploration horizon {:?}\n\
          criterion: every {} learning moves, a frozen test of {} avoidance moves from each of the \
          {} start poses passes if L- <= {} and L+ >= {}{}\n",
         settings.learners.len(),
@@ -284,11 +300,20 @@ fn tables(settings: &CompareSettings, c: &Comparison) -> String {
         c.seeds[0],
         c.seeds[c.seeds.len() - 1],
         c.arena,
+        match c.test_arena == c.arena {
+            true => String::new(),
+            false => format!(", tested in {}", c.test_arena),
+        },
         c.config.budget,
         c.config.horizon,
         k.every,
         k.test_moves,
-        settings.arena.starts.len(),
+        settings
+            .test_arena
+            .as_ref()
+            .unwrap_or(&settings.arena)
+            .starts
+            .len(),
         k.max_collisions,
         k.min_positive,
         if k.min_travel == 0.0 {

@@ -4,6 +4,7 @@ use std::path::{Path, PathBuf};
 
 use anyhow::Context;
 use khepera_lab::Readings;
+use khepera_lab::compare::{CompareConfig, CriterionConfig};
 use khepera_lab::experiment::{
     ControllerKind, RunConfig, TrainConfig, TrainResult, run_controller, train, train_many,
 };
@@ -17,11 +18,16 @@ use serde_json::json;
 
 use crate::args::TrainArgs;
 use crate::commands::run::{indicator_table, per_run_json};
+use crate::commands::train_verdict;
 use crate::{output, progress};
 
 /// `train`'s arguments, resolved.
 struct TrainSettings {
     arena: Arena,
+    /// The arena of the test and the criterion's test, if not `arena`.
+    test_arena: Option<Arena>,
+    /// The learned criterion reported after the test.
+    criterion: CompareConfig,
     kind: LearnerKind,
     train: TrainConfig,
     seeds: Vec<u64>,
@@ -42,6 +48,14 @@ impl TrainSettings {
         if arena_path.is_file() {
             inputs.push(("--arena", arena_path));
         }
+        if let Some(path) = args
+            .test_arena
+            .as_deref()
+            .map(Path::new)
+            .filter(|p| p.is_file())
+        {
+            inputs.push(("--test-arena", path));
+        }
         let saves: Vec<PathBuf> = match &args.save {
             Some(path) => (0..seeds.len())
                 .map(|k| run_path(path, k, seeds.len()))
@@ -60,6 +74,31 @@ impl TrainSettings {
         super::outputs::distinct(&inputs, &outputs)?;
         let arena =
             Arena::resolve(&e.arena).with_context(|| format!("cannot use arena `{}`", e.arena))?;
+        let test_arena = match &args.test_arena {
+            Some(name) => Some(
+                Arena::resolve(name)
+                    .with_context(|| format!("cannot use --test-arena `{name}`"))?,
+            ),
+            None => None,
+        };
+        if test_arena.is_some() && args.mcap.is_some() {
+            anyhow::bail!(
+                "--mcap records one arena, and with --test-arena the test runs in another: \
+                 record the learning with `train --mcap` and the test with `run --controller \
+                 model --arena {} --mcap`",
+                args.test_arena.as_deref().unwrap_or_default()
+            );
+        }
+        let criterion = CompareConfig {
+            criterion: CriterionConfig {
+                min_travel: args
+                    .min_travel
+                    .unwrap_or(CriterionConfig::default().min_travel),
+                ..CriterionConfig::default()
+            },
+            ..CompareConfig::default()
+        };
+        criterion.criterion.validate()?;
         let kind = args.learner;
         if args.record_q && !matches!(kind, LearnerKind::Som | LearnerKind::SomQvec) {
             anyhow::bail!(
@@ -76,6 +115,8 @@ impl TrainSettings {
             sim,
             readings,
             arena,
+            test_arena,
+            criterion,
             kind,
             train: TrainConfig {
                 iterations: args.iterations.unwrap_or_else(|| kind.paper_budget()),
@@ -95,6 +136,7 @@ impl TrainSettings {
 pub fn execute(args: TrainArgs) -> anyhow::Result<()> {
     let settings = TrainSettings::resolve(args)?;
     let mut base = RunConfig::new(settings.arena.clone(), settings.seeds[0]);
+    base.test_arena = settings.test_arena.clone();
     base.sim = settings.sim.clone();
     base.readings = settings.readings;
     let total = u64::from(settings.train.iterations) * settings.seeds.len() as u64;
@@ -116,10 +158,29 @@ pub fn execute(args: TrainArgs) -> anyhow::Result<()> {
     };
     bar.finish_and_clear();
     let saved = save_models(&settings, &results)?;
+    let verdicts = train_verdict::verdicts(&base, &settings.criterion, &results)?;
     if settings.json {
-        output::json(&train_json(&settings, &results, q_history.as_deref()))?;
+        let mut out = train_json(&settings, &results, q_history.as_deref());
+        out["test_arena"] = json!(base.tested_in().name);
+        out["criterion"] = json!(settings.criterion.criterion);
+        for (run, verdict) in out["runs"]
+            .as_array_mut()
+            .into_iter()
+            .flatten()
+            .zip(&verdicts)
+        {
+            run["criterion"] = train_verdict::json(verdict);
+        }
+        output::json(&out)?;
     } else {
         output::print(&train_table(&settings, &results))?;
+        let tested = base.tested_in();
+        output::print(&train_verdict::line(
+            &settings.criterion,
+            &tested.name,
+            tested.starts.len(),
+            &verdicts,
+        ))?;
         if settings.kind == LearnerKind::Som {
             output::print(&variant_tables(&base, &settings, &results)?)?;
         }
@@ -334,8 +395,9 @@ fn variant_tables(
         .seeds
         .par_iter()
         .map(|&seed| {
-            let mut config = base.clone();
-            config.seed = seed;
+            // Where the learners were tested.
+            let mut config = RunConfig::new(base.tested_in().clone(), seed);
+            config.sim = base.sim.clone();
             let mut controller = ControllerKind::Random.build(seed);
             run_controller(
                 &config,
@@ -352,6 +414,8 @@ fn variant_tables(
     let variant_settings = TrainSettings {
         kind: variant_kind,
         arena: settings.arena.clone(),
+        test_arena: settings.test_arena.clone(),
+        criterion: settings.criterion,
         sim: settings.sim.clone(),
         readings: settings.readings,
         train: settings.train,
@@ -406,7 +470,7 @@ fn train_table(settings: &TrainSettings, results: &[(AnyLearner, TrainResult)]) 
         None => String::new(),
     };
     format!(
-        "{} ({}) in {}: {} runs (seeds {}..={})\n\
+        "{} ({}) in {}{}: {} runs (seeds {}..={})\n\
          learning: {} moves per run, {updates:.0} learning updates, {memory_line}\n\
          {q_line}\
          during learning: L+ {:.3}, L- {:.3}\n\n\
@@ -414,6 +478,10 @@ fn train_table(settings: &TrainSettings, results: &[(AnyLearner, TrainResult)]) 
         settings.kind.name(),
         settings.kind.description(),
         settings.arena.name,
+        match &settings.test_arena {
+            Some(a) => format!(", tested in {}", a.name),
+            None => String::new(),
+        },
         settings.seeds.len(),
         settings.seeds[0],
         settings.seeds[settings.seeds.len() - 1],

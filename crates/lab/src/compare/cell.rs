@@ -90,7 +90,7 @@ pub fn test_seed(seed: u64, index: usize) -> u64 {
     z ^ (z >> 31)
 }
 
-/// A fresh test session from start `index`.
+/// A fresh test session from start `index` of the test arena.
 fn test_session(
     base: &RunConfig,
     seed: u64,
@@ -98,7 +98,7 @@ fn test_session(
     start: Pose,
 ) -> Result<Session, LabError> {
     Ok(Session::new(
-        &base.arena,
+        base.tested_in(),
         base.sim.clone(),
         base.arbiter,
         base.reward,
@@ -121,7 +121,7 @@ fn run_test<'c>(
     mut watch: Option<&mut CellObserver<'_>>,
 ) -> Result<Option<Pooled>, LabError> {
     let c = &config.criterion;
-    let starts = &base.arena.starts;
+    let starts = &base.tested_in().starts;
     let pooled_moves = c.test_moves as f32 * starts.len() as f32;
     let limit = u64::from(c.test_moves) * u64::from(config.max_steps_per_move) + 1_000;
     let mut pooled = Pooled::default();
@@ -182,7 +182,9 @@ fn test_learner(
     steps: &mut u64,
 ) -> Result<Option<Pooled>, LabError> {
     // One frozen clone per start, so that no start's test depends on another's.
-    let mut clones: Vec<AnyLearner> = base.arena.starts.iter().map(|_| learner.clone()).collect();
+    let mut clones: Vec<AnyLearner> = (base.tested_in().starts.iter())
+        .map(|_| learner.clone())
+        .collect();
     let mut iter = clones.iter_mut();
     run_test(
         base,
@@ -214,7 +216,7 @@ pub type CellObserver<'a> = dyn Observer<StepView, AnyLearner, Error = LabError>
 
 /// Where the part of cell (`subject`, `seed`) an observer sees starts, as the simulator holds
 /// it (see [`RunConfig::placed_start`]): the learning session's start pose for a learner, the
-/// arena's first start pose for a reference.
+/// test arena's first start pose for a reference.
 pub fn watched_start(base: &RunConfig, subject: Subject, seed: u64) -> Result<Pose, LabError> {
     match subject {
         Subject::Learner(_) => RunConfig {
@@ -223,13 +225,13 @@ pub fn watched_start(base: &RunConfig, subject: Subject, seed: u64) -> Result<Po
         }
         .placed_start(),
         Subject::Reference(_) => base
-            .arena
+            .tested_in()
             .starts
             .first()
             .map(|p| p.wrapped())
             .ok_or_else(|| LabError::Config {
-                field: "arena",
-                reason: format!("arena `{}` has no start pose", base.arena.name),
+                field: "test-arena",
+                reason: format!("arena `{}` has no start pose", base.tested_in().name),
             }),
     }
 }

@@ -56,8 +56,11 @@ impl Default for CompareConfig {
 pub struct Comparison {
     /// The settings.
     pub config: CompareConfig,
-    /// The arena's name.
+    /// The learning arena's name.
     pub arena: String,
+    /// The name of the arena of the frozen tests and the references (the learning arena's,
+    /// unless the comparison tests elsewhere).
+    pub test_arena: String,
     /// The seeds.
     pub seeds: Vec<u64>,
     /// One row per learner, then the references (Braitenberg, random).
@@ -108,11 +111,13 @@ pub fn compare(
             reason: "must be at least 1".to_string(),
         });
     }
-    if base.arena.starts.is_empty() {
-        return Err(LabError::Config {
-            field: "arena",
-            reason: format!("arena `{}` has no start pose", base.arena.name),
-        });
+    for (field, arena) in [("arena", &base.arena), ("test-arena", base.tested_in())] {
+        if arena.starts.is_empty() {
+            return Err(LabError::Config {
+                field,
+                reason: format!("arena `{}` has no start pose", arena.name),
+            });
+        }
     }
     let subjects: Vec<Subject> = learners
         .iter()
@@ -169,6 +174,7 @@ pub fn compare(
     Ok(Comparison {
         config: *config,
         arena: base.arena.name.clone(),
+        test_arena: base.tested_in().name.clone(),
         seeds: seeds.to_vec(),
         rows,
         speedups,

@@ -18,6 +18,7 @@ mod comparison;
 mod criterion;
 mod summary;
 mod travel_class;
+mod verdict;
 
 pub use cell::{
     Cell, CellObserver, Subject, learner_cell, learner_cell_from, reference_cell, test_controller,
@@ -29,3 +30,4 @@ pub use comparison::{
 pub use criterion::{CriterionConfig, Pooled};
 pub use summary::{After, Row, SpeedUp};
 pub use travel_class::{SMALL_SHARE, TravelClass, TravelClasses};
+pub use verdict::Verdict;

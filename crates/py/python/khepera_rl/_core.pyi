@@ -132,6 +132,7 @@ class Learner:
         seed: int | None = None,
         max_steps_per_move: int = 50,
         record_trace: bool = False,
+        test_arena: str | None = None,
     ) -> RunResults: ...
     def save(self, path: str | os.PathLike[str]) -> None: ...
     @staticmethod
@@ -183,6 +184,7 @@ def compare(
     learners: str | Sequence[str] | None = None,
     *,
     arena: str = "a4",
+    test_arena: str | None = None,
     runs: int = 30,
     budget: int = 5000,
     seed: int = 1,

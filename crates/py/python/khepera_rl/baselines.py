@@ -67,6 +67,7 @@ class AgentConfig:
     test_moves: int = 50
     max_collisions: float = 0.02
     min_positive: float = 0.05
+    min_travel: float = 0.5
     max_steps_per_move: int = 50
     seconds_per_move: float = 0.4
     overrides: dict[str, Any] = field(default_factory=dict)
@@ -109,7 +110,7 @@ def agent_cell(config: AgentConfig, seed: int) -> dict[str, Any]:
         A dict of one cell: ``learner``, ``kind`` (``agent``), ``seed``, ``moves_to_learn``
         (NaN if never), ``learned``, ``learning_time_s``, ``moves``, ``updates``, ``memory``,
         ``memory_is_table`` (False), ``tests``, ``passed``, ``l_plus``, ``l_minus``, ``g``,
-        ``distance_mm``, ``test_moves``, ``steps``.
+        ``distance_mm``, ``reference_mm``, ``class``, ``test_moves``, ``steps``.
     """
     import gymnasium as gym
     import torch
@@ -137,6 +138,7 @@ def agent_cell(config: AgentConfig, seed: int) -> dict[str, Any]:
             test_moves=config.test_moves,
             max_collisions=config.max_collisions,
             min_positive=config.min_positive,
+            min_travel=config.min_travel,
             max_steps_per_move=config.max_steps_per_move,
         )
         test_steps += int(out["steps"])
@@ -196,6 +198,8 @@ def agent_cell(config: AgentConfig, seed: int) -> dict[str, Any]:
         "l_minus": after["l_minus"],
         "g": after["g"],
         "distance_mm": after["distance_mm"],
+        "reference_mm": after["reference_mm"],
+        "class": after["class"],
         "test_moves": after["test_moves"],
         "steps": criterion.learning_steps + test_steps,
     }

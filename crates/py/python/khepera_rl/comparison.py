@@ -49,7 +49,7 @@ class ComparisonResults(Table):
       stops when it has learned), and the mean and standard deviation over those seeds of the
       running ``l_plus``, ``l_minus``, ``g`` and ``distance_mm`` of the learning session
       (``l_plus_mean``, ``l_plus_std``, ...). The references do not learn and have no curve;
-    - ``results.config``: the settings (``arena``, ``budget``, ``horizon``, ``every``,
+    - ``results.config``: the settings (``arena``, ``test_arena``, ``budget``, ``horizon``, ``every``,
       ``test_moves``, ``max_collisions``, ``min_positive``, ``min_travel``, ``max_steps_per_move``,
       ``seconds_per_move``, ``seeds``);
     - ``results.total_steps``: simulated control steps of every cell.
@@ -98,6 +98,7 @@ def compare(
     learners: str | Sequence[str] = "all",
     *,
     arena: str = "a4",
+    test_arena: str | None = None,
     runs: int = 30,
     budget: int = 5000,
     seed: int = 1,
@@ -135,6 +136,9 @@ def compare(
         learners: ``"all"``, a comma-separated string, or a list of learner names
             (:func:`learner_names`).
         arena: a built-in arena name (:func:`arena_names`) or a TOML file.
+        test_arena: test frozen in this arena instead (a name or a TOML file): the learners
+            learn in ``arena``; the criterion's tests, the travel reference and the references'
+            rows run from this arena's start poses. ``None``: the learning arena.
         runs: seeds per subject; run ``k`` uses seed ``seed + k``.
         budget: maximum real learning moves per cell.
         seed: the seed of the first run.
@@ -172,6 +176,7 @@ def compare(
         _core.compare(
             learners,
             arena=arena,
+            test_arena=test_arena,
             runs=runs,
             budget=budget,
             seed=seed,

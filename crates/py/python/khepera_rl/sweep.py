@@ -29,7 +29,14 @@ from khepera_rl.errors import ConfigError
 REFERENCES = ("braitenberg", "random")
 
 # compare()'s settings that a judge() of a reference takes too.
-_TEST_SETTINGS = ("arena", "test_moves", "max_collisions", "min_positive", "max_steps_per_move")
+_TEST_SETTINGS = (
+    "arena",
+    "test_moves",
+    "max_collisions",
+    "min_positive",
+    "min_travel",
+    "max_steps_per_move",
+)
 
 
 @dataclass(frozen=True)
@@ -77,6 +84,8 @@ def run_cell(cell: SweepCell) -> dict[str, Any]:
             "l_minus": out["l_minus"],
             "g": out["g"],
             "distance_mm": out["distance_mm"],
+            "reference_mm": out["reference_mm"],
+            "class": out["class"],
             "test_moves": out["test_moves"],
             "steps": out["steps"],
         }
