@@ -52,7 +52,7 @@ pub struct Episode {
     arbiter: Arbiter,
     reward: RewardConfig,
     indicators: Indicators,
-    /// The current run of avoidance moves, for the forbidden sequences.
+    /// The robot's latest moves, for the forbidden sequences.
     recent: Recent<4>,
 }
 
@@ -111,18 +111,17 @@ impl Episode {
     /// heading: its section-1.2 reinforcement is counted in the indicators (forward moves count
     /// in the steps and the distance only), and the signal to learn from is returned: the
     /// reinforcement under the reward rule, then -1 if the move is an avoidance move that
-    /// completes a forbidden sequence.
+    /// completes a forbidden sequence of the robot's latest moves (the forward behaviour's
+    /// count, as forward moves, but are never punished: they are not learned).
     pub fn score(&mut self, done: &Move, next: &Situation, forward_mm: f32) -> Reward {
         let paper = self.reward.reinforce(&done.situation, next);
         self.indicators
             .record(done.behaviour, &done.situation, paper, forward_mm);
         let reward = self.reward.rule.apply(paper, done.command);
-        if done.behaviour != Behaviour::Avoidance {
-            self.recent.clear();
-            return reward;
-        }
         self.recent.push(Manoeuvre::of(done.command));
-        if self.reward.forbidden.completed_by(&self.recent) {
+        if done.behaviour == Behaviour::Avoidance
+            && self.reward.forbidden.completed_by(&self.recent)
+        {
             Reward::Negative
         } else {
             reward
@@ -231,12 +230,12 @@ mod tests {
             (1, 0),
             "the indicators count section 1.2"
         );
-        // A forward-behaviour step ends the run: backing then moving forward again later is
-        // not a shuttle.
+        // The forward behaviour's moves count as forward moves: backing away as soon as it
+        // has driven the robot to an obstacle is the shuttle too.
         let clear = episode.forward(&[0.0; 8]).unwrap();
-        episode.score(&clear, &near(0.5), 16.0);
+        assert_eq!(episode.score(&clear, &near(0.5), 16.0), Reward::Zero);
         let back = episode.commanded(&near(0.6), WheelCommand::new(-5, -5));
-        assert_eq!(episode.score(&back, &near(0.3), -4.0), Reward::Positive);
+        assert_eq!(episode.score(&back, &near(0.3), -4.0), Reward::Negative);
         // Turning away after backing is allowed; backing then advancing is not.
         let turn = episode.commanded(&near(0.3), WheelCommand::new(-5, 5));
         assert_eq!(episode.score(&turn, &near(0.2), 0.0), Reward::Positive);

@@ -1,9 +1,10 @@
 //! Generic forbidden sequences of actions: the external module of the paper's section 8 ([22])
 //! that constrains the synthesised behaviour to forward avoidance.
 //!
-//! A sequence is a list of [`Manoeuvre`]s. It is checked on the run of consecutive moves of the
-//! avoidance module (a step of the forward behaviour ends the run): a move that completes a
-//! forbidden sequence is reinforced -1 by [`crate::Episode::score`], as a collision is. It is
+//! A sequence is a list of [`Manoeuvre`]s. It is checked on the robot's latest moves, the
+//! forward behaviour's counting as forward moves (it is what drives the robot to an obstacle
+//! in the shuttle): a move of the avoidance module that completes a forbidden sequence is
+//! reinforced -1 by [`crate::Episode::score`], as a collision is. It is
 //! executed all the same: section 8 adds the module "to the learning system", in its discussion
 //! of the design of reinforcement functions, to constrain what is *learned*; a veto would hide
 //! from the learner, and from the frozen test, what it has learned.
@@ -126,7 +127,7 @@ impl<const SEQUENCES: usize, const LENGTH: usize> Forbidden<SEQUENCES, LENGTH> {
     }
 }
 
-/// The last `LENGTH` manoeuvres of the current run of avoidance moves, oldest first.
+/// The robot's last `LENGTH` manoeuvres, oldest first.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub struct Recent<const LENGTH: usize> {
     moves: [Manoeuvre; LENGTH],
@@ -157,7 +158,7 @@ impl<const LENGTH: usize> Recent<LENGTH> {
         }
     }
 
-    /// Forgets every move (the run of avoidance moves ended).
+    /// Forgets every move.
     pub fn clear(&mut self) {
         self.len = 0;
     }

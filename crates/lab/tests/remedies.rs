@@ -1,0 +1,199 @@
+//! Section 8's remedies in the simulator: a forbidden sequence is punished and the indicators
+//! still count section 1.2's reinforcement; the forward reward rule takes the shuttle's
+//! rewards away and leaves forward avoidance's; a reflex acts where the learner knows nothing
+//! and is learned in one step.
+
+use khepera_lab::Session;
+use khepera_lab::experiment::{RunConfig, TrainConfig, train};
+use khepera_lab::learners::{AnyLearner, LearnerKind};
+use khepera_lab::remedy::{Forbid, Reflex, Remedies};
+use khepera_sim::Arena;
+use qlearn::{
+    Behaviour, Braitenberg, Controller, Indicators, Learner, Manoeuvre, Reward, RewardRule,
+    Situation, WheelCommand,
+};
+
+/// The section 8 shuttle: never turns, backs away from whichever end senses more.
+struct Shuttle;
+
+impl Controller for Shuttle {
+    fn decide(&mut self, s: &Situation) -> WheelCommand {
+        let front: f32 = s[..6].iter().sum::<f32>() / 6.0;
+        let back: f32 = s[6..].iter().sum::<f32>() / 2.0;
+        let speed = if back > front { 5 } else { -5 };
+        WheelCommand::new(speed, speed)
+    }
+}
+
+fn config(seed: u64, remedies: &Remedies) -> RunConfig {
+    let mut c = RunConfig::new(Arena::resolve("a4").expect("built-in arena"), seed);
+    remedies.apply(&mut c).expect("no file to read");
+    c
+}
+
+/// A move as the step kernel scored it: its behaviour, command and learning signal.
+type Scored = (Behaviour, WheelCommand, Reward);
+
+/// `steps` control steps of `controller`: the indicators and every move's learning signal.
+fn drive(
+    config: &RunConfig,
+    controller: &mut dyn Controller,
+    steps: u32,
+) -> (Indicators, Vec<Scored>) {
+    let mut session = Session::new(
+        &config.arena,
+        config.sim.clone(),
+        config.arbiter,
+        config.reward,
+        config.start_pose().expect("a start pose"),
+        config.seed,
+    )
+    .expect("placed");
+    let mut moves = Vec::new();
+    for _ in 0..steps {
+        let o = session.step(&mut |s| controller.decide(s));
+        moves.push((o.behaviour, o.command, o.reward));
+    }
+    (*session.indicators(), moves)
+}
+
+/// Avoidance moves reinforced `reward`.
+fn count(moves: &[Scored], reward: Reward) -> usize {
+    moves
+        .iter()
+        .filter(|(b, _, r)| *b == Behaviour::Avoidance && *r == reward)
+        .count()
+}
+
+/// Spins on the spot away from the side that senses more.
+struct Spin;
+
+impl Controller for Spin {
+    fn decide(&mut self, s: &Situation) -> WheelCommand {
+        let left: f32 = s[..3].iter().sum();
+        let right: f32 = s[3..6].iter().sum();
+        if left > right {
+            WheelCommand::new(5, -5)
+        } else {
+            WheelCommand::new(-5, 5)
+        }
+    }
+}
+
+#[test]
+fn the_shuttle_is_punished_when_forbidden_and_measured_as_before() {
+    let forbid = Remedies {
+        forbid: Forbid::Shuttle,
+        ..Remedies::default()
+    };
+    for seed in 1..=3 {
+        let (plain, plain_moves) = drive(&config(seed, &Remedies::default()), &mut Shuttle, 600);
+        let (forbidden, moves) = drive(&config(seed, &forbid), &mut Shuttle, 600);
+        assert_eq!(
+            plain, forbidden,
+            "seed {seed}: the indicators count section 1.2"
+        );
+        assert!(
+            plain.positive > 10,
+            "seed {seed}: the paper rewards the shuttle"
+        );
+        // Without the remedy the shuttle is never punished in a4 (it does not collide)...
+        assert_eq!(count(&plain_moves, Reward::Negative), 0);
+        // ... with it, exactly the avoidance moves that reverse the robot's previous move
+        // (the forward behaviour's included) are.
+        let reversals = moves
+            .windows(2)
+            .filter(|w| {
+                let (before, after) = (Manoeuvre::of(w[0].1), Manoeuvre::of(w[1].1));
+                w[1].0 == Behaviour::Avoidance
+                    && matches!(
+                        (before, after),
+                        (Manoeuvre::Forward, Manoeuvre::Backward)
+                            | (Manoeuvre::Backward, Manoeuvre::Forward)
+                    )
+            })
+            .count();
+        assert!(reversals > 5, "seed {seed}: the shuttle reverses");
+        assert_eq!(count(&moves, Reward::Negative), reversals, "seed {seed}");
+    }
+}
+
+#[test]
+fn the_forward_rule_rewards_forward_avoidance_only() {
+    let forward = Remedies {
+        reward: RewardRule::Forward,
+        ..Remedies::default()
+    };
+    for seed in 1..=3 {
+        let (_, paper) = drive(&config(seed, &Remedies::default()), &mut Shuttle, 600);
+        let (_, local) = drive(&config(seed, &forward), &mut Shuttle, 600);
+        assert!(count(&paper, Reward::Positive) > 10);
+        assert_eq!(
+            count(&local, Reward::Positive),
+            0,
+            "seed {seed}: every +1 of the shuttle came from backing away"
+        );
+        let (_, paper) = drive(&config(seed, &Remedies::default()), &mut Spin, 600);
+        let (_, local) = drive(&config(seed, &forward), &mut Spin, 600);
+        assert!(count(&paper, Reward::Positive) > 10);
+        assert_eq!(
+            paper, local,
+            "seed {seed}: turning away is rewarded as before"
+        );
+        // The Braitenberg vehicle keeps the +1s of its moves that do not back, and only those.
+        let (_, paper) = drive(
+            &config(seed, &Remedies::default()),
+            &mut Braitenberg::default(),
+            600,
+        );
+        let (_, local) = drive(&config(seed, &forward), &mut Braitenberg::default(), 600);
+        for (p, l) in paper.iter().zip(&local) {
+            let backs = i32::from(p.1.left) + i32::from(p.1.right) < 0;
+            let expected = if backs && p.2 == Reward::Positive {
+                Reward::Zero
+            } else {
+                p.2
+            };
+            assert_eq!(l.2, expected, "seed {seed}: {:?}", p.1);
+        }
+    }
+}
+
+#[test]
+fn a_reflex_acts_on_unknown_situations_and_is_learned() {
+    let reflexes = Remedies {
+        reflexes: Reflex::Braitenberg,
+        ..Remedies::default()
+    };
+    let c = config(4, &reflexes);
+    let mut learner = c.build_learner(LearnerKind::Qtable, 4, 200);
+    let AnyLearner::Reflexive(r) = &learner else {
+        panic!("a reflexive learner")
+    };
+    let obstacle: Situation = [0.0, 0.0, 0.7, 0.6, 0.0, 0.0, 0.0, 0.0];
+    assert!(!learner.knows(&obstacle));
+    let reflex = r.reflex(&obstacle);
+    assert_eq!(learner.act(&obstacle, true), reflex);
+    let result = train(
+        &c,
+        &mut learner,
+        &TrainConfig {
+            iterations: 200,
+            test_moves: 50,
+            ..TrainConfig::default()
+        },
+        &mut (),
+    )
+    .expect("trained");
+    // Every unknown situation met was associated in one step: more updates than moves.
+    assert!(result.updates > 200, "{} updates", result.updates);
+    // The model file holds the table alone, as a tabula-rasa learner's.
+    let bytes = learner.to_bytes().unwrap();
+    assert_eq!(
+        AnyLearner::from_bytes(&bytes).unwrap().kind(),
+        LearnerKind::Qtable
+    );
+    // Without the reflex, the same learner's first moves are its own random greedy choices.
+    let plain = config(4, &Remedies::default()).build_learner(LearnerKind::Qtable, 4, 200);
+    assert!(matches!(plain, AnyLearner::Qtable(_)));
+}
