@@ -1,0 +1,92 @@
+//! `--forbid`, `--reward` and `--reflexes` from the command line: a bad forbidden-sequence file
+//! is refused naming its line and field; the remedies reach the learner; the defaults are the
+//! paper's.
+
+use std::process::Command;
+
+const KHEPERA: &str = env!("CARGO_BIN_EXE_khepera");
+
+fn khepera(args: &[&str]) -> (bool, String, String) {
+    let out = Command::new(KHEPERA)
+        .args(args)
+        .output()
+        .expect("khepera runs");
+    (
+        out.status.success(),
+        String::from_utf8_lossy(&out.stdout).into_owned(),
+        String::from_utf8_lossy(&out.stderr).into_owned(),
+    )
+}
+
+const TRAIN: [&str; 9] = [
+    "train",
+    "--learner",
+    "qtable",
+    "--runs",
+    "2",
+    "--iterations",
+    "100",
+    "--test-moves",
+    "50",
+];
+
+#[test]
+fn a_bad_forbidden_sequence_file_names_its_line_and_field() {
+    let dir = tempfile::tempdir().unwrap();
+    let path = dir.path().join("bad.toml");
+    std::fs::write(
+        &path,
+        "[[sequence]]\nmoves = [\"forward\", \"backward\"]\n[[sequence]]\nmoves = [\"turn-left\", \"right\"]\n",
+    )
+    .unwrap();
+    let file = path.to_str().unwrap();
+    for command in [
+        &TRAIN[..],
+        &["compare", "--runs", "1", "--learners", "qtable"][..],
+    ] {
+        let mut args = command.to_vec();
+        args.extend(["--forbid", file]);
+        let (ok, _, err) = khepera(&args);
+        assert!(!ok);
+        assert!(
+            err.contains(&format!(
+                "{file}:4: sequence[1].moves[1]: unknown move `right`: one of forward, \
+                 backward, turn-left, turn-right, stop"
+            )),
+            "{err}"
+        );
+    }
+    let (ok, _, err) = khepera(&["run", "--forbid", "missing.toml"]);
+    assert!(!ok && err.contains("missing.toml"), "{err}");
+}
+
+#[test]
+fn the_remedies_reach_the_learner_and_the_defaults_are_the_papers() {
+    let json = |extra: &[&str]| {
+        let mut args = TRAIN.to_vec();
+        args.push("--json");
+        args.extend(extra);
+        let (ok, out, err) = khepera(&args);
+        assert!(ok, "{err}");
+        out
+    };
+    let plain = json(&[]);
+    assert_eq!(
+        plain,
+        json(&[
+            "--forbid",
+            "none",
+            "--reward",
+            "paper",
+            "--reflexes",
+            "none"
+        ])
+    );
+    for remedy in [
+        &["--forbid", "shuttle"][..],
+        &["--reward", "forward"],
+        &["--reflexes", "braitenberg"],
+    ] {
+        assert_ne!(plain, json(remedy), "{remedy:?} changes what is learned");
+    }
+}
