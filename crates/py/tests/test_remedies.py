@@ -1,0 +1,75 @@
+"""Section 8's remedies from Python: forbidden sequences, the forward reward rule, reflexes."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+import khepera_rl as k
+
+FORWARD = k.action_index(5, 5)
+BACKWARD = k.action_index(-5, -5)
+
+
+def rewards(**kwargs: str) -> tuple[list[float], list[float], list[np.ndarray]]:
+    env = k.KheperaAvoidEnv(random_start=False, **kwargs)  # type: ignore[arg-type]
+    obs, _ = env.reset(seed=5)
+    seen, rs, l_minus = [obs], [], []
+    for action in [FORWARD, BACKWARD, FORWARD, BACKWARD]:
+        obs, r, _, _, info = env.step(action)
+        seen.append(obs)
+        rs.append(float(r))
+        l_minus.append(float(info["l_minus"]))
+    return rs, l_minus, seen
+
+
+def test_a_forbidden_shuttle_is_reinforced_minus_one_and_measured_as_before() -> None:
+    plain, plain_l_minus, plain_obs = rewards()
+    forbidden, l_minus, obs = rewards(forbid="shuttle")
+    # The same moves (the reward does not steer the robot) and the same indicators.
+    assert all(np.array_equal(a, b) for a, b in zip(plain_obs, obs))
+    assert l_minus == plain_l_minus
+    # Section 1.2 rewards backing away; each reversal is punished (the first forward move
+    # follows the forward behaviour's: no reversal).
+    assert plain == [0.0, 1.0, 0.0, 1.0]
+    assert forbidden == [0.0, -1.0, -1.0, -1.0]
+
+
+def test_the_forward_rule_does_not_reward_backing_away() -> None:
+    forward, _, _ = rewards(reward="forward")
+    assert forward == [0.0, 0.0, 0.0, 0.0]
+
+
+def test_a_bad_forbidden_sequence_file_names_line_and_field(tmp_path: Path) -> None:
+    path = tmp_path / "bad.toml"
+    path.write_text('[[sequence]]\nmoves = ["forward", "sideways"]\n')
+    with pytest.raises(k.ConfigError, match=r"bad.toml:2: sequence\[0\].moves\[1\]: unknown move"):
+        k.KheperaAvoidEnv(forbid=str(path))
+    with pytest.raises(k.ConfigError, match="unknown move"):
+        k.compare(["qtable"], runs=1, budget=50, forbid=str(path))
+    with pytest.raises(k.ConfigError, match="reflexes must be one of"):
+        k.Learner("qtable", reflexes="instinct")
+
+
+def test_a_reflex_acts_where_the_learner_knows_nothing() -> None:
+    learner = k.Learner("qtable", seed=3, reflexes="braitenberg")
+    situation = np.array([0.9, 0, 0, 0, 0, 0, 0, 0], dtype=np.float32)
+    # Figure 3 on sensor 1 at 0.9: (10, -5.3) on the action grid.
+    assert learner.act(situation) == (10, -5)
+    results = learner.train(iterations=100, test_moves=50, forbid="shuttle", reward="forward")
+    assert results.summary.num_rows == 2
+
+
+def test_compare_takes_the_remedies() -> None:
+    plain = k.compare(["qtable"], runs=2, budget=300, curves=False)
+    remedied = k.compare(
+        ["qtable"], runs=2, budget=300, curves=False, forbid="shuttle", reflexes="braitenberg"
+    )
+    assert list(remedied.rows["learner"]) == ["qtable", "braitenberg", "random"]
+    # The references are driven and measured as before; the learner is taught otherwise.
+    rows, remedied_rows = plain.rows.to_pandas(), remedied.rows.to_pandas()
+    assert rows.iloc[1:].equals(remedied_rows.iloc[1:])
+    cells, remedied_cells = plain.cells.to_pandas(), remedied.cells.to_pandas()
+    assert not cells.iloc[:2].equals(remedied_cells.iloc[:2])
