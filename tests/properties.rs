@@ -71,6 +71,7 @@ fn finite(values: impl IntoIterator<Item = f32>) -> bool {
 fn check_finite(learner: &AnyLearner, probes: &[Situation]) -> Result<(), TestCaseError> {
     let name = learner.kind().name();
     let ok = match learner {
+        AnyLearner::Reflexive(r) => return check_finite(r.learner(), probes),
         AnyLearner::Qtable(l) => finite(l.table().q_values().iter().flatten().copied()),
         AnyLearner::Hamming1(l) | AnyLearner::Hamming2(l) => {
             finite(l.table().q_values().iter().flatten().copied())

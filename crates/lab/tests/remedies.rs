@@ -13,17 +13,9 @@ use qlearn::{
     Situation, WheelCommand,
 };
 
-/// The section 8 shuttle: never turns, backs away from whichever end senses more.
-struct Shuttle;
+mod common;
 
-impl Controller for Shuttle {
-    fn decide(&mut self, s: &Situation) -> WheelCommand {
-        let front: f32 = s[..6].iter().sum::<f32>() / 6.0;
-        let back: f32 = s[6..].iter().sum::<f32>() / 2.0;
-        let speed = if back > front { 5 } else { -5 };
-        WheelCommand::new(speed, speed)
-    }
-}
+use common::Shuttle;
 
 fn config(seed: u64, remedies: &Remedies) -> RunConfig {
     let mut c = RunConfig::new(Arena::resolve("a4").expect("built-in arena"), seed);
