@@ -82,11 +82,23 @@ fn the_remedies_reach_the_learner_and_the_defaults_are_the_papers() {
             "none"
         ])
     );
+    assert!(!plain.contains("\"remedies\""));
     for remedy in [
         &["--forbid", "shuttle"][..],
         &["--reward", "forward"],
         &["--reflexes", "braitenberg"],
     ] {
-        assert_ne!(plain, json(remedy), "{remedy:?} changes what is learned");
+        let out = json(remedy);
+        assert_ne!(plain, out, "{remedy:?} changes what is learned");
+        let value: serde_json::Value = serde_json::from_str(&out).unwrap();
+        assert_eq!(
+            value["remedies"]["forbid"],
+            if remedy[0] == "--forbid" {
+                "shuttle"
+            } else {
+                "none"
+            },
+            "the JSON names the remedies"
+        );
     }
 }

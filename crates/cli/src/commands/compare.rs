@@ -216,7 +216,12 @@ pub fn execute(args: CompareArgs) -> anyhow::Result<()> {
         None => Vec::new(),
     };
     if settings.json {
-        output::json(&comparison_json(&comparison))?;
+        let mut value = comparison_json(&comparison);
+        // Named only when set, so that a default comparison prints as it always has.
+        if !settings.remedies.is_default() {
+            value["remedies"] = json!(settings.remedies);
+        }
+        output::json(&value)?;
         output::note(&timing)?;
     } else {
         output::print(&tables(&settings, &comparison))?;

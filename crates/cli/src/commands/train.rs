@@ -168,6 +168,9 @@ pub fn execute(args: TrainArgs) -> anyhow::Result<()> {
         let mut out = train_json(&settings, &results, q_history.as_deref());
         out["test_arena"] = json!(base.tested_in().name);
         out["criterion"] = json!(settings.criterion.criterion);
+        if !settings.remedies.is_default() {
+            out["remedies"] = json!(settings.remedies);
+        }
         for (run, verdict) in out["runs"]
             .as_array_mut()
             .into_iter()
