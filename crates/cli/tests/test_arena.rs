@@ -20,32 +20,23 @@ fn json(args: &[&str]) -> serde_json::Value {
     serde_json::from_slice(&out.stdout).expect("valid JSON")
 }
 
+/// `khepera COMMAND` for qtable, briefly, with `extra`, as JSON.
+fn brief(command: &str, extra: &[&str]) -> serde_json::Value {
+    let (learner, budget) = match command {
+        "train" => ("--learner", "--iterations"),
+        _ => ("--learners", "--budget"),
+    };
+    let args = [command, learner, "qtable", budget, "100", "--json"];
+    let args: Vec<&str> = args.iter().chain(extra).copied().collect();
+    json(&args)
+}
+
 #[test]
 fn compare_names_both_arenas() {
-    let c = json(&[
-        "compare",
-        "--learners",
-        "qtable",
-        "--runs",
-        "1",
-        "--budget",
-        "100",
-        "--test-arena",
-        "table",
-        "--json",
-    ]);
+    let c = brief("compare", &["--runs", "1", "--test-arena", "table"]);
     assert_eq!(c["arena"], "a4");
     assert_eq!(c["test_arena"], "table");
-    let home = json(&[
-        "compare",
-        "--learners",
-        "qtable",
-        "--runs",
-        "1",
-        "--budget",
-        "100",
-        "--json",
-    ]);
+    let home = brief("compare", &["--runs", "1"]);
     assert_eq!(home["test_arena"], "a4");
     let reference = |j: &serde_json::Value| j["cells"][0]["reference_mm"].as_f64().unwrap();
     assert!(
@@ -56,20 +47,10 @@ fn compare_names_both_arenas() {
 
 #[test]
 fn train_names_both_arenas_and_reports_the_criterion() {
-    let t = json(&[
+    let t = brief(
         "train",
-        "--learner",
-        "qtable",
-        "--runs",
-        "2",
-        "--iterations",
-        "100",
-        "--test-moves",
-        "50",
-        "--test-arena",
-        "maze",
-        "--json",
-    ]);
+        &["--runs", "2", "--test-moves", "50", "--test-arena", "maze"],
+    );
     assert_eq!(t["arena"], "a4");
     assert_eq!(t["test_arena"], "maze");
     assert_eq!(t["criterion"]["min_travel"], 0.5);
@@ -78,18 +59,7 @@ fn train_names_both_arenas_and_reports_the_criterion() {
         assert!(verdict["passed"].is_boolean(), "{run}");
         assert!(verdict["reference_mm"].as_f64().unwrap() > 0.0, "{run}");
     }
-    let old = json(&[
-        "train",
-        "--learner",
-        "qtable",
-        "--runs",
-        "1",
-        "--iterations",
-        "100",
-        "--min-travel",
-        "0",
-        "--json",
-    ]);
+    let old = brief("train", &["--runs", "1", "--min-travel", "0"]);
     assert_eq!(old["test_arena"], "a4");
     assert_eq!(old["criterion"]["min_travel"], 0.0);
 }

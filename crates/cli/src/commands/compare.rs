@@ -269,8 +269,9 @@ fn memory_cell(row: &Row) -> String {
 /// A row's mean distance as a share of the Braitenberg vehicle's in the same tests.
 fn travel_share(row: &Row) -> String {
     let a = &row.after;
-    if a.reference_mm.mean == 0.0 {
-        "-".to_string()
+    // A share of nothing, or of a backward travel, means nothing.
+    if a.reference_mm.mean <= 0.0 {
+        "n/a".to_string()
     } else {
         format!("{:.2}", a.distance_mm.mean / a.reference_mm.mean)
     }
@@ -407,8 +408,8 @@ fn tables(settings: &CompareSettings, c: &Comparison) -> String {
          the passing test of the seeds that learned; time: median moves x {} s; L+, L-, G, distance (per \
          test run): mean ± std over seeds, of the passing test or the last one; travel: mean distance / the \
          Braitenberg vehicle's mean distance in the same tests ({:.0} mm per run); F/B/S/C: seeds whose test \
-         moves mostly forward / mostly backward / in small movements / changes policy (figure 47; each half \
-         of the test's distance curve against {} of the vehicle's pace).",
+         moves mostly forward / mostly backward / in small movements / changes policy (figure 47: the test's \
+         distance against +-{} x the vehicle's; changes: one half of the test forward, the other backward).",
         c.config.seconds_per_move,
         reference_mm(c),
         khepera_lab::compare::SMALL_SHARE,

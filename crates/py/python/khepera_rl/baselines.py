@@ -235,10 +235,12 @@ def summarize(cells: Sequence[dict[str, Any]]) -> dict[str, Any]:
         "memory": float(np.median([c["memory"] for c in cells])),
         "memory_is_table": bool(cells[0]["memory_is_table"]),
     }
-    for key in ("l_plus", "l_minus", "g", "distance_mm"):
+    for key in ("l_plus", "l_minus", "g", "distance_mm", "reference_mm"):
         values = np.array([c[key] for c in cells], dtype=np.float64)
         row[f"{key}_mean"] = float(values.mean())
         row[f"{key}_std"] = float(values.std(ddof=1)) if len(values) > 1 else 0.0
+    for name in ("forward", "backward", "small", "changes"):
+        row[f"class_{name}"] = sum(1 for c in cells if c["class"] == name)
     return row
 
 
