@@ -63,8 +63,8 @@ pub struct CompareArgs {
     pub out: Option<PathBuf>,
     /// Also record every run as an MCAP file for Foxglove, in DIR/mcap/NAME-seedK.mcap (needs
     /// --out): a learner's learning session (the tests run in sessions of their own and are
-    /// not recorded), a reference's test from the arena's first start pose. Recorded while the
-    /// comparison runs; the results are the same as without it.
+    /// not recorded), a reference's test from the first start pose of the test arena.
+    /// Recorded while the comparison runs; the results are the same as without it.
     #[arg(long, requires = "out")]
     pub mcap: bool,
     #[command(flatten)]
