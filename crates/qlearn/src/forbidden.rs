@@ -1,4 +1,4 @@
-//! Generic forbidden sequences of actions: the external module of the paper's section 8 ([22])
+//! Generic forbidden sequences of actions: the external module of the paper's section 8 (its reference 22)
 //! that constrains the synthesised behaviour to forward avoidance.
 //!
 //! A sequence is a list of [`Manoeuvre`]s. It is checked on the robot's latest moves, the

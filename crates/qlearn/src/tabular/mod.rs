@@ -37,4 +37,4 @@ pub use model::{Model, ModelError, ModelFull, Transition, UncheckedModel};
 pub use motion::{Motion, MotionRule};
 pub use neighbourhood::{Neighbourhood, distance};
 pub use qtable::QTable;
-pub use table::{EXPLORATION_WIDTH, QTableConfig, Table};
+pub use table::{EXPLORATION_WIDTH, QTableConfig, REFLEX_Q, Table};
