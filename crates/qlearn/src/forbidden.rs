@@ -1,5 +1,5 @@
-//! Generic forbidden sequences of actions: the external module of the paper's section 8 (its reference 22)
-//! that constrains the synthesised behaviour to forward avoidance.
+//! Generic forbidden sequences of actions: the external module of the paper's section 8 (its
+//! reference 22) that constrains the synthesised behaviour to forward avoidance.
 //!
 //! A sequence is a list of [`Manoeuvre`]s. It is checked on the robot's latest moves, the
 //! forward behaviour's counting as forward moves (it is what drives the robot to an obstacle
