@@ -58,6 +58,13 @@ fn a_bad_forbidden_sequence_file_names_its_line_and_field() {
     }
     let (ok, _, err) = khepera(&["run", "--forbid", "missing.toml"]);
     assert!(!ok && err.contains("missing.toml"), "{err}");
+    for command in ["run", "control"] {
+        let (ok, _, err) = khepera(&[command, "--reflexes", "braitenberg"]);
+        assert!(
+            !ok && err.contains("--reflexes relieves a learner"),
+            "{command}: {err}"
+        );
+    }
 }
 
 #[test]

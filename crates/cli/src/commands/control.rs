@@ -26,6 +26,7 @@ use serialport::TTYPort;
 
 use crate::args::ControllerArg;
 use crate::args::control::ControlArgs;
+use crate::args::remedy::ReflexArg;
 use crate::output;
 use crate::signals::{Interrupted, Signals};
 use record::{ControlRecording, RecordedRun};
@@ -113,6 +114,9 @@ impl ControlSettings {
         }
         if args.learn && args.controller != ControllerArg::Model {
             bail!("--learn needs a learner: use --controller model --model FILE");
+        }
+        if args.remedies.reflexes != ReflexArg::None && args.controller != ControllerArg::Model {
+            bail!("--reflexes relieves a learner: use it with --controller model --model FILE");
         }
         let period = Duration::from_millis(args.period_ms);
         let (cycles, duration) = match args.duration_s {

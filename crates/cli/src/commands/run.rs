@@ -6,7 +6,7 @@ use anyhow::{Context, bail};
 use khepera_lab::Readings;
 use khepera_lab::experiment::{ControllerKind, RunConfig, RunResult, run_controller};
 use khepera_lab::learners::AnyLearner;
-use khepera_lab::remedy::Remedies;
+use khepera_lab::remedy::{Reflex, Remedies};
 use khepera_lab::stats::Summary;
 use khepera_record::replay::record_controller;
 use khepera_sim::{Arena, SimConfig};
@@ -106,6 +106,11 @@ impl RunSettings {
             ..Readings::default()
         };
         let remedies = args.remedies.remedies();
+        if remedies.reflexes != Reflex::None
+            && !matches!(controller, ControllerSource::Model { .. })
+        {
+            bail!("--reflexes relieves a learner: use it with --controller model --model FILE");
+        }
         // Read a forbidden-sequence file once, before any run.
         remedies.apply(&mut RunConfig::new(arena.clone(), 0))?;
         let controller = match controller {
