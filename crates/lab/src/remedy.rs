@@ -295,6 +295,16 @@ mod tests {
     }
 
     #[test]
+    fn the_example_file_forbids_the_shuttle_and_opposite_turns() {
+        let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../examples/forbid.toml");
+        let f = load(&path).unwrap();
+        assert_eq!(
+            f,
+            ForbiddenSequences::new(&[&[F, B], &[B, F], &[L, R], &[R, L]]).unwrap()
+        );
+    }
+
+    #[test]
     fn errors_name_the_file_line_and_field() {
         assert_eq!(
             err(
