@@ -227,7 +227,13 @@ fn a_simulated_robots_odometry_follows_the_simulated_path() {
     );
     assert_eq!(estimated.poses.len(), 100);
     assert_eq!(truth.poses.len(), 100);
-    assert_eq!(estimated.poses[0], truth.poses[0], "the start pose");
+    // The same start pose, to the float precision of its two sources (the estimate's heading
+    // and the simulator's differ in the last bit of an f32).
+    let (e, t) = (estimated.poses[0], truth.poses[0]);
+    assert!(
+        e.x == t.x && e.y == t.y && (e.heading - t.heading).abs() < 1e-6,
+        "the start pose: {e:?} vs {t:?}"
+    );
     let learner = read::messages(&control, topics::LEARNER).unwrap();
     assert_eq!(learner[0].1["name"], "braitenberg");
     assert!(learner[0].1["q_value"].is_null());

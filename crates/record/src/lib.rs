@@ -1,21 +1,25 @@
 //! Recordings of khepera-rl runs as MCAP files, for Foxglove and for the pictures.
 //!
-//! - [`Recorder`]: writes one run, control step by control step, into an MCAP file: chunked,
-//!   zstd-compressed, JSON messages with JSON Schemas ([`topics`] lists the channels, [`schemas`]
-//!   embeds the schemas), at robot time, with a `khepera` metadata record holding the full
-//!   configuration, the seed and the program version;
+//! - [`Recorder`]: writes one run, control step by control step, into an MCAP file with the
+//!   Foxglove SDK: chunked, zstd-compressed, protobuf messages (Foxglove's well-known schemas for
+//!   the scene, the transforms and the pose; [`messages`] for the project's own), at robot time,
+//!   with a `khepera` metadata record holding the full configuration, the seed and the program
+//!   version ([`topics`] lists the channels);
+//! - [`live`]: the same channels served over the Foxglove WebSocket protocol while the run goes
+//!   on;
 //! - [`replay`]: records a run as [`khepera_lab::experiment`]'s loops make it, through their
 //!   observer hook ([`replay::RecordingObserver`]);
 //! - [`read`]: reads a recording back (arena, poses, indicators), also one whose writer was
 //!   killed: every completed chunk is read, the torn end is ignored.
 #![warn(missing_docs)]
 
-mod encode;
-pub mod foxglove;
+mod channels;
+pub mod live;
+pub mod messages;
 pub mod read;
 pub mod recorder;
 pub mod replay;
-pub mod schemas;
+pub mod scene;
 mod step;
 pub mod topics;
 mod writer;
@@ -23,6 +27,7 @@ mod writer;
 use std::path::PathBuf;
 
 pub use khepera_lab::Phase;
+pub use live::LiveOptions;
 pub use read::Recording;
 pub use recorder::{
     LearnerState, RecordOptions, RecordSummary, Recorder, RecordingInfo, StepRecord,
@@ -47,9 +52,23 @@ pub enum Error {
     /// The MCAP writer or reader failed.
     #[error("MCAP: {0}")]
     Mcap(#[from] mcap::McapError),
-    /// A message could not be encoded or decoded.
+    /// The metadata could not be encoded or decoded.
     #[error("JSON: {0}")]
     Json(#[from] serde_json::Error),
+    /// The Foxglove SDK failed (other than an I/O error, which names the file).
+    #[error("Foxglove SDK: {0}")]
+    Foxglove(String),
+    /// A message does not decode by its channel's schema.
+    #[error("protobuf: {0}")]
+    Decode(String),
+    /// The live view could not start.
+    #[error("cannot serve the live view on {addr}: {reason}")]
+    Live {
+        /// The host and port asked for.
+        addr: String,
+        /// The cause.
+        reason: String,
+    },
     /// The recording lacks something or holds something unexpected.
     #[error("not a khepera recording: {0}")]
     Format(String),

@@ -10,12 +10,16 @@
 //! checksums fail, or whose records do not parse, is [`Error::Damaged`], with the place.
 
 use std::collections::BTreeMap;
+use std::collections::btree_map::Entry;
 use std::path::Path;
 
+use foxglove::Decode;
+use foxglove::schemas::PoseInFrame;
 use khepera_sim::{Arena, Pose};
 use mcap::read::{LinearReader, Options};
 use mcap::records::Record;
 use mcap::sans_io::LinearReaderOptions;
+use prost_reflect::{DescriptorPool, DynamicMessage, MessageDescriptor, SerializeOptions};
 use serde::Deserialize;
 
 use crate::{Error, METADATA_NAME, topics};
@@ -65,27 +69,76 @@ pub struct Recording {
     pub torn: Option<String>,
 }
 
-#[derive(Deserialize)]
-struct Xyz {
-    x: f64,
-    y: f64,
+/// Decodes the messages of any channel by the schema the file holds for it (a protobuf
+/// FileDescriptorSet), into JSON: field names as in the schema, every field written (defaults
+/// too), 64-bit integers as numbers, enums as numbers; timestamps in the RFC 3339 form of
+/// `google.protobuf.Timestamp`.
+#[derive(Default)]
+pub struct Decoder {
+    /// The message type per channel id.
+    types: BTreeMap<u16, MessageDescriptor>,
 }
 
-#[derive(Deserialize)]
-struct Quat {
-    z: f64,
-    w: f64,
+impl Decoder {
+    /// `data`, a message on `channel`, as JSON.
+    pub fn json(
+        &mut self,
+        channel: &mcap::Channel<'_>,
+        data: &[u8],
+    ) -> Result<serde_json::Value, Error> {
+        let descriptor = match self.types.entry(channel.id) {
+            Entry::Occupied(e) => e.into_mut(),
+            Entry::Vacant(e) => e.insert(message_type(channel)?),
+        };
+        let message = DynamicMessage::decode(descriptor.clone(), data)
+            .map_err(|e| Error::Decode(e.to_string()))?;
+        let options = SerializeOptions::new()
+            .stringify_64_bit_integers(false)
+            .use_enum_numbers(true)
+            .use_proto_field_name(true)
+            .skip_default_fields(false);
+        Ok(message.serialize_with_options(serde_json::value::Serializer, &options)?)
+    }
 }
 
-#[derive(Deserialize)]
-struct FoxPose {
-    position: Xyz,
-    orientation: Quat,
+/// The protobuf message type of `channel`, from its schema.
+pub fn message_type(channel: &mcap::Channel<'_>) -> Result<MessageDescriptor, Error> {
+    let schema = channel
+        .schema
+        .as_ref()
+        .ok_or_else(|| Error::Format(format!("channel {} has no schema", channel.topic)))?;
+    if schema.encoding != "protobuf" || channel.message_encoding != "protobuf" {
+        return Err(Error::Format(format!(
+            "channel {} is not protobuf (schema encoding `{}`, message encoding `{}`)",
+            channel.topic, schema.encoding, channel.message_encoding
+        )));
+    }
+    let pool = DescriptorPool::decode(&schema.data[..]).map_err(|e| {
+        Error::Format(format!(
+            "the schema {} of {} does not parse: {e}",
+            schema.name, channel.topic
+        ))
+    })?;
+    pool.get_message_by_name(&schema.name).ok_or_else(|| {
+        Error::Format(format!(
+            "the schema of {} does not define its message {}",
+            channel.topic, schema.name
+        ))
+    })
 }
 
-#[derive(Deserialize)]
-struct PoseMsg {
-    pose: FoxPose,
+/// The robot's pose (mm, rad) of a `/robot/pose` message.
+pub fn decode_pose(data: &[u8]) -> Result<Pose, Error> {
+    let msg = PoseInFrame::decode(data).map_err(|e| Error::Decode(e.to_string()))?;
+    let pose = msg.pose.unwrap_or_default();
+    let p = pose.position.unwrap_or_default();
+    let q = pose.orientation.unwrap_or_default();
+    let heading = 2.0 * q.z.atan2(q.w);
+    Ok(Pose::new(
+        (p.x * 1000.0) as f32,
+        (p.y * 1000.0) as f32,
+        heading as f32,
+    ))
 }
 
 /// The longest record read, bytes: far above the recorder's chunks (128 KiB by default), so
@@ -154,14 +207,14 @@ pub fn for_each_message(
         match message {
             Ok(m) => {
                 f(&m.channel, m.log_time, &m.data).map_err(|e| match e {
-                    Error::Json(e) => Error::Damaged {
+                    Error::Json(_) | Error::Decode(_) => Error::Damaged {
                         at: format!(
                             "in message {} ({} at log time {} ns)",
                             read + 1,
                             m.channel.topic,
                             m.log_time
                         ),
-                        reason: format!("it does not parse: {e}"),
+                        reason: format!("it does not decode: {e}"),
                     },
                     other => other,
                 })?;
@@ -196,13 +249,15 @@ pub fn for_each_message(
     Ok(None)
 }
 
-/// Every message on `topic` of the file at `path`: log time (ns) and decoded JSON.
+/// Every message on `topic` of the file at `path`: log time (ns) and the message decoded into
+/// JSON ([`Decoder`]).
 pub fn messages(path: &Path, topic: &str) -> Result<Vec<(u64, serde_json::Value)>, Error> {
     let bytes = khepera_files::read_limited(path, khepera_files::Limit::RECORDING)?;
     let mut out = Vec::new();
+    let mut decoder = Decoder::default();
     for_each_message(&bytes, |channel, time, data| {
         if channel.topic == topic {
-            out.push((time, serde_json::from_slice(data)?));
+            out.push((time, decoder.json(channel, data)?));
         }
         Ok(())
     })?;
@@ -255,6 +310,7 @@ impl Recording {
         let mut indicators = None;
         let mut counts = BTreeMap::new();
         let mut schemas = BTreeMap::new();
+        let mut decoder = Decoder::default();
         let torn = for_each_message(bytes, |channel, _, data| {
             *counts.entry(channel.topic.clone()).or_insert(0u64) += 1;
             if !schemas.contains_key(&channel.topic) {
@@ -266,16 +322,9 @@ impl Recording {
                 schemas.insert(channel.topic.clone(), name);
             }
             if channel.topic == topics::POSE {
-                let msg: PoseMsg = serde_json::from_slice(data)?;
-                let p = msg.pose;
-                let heading = 2.0 * p.orientation.z.atan2(p.orientation.w);
-                poses.push(Pose::new(
-                    (p.position.x * 1000.0) as f32,
-                    (p.position.y * 1000.0) as f32,
-                    heading as f32,
-                ));
+                poses.push(decode_pose(data)?);
             } else if channel.topic == topics::INDICATORS {
-                indicators = Some(serde_json::from_slice(data)?);
+                indicators = Some(serde_json::from_value(decoder.json(channel, data)?)?);
             }
             Ok(())
         })?;

@@ -1,8 +1,9 @@
 //! The recorder: one MCAP file per recorded run.
 //!
 //! The control loop only copies each step (a few hundred bytes, no allocation) into a batch;
-//! a writer thread (crates/record/src/writer.rs) encodes the batches into JSON messages and writes them
-//! with the `mcap` crate's writer ([`Recorder`] says what a kill can lose).
+//! a writer thread (crates/record/src/writer.rs) logs the batches on the recording's Foxglove
+//! channels, whose MCAP sink encodes and writes them ([`Recorder`] says what a kill can lose).
+//! A live view ([`crate::live`]) gets the steps on the control loop's thread, as they come.
 
 use std::fs::File;
 use std::io::{self, Seek, Write};
@@ -16,10 +17,11 @@ use std::thread::JoinHandle;
 use khepera_sim::{Arena, Pose, SimConfig};
 
 use crate::Error;
+pub use crate::channels::{RAY_HYSTERESIS_TENTHS, follow};
+use crate::live::{Live, LiveOptions};
 use crate::step::{Item, Step};
 pub use crate::step::{LearnerState, StepRecord, reward_name};
 use crate::writer::{self, Batch, Flush, Sink};
-pub use crate::writer::{RAY_HYSTERESIS_TENTHS, follow};
 
 /// What a recording says about itself (the `khepera` metadata record).
 #[derive(Debug, Clone, Copy)]
@@ -73,10 +75,10 @@ impl Default for RecordOptions {
 pub struct RecordSummary {
     /// Control steps recorded.
     pub steps: u64,
-    /// Messages written, on every channel.
+    /// Messages written to the file, on every channel.
     pub messages: u64,
-    /// Chunks written.
-    pub chunks: usize,
+    /// Messages sent to the live view.
+    pub live_messages: u64,
 }
 
 /// Batches waiting for the writer thread, at most (the control loop blocks beyond).
@@ -85,7 +87,7 @@ const QUEUE: usize = 4;
 const BATCH_STEPS: u32 = 64;
 
 /// Records a run, one control step at a time, into an MCAP file (chunked, zstd-compressed,
-/// JSON messages with JSON Schemas). Call [`Recorder::finish`] at the end: it writes the summary
+/// protobuf messages with their schemas), a live view ([`Recorder::serve_live`]), or both. Call [`Recorder::finish`] at the end: it writes the summary
 /// and the footer; a file whose recorder was never finished (a killed run) still holds every
 /// chunk completed before. Dropping a recorder without `finish` finishes the file too, but
 /// reports nothing.
@@ -100,8 +102,11 @@ const BATCH_STEPS: u32 = 64;
 /// writer thread is returned, with the file's path, by the next `record_step` or `flush`, or by
 /// `finish`.
 pub struct Recorder<W: Write + Seek = File> {
+    /// Whether there is a file (a live view alone has none).
+    file: bool,
+    live: Option<Live>,
     batches: Option<SyncSender<Batch>>,
-    thread: Option<JoinHandle<Result<(u64, usize), Error>>>,
+    thread: Option<JoinHandle<Result<u64, Error>>>,
     failed: Arc<AtomicBool>,
     acks: Receiver<()>,
     batch: Vec<Item>,
@@ -137,6 +142,30 @@ impl Recorder<File> {
             source: e,
         })?;
         Self::start(Box::new(file), path.to_path_buf(), info, options)
+    }
+
+    /// A live view alone, no file: the steps are served over the Foxglove WebSocket protocol.
+    pub fn live_only(info: &RecordingInfo<'_>, live: &LiveOptions) -> Result<Self, Error> {
+        let (ack, acks) = mpsc::channel();
+        drop(ack);
+        Ok(Self {
+            file: false,
+            live: Some(Live::start(info, live)?),
+            batches: None,
+            thread: None,
+            failed: Arc::new(AtomicBool::new(false)),
+            acks,
+            batch: Vec::new(),
+            batch_steps: 0,
+            per_batch: BATCH_STEPS,
+            flush: Flush::No,
+            name: None,
+            path: PathBuf::from("(live view)"),
+            broken: None,
+            step_ns: crate::channels::step_ns(info.sim),
+            steps: 0,
+            _writer: PhantomData,
+        })
     }
 }
 
@@ -176,6 +205,8 @@ impl<W: Write + Seek> Recorder<W> {
             n => n,
         };
         Ok(Self {
+            file: true,
+            live: None,
             batches: Some(batches),
             thread: Some(thread),
             failed,
@@ -202,6 +233,24 @@ impl<W: Write + Seek> Recorder<W> {
         self.step_ns
     }
 
+    /// Also serves the steps live over the Foxglove WebSocket protocol; returns the port.
+    /// Call it before [`Self::record_start`].
+    pub fn serve_live(
+        &mut self,
+        info: &RecordingInfo<'_>,
+        live: &LiveOptions,
+    ) -> Result<u16, Error> {
+        let live = Live::start(info, live)?;
+        let port = live.port();
+        self.live = Some(live);
+        Ok(port)
+    }
+
+    /// The live view's port, when there is one.
+    pub fn live_port(&self) -> Option<u16> {
+        self.live.as_ref().map(Live::port)
+    }
+
     /// The error of a writer thread that stopped: its own (the first time), then a reminder.
     fn stopped(&mut self) -> Error {
         self.batches = None;
@@ -225,6 +274,9 @@ impl<W: Write + Seek> Recorder<W> {
 
     /// Hands the open batch to the writer thread.
     fn send(&mut self, flush: Flush) -> Result<(), Error> {
+        if !self.file {
+            return Ok(());
+        }
         let items = std::mem::replace(
             &mut self.batch,
             Vec::with_capacity(self.per_batch as usize + 4),
@@ -240,6 +292,9 @@ impl<W: Write + Seek> Recorder<W> {
     }
 
     fn check(&mut self) -> Result<(), Error> {
+        if !self.file {
+            return Ok(());
+        }
         if self.batches.is_none() || self.failed.load(Ordering::Acquire) {
             return Err(self.stopped());
         }
@@ -251,6 +306,12 @@ impl<W: Write + Seek> Recorder<W> {
     /// its pose on `/tf` and `/robot/pose`.
     pub fn record_start(&mut self, ns: u64, pose: Option<&Pose>) -> Result<(), Error> {
         self.check()?;
+        if let Some(live) = &mut self.live {
+            live.start_at(ns, pose);
+        }
+        if !self.file {
+            return Ok(());
+        }
         self.batch.push(Item::Start {
             ns,
             pose: pose.copied(),
@@ -268,10 +329,22 @@ impl<W: Write + Seek> Recorder<W> {
         let l = &step.learner;
         if self.name.as_deref() != Some(l.name) {
             self.name = Some(l.name.to_string());
-            self.batch.push(Item::Name(l.name.to_string()));
+            if let Some(live) = &mut self.live {
+                live.name(l.name);
+            }
+            if self.file {
+                self.batch.push(Item::Name(l.name.to_string()));
+            }
         }
-        self.batch.push(Item::Step(Step::of(step)));
+        let copy = Step::of(step);
+        if let Some(live) = &mut self.live {
+            live.step(&copy);
+        }
         self.steps += 1;
+        if !self.file {
+            return Ok(());
+        }
+        self.batch.push(Item::Step(copy));
         self.batch_steps += 1;
         if self.batch_steps >= self.per_batch {
             self.send(self.flush)?;
@@ -283,6 +356,9 @@ impl<W: Write + Seek> Recorder<W> {
     /// far survives a kill.
     pub fn flush(&mut self) -> Result<(), Error> {
         self.check()?;
+        if !self.file {
+            return Ok(());
+        }
         self.send(Flush::Ack)?;
         if self.acks.recv().is_err() {
             return Err(self.stopped());
@@ -295,20 +371,28 @@ impl<W: Write + Seek> Recorder<W> {
     /// still read every completed chunk).
     pub fn finish(mut self) -> Result<RecordSummary, Error> {
         self.check()?;
+        let live_messages = self.live.take().map_or(0, |live| live.messages());
+        if !self.file {
+            return Ok(RecordSummary {
+                steps: self.steps,
+                messages: 0,
+                live_messages,
+            });
+        }
         self.send(Flush::No)?;
         self.batches = None;
         let thread = self
             .thread
             .take()
             .expect("the writer thread runs until finish");
-        let (messages, chunks) = match thread.join() {
+        let messages = match thread.join() {
             Ok(result) => result?,
             Err(_) => return Err(Error::Format("the writer thread panicked".into())),
         };
         Ok(RecordSummary {
             steps: self.steps,
             messages,
-            chunks,
+            live_messages,
         })
     }
 }

@@ -1,6 +1,7 @@
-//! The channels of a recording: topic and schema name. Every message is JSON (`json` message
-//! encoding) with a JSON Schema (`jsonschema` schema encoding); lengths on the `foxglove.*`
-//! channels are in metres, angles in radians.
+//! The channels of a recording: topic and schema name. Every message is protobuf (`protobuf`
+//! message encoding) with its schema, a FileDescriptorSet (`protobuf` schema encoding): the
+//! `foxglove.*` ones are Foxglove's well-known schemas, the others the project's own
+//! ([`crate::messages`]). Lengths on the `foxglove.*` channels are in metres, angles in radians.
 
 /// The arena, once at time 0: `foxglove.SceneUpdate` in frame `arena` (walls and boxes as
 /// cubes, cylinders as cylinders, polygons as triangle prisms).
@@ -14,17 +15,17 @@ pub const ROBOT: &str = "/robot";
 pub const TF: &str = "/tf";
 /// The robot's pose in `arena`, each control step: `foxglove.PoseInFrame` (the path).
 pub const POSE: &str = "/robot/pose";
-/// The readings a step acted on: `khepera.Sensors`.
+/// The readings a step acted on: `sensors.Sensors`.
 pub const SENSORS: &str = "/sensors";
-/// The wheel command: `khepera.WheelCommand`.
+/// The wheel command: `wheelcommand.WheelCommand`.
 pub const COMMAND: &str = "/command";
-/// The reinforcement of the move: `khepera.Reward`.
+/// The reinforcement of the move: `reward.Reward`.
 pub const REWARD: &str = "/reward";
-/// Which behaviour acted: `khepera.Behaviour`.
+/// Which behaviour acted: `behaviour.Behaviour`.
 pub const BEHAVIOUR: &str = "/behaviour";
-/// The avoidance module's state: `khepera.LearnerState`.
+/// The avoidance module's state: `learnerstate.LearnerState`.
 pub const LEARNER: &str = "/learner";
-/// The running indicators L+, L-, G and distance: `khepera.Indicators`.
+/// The running indicators L+, L-, G and distance: `indicators.Indicators`.
 pub const INDICATORS: &str = "/indicators";
 
 /// Every channel, topic and schema name, in the order the recorder adds them.
@@ -33,10 +34,10 @@ pub const ALL: [(&str, &str); 10] = [
     (ROBOT, "foxglove.SceneUpdate"),
     (TF, "foxglove.FrameTransform"),
     (POSE, "foxglove.PoseInFrame"),
-    (SENSORS, "khepera.Sensors"),
-    (COMMAND, "khepera.WheelCommand"),
-    (REWARD, "khepera.Reward"),
-    (BEHAVIOUR, "khepera.Behaviour"),
-    (LEARNER, "khepera.LearnerState"),
-    (INDICATORS, "khepera.Indicators"),
+    (SENSORS, "sensors.Sensors"),
+    (COMMAND, "wheelcommand.WheelCommand"),
+    (REWARD, "reward.Reward"),
+    (BEHAVIOUR, "behaviour.Behaviour"),
+    (LEARNER, "learnerstate.LearnerState"),
+    (INDICATORS, "indicators.Indicators"),
 ];

@@ -8,7 +8,7 @@ use khepera_lab::experiment::{ControllerKind, RunConfig, TrainConfig, run_contro
 use khepera_lab::learners::LearnerKind;
 use khepera_record::read::{self, Recording};
 use khepera_record::replay::{record_controller, record_training};
-use khepera_record::{RecordOptions, Recorder, RecordingInfo, schemas, topics};
+use khepera_record::{RecordOptions, Recorder, RecordingInfo, topics};
 use khepera_sim::Arena;
 use serde_json::{Value, json};
 
@@ -59,11 +59,13 @@ fn a_recorded_run_is_the_run_and_reads_back() {
         "the recorded run differs from run_controller's"
     );
     assert_eq!(summary.steps, u64::from(steps));
-    assert!(
-        summary.chunks > 1,
-        "small chunks: {} chunks",
-        summary.chunks
-    );
+    let bytes = std::fs::read(&path).unwrap();
+    let chunks = mcap::read::Summary::read(&bytes)
+        .unwrap()
+        .unwrap()
+        .chunk_indexes
+        .len();
+    assert!(chunks > 1, "small chunks: {chunks} chunks");
 
     let rec = Recording::open(&path).unwrap();
     assert!(rec.complete && rec.torn.is_none());
@@ -122,9 +124,11 @@ fn a_recorded_run_is_the_run_and_reads_back() {
     let poses = read::messages(&path, topics::POSE).unwrap();
     assert_eq!(poses.first().unwrap().0, 0);
     assert_eq!(poses.last().unwrap().0, n * 200_000_000);
+    // google.protobuf.Timestamp, in JSON: RFC 3339 (400 steps: 80 s).
+    assert_eq!(n, 400);
     assert_eq!(
         poses.last().unwrap().1["timestamp"],
-        json!({"sec": n / 5, "nsec": 0})
+        json!("1970-01-01T00:01:20Z")
     );
 }
 
@@ -206,93 +210,8 @@ fn a_recorded_q_kohon_names_its_winning_neurone_and_its_q() {
     assert_eq!(last["q_value"].as_f64().unwrap() as f32, q);
 }
 
-/// Checks `value` against the subset of JSON Schema the schemas use: type, properties,
-/// required, items, minItems/maxItems, minimum/maximum, enum, const/oneOf.
-fn check(schema: &Value, value: &Value, path: &str) {
-    if let Some(types) = schema.get("type") {
-        let types: Vec<&str> = match types {
-            Value::String(s) => vec![s.as_str()],
-            Value::Array(a) => a.iter().map(|t| t.as_str().unwrap()).collect(),
-            _ => panic!("bad type at {path}"),
-        };
-        let ok = types.iter().any(|t| match *t {
-            "object" => value.is_object(),
-            "array" => value.is_array(),
-            "string" => value.is_string(),
-            "boolean" => value.is_boolean(),
-            "number" => value.is_number(),
-            "integer" => value.is_i64() || value.is_u64(),
-            "null" => value.is_null(),
-            other => panic!("type {other}"),
-        });
-        assert!(ok, "{path}: {value} is not {types:?}");
-    }
-    if let Some(one_of) = schema.get("oneOf") {
-        assert!(
-            one_of
-                .as_array()
-                .unwrap()
-                .iter()
-                .any(|s| s["const"] == *value),
-            "{path}: {value} not in oneOf"
-        );
-    }
-    if let Some(e) = schema.get("enum") {
-        assert!(
-            e.as_array().unwrap().contains(value),
-            "{path}: {value} not in enum"
-        );
-    }
-    if let (Some(min), Some(v)) = (schema.get("minimum"), value.as_f64()) {
-        assert!(v >= min.as_f64().unwrap(), "{path}: {v} below minimum");
-    }
-    if let (Some(max), Some(v)) = (schema.get("maximum"), value.as_f64()) {
-        assert!(v <= max.as_f64().unwrap(), "{path}: {v} above maximum");
-    }
-    if let Some(object) = value.as_object() {
-        let properties = schema["properties"].as_object().unwrap();
-        for key in object.keys() {
-            assert!(
-                properties.contains_key(key),
-                "{path}: `{key}` is not in the schema"
-            );
-        }
-        for key in schema
-            .get("required")
-            .and_then(Value::as_array)
-            .into_iter()
-            .flatten()
-        {
-            assert!(
-                object.contains_key(key.as_str().unwrap()),
-                "{path}: `{key}` is missing"
-            );
-        }
-        for (key, v) in object {
-            check(&properties[key], v, &format!("{path}.{key}"));
-        }
-    }
-    if let Some(items) = value.as_array() {
-        if let Some(n) = schema.get("minItems") {
-            assert!(
-                items.len() as u64 >= n.as_u64().unwrap(),
-                "{path}: too few items"
-            );
-        }
-        if let Some(n) = schema.get("maxItems") {
-            assert!(
-                items.len() as u64 <= n.as_u64().unwrap(),
-                "{path}: too many items"
-            );
-        }
-        for (k, v) in items.iter().enumerate() {
-            check(&schema["items"], v, &format!("{path}[{k}]"));
-        }
-    }
-}
-
 #[test]
-fn every_message_fits_its_schema() {
+fn every_message_decodes_by_its_schema() {
     let dir = tempfile::tempdir().unwrap();
     let path = dir.path().join("cluttered.mcap");
     // `cluttered` has every kind of obstacle.
@@ -309,14 +228,23 @@ fn every_message_fits_its_schema() {
     )
     .unwrap();
     recorder.finish().unwrap();
+    let rec = Recording::open(&path).unwrap();
     for (topic, schema_name) in topics::ALL {
-        let schema: Value = serde_json::from_str(schemas::by_name(schema_name).unwrap()).unwrap();
-        assert_eq!(schema["title"], schema_name);
+        assert_eq!(rec.schemas[topic], schema_name);
+        // read::messages decodes every message by the schema in the file, or fails.
         let messages = read::messages(&path, topic).unwrap();
         assert!(!messages.is_empty(), "{topic}: no message");
-        for (_, message) in messages.iter().take(20) {
-            check(&schema, message, topic);
-        }
+        assert_eq!(messages.len() as u64, rec.counts[topic]);
+    }
+    let sensors = read::messages(&path, topics::SENSORS).unwrap();
+    for (_, s) in &sensors {
+        let readings = s["readings"].as_array().unwrap();
+        assert_eq!(readings.len(), 8);
+        let max = readings
+            .iter()
+            .map(|r| r.as_f64().unwrap())
+            .fold(0.0, f64::max);
+        assert_eq!(s["max"].as_f64().unwrap(), max);
     }
     let arena = &read::messages(&path, topics::ARENA).unwrap()[0].1;
     let entities = arena["entities"].as_array().unwrap();
@@ -325,15 +253,6 @@ fn every_message_fits_its_schema() {
         entities[0]["cubes"].as_array().unwrap().len(),
         config.arena.walls.len()
     );
-}
-
-#[test]
-fn schema_files_are_valid_json_named_by_their_title() {
-    for (name, text) in schemas::ALL {
-        let schema: Value = serde_json::from_str(text).unwrap_or_else(|e| panic!("{name}: {e}"));
-        assert_eq!(schema["title"], name);
-        assert_eq!(schema["type"], "object");
-    }
 }
 
 #[test]
@@ -379,6 +298,27 @@ fn a_torn_file_reads_up_to_its_last_complete_chunk() {
 /// schema.
 #[test]
 fn the_foxglove_layout_names_recorded_fields() {
+    let dir = tempfile::tempdir().unwrap();
+    let path = dir.path().join("layout.mcap");
+    let config = a4(1);
+    let json = json!({});
+    let mut recorder = Recorder::create(&path, &info(&config.arena, &config, &json)).unwrap();
+    record_controller(
+        &config,
+        5,
+        ControllerKind::Braitenberg.build(1).as_mut(),
+        "braitenberg",
+        &mut recorder,
+    )
+    .unwrap();
+    recorder.finish().unwrap();
+    let bytes = std::fs::read(&path).unwrap();
+    let summary = mcap::read::Summary::read(&bytes).unwrap().unwrap();
+    let types: BTreeMap<String, prost_reflect::MessageDescriptor> = summary
+        .channels
+        .values()
+        .map(|c| (c.topic.clone(), read::message_type(c).unwrap()))
+        .collect();
     let text = include_str!("../../../docs/foxglove-layout.json");
     let layout: Value = serde_json::from_str(text).unwrap();
     let mut paths = Vec::new();
@@ -408,19 +348,20 @@ fn the_foxglove_layout_names_recorded_fields() {
     assert!(paths.len() >= 10, "{paths:?}");
     for path in paths {
         let (topic, field) = path.split_once('.').unwrap_or((&path, ""));
-        let schema_name = topics::ALL
-            .iter()
-            .find(|(t, _)| *t == topic)
+        let mut message = types
+            .get(topic)
             .unwrap_or_else(|| panic!("{path}: no topic {topic}"))
-            .1;
-        let mut schema: Value =
-            serde_json::from_str(schemas::by_name(schema_name).unwrap()).unwrap();
-        for part in field.split('.').filter(|p| !p.is_empty()) {
+            .clone();
+        let parts: Vec<&str> = field.split('.').filter(|p| !p.is_empty()).collect();
+        for (k, part) in parts.iter().enumerate() {
             let name = part.split('[').next().unwrap();
-            schema = schema["properties"][name].clone();
-            assert!(!schema.is_null(), "{path}: no field {name}");
-            if part.contains('[') {
-                schema = schema["items"].clone();
+            let f = message
+                .get_field_by_name(name)
+                .unwrap_or_else(|| panic!("{path}: no field {name}"));
+            assert_eq!(part.contains('['), f.is_list(), "{path}: {name} indexed");
+            match f.kind() {
+                prost_reflect::Kind::Message(m) => message = m,
+                _ => assert_eq!(k, parts.len() - 1, "{path}: {name} has no fields"),
             }
         }
     }
@@ -526,4 +467,42 @@ fn a_dropped_recorder_finishes_its_file_and_the_summary_indexes_it() {
         }
     }
     assert_eq!(indexed, total);
+}
+
+/// Two recordings of the same seeded run, recorded at the same time on two threads (as
+/// `compare` records its cells), are the same bytes: every time in them is robot time, and
+/// each recording has its own channels.
+#[test]
+fn recordings_of_the_same_seed_are_the_same_bytes() {
+    let dir = tempfile::tempdir().unwrap();
+    let record = |name: &str, seed: u64| {
+        let path = dir.path().join(name);
+        let config = a4(seed);
+        let json = json!({"seed": seed});
+        let mut recorder = Recorder::create(&path, &info(&config.arena, &config, &json)).unwrap();
+        record_controller(
+            &config,
+            200,
+            ControllerKind::Braitenberg.build(seed).as_mut(),
+            "braitenberg",
+            &mut recorder,
+        )
+        .unwrap();
+        recorder.finish().unwrap();
+        std::fs::read(path).unwrap()
+    };
+    let (a, b, other) = std::thread::scope(|s| {
+        let a = s.spawn(|| record("a.mcap", 7));
+        let b = s.spawn(|| record("b.mcap", 7));
+        let other = s.spawn(|| record("c.mcap", 8));
+        (a.join().unwrap(), b.join().unwrap(), other.join().unwrap())
+    });
+    assert!(a == b, "two recordings of seed 7 differ");
+    assert!(a != other, "seeds 7 and 8 make the same file");
+    let (a, other) = (
+        Recording::from_bytes(&a).unwrap(),
+        Recording::from_bytes(&other).unwrap(),
+    );
+    assert_eq!(a.counts[topics::POSE], 201);
+    assert_eq!(other.counts[topics::POSE], 201);
 }

@@ -222,10 +222,8 @@ fn measure(config: &RunConfig, args: &BenchRecordArgs, path: &Path) -> anyhow::R
     text.push('\n');
     if let Some(s) = summary {
         text.push_str(&format!(
-            "  the recording: {} messages in {} chunks, {bytes} bytes ({:.1} messages, {:.0} \
-             bytes per step)",
+            "  the recording: {} messages, {bytes} bytes ({:.1} messages, {:.0} bytes per step)",
             s.messages,
-            s.chunks,
             s.messages as f64 / f64::from(steps),
             bytes as f64 / f64::from(steps)
         ));

@@ -1,0 +1,314 @@
+//! The channels of one recording or live view, on their own [`foxglove::Context`], and what
+//! turns a step into their messages ([`Channels`]): the same code feeds the MCAP file and the
+//! WebSocket server.
+//!
+//! Each output has its own context, so that parallel recordings (several seeds at once) never
+//! see each other's channels, and a throttled live view does not thin out the file.
+
+use std::sync::Arc;
+
+use foxglove::schemas::{
+    FrameTransform, Pose as FoxPose, PoseInFrame, SceneEntity, SceneUpdate, Timestamp, Vector3,
+};
+use foxglove::{Channel, Context};
+use khepera_lab::Phase;
+use khepera_sim::Pose;
+use qlearn::{Behaviour, Reward};
+
+use crate::messages;
+use crate::recorder::RecordingInfo;
+use crate::scene::{self, ARENA_FRAME, ROBOT_FRAME, RobotScene};
+use crate::step::Step;
+use crate::topics;
+
+/// The name of `phase` on `/learner`.
+fn phase_name(phase: Phase) -> &'static str {
+    match phase {
+        Phase::Run => "run",
+        Phase::Learning => "learning",
+        Phase::Test => "test",
+    }
+}
+
+/// The channels of [`topics::ALL`] on one context, and the state that decides what a step
+/// publishes (the rays' levels, the learner's name).
+pub(crate) struct Channels {
+    arena: Channel<SceneUpdate>,
+    robot: Channel<SceneUpdate>,
+    tf: Channel<FrameTransform>,
+    pose: Channel<PoseInFrame>,
+    sensors: Channel<messages::Sensors>,
+    command: Channel<messages::WheelCommand>,
+    reward: Channel<messages::Reward>,
+    behaviour: Channel<messages::Behaviour>,
+    learner: Channel<messages::LearnerState>,
+    indicators: Channel<messages::Indicators>,
+    /// The arena scene, published at time 0 (and again to a live view's new subscribers).
+    arena_scene: SceneUpdate,
+    robot_scene: RobotScene,
+    /// Each ray's entity per level 0-10, built once (republished when a ray's level changes).
+    rays: Vec<Vec<SceneEntity>>,
+    /// The ray levels last published on `/robot`.
+    lit: Option<[u8; 8]>,
+    detection_threshold: f32,
+    step_ns: u64,
+    /// The messages reused step after step (their strings are never rebuilt).
+    transform: FrameTransform,
+    pose_msg: PoseInFrame,
+    learner_msg: messages::LearnerState,
+    /// Messages logged.
+    pub(crate) messages: u64,
+}
+
+impl Channels {
+    /// The channels of a recording described by `info`, on `context`.
+    pub(crate) fn new(context: &Arc<Context>, info: &RecordingInfo<'_>) -> Self {
+        let robot_scene = RobotScene::new(info.sim.body.radius_mm, &info.sim.sensor);
+        let rays = (0..robot_scene.ray_count())
+            .map(|k| {
+                (0..=10u8)
+                    .map(|level| robot_scene.ray(k, level, scene::time(0)))
+                    .collect()
+            })
+            .collect();
+        let detection_threshold = info
+            .config
+            .pointer("/arbiter/detection_threshold")
+            .and_then(|v| v.as_f64())
+            .map_or(qlearn::Arbiter::default().detection_threshold, |t| t as f32);
+        let step_ns = step_ns(info.sim);
+        let c = |topic: &str| context.channel_builder(topic);
+        Self {
+            arena: c(topics::ARENA).build(),
+            robot: c(topics::ROBOT).build(),
+            tf: c(topics::TF).build(),
+            pose: c(topics::POSE).build(),
+            sensors: c(topics::SENSORS).build(),
+            command: c(topics::COMMAND).build(),
+            reward: c(topics::REWARD).build(),
+            behaviour: c(topics::BEHAVIOUR).build(),
+            learner: c(topics::LEARNER).build(),
+            indicators: c(topics::INDICATORS).build(),
+            arena_scene: scene::arena_scene(info.arena, scene::time(0)),
+            robot_scene,
+            rays,
+            lit: None,
+            detection_threshold,
+            step_ns,
+            transform: FrameTransform {
+                timestamp: None,
+                parent_frame_id: ARENA_FRAME.into(),
+                child_frame_id: ROBOT_FRAME.into(),
+                translation: None,
+                rotation: None,
+            },
+            pose_msg: PoseInFrame {
+                timestamp: None,
+                frame_id: ARENA_FRAME.into(),
+                pose: None,
+            },
+            learner_msg: messages::LearnerState {
+                name: String::new(),
+                phase: phase_name(Phase::Run).into(),
+                iterations: 0,
+                updates: 0,
+                explore: false,
+                q_value: None,
+                unit: None,
+            },
+            messages: 0,
+        }
+    }
+
+    /// The robot time of one control step, ns (the simulator's `control_step_s`, to the µs).
+    pub(crate) fn step_ns(&self) -> u64 {
+        self.step_ns
+    }
+
+    /// Whether anything listens (a file always does; a live view once a client subscribes):
+    /// with nobody, a step is not even encoded.
+    pub(crate) fn heard(&self) -> bool {
+        self.pose.has_sinks() || self.sensors.has_sinks() || self.robot.has_sinks()
+    }
+
+    fn log<T: foxglove::Encode>(messages: &mut u64, channel: &Channel<T>, msg: &T, ns: u64) {
+        if channel.has_sinks() {
+            *messages += 1;
+            channel.log_with_time(msg, ns);
+        }
+    }
+
+    /// `/arena` at time `ns`.
+    pub(crate) fn arena(&mut self, ns: u64) {
+        let mut scene = self.arena_scene.clone();
+        for e in &mut scene.entities {
+            e.timestamp = Some(scene::time(ns));
+        }
+        Self::log(&mut self.messages, &self.arena, &scene, ns);
+    }
+
+    /// The learner's name on `/learner` from the next step on.
+    pub(crate) fn name(&mut self, name: &str) {
+        name.clone_into(&mut self.learner_msg.name);
+    }
+
+    /// The start at `ns`: the pose when known, the robot's body and every ray (unlit), as
+    /// [`crate::Recorder::record_start`] says.
+    pub(crate) fn start(&mut self, ns: u64, pose: Option<&Pose>) {
+        if let Some(pose) = pose {
+            self.pose(ns, pose);
+        }
+        self.body(ns);
+        self.lit = None;
+        self.rays(ns, [0; 8]);
+    }
+
+    /// The robot's body (entity `robot`) on `/robot` at `ns`.
+    pub(crate) fn body(&mut self, ns: u64) {
+        let body = self.robot_scene.body(scene::time(ns)).clone();
+        Self::log(&mut self.messages, &self.robot, &body, ns);
+    }
+
+    /// Forgets the rays' levels: the next step republishes every ray.
+    pub(crate) fn forget_rays(&mut self) {
+        self.lit = None;
+    }
+
+    /// `/tf` and `/robot/pose` at `ns`, in metres.
+    fn pose(&mut self, ns: u64, pose: &Pose) {
+        let t = Some(scene::time(ns));
+        let (x, y) = (scene::m(pose.x), scene::m(pose.y));
+        let q = scene::yaw(f64::from(pose.heading));
+        self.transform.timestamp = t;
+        self.transform.translation = Some(Vector3 { x, y, z: 0.0 });
+        self.transform.rotation = Some(q);
+        Self::log(&mut self.messages, &self.tf, &self.transform, ns);
+        self.pose_msg.timestamp = t;
+        self.pose_msg.pose = Some(FoxPose {
+            position: Some(Vector3 { x, y, z: 0.0 }),
+            orientation: Some(q),
+        });
+        Self::log(&mut self.messages, &self.pose, &self.pose_msg, ns);
+    }
+
+    /// `/robot`: the rays whose level differs from the last published, one entity each.
+    fn rays(&mut self, ns: u64, levels: [u8; 8]) {
+        let last = self.lit;
+        self.lit = Some(levels);
+        let n = self.rays.len();
+        let changed: [bool; 8] =
+            std::array::from_fn(|k| k < n && last.is_none_or(|l| l[k] != levels[k]));
+        if !changed.contains(&true) {
+            return;
+        }
+        let t: Timestamp = scene::time(ns);
+        let entities = levels
+            .iter()
+            .enumerate()
+            .filter(|&(k, _)| changed[k])
+            .map(|(k, &level)| {
+                let mut e = self.rays[k][usize::from(level.min(10))].clone();
+                e.timestamp = Some(t);
+                e
+            })
+            .collect();
+        let update = SceneUpdate {
+            deletions: Vec::new(),
+            entities,
+        };
+        Self::log(&mut self.messages, &self.robot, &update, ns);
+    }
+
+    /// One step: what it acted on at its start (`end_ns` minus a step), what it led to at its
+    /// end.
+    pub(crate) fn step(&mut self, s: &Step) {
+        let end = s.end_ns;
+        let start = end.saturating_sub(self.step_ns);
+        let n = &mut self.messages;
+        let max = s.situation.iter().copied().fold(0.0f32, f32::max);
+        let sensors = messages::Sensors {
+            readings: s.situation,
+            max,
+            detected: max >= self.detection_threshold,
+        };
+        Self::log(n, &self.sensors, &sensors, start);
+        let avoidance = s.behaviour == Behaviour::Avoidance;
+        let behaviour = messages::Behaviour {
+            avoidance: u32::from(avoidance),
+        };
+        Self::log(n, &self.behaviour, &behaviour, start);
+        let command = messages::WheelCommand {
+            left: i32::from(s.command.left),
+            right: i32::from(s.command.right),
+        };
+        Self::log(n, &self.command, &command, start);
+        let levels = match self.lit {
+            Some(lit) => follow(lit, &s.situation),
+            None => RobotScene::levels(&s.situation),
+        };
+        self.rays(start, levels);
+        if let Some(pose) = &s.pose {
+            self.pose(end, pose);
+        }
+        let n = &mut self.messages;
+        let reward = messages::Reward {
+            value: match s.reward {
+                Reward::Negative => -1,
+                Reward::Zero => 0,
+                Reward::Positive => 1,
+            },
+            counted: avoidance,
+        };
+        Self::log(n, &self.reward, &reward, end);
+        let i = &s.indicators;
+        let indicators = messages::Indicators {
+            l_plus: i.l_plus(),
+            l_minus: i.l_minus(),
+            g: i.g(),
+            distance_mm: i.distance_mm,
+            avoidance_moves: i.avoidance_moves,
+            steps: i.steps,
+            positive: i.positive,
+            negative: i.negative,
+            encounters: i.encounters,
+        };
+        Self::log(n, &self.indicators, &indicators, end);
+        let l = &mut self.learner_msg;
+        let phase = phase_name(s.phase);
+        if l.phase != phase {
+            phase.clone_into(&mut l.phase);
+        }
+        l.iterations = s.iterations;
+        l.updates = s.updates;
+        l.explore = s.explore;
+        l.q_value = s.q_value;
+        l.unit = s.unit;
+        Self::log(n, &self.learner, &self.learner_msg, end);
+    }
+}
+
+/// The robot time of one control step of `sim`, ns (its `control_step_s`, to the µs).
+pub(crate) fn step_ns(sim: &khepera_sim::SimConfig) -> u64 {
+    ((f64::from(sim.control_step_s) * 1e6).round() as u64) * 1_000
+}
+
+/// How far, in tenths, a reading must move from its ray's published level before the ray is
+/// republished at the reading's level ([`follow`]).
+pub const RAY_HYSTERESIS_TENTHS: f32 = 0.8;
+
+/// The ray levels after `lit` for `readings`: a ray follows its reading in tenths
+/// ([`RobotScene::levels`]) once the reading is more than [`RAY_HYSTERESIS_TENTHS`] away from
+/// the ray's level, so that noise at the boundary between two tenths does not republish the
+/// ray every step (without it, a Braitenberg run in `a4` republished rays in 42% of its steps;
+/// with it, in about 1%). The readings themselves are on `/sensors`.
+pub fn follow(lit: [u8; 8], readings: &[f32; 8]) -> [u8; 8] {
+    let now = RobotScene::levels(readings);
+    std::array::from_fn(|k| {
+        let tenths = readings[k].clamp(0.0, 1.0) * 10.0;
+        if (tenths - f32::from(lit[k])).abs() > RAY_HYSTERESIS_TENTHS {
+            now[k]
+        } else {
+            lit[k]
+        }
+    })
+}

@@ -1,0 +1,83 @@
+//! The project's own messages, typed: the Foxglove SDK's derive gives each its protobuf schema
+//! (a message `Name` in package `name`, fields numbered in the order written here) and its
+//! encoding. Readings are fractions of the sensor's full scale, lengths in mm.
+
+use foxglove::Encode;
+
+/// `/sensors`: the readings a step acted on.
+#[derive(Debug, Clone, Copy, PartialEq, Encode)]
+pub struct Sensors {
+    /// The eight readings, 0-1, sensor 0 (left) to 7 (rear left).
+    pub readings: [f32; 8],
+    /// The largest reading.
+    pub max: f32,
+    /// Whether the largest reading reaches the arbiter's detection threshold.
+    pub detected: bool,
+}
+
+/// `/command`: the wheel command executed, in speed units.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Encode)]
+pub struct WheelCommand {
+    /// Left wheel.
+    pub left: i32,
+    /// Right wheel.
+    pub right: i32,
+}
+
+/// `/reward`: the reinforcement of the move.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Encode)]
+pub struct Reward {
+    /// -1, 0 or +1.
+    pub value: i32,
+    /// Whether the move counts for the avoidance learner (an avoidance move).
+    pub counted: bool,
+}
+
+/// `/behaviour`: which behaviour acted.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Encode)]
+pub struct Behaviour {
+    /// 1 for avoidance, 0 for forward (a number, to plot).
+    pub avoidance: u32,
+}
+
+/// `/learner`: the avoidance module's state after the step.
+#[derive(Debug, Clone, PartialEq, Encode)]
+pub struct LearnerState {
+    /// Learner or controller name (`qtable`, `som`, `braitenberg`, ...).
+    pub name: String,
+    /// `learning`, `test` or `run`.
+    pub phase: String,
+    /// Real moves learned from so far.
+    pub iterations: u32,
+    /// Learning updates so far.
+    pub updates: u64,
+    /// Whether exploration was on.
+    pub explore: bool,
+    /// The Q value held for the performed command in the step's situation, after the update.
+    pub q_value: Option<f32>,
+    /// Where that Q value is held (a neurone, a network, a table entry).
+    pub unit: Option<u32>,
+}
+
+/// `/indicators`: the running indicators after the step.
+#[derive(Debug, Clone, Copy, PartialEq, Encode)]
+pub struct Indicators {
+    /// L+: avoiding moves / t.
+    pub l_plus: f32,
+    /// L-: collision moves / t.
+    pub l_minus: f32,
+    /// G: nearest approach / t.
+    pub g: f32,
+    /// Distance covered, mm.
+    pub distance_mm: f32,
+    /// Avoidance moves.
+    pub avoidance_moves: u32,
+    /// Control steps.
+    pub steps: u32,
+    /// Moves reinforced +1.
+    pub positive: u32,
+    /// Moves reinforced -1.
+    pub negative: u32,
+    /// Obstacle encounters.
+    pub encounters: u32,
+}
