@@ -79,6 +79,9 @@ pub struct ControlArgs {
     /// finished on every ending, Ctrl-C included, so what was recorded is kept.
     #[arg(long, value_name = "FILE")]
     pub mcap: Option<PathBuf>,
+    /// The run, live, every scored move as it happens (see --live).
+    #[command(flatten)]
+    pub live: super::live::LiveArgs,
 }
 
 /// `khepera serve`.

@@ -4,6 +4,7 @@
 pub mod compare;
 pub mod control;
 pub mod inspect;
+pub mod live;
 pub mod readings;
 
 use std::path::PathBuf;
@@ -130,6 +131,9 @@ pub struct RunArgs {
     /// are the same as without it.
     #[arg(long, value_name = "FILE")]
     pub mcap: Option<PathBuf>,
+    /// The first run, live (see --live).
+    #[command(flatten)]
+    pub live: live::SimLiveArgs,
     /// How the Braitenberg vehicle's real-valued speeds (figure 3) become whole units.
     #[arg(long, value_enum, default_value_t = RoundingArg::Nearest)]
     pub braitenberg_rounding: RoundingArg,
@@ -170,6 +174,9 @@ pub struct TrainArgs {
     /// same as without it.
     #[arg(long, value_name = "FILE")]
     pub mcap: Option<PathBuf>,
+    /// The first run's training and test, live (see --live).
+    #[command(flatten)]
+    pub live: live::SimLiveArgs,
     /// Map learners only (som, som-qvec): record every neurone's Q after each learning move of
     /// every run (figures 43 and 44; som-qvec's Q of a neurone is that of its greedy action); with --json each run gets `neuron_q` (16 values per move) and `mean_q`.
     #[arg(long)]

@@ -1,5 +1,5 @@
 //! `khepera control`: a controller driving a simulated or serial robot in real time, and
-//! optionally recording it (`--mcap`, [`record`]).
+//! optionally recording it (`--mcap`) and serving it live (`--live`), [`record`].
 
 mod record;
 
@@ -102,6 +102,7 @@ struct ControlSettings {
     seed: u64,
     json: bool,
     mcap: Option<PathBuf>,
+    live: Option<khepera_record::LiveOptions>,
 }
 
 impl ControlSettings {
@@ -148,6 +149,7 @@ impl ControlSettings {
             seed: args.seed,
             json: args.json,
             mcap: args.mcap,
+            live: args.live.options()?,
         })
     }
 }
@@ -263,9 +265,9 @@ impl AvoiderHandle {
     }
 }
 
-/// Starts the `--mcap` recording, before the robot moves.
+/// Starts the `--mcap` recording and the `--live` view, before the robot moves.
 fn start_recording(
-    path: &std::path::Path,
+    path: Option<&std::path::Path>,
     settings: &ControlSettings,
     config: &ControlConfig,
     robot: &RobotHandle,
@@ -297,7 +299,7 @@ fn start_recording(
         }),
     };
     let loop_config = json!({ "arbiter": config.arbiter, "reward": config.reward });
-    ControlRecording::create(path, &run, &loop_config)
+    ControlRecording::create(path, settings.live.as_ref(), &run, &loop_config)
 }
 
 /// Runs the control loop on its own thread and prints what it measured; an error (the link,
@@ -312,9 +314,16 @@ pub fn execute(args: ControlArgs) -> anyhow::Result<()> {
     let mut robot = RobotHandle::connect(&settings, signals.flag())?;
     let mut config = ControlConfig::new(settings.period, settings.cycles);
     config.time_limit = settings.duration;
-    let mut recording = match &settings.mcap {
-        Some(path) => Some(start_recording(path, &settings, &config, &robot, &avoider)?),
-        None => None,
+    let recorded = settings.mcap.is_some() || settings.live.is_some();
+    let mut recording = match recorded {
+        true => Some(start_recording(
+            settings.mcap.as_deref(),
+            &settings,
+            &config,
+            &robot,
+            &avoider,
+        )?),
+        false => None,
     };
     let stop: &AtomicBool = signals.flag();
     let report = std::thread::scope(|scope| {
@@ -336,7 +345,7 @@ pub fn execute(args: ControlArgs) -> anyhow::Result<()> {
     })?;
     // The recording is finished before anything else can fail.
     let recorded = recording.map(|r| {
-        let (path, moves) = (r.path().to_path_buf(), r.moves());
+        let (path, moves) = (r.path().map(std::path::Path::to_path_buf), r.moves());
         let failed = r.failed().map(str::to_owned);
         (path, moves, failed, r.finish())
     });
@@ -347,14 +356,14 @@ pub fn execute(args: ControlArgs) -> anyhow::Result<()> {
     };
     let signal = signals.received();
     let link = robot.link_stats();
-    let mcap = recorded.as_ref().map(|(path, ..)| path.as_path());
+    let mcap = recorded.as_ref().and_then(|(path, ..)| path.as_deref());
     // A failed print is reported once the robot's own ending (and the save) is dealt with.
     let mut printed = if settings.json {
         output::json(&report_json(&settings, &report, link, mcap, signal))
     } else {
         output::print(&report_table(&settings, &report, link, mcap.is_some()))
     };
-    if let Some((path, moves, failed, finished)) = &recorded {
+    if let Some((Some(path), moves, failed, finished)) = &recorded {
         let noted = match (finished, failed) {
             (Ok(_), None) if settings.json => Ok(()),
             (Ok(_), None) => output::note(&format!(

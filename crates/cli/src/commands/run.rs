@@ -55,6 +55,7 @@ struct RunSettings {
     json: bool,
     trace: Option<PathBuf>,
     mcap: Option<PathBuf>,
+    live: Option<khepera_record::LiveOptions>,
     sim: SimConfig,
     readings: Readings,
 }
@@ -111,6 +112,7 @@ impl RunSettings {
             json: e.json,
             trace: args.trace,
             mcap: args.mcap,
+            live: args.live.options()?,
             sim,
             readings,
         })
@@ -127,9 +129,10 @@ pub fn execute(args: RunArgs) -> anyhow::Result<()> {
         config.sim = settings.sim.clone();
         config.readings = settings.readings;
         let mut controller = settings.controller.build(seed, &settings.readings);
-        let result = match (&settings.mcap, k) {
-            (Some(path), 0) => record_first(&settings, &config, controller.as_mut(), path)?,
-            _ => run_controller(&config, settings.steps, controller.as_mut(), &mut ())?,
+        let recorded = k == 0 && (settings.mcap.is_some() || settings.live.is_some());
+        let result = match recorded {
+            true => record_first(&settings, &config, controller.as_mut())?,
+            false => run_controller(&config, settings.steps, controller.as_mut(), &mut ())?,
         };
         results.push(result);
     }
@@ -166,13 +169,13 @@ pub fn execute(args: RunArgs) -> anyhow::Result<()> {
     Ok(())
 }
 
-/// The first seed's run, recorded into `path` as it runs.
+/// The first seed's run, recorded (`--mcap`) or served (`--live`) as it runs.
 fn record_first(
     settings: &RunSettings,
     config: &RunConfig,
     controller: &mut dyn Controller,
-    path: &Path,
 ) -> anyhow::Result<RunResult> {
+    let path = settings.mcap.as_deref();
     let model = match &settings.controller {
         ControllerSource::Model { path, learner } => {
             json!({"path": path, "learner": learner.kind().name()})
@@ -185,7 +188,8 @@ fn record_first(
         "khepera run: the first run (seed {}), {} control steps",
         config.seed, settings.steps
     );
-    let mut recorder = super::trace::open_recorder(path, config, "run", &note, extra)?;
+    let mut recorder =
+        super::trace::open_outputs(path, settings.live.as_ref(), config, "run", &note, extra)?;
     let name = settings.controller.name();
     let result = record_controller(config, settings.steps, controller, &name, &mut recorder)?;
     super::trace::finish_recorder(recorder, path)?;

@@ -8,7 +8,7 @@ use std::path::Path;
 
 use anyhow::{Context, bail};
 use khepera_lab::experiment::RunConfig;
-use khepera_record::{Recorder, Recording, RecordingInfo};
+use khepera_record::{LiveOptions, Recorder, Recording, RecordingInfo};
 use serde_json::json;
 
 use crate::args::TraceArgs;
@@ -43,16 +43,49 @@ pub fn open_recorder(
     note: &str,
     extra: serde_json::Value,
 ) -> anyhow::Result<Recorder> {
-    let full = full_config(config, extra);
-    Recorder::create(path, &info(config, &full, command, note))
-        .with_context(|| format!("cannot record to {}", path.display()))
+    open_outputs(Some(path), None, config, command, note, extra)
 }
 
-/// Completes a recording opened by [`open_recorder`] (its summary and footer).
-pub fn finish_recorder(recorder: Recorder, path: &Path) -> anyhow::Result<()> {
+/// Opens the recording into `path`, the live view `live`, or both (one of them at least).
+pub fn open_outputs(
+    path: Option<&Path>,
+    live: Option<&LiveOptions>,
+    config: &RunConfig,
+    command: &str,
+    note: &str,
+    extra: serde_json::Value,
+) -> anyhow::Result<Recorder> {
+    let full = full_config(config, extra);
+    let info = info(config, &full, command, note);
+    let mut recorder = match (path, live) {
+        (Some(path), _) => Recorder::create(path, &info)
+            .with_context(|| format!("cannot record to {}", path.display()))?,
+        (None, Some(live)) => Recorder::live_only(&info, live)?,
+        (None, None) => bail!("neither --mcap nor --live"),
+    };
+    if let (Some(_), Some(live)) = (path, live) {
+        recorder.serve_live(&info, live)?;
+    }
+    if let (Some(port), Some(live)) = (recorder.live_port(), live) {
+        live_note(&live.host, port)?;
+    }
+    Ok(recorder)
+}
+
+/// Says where the live view is served (on stderr, before the run starts).
+pub fn live_note(host: &str, port: u16) -> anyhow::Result<()> {
+    output::note(&format!(
+        "live view on ws://{host}:{port} (Foxglove: Open connection, Foxglove WebSocket)"
+    ))
+}
+
+/// Completes a recording opened by [`open_outputs`] (its summary and footer, when there is a
+/// file; the live view stops).
+pub fn finish_recorder(recorder: Recorder, path: Option<&Path>) -> anyhow::Result<()> {
+    let what = path.map_or("the live view".to_string(), |p| p.display().to_string());
     recorder
         .finish()
-        .with_context(|| format!("cannot finish {}", path.display()))?;
+        .with_context(|| format!("cannot finish {what}"))?;
     Ok(())
 }
 

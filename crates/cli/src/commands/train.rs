@@ -27,6 +27,7 @@ struct TrainSettings {
     seeds: Vec<u64>,
     save: Option<PathBuf>,
     mcap: Option<PathBuf>,
+    live: Option<khepera_record::LiveOptions>,
     record_q: bool,
     json: bool,
     sim: SimConfig,
@@ -85,6 +86,7 @@ impl TrainSettings {
             seeds,
             save: args.save,
             mcap: args.mcap,
+            live: args.live.options()?,
             record_q: args.record_q,
             json: e.json,
         })
@@ -99,7 +101,8 @@ pub fn execute(args: TrainArgs) -> anyhow::Result<()> {
     base.readings = settings.readings;
     let total = u64::from(settings.train.iterations) * settings.seeds.len() as u64;
     let bar = progress::bar(total, &format!("training {}", settings.kind.name()));
-    let (results, q_history) = if settings.record_q || settings.mcap.is_some() {
+    let watched = settings.mcap.is_some() || settings.live.is_some();
+    let (results, q_history) = if settings.record_q || watched {
         let (results, history) = train_observing(&base, &settings, &|| bar.inc(1))?;
         (results, settings.record_q.then_some(history))
     } else {
@@ -185,7 +188,7 @@ type QHistory = Vec<Vec<f32>>;
 type Trained = Vec<(AnyLearner, TrainResult)>;
 
 /// [`train_many`], watching the runs: with `--record-q`, every neurone's Q after each learning
-/// move of every run; with `--mcap`, the first seed's run recorded as it runs. In parallel, one
+/// move of every run; with `--mcap` or `--live`, the first seed's run recorded as it runs. In parallel, one
 /// learner per seed, results in seed order (the runs are those of `train_many`).
 fn train_observing(
     base: &RunConfig,
@@ -211,8 +214,10 @@ fn train_observing(
                     history.push(q.to_vec());
                 }
             });
-            let result = match (&settings.mcap, k) {
-                (Some(path), 0) => {
+            let path = settings.mcap.as_deref();
+            let recorded = k == 0 && (path.is_some() || settings.live.is_some());
+            let result = match recorded {
+                true => {
                     let extra = json!({"command": "train", "learner": settings.kind.name(),
                         "train": settings.train, "runs": settings.seeds.len()});
                     let note = format!(
@@ -220,8 +225,14 @@ fn train_observing(
                          test moves",
                         settings.train.iterations, settings.train.test_moves
                     );
-                    let mut recorder =
-                        super::trace::open_recorder(path, &config, "train", &note, extra)?;
+                    let mut recorder = super::trace::open_outputs(
+                        path,
+                        settings.live.as_ref(),
+                        &config,
+                        "train",
+                        &note,
+                        extra,
+                    )?;
                     let start = config.placed_start()?;
                     let recording =
                         RecordingObserver::new(&mut recorder, settings.kind.name(), &start)?;
@@ -234,7 +245,7 @@ fn train_observing(
                     super::trace::finish_recorder(recorder, path)?;
                     result
                 }
-                _ => train(
+                false => train(
                     &config,
                     &mut learner,
                     &settings.train,
@@ -358,6 +369,7 @@ fn variant_tables(
         seeds: settings.seeds.clone(),
         save: None,
         mcap: None,
+        live: None,
         record_q: false,
         json: false,
     };

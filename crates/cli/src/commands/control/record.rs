@@ -12,7 +12,9 @@ use std::path::{Path, PathBuf};
 use std::time::Duration;
 
 use anyhow::Context;
-use khepera_record::{LearnerState, Phase, RecordSummary, Recorder, RecordingInfo, StepRecord};
+use khepera_record::{
+    LearnerState, LiveOptions, Phase, RecordSummary, Recorder, RecordingInfo, StepRecord,
+};
 use khepera_robot::control::{CycleRecord, ObserverError};
 use khepera_robot::{MM_PER_PULSE, Odometry, WHEEL_BASE_MM};
 use khepera_sim::{Arena, Pose, SimConfig};
@@ -56,7 +58,8 @@ pub fn unknown_arena() -> Arena {
 /// A recording in progress: the recorder, the odometry and the first error it met.
 pub struct ControlRecording {
     recorder: Recorder,
-    path: PathBuf,
+    /// The file (none for a live view alone).
+    path: Option<PathBuf>,
     name: String,
     start: Pose,
     odometry: Option<Odometry>,
@@ -65,10 +68,12 @@ pub struct ControlRecording {
 }
 
 impl ControlRecording {
-    /// Creates `path` and records the start (the arena, the robot at `run.start`), before the
-    /// robot moves: an unwritable file fails here.
+    /// Creates `path` and starts the live view `live` (one of them at least), and records the
+    /// start (the arena, the robot at `run.start`), before the robot moves: an unwritable file
+    /// or a busy port fails here. The live view gets every move, at the robot's pace.
     pub fn create(
-        path: &Path,
+        path: Option<&Path>,
+        live: Option<&LiveOptions>,
         run: &RecordedRun<'_>,
         loop_config: &serde_json::Value,
     ) -> anyhow::Result<Self> {
@@ -124,15 +129,26 @@ impl ControlRecording {
             command: "control",
             note: &note,
         };
-        let mut recorder = Recorder::create(path, &info)
-            .with_context(|| format!("cannot create the recording {}", path.display()))?;
+        let what = path.map_or("the live view".into(), |p| p.display().to_string());
+        let mut recorder = match (path, live) {
+            (Some(path), _) => Recorder::create(path, &info)
+                .with_context(|| format!("cannot create the recording {}", path.display()))?,
+            (None, Some(live)) => Recorder::live_only(&info, live)?,
+            (None, None) => anyhow::bail!("neither --mcap nor --live"),
+        };
+        if let (Some(_), Some(live)) = (path, live) {
+            recorder.serve_live(&info, live)?;
+        }
+        if let (Some(port), Some(live)) = (recorder.live_port(), live) {
+            crate::commands::trace::live_note(&live.host, port)?;
+        }
         recorder
             .record_start(0, Some(&start))
             .and_then(|()| recorder.flush())
-            .with_context(|| format!("cannot record to {}", path.display()))?;
+            .with_context(|| format!("cannot record to {what}"))?;
         Ok(Self {
             recorder,
-            path: path.to_path_buf(),
+            path: path.map(Path::to_path_buf),
             name: run.name.to_owned(),
             start,
             odometry: None,
@@ -141,9 +157,16 @@ impl ControlRecording {
         })
     }
 
-    /// The file.
-    pub fn path(&self) -> &Path {
-        &self.path
+    /// The file, if any.
+    pub fn path(&self) -> Option<&Path> {
+        self.path.as_deref()
+    }
+
+    /// The file or the live view, for messages.
+    fn what(&self) -> String {
+        self.path
+            .as_ref()
+            .map_or("the live view".into(), |p| p.display().to_string())
     }
 
     /// Moves recorded.
@@ -158,10 +181,10 @@ impl ControlRecording {
 
     /// Writes the summary and the footer.
     pub fn finish(self) -> anyhow::Result<RecordSummary> {
-        let path = self.path.clone();
+        let what = self.what();
         self.recorder
             .finish()
-            .with_context(|| format!("cannot finish the recording {}", path.display()))
+            .with_context(|| format!("cannot finish the recording {what}"))
     }
 
     fn record(
@@ -215,7 +238,7 @@ impl Observer<CycleRecord> for ControlRecording {
                 Ok(())
             }
             Err(e) => {
-                let message = format!("cannot record to {}: {e}", self.path.display());
+                let message = format!("cannot record to {}: {e}", self.what());
                 self.failed.get_or_insert_with(|| message.clone());
                 Err(message.into())
             }
