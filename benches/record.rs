@@ -1,6 +1,7 @@
 //! The cost of recording: the Braitenberg vehicle in `a4` for N control steps, without and with
 //! an MCAP recording (to a file, and to memory without compression to separate the zstd and I/O
-//! costs from the JSON encoding). A recorded iteration is the whole recording: the recorder
+//! costs from the protobuf encoding), and with a live view served (the Foxglove WebSocket
+//! server) but no client connected, which should cost nothing measurable. A recorded iteration is the whole recording: the recorder
 //! created, the run, and `finish` (the writer thread joined, the file complete).
 //!
 //! The figures are wall time: the recorder's writer thread encodes, compresses and writes on
@@ -11,7 +12,7 @@
 //! where it stands).
 //!
 //! The last bench is the floor under any recorder of these messages: zstd level 1 alone, one
-//! call per chunk with one reused context (no MCAP framing, no JSON encoding, no I/O), on the
+//! call per chunk with one reused context (no MCAP framing, no encoding, no I/O), on the
 //! chunks of the uncompressed recording of the same run.
 
 use std::hint::black_box;
@@ -20,7 +21,7 @@ use std::io::{Cursor, Seek, Write};
 use criterion::{Criterion, criterion_group, criterion_main};
 use khepera_lab::experiment::{ControllerKind, RunConfig, RunResult, run_controller};
 use khepera_record::replay::record_controller;
-use khepera_record::{RecordOptions, Recorder, RecordingInfo};
+use khepera_record::{LiveOptions, RecordOptions, Recorder, RecordingInfo};
 use khepera_sim::Arena;
 
 /// Control steps per run.
@@ -90,6 +91,16 @@ fn bench(c: &mut Criterion) {
         b.iter(|| {
             let out = Cursor::new(Vec::with_capacity(8 << 20));
             let recorder = Recorder::new(out, &info(&config, &json), options).expect("recorder");
+            black_box(recorded_run(&config, recorder))
+        })
+    });
+    group.bench_function("run with a live view, no client", |b| {
+        let live = LiveOptions {
+            port: 0,
+            ..LiveOptions::default()
+        };
+        b.iter(|| {
+            let recorder = Recorder::live_only(&info(&config, &json), &live).expect("live view");
             black_box(recorded_run(&config, recorder))
         })
     });

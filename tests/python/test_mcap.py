@@ -1,5 +1,7 @@
 """Guards the MCAP files of `khepera run --mcap` against the official Python reader (`mcap`,
-CRCs validated): every channel, its schema, message counts and a few decoded values.
+CRCs validated, with its protobuf decoder `mcap-protobuf-support`): every channel, its schema,
+message counts and decoded values of every channel; and khepera_rl.recording, which reads a
+recording into NumPy and pandas.
 
 The binary is $KHEPERA_BIN, or target/debug/khepera (built by `cargo test`).
 """
@@ -9,10 +11,13 @@ import math
 import os
 import pathlib
 import subprocess
+import sys
 
 import pytest
+from google.protobuf.json_format import MessageToDict
 from mcap.exceptions import EndOfFile
 from mcap.reader import NonSeekingReader, make_reader
+from mcap_protobuf.decoder import DecoderFactory
 
 ROOT = pathlib.Path(__file__).resolve().parents[2]
 KHEPERA = os.environ.get("KHEPERA_BIN", str(ROOT / "target" / "debug" / "khepera"))
@@ -23,12 +28,12 @@ CHANNELS = {
     "/robot": "foxglove.SceneUpdate",
     "/tf": "foxglove.FrameTransform",
     "/robot/pose": "foxglove.PoseInFrame",
-    "/sensors": "khepera.Sensors",
-    "/command": "khepera.WheelCommand",
-    "/reward": "khepera.Reward",
-    "/behaviour": "khepera.Behaviour",
-    "/learner": "khepera.LearnerState",
-    "/indicators": "khepera.Indicators",
+    "/sensors": "sensors.Sensors",
+    "/command": "wheelcommand.WheelCommand",
+    "/reward": "reward.Reward",
+    "/behaviour": "behaviour.Behaviour",
+    "/learner": "learnerstate.LearnerState",
+    "/indicators": "indicators.Indicators",
 }
 
 
@@ -47,11 +52,18 @@ def recording(tmp_path_factory):
 
 def read_all(path):
     with open(path, "rb") as f:
-        reader = make_reader(f, validate_crcs=True)
+        reader = make_reader(f, validate_crcs=True, decoder_factories=[DecoderFactory()])
         summary = reader.get_summary()
         metadata = list(reader.iter_metadata())
-        messages = [(channel.topic, schema, message) for schema, channel, message in reader.iter_messages()]
+        messages = [
+            (channel.topic, schema, message, decoded)
+            for schema, channel, message, decoded in reader.iter_decoded_messages()
+        ]
     return summary, metadata, messages
+
+
+def as_dict(decoded):
+    return MessageToDict(decoded, preserving_proto_field_name=True, always_print_fields_with_no_presence=True)
 
 
 def test_channels_schemas_and_counts(recording):
@@ -61,13 +73,12 @@ def test_channels_schemas_and_counts(recording):
     topics = {c.topic: c for c in summary.channels.values()}
     assert set(topics) == set(CHANNELS)
     for topic, channel in topics.items():
-        assert channel.message_encoding == "json"
+        assert channel.message_encoding == "protobuf"
         schema = summary.schemas[channel.schema_id]
         assert schema.name == CHANNELS[topic]
-        assert schema.encoding == "jsonschema"
-        assert json.loads(schema.data)["title"] == CHANNELS[topic]
+        assert schema.encoding == "protobuf"
     counts = {}
-    for topic, _, _ in messages:
+    for topic, _, _, _ in messages:
         counts[topic] = counts.get(topic, 0) + 1
     assert counts["/arena"] == 1
     assert counts["/tf"] == counts["/robot/pose"] == STEPS + 1
@@ -96,65 +107,94 @@ def test_decoded_values(recording):
     path, run = recording
     _, _, messages = read_all(path)
     by_topic = {}
-    for topic, _, message in messages:
-        by_topic.setdefault(topic, []).append((message.log_time, json.loads(message.data)))
+    for topic, _, message, decoded in messages:
+        by_topic.setdefault(topic, []).append((message.log_time, decoded))
+    assert set(by_topic) == set(CHANNELS)
 
     # Robot time: 0.2 s per control step.
     poses = by_topic["/robot/pose"]
     assert [t for t, _ in poses] == [k * 200_000_000 for k in range(STEPS + 1)]
     last_time, last_pose = poses[-1]
-    assert last_pose["timestamp"] == {"sec": STEPS // 5, "nsec": 0}
-    assert last_pose["frame_id"] == "arena"
+    assert (last_pose.timestamp.seconds, last_pose.timestamp.nanos) == (STEPS // 5, 0)
+    assert last_pose.frame_id == "arena"
     # Metres: the robot stays inside an arena well under 2 m wide.
-    p = last_pose["pose"]["position"]
-    assert abs(p["x"]) < 2 and abs(p["y"]) < 2 and p["z"] == 0
-    q = last_pose["pose"]["orientation"]
-    assert math.isclose(q["x"] ** 2 + q["y"] ** 2 + q["z"] ** 2 + q["w"] ** 2, 1, rel_tol=1e-5)
+    p = last_pose.pose.position
+    assert abs(p.x) < 2 and abs(p.y) < 2 and p.z == 0
+    q = last_pose.pose.orientation
+    assert math.isclose(q.x**2 + q.y**2 + q.z**2 + q.w**2, 1, rel_tol=1e-9)
     tf = by_topic["/tf"][-1][1]
-    assert tf["parent_frame_id"] == "arena" and tf["child_frame_id"] == "robot"
-    assert tf["translation"] == p
+    assert tf.parent_frame_id == "arena" and tf.child_frame_id == "robot"
+    assert (tf.translation.x, tf.translation.y, tf.translation.z) == (p.x, p.y, p.z)
 
     arena = by_topic["/arena"][0][1]
-    ids = [e["id"] for e in arena["entities"]]
+    ids = [e.id for e in arena.entities]
     assert ids[0] == "walls" and all(i.startswith("obstacle-") for i in ids[1:])
-    assert any(e["cylinders"] for e in arena["entities"]) and any(e["cubes"] for e in arena["entities"])
-    robot = by_topic["/robot"][0][1]["entities"][0]
-    assert robot["id"] == "robot" and robot["frame_id"] == "robot" and robot["frame_locked"]
-    assert len(robot["lines"][0]["points"]) == 16 and robot["lines"][0]["type"] == 2
+    assert any(e.cylinders for e in arena.entities) and any(e.cubes for e in arena.entities)
+    robot = by_topic["/robot"][0][1].entities[0]
+    assert robot.id == "robot" and robot.frame_id == "robot" and robot.frame_locked
+    assert len(robot.lines[0].points) == 16 and robot.lines[0].type == 2
     # Then the eight rays, unlit, one entity each; later updates replace the rays that changed.
-    rays = by_topic["/robot"][1][1]["entities"]
-    assert [e["id"] for e in rays] == [f"ray-{k}" for k in range(8)]
-    assert all(e["frame_locked"] and e["lines"][0]["points"] == [] for e in rays)
+    rays = by_topic["/robot"][1][1].entities
+    assert [e.id for e in rays] == [f"ray-{k}" for k in range(8)]
+    assert all(e.frame_locked and len(e.lines[0].points) == 0 for e in rays)
     for _, update in by_topic["/robot"][2:]:
-        for e in update["entities"]:
-            line = e["lines"][0]
-            assert e["id"] in {f"ray-{k}" for k in range(8)} and line["type"] == 2
-            assert len(line["points"]) in (0, 2)
+        for e in update.entities:
+            line = e.lines[0]
+            assert e.id in {f"ray-{k}" for k in range(8)} and line.type == 2
+            assert len(line.points) in (0, 2)
 
     for _, s in by_topic["/sensors"]:
-        assert len(s["readings"]) == 8 and all(0 <= r <= 1 for r in s["readings"])
-        # 10-bit readings k / 1023, written to 4 decimals: k is recovered exactly.
-        assert all(round(r, 4) == r and abs(r * 1023 - round(r * 1023)) < 0.1 for r in s["readings"])
-        assert s["max"] == max(s["readings"])
+        assert len(s.readings) == 8 and all(0 <= r <= 1 for r in s.readings)
+        # 10-bit readings k / 1023 as 32-bit floats: k is recovered exactly.
+        assert all(abs(r * 1023 - round(r * 1023)) < 1e-3 for r in s.readings)
+        assert s.max == max(s.readings)
     behaviours = [b for _, b in by_topic["/behaviour"]]
-    assert {b["behaviour"] for b in behaviours} <= {"forward", "avoidance"}
+    assert {b.avoidance for b in behaviours} <= {0, 1}
     for (_, s), b in zip(by_topic["/sensors"], behaviours):
-        assert s["detected"] == (b["behaviour"] == "avoidance")
+        assert s.detected == (b.avoidance == 1)
     for (_, r), b in zip(by_topic["/reward"], behaviours):
-        assert r["value"] in (-1, 0, 1) and r["counted"] == (b["avoidance"] == 1)
+        assert r.value in (-1, 0, 1) and r.counted == (b.avoidance == 1)
     for _, c in by_topic["/command"]:
-        assert isinstance(c["left"], int) and isinstance(c["right"], int)
-    learner = by_topic["/learner"][-1][1]
+        assert isinstance(c.left, int) and isinstance(c.right, int)
+    learner = as_dict(by_topic["/learner"][-1][1])
     assert learner["name"] == "braitenberg" and learner["phase"] == "run"
+    assert "q_value" not in learner  # a fixed controller has no Q value: the field is absent
 
     # The final indicators are those of the run (the first seed's), as `--json` prints them.
     last = by_topic["/indicators"][-1][1]
     first = run["runs"][0]
     assert first["seed"] == 3
     for key in ["l_plus", "l_minus", "g", "distance_mm"]:
-        assert math.isclose(last[key], first[key], rel_tol=1e-6, abs_tol=1e-6), key
+        assert math.isclose(getattr(last, key), first[key], rel_tol=1e-6, abs_tol=1e-6), key
     for key in ["avoidance_moves", "steps", "encounters"]:
-        assert last[key] == first[key], key
+        assert getattr(last, key) == first[key], key
+
+
+def test_khepera_rl_reads_a_recording_into_numpy_and_pandas(recording):
+    # The module alone (its file), so that the test needs no built wheel.
+    import importlib.util
+
+    source = ROOT / "crates" / "py" / "python" / "khepera_rl" / "recording.py"
+    spec = importlib.util.spec_from_file_location("khepera_recording", source)
+    module = importlib.util.module_from_spec(spec)
+    sys.modules[spec.name] = module  # dataclasses look their module up
+    spec.loader.exec_module(module)
+    path, run = recording
+    rec = module.read_recording(path)
+    assert rec.complete
+    assert rec.metadata["seed"] == "3" and rec.metadata["arena"]["name"] == "cluttered"
+    assert rec.poses.shape == (STEPS + 1, 4)
+    assert rec.poses[-1, 0] == STEPS / 5
+    first = run["runs"][0]
+    indicators = rec.frames["/indicators"]
+    assert len(indicators) == STEPS
+    assert math.isclose(indicators["l_plus"].iloc[-1], first["l_plus"], rel_tol=1e-6)
+    assert indicators["avoidance_moves"].iloc[-1] == first["avoidance_moves"]
+    sensors = rec.frames["/sensors"]
+    assert [f"reading_{k}" for k in range(8)] == [c for c in sensors.columns if c.startswith("reading_")]
+    assert (sensors[[f"reading_{k}" for k in range(8)]].max(axis=1) == sensors["max"]).all()
+    assert set(rec.counts) == set(CHANNELS)
+    assert rec.frames["/learner"]["name"].iloc[-1] == "braitenberg"
 
 
 def test_a_file_without_summary_reads_linearly(recording, tmp_path):
