@@ -11,6 +11,7 @@ to its last completed chunk (``Recording.complete`` is then ``False``).
 
 from __future__ import annotations
 
+import importlib
 import json
 import os
 from dataclasses import dataclass, field
@@ -18,11 +19,6 @@ from typing import Any
 
 import numpy as np
 import numpy.typing as npt
-import pandas as pd
-from google.protobuf.json_format import MessageToDict
-from mcap.exceptions import EndOfFile
-from mcap.reader import NonSeekingReader
-from mcap_protobuf.decoder import DecoderFactory
 
 # The scene topics hold nested shapes, not rows: they are counted, not tabulated.
 _SCENES = {"/arena", "/robot"}
@@ -42,13 +38,13 @@ class Recording:
 
     metadata: dict[str, Any]
     poses: npt.NDArray[np.float64]
-    frames: dict[str, pd.DataFrame] = field(default_factory=dict)
+    frames: dict[str, Any] = field(default_factory=dict)
     counts: dict[str, int] = field(default_factory=dict)
     complete: bool = True
 
 
-def _row(topic: str, message: Any) -> dict[str, Any]:
-    row: dict[str, Any] = MessageToDict(
+def _row(topic: str, message: Any, to_dict: Any) -> dict[str, Any]:
+    row: dict[str, Any] = to_dict(
         message, preserving_proto_field_name=True, always_print_fields_with_no_presence=True
     )
     if topic == "/sensors":
@@ -61,23 +57,29 @@ def _row(topic: str, message: Any) -> dict[str, Any]:
 
 
 def read_recording(path: str | os.PathLike[str]) -> Recording:
-    """Reads the recording at ``path`` (see :class:`Recording`)."""
+    """Reads the recording at ``path`` (see :class:`Recording`). The readers are optional
+    dependencies (the ``recording`` extra), imported here."""
+    pd = importlib.import_module("pandas")
+    to_dict = importlib.import_module("google.protobuf.json_format").MessageToDict
+    end_of_file = importlib.import_module("mcap.exceptions").EndOfFile
+    reader_class = importlib.import_module("mcap.reader").NonSeekingReader
+    decoder_factory = importlib.import_module("mcap_protobuf.decoder").DecoderFactory
     metadata: dict[str, Any] = {}
     poses: list[tuple[float, float, float, float]] = []
     rows: dict[str, list[dict[str, Any]]] = {}
     counts: dict[str, int] = {}
     complete = True
-    decoders = DecoderFactory()
+    decoders = decoder_factory()
     with open(path, "rb") as f:
-        reader = NonSeekingReader(f, validate_crcs=True, decoder_factories=[decoders])
+        reader = reader_class(f, validate_crcs=True, decoder_factories=[decoders])
         try:
             for m in reader.iter_metadata():
                 if m.name == "khepera":
                     metadata = dict(m.metadata)
-        except EndOfFile:
+        except end_of_file:
             complete = False
     with open(path, "rb") as f:
-        reader = NonSeekingReader(f, validate_crcs=True, decoder_factories=[decoders])
+        reader = reader_class(f, validate_crcs=True, decoder_factories=[decoders])
         try:
             for _, channel, message, decoded in reader.iter_decoded_messages(log_time_order=False):
                 topic = channel.topic
@@ -88,10 +90,10 @@ def read_recording(path: str | os.PathLike[str]) -> Recording:
                     heading = 2.0 * float(np.arctan2(q.z, q.w))
                     poses.append((t, p.x * 1000.0, p.y * 1000.0, heading))
                 if topic not in _SCENES:
-                    row = _row(topic, decoded)
+                    row = _row(topic, decoded, to_dict)
                     row["time_s"] = t
                     rows.setdefault(topic, []).append(row)
-        except EndOfFile:
+        except end_of_file:
             complete = False
     for key in ("config", "arena", "sim"):
         if key in metadata:
