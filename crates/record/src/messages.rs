@@ -59,8 +59,8 @@ pub struct LearnerState {
     pub unit: Option<u32>,
 }
 
-/// `/indicators`: the running indicators after the step.
-#[derive(Debug, Clone, Copy, PartialEq, Encode)]
+/// `/indicators`: the running indicators after the step (read back from JSON by the reader).
+#[derive(Debug, Clone, Copy, PartialEq, Encode, serde::Deserialize)]
 pub struct Indicators {
     /// L+: avoiding moves / t.
     pub l_plus: f32,

@@ -20,32 +20,11 @@ use mcap::read::{LinearReader, Options};
 use mcap::records::Record;
 use mcap::sans_io::LinearReaderOptions;
 use prost_reflect::{DescriptorPool, DynamicMessage, MessageDescriptor, SerializeOptions};
-use serde::Deserialize;
 
 use crate::{Error, METADATA_NAME, topics};
 
 /// The last `/indicators` message of a recording.
-#[derive(Debug, Clone, Copy, PartialEq, Deserialize)]
-pub struct RecordedIndicators {
-    /// L+.
-    pub l_plus: f32,
-    /// L-.
-    pub l_minus: f32,
-    /// G.
-    pub g: f32,
-    /// Distance covered, mm.
-    pub distance_mm: f32,
-    /// Avoidance moves.
-    pub avoidance_moves: u32,
-    /// Control steps.
-    pub steps: u32,
-    /// Moves reinforced +1.
-    pub positive: u32,
-    /// Moves reinforced -1.
-    pub negative: u32,
-    /// Obstacle encounters.
-    pub encounters: u32,
-}
+pub use crate::messages::Indicators as RecordedIndicators;
 
 /// A recording, read.
 #[derive(Debug, Clone)]
