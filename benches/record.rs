@@ -94,15 +94,28 @@ fn bench(c: &mut Criterion) {
             black_box(recorded_run(&config, recorder))
         })
     });
+    // The server is started once (binding the port and its threads is a fixed cost of a
+    // run, about a millisecond, not a per-step one); each iteration runs through it.
     group.bench_function("run with a live view, no client", |b| {
         let live = LiveOptions {
             port: 0,
             ..LiveOptions::default()
         };
+        let mut recorder = Recorder::live_only(&info(&config, &json), &live).expect("live view");
         b.iter(|| {
-            let recorder = Recorder::live_only(&info(&config, &json), &live).expect("live view");
-            black_box(recorded_run(&config, recorder))
-        })
+            let mut controller = ControllerKind::Braitenberg.build(1);
+            black_box(
+                record_controller(
+                    &config,
+                    STEPS,
+                    controller.as_mut(),
+                    "braitenberg",
+                    &mut recorder,
+                )
+                .expect("live run"),
+            )
+        });
+        recorder.finish().expect("finish");
     });
     let chunks = uncompressed_chunks(&config, &json);
     let bytes: usize = chunks.iter().map(Vec::len).sum();

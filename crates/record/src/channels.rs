@@ -125,12 +125,6 @@ impl Channels {
         self.step_ns
     }
 
-    /// Whether anything listens (a file always does; a live view once a client subscribes):
-    /// with nobody, a step is not even encoded.
-    pub(crate) fn heard(&self) -> bool {
-        self.pose.has_sinks() || self.sensors.has_sinks() || self.robot.has_sinks()
-    }
-
     fn log<T: foxglove::Encode>(messages: &mut u64, channel: &Channel<T>, msg: &T, ns: u64) {
         if channel.has_sinks() {
             *messages += 1;

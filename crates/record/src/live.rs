@@ -14,7 +14,7 @@
 //! `control_step_s` of wall clock), and then every step is sent.
 
 use std::sync::Arc;
-use std::sync::atomic::{AtomicBool, Ordering};
+use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
 use std::time::{Duration, Instant};
 
 use foxglove::websocket::{ChannelView, Client, ServerListener};
@@ -24,7 +24,7 @@ use khepera_sim::Pose;
 use crate::Error;
 use crate::channels::Channels;
 use crate::recorder::RecordingInfo;
-use crate::step::Step;
+use crate::step::{Step, StepRecord};
 
 /// Where and how a live view is served.
 #[derive(Debug, Clone, PartialEq, Eq)]
@@ -51,14 +51,28 @@ impl Default for LiveOptions {
     }
 }
 
-/// Sets a flag when a client subscribes to a channel: the next step sent republishes the scene
-/// (the arena and the robot are published once, at the start, which a client connecting later
-/// never saw).
-struct Subscribed(Arc<AtomicBool>);
+/// The clients' subscriptions, as the server reports them.
+#[derive(Default)]
+struct Subscriptions {
+    /// Set when a client subscribes to a channel: the next step sent republishes the scene
+    /// (the arena and the robot are published once, at the start, which a client connecting
+    /// later never saw).
+    new: AtomicBool,
+    /// Subscriptions open: with none, a step costs one load of this.
+    open: AtomicUsize,
+}
 
-impl ServerListener for Subscribed {
+/// Counts the subscriptions into a shared [`Subscriptions`].
+struct Listener(Arc<Subscriptions>);
+
+impl ServerListener for Listener {
     fn on_subscribe(&self, _client: Client, _channel: ChannelView) {
-        self.0.store(true, Ordering::Release);
+        self.0.open.fetch_add(1, Ordering::AcqRel);
+        self.0.new.store(true, Ordering::Release);
+    }
+
+    fn on_unsubscribe(&self, _client: Client, _channel: ChannelView) {
+        self.0.open.fetch_sub(1, Ordering::AcqRel);
     }
 }
 
@@ -68,7 +82,7 @@ pub struct Live {
     _context: Arc<Context>,
     server: Option<WebSocketServerHandle>,
     channels: Channels,
-    subscribed: Arc<AtomicBool>,
+    subscriptions: Arc<Subscriptions>,
     min_interval: Duration,
     realtime: bool,
     /// Wall-clock time of the run's start (for `realtime`).
@@ -81,13 +95,13 @@ impl Live {
     /// Starts the server for a recording described by `info`.
     pub fn start(info: &RecordingInfo<'_>, options: &LiveOptions) -> Result<Self, Error> {
         let context = Context::new();
-        let subscribed = Arc::new(AtomicBool::new(false));
+        let subscriptions = Arc::new(Subscriptions::default());
         let channels = Channels::new(&context, info);
         let server = WebSocketServer::new()
             .context(&context)
             .name(format!("khepera {} (seed {})", info.command, info.seed))
             .bind(options.host.clone(), options.port)
-            .listener(Arc::new(Subscribed(Arc::clone(&subscribed))))
+            .listener(Arc::new(Listener(Arc::clone(&subscriptions))))
             .start_blocking()
             .map_err(|e| Error::Live {
                 addr: format!("{}:{}", options.host, options.port),
@@ -97,7 +111,7 @@ impl Live {
             _context: context,
             server: Some(server),
             channels,
-            subscribed,
+            subscriptions,
             min_interval: options.min_interval,
             realtime: options.realtime,
             started: None,
@@ -115,13 +129,18 @@ impl Live {
         self.channels.messages
     }
 
+    /// Whether a client is subscribed to any channel.
+    fn heard(&self) -> bool {
+        self.subscriptions.open.load(Ordering::Acquire) > 0
+    }
+
     /// The start at robot time `ns`.
     pub(crate) fn start_at(&mut self, ns: u64, pose: Option<&Pose>) {
         if self.realtime {
             self.started = Some(Instant::now());
         }
-        if self.channels.heard() {
-            self.subscribed.store(false, Ordering::Release);
+        if self.heard() {
+            self.subscriptions.new.store(false, Ordering::Release);
             self.channels.arena(ns);
             self.channels.start(ns, pose);
         }
@@ -132,8 +151,9 @@ impl Live {
         self.channels.name(name);
     }
 
-    /// One step: paced when `realtime`, sent when a client listens and the interval allows.
-    pub(crate) fn step(&mut self, step: &Step) {
+    /// One step: paced when `realtime`, sent when a client listens and the interval allows
+    /// (and only then copied and encoded).
+    pub(crate) fn step(&mut self, step: &StepRecord<'_>) {
         if let Some(started) = self.started {
             let due = started + Duration::from_nanos(step.end_ns);
             let now = Instant::now();
@@ -141,7 +161,7 @@ impl Live {
                 std::thread::sleep(due - now);
             }
         }
-        if !self.channels.heard() {
+        if !self.heard() {
             return;
         }
         let now = Instant::now();
@@ -152,13 +172,13 @@ impl Live {
             return;
         }
         self.last_sent = Some(now);
-        if self.subscribed.swap(false, Ordering::AcqRel) {
+        if self.subscriptions.new.swap(false, Ordering::AcqRel) {
             let ns = step.end_ns.saturating_sub(self.channels.step_ns());
             self.channels.arena(ns);
             self.channels.body(ns);
             self.channels.forget_rays();
         }
-        self.channels.step(step);
+        self.channels.step(&Step::of(step));
     }
 }
 

@@ -336,15 +336,14 @@ impl<W: Write + Seek> Recorder<W> {
                 self.batch.push(Item::Name(l.name.to_string()));
             }
         }
-        let copy = Step::of(step);
         if let Some(live) = &mut self.live {
-            live.step(&copy);
+            live.step(step);
         }
         self.steps += 1;
         if !self.file {
             return Ok(());
         }
-        self.batch.push(Item::Step(copy));
+        self.batch.push(Item::Step(Step::of(step)));
         self.batch_steps += 1;
         if self.batch_steps >= self.per_batch {
             self.send(self.flush)?;
