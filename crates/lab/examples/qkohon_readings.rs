@@ -8,7 +8,8 @@
 //! ```
 //!
 //! The argument is the number of seeds (1..=N, default 20). Every variant changes one field of
-//! `QKohonConfig::default()`; nothing else differs. Deterministic: the same seeds print the
+//! `QKohonConfig::default()` or of `Readings::default()` (som's `readings` feature, which this
+//! crate's dev-dependencies turn on); nothing else differs. Deterministic: the same seeds print the
 //! same table, whatever the number of threads.
 
 use khepera_lab::experiment::{ControllerKind, RunConfig, TrainConfig, run_controller, train};
@@ -16,7 +17,7 @@ use khepera_lab::stats::{MeanStd, quantile};
 use khepera_sim::Arena;
 use qlearn::Exploration;
 use rayon::prelude::*;
-use som::qkohon::{ExplorationDecay, NeighbourDecay, NeighbourQ, NextQ, QProbe, WinnerQ};
+use som::qkohon::{ExplorationDecay, NeighbourDecay, NeighbourQ, NextQ, QProbe, Readings, WinnerQ};
 use som::{QKohon, QKohonConfig};
 
 /// Learning moves: the paper's budget.
@@ -24,77 +25,87 @@ const LEARNING_MOVES: u32 = 100;
 /// Avoidance moves of the frozen test, as `tests/learning.rs`.
 const TEST_MOVES: u32 = 300;
 
-/// One variant: a label, the reading it stands for, and its configuration.
+/// One variant: a label, the reading it stands for, its configuration and its readings.
 struct Variant {
     label: &'static str,
     reading: &'static str,
     config: QKohonConfig,
+    readings: Readings,
 }
 
 /// The default and every single-field alternative.
 fn variants() -> Vec<Variant> {
     let d = QKohonConfig::default();
-    let v = |label, reading, config| Variant {
+    let r = Readings::default();
+    let v = |label, reading, config, readings| Variant {
         label,
         reading,
         config,
+        readings,
     };
     vec![
-        v("default", "-", d),
+        v("default", "-", d, r),
         v(
             "a: mu / winner's updates",
             "(a)",
-            QKohonConfig {
+            d,
+            Readings {
                 neighbour_decay: NeighbourDecay::WinnerUpdates,
-                ..d
+                ..r
             },
         ),
         v(
             "a: mu / neighbour's updates",
             "(a)",
-            QKohonConfig {
+            d,
+            Readings {
                 neighbour_decay: NeighbourDecay::NeighbourUpdates,
-                ..d
+                ..r
             },
         ),
         v(
             "b: neighbours' Q toward target",
             "(b)",
-            QKohonConfig {
+            d,
+            Readings {
                 neighbour_q: NeighbourQ::Target,
-                ..d
+                ..r
             },
         ),
         v(
             "b: neighbours' Q unchanged",
             "(b)",
-            QKohonConfig {
+            d,
+            Readings {
                 neighbour_q: NeighbourQ::Unchanged,
-                ..d
+                ..r
             },
         ),
         v(
             "c: max Q from nearest situation",
             "(c)",
-            QKohonConfig {
+            d,
+            Readings {
                 next_q: NextQ::NearestSituation,
-                ..d
+                ..r
             },
         ),
         v(
             "d: winner's Q pulled by lambda",
             "(d)",
-            QKohonConfig {
+            d,
+            Readings {
                 winner_q: WinnerQ::Pulled,
-                ..d
+                ..r
             },
         ),
         v(
             "e: noise width / (1 + t)",
             "(e)",
-            QKohonConfig {
+            d,
+            Readings {
                 exploration_decay: ExplorationDecay::Inverse,
-                ..d
+                ..r
             },
         ),
         v(
@@ -104,6 +115,7 @@ fn variants() -> Vec<Variant> {
                 exploration: Exploration::new(0.5, d.exploration.horizon),
                 ..d
             },
+            r,
         ),
         v(
             "e: noise half-width 2.0",
@@ -112,19 +124,22 @@ fn variants() -> Vec<Variant> {
                 exploration: Exploration::new(2.0, d.exploration.horizon),
                 ..d
             },
+            r,
         ),
         v(
             "f: max_speed 5",
             "(f) sens.",
             QKohonConfig { max_speed: 5, ..d },
+            r,
         ),
-        v("g: bounded grid", "(g)", QKohonConfig { torus: false, ..d }),
+        v("g: bounded grid", "(g)", d, Readings { torus: false, ..r }),
         v(
             "i: probe Q term max(0, 1 - Q)",
             "(i)",
-            QKohonConfig {
+            d,
+            Readings {
                 q_probe: QProbe::OneSided,
-                ..d
+                ..r
             },
         ),
         v(
@@ -134,6 +149,7 @@ fn variants() -> Vec<Variant> {
                 sensor_spread: 0.5,
                 ..d
             },
+            r,
         ),
     ]
 }
@@ -148,12 +164,12 @@ struct Outcome {
     never_won: usize,
 }
 
-fn run(arena: &Arena, config: QKohonConfig, seed: u64) -> Outcome {
+fn run(arena: &Arena, config: QKohonConfig, readings: Readings, seed: u64) -> Outcome {
     let run_config = RunConfig::new(arena.clone(), seed);
     let mut config = config;
     // As `LearnerKind::build(seed, 100)`: the exploration fades over the learning budget.
     config.exploration.horizon = LEARNING_MOVES;
-    let mut learner = QKohon::new(config, seed);
+    let mut learner = QKohon::with_rules(config, readings, seed);
     let train_config = TrainConfig {
         iterations: LEARNING_MOVES,
         test_moves: TEST_MOVES,
@@ -225,7 +241,7 @@ fn main() {
     for variant in variants() {
         let outcomes: Vec<Outcome> = seeds
             .par_iter()
-            .map(|&s| run(&arena, variant.config, s))
+            .map(|&s| run(&arena, variant.config, variant.readings, s))
             .collect();
         let test: Vec<f64> = outcomes.iter().map(|o| o.test_l_minus).collect();
         let (m, q1, q3) = quartiles(&test);

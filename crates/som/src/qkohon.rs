@@ -9,10 +9,16 @@ use crate::grid::Grid;
 use crate::map::Som;
 
 mod config;
+#[cfg(feature = "readings")]
+mod readings;
+mod rules;
 
-pub use config::{
-    ExplorationDecay, NeighbourDecay, NeighbourQ, NextQ, QKohonConfig, QProbe, WinnerQ,
+pub use config::QKohonConfig;
+#[cfg(feature = "readings")]
+pub use readings::{
+    ExplorationDecay, NeighbourDecay, NeighbourQ, NextQ, QProbe, Readings, WinnerQ,
 };
+pub use rules::{Paper, Rules};
 
 /// Weights per neurone: 8 sensors, the left and right motor commands, the Q value.
 pub const WEIGHTS: usize = SENSORS + 3;
@@ -42,32 +48,43 @@ fn sensor_distance(w: &[f32; WEIGHTS], situation: &Situation) -> f32 {
         .sum()
 }
 
+/// An input vector of the map.
+fn input(situation: &Situation, motors: [f32; 2], q: f32) -> [f32; WEIGHTS] {
+    let mut x = [0.0; WEIGHTS];
+    x[..SENSORS].copy_from_slice(situation);
+    x[LEFT] = motors[0];
+    x[RIGHT] = motors[1];
+    x[Q] = q;
+    x
+}
+
 /// Q-KOHON (section 6.2): a 4 × 4 self-organising map whose neurones store triplets (situation,
 /// action, Q value) — 8 sensor weights at full resolution, the left and right motor commands
 /// (normalised to [-1, 1], ±1 being ±`max_speed` units), and Q — 176 connections.
 ///
 /// **Action** (figure 37): the neurone nearest to (situation, Q = +1), by the L1 distance over
-/// the sensors and the Q weight ([`QKohonConfig::q_probe`]), gives the motor commands; exploration adds uniform noise to
-/// each, clamped to [-1, 1] (its fading: [`QKohonConfig::exploration_decay`]).
+/// the sensors and the Q weight ([`Rules::q_distance`]), gives the motor commands; exploration
+/// adds uniform noise to each, clamped to [-1, 1] (its fading: [`Rules::exploration_width`]).
 ///
 /// **Learning**, from `(i, a, r, i')`:
 /// 1. `max Q(i', a')` is by default the Q weight of the neurone action selection would pick in
 ///    `i'` (nearest to (i', Q = +1)): the map's argmax over actions is that probe, so its Q weight
-///    is the map's estimate of the best Q in `i'` ([`QKohonConfig::next_q`]).
+///    is the map's estimate of the best Q in `i'` ([`Rules::next_q_from_action_probe`]).
 /// 2. The selected neurone `j` is the one nearest to (i, a) over the sensor and motor weights.
 ///    The paper prints `|1 − W_action,i|` in that distance, evidently copied from the action
 ///    probe's `|1 − W_Qvalue,i|`; the performed action is what is compared, `|a − W_action,i|`.
 /// 3. `j`'s Q weight follows equation 1: `Q_j ← Q_j + β(r + γ·max Q(i', a') − Q_j)`
-///    ([`QKohonConfig::winner_q`]); its sensor and motor weights move toward (i, a) with rate λ.
+///    ([`Rules::winner_q_set_by_equation_1`]); its sensor and motor weights move toward (i, a)
+///    with rate λ.
 /// 4. `j`'s grid neighbours move toward the example (i, a, Q_j updated), all eleven weights by
-///    default ([`QKohonConfig::neighbour_q`]), with rate `μ/t`, `t` the learning iteration
-///    ([`QKohonConfig::neighbour_decay`]); four of them on the default torus
-///    ([`QKohonConfig::torus`]).
+///    ([`Rules::neighbour_q`]), with rate `μ/t`, `t` the learning iteration
+///    ([`Rules::neighbour_count`]); four of them on the torus ([`Rules::torus`]).
 ///
 /// Past the budget λ and μ both become `after_budget` (figure 43).
 ///
-/// Every default is the reading of the text argued in docs/REPRODUCTION.md ("Q-KOHON: readings
-/// of section 6.2"), which also measures each alternative.
+/// `R` says how the rules the text leaves open are read: [`Paper`] (the default, and the only
+/// one a model file holds) is the reading argued in docs/REPRODUCTION.md ("Q-KOHON: readings of
+/// section 6.2"); the `readings` feature's `Readings` selects the alternatives it measures.
 ///
 /// Two consequences of the rule as the paper gives it, seen on synthetic tasks: with λ = 0.9 a
 /// neurone adopts almost every action performed near it, so a good action is overwritten
@@ -77,7 +94,7 @@ fn sensor_distance(w: &[f32; WEIGHTS], situation: &Situation) -> f32 {
 /// its punished twins absorb the updates.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
-pub struct QKohon {
+pub struct QKohon<R = Paper> {
     layout: Layout,
     config: QKohonConfig,
     map: QMap,
@@ -85,17 +102,18 @@ pub struct QKohon {
     iterations: u32,
     wins: [u16; NEURONS],
     updates: [u16; NEURONS],
+    rules: R,
 }
 
-/// The serialised layout of [`QKohon`], a leading byte of its serde form. Layout 2 added the
-/// reading options to the configuration and the per-neurone counters; layout 1 (no tag) began
-/// with λ's four bytes, 0x66 for the default 0.9, so an older model fails to decode instead of
-/// being misread.
+/// The serialised layout of [`QKohon`], a leading byte of its serde form. Layout 3 holds the
+/// paper's parameters alone ([`Paper`] takes no byte); layout 2 also held the section 6.2
+/// reading options in the configuration, and layout 1 (no tag) began with λ's four bytes, 0x66
+/// for the default 0.9, so an older model fails to decode instead of being misread.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
 struct Layout;
 
 impl Layout {
-    const VERSION: u8 = 2;
+    const VERSION: u8 = 3;
 }
 
 impl Serialize for Layout {
@@ -111,8 +129,8 @@ impl<'de> Deserialize<'de> for Layout {
             Ok(Self)
         } else {
             Err(serde::de::Error::custom(format_args!(
-                "Q-KOHON model layout {version} is not this build's {}: a model saved before the \
-                 section 6.2 reading options must be trained again",
+                "Q-KOHON model layout {version} is not this build's {}: a model saved by an older \
+                 build must be trained again",
                 Self::VERSION
             )))
         }
@@ -131,6 +149,18 @@ impl QKohon {
     /// (neurone by neurone, sensor by sensor), motor and Q weights 0; exploration from its
     /// EXPLORATION stream.
     pub fn new(config: QKohonConfig, seed: u64) -> Self {
+        Self::with_rules(config, Paper, seed)
+    }
+
+    /// A learner starting from `map` (hand-built maps, resumed experiments).
+    pub fn from_map(config: QKohonConfig, map: QMap, seed: u64) -> Self {
+        Self::from_map_with_rules(config, Paper, map, seed)
+    }
+}
+
+impl<R: Rules> QKohon<R> {
+    /// [`QKohon::new`], with the rules `rules`.
+    pub fn with_rules(config: QKohonConfig, rules: R, seed: u64) -> Self {
         let mut init = SplitRng::stream(seed, streams::INIT);
         let weights = core::array::from_fn(|_| {
             let mut w = [0.0; WEIGHTS];
@@ -139,16 +169,17 @@ impl QKohon {
             }
             w
         });
-        let grid = if config.torus {
+        let grid = if rules.torus() {
             Grid::torus(COLUMNS, COLUMNS)
         } else {
             Grid::bounded(COLUMNS, COLUMNS)
         };
-        Self::from_map(config, Som::new_unchecked(weights, grid), seed)
+        Self::from_map_with_rules(config, rules, Som::new_unchecked(weights, grid), seed)
     }
 
-    /// A learner starting from `map` (hand-built maps, resumed experiments).
-    pub fn from_map(config: QKohonConfig, map: QMap, seed: u64) -> Self {
+    /// [`QKohon::from_map`], with the rules `rules` (the map's grid is `map`'s, whatever
+    /// [`Rules::torus`] says).
+    pub fn from_map_with_rules(config: QKohonConfig, rules: R, map: QMap, seed: u64) -> Self {
         Self {
             layout: Layout,
             config,
@@ -157,12 +188,18 @@ impl QKohon {
             iterations: 0,
             wins: [0; NEURONS],
             updates: [0; NEURONS],
+            rules,
         }
     }
 
     /// The configuration.
     pub fn config(&self) -> &QKohonConfig {
         &self.config
+    }
+
+    /// The rules of section 6.2 it follows.
+    pub fn rules(&self) -> &R {
+        &self.rules
     }
 
     /// The map.
@@ -207,10 +244,10 @@ impl QKohon {
     /// The neurone action selection picks in `situation`: the nearest to (situation, Q = +1).
     pub fn select(&self, situation: &Situation) -> usize {
         // Figure 37 a: the distance to (situation, Q = +1), over the sensors and Q only (the Q
-        // term as `q_probe` reads it).
-        let probe = self.config.q_probe;
+        // term as the rules read it).
+        let rules = self.rules;
         self.map
-            .nearest_by(|w| sensor_distance(w, situation) + probe.distance(w[Q]))
+            .nearest_by(|w| sensor_distance(w, situation) + rules.q_distance(w[Q]))
     }
 
     /// The neurone whose situation weights are nearest to `situation` (sensors only).
@@ -218,11 +255,12 @@ impl QKohon {
         self.map.nearest_by(|w| sensor_distance(w, situation))
     }
 
-    /// Equation 1's `max Q(i', a')` in situation `next`, read as [`QKohonConfig::next_q`] says.
+    /// Equation 1's `max Q(i', a')` in situation `next`, read as
+    /// [`Rules::next_q_from_action_probe`] says.
     pub fn next_q(&self, next: &Situation) -> f32 {
-        let neuron = match self.config.next_q {
-            NextQ::ActionProbe => self.select(next),
-            NextQ::NearestSituation => self.nearest_situation(next),
+        let neuron = match self.rules.next_q_from_action_probe() {
+            true => self.select(next),
+            false => self.nearest_situation(next),
         };
         self.map.neuron(neuron).map_or(0.0, |w| w[Q])
     }
@@ -235,16 +273,6 @@ impl QKohon {
                 + (motors[0] - w[LEFT]).abs()
                 + (motors[1] - w[RIGHT]).abs()
         })
-    }
-
-    /// An input vector of the map.
-    fn input(situation: &Situation, motors: [f32; 2], q: f32) -> [f32; WEIGHTS] {
-        let mut x = [0.0; WEIGHTS];
-        x[..SENSORS].copy_from_slice(situation);
-        x[LEFT] = motors[0];
-        x[RIGHT] = motors[1];
-        x[Q] = q;
-        x
     }
 
     fn to_command(&self, left: f32, right: f32) -> WheelCommand {
@@ -264,7 +292,7 @@ impl QKohon {
     }
 }
 
-impl Learner for QKohon {
+impl<R: Rules> Learner for QKohon<R> {
     fn act(&mut self, situation: &Situation, explore: bool) -> WheelCommand {
         let neuron = self.select(situation);
         let [mut left, mut right] = self
@@ -274,7 +302,9 @@ impl Learner for QKohon {
         if explore {
             // Both draws happen whatever the width, so the stream does not depend on the
             // schedule (as `Exploration::sample`).
-            let width = self.config.exploration_width(self.iterations);
+            let width = self
+                .rules
+                .exploration_width(&self.config.exploration, self.iterations);
             left += self.exploration_rng.symmetric(width);
             right += self.exploration_rng.symmetric(width);
         }
@@ -292,40 +322,36 @@ impl Learner for QKohon {
             return 0;
         };
         let new_q = old[Q] + c.beta * (target_q - old[Q]);
-        let example = Self::input(&experience.situation, motors, new_q);
+        let example = input(&experience.situation, motors, new_q);
         let neighbours = self.map.grid().neighbours(winner);
         self.wins[winner] = self.wins[winner].saturating_add(1);
         self.updates[winner] = self.updates[winner].saturating_add(1);
         for &n in &neighbours {
             self.updates[n] = self.updates[n].saturating_add(1);
-            let count = match c.neighbour_decay {
-                NeighbourDecay::Iterations => t,
-                NeighbourDecay::WinnerUpdates => u32::from(self.wins[winner]),
-                NeighbourDecay::NeighbourUpdates => u32::from(self.updates[n]),
-            };
+            let count = self
+                .rules
+                .neighbour_count(t, self.wins[winner], self.updates[n]);
             let (_, mu) = c.rates_counted(t, count);
             let mut towards = example;
-            towards[Q] = match c.neighbour_q {
-                NeighbourQ::Winner => new_q,
-                NeighbourQ::Target => target_q,
-                // The pull then leaves the Q weight exactly as it is.
-                NeighbourQ::Unchanged => self.map.neuron(n).map_or(0.0, |w| w[Q]),
-            };
+            let own = self.map.neuron(n).map_or(0.0, |w| w[Q]);
+            towards[Q] = self.rules.neighbour_q(new_q, target_q, own);
             self.map.move_toward(n, &towards, mu);
         }
         let (lambda, _) = c.rates(t);
         self.map.move_toward(winner, &example, lambda);
         // Equation 1 sets the winner's Q weight itself, rather than λ pulling it toward the
-        // updated value a second time (unless the configuration says so).
-        if let (WinnerQ::Equation1, Some(w)) = (c.winner_q, self.map.weights_mut().get_mut(winner))
-        {
+        // updated value a second time (unless the rules say so).
+        if let (true, Some(w)) = (
+            self.rules.winner_q_set_by_equation_1(),
+            self.map.weights_mut().get_mut(winner),
+        ) {
             w[Q] = new_q;
         }
         1
     }
 
     fn memory(&self) -> Memory {
-        Memory::Connections(Self::CONNECTIONS as u32)
+        Memory::Connections(QMap::CONNECTIONS as u32)
     }
 
     fn iterations(&self) -> u32 {
@@ -344,7 +370,7 @@ impl Learner for QKohon {
     }
 }
 
-#[cfg(test)]
+#[cfg(all(test, feature = "readings"))]
 mod readings_tests;
 
 #[cfg(test)]
@@ -383,10 +409,10 @@ mod tests {
                 0,
             );
             let s: Situation = core::array::from_fn(|_| rng.unit());
-            let x = QKohon::input(&s, [0.0, 0.0], 1.0);
+            let x = input(&s, [0.0, 0.0], 1.0);
             assert_eq!(k.select(&s), k.map().probe(&x, &ACT_MASK));
             let motors = [rng.symmetric(1.0), rng.symmetric(1.0)];
-            let x = QKohon::input(&s, motors, 0.0);
+            let x = input(&s, motors, 0.0);
             let winner = k.map().nearest_by(|w| {
                 sensor_distance(w, &s) + (motors[0] - w[LEFT]).abs() + (motors[1] - w[RIGHT]).abs()
             });
@@ -431,15 +457,15 @@ mod tests {
         assert_eq!(QKohon::CONNECTIONS, 176);
         assert_eq!(fresh(0).memory(), Memory::Connections(176));
         // 176 weights and the 4 × 4 grid (6 bytes, padded to 8); the config (7 reals, the
-        // budget, the exploration, the speed, the torus flag and the six one-byte reading
-        // options of section 6.2: 43 + 6 = 49 bytes, padded to 52); the exploration stream (16),
-        // the iteration counter (4) and the two per-neurone counters (2 × 16 × 2); the layout tag
-        // takes no space.
+        // budget, the exploration and the speed: 42 bytes, padded to 44); the exploration stream
+        // (16), the iteration counter (4) and the two per-neurone counters (2 × 16 × 2); the
+        // layout tag and the paper's rules take no space.
         assert_eq!(core::mem::size_of::<QMap>(), 176 * 4 + 8);
-        assert_eq!(core::mem::size_of::<QKohonConfig>(), 52);
+        assert_eq!(core::mem::size_of::<QKohonConfig>(), 44);
+        assert_eq!(core::mem::size_of::<Paper>(), 0);
         assert_eq!(
             core::mem::size_of::<QKohon>(),
-            176 * 4 + 8 + 52 + 16 + 4 + 64
+            176 * 4 + 8 + 44 + 16 + 4 + 64
         );
     }
 
@@ -456,14 +482,6 @@ mod tests {
         assert_eq!(k.grid(), Grid::torus(4, 4));
         assert_eq!(k, fresh(3));
         assert_ne!(k.neurons(), fresh(4).neurons());
-        let bounded = QKohon::new(
-            QKohonConfig {
-                torus: false,
-                ..QKohonConfig::default()
-            },
-            3,
-        );
-        assert_eq!(bounded.grid(), Grid::bounded(4, 4));
         // The first greedy command is "stop": only exploration gets the robot moving.
         assert_eq!(fresh(3).act(&S, false), WheelCommand::STOP);
     }
@@ -552,9 +570,7 @@ mod tests {
             k.learn(&e);
         }
         let before = *k.neurons();
-        let j = k
-            .map()
-            .probe(&QKohon::input(&S, [1.0, -1.0], 0.0), &LEARN_MASK);
+        let j = k.map().probe(&input(&S, [1.0, -1.0], 0.0), &LEARN_MASK);
         k.learn(&experience(S, WheelCommand::new(-10, 10), Reward::Negative));
         let after = k.neurons();
         let moved: f32 = (0..Q).map(|i| (after[j][i] - before[j][i]).abs()).sum();

@@ -68,8 +68,11 @@ fn a_map_whose_grid_does_not_fit_is_rejected() {
 fn q_kohon_names_its_layout_and_rejects_another() {
     let k = QKohon::new(QKohonConfig::default(), 1);
     let mut v = serde_json::to_value(&k).unwrap();
-    assert_eq!(v["layout"], 2);
-    v["layout"] = 1.into();
+    assert_eq!(v["layout"], 3);
+    // Layout 2 held the section 6.2 reading options in the configuration: such a model is
+    // refused with a message saying what to do, not misread.
+    v["layout"] = 2.into();
     let err = serde_json::from_value::<QKohon>(v).unwrap_err();
-    assert!(err.to_string().contains("layout 1"), "{err}");
+    assert!(err.to_string().contains("layout 2"), "{err}");
+    assert!(err.to_string().contains("trained again"), "{err}");
 }

@@ -1,11 +1,11 @@
-//! Unit tests of the readings of section 6.2 ([`QKohonConfig`]'s options) on hand-built maps.
+//! Unit tests of the readings of section 6.2 ([`Readings`]' options) on hand-built maps.
 
 use super::*;
 use qlearn::{Exploration, Reward};
 
 /// Neurone n stores situation "sensor n % 8 at 1", command (n, -n)/16 and Q weight q(n), on the
 /// 4 × 4 torus, with `config`.
-fn hand_built(config: QKohonConfig, q: impl Fn(usize) -> f32) -> QKohon {
+fn hand_built(readings: Readings, q: impl Fn(usize) -> f32) -> QKohon<Readings> {
     let weights = core::array::from_fn(|n| {
         let mut w = [0.0; WEIGHTS];
         w[n % SENSORS] = 1.0;
@@ -14,7 +14,8 @@ fn hand_built(config: QKohonConfig, q: impl Fn(usize) -> f32) -> QKohon {
         w[Q] = q(n);
         w
     });
-    QKohon::from_map(config, Som::new(weights, Grid::torus(4, 4)).unwrap(), 0)
+    let map = Som::new(weights, Grid::torus(4, 4)).unwrap();
+    QKohon::from_map_with_rules(QKohonConfig::default(), readings, map, 0)
 }
 
 /// "Sensor 2 at 1": the situation neurones 2 and 10 store.
@@ -36,7 +37,7 @@ fn experience(situation: Situation, action: WheelCommand, reward: Reward) -> Exp
 /// The defaults are the readings the documentation argues for.
 #[test]
 fn defaults() {
-    let c = QKohonConfig::default();
+    let c = Readings::default();
     assert_eq!(c.neighbour_decay, NeighbourDecay::Iterations);
     assert_eq!(c.neighbour_q, NeighbourQ::Winner);
     assert_eq!(c.next_q, NextQ::ActionProbe);
@@ -51,9 +52,9 @@ fn defaults() {
 /// and 6 (touched at t = 1 and t = 2).
 fn two_updates(decay: NeighbourDecay) -> (f32, f32) {
     let mut k = hand_built(
-        QKohonConfig {
+        Readings {
             neighbour_decay: decay,
-            ..QKohonConfig::default()
+            ..Readings::default()
         },
         |_| 0.0,
     );
@@ -87,7 +88,7 @@ fn neighbour_decay_divides_mu_by_the_chosen_count() {
 
 /// One rewarded update of neurone 2 (Q 0) where the next situation's greedy neurone is 10 (Q 0.8):
 /// equation 1's target is 1 + 0.5·0.8 = 1.4 and the winner's Q becomes 0.9·1.4 = 1.26.
-fn one_update(config: QKohonConfig) -> QKohon {
+fn one_update(config: Readings) -> QKohon<Readings> {
     let mut k = hand_built(config, |n| if n == 10 { 0.8 } else { 0.0 });
     k.learn(&experience(
         sensor_2(),
@@ -100,17 +101,17 @@ fn one_update(config: QKohonConfig) -> QKohon {
 #[test]
 fn neighbour_q_follows_the_winner_the_target_or_stays() {
     let neighbours = [1, 3, 14, 6];
-    let k = one_update(QKohonConfig::default());
+    let k = one_update(Readings::default());
     for n in neighbours {
         assert!((k.neurons()[n][Q] - 0.5 * 1.26).abs() < 1e-6, "neurone {n}");
     }
-    let target = one_update(QKohonConfig {
+    let target = one_update(Readings {
         neighbour_q: NeighbourQ::Target,
-        ..QKohonConfig::default()
+        ..Readings::default()
     });
-    let unchanged = one_update(QKohonConfig {
+    let unchanged = one_update(Readings {
         neighbour_q: NeighbourQ::Unchanged,
-        ..QKohonConfig::default()
+        ..Readings::default()
     });
     for n in neighbours {
         assert!(
@@ -129,11 +130,11 @@ fn neighbour_q_follows_the_winner_the_target_or_stays() {
 
 #[test]
 fn winner_q_set_by_equation_1_or_pulled_by_lambda() {
-    let k = one_update(QKohonConfig::default());
+    let k = one_update(Readings::default());
     assert!((k.neurons()[2][Q] - 1.26).abs() < 1e-6);
-    let pulled = one_update(QKohonConfig {
+    let pulled = one_update(Readings {
         winner_q: WinnerQ::Pulled,
-        ..QKohonConfig::default()
+        ..Readings::default()
     });
     // λ·1.26 from 0.
     assert!((pulled.neurons()[2][Q] - 0.9 * 1.26).abs() < 1e-6);
@@ -144,9 +145,9 @@ fn winner_q_set_by_equation_1_or_pulled_by_lambda() {
 fn next_q_from_the_action_probe_or_the_nearest_situation() {
     // Neurones 2 and 10 both store sensor 2 at 1; 2 has Q -1, 10 has Q 0.8. The probe with
     // Q = +1 picks 10, the situation alone ties and goes to the lower index, 2.
-    let config = |next_q| QKohonConfig {
+    let config = |next_q| Readings {
         next_q,
-        ..QKohonConfig::default()
+        ..Readings::default()
     };
     let q = |n| match n {
         2 => -1.0,
@@ -176,12 +177,12 @@ fn q_probe_absolute_or_one_sided() {
         _ => 0.0,
     };
     let s = sensor_2();
-    let absolute = hand_built(QKohonConfig::default(), q);
+    let absolute = hand_built(Readings::default(), q);
     assert_eq!(absolute.select(&s), 2);
     let one_sided = hand_built(
-        QKohonConfig {
+        Readings {
             q_probe: QProbe::OneSided,
-            ..QKohonConfig::default()
+            ..Readings::default()
         },
         q,
     );
@@ -203,9 +204,9 @@ fn exploration_decay_linear_or_inverse() {
     assert_eq!(ExplorationDecay::Inverse.width_at(&e, 100), 0.0);
     // In `act`: the same first command (width 1 under both), then the inverse schedule's
     // smaller noise; both draw the same stream.
-    let config = |exploration_decay| QKohonConfig {
+    let config = |exploration_decay| Readings {
         exploration_decay,
-        ..QKohonConfig::default()
+        ..Readings::default()
     };
     let mut linear = hand_built(config(ExplorationDecay::Linear), |_| 0.0);
     let mut inverse = hand_built(config(ExplorationDecay::Inverse), |_| 0.0);
@@ -221,4 +222,38 @@ fn exploration_decay_linear_or_inverse() {
         assert!((c.left - greedy.left).abs() <= 1, "{c:?} vs {greedy:?}");
         assert!((c.right - greedy.right).abs() <= 1, "{c:?} vs {greedy:?}");
     }
+}
+
+#[test]
+fn the_default_readings_learn_as_the_paper() {
+    let mut paper = QKohon::new(QKohonConfig::default(), 7);
+    let mut readings = QKohon::with_rules(QKohonConfig::default(), Readings::default(), 7);
+    let s = sensor_2();
+    for i in 0..150 {
+        let a = paper.act(&s, true);
+        assert_eq!(a, readings.act(&s, true));
+        let r = [Reward::Positive, Reward::Zero, Reward::Negative][i % 3];
+        assert_eq!(
+            paper.learn(&experience(s, a, r)),
+            readings.learn(&experience(s, a, r))
+        );
+    }
+    assert_eq!(paper.neurons(), readings.neurons());
+}
+
+#[test]
+fn a_bounded_grid_gives_corners_two_neighbours() {
+    let bounded = QKohon::with_rules(
+        QKohonConfig::default(),
+        Readings {
+            torus: false,
+            ..Readings::default()
+        },
+        3,
+    );
+    assert_eq!(bounded.grid(), Grid::bounded(4, 4));
+    assert_eq!(
+        QKohon::new(QKohonConfig::default(), 3).grid(),
+        Grid::torus(4, 4)
+    );
 }
