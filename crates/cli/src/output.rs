@@ -20,9 +20,13 @@ pub fn print(text: &str) -> anyhow::Result<()> {
     quiet_on_closed_pipe(written).context("cannot write the results to stdout")
 }
 
-/// Prints `value` as pretty JSON to stdout, as [`print()`].
-pub fn json(value: &serde_json::Value) -> anyhow::Result<()> {
-    print(&serde_json::to_string_pretty(value)?)
+/// Prints `value` (a report) as pretty JSON to stdout, as [`print()`]. It goes through
+/// [`serde_json::Value`], so every object's keys come out sorted, whatever the order of the
+/// report's fields.
+pub fn json(value: &impl serde::Serialize) -> anyhow::Result<()> {
+    print(&serde_json::to_string_pretty(&serde_json::to_value(
+        value,
+    )?)?)
 }
 
 /// Prints an informational line to stderr (not part of the result); a failure is an error, as

@@ -77,28 +77,7 @@ impl RunConfig {
 }
 
 /// The indicators after each avoidance move, for the paper's curves.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
-pub struct CurvePoint {
-    /// L+ so far.
-    pub l_plus: f32,
-    /// L- so far.
-    pub l_minus: f32,
-    /// G so far.
-    pub g: f32,
-    /// Net distance covered so far, mm.
-    pub distance_mm: f32,
-}
-
-impl From<&Indicators> for CurvePoint {
-    fn from(i: &Indicators) -> Self {
-        Self {
-            l_plus: i.l_plus(),
-            l_minus: i.l_minus(),
-            g: i.g(),
-            distance_mm: i.distance_mm,
-        }
-    }
-}
+pub type CurvePoint = qlearn::Rates;
 
 /// One phase of a run (a whole fixed-controller run, or a learning or a test phase).
 #[derive(Debug, Clone, PartialEq, Serialize)]

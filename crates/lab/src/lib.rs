@@ -12,6 +12,7 @@ pub mod learners;
 pub mod model_file;
 pub mod observer;
 pub mod readings;
+pub mod report;
 pub mod session;
 pub mod stats;
 
@@ -20,5 +21,6 @@ pub use experiment::{ControllerKind, RunConfig, RunResult, run_controller};
 pub use observer::{OnLearn, Phase, StepView};
 pub use qlearn::Observer;
 pub use readings::Readings;
+pub use report::{RunReport, TrainReport};
 pub use session::{Session, StepOutcome};
 pub use stats::{MeanStd, Summary};

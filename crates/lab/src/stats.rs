@@ -112,13 +112,23 @@ pub struct Summary {
 
 impl Summary {
     /// The summary of a set of final indicators.
-    pub fn of<'a>(runs: impl IntoIterator<Item = &'a qlearn::Indicators> + Clone) -> Self {
-        let take = |f: fn(&qlearn::Indicators) -> f64| MeanStd::of(runs.clone().into_iter().map(f));
+    pub fn of<'a>(runs: impl IntoIterator<Item = &'a qlearn::Indicators>) -> Self {
+        let reports: Vec<qlearn::IndicatorReport> = runs.into_iter().map(Into::into).collect();
+        Self::of_reports(&reports)
+    }
+
+    /// The summary of a set of reported final indicators.
+    pub fn of_reports<'a>(
+        runs: impl IntoIterator<Item = &'a qlearn::IndicatorReport> + Clone,
+    ) -> Self {
+        let take = |f: fn(&qlearn::IndicatorReport) -> f32| {
+            MeanStd::of(runs.clone().into_iter().map(|i| f64::from(f(i))))
+        };
         Self {
-            l_plus: take(|i| f64::from(i.l_plus())),
-            l_minus: take(|i| f64::from(i.l_minus())),
-            g: take(|i| f64::from(i.g())),
-            distance_mm: take(|i| f64::from(i.distance_mm)),
+            l_plus: take(|i| i.rates.l_plus),
+            l_minus: take(|i| i.rates.l_minus),
+            g: take(|i| i.rates.g),
+            distance_mm: take(|i| i.rates.distance_mm),
         }
     }
 }

@@ -104,6 +104,17 @@ pub enum Ending {
     ObserverFailed(ObserverError),
 }
 
+impl Ending {
+    /// `completed`, `interrupted` or `failed`.
+    pub fn name(&self) -> &'static str {
+        match self {
+            Self::Completed => "completed",
+            Self::Interrupted => "interrupted",
+            Self::Failed(_) | Self::ObserverFailed(_) => "failed",
+        }
+    }
+}
+
 /// What the loop's observer reports when it fails.
 pub type ObserverError = Box<dyn std::error::Error + Send + Sync>;
 

@@ -8,13 +8,14 @@
 //! - [`sim_robot`]: [`SimRobot`], the simulator in the controller's process;
 //! - [`virtual_robot`]: [`VirtualRobot`], the simulator answering the protocol on a link;
 //! - [`control`]: the deadline-scheduled loop, its timing statistics and its per-move
-//!   observer;
+//!   observer; [`measures`]: what a run measured, as reported;
 //! - [`odometry`]: a dead-reckoned pose from the wheels' position counters.
 #![warn(missing_docs)]
 
 pub mod control;
 pub mod error;
 pub mod link;
+pub mod measures;
 pub mod odometry;
 pub mod protocol;
 pub mod robot;
@@ -28,6 +29,7 @@ pub use control::{
 };
 pub use error::{LinkFault, ProtocolError, RobotError};
 pub use link::Link;
+pub use measures::{ControlMeasures, ControlSummary, LinkReport, Micros};
 pub use odometry::Odometry;
 pub use protocol::{Command, LedAction, Reply, Version};
 pub use robot::{MM_PER_PULSE, Robot, WHEEL_BASE_MM};

@@ -11,10 +11,10 @@ use std::time::Duration;
 use anyhow::{Context, bail};
 use khepera_lab::RunConfig;
 use khepera_lab::learners::AnyLearner;
-use khepera_robot::control::{self, Avoider, ControlConfig, ControlReport, Ending};
+use khepera_robot::control::{self, Avoider, ControlConfig, Ending};
 use khepera_robot::{
-    BAUD_RATES, LinkStats, Percentiles, Robot, STOP_BUDGET, SerialConfig, SerialRobot, SimRobot,
-    open_port,
+    BAUD_RATES, ControlMeasures, ControlSummary, LinkReport, LinkStats, Micros, Robot, STOP_BUDGET,
+    SerialConfig, SerialRobot, SimRobot, open_port,
 };
 use khepera_sim::Pose;
 use khepera_sim::{Arena, SimConfig};
@@ -349,10 +349,20 @@ pub fn execute(args: ControlArgs) -> anyhow::Result<()> {
     let link = robot.link_stats();
     let mcap = recorded.as_ref().map(|(path, ..)| path.as_path());
     // A failed print is reported once the robot's own ending (and the save) is dealt with.
+    let summary = ControlSummary {
+        robot: settings.robot.describe(),
+        controller: controller_name(&settings),
+        learn: settings.learn,
+        period_ms: settings.period.as_secs_f64() * 1e3,
+        signal: signal.map(|s| s.name()),
+        mcap: mcap.map(std::path::Path::to_path_buf),
+        link: link.map(LinkReport::from),
+        measures: ControlMeasures::new(&report, mcap.is_some()),
+    };
     let mut printed = if settings.json {
-        output::json(&report_json(&settings, &report, link, mcap, signal))
+        output::json(&summary)
     } else {
-        output::print(&report_table(&settings, &report, link, mcap.is_some()))
+        output::print(&report_table(&summary, settings.period))
     };
     if let Some((path, moves, failed, finished)) = &recorded {
         let noted = match (finished, failed) {
@@ -377,7 +387,7 @@ pub fn execute(args: ControlArgs) -> anyhow::Result<()> {
                 "learned model saved to {} ({} learning updates in {cycles} cycles, run {})",
                 path.display(),
                 report.updates,
-                ending_name(&report.ending)
+                report.ending.name()
             )),
             Err(e) => output::note(&format!(
                 "the learned model could not be saved to {}: {e:#}",
@@ -434,70 +444,6 @@ pub fn execute(args: ControlArgs) -> anyhow::Result<()> {
     }
 }
 
-fn ending_name(e: &Ending) -> &'static str {
-    match e {
-        Ending::Completed => "completed",
-        Ending::Interrupted => "interrupted",
-        Ending::Failed(_) | Ending::ObserverFailed(_) => "failed",
-    }
-}
-
-fn micros(p: &Percentiles) -> serde_json::Value {
-    let us = |d: Duration| d.as_secs_f64() * 1e6;
-    json!({ "p50": us(p.p50), "p99": us(p.p99), "max": us(p.max) })
-}
-
-fn report_json(
-    settings: &ControlSettings,
-    r: &ControlReport,
-    link: Option<LinkStats>,
-    mcap: Option<&std::path::Path>,
-    signal: Option<crate::signals::Signal>,
-) -> serde_json::Value {
-    let t = &r.timing;
-    let i = &r.indicators;
-    json!({
-        "robot": settings.robot.describe(),
-        "controller": controller_name(settings),
-        "learn": settings.learn,
-        "period_ms": settings.period.as_secs_f64() * 1e3,
-        "ending": ending_name(&r.ending),
-        "error": match &r.ending {
-            Ending::Failed(e) => Some(e.to_string()),
-            Ending::ObserverFailed(e) => Some(e.to_string()),
-            _ => None,
-        },
-        "signal": signal.map(|s| s.name()),
-        "motors_stopped": r.stopped.is_ok(),
-        "cycles": t.cycles,
-        "overruns": t.overruns,
-        "skipped_deadlines": t.skipped,
-        "latency_us": micros(&t.latency),
-        "jitter_us": micros(&t.jitter),
-        "compute_us": micros(&t.compute),
-        "record_us": mcap.map(|_| micros(&t.observe)),
-        "mcap": mcap,
-        "indicators": {
-            "l_plus": i.l_plus(),
-            "l_minus": i.l_minus(),
-            "g": i.g(),
-            "distance_mm": i.distance_mm,
-            "avoidance_moves": i.avoidance_moves,
-            "steps": i.steps,
-            "encounters": i.encounters,
-        },
-        "learning_updates": r.updates,
-        "link": link.map(|l| json!({
-            "completed": l.completed,
-            "failed_attempts": l.failed_attempts,
-            "garbled": l.garbled,
-            "timeouts": l.timeouts,
-            "io_errors": l.io_errors,
-            "quality": l.quality(),
-        })),
-    })
-}
-
 fn controller_name(settings: &ControlSettings) -> &'static str {
     match settings.controller {
         ControllerArg::Braitenberg => "braitenberg",
@@ -506,21 +452,17 @@ fn controller_name(settings: &ControlSettings) -> &'static str {
     }
 }
 
-fn report_table(
-    settings: &ControlSettings,
-    r: &ControlReport,
-    link: Option<LinkStats>,
-    recorded: bool,
-) -> String {
-    let t = &r.timing;
-    let i = &r.indicators;
-    let us = |d: Duration| format!("{:.0}", d.as_secs_f64() * 1e6);
-    let row = |name: &str, p: &Percentiles| {
+/// The text of a control run's summary; `period` as the table names it (whole milliseconds).
+fn report_table(s: &ControlSummary, period: Duration) -> String {
+    let m = &s.measures;
+    let i = &m.indicators;
+    let rates = &i.rates;
+    let row = |name: &str, p: &Micros| {
         format!(
             "{name:<34} {:>9} {:>9} {:>9}",
-            us(p.p50),
-            us(p.p99),
-            us(p.max)
+            format!("{:.0}", p.p50),
+            format!("{:.0}", p.p99),
+            format!("{:.0}", p.max)
         )
     };
     let mut text = format!(
@@ -528,40 +470,42 @@ fn report_table(
          overruns {} ({} deadlines skipped)\n\n\
          {:<34} {:>9} {:>9} {:>9}\n{}\n{}\n{}{}\n\n\
          {:<34} {:>9.3}\n{:<34} {:>9.3}\n{:<34} {:>9.3}\n{:<34} {:>9.0}\n{:<34} {:>9}",
-        controller_name(settings),
-        settings.robot.describe(),
-        settings.period.as_millis(),
-        t.cycles,
-        ending_name(&r.ending),
-        t.overruns,
-        t.skipped,
+        s.controller,
+        s.robot,
+        period.as_millis(),
+        m.cycles,
+        m.ending,
+        m.overruns,
+        m.skipped_deadlines,
         "per cycle (µs)",
         "p50",
         "p99",
         "max",
-        row("latency (sense, decide, act)", &t.latency),
-        row("compute (decide, learn)", &t.compute),
-        row("jitter (wake-up - deadline)", &t.jitter),
-        if recorded {
-            format!("\n{}", row("recording (after the command)", &t.observe))
-        } else {
-            String::new()
+        row("latency (sense, decide, act)", &m.latency_us),
+        row("compute (decide, learn)", &m.compute_us),
+        row("jitter (wake-up - deadline)", &m.jitter_us),
+        match &m.record_us {
+            Some(p) => format!("\n{}", row("recording (after the command)", p)),
+            None => String::new(),
         },
         "L+  avoiding moves / t",
-        i.l_plus(),
+        rates.l_plus,
         "L-  collision moves / t",
-        i.l_minus(),
+        rates.l_minus,
         "G   nearest approach / t",
-        i.g(),
+        rates.g,
         "distance covered (mm)",
-        i.distance_mm,
+        rates.distance_mm,
         "avoidance moves / steps",
         format!("{} / {}", i.avoidance_moves, i.steps),
     );
-    if settings.learn {
-        text.push_str(&format!("\n{:<34} {:>9}", "learning updates", r.updates));
+    if s.learn {
+        text.push_str(&format!(
+            "\n{:<34} {:>9}",
+            "learning updates", m.learning_updates
+        ));
     }
-    if let Some(l) = link {
+    if let Some(l) = &s.link {
         text.push_str(&format!(
             "\n{:<34} {:>9}\n{:<34} {:>9}\n{:<34} {:>9}\n{:<34} {:>9.3}",
             "link: commands completed",
@@ -571,7 +515,7 @@ fn report_table(
             "  garbled / timed out / i/o",
             format!("{} / {} / {}", l.garbled, l.timeouts, l.io_errors),
             "link: quality (valid replies)",
-            l.quality(),
+            l.quality,
         ));
     }
     text

@@ -6,6 +6,7 @@ use anyhow::{Context, bail};
 use khepera_lab::Readings;
 use khepera_lab::experiment::{ControllerKind, RunConfig, RunResult, run_controller};
 use khepera_lab::learners::AnyLearner;
+use khepera_lab::report::RunReport;
 use khepera_lab::stats::Summary;
 use khepera_record::replay::record_controller;
 use khepera_sim::{Arena, SimConfig};
@@ -201,23 +202,8 @@ fn run_json(settings: &RunSettings, results: &[RunResult], summary: &Summary) ->
         },
         "arena": settings.arena.name,
         "steps": settings.steps,
-        "runs": results.iter().map(per_run_json).collect::<Vec<_>>(),
+        "runs": results.iter().map(RunReport::from).collect::<Vec<_>>(),
         "summary": summary,
-    })
-}
-
-/// One run's final indicators as JSON.
-pub fn per_run_json(r: &RunResult) -> serde_json::Value {
-    let i = &r.indicators;
-    json!({
-        "seed": r.seed,
-        "l_plus": i.l_plus(),
-        "l_minus": i.l_minus(),
-        "g": i.g(),
-        "distance_mm": i.distance_mm,
-        "avoidance_moves": i.avoidance_moves,
-        "steps": i.steps,
-        "encounters": i.encounters,
     })
 }
 

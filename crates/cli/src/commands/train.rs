@@ -7,16 +7,17 @@ use khepera_lab::Readings;
 use khepera_lab::experiment::{
     ControllerKind, RunConfig, TrainConfig, TrainResult, run_controller, train, train_many,
 };
+use khepera_lab::inspect::MemoryDescription;
 use khepera_lab::learners::{AnyLearner, LearnerKind};
 use khepera_lab::observer::OnLearn;
-use khepera_lab::stats::{MeanStd, Summary};
+use khepera_lab::report::TrainReport;
+use khepera_lab::stats::MeanStd;
 use khepera_record::replay::RecordingObserver;
 use khepera_sim::{Arena, SimConfig};
-use qlearn::Memory;
 use serde_json::json;
 
 use crate::args::TrainArgs;
-use crate::commands::run::{indicator_table, per_run_json};
+use crate::commands::run::indicator_table;
 use crate::{output, progress};
 
 /// `train`'s arguments, resolved.
@@ -91,6 +92,13 @@ impl TrainSettings {
     }
 }
 
+impl TrainSettings {
+    /// The report of `results`, trained with these settings.
+    fn report(&self, results: &[(AnyLearner, TrainResult)], q: Option<&[QHistory]>) -> TrainReport {
+        TrainReport::new(self.kind, &self.arena.name, &self.train, results, q)
+    }
+}
+
 /// Trains one learner per seed, tests each, prints the summary and saves the models.
 pub fn execute(args: TrainArgs) -> anyhow::Result<()> {
     let settings = TrainSettings::resolve(args)?;
@@ -116,12 +124,13 @@ pub fn execute(args: TrainArgs) -> anyhow::Result<()> {
     };
     bar.finish_and_clear();
     let saved = save_models(&settings, &results)?;
+    let report = settings.report(&results, q_history.as_deref());
     if settings.json {
-        output::json(&train_json(&settings, &results, q_history.as_deref()))?;
+        output::json(&report)?;
     } else {
-        output::print(&train_table(&settings, &results))?;
+        output::print(&train_table(&report))?;
         if settings.kind == LearnerKind::Som {
-            output::print(&variant_tables(&base, &settings, &results)?)?;
+            output::print(&variant_tables(&base, &settings, &report)?)?;
         }
         for path in saved {
             output::note(&format!("model saved to {}", path.display()))?;
@@ -167,15 +176,6 @@ fn save_models(
         saved.push(target);
     }
     Ok(saved)
-}
-
-fn memory_json(memory: Memory) -> serde_json::Value {
-    match memory {
-        Memory::Table { non_null, entries } => {
-            json!({"kind": "table", "non_null": non_null, "entries": entries, "non_null_percent": memory.figure()})
-        }
-        Memory::Connections(n) => json!({"kind": "connections", "connections": n}),
-    }
 }
 
 /// Every neurone's Q after each learning move of one run (figure 43).
@@ -247,72 +247,13 @@ fn train_observing(
     Ok(runs.into_iter().unzip())
 }
 
-/// For the map learners: in how many runs every neurone ends with a non-negative Q (section 6.2: "the
-/// Q values become positive for all neurones"), and of how many. `None` for other learners.
-fn q_non_negative(results: &[(AnyLearner, TrainResult)]) -> Option<(usize, usize)> {
-    let finals: Option<Vec<_>> = results.iter().map(|(l, _)| l.neuron_q_values()).collect();
-    let finals = finals?;
-    Some((
-        finals
-            .iter()
-            .filter(|q| q.iter().all(|&v| v >= 0.0))
-            .count(),
-        finals.len(),
-    ))
-}
-
-fn train_json(
-    settings: &TrainSettings,
-    results: &[(AnyLearner, TrainResult)],
-    q_history: Option<&[QHistory]>,
-) -> serde_json::Value {
-    let tests: Vec<_> = results.iter().map(|(_, r)| &r.test.indicators).collect();
-    let runs: Vec<_> = results
-        .iter()
-        .enumerate()
-        .map(|(k, (learner, r))| {
-            let mut run = per_run_json(&r.test);
-            run["learning"] = per_run_json(&r.learning);
-            run["updates"] = json!(r.updates);
-            run["memory"] = memory_json(r.memory);
-            if let Some(q) = learner.neuron_q_values() {
-                run["final_q"] = json!(q);
-                run["all_q_non_negative"] = json!(q.iter().all(|&v| v >= 0.0));
-            }
-            if let Some(history) = q_history.and_then(|h| h.get(k)) {
-                let mean: Vec<f32> = history
-                    .iter()
-                    .map(|q| q.iter().sum::<f32>() / q.len().max(1) as f32)
-                    .collect();
-                run["neuron_q"] = json!(history);
-                run["mean_q"] = json!(mean);
-            }
-            run
-        })
-        .collect();
-    let mut out = json!({
-        "learner": settings.kind.name(),
-        "arena": settings.arena.name,
-        "iterations": settings.train.iterations,
-        "test_moves": settings.train.test_moves,
-        "memory": MeanStd::of(results.iter().map(|(_, r)| f64::from(r.memory.figure()))),
-        "runs": runs,
-        "summary": Summary::of(tests.iter().copied()),
-    });
-    if let Some((good, runs)) = q_non_negative(results) {
-        out["q_non_negative"] =
-            json!({"runs": good, "of": runs, "share": good as f64 / runs.max(1) as f64});
-    }
-    out
-}
-
 /// After the literal Q-KOHON's table: the random controller's L- on the same seeds, what stops
 /// the literal learner, and `som-qvec` trained and tested the same way, so that one command shows
 /// the paper's learner, the finding and the variant that learns.
 fn variant_tables(
     base: &RunConfig,
     settings: &TrainSettings,
-    literal: &[(AnyLearner, TrainResult)],
+    literal: &TrainReport,
 ) -> anyhow::Result<String> {
     use rayon::prelude::*;
     let variant_kind = LearnerKind::SomQvec;
@@ -347,23 +288,16 @@ fn variant_tables(
         })
         .collect::<Result<Vec<_>, _>>()?;
     let random = MeanStd::of(random);
-    let test_l_minus =
-        |r: &[(AnyLearner, TrainResult)]| Summary::of(r.iter().map(|(_, r)| &r.test.indicators));
-    let variant_settings = TrainSettings {
-        kind: variant_kind,
-        arena: settings.arena.clone(),
-        sim: settings.sim.clone(),
-        readings: settings.readings,
-        train: settings.train,
-        seeds: settings.seeds.clone(),
-        save: None,
-        mcap: None,
-        record_q: false,
-        json: false,
-    };
+    let variant = TrainReport::new(
+        variant_kind,
+        &settings.arena.name,
+        &settings.train,
+        &variant,
+        None,
+    );
     let half = 0.5 * random.mean;
-    let verdict = |r: &[(AnyLearner, TrainResult)]| {
-        let l_minus = test_l_minus(r).l_minus.mean;
+    let verdict = |r: &TrainReport| {
+        let l_minus = r.summary.l_minus.mean;
         let side = if l_minus <= half { "within" } else { "above" };
         format!("test L- {l_minus:.3}, {side} half the random controller's ({half:.3})")
     };
@@ -379,48 +313,53 @@ fn variant_tables(
         2 * settings.train.test_moves,
         verdict(literal),
         variant_kind.name(),
-        train_table(&variant_settings, &variant),
+        train_table(&variant),
         variant_kind.name(),
         verdict(&variant),
     ))
 }
 
-fn train_table(settings: &TrainSettings, results: &[(AnyLearner, TrainResult)]) -> String {
-    let test = Summary::of(results.iter().map(|(_, r)| &r.test.indicators));
-    let learning = Summary::of(results.iter().map(|(_, r)| &r.learning.indicators));
-    let memory = MeanStd::of(results.iter().map(|(_, r)| f64::from(r.memory.figure())));
-    let updates = MeanStd::of(results.iter().map(|(_, r)| r.updates as f64));
-    let memory_line = match results.first().map(|(_, r)| r.memory) {
-        Some(Memory::Table { entries, .. }) => {
+/// The text of a training report.
+fn train_table(report: &TrainReport) -> String {
+    let learning = report.learning_summary();
+    let updates = report.updates();
+    let memory = report.memory;
+    let memory_line = match report.runs.first().map(|r| r.memory) {
+        Some(MemoryDescription::Table { entries, .. }) => {
             format!("non-null Q values: {memory:.1} % of {entries}")
         }
-        Some(Memory::Connections(n)) => format!("memory: {n} connections"),
+        Some(MemoryDescription::Connections { connections }) => {
+            format!("memory: {connections} connections")
+        }
         None => String::new(),
     };
-    let q_line = match q_non_negative(results) {
-        Some((good, runs)) => format!(
-            "every neurone's Q non-negative at the end of learning (section 6.2): {good} of {runs} \
+    let q_line = match report.q_non_negative {
+        Some(q) => format!(
+            "every neurone's Q non-negative at the end of learning (section 6.2): {} of {} \
              seeds ({:.0} %)\n",
-            100.0 * good as f64 / runs.max(1) as f64
+            q.runs,
+            q.of,
+            100.0 * q.runs as f64 / q.of.max(1) as f64
         ),
         None => String::new(),
     };
+    let seed = |r: Option<&khepera_lab::report::TrainRunReport>| r.map_or(0, |r| r.test.seed);
     format!(
         "{} ({}) in {}: {} runs (seeds {}..={})\n\
          learning: {} moves per run, {updates:.0} learning updates, {memory_line}\n\
          {q_line}\
          during learning: L+ {:.3}, L- {:.3}\n\n\
          after learning: {} avoidance moves, exploration off\n{}",
-        settings.kind.name(),
-        settings.kind.description(),
-        settings.arena.name,
-        settings.seeds.len(),
-        settings.seeds[0],
-        settings.seeds[settings.seeds.len() - 1],
-        settings.train.iterations,
+        report.learner.name(),
+        report.learner.description(),
+        report.arena,
+        report.runs.len(),
+        seed(report.runs.first()),
+        seed(report.runs.last()),
+        report.iterations,
         learning.l_plus,
         learning.l_minus,
-        settings.train.test_moves,
-        indicator_table(&test),
+        report.test_moves,
+        indicator_table(&report.summary),
     )
 }
