@@ -10,6 +10,7 @@ use rayon::prelude::*;
 use crate::convert;
 use crate::env::{EnvCore as Core, StepMode, Transition};
 use crate::errors::{self, InputError};
+use crate::step_info::StepInfo;
 
 /// Full speed of the action sets, Khepera units (`qlearn::actions::SPEEDS`).
 pub const MAX_SPEED: i16 = 10;
@@ -42,24 +43,14 @@ fn wheels(left: f32, right: f32) -> PyResult<WheelCommand> {
     ))
 }
 
+/// A step's info dict: its [`StepInfo`] and the pose, a numpy array.
 fn info<'py>(py: Python<'py>, env: &Core, t: Option<&Transition>) -> PyResult<Bound<'py, PyDict>> {
     let d = PyDict::new(py);
     let pose = env.pose();
     let pose = [pose.x, pose.y, pose.heading].map(f64::from);
     d.set_item("pose", PyArray1::from_slice(py, &pose))?;
-    let i = env.indicators();
-    d.set_item("avoidance_moves", i.avoidance_moves)?;
-    d.set_item("control_steps", i.steps)?;
-    d.set_item("l_plus", i.l_plus())?;
-    d.set_item("l_minus", i.l_minus())?;
-    d.set_item("g", i.g())?;
-    d.set_item("distance_mm", i.distance_mm)?;
-    if let Some(t) = t {
-        d.set_item("forward_steps", t.forward_steps)?;
-        d.set_item("forward_mm", t.forward_mm)?;
-        d.set_item("avoidance", t.avoidance)?;
-        d.set_item("contact", t.contact)?;
-    }
+    let step = pythonize::pythonize(py, &StepInfo::new(env, t)).map_err(PyErr::from)?;
+    d.update(step.cast::<pyo3::types::PyMapping>()?)?;
     Ok(d)
 }
 

@@ -12,6 +12,7 @@ mod learner;
 mod readings;
 mod render;
 mod results;
+mod step_info;
 mod work;
 
 use khepera_lab::experiment::{
