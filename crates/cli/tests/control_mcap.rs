@@ -15,47 +15,18 @@ use serde_json::Value;
 
 mod common;
 
-use common::{KHEPERA, Server, signal};
-
-fn khepera(args: &[&str]) -> Output {
-    Command::new(KHEPERA)
-        .args(args)
-        .output()
-        .expect("khepera runs")
-}
+use common::{KHEPERA, Server, khepera, signal};
 
 fn succeeded(out: &Output) -> Value {
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
-    serde_json::from_slice(&out.stdout).expect("one JSON object")
+    common::assert_success(out);
+    common::json(out)
 }
 
 /// A Q table trained briefly in `a4`, saved to `dir/q.kmodel`.
 fn trained_model(dir: &Path) -> String {
     let model = dir.join("q.kmodel");
-    let m = model.to_str().unwrap().to_owned();
-    let out = khepera(&[
-        "train",
-        "--learner",
-        "qtable",
-        "--runs",
-        "1",
-        "--iterations",
-        "300",
-        "--test-moves",
-        "10",
-        "--save",
-        &m,
-    ]);
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
-    m
+    common::train_qtable(&model, &["--iterations", "300", "--test-moves", "10"]);
+    model.to_str().unwrap().to_owned()
 }
 
 #[test]
@@ -64,24 +35,21 @@ fn a_learning_model_on_a_serial_robot_is_recorded_move_by_move() {
     let model = trained_model(dir.path());
     let mcap = dir.path().join("control.mcap");
     let server = Server::start();
-    let robot = format!("serial:{}", server.path);
-    let out = khepera(&[
-        "control",
-        "--robot",
-        &robot,
-        "--period-ms",
-        "20",
-        "--cycles",
-        "50",
-        "--controller",
-        "model",
-        "--model",
-        &model,
-        "--learn",
-        "--json",
-        "--mcap",
-        mcap.to_str().unwrap(),
-    ]);
+    let out = common::control(
+        &server.path,
+        &[
+            "--cycles",
+            "50",
+            "--controller",
+            "model",
+            "--model",
+            &model,
+            "--learn",
+            "--json",
+            "--mcap",
+            mcap.to_str().unwrap(),
+        ],
+    );
     let report = succeeded(&out);
     assert_eq!(report["ending"], "completed", "{report}");
     assert_eq!(report["motors_stopped"], true, "{report}");
@@ -209,11 +177,7 @@ fn a_simulated_robots_odometry_follows_the_simulated_path() {
         "--mcap",
         run.to_str().unwrap(),
     ]);
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
+    common::assert_success(&out);
     let (estimated, truth) = (
         Recording::open(&control).unwrap(),
         Recording::open(&run).unwrap(),
@@ -253,18 +217,7 @@ fn an_unwritable_recording_fails_before_the_robot_moves() {
     }
     for path in paths {
         let server = Server::start();
-        let robot = format!("serial:{}", server.path);
-        let out = khepera(&[
-            "control",
-            "--robot",
-            &robot,
-            "--period-ms",
-            "20",
-            "--duration-s",
-            "1",
-            "--mcap",
-            &path,
-        ]);
+        let out = common::control(&server.path, &["--duration-s", "1", "--mcap", &path]);
         let stderr = String::from_utf8_lossy(&out.stderr);
         assert_eq!(out.status.code(), Some(1), "{stderr}");
         assert!(

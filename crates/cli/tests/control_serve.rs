@@ -2,31 +2,16 @@
 //! Braitenberg vehicle and a trained model drive the virtual robot over the serial protocol,
 //! avoid obstacles, and leave the wheels stopped (`D,0,0` last); Ctrl-C stops them too.
 
-use std::path::Path;
+use std::path::{Path, PathBuf};
 use std::process::{Command, Output, Stdio};
 use std::time::Duration;
 
 mod common;
 
-use common::{KHEPERA, Server, signal};
+use common::{KHEPERA, Server, json, signal};
 
 fn control(path: &str, extra: &[&str]) -> Output {
-    let robot = format!("serial:{path}");
-    Command::new(KHEPERA)
-        .args(["control", "--robot", &robot, "--period-ms", "20", "--json"])
-        .args(extra)
-        .output()
-        .expect("khepera control runs")
-}
-
-fn json(output: &Output) -> serde_json::Value {
-    serde_json::from_slice(&output.stdout).unwrap_or_else(|e| {
-        panic!(
-            "{e}: stdout {:?}, stderr {:?}",
-            String::from_utf8_lossy(&output.stdout),
-            String::from_utf8_lossy(&output.stderr)
-        )
-    })
+    common::control(path, &[&["--json"], extra].concat())
 }
 
 fn assert_avoided(report: &serde_json::Value, cycles: u64) {
@@ -53,11 +38,7 @@ fn braitenberg_drives_the_virtual_robot_and_stops_it() {
         &server.path,
         &["--controller", "braitenberg", "--cycles", "150"],
     );
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
+    common::assert_success(&out);
     let report = json(&out);
     assert_avoided(&report, 150);
     let summary = server.finish();
@@ -72,33 +53,18 @@ fn braitenberg_drives_the_virtual_robot_and_stops_it() {
     );
 }
 
+/// A Q table trained in `dir` (`q.kmodel`), and where to save what it learns online.
+fn trained(dir: &Path) -> (PathBuf, PathBuf) {
+    let model = dir.join("q.kmodel");
+    // The paper's budget (4000 learning moves): a few seconds of simulator time at most.
+    common::train_qtable(&model, &["--test-moves", "20", "--seed", "3"]);
+    (model, dir.join("q-online.kmodel"))
+}
+
 #[test]
 fn a_trained_model_drives_learns_and_is_saved() {
     let dir = tempfile::tempdir().unwrap();
-    let model = dir.path().join("q.kmodel");
-    let learned = dir.path().join("q-online.kmodel");
-    let train = Command::new(KHEPERA)
-        // The paper's budget (4000 learning moves): a few seconds of simulator time at most.
-        .args([
-            "train",
-            "--learner",
-            "qtable",
-            "--runs",
-            "1",
-            "--test-moves",
-            "20",
-            "--seed",
-            "3",
-        ])
-        .arg("--save")
-        .arg(&model)
-        .output()
-        .unwrap();
-    assert!(
-        train.status.success(),
-        "{}",
-        String::from_utf8_lossy(&train.stderr)
-    );
+    let (model, learned) = trained(dir.path());
 
     let server = Server::start();
     let m = model.to_str().unwrap();
@@ -106,11 +72,7 @@ fn a_trained_model_drives_learns_and_is_saved() {
         &server.path,
         &["--controller", "model", "--model", m, "--cycles", "50"],
     );
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
+    common::assert_success(&out);
     assert_avoided(&json(&out), 50);
 
     let l = learned.to_str().unwrap();
@@ -126,11 +88,7 @@ fn a_trained_model_drives_learns_and_is_saved() {
         "1",
     ];
     let out = control(&server.path, &args);
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
+    common::assert_success(&out);
     let report = json(&out);
     assert!(report["learning_updates"].as_u64().unwrap() > 0, "{report}");
     assert!(Path::new(&learned).exists());
@@ -157,11 +115,7 @@ fn a_trained_model_drives_learns_and_is_saved() {
         .arg(&learned)
         .output()
         .unwrap();
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
+    common::assert_success(&out);
 }
 
 /// Drives the virtual robot until the signal `name`; the statistics are printed, the motors
@@ -214,19 +168,7 @@ fn sighup_prints_the_statistics_and_stops_the_motors() {
 #[test]
 fn what_was_learned_is_saved_when_a_signal_ends_the_run() {
     let dir = tempfile::tempdir().unwrap();
-    let model = dir.path().join("q.kmodel");
-    let learned = dir.path().join("q-online.kmodel");
-    let train = Command::new(KHEPERA)
-        .args(["train", "--learner", "qtable", "--runs", "1"])
-        .args(["--test-moves", "20", "--seed", "3", "--save"])
-        .arg(&model)
-        .output()
-        .unwrap();
-    assert!(
-        train.status.success(),
-        "{}",
-        String::from_utf8_lossy(&train.stderr)
-    );
+    let (model, learned) = trained(dir.path());
     let server = Server::start();
     let robot = format!("serial:{}", server.path);
     // No --duration-s: a signal is the only way this run ends.
@@ -258,11 +200,7 @@ fn what_was_learned_is_saved_when_a_signal_ends_the_run() {
         .arg(&learned)
         .output()
         .unwrap();
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
+    common::assert_success(&out);
     drop(server);
 }
 

@@ -3,24 +3,10 @@
 //! `khepera train --record-q` (figure 43's per-neurone Q, one row per learning move).
 
 use std::path::Path;
-use std::process::{Command, Output};
 
-fn khepera(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_khepera"))
-        .args(args)
-        .output()
-        .expect("khepera runs")
-}
+mod common;
 
-fn ok(args: &[&str]) -> String {
-    let out = khepera(args);
-    assert!(
-        out.status.success(),
-        "khepera {args:?} failed: {}",
-        String::from_utf8_lossy(&out.stderr)
-    );
-    String::from_utf8(out.stdout).expect("UTF-8 output")
-}
+use common::{khepera, stdout as ok};
 
 fn trained(dir: &Path, learner: &str, iterations: &str) -> String {
     let path = dir.join(format!("{learner}.kmodel"));
@@ -42,7 +28,7 @@ fn trained(dir: &Path, learner: &str, iterations: &str) -> String {
 }
 
 fn json(args: &[&str]) -> serde_json::Value {
-    serde_json::from_str(&ok(args)).expect("valid JSON")
+    common::json(&common::succeeds(args))
 }
 
 #[test]

@@ -12,18 +12,9 @@ use khepera_record::read::{self, Recording};
 use khepera_record::topics;
 use serde_json::Value;
 
-fn khepera(args: &[&str]) -> String {
-    let out = Command::new(env!("CARGO_BIN_EXE_khepera"))
-        .args(args)
-        .output()
-        .expect("khepera runs");
-    assert!(
-        out.status.success(),
-        "khepera {args:?} failed: {}",
-        String::from_utf8_lossy(&out.stderr)
-    );
-    String::from_utf8(out.stdout).expect("UTF-8 output")
-}
+mod common;
+
+use common::stdout as khepera;
 
 fn assert_indicators(recording: &Recording, run: &Value) {
     let last = recording.indicators.expect("indicators recorded");

@@ -11,34 +11,13 @@ use std::path::{Path, PathBuf};
 use std::process::{Command, Output, Stdio};
 use std::time::{Duration, Instant};
 
-const KHEPERA: &str = env!("CARGO_BIN_EXE_khepera");
+mod common;
 
-fn khepera(args: &[&str]) -> Output {
-    Command::new(KHEPERA)
-        .args(args)
-        .output()
-        .expect("khepera runs")
-}
+use common::{KHEPERA, fails};
 
-/// Runs `args`, which must fail; returns stderr.
-fn fails(args: &[&str]) -> String {
-    let out = khepera(args);
-    let stderr = String::from_utf8_lossy(&out.stderr).into_owned();
-    assert!(
-        !out.status.success(),
-        "khepera {args:?} succeeded: {stderr}"
-    );
-    stderr
-}
-
+/// Runs `args`, which must succeed; returns stderr (what it wrote where).
 fn ok(args: &[&str]) -> String {
-    let out = khepera(args);
-    assert!(
-        out.status.success(),
-        "khepera {args:?} failed: {}",
-        String::from_utf8_lossy(&out.stderr)
-    );
-    String::from_utf8_lossy(&out.stderr).into_owned()
+    String::from_utf8_lossy(&common::succeeds(args).stderr).into_owned()
 }
 
 fn s(path: &Path) -> &str {
@@ -55,6 +34,17 @@ const TRAIN: &[&str] = &[
     "5",
     "--test-moves",
     "5",
+];
+
+/// A comparison of one learner on one seed, 20 moves at most.
+const COMPARE_SOM: &[&str] = &[
+    "compare",
+    "--learners",
+    "som",
+    "--runs",
+    "1",
+    "--budget",
+    "20",
 ];
 
 fn train_args<'a>(extra: &[&'a str]) -> Vec<&'a str> {
@@ -136,16 +126,7 @@ fn every_command_fails_when_stdout_cannot_be_written() {
         vec!["inspect", s(&model)],
         vec!["inspect", s(&model), "--json"],
         train_args(&[]),
-        vec![
-            "compare",
-            "--learners",
-            "som",
-            "--runs",
-            "1",
-            "--budget",
-            "20",
-            "--json",
-        ],
+        [COMPARE_SOM, &["--json"]].concat(),
     ];
     for args in commands {
         let out = Command::new(KHEPERA)
@@ -179,17 +160,7 @@ fn a_full_file_system_is_an_error_not_written() {
     assert!(!err.contains("saved"), "{err}");
     assert!(!save.exists(), "a partial model was left");
     let csv = fs.path().join("rows.csv");
-    let err = fails(&[
-        "compare",
-        "--learners",
-        "som",
-        "--runs",
-        "1",
-        "--budget",
-        "20",
-        "--csv",
-        s(&csv),
-    ]);
+    let err = fails(&[COMPARE_SOM, &["--csv", s(&csv)][..]].concat());
     assert!(err.contains("No space left on device"), "{err}");
     let names: Vec<_> = std::fs::read_dir(fs.path())
         .unwrap()

@@ -1,4 +1,5 @@
-//! What the `khepera control` tests share: the binary and a virtual robot to drive.
+//! What the `khepera` tests share: the binary, running it, reading its JSON, and a virtual
+//! robot to drive.
 // Each test binary uses part of what is here.
 #![allow(dead_code)]
 
@@ -7,6 +8,84 @@ use std::process::{Child, ChildStdin, ChildStdout, Command, Output, Stdio};
 
 /// The `khepera` binary under test.
 pub const KHEPERA: &str = env!("CARGO_BIN_EXE_khepera");
+
+/// Runs `khepera args` to the end.
+pub fn khepera(args: &[&str]) -> Output {
+    Command::new(KHEPERA)
+        .args(args)
+        .output()
+        .expect("khepera runs")
+}
+
+/// Checks that `out` is a success, showing its stderr otherwise.
+pub fn assert_success(out: &Output) {
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+}
+
+/// Trains a Q table (one run, the paper's budget unless `extra` says otherwise) and saves it
+/// to `model`.
+pub fn train_qtable(model: &std::path::Path, extra: &[&str]) {
+    let out = Command::new(KHEPERA)
+        .args(["train", "--learner", "qtable", "--runs", "1"])
+        .args(extra)
+        .arg("--save")
+        .arg(model)
+        .output()
+        .expect("khepera runs");
+    assert_success(&out);
+}
+
+/// Runs `khepera control` on the serial robot at `path` with a 20 ms period, and `extra`.
+pub fn control(path: &str, extra: &[&str]) -> Output {
+    let robot = format!("serial:{path}");
+    Command::new(KHEPERA)
+        .args(["control", "--robot", &robot, "--period-ms", "20"])
+        .args(extra)
+        .output()
+        .expect("khepera control runs")
+}
+
+/// Runs `khepera args`, which must succeed; its output.
+pub fn succeeds(args: &[&str]) -> Output {
+    let out = khepera(args);
+    assert!(
+        out.status.success(),
+        "khepera {args:?} failed: {}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    out
+}
+
+/// Runs `khepera args`, which must succeed; its stdout.
+pub fn stdout(args: &[&str]) -> String {
+    String::from_utf8(succeeds(args).stdout).expect("UTF-8 output")
+}
+
+/// Runs `khepera args`, which must fail; its stderr.
+pub fn fails(args: &[&str]) -> String {
+    let out = khepera(args);
+    let stderr = String::from_utf8_lossy(&out.stderr).into_owned();
+    assert!(
+        !out.status.success(),
+        "khepera {args:?} succeeded: {stderr}"
+    );
+    stderr
+}
+
+/// The one JSON object `out` printed (a panic naming both streams otherwise).
+pub fn json(out: &Output) -> serde_json::Value {
+    serde_json::from_slice(&out.stdout).unwrap_or_else(|e| {
+        panic!(
+            "{e}: stdout {:?}, stderr {:?}",
+            String::from_utf8_lossy(&out.stdout),
+            String::from_utf8_lossy(&out.stderr)
+        )
+    })
+}
 
 /// A running `khepera serve --pty --lockstep`, killed on drop if still alive.
 pub struct Server {
