@@ -11,6 +11,8 @@ pub mod grid;
 pub mod map;
 pub mod qkohon;
 pub mod qvec;
+#[cfg(test)]
+mod test_support;
 
 pub use grid::{Grid, Neighbours};
 pub use map::{ShapeError, Som};

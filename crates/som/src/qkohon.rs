@@ -370,12 +370,29 @@ impl<R: Rules> Learner for QKohon<R> {
     }
 }
 
+/// A learner with `rules` whose neurone n stores situation "sensor n % 8 at 1", command
+/// (n, -n)/16 and Q weight q(n), on the 4 × 4 torus, with the default configuration.
+#[cfg(test)]
+fn hand_built_with<R: Rules>(rules: R, q: impl Fn(usize) -> f32) -> QKohon<R> {
+    let weights = core::array::from_fn(|n| {
+        let mut w = [0.0; WEIGHTS];
+        w[n % SENSORS] = 1.0;
+        w[LEFT] = n as f32 / 16.0;
+        w[RIGHT] = -(n as f32) / 16.0;
+        w[Q] = q(n);
+        w
+    });
+    let map = Som::new(weights, Grid::torus(4, 4)).unwrap();
+    QKohon::from_map_with_rules(QKohonConfig::default(), rules, map, 0)
+}
+
 #[cfg(all(test, feature = "readings"))]
 mod readings_tests;
 
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::test_support::{experience, reward_only};
     use qlearn::Reward;
 
     const S: Situation = [0.0, 0.1, 0.9, 0.8, 0.1, 0.0, 0.0, 0.0];
@@ -422,15 +439,6 @@ mod tests {
 
     fn fresh(seed: u64) -> QKohon {
         QKohon::new(QKohonConfig::default(), seed)
-    }
-
-    fn experience(situation: Situation, action: WheelCommand, reward: Reward) -> Experience {
-        Experience {
-            situation,
-            action,
-            reward,
-            next: situation,
-        }
     }
 
     #[test]
@@ -496,18 +504,9 @@ mod tests {
         assert_eq!(c.rates(0), (0.9, 0.5));
     }
 
-    /// Neurone n stores situation "sensor n % 8 at 1", command (n, -n)/16 and Q weight q(n).
+    /// [`hand_built_with`] the paper's rules.
     fn hand_built(q: impl Fn(usize) -> f32) -> QKohon {
-        let weights = core::array::from_fn(|n| {
-            let mut w = [0.0; WEIGHTS];
-            w[n % SENSORS] = 1.0;
-            w[LEFT] = n as f32 / 16.0;
-            w[RIGHT] = -(n as f32) / 16.0;
-            w[Q] = q(n);
-            w
-        });
-        let map = Som::new(weights, Grid::torus(4, 4)).unwrap();
-        QKohon::from_map(QKohonConfig::default(), map, 0)
+        hand_built_with(Paper, q)
     }
 
     #[test]
@@ -612,15 +611,7 @@ mod tests {
         let mut learned = 0;
         for seed in 0..10 {
             let mut k = fresh(seed);
-            for _ in 0..QKohon::BUDGET {
-                let a = k.act(&S, true);
-                let r = if good(a) {
-                    Reward::Positive
-                } else {
-                    Reward::Negative
-                };
-                k.learn(&experience(S, a, r));
-            }
+            reward_only(&mut k, S, QKohon::BUDGET, good);
             let greedy = k.act(&S, false);
             let q = k.neurons()[k.select(&S)][Q];
             learned += usize::from(good(greedy) && q > 0.0);

@@ -1,21 +1,12 @@
 //! Unit tests of the readings of section 6.2 ([`Readings`]' options) on hand-built maps.
 
 use super::*;
+use crate::test_support::experience;
 use qlearn::{Exploration, Reward};
 
-/// Neurone n stores situation "sensor n % 8 at 1", command (n, -n)/16 and Q weight q(n), on the
-/// 4 × 4 torus, with `config`.
+/// [`hand_built_with`] the readings `readings`.
 fn hand_built(readings: Readings, q: impl Fn(usize) -> f32) -> QKohon<Readings> {
-    let weights = core::array::from_fn(|n| {
-        let mut w = [0.0; WEIGHTS];
-        w[n % SENSORS] = 1.0;
-        w[LEFT] = n as f32 / 16.0;
-        w[RIGHT] = -(n as f32) / 16.0;
-        w[Q] = q(n);
-        w
-    });
-    let map = Som::new(weights, Grid::torus(4, 4)).unwrap();
-    QKohon::from_map_with_rules(QKohonConfig::default(), readings, map, 0)
+    hand_built_with(readings, q)
 }
 
 /// "Sensor 2 at 1": the situation neurones 2 and 10 store.
@@ -23,15 +14,6 @@ fn sensor_2() -> Situation {
     let mut s = [0.0; SENSORS];
     s[2] = 1.0;
     s
-}
-
-fn experience(situation: Situation, action: WheelCommand, reward: Reward) -> Experience {
-    Experience {
-        situation,
-        action,
-        reward,
-        next: situation,
-    }
 }
 
 /// The defaults are the readings the documentation argues for.

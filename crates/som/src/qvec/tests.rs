@@ -1,18 +1,10 @@
 use super::*;
+use crate::test_support::{experience, reward_only};
 use qlearn::Reward;
 
 const S: Situation = [0.0, 0.1, 0.9, 0.8, 0.1, 0.0, 0.0, 0.0];
 /// An obstacle behind: far (L1 3.9) from `S`.
 const BEHIND: Situation = [0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.9, 0.9];
-
-fn experience(situation: Situation, action: WheelCommand, reward: Reward) -> Experience {
-    Experience {
-        situation,
-        action,
-        reward,
-        next: situation,
-    }
-}
 
 #[test]
 fn sizes() {
@@ -210,15 +202,7 @@ fn learns_a_rewarded_action_in_a_hundred_iterations() {
     ] {
         for seed in 0..10 {
             let mut k = QVecKohon::new(config, seed);
-            for _ in 0..QVecKohon::BUDGET {
-                let a = k.act(&S, true);
-                let r = if good(a) {
-                    Reward::Positive
-                } else {
-                    Reward::Negative
-                };
-                k.learn(&experience(S, a, r));
-            }
+            reward_only(&mut k, S, QVecKohon::BUDGET, good);
             let greedy = k.act(&S, false);
             assert!(good(greedy), "{config:?} seed {seed}: {greedy:?}");
             assert!(k.q_values()[k.select(&S)] > 0.0);
