@@ -409,11 +409,25 @@ mod tests {
         }
     }
 
+    /// The Braitenberg vehicle driving `robot` for 30 cycles of 1 ms, watched by `observer`.
+    fn braitenberg_for_30_cycles(
+        robot: &mut Logged,
+        observer: &mut impl Observer<CycleRecord, dyn Learner, Error = ObserverError>,
+    ) -> ControlReport {
+        let config = ControlConfig::new(Duration::from_millis(1), Some(30));
+        let mut braitenberg = Braitenberg::default();
+        run(
+            robot,
+            &mut Avoider::Fixed(&mut braitenberg),
+            &config,
+            &AtomicBool::new(false),
+            observer,
+        )
+    }
+
     #[test]
     fn the_observer_sees_every_scored_move_at_robot_time() {
         let mut robot = robot();
-        let mut braitenberg = Braitenberg::default();
-        let config = ControlConfig::new(Duration::from_millis(1), Some(30));
         // Step, end time, command, counters, the indicators' steps.
         type Seen = (u64, u64, WheelCommand, [[i32; 2]; 2], u32);
         let mut seen: Vec<Seen> = Vec::new();
@@ -422,13 +436,7 @@ mod tests {
             seen.push((r.step, r.end_ns, r.command, r.counters, r.indicators.steps));
             Ok(())
         });
-        let report = run(
-            &mut robot,
-            &mut Avoider::Fixed(&mut braitenberg),
-            &config,
-            &AtomicBool::new(false),
-            &mut observer,
-        );
+        let report = braitenberg_for_30_cycles(&mut robot, &mut observer);
         assert!(matches!(report.ending, Ending::Completed));
         // The last cycle's move is never scored.
         assert_eq!(seen.len(), 29);
@@ -448,21 +456,13 @@ mod tests {
     #[test]
     fn an_observer_error_ends_the_loop_with_the_wheels_stopped() {
         let mut robot = robot();
-        let mut braitenberg = Braitenberg::default();
-        let config = ControlConfig::new(Duration::from_millis(1), Some(30));
         let mut observer = Watch(|r: &CycleRecord, _: Option<&dyn Learner>| {
             if r.step == 5 {
                 return Err("disk full".into());
             }
             Ok(())
         });
-        let report = run(
-            &mut robot,
-            &mut Avoider::Fixed(&mut braitenberg),
-            &config,
-            &AtomicBool::new(false),
-            &mut observer,
-        );
+        let report = braitenberg_for_30_cycles(&mut robot, &mut observer);
         match &report.ending {
             Ending::ObserverFailed(e) => assert_eq!(e.to_string(), "disk full"),
             other => panic!("ended {other:?}"),

@@ -29,33 +29,3 @@ pub trait Robot {
         self.set_speeds(WheelCommand::STOP)
     }
 }
-
-impl<R: Robot + ?Sized> Robot for &mut R {
-    fn proximity(&mut self) -> Result<Situation, RobotError> {
-        (**self).proximity()
-    }
-    fn set_speeds(&mut self, command: WheelCommand) -> Result<(), RobotError> {
-        (**self).set_speeds(command)
-    }
-    fn position(&mut self) -> Result<[i32; 2], RobotError> {
-        (**self).position()
-    }
-    fn stop(&mut self) -> Result<(), RobotError> {
-        (**self).stop()
-    }
-}
-
-impl<R: Robot + ?Sized> Robot for Box<R> {
-    fn proximity(&mut self) -> Result<Situation, RobotError> {
-        (**self).proximity()
-    }
-    fn set_speeds(&mut self, command: WheelCommand) -> Result<(), RobotError> {
-        (**self).set_speeds(command)
-    }
-    fn position(&mut self) -> Result<[i32; 2], RobotError> {
-        (**self).position()
-    }
-    fn stop(&mut self) -> Result<(), RobotError> {
-        (**self).stop()
-    }
-}
