@@ -37,6 +37,14 @@ pub fn note(text: &str) -> anyhow::Result<()> {
     quiet_on_closed_pipe(written).context("cannot write to stderr")
 }
 
+/// Notes on stderr that the `what` of the run of seed `seed` was written to `path`.
+pub fn written(what: &str, seed: u64, path: &std::path::Path) -> anyhow::Result<()> {
+    note(&format!(
+        "{what} of seed {seed} written to {}",
+        path.display()
+    ))
+}
+
 /// `result`, with a closed pipe counted as success: the reader has all it wanted.
 fn quiet_on_closed_pipe(result: std::io::Result<()>) -> std::io::Result<()> {
     match result {

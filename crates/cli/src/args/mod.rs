@@ -110,6 +110,22 @@ pub struct ExperimentArgs {
     pub sim: SimArgs,
 }
 
+impl ExperimentArgs {
+    /// The arena `--arena` names.
+    pub fn resolve_arena(&self) -> anyhow::Result<khepera_sim::Arena> {
+        use anyhow::Context;
+        khepera_sim::Arena::resolve(&self.arena)
+            .with_context(|| format!("cannot use arena `{}`", self.arena))
+    }
+
+    /// The simulator's configuration, its noise as the flags set it.
+    pub fn sim_config(&self) -> anyhow::Result<khepera_sim::SimConfig> {
+        let mut sim = khepera_sim::SimConfig::default();
+        self.sim.apply(&mut sim)?;
+        Ok(sim)
+    }
+}
+
 /// `khepera run`.
 #[derive(Debug, Args)]
 pub struct RunArgs {

@@ -23,6 +23,41 @@ pub fn distinct(inputs: &[(&str, &Path)], outputs: &[(&str, &Path)]) -> anyhow::
     Ok(khepera_files::check_distinct(inputs, outputs)?)
 }
 
+/// A command's input and output files, each output checked as it is added; then
+/// [`Files::distinct`].
+#[derive(Debug, Default)]
+pub struct Files<'a> {
+    inputs: Vec<(&'a str, &'a Path)>,
+    outputs: Vec<(&'a str, &'a Path)>,
+}
+
+impl<'a> Files<'a> {
+    /// The input `path` of `flag`, if given.
+    pub fn input(&mut self, flag: &'a str, path: Option<&'a Path>) {
+        self.inputs.extend(path.map(|p| (flag, p)));
+    }
+
+    /// `--arena`'s value, an input when it names a file rather than a built-in arena.
+    pub fn arena(&mut self, arena: &'a str) {
+        let path = Path::new(arena);
+        self.input("--arena", path.is_file().then_some(path));
+    }
+
+    /// The output file `path` of `flag`, if given, checked ([`file`]).
+    pub fn output(&mut self, flag: &'a str, path: Option<&'a Path>) -> anyhow::Result<()> {
+        if let Some(path) = path {
+            file(flag, path)?;
+            self.outputs.push((flag, path));
+        }
+        Ok(())
+    }
+
+    /// Checks that no output is an input or another output ([`distinct`]).
+    pub fn distinct(&self) -> anyhow::Result<()> {
+        distinct(&self.inputs, &self.outputs)
+    }
+}
+
 /// The seeds `seed`, `seed + 1`, ..., of `runs` runs; refused when the last would pass
 /// `u64::MAX` (it would silently wrap around to 0).
 pub fn seeds(seed: u64, runs: u32) -> anyhow::Result<Vec<u64>> {

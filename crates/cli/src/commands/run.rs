@@ -64,24 +64,12 @@ impl RunSettings {
     fn resolve(args: RunArgs) -> anyhow::Result<Self> {
         let e = args.experiment;
         let seeds = super::outputs::seeds(e.seed, e.runs)?;
-        let mut inputs: Vec<(&str, &Path)> = Vec::new();
-        if let Some(model) = &args.model {
-            inputs.push(("--model", model));
-        }
-        let arena_path = Path::new(&e.arena);
-        if arena_path.is_file() {
-            inputs.push(("--arena", arena_path));
-        }
-        let mut outputs: Vec<(&str, &Path)> = Vec::new();
-        if let Some(trace) = &args.trace {
-            super::outputs::file("--trace", trace)?;
-            outputs.push(("--trace", trace));
-        }
-        if let Some(mcap) = &args.mcap {
-            super::outputs::file("--mcap", mcap)?;
-            outputs.push(("--mcap", mcap));
-        }
-        super::outputs::distinct(&inputs, &outputs)?;
+        let mut files = super::outputs::Files::default();
+        files.input("--model", args.model.as_deref());
+        files.arena(&e.arena);
+        files.output("--trace", args.trace.as_deref())?;
+        files.output("--mcap", args.mcap.as_deref())?;
+        files.distinct()?;
         let controller = match (args.controller, args.model) {
             (ControllerArg::Braitenberg, None) => {
                 ControllerSource::Fixed(ControllerKind::Braitenberg)
@@ -96,10 +84,8 @@ impl RunSettings {
             }
             (_, Some(_)) => bail!("--model goes with --controller model"),
         };
-        let arena =
-            Arena::resolve(&e.arena).with_context(|| format!("cannot use arena `{}`", e.arena))?;
-        let mut sim = SimConfig::default();
-        e.sim.apply(&mut sim)?;
+        let arena = e.resolve_arena()?;
+        let sim = e.sim_config()?;
         let readings = Readings {
             braitenberg_rounding: args.braitenberg_rounding.into(),
             ..Readings::default()
@@ -149,19 +135,12 @@ pub fn execute(args: RunArgs) -> anyhow::Result<()> {
         output::json(&run_json(&settings, &results, &summary))?;
     } else {
         output::print(&run_table(&settings, &summary))?;
+        let first = settings.seeds[0];
         if let Some(path) = &settings.trace {
-            output::note(&format!(
-                "trace of seed {} written to {}",
-                settings.seeds[0],
-                path.display()
-            ))?;
+            output::written("trace", first, path)?;
         }
         if let Some(path) = &settings.mcap {
-            output::note(&format!(
-                "recording of seed {} written to {}",
-                settings.seeds[0],
-                path.display()
-            ))?;
+            output::written("recording", first, path)?;
         }
     }
     Ok(())

@@ -2,7 +2,6 @@
 
 use std::path::{Path, PathBuf};
 
-use anyhow::Context;
 use khepera_lab::Readings;
 use khepera_lab::experiment::{
     ControllerKind, RunConfig, TrainConfig, TrainResult, run_controller, train, train_many,
@@ -38,29 +37,20 @@ impl TrainSettings {
     fn resolve(args: TrainArgs) -> anyhow::Result<Self> {
         let e = args.experiment;
         let seeds = super::outputs::seeds(e.seed, e.runs)?;
-        let mut inputs: Vec<(&str, &Path)> = Vec::new();
-        let arena_path = Path::new(&e.arena);
-        if arena_path.is_file() {
-            inputs.push(("--arena", arena_path));
-        }
         let saves: Vec<PathBuf> = match &args.save {
             Some(path) => (0..seeds.len())
                 .map(|k| run_path(path, k, seeds.len()))
                 .collect(),
             None => Vec::new(),
         };
-        let mut outputs: Vec<(&str, &Path)> = Vec::new();
+        let mut files = super::outputs::Files::default();
+        files.arena(&e.arena);
         for path in &saves {
-            super::outputs::file("--save", path)?;
-            outputs.push(("--save", path));
+            files.output("--save", Some(path))?;
         }
-        if let Some(mcap) = &args.mcap {
-            super::outputs::file("--mcap", mcap)?;
-            outputs.push(("--mcap", mcap));
-        }
-        super::outputs::distinct(&inputs, &outputs)?;
-        let arena =
-            Arena::resolve(&e.arena).with_context(|| format!("cannot use arena `{}`", e.arena))?;
+        files.output("--mcap", args.mcap.as_deref())?;
+        files.distinct()?;
+        let arena = e.resolve_arena()?;
         let kind = args.learner;
         if args.record_q && !matches!(kind, LearnerKind::Som | LearnerKind::SomQvec) {
             anyhow::bail!(
@@ -69,8 +59,7 @@ impl TrainSettings {
                 kind.name()
             );
         }
-        let mut sim = SimConfig::default();
-        e.sim.apply(&mut sim)?;
+        let sim = e.sim_config()?;
         let mut readings = Readings::default();
         args.readings.apply(&mut readings);
         Ok(Self {
@@ -136,11 +125,7 @@ pub fn execute(args: TrainArgs) -> anyhow::Result<()> {
             output::note(&format!("model saved to {}", path.display()))?;
         }
         if let Some(path) = &settings.mcap {
-            output::note(&format!(
-                "recording of seed {} written to {}",
-                settings.seeds[0],
-                path.display()
-            ))?;
+            output::written("recording", settings.seeds[0], path)?;
         }
     }
     Ok(())
