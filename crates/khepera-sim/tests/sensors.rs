@@ -6,17 +6,21 @@ mod common;
 
 use khepera_sim::{Obstacle, Pose, SimConfig, Simulator, sensor_response};
 
-/// A robot at the centre of a big empty square with an 8 mm pen at `pen`.
-fn with_pen(config: &SimConfig, pen: [f32; 2]) -> Simulator {
-    let arena = common::square(
+/// A big empty square with an 8 mm pen at `pen`, the robot starting at its centre.
+fn pen_arena(pen: [f32; 2]) -> khepera_sim::Arena {
+    common::square(
         1000.0,
         vec![Obstacle::Cylinder {
             center: pen,
             radius: 4.0,
         }],
         Pose::new(500.0, 500.0, 0.0),
-    );
-    Simulator::new(&arena, config.noiseless(), 0)
+    )
+}
+
+/// A noiseless robot at the centre of [`pen_arena`].
+fn with_pen(config: &SimConfig, pen: [f32; 2]) -> Simulator {
+    Simulator::new(&pen_arena(pen), config.noiseless(), 0)
 }
 
 /// The largest change of any reading between consecutive headings when the robot turns from
@@ -138,14 +142,7 @@ fn readings_are_10_bit_and_noise_is_small_and_seeded() {
     let config = SimConfig::default();
     let pen = [500.0 + 27.5 + 15.0 + 4.0, 500.0];
     let clean = with_pen(&config, pen).sensors();
-    let arena = common::square(
-        1000.0,
-        vec![Obstacle::Cylinder {
-            center: pen,
-            radius: 4.0,
-        }],
-        Pose::new(500.0, 500.0, 0.0),
-    );
+    let arena = pen_arena(pen);
     let mut a = Simulator::new(&arena, config.clone(), 5);
     let mut b = Simulator::new(&arena, config.clone(), 5);
     let mut differs = false;

@@ -12,18 +12,17 @@
 //! crate's dev-dependencies turn on); nothing else differs. Deterministic: the same seeds print the
 //! same table, whatever the number of threads.
 
-use khepera_lab::experiment::{ControllerKind, RunConfig, TrainConfig, run_controller, train};
+use khepera_lab::experiment::{RunConfig, TrainConfig, train};
 use khepera_lab::stats::{MeanStd, quantile};
 use khepera_sim::Arena;
 use qlearn::Exploration;
 use rayon::prelude::*;
+
+mod common;
+
+use common::{LEARNING_MOVES, TEST_MOVES};
 use som::qkohon::{ExplorationDecay, NeighbourDecay, NeighbourQ, NextQ, QProbe, Readings, WinnerQ};
 use som::{QKohon, QKohonConfig};
-
-/// Learning moves: the paper's budget.
-const LEARNING_MOVES: u32 = 100;
-/// Avoidance moves of the frozen test, as `tests/learning.rs`.
-const TEST_MOVES: u32 = 300;
 
 /// One variant: a label, the reading it stands for, its configuration and its readings.
 struct Variant {
@@ -185,15 +184,6 @@ fn run(arena: &Arena, config: QKohonConfig, readings: Readings, seed: u64) -> Ou
     }
 }
 
-/// The random controller's L- over `2 × TEST_MOVES` control steps, as `tests/learning.rs`.
-fn random_l_minus(arena: &Arena, seed: u64) -> f64 {
-    let config = RunConfig::new(arena.clone(), seed);
-    let mut random = ControllerKind::Random.build(seed);
-    let result =
-        run_controller(&config, TEST_MOVES * 2, random.as_mut(), &mut ()).expect("random run");
-    f64::from(result.indicators.l_minus())
-}
-
 /// The seeds `tests/learning.rs` uses.
 const TEST_SEEDS: usize = 5;
 
@@ -205,16 +195,10 @@ fn quartiles(values: &[f64]) -> (f64, f64, f64) {
 }
 
 fn main() {
-    let n: u64 = std::env::args()
-        .nth(1)
-        .map(|a| a.parse().expect("the number of seeds"))
-        .unwrap_or(20);
-    let seeds: Vec<u64> = (1..=n).collect();
+    let seeds = common::seeds(20);
+    let n = seeds.len();
     let arena = Arena::resolve("a4").expect("a4");
-    let random: Vec<f64> = seeds
-        .par_iter()
-        .map(|&s| random_l_minus(&arena, s))
-        .collect();
+    let random = common::random_l_minus(&arena, &seeds);
     let random_mean = MeanStd::of(random.iter().copied());
     let (rm, rq1, rq3) = quartiles(&random);
     let half = 0.5 * random_mean.mean;

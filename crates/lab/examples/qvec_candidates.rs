@@ -12,18 +12,17 @@
 //! the same table, whatever the number of threads.
 
 use khepera_lab::compare::{CompareConfig, learner_cell_from};
-use khepera_lab::experiment::{ControllerKind, RunConfig, TrainConfig, run_controller, train};
+use khepera_lab::experiment::{RunConfig, TrainConfig, train};
 use khepera_lab::learners::AnyLearner;
 use khepera_lab::stats::MeanStd;
 use khepera_lab::stats::{Quartiles, quantile};
 use khepera_sim::Arena;
 use rayon::prelude::*;
-use som::{QVecConfig, QVecKohon};
 
-/// Learning moves of the paper's claim.
-const LEARNING_MOVES: u32 = 100;
-/// Avoidance moves of the frozen test, as `tests/learning.rs`.
-const TEST_MOVES: u32 = 300;
+mod common;
+
+use common::{LEARNING_MOVES, TEST_MOVES};
+use som::{QVecConfig, QVecKohon};
 
 /// The candidates, in the order of docs/REPRODUCTION.md.
 fn candidates() -> [(&'static str, QVecConfig); 3] {
@@ -74,32 +73,15 @@ fn run(arena: &Arena, config: QVecConfig, seed: u64) -> Outcome {
     }
 }
 
-/// The random controller's L- over `2 × TEST_MOVES` control steps, as `tests/learning.rs`.
-fn random_l_minus(arena: &Arena, seed: u64) -> f64 {
-    let config = RunConfig::new(arena.clone(), seed);
-    let mut random = ControllerKind::Random.build(seed);
-    let result =
-        run_controller(&config, TEST_MOVES * 2, random.as_mut(), &mut ()).expect("random run");
-    f64::from(result.indicators.l_minus())
-}
-
 fn show(v: Option<f64>) -> String {
     v.map_or("never".into(), |v| format!("{v:.0}"))
 }
 
 fn main() {
-    let n: u64 = std::env::args()
-        .nth(1)
-        .map(|a| a.parse().expect("the number of seeds"))
-        .unwrap_or(30);
-    let seeds: Vec<u64> = (1..=n).collect();
+    let seeds = common::seeds(30);
+    let n = seeds.len();
     let arena = Arena::resolve("a4").expect("a4");
-    let random = MeanStd::of(
-        seeds
-            .par_iter()
-            .map(|&s| random_l_minus(&arena, s))
-            .collect::<Vec<_>>(),
-    );
+    let random = MeanStd::of(common::random_l_minus(&arena, &seeds));
     println!(
         "som-qvec candidates, a4, seeds 1..={n}: compare criterion (default, budget 5000); test L- \
          after {LEARNING_MOVES} learning moves ({TEST_MOVES} avoidance moves, exploration off)"
