@@ -99,23 +99,10 @@ fn a_trained_model_drives_learns_and_is_saved() {
     );
 
     // The saved model loads and runs.
-    let out = Command::new(KHEPERA)
-        .args([
-            "control",
-            "--robot",
-            "sim",
-            "--period-ms",
-            "1",
-            "--duration-s",
-            "0.05",
-            "--controller",
-            "model",
-        ])
-        .arg("--model")
-        .arg(&learned)
-        .output()
-        .unwrap();
-    common::assert_success(&out);
+    common::assert_success(&briefly_on_the_simulator(
+        &["--controller", "model", "--model"],
+        &learned,
+    ));
 }
 
 /// Drives the virtual robot until the signal `name`; the statistics are printed, the motors
@@ -194,19 +181,16 @@ fn what_was_learned_is_saved_when_a_signal_ends_the_run() {
         "{stderr}"
     );
     // The saved model loads and runs.
-    let out = Command::new(KHEPERA)
-        .args(["control", "--robot", "sim", "--period-ms", "1"])
-        .args(["--duration-s", "0.05", "--controller", "model", "--model"])
-        .arg(&learned)
-        .output()
-        .unwrap();
-    common::assert_success(&out);
+    common::assert_success(&briefly_on_the_simulator(
+        &["--controller", "model", "--model"],
+        &learned,
+    ));
     drop(server);
 }
 
-/// `control --learn --save SAVE` on the simulator: it must fail before loading the model.
-fn learn_and_save(save: &Path) -> (Option<i32>, String) {
-    let out = Command::new(KHEPERA)
+/// `control` on the simulator for 50 ms of 1 ms cycles, with `args` and then `path`.
+fn briefly_on_the_simulator(args: &[&str], path: &Path) -> Output {
+    Command::new(KHEPERA)
         .args([
             "control",
             "--robot",
@@ -216,17 +200,25 @@ fn learn_and_save(save: &Path) -> (Option<i32>, String) {
             "--duration-s",
             "0.05",
         ])
-        .args([
+        .args(args)
+        .arg(path)
+        .output()
+        .unwrap()
+}
+
+/// `control --learn --save SAVE` on the simulator: it must fail before loading the model.
+fn learn_and_save(save: &Path) -> (Option<i32>, String) {
+    let out = briefly_on_the_simulator(
+        &[
             "--controller",
             "model",
             "--model",
             "unused.kmodel",
             "--learn",
             "--save",
-        ])
-        .arg(save)
-        .output()
-        .unwrap();
+        ],
+        save,
+    );
     (
         out.status.code(),
         String::from_utf8_lossy(&out.stderr).into_owned(),
