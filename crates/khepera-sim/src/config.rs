@@ -81,10 +81,15 @@ pub struct DriveConfig {
     pub max_slides: u32,
 }
 
+impl DriveConfig {
+    /// The Khepera's wheel base, mm (khepera.md: 53 mm; the default).
+    pub const KHEPERA_WHEEL_BASE_MM: f32 = 53.0;
+}
+
 impl Default for DriveConfig {
     fn default() -> Self {
         Self {
-            wheel_base_mm: 53.0,
+            wheel_base_mm: Self::KHEPERA_WHEEL_BASE_MM,
             mm_per_s_per_unit: 8.0,
             max_speed: 127,
             speed_noise: 0.05,

@@ -8,9 +8,10 @@ use crate::error::RobotError;
 /// Millimetres per encoder pulse (khepera.md: 0.08 mm).
 pub const MM_PER_PULSE: f32 = 0.08;
 
-/// The distance between the wheels, mm (khepera.md: 53 mm): what the position counters of
-/// [`crate::SimRobot`] assume, and what [`crate::Odometry`] dead-reckons with.
-pub const WHEEL_BASE_MM: f32 = 53.0;
+/// The distance between the wheels, mm (khepera.md: 53 mm, the simulator's default): what the
+/// position counters of [`crate::SimRobot`] assume, and what [`crate::Odometry`] dead-reckons
+/// with.
+pub const WHEEL_BASE_MM: f32 = khepera_sim::DriveConfig::KHEPERA_WHEEL_BASE_MM;
 
 /// A Khepera the controller can sense and move.
 pub trait Robot {

@@ -1,6 +1,6 @@
 //! The simulator behind the [`Robot`] trait: one control step per speed command.
 
-use khepera_sim::{Arena, Pose, SimConfig, Simulator};
+use khepera_sim::{Arena, Pose, SimConfig, Simulator, wrap_angle};
 use qlearn::{Situation, WheelCommand};
 
 use crate::error::RobotError;
@@ -84,12 +84,6 @@ impl SimRobot {
     pub fn simulator(&self) -> &Simulator {
         &self.sim
     }
-}
-
-fn wrap_angle(a: f32) -> f32 {
-    let tau = std::f32::consts::TAU;
-    let a = a.rem_euclid(tau);
-    if a > std::f32::consts::PI { a - tau } else { a }
 }
 
 impl Robot for SimRobot {
