@@ -10,7 +10,7 @@ use numpy::{IntoPyArray, PyArray1, PyArray2};
 use pyo3::prelude::*;
 use pyo3::types::{PyBytes, PyDict, PyTuple};
 use qlearn::tabular::Table;
-use qlearn::{Experience, Learner as _, Memory, Situation};
+use qlearn::{Experience, Learner as _, Memory, Situation, WheelCommand};
 
 use crate::convert;
 use crate::envs::{MAX_SPEED, resolve_arena};
@@ -88,6 +88,12 @@ enum Situations {
     Batch(Vec<Situation>),
 }
 
+/// The commands proposed for one situation or a batch.
+enum Acted {
+    One(WheelCommand),
+    Batch(Vec<WheelCommand>),
+}
+
 impl Situations {
     fn extract(value: &Bound<'_, PyAny>) -> PyResult<Self> {
         let rows: Option<Vec<Vec<f64>>> =
@@ -118,6 +124,18 @@ impl Situations {
                 .collect::<PyResult<Vec<_>>>()
                 .map(Self::Batch),
         }
+    }
+}
+
+impl PyLearner {
+    /// The command proposed in `situation`, or in each of a batch, in order.
+    fn acted(&mut self, situation: &Bound<'_, PyAny>, explore: bool) -> PyResult<Acted> {
+        Ok(match Situations::extract(situation)? {
+            Situations::One(s) => Acted::One(self.inner.act(&s, explore)),
+            Situations::Batch(batch) => {
+                Acted::Batch(batch.iter().map(|s| self.inner.act(s, explore)).collect())
+            }
+        })
     }
 }
 
@@ -193,18 +211,12 @@ impl PyLearner {
         situation: &Bound<'py, PyAny>,
         explore: bool,
     ) -> PyResult<Bound<'py, PyAny>> {
-        match Situations::extract(situation)? {
-            Situations::One(s) => {
-                let c = self.inner.act(&s, explore);
-                Ok((c.left, c.right).into_pyobject(py)?.into_any())
-            }
-            Situations::Batch(batch) => {
-                let mut out = Array2::<i16>::zeros((batch.len(), 2));
-                for (i, s) in batch.iter().enumerate() {
-                    let c = self.inner.act(s, explore);
-                    out[(i, 0)] = c.left;
-                    out[(i, 1)] = c.right;
-                }
+        match self.acted(situation, explore)? {
+            Acted::One(c) => Ok((c.left, c.right).into_pyobject(py)?.into_any()),
+            Acted::Batch(commands) => {
+                let out = Array2::from_shape_fn((commands.len(), 2), |(i, j)| {
+                    [commands[i].left, commands[i].right][j]
+                });
                 Ok(out.into_pyarray(py).into_any())
             }
         }
@@ -220,15 +232,10 @@ impl PyLearner {
         situation: &Bound<'py, PyAny>,
         explore: bool,
     ) -> PyResult<Bound<'py, PyAny>> {
-        match Situations::extract(situation)? {
-            Situations::One(s) => Ok(action_of(self.inner.act(&s, explore))
-                .into_pyobject(py)?
-                .into_any()),
-            Situations::Batch(batch) => {
-                let out: Vec<i64> = batch
-                    .iter()
-                    .map(|s| action_of(self.inner.act(s, explore)))
-                    .collect();
+        match self.acted(situation, explore)? {
+            Acted::One(c) => Ok(action_of(c).into_pyobject(py)?.into_any()),
+            Acted::Batch(commands) => {
+                let out: Vec<i64> = commands.into_iter().map(action_of).collect();
                 Ok(out.into_pyarray(py).into_any())
             }
         }
