@@ -1,6 +1,6 @@
 //! The simulator behind the [`Robot`] trait: one control step per speed command.
 
-use khepera_sim::{Arena, Pose, SimConfig, Simulator, wrap_angle};
+use khepera_sim::{Arena, Pose, SimConfig, Simulator};
 use qlearn::{Situation, WheelCommand};
 
 use crate::error::RobotError;
@@ -84,6 +84,16 @@ impl SimRobot {
     pub fn simulator(&self) -> &Simulator {
         &self.sim
     }
+}
+
+/// `a` (a heading change, radians) in (-π, π]. Not `khepera_sim::wrap_angle`: that returns an
+/// angle already in range exactly, where this one goes through `rem_euclid` and rounds a small
+/// negative turn by an ulp, and the position counters (hence the odometry and the distance
+/// of every `control --robot sim` run) are made from these bits.
+fn wrap_angle(a: f32) -> f32 {
+    let tau = std::f32::consts::TAU;
+    let a = a.rem_euclid(tau);
+    if a > std::f32::consts::PI { a - tau } else { a }
 }
 
 impl Robot for SimRobot {
