@@ -28,6 +28,42 @@ impl From<&RunResult> for RunReport {
     }
 }
 
+/// The saved model a run used.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct ModelReport {
+    /// Its file.
+    pub path: std::path::PathBuf,
+    /// Its learner.
+    pub learner: LearnerKind,
+}
+
+/// A controller run on several seeds.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct RunsReport {
+    /// `braitenberg`, `random` or `model`.
+    pub controller: &'static str,
+    /// The saved model, for `model`.
+    pub model: Option<ModelReport>,
+    /// The arena's name.
+    pub arena: String,
+    /// Control steps per run.
+    pub steps: u32,
+    /// Every run, in seed order.
+    pub runs: Vec<RunReport>,
+    /// Their indicators over runs.
+    pub summary: Summary,
+}
+
+impl RunsReport {
+    /// The controller's name for people: `model (LEARNER)` for a saved model.
+    pub fn controller_name(&self) -> String {
+        match &self.model {
+            Some(m) => format!("model ({})", m.learner.name()),
+            None => self.controller.to_owned(),
+        }
+    }
+}
+
 /// One trained run: its test (flattened: seed and indicators), its learning phase, and for the
 /// map learners their neurones' Q values.
 #[derive(Debug, Clone, PartialEq, Serialize)]

@@ -11,6 +11,7 @@ use std::time::Duration;
 use anyhow::{Context, bail};
 use khepera_lab::RunConfig;
 use khepera_lab::learners::AnyLearner;
+use khepera_lab::report::ModelReport;
 use khepera_robot::control::{self, Avoider, ControlConfig, Ending};
 use khepera_robot::{
     BAUD_RATES, ControlMeasures, ControlSummary, LinkReport, LinkStats, Micros, Robot, STOP_BUDGET,
@@ -278,8 +279,11 @@ fn start_recording(
         RobotHandle::Serial(_) => (&unknown, None, unknown.starts[0]),
     };
     let model = match (&settings.model, avoider) {
-        (Some(path), AvoiderHandle::Model(l)) => json!({"path": path, "learner": l.kind().name()}),
-        _ => serde_json::Value::Null,
+        (Some(path), AvoiderHandle::Model(l)) => Some(ModelReport {
+            path: path.clone(),
+            learner: l.kind(),
+        }),
+        _ => None,
     };
     let run = RecordedRun {
         robot: &settings.robot.describe(),

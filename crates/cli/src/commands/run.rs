@@ -6,7 +6,7 @@ use anyhow::{Context, bail};
 use khepera_lab::Readings;
 use khepera_lab::experiment::{ControllerKind, RunConfig, RunResult, run_controller};
 use khepera_lab::learners::AnyLearner;
-use khepera_lab::report::RunReport;
+use khepera_lab::report::{ModelReport, RunReport, RunsReport};
 use khepera_lab::stats::Summary;
 use khepera_record::replay::record_controller;
 use khepera_sim::{Arena, SimConfig};
@@ -36,6 +36,17 @@ impl ControllerSource {
         match self {
             Self::Fixed(kind) => kind.name(),
             Self::Model { .. } => "model",
+        }
+    }
+
+    /// The saved model, as reports name it.
+    fn model(&self) -> Option<ModelReport> {
+        match self {
+            Self::Fixed(_) => None,
+            Self::Model { learner, path } => Some(ModelReport {
+                path: path.clone(),
+                learner: learner.kind(),
+            }),
         }
     }
 
@@ -130,11 +141,18 @@ pub fn execute(args: RunArgs) -> anyhow::Result<()> {
         );
         khepera_plot::trace_svg::write_trace(path, &settings.arena, &first.trace, &title)?;
     }
-    let summary = Summary::of(results.iter().map(|r| &r.indicators));
+    let report = RunsReport {
+        controller: settings.controller.json_name(),
+        model: settings.controller.model(),
+        arena: settings.arena.name.clone(),
+        steps: settings.steps,
+        runs: results.iter().map(RunReport::from).collect(),
+        summary: Summary::of(results.iter().map(|r| &r.indicators)),
+    };
     if settings.json {
-        output::json(&run_json(&settings, &results, &summary))?;
+        output::json(&report)?;
     } else {
-        output::print(&run_table(&settings, &summary))?;
+        output::print(&run_table(&report))?;
         let first = settings.seeds[0];
         if let Some(path) = &settings.trace {
             output::written("trace", first, path)?;
@@ -153,14 +171,9 @@ fn record_first(
     controller: &mut dyn Controller,
     path: &Path,
 ) -> anyhow::Result<RunResult> {
-    let model = match &settings.controller {
-        ControllerSource::Model { path, learner } => {
-            json!({"path": path, "learner": learner.kind().name()})
-        }
-        ControllerSource::Fixed(_) => serde_json::Value::Null,
-    };
     let extra = json!({"command": "run", "controller": settings.controller.json_name(),
-        "model": model, "steps": settings.steps, "runs": settings.seeds.len()});
+        "model": settings.controller.model(), "steps": settings.steps,
+        "runs": settings.seeds.len()});
     let note = format!(
         "khepera run: the first run (seed {}), {} control steps",
         config.seed, settings.steps
@@ -172,30 +185,17 @@ fn record_first(
     Ok(result)
 }
 
-fn run_json(settings: &RunSettings, results: &[RunResult], summary: &Summary) -> serde_json::Value {
-    json!({
-        "controller": settings.controller.json_name(),
-        "model": match &settings.controller {
-            ControllerSource::Model { path, learner } => json!({"path": path, "learner": learner.kind().name()}),
-            ControllerSource::Fixed(_) => serde_json::Value::Null,
-        },
-        "arena": settings.arena.name,
-        "steps": settings.steps,
-        "runs": results.iter().map(RunReport::from).collect::<Vec<_>>(),
-        "summary": summary,
-    })
-}
-
-fn run_table(settings: &RunSettings, s: &Summary) -> String {
+fn run_table(report: &RunsReport) -> String {
+    let seed = |r: Option<&RunReport>| r.map_or(0, |r| r.seed);
     format!(
         "{} in {}: {} runs of {} control steps (seeds {}..={})\n\n{}",
-        settings.controller.name(),
-        settings.arena.name,
-        settings.seeds.len(),
-        settings.steps,
-        settings.seeds[0],
-        settings.seeds[settings.seeds.len() - 1],
-        indicator_table(s)
+        report.controller_name(),
+        report.arena,
+        report.runs.len(),
+        report.steps,
+        seed(report.runs.first()),
+        seed(report.runs.last()),
+        indicator_table(&report.summary)
     )
 }
 
