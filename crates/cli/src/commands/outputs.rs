@@ -43,7 +43,7 @@ impl<'a> Files<'a> {
         self.input("--arena", path.is_file().then_some(path));
     }
 
-    /// The output file `path` of `flag`, if given, checked ([`file`]).
+    /// The output file `path` of `flag`, if given, checked ([`file()`]).
     pub fn output(&mut self, flag: &'a str, path: Option<&'a Path>) -> anyhow::Result<()> {
         if let Some(path) = path {
             file(flag, path)?;
@@ -52,7 +52,7 @@ impl<'a> Files<'a> {
         Ok(())
     }
 
-    /// Checks that no output is an input or another output ([`distinct`]).
+    /// Checks that no output is an input or another output ([`distinct()`]).
     pub fn distinct(&self) -> anyhow::Result<()> {
         distinct(&self.inputs, &self.outputs)
     }
