@@ -1,27 +1,22 @@
-//! The reading options and the simulator's noise, from Python's keyword arguments (the names
-//! of `khepera --help`: `seen-pairs`, `actions-stay`, ...).
+//! The reading options and the simulator's noise, from Python's keyword arguments. A reading
+//! is named as its type's serde form names it (`seen-pairs`, `actions-stay`, ..., as
+//! `khepera --help`).
 
 use khepera_lab::Readings;
 use khepera_sim::SimConfig;
 use pyo3::PyResult;
 use qlearn::Rounding;
-use qlearn::tabular::{DynaPlanning, ForwardCluster, MotionRule, Spread};
+use serde::de::{DeserializeOwned, IntoDeserializer};
 
 use crate::errors;
 
-/// `value` as one of `options` (name, value), or a `ConfigError` naming `field` and the names.
-fn pick<T: Copy>(field: &str, value: &str, options: &[(&str, T)]) -> PyResult<T> {
-    options
-        .iter()
-        .find(|(name, _)| *name == value)
-        .map(|&(_, v)| v)
-        .ok_or_else(|| {
-            let names: Vec<String> = options.iter().map(|(n, _)| format!("{n:?}")).collect();
-            errors::config(format!(
-                "{field} must be one of {}, not {value:?}",
-                names.join(", ")
-            ))
-        })
+/// The reading `value` names, or a `ConfigError` naming `field` and the readings there are.
+fn pick<T: DeserializeOwned>(field: &str, value: &str) -> PyResult<T> {
+    T::deserialize(value.into_deserializer()).map_err(|e: serde::de::value::Error| {
+        errors::config(format!(
+            "{field} must be one of its readings, not {value:?}: {e}"
+        ))
+    })
 }
 
 /// The learners' readings.
@@ -32,50 +27,17 @@ pub fn learner_readings(
     cluster_spread: &str,
 ) -> PyResult<Readings> {
     Ok(Readings {
-        dyna_planning: pick(
-            "dyna_planning",
-            dyna_planning,
-            &[
-                ("seen-pairs", DynaPlanning::SeenPairs),
-                ("actions-stay", DynaPlanning::ActionsStay),
-                ("actions-like-real", DynaPlanning::ActionsLikeReal),
-            ],
-        )?,
-        cluster_forward: pick(
-            "cluster_forward",
-            cluster_forward,
-            &[
-                ("one-fewer", ForwardCluster::OneFewer),
-                ("all-fewer", ForwardCluster::AllFewer),
-            ],
-        )?,
-        cluster_motion: pick(
-            "cluster_motion",
-            cluster_motion,
-            &[
-                ("wheel-signs", MotionRule::WheelSigns),
-                ("net-translation", MotionRule::NetTranslation),
-            ],
-        )?,
-        cluster_spread: pick(
-            "cluster_spread",
-            cluster_spread,
-            &[("target", Spread::Target), ("share", Spread::Share)],
-        )?,
+        dyna_planning: pick("dyna_planning", dyna_planning)?,
+        cluster_forward: pick("cluster_forward", cluster_forward)?,
+        cluster_motion: pick("cluster_motion", cluster_motion)?,
+        cluster_spread: pick("cluster_spread", cluster_spread)?,
         ..Readings::default()
     })
 }
 
 /// The Braitenberg vehicle's rounding.
 pub fn rounding(value: &str) -> PyResult<Rounding> {
-    pick(
-        "braitenberg_rounding",
-        value,
-        &[
-            ("nearest", Rounding::Nearest),
-            ("toward-zero", Rounding::TowardZero),
-        ],
-    )
+    pick("braitenberg_rounding", value)
 }
 
 /// The default simulator with the noise levels given (None: the default).
