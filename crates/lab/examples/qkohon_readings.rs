@@ -8,93 +8,103 @@
 //! ```
 //!
 //! The argument is the number of seeds (1..=N, default 20). Every variant changes one field of
-//! `QKohonConfig::default()`; nothing else differs. Deterministic: the same seeds print the
+//! `QKohonConfig::default()` or of `Readings::default()` (som's `readings` feature, which this
+//! crate's dev-dependencies turn on); nothing else differs. Deterministic: the same seeds print the
 //! same table, whatever the number of threads.
 
-use khepera_lab::experiment::{ControllerKind, RunConfig, TrainConfig, run_controller, train};
+use khepera_lab::experiment::{RunConfig, TrainConfig, train};
 use khepera_lab::stats::{MeanStd, quantile};
 use khepera_sim::Arena;
 use qlearn::Exploration;
 use rayon::prelude::*;
-use som::qkohon::{ExplorationDecay, NeighbourDecay, NeighbourQ, NextQ, QProbe, WinnerQ};
+
+mod common;
+
+use common::{LEARNING_MOVES, TEST_MOVES};
+use som::qkohon::{ExplorationDecay, NeighbourDecay, NeighbourQ, NextQ, QProbe, Readings, WinnerQ};
 use som::{QKohon, QKohonConfig};
 
-/// Learning moves: the paper's budget.
-const LEARNING_MOVES: u32 = 100;
-/// Avoidance moves of the frozen test, as `tests/learning.rs`.
-const TEST_MOVES: u32 = 300;
-
-/// One variant: a label, the reading it stands for, and its configuration.
+/// One variant: a label, the reading it stands for, its configuration and its readings.
 struct Variant {
     label: &'static str,
     reading: &'static str,
     config: QKohonConfig,
+    readings: Readings,
 }
 
 /// The default and every single-field alternative.
 fn variants() -> Vec<Variant> {
     let d = QKohonConfig::default();
-    let v = |label, reading, config| Variant {
+    let r = Readings::default();
+    let v = |label, reading, config, readings| Variant {
         label,
         reading,
         config,
+        readings,
     };
     vec![
-        v("default", "-", d),
+        v("default", "-", d, r),
         v(
             "a: mu / winner's updates",
             "(a)",
-            QKohonConfig {
+            d,
+            Readings {
                 neighbour_decay: NeighbourDecay::WinnerUpdates,
-                ..d
+                ..r
             },
         ),
         v(
             "a: mu / neighbour's updates",
             "(a)",
-            QKohonConfig {
+            d,
+            Readings {
                 neighbour_decay: NeighbourDecay::NeighbourUpdates,
-                ..d
+                ..r
             },
         ),
         v(
             "b: neighbours' Q toward target",
             "(b)",
-            QKohonConfig {
+            d,
+            Readings {
                 neighbour_q: NeighbourQ::Target,
-                ..d
+                ..r
             },
         ),
         v(
             "b: neighbours' Q unchanged",
             "(b)",
-            QKohonConfig {
+            d,
+            Readings {
                 neighbour_q: NeighbourQ::Unchanged,
-                ..d
+                ..r
             },
         ),
         v(
             "c: max Q from nearest situation",
             "(c)",
-            QKohonConfig {
+            d,
+            Readings {
                 next_q: NextQ::NearestSituation,
-                ..d
+                ..r
             },
         ),
         v(
             "d: winner's Q pulled by lambda",
             "(d)",
-            QKohonConfig {
+            d,
+            Readings {
                 winner_q: WinnerQ::Pulled,
-                ..d
+                ..r
             },
         ),
         v(
             "e: noise width / (1 + t)",
             "(e)",
-            QKohonConfig {
+            d,
+            Readings {
                 exploration_decay: ExplorationDecay::Inverse,
-                ..d
+                ..r
             },
         ),
         v(
@@ -104,6 +114,7 @@ fn variants() -> Vec<Variant> {
                 exploration: Exploration::new(0.5, d.exploration.horizon),
                 ..d
             },
+            r,
         ),
         v(
             "e: noise half-width 2.0",
@@ -112,19 +123,22 @@ fn variants() -> Vec<Variant> {
                 exploration: Exploration::new(2.0, d.exploration.horizon),
                 ..d
             },
+            r,
         ),
         v(
             "f: max_speed 5",
             "(f) sens.",
             QKohonConfig { max_speed: 5, ..d },
+            r,
         ),
-        v("g: bounded grid", "(g)", QKohonConfig { torus: false, ..d }),
+        v("g: bounded grid", "(g)", d, Readings { torus: false, ..r }),
         v(
             "i: probe Q term max(0, 1 - Q)",
             "(i)",
-            QKohonConfig {
+            d,
+            Readings {
                 q_probe: QProbe::OneSided,
-                ..d
+                ..r
             },
         ),
         v(
@@ -134,6 +148,7 @@ fn variants() -> Vec<Variant> {
                 sensor_spread: 0.5,
                 ..d
             },
+            r,
         ),
     ]
 }
@@ -148,12 +163,12 @@ struct Outcome {
     never_won: usize,
 }
 
-fn run(arena: &Arena, config: QKohonConfig, seed: u64) -> Outcome {
+fn run(arena: &Arena, config: QKohonConfig, readings: Readings, seed: u64) -> Outcome {
     let run_config = RunConfig::new(arena.clone(), seed);
     let mut config = config;
     // As `LearnerKind::build(seed, 100)`: the exploration fades over the learning budget.
     config.exploration.horizon = LEARNING_MOVES;
-    let mut learner = QKohon::new(config, seed);
+    let mut learner = QKohon::with_rules(config, readings, seed);
     let train_config = TrainConfig {
         iterations: LEARNING_MOVES,
         test_moves: TEST_MOVES,
@@ -169,15 +184,6 @@ fn run(arena: &Arena, config: QKohonConfig, seed: u64) -> Outcome {
     }
 }
 
-/// The random controller's L- over `2 × TEST_MOVES` control steps, as `tests/learning.rs`.
-fn random_l_minus(arena: &Arena, seed: u64) -> f64 {
-    let config = RunConfig::new(arena.clone(), seed);
-    let mut random = ControllerKind::Random.build(seed);
-    let result =
-        run_controller(&config, TEST_MOVES * 2, random.as_mut(), &mut ()).expect("random run");
-    f64::from(result.indicators.l_minus())
-}
-
 /// The seeds `tests/learning.rs` uses.
 const TEST_SEEDS: usize = 5;
 
@@ -189,16 +195,10 @@ fn quartiles(values: &[f64]) -> (f64, f64, f64) {
 }
 
 fn main() {
-    let n: u64 = std::env::args()
-        .nth(1)
-        .map(|a| a.parse().expect("the number of seeds"))
-        .unwrap_or(20);
-    let seeds: Vec<u64> = (1..=n).collect();
+    let seeds = common::seeds(20);
+    let n = seeds.len();
     let arena = Arena::resolve("a4").expect("a4");
-    let random: Vec<f64> = seeds
-        .par_iter()
-        .map(|&s| random_l_minus(&arena, s))
-        .collect();
+    let random = common::random_l_minus(&arena, &seeds);
     let random_mean = MeanStd::of(random.iter().copied());
     let (rm, rq1, rq3) = quartiles(&random);
     let half = 0.5 * random_mean.mean;
@@ -225,7 +225,7 @@ fn main() {
     for variant in variants() {
         let outcomes: Vec<Outcome> = seeds
             .par_iter()
-            .map(|&s| run(&arena, variant.config, s))
+            .map(|&s| run(&arena, variant.config, variant.readings, s))
             .collect();
         let test: Vec<f64> = outcomes.iter().map(|o| o.test_l_minus).collect();
         let (m, q1, q3) = quartiles(&test);

@@ -13,6 +13,7 @@ pub mod model_file;
 pub mod observer;
 pub mod readings;
 pub mod remedy;
+pub mod report;
 pub mod session;
 pub mod stats;
 
@@ -22,5 +23,6 @@ pub use observer::{OnLearn, Phase, StepView};
 pub use qlearn::Observer;
 pub use readings::Readings;
 pub use remedy::Remedies;
+pub use report::{RunReport, TrainReport};
 pub use session::{Session, StepOutcome};
 pub use stats::{MeanStd, Summary};

@@ -187,7 +187,7 @@ fn line_of_bytes(bytes: &[u8], offset: usize) -> usize {
 }
 
 /// The reflex a learner starts from, if any.
-#[derive(Debug, Clone, Copy, Default, PartialEq, Eq, Serialize)]
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq, Serialize, serde::Deserialize)]
 #[serde(rename_all = "lowercase")]
 pub enum Reflex {
     /// Tabula rasa (the paper's experiments).

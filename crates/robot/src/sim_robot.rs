@@ -86,6 +86,10 @@ impl SimRobot {
     }
 }
 
+/// `a` (a heading change, radians) in (-π, π]. Not `khepera_sim::wrap_angle`: that returns an
+/// angle already in range exactly, where this one goes through `rem_euclid` and rounds a small
+/// negative turn by an ulp, and the position counters (hence the odometry and the distance
+/// of every `control --robot sim` run) are made from these bits.
 fn wrap_angle(a: f32) -> f32 {
     let tau = std::f32::consts::TAU;
     let a = a.rem_euclid(tau);

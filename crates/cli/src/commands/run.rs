@@ -1,12 +1,13 @@
 //! `khepera run`: seeded runs of a fixed controller or a saved model.
 
-use std::path::{Path, PathBuf};
+use std::path::PathBuf;
 
 use anyhow::{Context, bail};
 use khepera_lab::Readings;
 use khepera_lab::experiment::{ControllerKind, RunConfig, RunResult, run_controller};
 use khepera_lab::learners::AnyLearner;
 use khepera_lab::remedy::{Reflex, Remedies};
+use khepera_lab::report::{ModelReport, RunReport, RunsReport};
 use khepera_lab::stats::Summary;
 use khepera_record::replay::record_controller;
 use khepera_sim::{Arena, SimConfig};
@@ -39,6 +40,17 @@ impl ControllerSource {
         }
     }
 
+    /// The saved model, as reports name it.
+    fn model(&self) -> Option<ModelReport> {
+        match self {
+            Self::Fixed(_) => None,
+            Self::Model { learner, path } => Some(ModelReport {
+                path: path.clone(),
+                learner: learner.kind(),
+            }),
+        }
+    }
+
     fn build(&self, seed: u64, readings: &Readings) -> Box<dyn Controller + Send> {
         match self {
             Self::Fixed(kind) => kind.build_with(seed, readings),
@@ -66,24 +78,12 @@ impl RunSettings {
     fn resolve(args: RunArgs) -> anyhow::Result<Self> {
         let e = args.experiment;
         let seeds = super::outputs::seeds(e.seed, e.runs)?;
-        let mut inputs: Vec<(&str, &Path)> = Vec::new();
-        if let Some(model) = &args.model {
-            inputs.push(("--model", model));
-        }
-        let arena_path = Path::new(&e.arena);
-        if arena_path.is_file() {
-            inputs.push(("--arena", arena_path));
-        }
-        let mut outputs: Vec<(&str, &Path)> = Vec::new();
-        if let Some(trace) = &args.trace {
-            super::outputs::file("--trace", trace)?;
-            outputs.push(("--trace", trace));
-        }
-        if let Some(mcap) = &args.mcap {
-            super::outputs::file("--mcap", mcap)?;
-            outputs.push(("--mcap", mcap));
-        }
-        super::outputs::distinct(&inputs, &outputs)?;
+        let mut files = super::outputs::Files::default();
+        files.input("--model", args.model.as_deref());
+        files.arena(&e.arena);
+        files.output("--trace", args.trace.as_deref())?;
+        files.output("--mcap", args.mcap.as_deref())?;
+        files.distinct()?;
         let controller = match (args.controller, args.model) {
             (ControllerArg::Braitenberg, None) => {
                 ControllerSource::Fixed(ControllerKind::Braitenberg)
@@ -98,10 +98,8 @@ impl RunSettings {
             }
             (_, Some(_)) => bail!("--model goes with --controller model"),
         };
-        let arena =
-            Arena::resolve(&e.arena).with_context(|| format!("cannot use arena `{}`", e.arena))?;
-        let mut sim = SimConfig::default();
-        e.sim.apply(&mut sim)?;
+        let arena = e.resolve_arena()?;
+        let sim = e.sim_config()?;
         let readings = Readings {
             braitenberg_rounding: args.braitenberg_rounding.into(),
             ..Readings::default()
@@ -165,24 +163,24 @@ pub fn execute(args: RunArgs) -> anyhow::Result<()> {
         );
         khepera_plot::trace_svg::write_trace(path, &settings.arena, &first.trace, &title)?;
     }
-    let summary = Summary::of(results.iter().map(|r| &r.indicators));
+    let report = RunsReport {
+        controller: settings.controller.json_name(),
+        model: settings.controller.model(),
+        arena: settings.arena.name.clone(),
+        steps: settings.steps,
+        runs: results.iter().map(RunReport::from).collect(),
+        summary: Summary::of(results.iter().map(|r| &r.indicators)),
+    };
     if settings.json {
-        output::json(&run_json(&settings, &results, &summary))?;
+        output::json(&report)?;
     } else {
-        output::print(&run_table(&settings, &summary))?;
+        output::print(&run_table(&report))?;
+        let first = settings.seeds[0];
         if let Some(path) = &settings.trace {
-            output::note(&format!(
-                "trace of seed {} written to {}",
-                settings.seeds[0],
-                path.display()
-            ))?;
+            output::written("trace", first, path)?;
         }
         if let Some(path) = &settings.mcap {
-            output::note(&format!(
-                "recording of seed {} written to {}",
-                settings.seeds[0],
-                path.display()
-            ))?;
+            output::written("recording", first, path)?;
         }
     }
     Ok(())
@@ -195,14 +193,9 @@ fn record_first(
     controller: &mut dyn Controller,
 ) -> anyhow::Result<RunResult> {
     let path = settings.mcap.as_deref();
-    let model = match &settings.controller {
-        ControllerSource::Model { path, learner } => {
-            json!({"path": path, "learner": learner.kind().name()})
-        }
-        ControllerSource::Fixed(_) => serde_json::Value::Null,
-    };
     let extra = json!({"command": "run", "controller": settings.controller.json_name(),
-        "model": model, "steps": settings.steps, "runs": settings.seeds.len()});
+        "model": settings.controller.model(), "steps": settings.steps,
+        "runs": settings.seeds.len()});
     let note = format!(
         "khepera run: the first run (seed {}), {} control steps",
         config.seed, settings.steps
@@ -215,45 +208,17 @@ fn record_first(
     Ok(result)
 }
 
-fn run_json(settings: &RunSettings, results: &[RunResult], summary: &Summary) -> serde_json::Value {
-    json!({
-        "controller": settings.controller.json_name(),
-        "model": match &settings.controller {
-            ControllerSource::Model { path, learner } => json!({"path": path, "learner": learner.kind().name()}),
-            ControllerSource::Fixed(_) => serde_json::Value::Null,
-        },
-        "arena": settings.arena.name,
-        "steps": settings.steps,
-        "runs": results.iter().map(per_run_json).collect::<Vec<_>>(),
-        "summary": summary,
-    })
-}
-
-/// One run's final indicators as JSON.
-pub fn per_run_json(r: &RunResult) -> serde_json::Value {
-    let i = &r.indicators;
-    json!({
-        "seed": r.seed,
-        "l_plus": i.l_plus(),
-        "l_minus": i.l_minus(),
-        "g": i.g(),
-        "distance_mm": i.distance_mm,
-        "avoidance_moves": i.avoidance_moves,
-        "steps": i.steps,
-        "encounters": i.encounters,
-    })
-}
-
-fn run_table(settings: &RunSettings, s: &Summary) -> String {
+fn run_table(report: &RunsReport) -> String {
+    let seed = |r: Option<&RunReport>| r.map_or(0, |r| r.seed);
     format!(
         "{} in {}: {} runs of {} control steps (seeds {}..={})\n\n{}",
-        settings.controller.name(),
-        settings.arena.name,
-        settings.seeds.len(),
-        settings.steps,
-        settings.seeds[0],
-        settings.seeds[settings.seeds.len() - 1],
-        indicator_table(s)
+        report.controller_name(),
+        report.arena,
+        report.runs.len(),
+        report.steps,
+        seed(report.runs.first()),
+        seed(report.runs.last()),
+        indicator_table(&report.summary)
     )
 }
 

@@ -5,7 +5,6 @@ use khepera_lab::compare::{CompareConfig, TravelClasses, Verdict};
 use khepera_lab::experiment::{RunConfig, TrainResult};
 use khepera_lab::learners::AnyLearner;
 use khepera_lab::stats::MeanStd;
-use serde_json::json;
 
 /// The verdict on every trained learner, in seed order, in parallel.
 pub fn verdicts(
@@ -18,18 +17,6 @@ pub fn verdicts(
         .par_iter()
         .map(|(learner, r)| Verdict::of(base, r.test.seed, config, learner))
         .collect::<Result<_, _>>()?)
-}
-
-/// One run's verdict as JSON.
-pub fn json(v: &Verdict) -> serde_json::Value {
-    json!({
-        "passed": v.passed,
-        "l_plus": v.test.l_plus(),
-        "l_minus": v.test.l_minus(),
-        "distance_mm": v.test.distance_per_run_mm(),
-        "reference_mm": v.reference_mm,
-        "class": v.class.name(),
-    })
 }
 
 /// The summary line of the verdicts.
