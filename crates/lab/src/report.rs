@@ -4,7 +4,7 @@
 use qlearn::IndicatorReport;
 use serde::Serialize;
 
-use crate::compare::{CriterionConfig, Verdict};
+use crate::compare::{Comparison, CriterionConfig, Verdict};
 use crate::experiment::{RunResult, TrainConfig, TrainResult};
 use crate::inspect::MemoryDescription;
 use crate::learners::{AnyLearner, LearnerKind};
@@ -249,6 +249,27 @@ impl TrainReport {
     /// The learning updates over runs.
     pub fn updates(&self) -> MeanStd {
         MeanStd::of(self.runs.iter().map(|r| r.updates as f64))
+    }
+}
+
+/// A comparison and the section-8 remedies its learners were taught with, unless none.
+#[derive(Debug, Clone, Copy, Serialize)]
+pub struct ComparisonReport<'a> {
+    /// The comparison.
+    #[serde(flatten)]
+    pub comparison: &'a Comparison,
+    /// The remedies, unless none.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub remedies: Option<&'a Remedies>,
+}
+
+impl<'a> ComparisonReport<'a> {
+    /// The report of `comparison`, whose learners were taught with `remedies`.
+    pub fn new(comparison: &'a Comparison, remedies: &'a Remedies) -> Self {
+        Self {
+            comparison,
+            remedies: (!remedies.is_default()).then_some(remedies),
+        }
     }
 }
 

@@ -13,9 +13,9 @@ use khepera_lab::compare::{
 use khepera_lab::experiment::RunConfig;
 use khepera_lab::learners::LearnerKind;
 use khepera_lab::remedy::Remedies;
+use khepera_lab::report::ComparisonReport;
 use khepera_sim::{Arena, SimConfig};
 use qlearn::Memory;
-use serde_json::json;
 
 use super::cell_recording::{self, CellRecording};
 use crate::args::compare::{CompareArgs, HorizonArg};
@@ -216,12 +216,7 @@ pub fn execute(args: CompareArgs) -> anyhow::Result<()> {
         None => Vec::new(),
     };
     if settings.json {
-        let mut value = comparison_json(&comparison);
-        // Named only when set, so that a default comparison prints as it always has.
-        if !settings.remedies.is_default() {
-            value["remedies"] = json!(settings.remedies);
-        }
-        output::json(&value)?;
+        output::json(&ComparisonReport::new(&comparison, &settings.remedies))?;
         output::note(&timing)?;
     } else {
         output::print(&tables(&settings, &comparison))?;
@@ -248,17 +243,6 @@ pub fn execute(args: CompareArgs) -> anyhow::Result<()> {
         }
     }
     Ok(())
-}
-
-fn comparison_json(c: &Comparison) -> serde_json::Value {
-    let mut value = serde_json::to_value(c).unwrap_or_else(|e| json!({"error": e.to_string()}));
-    value["speedups"] = c
-        .speedups
-        .iter()
-        .map(|(kind, s)| json!({"learner": kind.name(), "speedup": s}))
-        .collect::<Vec<_>>()
-        .into();
-    value
 }
 
 fn opt(v: Option<f64>, precision: usize) -> String {

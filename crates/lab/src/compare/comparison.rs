@@ -65,12 +65,31 @@ pub struct Comparison {
     pub seeds: Vec<u64>,
     /// One row per learner, then the references (Braitenberg, random).
     pub rows: Vec<Row>,
-    /// Each learner's speed-up over `qtable` (empty if `qtable` was not run).
+    /// Each learner's speed-up over `qtable` (empty if `qtable` was not run); serialised as a
+    /// list of `{learner, speedup}`.
+    #[serde(serialize_with = "speedup_list")]
     pub speedups: Vec<(LearnerKind, SpeedUp)>,
     /// Every cell, subject-major and seed order.
     pub cells: Vec<Cell>,
     /// Simulated control steps, every cell.
     pub total_steps: u64,
+}
+
+/// `speedups` as a list of `{learner, speedup}` objects.
+fn speedup_list<S: serde::Serializer>(
+    speedups: &[(LearnerKind, SpeedUp)],
+    serializer: S,
+) -> Result<S::Ok, S::Error> {
+    #[derive(Serialize)]
+    struct Entry {
+        learner: LearnerKind,
+        speedup: SpeedUp,
+    }
+    serializer.collect_seq(
+        speedups
+            .iter()
+            .map(|&(learner, speedup)| Entry { learner, speedup }),
+    )
 }
 
 /// The reference controllers of every comparison.
