@@ -122,11 +122,17 @@ fn run(script: fn(usize, &str) -> Fault, duration_s: &str) -> (Output, Vec<Strin
     )
 }
 
+/// One controller and its peer at a time: the faults are defined against a 50 ms reply
+/// timeout, and six controllers and peers at once on a loaded 2-core machine can miss that
+/// deadline with no fault at all.
+static ONE_AT_A_TIME: Mutex<()> = Mutex::new(());
+
 fn run_with(
     script: fn(usize, &str) -> Fault,
     timing: &[&str],
     duration_s: &str,
 ) -> (Output, Vec<String>) {
+    let _turn = ONE_AT_A_TIME.lock().unwrap_or_else(|e| e.into_inner());
     let stop = Arc::new(AtomicBool::new(false));
     let (path, handle) = peer(script, Arc::clone(&stop));
     let robot = format!("serial:{path}@38400");
@@ -210,8 +216,11 @@ fn garbled_sensor_replies_stop_the_robot_and_fail_clearly() {
 
 #[test]
 fn a_port_closed_mid_run_is_reported_without_a_panic() {
-    let (out, commands) = run(
+    // A hang-up is seen at once (end of file or EIO), so a long reply timeout changes nothing
+    // here but keeps a slow peer from being taken for the fault.
+    let (out, commands) = run_with(
         |k, _| if k == 40 { Fault::Close } else { Fault::Answer },
+        &["--period-ms", "20", "--reply-timeout-ms", "1000"],
         "5",
     );
     let stderr = String::from_utf8_lossy(&out.stderr);
