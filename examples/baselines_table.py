@@ -35,16 +35,30 @@ def main() -> None:
     parser.add_argument("--agents", default="dqn,ppo,a2c", help="SB3 agents (default dqn,ppo,a2c)")
     parser.add_argument("--address", default=None, help="a Ray cluster (default RAY_ADDRESS or local)")
     parser.add_argument("--json", default=None, help="write every cell here")
+    parser.add_argument(
+        "--min-travel",
+        type=float,
+        default=0.5,
+        help="the criterion's travel share of the Braitenberg vehicle's (default 0.5; 0: L- and L+ alone)",
+    )
     args = parser.parse_args()
 
-    learners = k.compare(runs=args.runs, seed=args.seed, curves=False)
+    learners = k.compare(runs=args.runs, seed=args.seed, curves=False, min_travel=args.min_travel)
     agents = compare_agents(
-        args.agents.split(","), runs=args.runs, seed=args.seed, backend="ray", address=args.address
+        args.agents.split(","),
+        runs=args.runs,
+        seed=args.seed,
+        backend="ray",
+        address=args.address,
+        min_travel=args.min_travel,
     )
     rows = [{key: learners[key][i] for key in learners} for i in range(learners.num_rows)]
     rows += [{key: agents[key][i] for key in agents} for i in range(agents.num_rows)]
-    print(f"{args.runs} seeds from {args.seed}; default criterion (every 50 moves, 50 test moves "
-          f"per start, L- <= 0.02, L+ >= 0.05), budget 5000 moves")
+    travel = (
+        f", net distance >= {args.min_travel} x the Braitenberg vehicle's" if args.min_travel else ""
+    )
+    print(f"{args.runs} seeds from {args.seed}; criterion: every 50 moves, 50 test moves per start, "
+          f"L- <= 0.02, L+ >= 0.05{travel}; budget 5000 moves")
     print(f"agents' changes from SB3's defaults: {json.dumps(HYPERPARAMETERS)}\n")
     print("| subject | moves to learn, median [q1, q3] | never | updates | memory | L+ | L- | G | distance mm |")
     print("|---|---|---|---|---|---|---|---|---|")
