@@ -246,9 +246,12 @@ pub fn learner_cell(
     config: &CompareConfig,
     observer: &mut CellObserver<'_>,
 ) -> Result<Cell, LabError> {
-    let cell = learn_until_passed(base, kind, seed, config, observer)?;
-    observer.end()?;
-    Ok(cell)
+    let horizon = match config.horizon {
+        Horizon::Paper => kind.paper_budget(),
+        Horizon::Budget => config.budget,
+    };
+    let learner = base.build_learner(kind, seed, horizon);
+    learner_cell_from(base, learner, seed, config, observer)
 }
 
 /// Learns `learner` (built by the caller, e.g. with a configuration of its own) from seed `seed`
@@ -263,26 +266,6 @@ pub fn learner_cell_from(
     let cell = learn_from(base, learner, seed, config, observer)?;
     observer.end()?;
     Ok(cell)
-}
-
-fn learn_until_passed(
-    base: &RunConfig,
-    kind: LearnerKind,
-    seed: u64,
-    config: &CompareConfig,
-    observer: &mut CellObserver<'_>,
-) -> Result<Cell, LabError> {
-    let horizon = match config.horizon {
-        Horizon::Paper => kind.paper_budget(),
-        Horizon::Budget => config.budget,
-    };
-    learn_from(
-        base,
-        base.build_learner(kind, seed, horizon),
-        seed,
-        config,
-        observer,
-    )
 }
 
 fn learn_from(
