@@ -38,10 +38,6 @@ if [ ! -x "$py_venv/bin/python" ]; then
 fi
 py="$py_venv/bin/python"
 "$py" -m pip install --quiet --disable-pip-version-check -r crates/py/requirements-test.txt
-# The `baselines` extra (Stable-Baselines3, torch, Ray), for khepera_rl.baselines and
-# khepera_rl.sweep: its tests train real agents and run a sweep on a local two-CPU Ray. torch
-# brings its CUDA wheels from PyPI (several GB; about 5 minutes to download here).
-"$py" -m pip install --quiet --disable-pip-version-check -r crates/py/requirements-baselines.txt
 # One build of the extension, in the dev profile: every dependency at opt-level 3 (the root
 # manifest). Rapier and its dependencies resolve as in `cargo test` above (khepera-sim's
 # feature pins), so their artifacts are reused.
