@@ -216,6 +216,31 @@ fn the_same_file_as_input_and_output_is_refused_before_any_work() {
         err.contains("--model and --trace are the same file"),
         "{err}"
     );
+    let saved = std::fs::read(&model).unwrap();
+    let control = |extra: &[&str]| {
+        let mut args = vec![
+            "control",
+            "--robot",
+            "sim",
+            "--controller",
+            "model",
+            "--model",
+            s(&model),
+            "--cycles",
+            "5",
+        ];
+        args.extend_from_slice(extra);
+        fails(&args)
+    };
+    let err = control(&["--mcap", s(&model)]);
+    assert!(
+        err.contains("--model and --mcap are the same file"),
+        "{err}"
+    );
+    let err = control(&["--learn", "--save", s(&x), "--mcap", s(&x)]);
+    assert!(err.contains("--save and --mcap are the same file"), "{err}");
+    assert_eq!(std::fs::read(&model).unwrap(), saved, "the model changed");
+    assert!(!x.exists());
     let out = dir.path().join("figures");
     std::fs::create_dir(&out).unwrap();
     let csv = out.join("l_plus.svg");

@@ -96,8 +96,14 @@ fn the_remedies_reach_the_learner_and_the_defaults_are_the_papers() {
         &["--reflexes", "braitenberg"],
     ] {
         let out = json(remedy);
-        assert_ne!(plain, out, "{remedy:?} changes what is learned");
         let value: serde_json::Value = serde_json::from_str(&out).unwrap();
+        let plain_value: serde_json::Value = serde_json::from_str(&plain).unwrap();
+        // The learning itself, not only the report's naming of the remedy, differs.
+        assert_ne!(
+            (&plain_value["runs"], &plain_value["summary"]),
+            (&value["runs"], &value["summary"]),
+            "{remedy:?} changes what is learned"
+        );
         assert_eq!(
             value["remedies"]["forbid"],
             if remedy[0] == "--forbid" {

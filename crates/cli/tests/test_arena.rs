@@ -66,26 +66,35 @@ fn train_names_both_arenas_and_reports_the_criterion() {
 
 #[test]
 fn bad_test_arenas_and_shares_are_refused() {
-    for args in [
-        &["train", "--learner", "qtable", "--test-arena", "nowhere"][..],
-        &["compare", "--runs", "1", "--test-arena", "nowhere"],
-        &["train", "--learner", "qtable", "--min-travel", "2"],
-        &[
-            "train",
-            "--learner",
-            "qtable",
-            "--test-arena",
-            "maze",
-            "--mcap",
-            "x.mcap",
-        ],
+    for (args, expected) in [
+        (
+            &["train", "--learner", "qtable", "--test-arena", "nowhere"][..],
+            "cannot use --test-arena `nowhere`",
+        ),
+        (
+            &["compare", "--runs", "1", "--test-arena", "nowhere"],
+            "cannot use --test-arena `nowhere`",
+        ),
+        (
+            &["train", "--learner", "qtable", "--min-travel", "2"],
+            "invalid setting `min-travel`: must be within [0, 1]",
+        ),
+        (
+            &[
+                "train",
+                "--learner",
+                "qtable",
+                "--test-arena",
+                "maze",
+                "--mcap",
+                "x.mcap",
+            ],
+            "--mcap records one arena",
+        ),
     ] {
         let out = khepera(args);
         let err = String::from_utf8_lossy(&out.stderr);
         assert!(!out.status.success(), "{args:?} was accepted");
-        assert!(
-            err.contains("test-arena") || err.contains("min-travel"),
-            "{args:?}: the error names the flag: {err}"
-        );
+        assert!(err.contains(expected), "{args:?}: {err}");
     }
 }

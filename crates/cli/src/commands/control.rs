@@ -135,10 +135,15 @@ impl ControlSettings {
             RobotSpec::Sim { .. } => 9600,
         };
         // Checked before the robot moves, so that a learned model is never lost to a bad
-        // `--save`.
-        if let Some(path) = &args.save {
-            super::outputs::file("--save", path)?;
+        // `--save`, and no output overwrites the model or the arena it runs with.
+        let mut files = super::outputs::Files::default();
+        files.input("--model", args.model.as_deref());
+        if let RobotSpec::Sim { arena } = &robot {
+            files.arena_of("--robot", arena);
         }
+        files.output("--save", args.save.as_deref())?;
+        files.output("--mcap", args.mcap.as_deref())?;
+        files.distinct()?;
         Ok(Self {
             robot,
             controller: args.controller,

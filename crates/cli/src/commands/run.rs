@@ -6,11 +6,10 @@ use anyhow::{Context, bail};
 use khepera_lab::Readings;
 use khepera_lab::experiment::{ControllerKind, RunConfig, RunResult, run_controller};
 use khepera_lab::learners::AnyLearner;
-use khepera_lab::remedy::{Reflex, Remedies};
+use khepera_lab::remedy::Reflex;
 use khepera_lab::report::{ModelReport, RunReport, RunsReport};
 use khepera_lab::stats::Summary;
 use khepera_record::replay::record_controller;
-use khepera_sim::{Arena, SimConfig};
 use qlearn::Controller;
 use serde_json::json;
 
@@ -61,7 +60,9 @@ impl ControllerSource {
 
 /// `run`'s arguments, resolved.
 struct RunSettings {
-    arena: Arena,
+    /// Every run's configuration but its seed: the arena, the simulator, the readings and the
+    /// remedies (a forbidden-sequence file read once, here).
+    base: RunConfig,
     controller: ControllerSource,
     steps: u32,
     seeds: Vec<u64>,
@@ -69,9 +70,6 @@ struct RunSettings {
     trace: Option<PathBuf>,
     mcap: Option<PathBuf>,
     live: Option<khepera_record::LiveOptions>,
-    sim: SimConfig,
-    readings: Readings,
-    remedies: Remedies,
 }
 
 impl RunSettings {
@@ -110,8 +108,10 @@ impl RunSettings {
         {
             bail!("--reflexes relieves a learner: use it with --controller model --model FILE");
         }
-        // Read a forbidden-sequence file once, before any run.
-        remedies.apply(&mut RunConfig::new(arena.clone(), 0))?;
+        let mut base = RunConfig::new(arena, 0);
+        base.sim = sim;
+        base.readings = readings;
+        remedies.apply(&mut base)?;
         let controller = match controller {
             ControllerSource::Model { learner, path } => ControllerSource::Model {
                 learner: remedies.reflexes.wrap(learner, &readings),
@@ -120,7 +120,7 @@ impl RunSettings {
             fixed => fixed,
         };
         Ok(Self {
-            arena,
+            base,
             controller,
             steps: args.steps,
             seeds,
@@ -128,9 +128,6 @@ impl RunSettings {
             trace: args.trace,
             mcap: args.mcap,
             live: args.live.options()?,
-            sim,
-            readings,
-            remedies,
         })
     }
 }
@@ -140,12 +137,10 @@ pub fn execute(args: RunArgs) -> anyhow::Result<()> {
     let settings = RunSettings::resolve(args)?;
     let mut results = Vec::with_capacity(settings.seeds.len());
     for (k, &seed) in settings.seeds.iter().enumerate() {
-        let mut config = RunConfig::new(settings.arena.clone(), seed);
+        let mut config = settings.base.clone();
+        config.seed = seed;
         config.record_trace = k == 0 && settings.trace.is_some();
-        config.sim = settings.sim.clone();
-        config.readings = settings.readings;
-        settings.remedies.apply(&mut config)?;
-        let mut controller = settings.controller.build(seed, &settings.readings);
+        let mut controller = settings.controller.build(seed, &config.readings);
         let recorded = k == 0 && (settings.mcap.is_some() || settings.live.is_some());
         let result = match recorded {
             true => record_first(&settings, &config, controller.as_mut())?,
@@ -157,16 +152,16 @@ pub fn execute(args: RunArgs) -> anyhow::Result<()> {
         let title = format!(
             "{} in {}: {} steps, seed {}",
             settings.controller.name(),
-            settings.arena.name,
+            settings.base.arena.name,
             settings.steps,
             first.seed
         );
-        khepera_plot::trace_svg::write_trace(path, &settings.arena, &first.trace, &title)?;
+        khepera_plot::trace_svg::write_trace(path, &settings.base.arena, &first.trace, &title)?;
     }
     let report = RunsReport {
         controller: settings.controller.json_name(),
         model: settings.controller.model(),
-        arena: settings.arena.name.clone(),
+        arena: settings.base.arena.name.clone(),
         steps: settings.steps,
         runs: results.iter().map(RunReport::from).collect(),
         summary: Summary::of(results.iter().map(|r| &r.indicators)),
