@@ -4,7 +4,8 @@
 
 Runs `khepera compare` for each candidate remedy (learned in `a4`; tested in `a4` and, with
 `--test-arena`, in `maze` and `table`), then `khepera train` at each learner's paper budget
-with and without the best remedy, writes every JSON output to `--out` and prints the Markdown
+with and without the best remedy, writes every JSON output to `--out` (a rerun reuses what is there; `--fresh` runs everything
+again) and prints the Markdown
 tables of docs/REPRODUCTION.md ("Section 8's remedies"). The commands are printed with them.
 """
 
@@ -29,8 +30,12 @@ CANDIDATES = {
 ARENAS = ["a4", "maze", "table"]
 
 
+FRESH = False
+"""Run every command again, even when its JSON is already in `--out` (`--fresh`)."""
+
+
 def khepera(binary: str, args: list[str], out: Path) -> dict[str, Any]:
-    if not out.exists():
+    if FRESH or not out.exists():
         print(f"    nice -n 10 khepera {' '.join(args)} --json", flush=True)
         text = subprocess.run(
             ["nice", "-n", "10", binary, *args, "--json"], check=True, capture_output=True, text=True
@@ -48,8 +53,12 @@ def moves(value: float | None) -> str:
     return "never" if value is None else f"{value:.0f}"
 
 
-def compare_tables(binary: str, out: Path) -> dict[str, dict[str, Any]]:
+def compare_tables(binary: str, out: Path) -> tuple[dict[str, dict[str, Any]], str]:
+    """The comparison tables of every arena; returns the vehicle's test per arena and the best
+    remedy: the most learner-seed cells that learn in `a4`, ties by the lower sum of median
+    moves (the registered rule)."""
     vehicle: dict[str, dict[str, Any]] = {}
+    best_name = ""
     for arena in ARENAS:
         rows = {}
         for name, remedy in CANDIDATES.items():
@@ -67,20 +76,26 @@ def compare_tables(binary: str, out: Path) -> dict[str, dict[str, Any]]:
         print("| learner | " + " | ".join(CANDIDATES) + " |")
         print("|---|" + "---|" * len(CANDIDATES))
         total = dict.fromkeys(CANDIDATES, 0)
+        medians = dict.fromkeys(CANDIDATES, 0.0)
         for learner in LEARNERS:
             cells = []
             for name in CANDIDATES:
                 r = rows[name][learner]
                 learned = round((1 - r["never"]) * r["runs"])
                 total[name] += learned
+                median = r["moves_to_learn"]["median"]
+                medians[name] += float("inf") if median is None else median
                 cells.append(
                     f"{learned}/{r['classes']['forward']} · {moves(r['moves_to_learn']['median'])}"
                 )
             print(f"| {learner} | " + " | ".join(cells) + " |")
         print("| **learned cells** | " + " | ".join(f"**{t}/270**" for t in total.values()) + " |")
-        best = rows["all"]
+        if arena == "a4":
+            best_name = min(CANDIDATES, key=lambda n: (-total[n], medians[n]))
+            print(f"\nThe best remedy by the rule: `{best_name}`.")
+        best = rows[best_name]
         print(
-            f"\nWith every remedy (`all`), the final test (the passing one, or the last) beside the "
+            f"\nWith the best remedy (`{best_name}`), the final test (the passing one, or the last) beside the "
             f"vehicle's in `{arena}`:\n"
         )
         print("| learner | L- | distance (mm) | share of the vehicle's |")
@@ -92,10 +107,10 @@ def compare_tables(binary: str, out: Path) -> dict[str, dict[str, Any]]:
                 f"| {learner} | {a['l_minus']['mean']:.3f} | {a['distance_mm']['mean']:.0f} | "
                 f"{share:.2f} |"
             )
-    return vehicle
+    return vehicle, best_name
 
 
-def train_tables(binary: str, out: Path, vehicle: dict[str, dict[str, Any]]) -> None:
+def train_tables(binary: str, out: Path, vehicle: dict[str, dict[str, Any]], best: str) -> None:
     for arena in ARENAS:
         bound = vehicle[arena]["l_minus"]["mean"] + 0.02
         print(
@@ -108,7 +123,7 @@ def train_tables(binary: str, out: Path, vehicle: dict[str, dict[str, Any]]) -> 
         )
         print("|---|---|---|---|---|---|---|---|")
         for learner in LEARNERS:
-            for name in ["none", "all"]:
+            for name in ["none", best]:
                 args = ["train", "--learner", learner, "--runs", "30", *CANDIDATES[name]]
                 data = khepera(binary, args + arena_args(arena), out / f"train-{name}-{arena}-{learner}.json")
                 c = [run["criterion"] for run in data["runs"]]
@@ -128,10 +143,15 @@ def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--khepera", default="khepera", help="the khepera binary")
     parser.add_argument("--out", type=Path, default=Path("remedies"), help="JSON directory")
+    parser.add_argument(
+        "--fresh", action="store_true", help="run every command again, ignoring JSON in --out"
+    )
     args = parser.parse_args()
+    global FRESH
+    FRESH = args.fresh
     args.out.mkdir(parents=True, exist_ok=True)
-    vehicle = compare_tables(args.khepera, args.out)
-    train_tables(args.khepera, args.out, vehicle)
+    vehicle, best = compare_tables(args.khepera, args.out)
+    train_tables(args.khepera, args.out, vehicle, best)
 
 
 if __name__ == "__main__":

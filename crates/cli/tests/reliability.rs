@@ -3,8 +3,8 @@
 //! before the work (missing directory, a directory, a device, a read-only place) and never
 //! overwrite an input or another output; `--save` follows links, keeps the mode and removes a
 //! dead writer's temporary; inputs that are not regular files (`/dev/zero`, a FIFO with no
-//! writer) or are over their limit are refused without being read; and the errors that used to
-//! be unclear say what is wrong.
+//! writer) or are over their limit are refused without being read; and each error says what is
+//! wrong.
 
 use std::os::unix::fs::PermissionsExt;
 use std::path::{Path, PathBuf};

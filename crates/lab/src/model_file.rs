@@ -8,10 +8,9 @@
 //! temporary file beside the target and renames it over, so a crash never leaves a half-written
 //! model.
 //!
-//! Version 2 stores Dyna-Q's world model as the sorted list of the pairs it holds (version 1
-//! stored an entry for each of the 6,400 pairs); version 3 adds Dyna-Q's planning reading and
-//! clustering's two cluster rules to their payloads. Files of another version are refused
-//! with an error naming both versions.
+//! In this version, Dyna-Q's payload holds its world model as the sorted list of the pairs it
+//! has seen and its planning reading, and clustering's its two cluster rules. Files of another
+//! version are refused with an error naming both versions.
 //!
 //! Files are read through [`khepera_files::read_limited`] (regular files of at most
 //! [`khepera_files::Limit::MODEL`]) and written through [`khepera_files::write_atomic`].
@@ -25,9 +24,8 @@ use crate::error::LabError;
 
 /// The file's first bytes.
 pub const MAGIC: &[u8; 8] = b"KHEPMODL";
-/// The format version this build writes and reads: 3 since Dyna-Q's and clustering's payloads
-/// carry their reading options (2: Dyna-Q's world model became a sorted list of the pairs
-/// seen).
+/// The format version this build writes and reads (CHANGELOG.md says what each version
+/// changed).
 pub const FORMAT_VERSION: u16 = 3;
 
 /// Why bytes are not a valid model file, or a model cannot be made into one.

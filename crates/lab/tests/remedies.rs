@@ -148,6 +148,18 @@ fn the_forward_rule_rewards_forward_avoidance_only() {
             };
             assert_eq!(l.2, expected, "seed {seed}: {:?}", p.1);
         }
+        if seed == 1 {
+            // docs/REPRODUCTION.md: most of the vehicle's +1s in `a4` come from backing.
+            let kept = (
+                count(&paper, Reward::Positive),
+                count(&local, Reward::Positive),
+            );
+            assert_eq!(
+                kept,
+                (12, 3),
+                "seed 1: the vehicle's +1s, paper and forward rule"
+            );
+        }
     }
 }
 

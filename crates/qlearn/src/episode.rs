@@ -149,7 +149,7 @@ impl Episode {
     }
 
     /// A fresh episode under the same arbitration and reinforcement function: no move counted,
-    /// no run of avoidance moves under way.
+    /// no recent move remembered.
     pub fn restart(&mut self) {
         *self = Self::new(self.arbiter, self.reward);
     }
@@ -219,7 +219,7 @@ mod tests {
             },
         );
         let ahead = episode.commanded(&near(0.5), WheelCommand::new(5, 5));
-        // Closer: 0 for the paper, and the run of avoidance moves is [forward].
+        // Closer: 0 for the paper, and the robot's last move is forward.
         assert_eq!(episode.score(&ahead, &near(0.6), 4.0), Reward::Zero);
         let back = episode.commanded(&near(0.6), WheelCommand::new(-5, -5));
         // Backing away is avoiding (+1 for the paper), but it completes forward-backward.

@@ -7,7 +7,7 @@ use crate::error::LabError;
 
 /// The objective learning criterion.
 ///
-/// Defaults, decided from principles before any result was looked at:
+/// The defaults, and why:
 ///
 /// - `every = 50` learning moves between tests: 1/100 of the default budget and half the
 ///   fastest learning time the paper reports (Q-KOHON, 100 moves), so that the resolution of

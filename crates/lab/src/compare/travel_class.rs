@@ -23,12 +23,9 @@ use super::criterion::Pooled;
 /// less than half of what the criterion asks is not going anywhere, whatever its wheels do; a
 /// shuttle (forward to the obstacle, back, again) covers about 0 and is *small*. The classes do
 /// not depend on `--min-travel`, so they describe a policy under either criterion. With R of
-/// 0 mm or less the thresholds are 0: any net progress is *forward*.
-///
-/// A first version of the rule called a test *changes* whenever its two halves fell in
-/// different classes; it classed the Braitenberg vehicle itself as *changes* in `a4`, where the
-/// vehicle covers its whole distance in the first half of the test and then comes to rest, so
-/// "changes" now means that the curve turns round, not that it flattens.
+/// 0 mm or less the thresholds are 0: any net progress is *forward*. A curve that flattens (the
+/// Braitenberg vehicle in `a4` covers its whole distance in the first half of a test and then
+/// rests) is not *changes*: only one that turns round is.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize)]
 #[serde(rename_all = "snake_case")]
 pub enum TravelClass {
@@ -38,7 +35,8 @@ pub enum TravelClass {
     Backward,
     /// Small movements (figure 47 c), the shuttle of section 8 included.
     Small,
-    /// Changes its policy during the test (figure 47 d): the halves differ.
+    /// Changes its policy during the test (figure 47 d): one half goes forward, the other
+    /// backward.
     Changes,
 }
 
