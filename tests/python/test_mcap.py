@@ -154,8 +154,11 @@ def test_decoded_values(recording):
         assert s.detected == (b.avoidance == 1)
     for (_, r), b in zip(by_topic["/reward"], behaviours):
         assert r.value in (-1, 0, 1) and r.counted == (b.avoidance == 1)
-    for _, c in by_topic["/command"]:
-        assert isinstance(c.left, int) and isinstance(c.right, int)
+    for (_, c), b in zip(by_topic["/command"], behaviours):
+        if b.avoidance == 0:  # the forward behaviour's command, 10 units per wheel
+            assert (c.left, c.right) == (10, 10)
+        else:
+            assert -127 <= c.left <= 127 and -127 <= c.right <= 127
     learner = as_dict(by_topic["/learner"][-1][1])
     assert learner["name"] == "braitenberg" and learner["phase"] == "run"
     assert "q_value" not in learner  # a fixed controller has no Q value: the field is absent

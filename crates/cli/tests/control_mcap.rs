@@ -216,7 +216,8 @@ fn a_simulated_robots_odometry_follows_the_simulated_path() {
 fn an_unwritable_recording_fails_before_the_robot_moves() {
     let dir = tempfile::tempdir().unwrap();
     let missing = dir.path().join("no-such-dir").join("x.mcap");
-    // A missing directory fails to open; /dev/full opens but fails to write.
+    // A missing directory, and a device (/dev/full would open but fail to write): both are
+    // refused when the outputs are checked, before the robot is connected.
     let mut paths = vec![missing.to_str().unwrap().to_owned()];
     if Path::new("/dev/full").exists() {
         paths.push("/dev/full".to_owned());
@@ -227,11 +228,11 @@ fn an_unwritable_recording_fails_before_the_robot_moves() {
         let stderr = String::from_utf8_lossy(&out.stderr);
         assert_eq!(out.status.code(), Some(1), "{stderr}");
         assert!(
-            stderr.contains(&format!("cannot create the recording {path}")),
+            stderr.contains(&format!("cannot write --mcap {path}")),
             "{stderr}"
         );
         assert!(out.stdout.is_empty(), "no run, no statistics");
-        // The robot was asked its version and nothing else: it never moved.
+        // The robot never moved.
         let summary = server.finish();
         assert!(
             summary.contains("0 speed commands, 0 control steps"),

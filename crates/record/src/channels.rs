@@ -13,7 +13,7 @@ use foxglove::schemas::{
 use foxglove::{Channel, Context};
 use khepera_lab::Phase;
 use khepera_sim::Pose;
-use qlearn::{Behaviour, Reward};
+use qlearn::Behaviour;
 
 use crate::messages;
 use crate::recorder::RecordingInfo;
@@ -246,11 +246,7 @@ impl Channels {
         }
         let n = &mut self.messages;
         let reward = messages::Reward {
-            value: match s.reward {
-                Reward::Negative => -1,
-                Reward::Zero => 0,
-                Reward::Positive => 1,
-            },
+            value: i32::from(s.reward.sign()),
             counted: avoidance,
         };
         Self::log(n, &self.reward, &reward, end);
@@ -293,8 +289,7 @@ pub const RAY_HYSTERESIS_TENTHS: f32 = 0.8;
 /// The ray levels after `lit` for `readings`: a ray follows its reading in tenths
 /// ([`RobotScene::levels`]) once the reading is more than [`RAY_HYSTERESIS_TENTHS`] away from
 /// the ray's level, so that noise at the boundary between two tenths does not republish the
-/// ray every step (without it, a Braitenberg run in `a4` republished rays in 42% of its steps;
-/// with it, in about 1%). The readings themselves are on `/sensors`.
+/// ray every step. The readings themselves are on `/sensors`.
 pub fn follow(lit: [u8; 8], readings: &[f32; 8]) -> [u8; 8] {
     let now = RobotScene::levels(readings);
     std::array::from_fn(|k| {

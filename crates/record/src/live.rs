@@ -124,11 +124,6 @@ impl Live {
         self.server.as_ref().map_or(0, WebSocketServerHandle::port)
     }
 
-    /// Messages sent to the server so far.
-    pub fn messages(&self) -> u64 {
-        self.channels.messages
-    }
-
     /// Whether a client is subscribed to any channel.
     fn heard(&self) -> bool {
         self.subscriptions.open.load(Ordering::Acquire) > 0

@@ -20,7 +20,7 @@ use crate::Error;
 pub use crate::channels::{RAY_HYSTERESIS_TENTHS, follow};
 use crate::live::{Live, LiveOptions};
 use crate::step::{Item, Step};
-pub use crate::step::{LearnerState, StepRecord, reward_name};
+pub use crate::step::{LearnerState, StepRecord};
 use crate::writer::{self, Batch, Flush, Sink};
 
 /// What a recording says about itself (the `khepera` metadata record).
@@ -77,8 +77,6 @@ pub struct RecordSummary {
     pub steps: u64,
     /// Messages written to the file, on every channel.
     pub messages: u64,
-    /// Messages sent to the live view.
-    pub live_messages: u64,
 }
 
 /// Batches waiting for the writer thread, at most (the control loop blocks beyond).
@@ -370,12 +368,12 @@ impl<W: Write + Seek> Recorder<W> {
     /// still read every completed chunk).
     pub fn finish(mut self) -> Result<RecordSummary, Error> {
         self.check()?;
-        let live_messages = self.live.take().map_or(0, |live| live.messages());
+        // The live view stops first: its server is aborted, never waited for.
+        drop(self.live.take());
         if !self.file {
             return Ok(RecordSummary {
                 steps: self.steps,
                 messages: 0,
-                live_messages,
             });
         }
         self.send(Flush::No)?;
@@ -391,7 +389,6 @@ impl<W: Write + Seek> Recorder<W> {
         Ok(RecordSummary {
             steps: self.steps,
             messages,
-            live_messages,
         })
     }
 }

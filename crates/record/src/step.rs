@@ -4,10 +4,9 @@
 use khepera_lab::Phase;
 use khepera_sim::Pose;
 use qlearn::{Behaviour, Indicators, Reward, Situation, WheelCommand};
-use serde::Serialize;
 
 /// What the avoidance module was after a step (the `/learner` channel).
-#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+#[derive(Debug, Clone, Copy, PartialEq)]
 pub struct LearnerState<'a> {
     /// Learner or controller name (`qtable`, `som`, `braitenberg`, ...).
     pub name: &'a str,
@@ -26,21 +25,6 @@ pub struct LearnerState<'a> {
     /// Where that Q value is held: Q-KOHON's winning neurone (0-15), QCON's network per
     /// action (0-24), a table's entry (`25 · situation code + action`).
     pub unit: Option<u32>,
-}
-
-impl<'a> LearnerState<'a> {
-    /// The state of a fixed controller named `name`.
-    pub fn fixed(name: &'a str) -> Self {
-        Self {
-            name,
-            phase: Phase::Run,
-            iterations: 0,
-            updates: 0,
-            explore: false,
-            q_value: None,
-            unit: None,
-        }
-    }
 }
 
 /// One control step to record, wherever it came from (the simulator or a robot).
@@ -63,15 +47,6 @@ pub struct StepRecord<'a> {
     pub indicators: &'a Indicators,
     /// The avoidance module's state after the step.
     pub learner: LearnerState<'a>,
-}
-
-/// The name of a reward on `/reward`.
-pub fn reward_name(reward: Reward) -> &'static str {
-    match reward {
-        Reward::Negative => "negative",
-        Reward::Zero => "zero",
-        Reward::Positive => "positive",
-    }
 }
 
 /// One control step as the control loop hands it to the writer thread: [`StepRecord`]

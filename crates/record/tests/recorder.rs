@@ -1,6 +1,6 @@
 //! Guards the recorder: a recorded run is the run (same result as the experiment functions),
-//! the file reads back (arena, path, indicators, every channel), every message fits its JSON
-//! Schema, and a torn file (a killed writer) still reads up to its last completed chunk.
+//! the file reads back (arena, path, indicators, every channel), every message decodes by the
+//! schema in the file, and a torn file (a killed writer) still reads up to its last completed chunk.
 
 use std::collections::BTreeMap;
 

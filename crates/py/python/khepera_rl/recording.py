@@ -73,9 +73,11 @@ def read_recording(path: str | os.PathLike[str]) -> Recording:
     with open(path, "rb") as f:
         reader = reader_class(f, validate_crcs=True, decoder_factories=[decoders])
         try:
+            # Written before the first message: the rest of the file is read once, below.
             for m in reader.iter_metadata():
                 if m.name == "khepera":
                     metadata = dict(m.metadata)
+                    break
         except end_of_file:
             complete = False
     with open(path, "rb") as f:
