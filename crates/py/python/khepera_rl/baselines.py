@@ -32,7 +32,6 @@ from collections.abc import Sequence
 from dataclasses import dataclass, field
 from typing import Any
 
-import numpy as np
 
 from khepera_rl.comparison import ComparisonResults, judge
 from khepera_rl.errors import ConfigError
@@ -217,28 +216,56 @@ def quantile(values: Sequence[float], p: float) -> float:
     return a if h == lo or a == b else a + (h - lo) * (b - a)
 
 
-def summarize(cells: Sequence[dict[str, Any]]) -> dict[str, Any]:
-    """One row of :func:`khepera_rl.compare`'s ``rows`` table from one subject's cells."""
+def _mean_std(values: Sequence[float]) -> tuple[float, float]:
+    """The mean and sample standard deviation (0 for one value; both 0 for none), summed in
+    order as :func:`khepera_rl.compare`'s rows sum them."""
+    if not values:
+        return 0.0, 0.0
+    mean = sum(values) / len(values)
+    if len(values) < 2:
+        return mean, 0.0
+    return mean, math.sqrt(sum((v - mean) * (v - mean) for v in values) / (len(values) - 1))
+
+
+def summarize(cells: Sequence[dict[str, Any]], *, seconds_per_move: float = 0.4) -> dict[str, Any]:
+    """One row of :func:`khepera_rl.compare`'s ``rows`` table from one subject's cells, by
+    its rules: quartiles of the moves to learn (never as +inf); ``share_never`` the share of
+    cells that never learned (for a reference: whose test fails the criterion); ``updates`` the
+    median over the cells that learned (NaN if none did); ``memory`` the median over the cells
+    that learned, or over every cell if none did (NaN for a reference);
+    ``learning_time_s`` the median moves times ``seconds_per_move``; the after-learning means
+    and sample standard deviations over every cell. ``speed_up`` is not a row's own:
+    :func:`khepera_rl.sweep.sweep` adds it."""
     moves = [float(c["moves_to_learn"]) for c in cells]
     learned = [c for c in cells if c["learned"]]
-    times = [float(c["learning_time_s"]) for c in cells]
+    reference = cells[0]["kind"] == "reference"
+    median = quantile(moves, 0.5)
+
+    def memories(of: Sequence[dict[str, Any]]) -> list[float]:
+        return [float(c["memory"]) for c in of if not math.isnan(float(c["memory"]))]
+
+    memory = memories(learned if learned else cells)
     row: dict[str, Any] = {
         "learner": cells[0]["learner"],
         "kind": cells[0]["kind"],
         "runs": len(cells),
-        "median": quantile(moves, 0.5),
+        "median": median,
         "q1": quantile(moves, 0.25),
         "q3": quantile(moves, 0.75),
-        "share_never": sum(1 for c in cells if not c["learned"]) / len(cells),
-        "learning_time_s": quantile(times, 0.5),
+        "share_never": (
+            sum(1 for c in cells if not c["passed"]) if reference
+            else sum(1 for c in cells if not c["learned"])
+        ) / len(cells),
+        "learning_time_s": median * seconds_per_move if math.isfinite(median) else math.inf,
         "updates": quantile([float(c["updates"]) for c in learned], 0.5) if learned else math.nan,
-        "memory": float(np.median([c["memory"] for c in cells])),
-        "memory_is_table": bool(cells[0]["memory_is_table"]),
+        "memory": quantile(memory, 0.5) if memory else math.nan,
+        "memory_is_table": next(
+            (bool(c["memory_is_table"]) for c in cells if not math.isnan(float(c["memory"]))),
+            False,
+        ),
     }
     for key in ("l_plus", "l_minus", "g", "distance_mm", "reference_mm"):
-        values = np.array([c[key] for c in cells], dtype=np.float64)
-        row[f"{key}_mean"] = float(values.mean())
-        row[f"{key}_std"] = float(values.std(ddof=1)) if len(values) > 1 else 0.0
+        row[f"{key}_mean"], row[f"{key}_std"] = _mean_std([float(c[key]) for c in cells])
     for name in ("forward", "backward", "small", "changes"):
         row[f"class_{name}"] = sum(1 for c in cells if c["class"] == name)
     return row

@@ -28,6 +28,10 @@ from khepera_rl.errors import ConfigError
 
 REFERENCES = ("braitenberg", "random")
 
+# compare()'s and AgentConfig's defaults for the settings a row needs.
+_BUDGET = 5000
+_SECONDS_PER_MOVE = 0.4
+
 # compare()'s settings that a judge() of a reference takes too.
 _TEST_SETTINGS = (
     "arena",
@@ -38,13 +42,31 @@ _TEST_SETTINGS = (
     "max_steps_per_move",
 )
 
+# compare()'s settings that change a reference's test but that judge() does not take: a
+# reference cell refuses them unless they are compare()'s defaults. (test_arena is judge()'s
+# arena; the other settings are the learners' own and leave a reference's test unchanged.)
+_SIMULATION_SETTINGS = (
+    "wheel_noise",
+    "sensor_gain_noise",
+    "sensor_offset_noise",
+    "braitenberg_rounding",
+)
+_DEFAULTS: dict[str, Any] = {
+    "wheel_noise": None,
+    "sensor_gain_noise": None,
+    "sensor_offset_noise": None,
+    "braitenberg_rounding": "nearest",
+}
+
 
 @dataclass(frozen=True)
 class SweepCell:
     """One cell: ``subject`` (a learner name of :func:`khepera_rl.learner_names`,
     ``"braitenberg"``, ``"random"``, or ``"sb3-dqn"``, ``"sb3-ppo"``, ``"sb3-a2c"``), its
     ``seed``, and :func:`khepera_rl.compare`'s keyword settings (``budget``, ``every``,
-    ``test_moves``, ``arena``, ...)."""
+    ``test_moves``, ``arena``, ...). A reference cell is tested in ``test_arena`` if given,
+    else in ``arena``; it refuses noise and ``braitenberg_rounding`` settings other than
+    :func:`khepera_rl.compare`'s defaults, which its test cannot honour."""
 
     subject: str
     seed: int
@@ -58,14 +80,29 @@ def _scalar(value: Any) -> Any:
 
 def run_cell(cell: SweepCell) -> dict[str, Any]:
     """Runs one cell in this process; returns its row of :func:`khepera_rl.compare`'s
-    ``cells`` table as plain Python values."""
+    ``cells`` table as plain Python values.
+
+    Raises:
+        ConfigError: an unknown subject, a setting out of its range, or a reference cell with
+            a noise or ``braitenberg_rounding`` setting other than the default.
+    """
     settings = dict(cell.settings)
     if cell.subject.startswith("sb3-"):
         from khepera_rl.baselines import AgentConfig, agent_cell
 
         return agent_cell(AgentConfig(cell.subject.removeprefix("sb3-"), **settings), cell.seed)
     if cell.subject in REFERENCES:
+        unsupported = sorted(
+            k for k, v in settings.items() if k in _SIMULATION_SETTINGS and v != _DEFAULTS[k]
+        )
+        if unsupported:
+            raise ConfigError(
+                f"a reference cell ({cell.subject}) cannot honour {', '.join(unsupported)}: "
+                "its test runs in the default simulator with the default Braitenberg rounding"
+            )
         test = {k: v for k, v in settings.items() if k in _TEST_SETTINGS}
+        if settings.get("test_arena") is not None:
+            test["arena"] = settings["test_arena"]
         out = judge(cell.subject, seed=cell.seed, **test)
         return {
             "learner": cell.subject,
@@ -179,7 +216,9 @@ def sweep(
     in the order given, one row per subject (in order of first appearance) with
     :func:`khepera_rl.compare`'s fields computed by the same rules (type-7 quartiles with
     never counted as +inf, sample standard deviations; ``speed_up`` over ``qtable`` when it is
-    swept too), no curves, ``config`` naming the backend's cells.
+    swept too, within the subject's budget), no curves, ``config`` naming the backend's cells.
+    A subject's ``budget`` and ``seconds_per_move`` are those of its first cell (default 5000
+    and 0.4, as :func:`khepera_rl.compare`'s).
 
     Args:
         cells: the cells.
@@ -197,20 +236,32 @@ def sweep(
     by_subject: dict[str, list[dict[str, Any]]] = {}
     for r in results:
         by_subject.setdefault(str(r["learner"]), []).append(r)
-    rows = [summarize(group) for group in by_subject.values()]
+    settings: dict[str, dict[str, Any]] = {}
+    for c in cells:
+        settings.setdefault(c.subject, c.settings)
+    rows = [
+        summarize(
+            group,
+            seconds_per_move=float(
+                settings[str(group[0]["learner"])].get("seconds_per_move", _SECONDS_PER_MOVE)
+            ),
+        )
+        for group in by_subject.values()
+    ]
     qtable = next((r["median"] for r in rows if r["learner"] == "qtable"), None)
     for row in rows:
-        row["speed_up"], row["speed_up_kind"] = _speed_up(row, qtable, cells)
+        budget = int(settings[str(row["learner"])].get("budget", _BUDGET))
+        row["speed_up"], row["speed_up_kind"] = _speed_up(row, qtable, budget)
     total = int(sum(int(r["steps"]) for r in results))
     config = {"cells": [[c.subject, c.seed, c.settings] for c in cells]}
     return ComparisonResults(_table(rows), _table(results), {}, config, total)
 
 
-def _speed_up(row: dict[str, Any], qtable: float | None, cells: Sequence[SweepCell]) -> tuple[float, str]:
-    """``compare``'s speed-up over ``qtable``: a factor, at least, at most, or unknown."""
+def _speed_up(row: dict[str, Any], qtable: float | None, budget: int) -> tuple[float, str]:
+    """``compare``'s speed-up over ``qtable`` within the row's ``budget``: a factor, at
+    least, at most, or unknown."""
     if qtable is None or row["kind"] == "reference":
         return math.nan, ""
-    budget = float(next((c.settings.get("budget", 5000) for c in cells), 5000))
     q, l = qtable, row["median"]
     if math.isfinite(q) and math.isfinite(l):
         return q / max(l, 1.0), "factor"
