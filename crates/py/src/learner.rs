@@ -4,7 +4,8 @@ use std::path::PathBuf;
 
 use khepera_lab::experiment::{TrainConfig, train};
 use khepera_lab::learners::{AnyLearner, LearnerKind};
-use khepera_lab::{LabError, OnLearn, RunConfig, StepOutcome};
+use khepera_lab::remedy::Reflex;
+use khepera_lab::{LabError, OnLearn, Readings, RunConfig, StepOutcome};
 use numpy::ndarray::{Array1, Array2, Array3};
 use numpy::{IntoPyArray, PyArray1, PyArray2};
 use pyo3::prelude::*;
@@ -352,13 +353,16 @@ impl PyLearner {
         Ok(PyBytes::new(py, &bytes))
     }
 
-    /// A learner from the bytes of a model file, with `seed` as its own.
+    /// A learner from the bytes of a model file, with `seed` as its own, relieved by
+    /// `reflexes` (`"none"` or `"braitenberg"`, as the constructor's: a model file does not
+    /// hold the reflex).
     #[staticmethod]
-    #[pyo3(signature = (data, seed = 0))]
-    fn from_bytes(data: &[u8], seed: i128) -> PyResult<Self> {
+    #[pyo3(signature = (data, seed = 0, reflexes = "none"))]
+    fn from_bytes(data: &[u8], seed: i128, reflexes: &str) -> PyResult<Self> {
         let seed = convert::seed("seed", seed)?;
+        let reflex = crate::readings::reflex(reflexes)?;
         AnyLearner::from_bytes(data)
-            .map(|inner| Self::new_with(inner, seed))
+            .map(|inner| Self::new_with(reflex.wrap(inner, &Readings::default()), seed))
             .map_err(|source| {
                 errors::lab(LabError::Model {
                     path: "<bytes>".into(),
@@ -386,9 +390,19 @@ impl PyLearner {
         let learner = slf.borrow();
         let bytes = learner.to_bytes(py)?.into_any();
         let seed = learner.seed.into_pyobject(py)?.into_any();
+        // The constructor's reflex is the only one a `Learner` can hold (the Braitenberg
+        // vehicle rounded by default), and from_bytes rebuilds it.
+        let reflexes = match learner.inner {
+            AnyLearner::Reflexive(_) => Reflex::Braitenberg,
+            _ => Reflex::None,
+        };
+        let reflexes = reflexes.name().into_pyobject(py)?.into_any();
         PyTuple::new(
             py,
-            [from_bytes, PyTuple::new(py, [bytes, seed])?.into_any()],
+            [
+                from_bytes,
+                PyTuple::new(py, [bytes, seed, reflexes])?.into_any(),
+            ],
         )
     }
 

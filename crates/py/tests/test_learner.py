@@ -76,6 +76,22 @@ def test_pickle_and_copy(learner_name: str) -> None:
     assert clone.iterations == 2 * learner.iterations
 
 
+@pytest.mark.parametrize("learner_name", ["qtable", "som"])
+def test_pickle_keeps_the_reflex(learner_name: str) -> None:
+    learner = k.Learner(learner_name, seed=4, reflexes="braitenberg")
+    learner.train(iterations=20, test_moves=5)
+    bare = k.Learner.from_bytes(learner.to_bytes(), seed=4)
+    # Where the learner knows nothing the reflex acts, so it and the same memory without the
+    # reflex act differently there.
+    unknown = [s for s in SITUATIONS if learner.act(s) != bare.act(s)]
+    assert unknown
+    for other in (pickle.loads(pickle.dumps(learner)), copy.deepcopy(learner)):
+        assert other.seed == 4 and other.to_bytes() == learner.to_bytes()
+        assert [other.act(s) for s in SITUATIONS] == [learner.act(s) for s in SITUATIONS]
+    unpickled_bare = pickle.loads(pickle.dumps(bare))
+    assert [unpickled_bare.act(s) for s in unknown] == [bare.act(s) for s in unknown]
+
+
 def test_assess_reads_what_a_move_updates(learner_name: str) -> None:
     learner = k.Learner(learner_name, seed=2)
     s, action = SITUATIONS[3], (-6, 8)
