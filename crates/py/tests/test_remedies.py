@@ -58,8 +58,11 @@ def test_a_reflex_acts_where_the_learner_knows_nothing() -> None:
     situation = np.array([0.9, 0, 0, 0, 0, 0, 0, 0], dtype=np.float32)
     # Figure 3 on sensor 1 at 0.9: (10, -5.3) on the action grid.
     assert learner.act(situation) == (10, -5)
+    plain = learner.copy()
     results = learner.train(iterations=100, test_moves=50, forbid="shuttle", reward="forward")
     assert results.summary.num_rows == 2
+    plain.train(iterations=100, test_moves=50)
+    assert learner.to_bytes() != plain.to_bytes(), "forbid and reward change what is learned"
 
 
 def test_compare_takes_the_remedies() -> None:
