@@ -209,7 +209,10 @@ fn a_stuck_then_vanished_client_does_not_hold_up_the_control_loop() {
         "127.0.0.1:0",
     ]);
     let started = Instant::now();
-    // One client subscribes to everything and never reads again (its queue fills up).
+    // One client subscribes to everything and never reads again. (The run's few hundred
+    // messages fit the sockets' buffers, so the SDK's own full-queue path, which drops the
+    // oldest, is not reached here; what is tested is that a reader that stops or vanishes
+    // costs the loop nothing.)
     let (mut stuck, channels) = connect(port);
     let all: Vec<&str> = topics::ALL.iter().map(|(t, _)| *t).collect();
     subscribe(&mut stuck, &channels, &all);

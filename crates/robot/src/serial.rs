@@ -84,14 +84,15 @@ impl LinkStats {
     }
 
     fn count(&mut self, fault: &LinkFault) {
-        self.failed_attempts += 1;
-        match fault {
-            LinkFault::Garbled(_) | LinkFault::Incomplete(_) => self.garbled += 1,
-            LinkFault::Timeout(_) => self.timeouts += 1,
-            LinkFault::Closed | LinkFault::Io(_) => self.io_errors += 1,
+        let kind = match fault {
+            LinkFault::Garbled(_) | LinkFault::Incomplete(_) => &mut self.garbled,
+            LinkFault::Timeout(_) => &mut self.timeouts,
+            LinkFault::Closed | LinkFault::Io(_) => &mut self.io_errors,
             // Not a fault of the link: the wait was cut short.
-            LinkFault::Interrupted => self.failed_attempts -= 1,
-        }
+            LinkFault::Interrupted => return,
+        };
+        *kind += 1;
+        self.failed_attempts += 1;
     }
 }
 
@@ -108,7 +109,7 @@ pub struct SerialRobot<L: Link> {
 /// Opens `path` as the robot's link: `baud` (one of [`BAUD_RATES`]), 8 data bits, no parity,
 /// 2 stop bits, no flow control. `timeout` bounds one read: [`SerialRobot`] waits for a reply
 /// in reads of that length, so a short one (tens of milliseconds) lets it notice an
-/// interrupt ([`SerialRobot::with_interrupt`]) at once.
+/// interrupt ([`SerialRobot::connect_with_interrupt`]) at once.
 pub fn open_port(path: &str, baud: u32, timeout: Duration) -> Result<TTYPort, RobotError> {
     serialport::new(path, baud)
         .data_bits(DataBits::Eight)
@@ -151,8 +152,10 @@ impl<L: Link> SerialRobot<L> {
         Self::connect_inner(link, config, None)
     }
 
-    /// [`SerialRobot::connect`], interruptible by `flag` from the first command on
-    /// ([`SerialRobot::with_interrupt`]).
+    /// [`SerialRobot::connect`], interruptible by `flag` from the first command on: every wait
+    /// for a reply ends as soon as `flag` is set (a signal, Ctrl-C), and the command fails at
+    /// once with [`RobotError::Interrupted`], whatever the reply timeout and attempts left.
+    /// [`Robot::stop`] still sends `D,0,0` then, within [`STOP_BUDGET`].
     pub fn connect_with_interrupt(
         link: L,
         config: SerialConfig,
@@ -186,14 +189,6 @@ impl<L: Link> SerialRobot<L> {
             other => unreachable!("a version reply, got {other:?}"),
         }
         Ok(robot)
-    }
-
-    /// Makes every wait for a reply end as soon as `flag` is set (a signal, Ctrl-C): the
-    /// command fails at once with [`RobotError::Interrupted`], whatever the reply timeout and
-    /// attempts left. [`Robot::stop`] still sends `D,0,0` then, within [`STOP_BUDGET`].
-    pub fn with_interrupt(mut self, flag: Arc<AtomicBool>) -> Self {
-        self.interrupt = Some(flag);
-        self
     }
 
     fn interrupted(&self) -> bool {
