@@ -246,12 +246,28 @@ pub fn learner_cell(
     config: &CompareConfig,
     observer: &mut CellObserver<'_>,
 ) -> Result<Cell, LabError> {
+    let reference_mm = travel_reference(base, seed, config)?;
+    learner_cell_against(base, kind, seed, config, reference_mm, observer)
+}
+
+/// [`learner_cell`] with the seed's [`travel_reference`] already measured (a comparison
+/// measures it once per seed, in the Braitenberg vehicle's cell).
+pub(crate) fn learner_cell_against(
+    base: &RunConfig,
+    kind: LearnerKind,
+    seed: u64,
+    config: &CompareConfig,
+    reference_mm: f32,
+    observer: &mut CellObserver<'_>,
+) -> Result<Cell, LabError> {
     let horizon = match config.horizon {
         Horizon::Paper => kind.paper_budget(),
         Horizon::Budget => config.budget,
     };
     let learner = base.build_learner(kind, seed, horizon);
-    learner_cell_from(base, learner, seed, config, observer)
+    let cell = learn_from(base, learner, seed, config, reference_mm, observer)?;
+    observer.end()?;
+    Ok(cell)
 }
 
 /// Learns `learner` (built by the caller, e.g. with a configuration of its own) from seed `seed`
@@ -263,7 +279,8 @@ pub fn learner_cell_from(
     config: &CompareConfig,
     observer: &mut CellObserver<'_>,
 ) -> Result<Cell, LabError> {
-    let cell = learn_from(base, learner, seed, config, observer)?;
+    let reference_mm = travel_reference(base, seed, config)?;
+    let cell = learn_from(base, learner, seed, config, reference_mm, observer)?;
     observer.end()?;
     Ok(cell)
 }
@@ -273,10 +290,10 @@ fn learn_from(
     mut learner: AnyLearner,
     seed: u64,
     config: &CompareConfig,
+    reference_mm: f32,
     observer: &mut CellObserver<'_>,
 ) -> Result<Cell, LabError> {
     let kind = learner.kind();
-    let reference_mm = travel_reference(base, seed, config)?;
     let mut run = base.clone();
     run.seed = seed;
     let mut session = Session::new(
@@ -428,6 +445,19 @@ pub fn reference_cell(
     config: &CompareConfig,
     observer: &mut CellObserver<'_>,
 ) -> Result<Cell, LabError> {
+    reference_cell_against(base, kind, seed, config, None, observer)
+}
+
+/// [`reference_cell`], with the seed's [`travel_reference`] when it is already measured (the
+/// Braitenberg vehicle's cell measures it itself).
+pub(crate) fn reference_cell_against(
+    base: &RunConfig,
+    kind: ControllerKind,
+    seed: u64,
+    config: &CompareConfig,
+    reference_mm: Option<f32>,
+    observer: &mut CellObserver<'_>,
+) -> Result<Cell, LabError> {
     let mut steps = 0u64;
     let pooled = run_test(
         base,
@@ -442,9 +472,10 @@ pub fn reference_cell(
     )?
     .unwrap_or_default();
     observer.end()?;
-    let reference_mm = match kind {
-        ControllerKind::Braitenberg => pooled.distance_per_run_mm(),
-        ControllerKind::Random => travel_reference(base, seed, config)?,
+    let reference_mm = match (kind, reference_mm) {
+        (ControllerKind::Braitenberg, _) => pooled.distance_per_run_mm(),
+        (ControllerKind::Random, Some(r)) => r,
+        (ControllerKind::Random, None) => travel_reference(base, seed, config)?,
     };
     Ok(Cell {
         subject: Subject::Reference(kind),

@@ -2,7 +2,7 @@
 
 use serde::Serialize;
 
-use super::cell::{Cell, CellObserver, Subject, learner_cell, reference_cell};
+use super::cell::{Cell, CellObserver, Subject, learner_cell_against, reference_cell_against};
 use super::criterion::CriterionConfig;
 use super::summary::{Row, SpeedUp};
 use crate::error::LabError;
@@ -143,29 +143,55 @@ pub fn compare(
         .map(|&k| Subject::Learner(k))
         .chain(REFERENCES.iter().map(|&c| Subject::Reference(c)))
         .collect();
+    let run_cell = |subject: Subject, seed: u64, reference_mm: Option<f32>| {
+        checkpoint();
+        let mut observer = watch(subject, seed)?;
+        let observer: &mut CellObserver<'_> = match observer.as_deref_mut() {
+            Some(o) => o,
+            None => &mut (),
+        };
+        let cell = match (subject, reference_mm) {
+            (Subject::Learner(kind), Some(r)) => {
+                learner_cell_against(base, kind, seed, config, r, observer)
+            }
+            (Subject::Learner(_), None) => unreachable!("a learner cell runs after its reference"),
+            (Subject::Reference(kind), r) => {
+                reference_cell_against(base, kind, seed, config, r, observer)
+            }
+        };
+        progress();
+        cell
+    };
+    // The Braitenberg vehicle's cell of each seed measures the travel reference of every cell
+    // of that seed: those run first, once.
+    let vehicle = Subject::Reference(ControllerKind::Braitenberg);
+    let vehicle_cells: Vec<Cell> = seeds
+        .par_iter()
+        .map(|&seed| run_cell(vehicle, seed, None))
+        .collect::<Result<_, _>>()?;
+    let reference_of = |seed: u64| {
+        vehicle_cells
+            .iter()
+            .find(|c| c.seed == seed)
+            .map(|c| c.reference_mm)
+    };
     let jobs: Vec<(Subject, u64)> = subjects
         .iter()
+        .filter(|&&s| s != vehicle)
         .flat_map(|&s| seeds.iter().map(move |&seed| (s, seed)))
         .collect();
     // The slow cells (learners that never learn) first, so that the pool stays busy at the end:
     // the order of execution does not change the results, which are collected in job order.
-    let cells: Vec<Cell> = jobs
+    let mut others: Vec<Cell> = jobs
         .par_iter()
-        .map(|&(subject, seed)| {
-            checkpoint();
-            let mut observer = watch(subject, seed)?;
-            let observer: &mut CellObserver<'_> = match observer.as_deref_mut() {
-                Some(o) => o,
-                None => &mut (),
-            };
-            let cell = match subject {
-                Subject::Learner(kind) => learner_cell(base, kind, seed, config, observer),
-                Subject::Reference(kind) => reference_cell(base, kind, seed, config, observer),
-            };
-            progress();
-            cell
-        })
+        .map(|&(subject, seed)| run_cell(subject, seed, reference_of(seed)))
         .collect::<Result<_, _>>()?;
+    // Every cell, subject-major in `subjects`' order (the learners, the vehicle, random),
+    // seeds in order.
+    let random = others.split_off(learners.len() * seeds.len());
+    let mut cells = others;
+    cells.extend(vehicle_cells);
+    cells.extend(random);
     let rows: Vec<Row> = subjects
         .iter()
         .map(|&s| {
