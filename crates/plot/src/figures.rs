@@ -56,6 +56,37 @@ fn draw_legend<'b>(
         .draw()
 }
 
+/// The learning-curve figures: L+, L- and G.
+const CURVE_FILES: [&str; 3] = ["l_plus.svg", "l_minus.svg", "g.svg"];
+
+/// The learning-time chart (figure 46).
+const LEARNING_TIME_FILE: &str = "learning_time.svg";
+
+/// The distance curves of learner `k` (figure 47).
+fn distance_file(k: LearnerKind) -> String {
+    format!("distance_{}.svg", k.name())
+}
+
+/// The frozen path of learner `k` (figures 12, 40).
+fn trace_file(k: LearnerKind) -> String {
+    format!("trace_{}.svg", k.name())
+}
+
+/// Every file [`write_all`] can write into `dir`, whichever learners a comparison has, so that
+/// a caller can check them before the work.
+pub fn paths(dir: &Path) -> Vec<PathBuf> {
+    CURVE_FILES
+        .iter()
+        .chain([&LEARNING_TIME_FILE])
+        .map(|name| dir.join(name))
+        .chain(
+            LearnerKind::ALL
+                .iter()
+                .flat_map(|&k| [dir.join(distance_file(k)), dir.join(trace_file(k))]),
+        )
+        .collect()
+}
+
 /// Writes every figure of `comparison` into `dir` (created if needed); returns the files.
 ///
 /// The learning curves average, at each learning move, the seeds still learning at that move
@@ -98,33 +129,33 @@ pub fn write_all(
         };
         for (name, title, f) in [
             (
-                "l_plus.svg",
+                CURVE_FILES[0],
                 "L+ during learning (mean ± std over seeds)",
                 (|p: &CurvePoint| p.l_plus) as fn(&CurvePoint) -> f32,
             ),
             (
-                "l_minus.svg",
+                CURVE_FILES[1],
                 "L- during learning (mean ± std over seeds)",
                 |p: &CurvePoint| p.l_minus,
             ),
             (
-                "g.svg",
+                CURVE_FILES[2],
                 "G during learning (mean ± std over seeds)",
                 |p: &CurvePoint| p.g,
             ),
         ] {
             let path = dir.join(name);
-            let y_max = if name == "g.svg" { 1.2 } else { 1.0 };
+            let y_max = if name == CURVE_FILES[2] { 1.2 } else { 1.0 };
             write_curves(&path, title, "indicator", y_max, &curves(f))?;
             written.push(path);
         }
         for &k in &learners {
-            let path = dir.join(format!("distance_{}.svg", k.name()));
+            let path = dir.join(distance_file(k));
             write_distances(&path, k, &cells_of(k))?;
             written.push(path);
         }
     }
-    let path = dir.join("learning_time.svg");
+    let path = dir.join(LEARNING_TIME_FILE);
     write_learning_times(&path, comparison)?;
     written.push(path);
     for &k in &learners {
@@ -148,7 +179,7 @@ pub fn write_all(
             k.name(),
             cell.seed
         );
-        let path = dir.join(format!("trace_{}.svg", k.name()));
+        let path = dir.join(trace_file(k));
         crate::trace_svg::write_trace(&path, arena, &run.trace, &title)?;
         written.push(path);
     }

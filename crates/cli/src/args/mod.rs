@@ -115,9 +115,7 @@ pub struct ExperimentArgs {
 impl ExperimentArgs {
     /// The arena `--arena` names.
     pub fn resolve_arena(&self) -> anyhow::Result<khepera_sim::Arena> {
-        use anyhow::Context;
-        khepera_sim::Arena::resolve(&self.arena)
-            .with_context(|| format!("cannot use arena `{}`", self.arena))
+        resolve_arena("arena", &self.arena)
     }
 
     /// The simulator's configuration, its noise as the flags set it.
@@ -126,6 +124,13 @@ impl ExperimentArgs {
         self.sim.apply(&mut sim)?;
         Ok(sim)
     }
+}
+
+/// The arena `name` (built-in or a TOML file) of `what` (`arena`, `--test-arena`), or an error
+/// naming both.
+pub fn resolve_arena(what: &str, name: &str) -> anyhow::Result<khepera_sim::Arena> {
+    use anyhow::Context;
+    khepera_sim::Arena::resolve(name).with_context(|| format!("cannot use {what} `{name}`"))
 }
 
 /// `khepera run`.

@@ -2,7 +2,7 @@
 //! and 46), with Braitenberg and random as references.
 
 use std::fmt::Write as _;
-use std::path::{Path, PathBuf};
+use std::path::PathBuf;
 use std::time::Instant;
 
 use anyhow::{Context, bail};
@@ -19,6 +19,7 @@ use qlearn::Memory;
 
 use super::cell_recording::{self, CellRecording};
 use crate::args::compare::{CompareArgs, HorizonArg};
+use crate::args::resolve_arena;
 use crate::{output, progress};
 
 /// `compare`'s arguments, resolved.
@@ -43,15 +44,12 @@ impl CompareSettings {
     fn resolve(args: CompareArgs) -> anyhow::Result<Self> {
         let seeds = super::outputs::seeds(args.seed, args.runs)?;
         check_files(&args)?;
-        let arena = Arena::resolve(&args.arena)
-            .with_context(|| format!("cannot use arena `{}`", args.arena))?;
-        let test_arena = match &args.test_arena {
-            Some(name) => Some(
-                Arena::resolve(name)
-                    .with_context(|| format!("cannot use --test-arena `{name}`"))?,
-            ),
-            None => None,
-        };
+        let arena = resolve_arena("arena", &args.arena)?;
+        let test_arena = args
+            .test_arena
+            .as_deref()
+            .map(|name| resolve_arena("--test-arena", name))
+            .transpose()?;
         let learners = parse_learners(&args.learners)?;
         let defaults = CriterionConfig::default();
         let criterion = CriterionConfig {
@@ -98,42 +96,25 @@ impl CompareSettings {
 }
 
 /// Checks `--csv` and `--out` before the comparison: each can be written, and the CSV is
-/// neither the arena file nor one of the figures `--out` receives.
+/// neither an arena file nor one of the figures `--out` receives.
 fn check_files(args: &CompareArgs) -> anyhow::Result<()> {
-    let mut inputs: Vec<(&str, &Path)> = Vec::new();
-    let arenas = [
-        ("--arena", Some(&args.arena)),
-        ("--test-arena", args.test_arena.as_ref()),
-    ];
-    for (flag, name) in arenas {
-        if let Some(path) = name.map(Path::new).filter(|p| p.is_file()) {
-            inputs.push((flag, path));
+    let figures = match &args.out {
+        Some(dir) => {
+            super::outputs::dir("--out", dir)?;
+            khepera_plot::figures::paths(dir)
         }
+        None => Vec::new(),
+    };
+    let mut files = super::outputs::Files::default();
+    files.arena(&args.arena);
+    if let Some(name) = &args.test_arena {
+        files.arena_of("--test-arena", name);
     }
-    let mut outputs: Vec<(&str, &Path)> = Vec::new();
-    if let Some(csv) = &args.csv {
-        super::outputs::file("--csv", csv)?;
-        outputs.push(("--csv", csv));
-    }
-    let mut figures = Vec::new();
-    if let Some(dir) = &args.out {
-        super::outputs::dir("--out", dir)?;
-        // The files `figures::write_all` writes, for every learner and reference.
-        let subjects = LearnerKind::ALL
-            .iter()
-            .map(|k| k.name())
-            .chain(["braitenberg", "random"]);
-        figures = ["l_plus.svg", "l_minus.svg", "g.svg", "learning_time.svg"]
-            .map(String::from)
-            .into_iter()
-            .chain(subjects.flat_map(|n| [format!("distance_{n}.svg"), format!("trace_{n}.svg")]))
-            .map(|name| dir.join(name))
-            .collect();
-    }
+    files.output("--csv", args.csv.as_deref())?;
     for figure in &figures {
-        outputs.push(("a figure of --out", figure));
+        files.output_in_new_dir("a figure of --out", figure);
     }
-    super::outputs::distinct(&inputs, &outputs)
+    files.distinct()
 }
 
 fn parse_learners(list: &str) -> anyhow::Result<Vec<LearnerKind>> {

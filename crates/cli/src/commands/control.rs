@@ -183,8 +183,7 @@ impl RobotHandle {
     fn connect(settings: &ControlSettings, stop: &Arc<AtomicBool>) -> anyhow::Result<Self> {
         match &settings.robot {
             RobotSpec::Sim { arena } => {
-                let arena =
-                    Arena::resolve(arena).with_context(|| format!("cannot use arena `{arena}`"))?;
+                let arena = crate::args::resolve_arena("arena", arena)?;
                 // The same start pose as `khepera run` with this seed.
                 let start = RunConfig::new(arena.clone(), settings.seed).start_pose()?;
                 let robot =

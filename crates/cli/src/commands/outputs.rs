@@ -57,6 +57,12 @@ impl<'a> Files<'a> {
         Ok(())
     }
 
+    /// An output written into a directory the command creates (`compare --out`): it cannot be
+    /// checked as a file yet, only against the other files.
+    pub fn output_in_new_dir(&mut self, flag: &'a str, path: &'a Path) {
+        self.outputs.push((flag, path));
+    }
+
     /// Checks that no output is an input or another output ([`distinct()`]).
     pub fn distinct(&self) -> anyhow::Result<()> {
         distinct(&self.inputs, &self.outputs)

@@ -8,15 +8,14 @@ use std::time::Duration;
 use anyhow::Context;
 use khepera_lab::RunConfig;
 use khepera_robot::{Pace, SimRobot, VirtualRobot, open_pty};
-use khepera_sim::{Arena, SimConfig};
+use khepera_sim::SimConfig;
 
 use crate::args::control::ServeArgs;
 use crate::output;
 
 /// Serves until stdin closes (or the process is killed), then prints what it served.
 pub fn execute(args: ServeArgs) -> anyhow::Result<()> {
-    let arena = Arena::resolve(&args.arena)
-        .with_context(|| format!("cannot use arena `{}`", args.arena))?;
+    let arena = crate::args::resolve_arena("arena", &args.arena)?;
     let start = RunConfig::new(arena.clone(), args.seed).start_pose()?;
     let robot = SimRobot::new(&arena, SimConfig::default(), args.seed, Some(start))?;
     let pace = if args.lockstep {

@@ -2,8 +2,6 @@
 
 use std::path::{Path, PathBuf};
 
-use anyhow::Context;
-
 use khepera_lab::Readings;
 use khepera_lab::compare::{CompareConfig, CriterionConfig};
 use khepera_lab::experiment::{
@@ -65,13 +63,11 @@ impl TrainSettings {
         files.output("--mcap", args.mcap.as_deref())?;
         files.distinct()?;
         let arena = e.resolve_arena()?;
-        let test_arena = match &args.test_arena {
-            Some(name) => Some(
-                Arena::resolve(name)
-                    .with_context(|| format!("cannot use --test-arena `{name}`"))?,
-            ),
-            None => None,
-        };
+        let test_arena = args
+            .test_arena
+            .as_deref()
+            .map(|name| crate::args::resolve_arena("--test-arena", name))
+            .transpose()?;
         if test_arena.is_some() && args.mcap.is_some() {
             anyhow::bail!(
                 "--mcap records one arena, and with --test-arena the test runs in another: \
