@@ -190,7 +190,7 @@ pub fn describe(learner: &AnyLearner) -> ModelDescription {
         AnyLearner::SomQvec(l) => Details::Map(qvec_map_summary(l)),
         AnyLearner::Mlp(l) => Details::Network(mlp_summary(l)),
         AnyLearner::Qcon(l) => Details::Network(qcon_summary(l)),
-        AnyLearner::Reflexive(r) => return describe(r.learner()),
+        AnyLearner::Reflexive(_) => unreachable!("without_reflexes unwraps a reflex"),
     };
     ModelDescription {
         learner: kind,

@@ -33,11 +33,6 @@ impl<L: Learner> Reflexes<L> {
         &self.learner
     }
 
-    /// The learner, without its reflex.
-    pub fn into_learner(self) -> L {
-        self.learner
-    }
-
     /// The reflex's command in `situation`, on the action grid.
     pub fn reflex(&self, situation: &Situation) -> WheelCommand {
         actions::command(actions::nearest_index(self.reflex.command(situation)))

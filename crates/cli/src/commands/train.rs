@@ -395,7 +395,7 @@ fn train_table(report: &TrainReport) -> String {
              seeds ({:.0} %)\n",
             q.runs,
             q.of,
-            100.0 * q.runs as f64 / q.of.max(1) as f64
+            100.0 * q.share
         ),
         None => String::new(),
     };
