@@ -355,17 +355,13 @@ pub fn compare<'py>(
     let seeds: Vec<u64> = (0..runs).map(|k| seed + k).collect();
     let mut base = RunConfig::new(resolve_arena(arena)?, seeds[0]);
     base.test_arena = test_arena.map(resolve_arena).transpose()?;
-    base.readings = crate::readings::learner_readings(
-        dyna_planning,
-        cluster_forward,
-        cluster_motion,
-        cluster_spread,
-    )?;
-    base.readings.braitenberg_rounding = crate::readings::rounding(braitenberg_rounding)?;
-    base.sim = crate::readings::sim(wheel_noise, sensor_gain_noise, sensor_offset_noise)?;
-    crate::readings::remedies(forbid, reward, reflexes)?
-        .apply(&mut base)
-        .map_err(errors::lab)?;
+    crate::readings::Settings {
+        readings: [dyna_planning, cluster_forward, cluster_motion, cluster_spread],
+        braitenberg_rounding,
+        noise: [wheel_noise, sensor_gain_noise, sensor_offset_noise],
+        remedies: [forbid, reward, reflexes],
+    }
+    .apply(&mut base)?;
     let comparison = interruptible(py, |progress| {
         lab_compare(
             &base, &kinds, &seeds, &config, progress, progress, &unwatched,

@@ -158,17 +158,13 @@ fn run<'py>(
     }
     let mut base = RunConfig::new(resolve_arena(arena)?, seeds[0]);
     base.record_trace = record_trace;
-    base.readings = readings::learner_readings(
-        dyna_planning,
-        cluster_forward,
-        cluster_motion,
-        cluster_spread,
-    )?;
-    base.readings.braitenberg_rounding = readings::rounding(braitenberg_rounding)?;
-    base.sim = readings::sim(wheel_noise, sensor_gain_noise, sensor_offset_noise)?;
-    readings::remedies(forbid, reward, reflexes)?
-        .apply(&mut base)
-        .map_err(errors::lab)?;
+    readings::Settings {
+        readings: [dyna_planning, cluster_forward, cluster_motion, cluster_spread],
+        braitenberg_rounding,
+        noise: [wheel_noise, sensor_gain_noise, sensor_offset_noise],
+        remedies: [forbid, reward, reflexes],
+    }
+    .apply(&mut base)?;
     let at = |seed: u64| {
         let mut c = base.clone();
         c.seed = seed;

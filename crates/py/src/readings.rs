@@ -3,6 +3,7 @@
 //! `khepera --help`).
 
 use khepera_lab::Readings;
+use khepera_lab::experiment::RunConfig;
 use khepera_lab::remedy::{Forbid, Reflex, Remedies};
 use khepera_sim::SimConfig;
 use pyo3::PyResult;
@@ -83,4 +84,33 @@ pub fn reward(forbid: &str, reward: &str) -> PyResult<qlearn::RewardConfig> {
     remedies(forbid, reward, "none")?
         .reward(qlearn::RewardConfig::default())
         .map_err(errors::lab)
+}
+
+/// The keyword arguments that `run` and `compare` share: the learners' readings
+/// (`dyna_planning`, `cluster_forward`, `cluster_motion`, `cluster_spread`), the Braitenberg
+/// vehicle's rounding, the simulator's noise and section 8's remedies.
+pub struct Settings<'a> {
+    /// `dyna_planning`, `cluster_forward`, `cluster_motion`, `cluster_spread`.
+    pub readings: [&'a str; 4],
+    /// `braitenberg_rounding`.
+    pub braitenberg_rounding: &'a str,
+    /// `wheel_noise`, `sensor_gain_noise`, `sensor_offset_noise` (None: the default).
+    pub noise: [Option<f32>; 3],
+    /// `forbid`, `reward`, `reflexes`.
+    pub remedies: [&'a str; 3],
+}
+
+impl Settings<'_> {
+    /// Gives `base` these settings (a forbidden-sequence file is read here).
+    pub fn apply(&self, base: &mut RunConfig) -> PyResult<()> {
+        let [dyna, forward, motion, spread] = self.readings;
+        base.readings = learner_readings(dyna, forward, motion, spread)?;
+        base.readings.braitenberg_rounding = rounding(self.braitenberg_rounding)?;
+        let [wheel, gain, offset] = self.noise;
+        base.sim = sim(wheel, gain, offset)?;
+        let [forbid, reward, reflexes] = self.remedies;
+        remedies(forbid, reward, reflexes)?
+            .apply(base)
+            .map_err(errors::lab)
+    }
 }
