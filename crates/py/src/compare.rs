@@ -356,7 +356,12 @@ pub fn compare<'py>(
     let mut base = RunConfig::new(resolve_arena(arena)?, seeds[0]);
     base.test_arena = test_arena.map(resolve_arena).transpose()?;
     crate::readings::Settings {
-        readings: [dyna_planning, cluster_forward, cluster_motion, cluster_spread],
+        readings: [
+            dyna_planning,
+            cluster_forward,
+            cluster_motion,
+            cluster_spread,
+        ],
         braitenberg_rounding,
         noise: [wheel_noise, sensor_gain_noise, sensor_offset_noise],
         remedies: [forbid, reward, reflexes],

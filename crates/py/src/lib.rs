@@ -159,7 +159,12 @@ fn run<'py>(
     let mut base = RunConfig::new(resolve_arena(arena)?, seeds[0]);
     base.record_trace = record_trace;
     readings::Settings {
-        readings: [dyna_planning, cluster_forward, cluster_motion, cluster_spread],
+        readings: [
+            dyna_planning,
+            cluster_forward,
+            cluster_motion,
+            cluster_spread,
+        ],
         braitenberg_rounding,
         noise: [wheel_noise, sensor_gain_noise, sensor_offset_noise],
         remedies: [forbid, reward, reflexes],
