@@ -6,7 +6,7 @@
 
 The paper's learners run in Rust (``khepera_rl.compare``, parallel over this machine's cores);
 the agents (``khepera_rl.baselines``) one Ray task per (agent, seed). Prints a Markdown table
-(docs/REPRODUCTION.md holds its output) and, with ``--json FILE``, writes every cell.
+(docs/REPRODUCTION.md holds its output) and, with ``--json FILE``, writes the agents' cells.
 """
 
 from __future__ import annotations
@@ -34,7 +34,7 @@ def main() -> None:
     parser.add_argument("--seed", type=int, default=1, help="first seed (default 1)")
     parser.add_argument("--agents", default="dqn,ppo,a2c", help="SB3 agents (default dqn,ppo,a2c)")
     parser.add_argument("--address", default=None, help="a Ray cluster (default RAY_ADDRESS or local)")
-    parser.add_argument("--json", default=None, help="write every cell here")
+    parser.add_argument("--json", default=None, help="write the agents' cells here")
     parser.add_argument(
         "--min-travel",
         type=float,
@@ -57,8 +57,10 @@ def main() -> None:
     travel = (
         f", net distance >= {args.min_travel} x the Braitenberg vehicle's" if args.min_travel else ""
     )
-    print(f"{args.runs} seeds from {args.seed}; criterion: every 50 moves, 50 test moves per start, "
-          f"L- <= 0.02, L+ >= 0.05{travel}; budget 5000 moves")
+    c = learners.config
+    print(f"{args.runs} seeds from {args.seed}; criterion: every {c['every']} moves, "
+          f"{c['test_moves']} test moves per start, L- <= {c['max_collisions']}, "
+          f"L+ >= {c['min_positive']}{travel}; budget {c['budget']} moves")
     print(f"agents' changes from SB3's defaults: {json.dumps(HYPERPARAMETERS)}\n")
     print("| subject | moves to learn, median [q1, q3] | never | updates | memory | L+ | L- | G | distance mm |")
     print("|---|---|---|---|---|---|---|---|---|")

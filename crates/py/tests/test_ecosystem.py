@@ -239,7 +239,7 @@ def test_every_result_type_loads_into_pandas() -> None:
     assert back.total_steps == compared.total_steps and list(back["learner"]) == list(rows["learner"])
 
 
-# --- the should-fix items ---------------------------------------------------------------------
+# --- strict inputs, warnings, copies mid-episode --------------------------------------------
 
 
 @pytest.mark.parametrize("action", [3.7, "3", True, None, np.float64(2.0)])
