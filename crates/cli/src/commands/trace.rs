@@ -56,15 +56,24 @@ pub fn open_outputs(
     extra: serde_json::Value,
 ) -> anyhow::Result<Recorder> {
     let full = full_config(config, extra);
-    let info = info(config, &full, command, note);
+    recorder_of(path, live, &info(config, &full, command, note))
+}
+
+/// The recorder of `info` writing to `path` and/or serving `live` (at least one), its live
+/// address noted on stderr.
+pub fn recorder_of(
+    path: Option<&Path>,
+    live: Option<&LiveOptions>,
+    info: &RecordingInfo<'_>,
+) -> anyhow::Result<Recorder> {
     let mut recorder = match (path, live) {
-        (Some(path), _) => Recorder::create(path, &info)
+        (Some(path), _) => Recorder::create(path, info)
             .with_context(|| format!("cannot record to {}", path.display()))?,
-        (None, Some(live)) => Recorder::live_only(&info, live)?,
+        (None, Some(live)) => Recorder::live_only(info, live)?,
         (None, None) => bail!("neither --mcap nor --live"),
     };
     if let (Some(_), Some(live)) = (path, live) {
-        recorder.serve_live(&info, live)?;
+        recorder.serve_live(info, live)?;
     }
     if let (Some(port), Some(live)) = (recorder.live_port(), live) {
         live_note(&live.host, port)?;

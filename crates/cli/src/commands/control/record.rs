@@ -130,18 +130,7 @@ impl ControlRecording {
             note: &note,
         };
         let what = path.map_or("the live view".into(), |p| p.display().to_string());
-        let mut recorder = match (path, live) {
-            (Some(path), _) => Recorder::create(path, &info)
-                .with_context(|| format!("cannot create the recording {}", path.display()))?,
-            (None, Some(live)) => Recorder::live_only(&info, live)?,
-            (None, None) => anyhow::bail!("neither --mcap nor --live"),
-        };
-        if let (Some(_), Some(live)) = (path, live) {
-            recorder.serve_live(&info, live)?;
-        }
-        if let (Some(port), Some(live)) = (recorder.live_port(), live) {
-            crate::commands::trace::live_note(&live.host, port)?;
-        }
+        let mut recorder = crate::commands::trace::recorder_of(path, live, &info)?;
         recorder
             .record_start(0, Some(&start))
             .and_then(|()| recorder.flush())
