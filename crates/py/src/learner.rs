@@ -115,7 +115,7 @@ pub struct PyLearner {
     /// its exploration's horizon is then still open.
     open_horizon: Option<Build>,
     /// The robot it learns for: of `train`'s simulator and of its model file.
-    robot: RobotModel,
+    pub(crate) robot: RobotModel,
     /// The recipe of `train`'s remedies unless `train` is given another.
     recipe: LabRecipe,
 }

@@ -184,9 +184,18 @@ fn run<'py>(
     };
     let mut collector = Collector::default();
     if let Ok(learner) = controller.cast::<PyLearner>() {
-        let learner = base
-            .reflexes
-            .wrap(PyLearner::read(learner)?.inner.clone(), &base.readings);
+        let learner = PyLearner::read(learner)?;
+        // A learner drives only the robot it learned for, as `khepera run --model` does.
+        if learner.robot != base.readings.robot {
+            return Err(errors::ModelError::new_err(format!(
+                "the learner learns for the {} model and cannot drive the {} (their sensors and \
+                 wheels differ); pass robot_model=\"{}\" to run it on its own robot",
+                learner.robot.name(),
+                base.readings.robot.name(),
+                learner.robot.name()
+            )));
+        }
+        let learner = base.reflexes.wrap(learner.inner.clone(), &base.readings);
         let name = learner.kind().name();
         let results = interruptible(py, |progress| {
             seeds

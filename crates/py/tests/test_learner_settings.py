@@ -90,3 +90,11 @@ def test_the_forward_recipe_is_its_three_remedies(tmp_path: Path) -> None:
         k.Learner("qtable", recipe="backward")
     with pytest.raises(k.ConfigError, match="recipe"):
         k.Learner("qtable").train(iterations=1, test_moves=0, recipe="backward")
+
+
+def test_run_refuses_a_learner_of_another_robot() -> None:
+    epuck = k.Learner("qtable", seed=2, robot_model="epuck")
+    with pytest.raises(k.ModelError, match="epuck.*khepera1.*robot_model=\"epuck\""):
+        k.run(epuck, seeds=[0], steps=50)
+    ran = k.run(epuck, seeds=[0], steps=50, robot_model="epuck")
+    assert list(ran["seed"]) == [0] and list(ran["phase"]) == ["run"]

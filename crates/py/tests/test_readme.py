@@ -2,18 +2,27 @@
 
 Python blocks run whole, in a fresh folder, with this interpreter. Shell blocks run line by
 line, each line as written with bash, in a fresh folder whose ``dist/`` holds the wheel that
-scripts/test.sh built (``target/py-wheels``) and with this interpreter's folder first on
-``PATH`` (so ``pip`` and ``python`` are the test venv's). A line too long to run in the test
-suite is skipped by a rule below that says why; a line no rule decides fails the test, so a new
-command in a README gets a decision."""
+scripts/test.sh built (``target/py-wheels``), with the checkout's ``docs/img/`` folder (where
+the README writes its figures) and with this interpreter's folder first on ``PATH`` (so
+``pip`` and ``python`` are the test venv's).
+
+A ``cargo run [--release] -p cli -- ARGS`` line runs ``khepera ARGS`` with the binary that
+``cargo test`` built (``target/debug/khepera``, or ``$KHEPERA_BIN``): the same program, whose
+results do not depend on the profile, without compiling it again in the release profile. A
+line that runs until it is stopped (a server, a run at robot pace) is started, given a few
+seconds, stopped with SIGINT and must exit cleanly. A line that cannot run here (a real robot
+on a serial port, the test command itself, a multi-hour table) is skipped by a rule that says
+why; a line no rule decides fails the test, so a new command in a README gets a decision."""
 
 from __future__ import annotations
 
 import os
 import re
 import shutil
+import signal
 import subprocess
 import sys
+import time
 from pathlib import Path
 
 import pytest
@@ -22,19 +31,26 @@ ROOT = Path(__file__).resolve().parents[3]
 DOCS = [ROOT / "README.md", ROOT / "crates" / "py" / "README.md"]
 WHEELS = ROOT / "target" / "py-wheels"
 
-# (pattern of a shell line, None to run it, or why it is not run here).
-RULES: list[tuple[str, str | None]] = [
-    (r"cargo run (--release )?-p cli -- ",
-     "compiles the khepera binary (the release profile: minutes on two cores) before running "
-     "it; crates/cli's tests run each of its commands"),
-    (r"bash scripts/test\.sh$", "the test command itself, which runs this test"),
-    (r"(pip install maturin && )?maturin build --release ",
+KHEPERA = Path(os.environ.get("KHEPERA_BIN", ROOT / "target" / "debug" / "khepera"))
+CARGO_RUN = r"cargo run (--release )?-p cli -- "
+
+RUN, STOP, SKIP = "run", "stop", "skip"
+
+# (pattern of a shell line, what to do, why), the first match deciding.
+RULES: list[tuple[str, str, str]] = [
+    (CARGO_RUN + r"control --robot (serial|epuck):/dev/", SKIP,
+     "drives a real robot on that serial port"),
+    (CARGO_RUN + r"(serve --pty|run .*--live --realtime)", STOP,
+     "runs until it is stopped: a virtual robot, or a run at robot pace with a live view"),
+    (CARGO_RUN, RUN, "the khepera binary cargo test built"),
+    (r"bash scripts/test\.sh$", SKIP, "the test command itself, which runs this test"),
+    (r"(pip install maturin && )?maturin build --release ", SKIP,
      "a release build of the extension: minutes; scripts/test.sh builds the same wheel in the "
      "dev profile, which the pip lines here install"),
     # Installs of maturin and of the wheel (with its extras): already in the test venv, so pip
     # checks them and installs nothing, after expanding the command's globs as written.
-    (r"pip install ", None),
-    (r"python examples/baselines_table\.py",
+    (r"pip install ", RUN, "installs nothing new in the test venv"),
+    (r"python examples/baselines_table\.py", SKIP,
      "30 seeds of every learner and three Stable-Baselines3 agents: hours"),
 ]
 
@@ -50,11 +66,35 @@ def blocks() -> list[tuple[str, str, str]]:
     return found
 
 
-def decision(line: str) -> str | None:
-    for pattern, why in RULES:
+def decision(line: str) -> tuple[str, str]:
+    """What to do with a shell line, and why."""
+    for pattern, what, why in RULES:
         if re.match(pattern, line):
-            return why
+            return what, why
     pytest.fail(f"no rule decides how to test this README line: {line!r}")
+
+
+def as_run_here(line: str) -> str:
+    """The line, with ``cargo run ... --`` as the khepera binary cargo test built."""
+    if re.match(CARGO_RUN, line):
+        if not KHEPERA.is_file():
+            pytest.fail(f"{KHEPERA} is missing: cargo test builds it before the Python suite")
+        return re.sub(CARGO_RUN, f"{KHEPERA} ", line, count=1)
+    return line
+
+
+def run_until_stopped(line: str, folder: Path, where: str) -> None:
+    """Starts a command that runs until stopped, lets it work, and stops it with SIGINT."""
+    process = subprocess.Popen(["bash", "-euo", "pipefail", "-c", f"exec {line}"], cwd=folder,
+                               env=environment(), stdin=subprocess.PIPE,
+                               stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    time.sleep(3)
+    assert process.poll() is None, f"{where}: {line} ended before it was stopped"
+    process.send_signal(signal.SIGINT)
+    out, err = process.communicate(timeout=30)
+    # Stopped by the signal (the default action), or by its own handler.
+    assert process.returncode in (0, 130, -signal.SIGINT), f"{where}: {line}\n{out}\n{err}"
+    assert out or err, f"{where}: {line} printed nothing"
 
 
 @pytest.fixture()
@@ -63,6 +103,7 @@ def folder(tmp_path: Path) -> Path:
     if len(wheels) != 1:
         pytest.fail(f"expected the one wheel scripts/test.sh builds in {WHEELS}, found {wheels}")
     (tmp_path / "dist").mkdir()
+    (tmp_path / "docs" / "img").mkdir(parents=True)
     shutil.copy(wheels[0], tmp_path / "dist")
     return tmp_path
 
@@ -95,14 +136,18 @@ def test_a_readme_block_runs_as_written(where: str, lang: str, text: str, folder
         command = line.split("  #")[0].strip()
         if not command:
             continue
-        why = decision(command)
-        if why is not None:
+        what, _ = decision(command)
+        if what == SKIP:
             continue
-        out = subprocess.run(["bash", "-euo", "pipefail", "-c", line], cwd=folder,
-                             env=environment(), capture_output=True, text=True, timeout=300)
-        assert out.returncode == 0, f"{where}: {line}\n{out.stdout}\n{out.stderr}"
+        here = as_run_here(line)
+        if what == STOP:
+            run_until_stopped(here.split("  #")[0].strip(), folder, where)
+        else:
+            out = subprocess.run(["bash", "-euo", "pipefail", "-c", here], cwd=folder,
+                                 env=environment(), capture_output=True, text=True, timeout=300)
+            assert out.returncode == 0, f"{where}: {line}\n{out.stdout}\n{out.stderr}"
         ran.append(command)
     if not ran:
         pytest.skip(f"{where}: every line is skipped by a rule: "
-                    + "; ".join(decision(l.split('  #')[0].strip()) or "" for l in text.splitlines()
-                                if l.strip()))
+                    + "; ".join(decision(l.split("  #")[0].strip())[1]
+                                for l in text.splitlines() if l.strip()))

@@ -143,6 +143,7 @@ def run(
             ``ValueError``).
         ArenaError: the arena cannot be loaded.
         MissingFileError: the arena file does not exist (a ``FileNotFoundError``).
+        ModelError: a trained :class:`Learner` of another robot than ``robot_model``.
     """
     return RunResults.from_core(
         _core.run(
