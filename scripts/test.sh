@@ -27,6 +27,15 @@ step "Rust tests: every crate, the workspace tests, and each benchmark run once 
 # The default members: everything but crates/py, whose tests are the Python suite below.
 cargo test --all-targets
 
+step "one build: the main job's binary is the one the tests built"
+# The feature pins (crates/khepera-sim/Cargo.toml, crates/cli/Cargo.toml) make `cargo run -p cli`
+# (README's main job) resolve every crate as `cargo test` does; if they drift, a fresh machine
+# compiles the workspace twice.
+if cargo build -p cli 2>&1 | tee /dev/stderr | grep -q '^ *Compiling '; then
+    echo "cargo build -p cli compiled crates that cargo test had built: a feature pin drifted" >&2
+    exit 1
+fi
+
 step "no_std learners build for thumbv7m-none-eabi (no heap, no std)"
 cargo build -p qlearn -p som --no-default-features --target thumbv7m-none-eabi
 
@@ -39,11 +48,17 @@ fi
 py="$py_venv/bin/python"
 "$py" -m pip install --quiet --disable-pip-version-check -r crates/py/requirements-test.txt
 # One build of the extension, in the dev profile: every dependency at opt-level 3 (the root
-# manifest). Rapier and its dependencies resolve as in `cargo test` above (khepera-sim's
-# feature pins), so their artifacts are reused.
+# manifest). The workspace, rapier and their dependencies resolve as in `cargo test` above
+# (the feature pins), so their artifacts are reused.
 rm -rf target/py-wheels
 "$py_venv/bin/maturin" build --profile dev --manifest-path crates/py/Cargo.toml \
-    --out target/py-wheels
+    --out target/py-wheels 2>&1 | tee target/maturin-build.log
+# Only the binding's own crates may compile here (pyo3, numpy, ...); the workspace and rapier
+# were built by `cargo test` (crates/py/Cargo.toml's and khepera-sim's feature pins).
+if grep -E '^ *Compiling (rapier2d|khepera-sim|khepera-lab|serde) ' target/maturin-build.log; then
+    echo "the wheel's build compiled crates that cargo test had built: a feature pin drifted" >&2
+    exit 1
+fi
 "$py" -m pip install --quiet --disable-pip-version-check --force-reinstall --no-deps \
     target/py-wheels/khepera_rl-*.whl
 # The stubs of the native module against the built module, and the package's own types.
