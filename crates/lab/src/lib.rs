@@ -16,6 +16,7 @@ pub mod readings;
 pub mod recipe;
 pub mod remedy;
 pub mod report;
+pub mod rows;
 pub mod session;
 pub mod stats;
 pub mod suite;

@@ -7,15 +7,13 @@ use std::time::Instant;
 
 use anyhow::{Context, bail};
 use khepera_lab::Readings;
-use khepera_lab::compare::{
-    CompareConfig, Comparison, CriterionConfig, Horizon, Row, Subject, compare,
-};
+use khepera_lab::compare::{CompareConfig, Comparison, CriterionConfig, Horizon, Subject, compare};
 use khepera_lab::experiment::RunConfig;
 use khepera_lab::learners::LearnerKind;
 use khepera_lab::remedy::Remedies;
 use khepera_lab::report::ComparisonReport;
+use khepera_lab::rows;
 use khepera_sim::{Arena, SimConfig};
-use qlearn::Memory;
 
 use super::cell_recording::{self, CellRecording};
 use crate::args::compare::{CompareArgs, HorizonArg};
@@ -237,7 +235,7 @@ pub fn execute(args: CompareArgs) -> anyhow::Result<()> {
         comparison.total_steps as f64 / wall.max(1e-9)
     );
     if let Some(path) = &settings.csv {
-        khepera_files::write_atomic(path, csv(&comparison).as_bytes())
+        khepera_files::write_atomic(path, &csv(&comparison)?)
             .with_context(|| format!("cannot write --csv {}", path.display()))?;
     }
     let figures = match &settings.out {
@@ -285,14 +283,15 @@ pub fn execute(args: CompareArgs) -> anyhow::Result<()> {
     Ok(())
 }
 
-fn opt(v: Option<f64>, precision: usize) -> String {
-    match v {
-        Some(x) => format!("{x:.precision$}"),
-        None => "never".to_string(),
+/// A count or time, `never` when infinite.
+fn finite(v: f64, precision: usize) -> String {
+    match v.is_finite() {
+        true => format!("{v:.precision$}"),
+        false => "never".to_string(),
     }
 }
 
-fn memory_cell(row: &Row) -> String {
+fn memory_cell(row: &rows::Subject) -> String {
     match row.memory {
         None => "-".to_string(),
         Some(m) if row.memory_is_table => format!("{m:.1} %"),
@@ -301,25 +300,18 @@ fn memory_cell(row: &Row) -> String {
 }
 
 /// A row's mean distance as a share of the Braitenberg vehicle's in the same tests.
-fn travel_share(row: &Row) -> String {
-    let a = &row.after;
+fn travel_share(row: &rows::Subject) -> String {
     // A share of nothing, or of a backward travel, means nothing.
-    if a.reference_mm.mean <= 0.0 {
+    if row.reference_mm_mean <= 0.0 {
         "n/a".to_string()
     } else {
-        format!("{:.2}", a.distance_mm.mean / a.reference_mm.mean)
+        format!("{:.2}", row.distance_mm_mean / row.reference_mm_mean)
     }
 }
 
-/// A row's seeds per behaviour class, forward/backward/small/changes.
-fn classes_cell(row: &Row) -> String {
-    let k = &row.classes;
-    format!("{}/{}/{}/{}", k.forward, k.backward, k.small, k.changes)
-}
-
-/// The Braitenberg vehicle's mean distance per test run over every seed, mm.
-fn reference_mm(c: &Comparison) -> f64 {
-    c.rows.first().map_or(0.0, |r| r.after.reference_mm.mean)
+/// A mean ± std of the rows, at `precision`.
+fn mean_std(mean: f64, std: f64, precision: usize) -> String {
+    format!("{:.precision$}", khepera_lab::MeanStd { mean, std })
 }
 
 fn tables(settings: &CompareSettings, c: &Comparison) -> String {
@@ -414,41 +406,43 @@ fn tables(settings: &CompareSettings, c: &Comparison) -> String {
         "travel",
         "F/B/S/C"
     );
-    for row in &c.rows {
-        let q = row.moves_to_learn;
-        let moves = match row.subject {
-            Subject::Learner(_) => {
-                format!("{} [{}, {}]", opt(q.median, 0), opt(q.q1, 0), opt(q.q3, 0))
-            }
-            Subject::Reference(_) => "(reference)".to_string(),
+    let subjects = rows::Subject::all(c);
+    for row in &subjects {
+        let reference = row.kind == "reference";
+        let moves = match reference {
+            false => format!(
+                "{} [{}, {}]",
+                finite(row.median, 0),
+                finite(row.q1, 0),
+                finite(row.q3, 0)
+            ),
+            true => "(reference)".to_string(),
         };
-        let never = match row.subject {
-            Subject::Learner(_) => format!("{:.0} %", 100.0 * row.never),
-            Subject::Reference(_) => format!("{:.0} %", 100.0 * row.never),
-        };
-        let time = match row.subject {
-            Subject::Learner(_) => opt(row.learning_time_s, 0),
-            Subject::Reference(_) => "-".to_string(),
+        let time = match reference {
+            false => finite(row.learning_time_s, 0),
+            true => "-".to_string(),
         };
         let updates = row
             .updates
             .map_or_else(|| "-".to_string(), |u| format!("{u:.0}"));
-        let a = &row.after;
         let _ = writeln!(
             out,
             "{:<12} {:>24} {:>6} {:>9} {:>11} {:>9} | {:>13} {:>13} {:>13} {:>15} {:>6} {:>12}",
-            row.subject.name(),
+            row.learner,
             moves,
-            never,
+            format!("{:.0} %", 100.0 * row.share_never),
             updates,
             memory_cell(row),
             time,
-            format!("{:.3}", a.l_plus),
-            format!("{:.3}", a.l_minus),
-            format!("{:.2}", a.g),
-            format!("{:.0}", a.distance_mm),
+            mean_std(row.l_plus_mean, row.l_plus_std, 3),
+            mean_std(row.l_minus_mean, row.l_minus_std, 3),
+            mean_std(row.g_mean, row.g_std, 2),
+            mean_std(row.distance_mm_mean, row.distance_mm_std, 0),
             travel_share(row),
-            classes_cell(row),
+            format!(
+                "{}/{}/{}/{}",
+                row.class_forward, row.class_backward, row.class_small, row.class_changes
+            ),
         );
     }
     let _ = writeln!(
@@ -461,7 +455,7 @@ fn tables(settings: &CompareSettings, c: &Comparison) -> String {
          moves mostly forward / mostly backward / in small movements / changes policy (figure 47: the test's \
          distance against +-{} x the vehicle's; changes: one half of the test forward, the other backward).",
         c.config.seconds_per_move,
-        reference_mm(c),
+        subjects.first().map_or(0.0, |r| r.reference_mm_mean),
         khepera_lab::compare::SMALL_SHARE,
     );
     if !c.speedups.is_empty() {
@@ -483,37 +477,11 @@ fn tables(settings: &CompareSettings, c: &Comparison) -> String {
     out
 }
 
-fn csv(c: &Comparison) -> String {
-    let mut out = String::from(
-        "subject,seed,moves_to_learn,moves,updates,memory_kind,memory,tests,passed,l_plus,l_minus,g,distance_mm_per_run,reference_mm_per_run,class,steps\n",
-    );
-    for cell in &c.cells {
-        let (memory_kind, memory) = match cell.memory {
-            Some(m @ Memory::Table { .. }) => ("table_percent", format!("{}", m.figure())),
-            Some(m @ Memory::Connections(_)) => ("connections", format!("{}", m.figure())),
-            None => ("", String::new()),
-        };
-        let _ = writeln!(
-            out,
-            "{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{}",
-            cell.subject.name(),
-            cell.seed,
-            cell.moves_to_learn
-                .map_or_else(|| "never".to_string(), |m| m.to_string()),
-            cell.moves,
-            cell.updates,
-            memory_kind,
-            memory,
-            cell.tests,
-            cell.passed,
-            cell.after.l_plus(),
-            cell.after.l_minus(),
-            cell.after.g(),
-            cell.after.distance_per_run_mm(),
-            cell.reference_mm,
-            cell.class.name(),
-            cell.steps,
-        );
+/// One row per cell ([`rows::Cell`]), with a header.
+fn csv(c: &Comparison) -> anyhow::Result<Vec<u8>> {
+    let mut writer = csv::Writer::from_writer(Vec::new());
+    for row in rows::Cell::all(c) {
+        writer.serialize(row)?;
     }
-    out
+    Ok(writer.into_inner()?)
 }
