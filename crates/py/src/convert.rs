@@ -180,38 +180,6 @@ impl<'a, 'py> FromPyObject<'a, 'py> for Place {
     }
 }
 
-/// A column of seeds: int64, as every other integer column, when every seed fits in it (any
-/// seed below 2^63), else uint64 (the seeds are then shown as they are, not wrapped).
-pub fn seed_column<'py>(py: Python<'py>, seeds: Vec<u64>) -> Bound<'py, PyAny> {
-    use numpy::IntoPyArray;
-    match seeds
-        .iter()
-        .map(|&s| i64::try_from(s))
-        .collect::<Result<Vec<i64>, _>>()
-    {
-        Ok(signed) => signed.into_pyarray(py).into_any(),
-        Err(_) => seeds.into_pyarray(py).into_any(),
-    }
-}
-
-/// A column of counts as int64 (numpy's integer, so that sums and differences never wrap).
-pub fn int_column<'py, T: Copy + Into<i128>>(py: Python<'py>, values: &[T]) -> Bound<'py, PyAny> {
-    use numpy::IntoPyArray;
-    let wide: Vec<i64> = values
-        .iter()
-        .map(|&v| i64::try_from(v.into()).unwrap_or(i64::MAX))
-        .collect();
-    wide.into_pyarray(py).into_any()
-}
-
-/// A column of 32-bit indicators as float64, each the shortest decimal that reads back to it
-/// ([`shortest_f64`]): `0.472`, not `0.47200000286102295`.
-pub fn float_column<'py>(py: Python<'py>, values: &[f32]) -> Bound<'py, PyAny> {
-    use numpy::IntoPyArray;
-    let wide: Vec<f64> = values.iter().map(|&v| shortest_f64(v)).collect();
-    wide.into_pyarray(py).into_any()
-}
-
 /// An integer argument of any size (a parameter's `from_py_with`): one beyond `i128` is a
 /// `ConfigError` (no setting reaches that far), not the `OverflowError` a plain `i128`
 /// argument raises. The setting's own range is checked after, by [`within`] and its kin.

@@ -5,16 +5,16 @@ use std::cell::RefCell;
 
 use khepera_lab::RunConfig;
 use khepera_lab::compare::{
-    CompareConfig, CriterionConfig, Pooled, TravelClass, test_controller, test_frozen, test_seed,
-    travel_reference,
+    CompareConfig, CriterionConfig, test_controller, test_frozen, test_seed, travel_reference,
 };
 use khepera_lab::experiment::ControllerKind;
+use khepera_lab::rows;
 use numpy::PyArray1;
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
 use qlearn::{Controller, Situation, WheelCommand};
 
-use crate::convert::{self, shortest_f64, within};
+use crate::convert::{self, within};
 use crate::envs::{MAX_SPEED, resolve_arena};
 use crate::errors;
 use crate::learner::PyLearner;
@@ -42,34 +42,6 @@ impl Controller for Callable<'_, '_> {
             WheelCommand::STOP
         })
     }
-}
-
-/// What the test found, as `compare`'s cells report it.
-fn outcome<'py>(
-    py: Python<'py>,
-    pooled: &Pooled,
-    steps: u64,
-    criterion: &CriterionConfig,
-    reference_mm: f32,
-) -> PyResult<Bound<'py, PyDict>> {
-    let d = PyDict::new(py);
-    d.set_item("passed", criterion.passes(pooled, reference_mm))?;
-    d.set_item("runs", pooled.runs)?;
-    d.set_item("test_moves", pooled.avoidance_moves)?;
-    d.set_item("positive", pooled.positive)?;
-    d.set_item("negative", pooled.negative)?;
-    d.set_item("encounters", pooled.encounters)?;
-    d.set_item("l_plus", shortest_f64(pooled.l_plus()))?;
-    d.set_item("l_minus", shortest_f64(pooled.l_minus()))?;
-    d.set_item("g", shortest_f64(pooled.g()))?;
-    d.set_item("distance_mm", shortest_f64(pooled.distance_per_run_mm()))?;
-    d.set_item("reference_mm", shortest_f64(reference_mm))?;
-    d.set_item("class", TravelClass::of(pooled, reference_mm).name())?;
-    d.set_item("steps", steps)?;
-    d.set_item("max_collisions", shortest_f64(criterion.max_collisions))?;
-    d.set_item("min_positive", shortest_f64(criterion.min_positive))?;
-    d.set_item("min_travel", shortest_f64(criterion.min_travel))?;
-    Ok(d)
 }
 
 /// Runs the frozen test of `compare`'s criterion on `policy`. See the package's `judge`.
@@ -147,5 +119,7 @@ pub fn judge<'py>(
     let reference_mm = py
         .detach(|| travel_reference(&base, seed, &config))
         .map_err(errors::lab)?;
-    outcome(py, &pooled, steps, &config.criterion, reference_mm)
+    // What the test found, as `compare`'s cells report it.
+    let verdict = rows::Verdict::of(&pooled, steps, &config.criterion, reference_mm);
+    crate::columns::record(py, &verdict)
 }

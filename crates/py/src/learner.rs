@@ -14,6 +14,7 @@ use pyo3::prelude::*;
 use pyo3::types::{PyBytes, PyDict, PyTuple};
 use qlearn::tabular::Table;
 use qlearn::{Experience, Learner as _, Memory, Situation, Steady, WheelCommand};
+use serde::Serialize;
 
 use crate::convert;
 use crate::envs::{MAX_SPEED, resolve_arena};
@@ -31,21 +32,33 @@ pub fn kind(name: &str) -> PyResult<LearnerKind> {
     })
 }
 
+/// A learner's memory as Python shows it: `kind` (`table` or `connections`), its counts and
+/// `figure` (% of non-null entries, or connections).
+#[derive(Serialize)]
+struct MemoryFigure {
+    kind: &'static str,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    non_null: Option<u32>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    entries: Option<u32>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    connections: Option<u32>,
+    figure: f32,
+}
+
 pub(crate) fn memory_dict<'py>(py: Python<'py>, memory: Memory) -> PyResult<Bound<'py, PyDict>> {
-    let d = PyDict::new(py);
-    match memory {
-        Memory::Table { non_null, entries } => {
-            d.set_item("kind", "table")?;
-            d.set_item("non_null", non_null)?;
-            d.set_item("entries", entries)?;
-        }
-        Memory::Connections(n) => {
-            d.set_item("kind", "connections")?;
-            d.set_item("connections", n)?;
-        }
-    }
-    d.set_item("figure", memory.figure())?;
-    Ok(d)
+    let (kind, non_null, entries, connections) = match memory {
+        Memory::Table { non_null, entries } => ("table", Some(non_null), Some(entries), None),
+        Memory::Connections(n) => ("connections", None, None, Some(n)),
+    };
+    let figure = MemoryFigure {
+        kind,
+        non_null,
+        entries,
+        connections,
+        figure: memory.figure(),
+    };
+    Ok(pythonize::pythonize(py, &figure)?.cast_into::<PyDict>()?)
 }
 
 fn table_of(learner: &AnyLearner) -> Option<&Table> {
@@ -600,15 +613,21 @@ impl PyLearner {
     /// QCON); `neurons` (16, 11: 8 sensors, left, right, Q) and `q` for Q-KOHON; `prototypes`
     /// (16, 8) and `q` (16, 25: a Q per neurone and action) for som-qvec.
     fn weights<'py>(slf: &Bound<'_, Self>, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
-        let d = PyDict::new(py);
+        let mut d: Vec<(&'static str, Bound<'py, PyAny>)> = Vec::new();
         if let Some(q) = Self::q_table(slf, py)? {
-            d.set_item("q", q)?;
+            d.push(("q", q.into_any()));
         }
         let this = Self::read(slf)?;
         match this.inner.without_reflexes() {
             AnyLearner::Mlp(l) => {
-                d.set_item("hidden", matrix(l.hidden().weights()).into_pyarray(py))?;
-                d.set_item("output", matrix(l.output().weights()).into_pyarray(py))?;
+                d.push((
+                    "hidden",
+                    matrix(l.hidden().weights()).into_pyarray(py).into_any(),
+                ));
+                d.push((
+                    "output",
+                    matrix(l.output().weights()).into_pyarray(py).into_any(),
+                ));
             }
             AnyLearner::Qcon(l) => {
                 let nets = l.nets();
@@ -624,19 +643,27 @@ impl PyLearner {
                         .index_axis_mut(numpy::ndarray::Axis(0), i)
                         .assign(&matrix(net.output().weights()));
                 }
-                d.set_item("hidden", hidden.into_pyarray(py))?;
-                d.set_item("output", output.into_pyarray(py))?;
+                d.push(("hidden", hidden.into_pyarray(py).into_any()));
+                d.push(("output", output.into_pyarray(py).into_any()));
             }
             AnyLearner::Som(l) => {
-                d.set_item("neurons", matrix(l.neurons()).into_pyarray(py))?;
-                d.set_item("q", Array1::from(l.q_values().to_vec()).into_pyarray(py))?;
+                d.push(("neurons", matrix(l.neurons()).into_pyarray(py).into_any()));
+                d.push((
+                    "q",
+                    Array1::from(l.q_values().to_vec())
+                        .into_pyarray(py)
+                        .into_any(),
+                ));
             }
             AnyLearner::SomQvec(l) => {
-                d.set_item("prototypes", matrix(l.prototypes()).into_pyarray(py))?;
-                d.set_item("q", matrix(l.action_values()).into_pyarray(py))?;
+                d.push((
+                    "prototypes",
+                    matrix(l.prototypes()).into_pyarray(py).into_any(),
+                ));
+                d.push(("q", matrix(l.action_values()).into_pyarray(py).into_any()));
             }
             _ => {}
         }
-        Ok(d)
+        crate::columns::dict(py, d)
     }
 }

@@ -2,6 +2,7 @@
 //! the package's (`python/khepera_rl`); this module is private.
 #![warn(missing_docs)]
 
+mod columns;
 mod compare;
 mod convert;
 mod env;
@@ -60,45 +61,50 @@ fn arena<'py>(py: Python<'py>, name: crate::convert::Place) -> PyResult<Bound<'p
     use khepera_sim::Obstacle;
     use numpy::IntoPyArray;
     use numpy::ndarray::Array2;
+    use pyo3::IntoPyObjectExt;
     let a = resolve_arena(name)?;
-    let d = PyDict::new(py);
-    d.set_item("name", &a.name)?;
     let walls = Array2::from_shape_fn((a.walls.len(), 2), |(i, j)| a.walls[i][j]);
-    d.set_item("walls", walls.into_pyarray(py))?;
     let starts = Array2::from_shape_fn((a.starts.len(), 3), |(i, j)| {
         let p = a.starts[i];
         [p.x, p.y, p.heading][j]
     });
-    d.set_item("starts", starts.into_pyarray(py))?;
     let obstacles = pyo3::types::PyList::empty(py);
     for o in &a.obstacles {
-        let od = PyDict::new(py);
-        match o {
-            Obstacle::Cylinder { center, radius } => {
-                od.set_item("kind", "cylinder")?;
-                od.set_item("center", center.to_vec())?;
-                od.set_item("radius", radius)?;
-            }
+        let entries = match o {
+            Obstacle::Cylinder { center, radius } => vec![
+                ("kind", "cylinder".into_bound_py_any(py)?),
+                ("center", center.to_vec().into_bound_py_any(py)?),
+                ("radius", radius.into_bound_py_any(py)?),
+            ],
             Obstacle::Box {
                 center,
                 size,
                 angle_deg,
-            } => {
-                od.set_item("kind", "box")?;
-                od.set_item("center", center.to_vec())?;
-                od.set_item("size", size.to_vec())?;
-                od.set_item("angle_deg", angle_deg)?;
-            }
+            } => vec![
+                ("kind", "box".into_bound_py_any(py)?),
+                ("center", center.to_vec().into_bound_py_any(py)?),
+                ("size", size.to_vec().into_bound_py_any(py)?),
+                ("angle_deg", angle_deg.into_bound_py_any(py)?),
+            ],
             Obstacle::Polygon { points } => {
-                od.set_item("kind", "polygon")?;
                 let p = Array2::from_shape_fn((points.len(), 2), |(i, j)| points[i][j]);
-                od.set_item("points", p.into_pyarray(py))?;
+                vec![
+                    ("kind", "polygon".into_bound_py_any(py)?),
+                    ("points", p.into_pyarray(py).into_any()),
+                ]
             }
-        }
-        obstacles.append(od)?;
+        };
+        obstacles.append(columns::dict(py, entries)?)?;
     }
-    d.set_item("obstacles", obstacles)?;
-    Ok(d)
+    columns::dict(
+        py,
+        [
+            ("name", a.name.as_str().into_bound_py_any(py)?),
+            ("walls", walls.into_pyarray(py).into_any()),
+            ("starts", starts.into_pyarray(py).into_any()),
+            ("obstacles", obstacles.into_any()),
+        ],
+    )
 }
 
 /// The reinforcement of a move from `before` to `after` (section 1.2): -1, 0 or +1.

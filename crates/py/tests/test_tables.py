@@ -74,3 +74,25 @@ def test_the_cells_have_the_columns_and_values_of_the_cli_csv(tmp_path) -> None:
                     i, name, value, text)
             else:
                 assert float(text) == value, (i, name, value, text)
+
+
+def test_the_default_comparison_is_the_golden_csv() -> None:
+    """`compare()` with its defaults has the numbers of the CLI's golden `compare --csv`
+    (crates/cli/tests/golden/compare.csv: 30 seeds of every learner and reference in a4)."""
+    import csv
+    from pathlib import Path
+
+    fixture = Path(__file__).parents[2] / "cli" / "tests" / "golden" / "compare.csv"
+    with open(fixture, newline="") as f:
+        rows = list(csv.DictReader(f))
+    cells = k.compare(curves=False).cells
+    assert len(rows) == cells.num_rows == 330
+    for i, row in enumerate(rows):
+        for name, text in row.items():
+            value = cells[name][i]
+            if text == "never" or (text == "" and cells[name].dtype.kind == "f"):
+                assert np.isnan(value), (i, name, value, text)
+            elif cells[name].dtype.kind in "Ub":
+                assert str(value).lower() == text, (i, name, value, text)
+            else:
+                assert float(text) == value, (i, name, value, text)

@@ -118,3 +118,32 @@ impl CellDetail {
         c.cells.iter().map(|x| Self::of(x, &c.config)).collect()
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn text_formats_get_never_empty_and_rust_floats() {
+        let row = Cell {
+            l_plus: 0.0,
+            g: 0.73348004,
+            distance_mm_per_run: 1e16,
+            ..Cell::default()
+        };
+        let text = serde_json::to_value(&row).expect("a row serializes");
+        assert_eq!(text["moves_to_learn"], "never");
+        assert_eq!(text["memory"], "");
+        assert_eq!(text["l_plus"], "0");
+        assert_eq!(text["g"], "0.73348004");
+        assert_eq!(text["distance_mm_per_run"], "10000000000000000");
+        let learned = Cell {
+            moves_to_learn: Some(50),
+            memory: Some(0.515625),
+            ..Cell::default()
+        };
+        let text = serde_json::to_value(&learned).expect("a row serializes");
+        assert_eq!(text["moves_to_learn"], 50);
+        assert_eq!(text["memory"], "0.515625");
+    }
+}

@@ -34,19 +34,20 @@ class ComparisonResults(Table):
       (qtable never learned), ``at_most`` (the learner never learned), ``unknown`` (both never)
       or empty;
     - ``results.cells``: one row per (subject, seed), learners first, then the references
-      (``braitenberg``, ``random``), in seed order, with the names of ``khepera compare
-      --csv``'s columns where it has them: ``subject`` (the subject's name), ``kind``
-      (``learner`` or ``reference``), ``seed``, ``moves_to_learn`` (real learning moves at the
-      first passing test; NaN if never, and always NaN for a reference), ``learned``,
-      ``learning_time_s`` (robot seconds, NaN if never), ``moves`` (real learning moves made),
-      ``updates``, ``memory_kind`` (``table_percent``, ``connections``, or empty for a
-      reference), ``memory`` (% of non-null table entries or connections, NaN for a
-      reference), ``memory_is_table``, ``tests``, ``passed`` (the reported test passes the
-      criterion), the pooled indicators of the passing test (or of the last one) ``l_plus``,
-      ``l_minus``, ``g``, ``distance_mm_per_run``, ``reference_mm_per_run`` (the Braitenberg
-      vehicle's distance per run in the same test sessions), ``class`` (the test's behaviour
-      class of figure 47: ``forward``, ``backward``, ``small`` or ``changes``), ``test_moves``
-      (pooled avoidance moves of that test), and ``steps`` (simulated control steps, learning and tests);
+      (``braitenberg``, ``random``), in seed order: first the columns of ``khepera compare
+      --csv``, with its names and in its order: ``subject`` (the subject's name), ``seed``,
+      ``moves_to_learn`` (real learning moves at the first passing test; NaN if never, and
+      always NaN for a reference), ``moves`` (real learning moves made), ``updates``,
+      ``memory_kind`` (``table_percent``, ``connections``, or empty for a reference),
+      ``memory`` (% of non-null table entries or connections, NaN for a reference), ``tests``,
+      ``passed`` (the reported test passes the criterion), the pooled indicators of the
+      passing test (or of the last one) ``l_plus``, ``l_minus``, ``g``,
+      ``distance_mm_per_run``, ``reference_mm_per_run`` (the Braitenberg vehicle's distance per
+      run in the same test sessions), ``class`` (the test's behaviour class of figure 47:
+      ``forward``, ``backward``, ``small`` or ``changes``) and ``steps`` (simulated control
+      steps, learning and tests); then ``kind`` (``learner`` or ``reference``), ``learned``,
+      ``learning_time_s`` (robot seconds, NaN if never), ``memory_is_table`` and
+      ``test_moves`` (pooled avoidance moves of the reported test);
     - ``results.curves`` (with ``curves=True``): one row per learner and learning move:
       ``learner``, ``move`` (1-based), ``n`` (the seeds still learning at that move: a cell
       stops when it has learned), and the mean and standard deviation over those seeds of the
