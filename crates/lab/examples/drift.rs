@@ -18,7 +18,8 @@ use khepera_lab::compare::{CompareConfig, CriterionConfig, Pooled, test_frozen, 
 use khepera_lab::experiment::{ControllerKind, RunConfig};
 use khepera_lab::frozen_runs::{controller_runs, frozen_learner_runs};
 use khepera_lab::learners::{AnyLearner, LearnerKind};
-use khepera_lab::remedy::{Forbid, Reflex, Remedies};
+use khepera_lab::reflex::Reflex;
+use khepera_lab::remedy::{Forbid, Remedies};
 use khepera_lab::session::Session;
 use khepera_sim::Arena;
 use qlearn::{Behaviour, Learner, RewardRule, Steady};

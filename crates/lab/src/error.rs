@@ -1,4 +1,5 @@
-//! Errors of the experiment layer.
+//! Errors of the experiment layer: [`LabError`], and the errors of a forbidden-sequence file
+//! ([`ForbidFileError`]) it may hold.
 
 use std::path::PathBuf;
 
@@ -43,7 +44,7 @@ pub enum LabError {
     File(#[from] khepera_files::FileError),
     /// A forbidden-sequence file is not valid.
     #[error(transparent)]
-    Forbid(#[from] crate::remedy::ForbidFileError),
+    Forbid(#[from] ForbidFileError),
     /// Reading or writing a file failed.
     #[error("{}: {source}", path.display())]
     Io {
@@ -52,4 +53,18 @@ pub enum LabError {
         /// The operating system's error.
         source: std::io::Error,
     },
+}
+
+/// A forbidden-sequence file that cannot be used.
+#[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
+#[error("{file}:{line}: {field}: {reason}")]
+pub struct ForbidFileError {
+    /// The file.
+    pub file: String,
+    /// The 1-based line of the problem.
+    pub line: usize,
+    /// The offending field, e.g. `sequence[2].moves[1]` (`file` when the whole file is wrong).
+    pub field: String,
+    /// What is wrong with it.
+    pub reason: String,
 }

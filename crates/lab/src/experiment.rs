@@ -12,7 +12,7 @@ use crate::error::LabError;
 use crate::learners::{AnyLearner, LearnerKind};
 use crate::observer::{OnLearn, Phase, StepView};
 use crate::readings::Readings;
-use crate::remedy::Reflex;
+use crate::reflex::Reflex;
 use crate::session::{Session, StepOutcome};
 
 /// Everything that defines a run but the controller.
@@ -40,7 +40,7 @@ pub struct RunConfig {
     pub keep_curve: bool,
     /// The readings of the text the run's learner or controller follows.
     pub readings: Readings,
-    /// The reflex the run's learners start from ([`crate::remedy`]; the reward rule and the
+    /// The reflex the run's learners start from ([`crate::reflex`]; the reward rule and the
     /// forbidden sequences are in `reward`).
     pub reflexes: Reflex,
     /// Whether the reflex relieves the learner in the frozen tests too (the default); off, the

@@ -195,7 +195,7 @@ pub enum AnyLearner {
     /// See [`LearnerKind::SomQvec`].
     SomQvec(Box<QVecKohon>),
     /// A learner relieved by a reflex where its memory holds nothing (section 8, figure 48;
-    /// see [`crate::remedy::Reflex`]). Its kind, model file and description are the inner
+    /// see [`crate::reflex::Reflex`]). Its kind, model file and description are the inner
     /// learner's: the reflex is a setting of the run, as the forbidden sequences are.
     Reflexive(Box<Reflexes<AnyLearner>>),
 }
@@ -332,7 +332,7 @@ impl AnyLearner {
             path: path.to_path_buf(),
             source,
         })?;
-        model_file::write_atomic(path, &bytes)
+        Ok(model_file::write_atomic(path, &bytes)?)
     }
 
     /// The bytes of this learner's model file, learned for `robot` (the Khepera I's are
@@ -358,7 +358,7 @@ impl AnyLearner {
             path: path.to_path_buf(),
             source,
         })?;
-        model_file::write_atomic(path, &bytes)
+        Ok(model_file::write_atomic(path, &bytes)?)
     }
 
     /// Loads a learner from `path` for `robot`: a model learned for another robot is refused

@@ -14,6 +14,7 @@ pub mod model_file;
 pub mod observer;
 pub mod readings;
 pub mod recipe;
+pub mod reflex;
 pub mod remedy;
 pub mod report;
 pub mod session;

@@ -26,8 +26,6 @@ use serde::de::DeserializeOwned;
 
 use khepera_sim::RobotModel;
 
-use crate::error::LabError;
-
 /// The file's first bytes.
 pub const MAGIC: &[u8; 8] = b"KHEPMODL";
 /// The format version this build writes and reads (CHANGELOG.md says what each version
@@ -229,16 +227,13 @@ pub fn decode_payload<T: DeserializeOwned>(raw: &RawModel<'_>) -> Result<T, Mode
 
 /// Writes `bytes` to `path` atomically (see [`khepera_files::write_atomic`] for the rules:
 /// links followed, special files refused, the mode kept, stale temporaries removed).
-pub fn write_atomic(path: &Path, bytes: &[u8]) -> Result<(), LabError> {
-    Ok(khepera_files::write_atomic(path, bytes)?)
+pub fn write_atomic(path: &Path, bytes: &[u8]) -> Result<(), khepera_files::FileError> {
+    khepera_files::write_atomic(path, bytes)
 }
 
 /// Reads a whole model file: a regular file of at most [`khepera_files::Limit::MODEL`].
-pub fn read(path: &Path) -> Result<Vec<u8>, LabError> {
-    Ok(khepera_files::read_limited(
-        path,
-        khepera_files::Limit::MODEL,
-    )?)
+pub fn read(path: &Path) -> Result<Vec<u8>, khepera_files::FileError> {
+    khepera_files::read_limited(path, khepera_files::Limit::MODEL)
 }
 
 #[cfg(test)]
@@ -331,7 +326,6 @@ mod tests {
         let dir = tempfile::tempdir().unwrap();
         let missing = dir.path().join("no/such/dir/m.kmodel");
         let err = write_atomic(&missing, b"x").unwrap_err();
-        assert!(matches!(err, LabError::File(_)), "{err}");
         assert!(err.to_string().contains("no/such/dir/m.kmodel"), "{err}");
     }
 }

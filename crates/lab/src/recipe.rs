@@ -20,7 +20,8 @@ use serde::{Deserialize, Serialize};
 
 use crate::error::LabError;
 use crate::experiment::RunConfig;
-use crate::remedy::{Forbid, Reflex, Remedies};
+use crate::reflex::Reflex;
+use crate::remedy::{Forbid, Remedies};
 
 /// The forward recipe's learning arenas, a list for [`khepera_sim::arena_list::expand`].
 pub const FORWARD_ARENAS: &str =

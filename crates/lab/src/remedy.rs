@@ -25,14 +25,13 @@ use std::ops::Range;
 use std::path::{Path, PathBuf};
 
 use khepera_files::{Limit, read_limited};
-use qlearn::{ForbiddenSequences, Manoeuvre, Reflexes, RewardConfig, RewardRule, Steady};
+use qlearn::{ForbiddenSequences, Manoeuvre, RewardConfig, RewardRule};
 use serde::{Deserialize, Serialize};
 use toml::Spanned;
 
-use crate::error::LabError;
+use crate::error::{ForbidFileError, LabError};
 use crate::experiment::RunConfig;
-use crate::learners::AnyLearner;
-use crate::readings::Readings;
+use crate::reflex::Reflex;
 
 /// Forbidden-sequence files: 64 KiB, far more than 8 sequences of 4 moves with comments.
 pub const FORBID_FILE: Limit = Limit {
@@ -80,20 +79,6 @@ impl Forbid {
             Self::File(path) => load(path),
         }
     }
-}
-
-/// A forbidden-sequence file that cannot be used.
-#[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
-#[error("{file}:{line}: {field}: {reason}")]
-pub struct ForbidFileError {
-    /// The file.
-    pub file: String,
-    /// The 1-based line of the problem.
-    pub line: usize,
-    /// The offending field, e.g. `sequence[2].moves[1]` (`file` when the whole file is wrong).
-    pub field: String,
-    /// What is wrong with it.
-    pub reason: String,
 }
 
 #[derive(Deserialize)]
@@ -184,60 +169,6 @@ fn line_of_bytes(bytes: &[u8], offset: usize) -> usize {
         .filter(|&&b| b == b'\n')
         .count()
         + 1
-}
-
-/// The reflex a learner starts from, if any.
-#[derive(Debug, Clone, Copy, Default, PartialEq, Eq, Serialize, serde::Deserialize)]
-#[serde(rename_all = "lowercase")]
-pub enum Reflex {
-    /// Tabula rasa (the paper's experiments).
-    #[default]
-    None,
-    /// The Braitenberg vehicle of figure 3 acts wherever the learner's memory holds nothing
-    /// for the situation, and is learned in one step (figure 48; [`qlearn::Reflexes`]). What
-    /// "nothing" is depends on the learner's family: for the look-up tables (qtable, hamming1,
-    /// hamming2, cluster, dyna), the situation's row of Q values is all 0 (never visited, by a
-    /// real, generalised or hypothetical update); for the maps (som, som-qvec), no neurone
-    /// taking part lies within [`som::MATCH_DISTANCE`] (L1 over the sensors) of it; the
-    /// perceptrons (qcon, mlp) have no unit that stands for one situation and always answer,
-    /// so the reflex never acts for them.
-    Braitenberg,
-}
-
-impl Reflex {
-    /// The setting's name on the command line.
-    pub fn name(self) -> &'static str {
-        match self {
-            Self::None => "none",
-            Self::Braitenberg => "braitenberg",
-        }
-    }
-
-    /// `learner`, relieved by this reflex (the Braitenberg vehicle rounded as `readings` say).
-    pub fn wrap(self, learner: AnyLearner, readings: &Readings) -> AnyLearner {
-        self.wrap_steady(learner, readings, Steady::NONE, 0)
-    }
-
-    /// [`Reflex::wrap`] with the drift fixes `steady` (their draws seeded from `seed`); without
-    /// a reflex there is nothing for them to act on, and the learner is returned as it is.
-    pub fn wrap_steady(
-        self,
-        learner: AnyLearner,
-        readings: &Readings,
-        steady: Steady,
-        seed: u64,
-    ) -> AnyLearner {
-        match self {
-            Self::None => learner,
-            Self::Braitenberg => {
-                let mut wrapped = Reflexes::new(learner, readings.braitenberg());
-                if !steady.is_none() {
-                    wrapped = wrapped.steady(steady, seed);
-                }
-                AnyLearner::Reflexive(Box::new(wrapped))
-            }
-        }
-    }
 }
 
 /// The section-8 biases of a run.

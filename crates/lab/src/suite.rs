@@ -285,7 +285,7 @@ pub fn test_suite(
     max_steps_per_move: u32,
 ) -> Result<SuiteReport, LabError> {
     use rayon::prelude::*;
-    let counting = config.reflexes != crate::remedy::Reflex::None;
+    let counting = config.reflexes != crate::reflex::Reflex::None;
     let outcomes = suite
         .par_iter()
         .map(|arena| {

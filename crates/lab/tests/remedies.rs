@@ -6,7 +6,8 @@
 use khepera_lab::Session;
 use khepera_lab::experiment::{RunConfig, TrainConfig, train};
 use khepera_lab::learners::{AnyLearner, LearnerKind};
-use khepera_lab::remedy::{Forbid, Reflex, Remedies};
+use khepera_lab::reflex::Reflex;
+use khepera_lab::remedy::{Forbid, Remedies};
 use khepera_sim::Arena;
 use qlearn::{
     Behaviour, Braitenberg, Controller, Indicators, Learner, Manoeuvre, Reward, RewardRule,

@@ -5,7 +5,8 @@
 use khepera_lab::Readings;
 use khepera_lab::experiment::RunConfig;
 use khepera_lab::recipe::Recipe;
-use khepera_lab::remedy::{Forbid, Reflex, Remedies};
+use khepera_lab::reflex::Reflex;
+use khepera_lab::remedy::{Forbid, Remedies};
 use khepera_sim::SimConfig;
 use pyo3::PyResult;
 use qlearn::RewardRule;

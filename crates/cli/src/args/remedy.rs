@@ -3,7 +3,8 @@
 
 use clap::{Args, ValueEnum};
 use khepera_lab::recipe::{Recipe, Settings};
-use khepera_lab::remedy::{Forbid, Reflex, Remedies};
+use khepera_lab::reflex::Reflex;
+use khepera_lab::remedy::{Forbid, Remedies};
 use qlearn::RewardRule;
 
 /// Biases a learner may be given (the paper's section 8). The defaults are the paper's

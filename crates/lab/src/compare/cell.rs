@@ -210,7 +210,7 @@ fn test_learner(
         steps,
         None,
     )?;
-    let counting = base.reflexes != crate::remedy::Reflex::None;
+    let counting = base.reflexes != crate::reflex::Reflex::None;
     Ok(pooled.map(|p| Pooled {
         reflex_moves: counting.then(|| reflex.get()),
         ..p
@@ -382,7 +382,7 @@ fn learn_from(
             ));
         }
         // Learn until the next avoidance move.
-        let relieved = base.reflexes != crate::remedy::Reflex::None;
+        let relieved = base.reflexes != crate::reflex::Reflex::None;
         loop {
             let mut chose = false;
             let outcome = session.step(&mut |s| {
