@@ -19,7 +19,8 @@ use std::hint::black_box;
 use std::io::{Cursor, Seek, Write};
 
 use criterion::{Criterion, criterion_group, criterion_main};
-use khepera_lab::experiment::{ControllerKind, RunConfig, RunResult, run_controller};
+use khepera_lab::experiment::{ControllerKind, RunConfig, RunResult};
+use khepera_lab::runs::run_controller;
 use khepera_record::replay::record_controller;
 use khepera_record::{LiveOptions, RecordOptions, Recorder, RecordingInfo};
 use khepera_sim::Arena;

@@ -7,8 +7,9 @@
 
 use std::collections::HashSet;
 
-use khepera_lab::experiment::{RunConfig, RunResult, TrainConfig, TrainResult, train};
+use khepera_lab::experiment::{RunConfig, RunResult, TrainConfig, TrainResult};
 use khepera_lab::learners::{AnyLearner, LearnerKind};
+use khepera_lab::runs::train;
 use khepera_sim::Arena;
 use qlearn::tabular::{MODEL_PAIRS, situation_code};
 use qlearn::{Experience, Learner, Memory, Situation, WheelCommand, actions};

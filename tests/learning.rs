@@ -4,8 +4,9 @@
 //! Hamming generalisation at distance 2 is left out on purpose: the paper itself reports it
 //! worse than distance 1 (section 3.2), and docs/REPRODUCTION.md reports what we measure.
 
-use khepera_lab::experiment::{ControllerKind, RunConfig, TrainConfig, run_controller, train};
+use khepera_lab::experiment::{ControllerKind, RunConfig, TrainConfig};
 use khepera_lab::learners::LearnerKind;
+use khepera_lab::runs::{run_controller, train};
 use khepera_sim::Arena;
 
 const SEEDS: [u64; 5] = [1, 2, 3, 4, 5];

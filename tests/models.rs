@@ -1,8 +1,9 @@
 //! Guards determinism and model files: the same seed trains the same learner, and a saved model
 //! loads back into a learner that acts identically; broken files are reported, never a panic.
 
-use khepera_lab::experiment::{RunConfig, TrainConfig, train};
+use khepera_lab::experiment::{RunConfig, TrainConfig};
 use khepera_lab::learners::{AnyLearner, LearnerKind};
+use khepera_lab::runs::train;
 use khepera_sim::Arena;
 use qlearn::{Learner, SplitRng};
 

@@ -12,7 +12,8 @@
 //! crate's dev-dependencies turn on); nothing else differs. Deterministic: the same seeds print the
 //! same table, whatever the number of threads.
 
-use khepera_lab::experiment::{RunConfig, TrainConfig, train};
+use khepera_lab::experiment::{RunConfig, TrainConfig};
+use khepera_lab::runs::train;
 use khepera_lab::stats::{MeanStd, quantile};
 use khepera_sim::Arena;
 use qlearn::Exploration;

@@ -12,8 +12,9 @@
 //! the same table, whatever the number of threads.
 
 use khepera_lab::compare::{CompareConfig, learner_cell_from};
-use khepera_lab::experiment::{RunConfig, TrainConfig, train};
+use khepera_lab::experiment::{RunConfig, TrainConfig};
 use khepera_lab::learners::AnyLearner;
+use khepera_lab::runs::train;
 use khepera_lab::stats::MeanStd;
 use khepera_lab::stats::{Quartiles, quantile};
 use khepera_sim::Arena;

@@ -1,19 +1,24 @@
-//! Runs of fixed controllers and training of learners, seeded and reproducible.
+//! What defines a run and what it gives: the run's settings ([`RunConfig`], [`TrainConfig`]),
+//! the fixed controllers ([`ControllerKind`]) and the results ([`RunResult`], [`TrainResult`]).
+//! The loops that make them are [`crate::runs`]'s.
 
 use khepera_sim::{Arena, Pose, SimConfig};
 use qlearn::rng::streams;
 use qlearn::{
-    Arbiter, Behaviour, Controller, Indicators, Learner, Memory, Observer, RandomAvoider,
-    RewardConfig, SplitRng, Steady,
+    Arbiter, Behaviour, Controller, Indicators, Memory, RandomAvoider, RewardConfig, SplitRng,
+    Steady,
 };
 use serde::Serialize;
 
 use crate::error::LabError;
 use crate::learners::{AnyLearner, LearnerKind};
-use crate::observer::{OnLearn, Phase, StepView};
 use crate::readings::Readings;
 use crate::reflex::Reflex;
 use crate::session::{Session, StepOutcome};
+
+/// Avoidance moves of a learning episode by default ([`RunConfig::episode_moves`]): the
+/// learned criterion's test interval.
+pub const EPISODE_MOVES: u32 = 50;
 
 /// Everything that defines a run but the controller.
 #[derive(Debug, Clone)]
@@ -74,7 +79,7 @@ impl RunConfig {
             reflexes: Reflex::None,
             test_reflex: true,
             train_arenas: Vec::new(),
-            episode_moves: crate::suite::EPISODE_MOVES,
+            episode_moves: EPISODE_MOVES,
             steady: Steady::NONE,
         }
     }
@@ -106,7 +111,7 @@ impl RunConfig {
         )
     }
 
-    fn session(&self) -> Result<Session, LabError> {
+    pub(crate) fn session(&self) -> Result<Session, LabError> {
         Ok(Session::new(
             &self.arena,
             self.sim.clone(),
@@ -119,7 +124,7 @@ impl RunConfig {
 }
 
 /// One of `arena`'s start poses, drawn from `seed`.
-fn draw_start(arena: &Arena, field: &'static str, seed: u64) -> Result<Pose, LabError> {
+pub(crate) fn draw_start(arena: &Arena, field: &'static str, seed: u64) -> Result<Pose, LabError> {
     arena
         .draw_start(seed, None)
         .ok_or_else(|| LabError::Config {
@@ -149,7 +154,7 @@ pub struct RunResult {
 }
 
 impl RunResult {
-    fn new(seed: u64, start: Pose, record: bool) -> Self {
+    pub(crate) fn new(seed: u64, start: Pose, record: bool) -> Self {
         Self {
             seed,
             indicators: Indicators::new(),
@@ -160,7 +165,7 @@ impl RunResult {
     }
 
     /// A run that counts the reflex's moves when `config` has a reflex.
-    fn counting(config: &RunConfig, start: Pose) -> Self {
+    pub(crate) fn counting(config: &RunConfig, start: Pose) -> Self {
         let mut result = Self::new(config.seed, start, config.record_trace);
         result.reflex_moves = (config.reflexes != Reflex::None).then_some(0);
         result
@@ -172,7 +177,12 @@ impl RunResult {
             .map(|n| n as f32 / self.indicators.avoidance_moves.max(1) as f32)
     }
 
-    fn record(&mut self, outcome: &StepOutcome, indicators: &Indicators, config: &RunConfig) {
+    pub(crate) fn record(
+        &mut self,
+        outcome: &StepOutcome,
+        indicators: &Indicators,
+        config: &RunConfig,
+    ) {
         if config.keep_curve && outcome.behaviour == Behaviour::Avoidance {
             self.curve.push(CurvePoint::from(indicators));
         }
@@ -219,29 +229,6 @@ impl ControllerKind {
     }
 }
 
-/// Runs `controller` for `steps` control steps, showing every step to `observer` (phase
-/// [`Phase::Run`], no learner; `&mut ()` watches nothing).
-pub fn run_controller<O: Observer<StepView, dyn Learner> + ?Sized>(
-    config: &RunConfig,
-    steps: u32,
-    controller: &mut dyn Controller,
-    observer: &mut O,
-) -> Result<RunResult, O::Error>
-where
-    O::Error: From<LabError>,
-{
-    let mut session = config.session()?;
-    let mut result = RunResult::new(config.seed, session.pose(), config.record_trace);
-    for step in 1..=u64::from(steps) {
-        let outcome = session.step(&mut |s| controller.decide(s));
-        result.record(&outcome, session.indicators(), config);
-        let view = StepView::run(step, outcome, *session.indicators());
-        observer.step(&view, None)?;
-    }
-    observer.end()?;
-    Ok(result)
-}
-
 /// How a learner is trained and then tested.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
 pub struct TrainConfig {
@@ -275,177 +262,4 @@ pub struct TrainResult {
     pub updates: u64,
     /// The learner's memory at the end of learning.
     pub memory: Memory,
-}
-
-/// Trains `learner` for `train.iterations` avoidance moves in the simulator, then tests it for
-/// `train.test_moves` avoidance moves with exploration off and learning frozen, continuing
-/// from where the learning left the robot; with a [`RunConfig::test_arena`], the test starts
-/// afresh there instead, from one of its start poses drawn from the seed (in a session seeded
-/// from the run's seed, like a compare test's). Every control step of both phases is shown to
-/// `observer` (a progress bar, a recording), with the learner after the step's learning update.
-pub fn train<L: Learner + ?Sized, O: Observer<StepView, L> + ?Sized>(
-    config: &RunConfig,
-    learner: &mut L,
-    train: &TrainConfig,
-    observer: &mut O,
-) -> Result<TrainResult, O::Error>
-where
-    O::Error: From<LabError>,
-{
-    let mut episodes = crate::suite::Episodes::new(config);
-    let mut session = match episodes.next(config)? {
-        Some(first) => first.session(config)?,
-        None => config.session()?,
-    };
-    let mut learning = RunResult::counting(config, session.pose());
-    let mut updates = 0u64;
-    let limit = u64::from(train.iterations) * u64::from(train.max_steps_per_move) + 1_000;
-    let mut steps = 0u64;
-    let mut reflex = 0u32;
-    while session.indicators().avoidance_moves < train.iterations && steps < limit {
-        if episodes.due(session.indicators().avoidance_moves)
-            && let Some(next) = episodes.next(config)?
-        {
-            next.relocate(config, &mut session)?;
-        }
-        let before = reflex;
-        let outcome = session.step(&mut |s| {
-            reflex += u32::from(learner.reflex_acts(s));
-            learner.act(s, true)
-        });
-        steps += 1;
-        let learned = outcome.behaviour == Behaviour::Avoidance;
-        if learned {
-            updates += u64::from(learner.learn(&outcome.experience()));
-        }
-        learning.record(&outcome, session.indicators(), config);
-        let view = StepView {
-            phase: Phase::Learning,
-            step: steps,
-            outcome,
-            indicators: *session.indicators(),
-            updates,
-            learned,
-            explore: true,
-            reflex: learning.reflex_moves.map(|_| reflex > before),
-        };
-        observer.step(&view, Some(&*learner))?;
-    }
-    let memory = learner.memory();
-    if let Some(n) = &mut learning.reflex_moves {
-        *n = reflex;
-    }
-    session.reset_indicators();
-    if config.test_arena.is_some() || !config.train_arenas.is_empty() {
-        let arena = config.tested_in();
-        session = Session::new(
-            arena,
-            config.sim.clone(),
-            config.arbiter,
-            config.reward,
-            draw_start(arena, "test-arena", config.seed)?,
-            crate::compare::test_seed(config.seed, 0),
-        )
-        .map_err(LabError::from)?;
-    }
-    let mut test = RunResult::counting(config, session.pose());
-    let limit = u64::from(train.test_moves) * u64::from(train.max_steps_per_move) + 1_000;
-    let mut test_steps = 0u64;
-    let mut reflex = 0u32;
-    while session.indicators().avoidance_moves < train.test_moves && test_steps < limit {
-        let before = reflex;
-        let outcome = session.step(&mut |s| frozen_act(config, &mut *learner, s, &mut reflex));
-        test_steps += 1;
-        test.record(&outcome, session.indicators(), config);
-        let view = StepView {
-            phase: Phase::Test,
-            step: steps + test_steps,
-            outcome,
-            indicators: *session.indicators(),
-            updates,
-            learned: false,
-            explore: false,
-            reflex: test.reflex_moves.map(|_| reflex > before),
-        };
-        observer.step(&view, Some(&*learner))?;
-    }
-    if let Some(n) = &mut test.reflex_moves {
-        *n = reflex;
-    }
-    observer.end()?;
-    Ok(TrainResult {
-        learning,
-        test,
-        updates,
-        memory,
-    })
-}
-
-/// Runs a trained `learner` greedily (exploration off, no learning) for `steps` control steps,
-/// showing every step to `observer` (phase [`Phase::Run`]).
-pub fn run_learner<L: Learner + ?Sized, O: Observer<StepView, L> + ?Sized>(
-    config: &RunConfig,
-    steps: u32,
-    learner: &mut L,
-    observer: &mut O,
-) -> Result<RunResult, O::Error>
-where
-    O::Error: From<LabError>,
-{
-    let mut session = config.session()?;
-    let mut result = RunResult::counting(config, session.pose());
-    let mut reflex = 0u32;
-    for step in 1..=u64::from(steps) {
-        let before = reflex;
-        let outcome = session.step(&mut |s| frozen_act(config, &mut *learner, s, &mut reflex));
-        result.record(&outcome, session.indicators(), config);
-        let mut view = StepView::run(step, outcome, *session.indicators());
-        view.reflex = result.reflex_moves.map(|_| reflex > before);
-        observer.step(&view, Some(&*learner))?;
-    }
-    if let Some(n) = &mut result.reflex_moves {
-        *n = reflex;
-    }
-    observer.end()?;
-    Ok(result)
-}
-
-/// A frozen learner's move in `situation` (exploration off): relieved by its reflex, counted
-/// in `reflex`, unless the tests are of the learner alone ([`RunConfig::test_reflex`]).
-pub fn frozen_act<L: Learner + ?Sized>(
-    config: &RunConfig,
-    learner: &mut L,
-    situation: &qlearn::Situation,
-    reflex: &mut u32,
-) -> qlearn::WheelCommand {
-    if config.test_reflex {
-        *reflex += u32::from(learner.reflex_acts(situation));
-        learner.act(situation, false)
-    } else {
-        learner.act_alone(situation, false)
-    }
-}
-
-/// Trains a fresh `kind` learner once per seed, in parallel over the machine's cores. The
-/// results come back in seed order and do not depend on the number of threads: each run owns
-/// its simulator and learner, seeded from its own seed.
-pub fn train_many(
-    base: &RunConfig,
-    kind: LearnerKind,
-    seeds: &[u64],
-    train_config: &TrainConfig,
-    progress: &(dyn Fn() + Sync),
-) -> Result<Vec<(AnyLearner, TrainResult)>, LabError> {
-    use rayon::prelude::*;
-    seeds
-        .par_iter()
-        .map(|&seed| {
-            let mut config = base.clone();
-            config.seed = seed;
-            let mut learner = config.build_learner(kind, seed, train_config.iterations);
-            let mut ticks = OnLearn(|_: &AnyLearner, _: &StepOutcome| progress());
-            let result = train(&config, &mut learner, train_config, &mut ticks)?;
-            Ok((learner, result))
-        })
-        .collect()
 }

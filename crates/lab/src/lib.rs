@@ -5,6 +5,7 @@
 #![warn(missing_docs)]
 
 pub mod compare;
+pub mod drive;
 pub mod error;
 pub mod experiment;
 pub mod frozen_runs;
@@ -17,16 +18,18 @@ pub mod recipe;
 pub mod reflex;
 pub mod remedy;
 pub mod report;
+pub mod runs;
 pub mod session;
 pub mod stats;
 pub mod suite;
 
 pub use error::LabError;
-pub use experiment::{ControllerKind, RunConfig, RunResult, run_controller};
+pub use experiment::{ControllerKind, RunConfig, RunResult};
 pub use observer::{OnLearn, Phase, StepView};
 pub use qlearn::Observer;
 pub use readings::Readings;
 pub use remedy::Remedies;
 pub use report::{RunReport, TrainReport};
+pub use runs::run_controller;
 pub use session::{Session, StepOutcome};
 pub use stats::{MeanStd, Summary};

@@ -328,7 +328,7 @@ mod tests {
             ..TrainConfig::default()
         };
         let results =
-            crate::experiment::train_many(&base, kind, &[1, 2], &train, &|| {}).expect("training");
+            crate::runs::train_many(&base, kind, &[1, 2], &train, &|| {}).expect("training");
         TrainReport::new(kind, ("a4", "a4"), &train, &results, None)
     }
 

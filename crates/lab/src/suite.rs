@@ -24,13 +24,12 @@ use qlearn::rng::streams;
 use qlearn::{Braitenberg, Controller, SplitRng};
 use serde::Serialize;
 
+use crate::drive::frozen_act;
 use crate::error::LabError;
-use crate::experiment::{RunConfig, frozen_act};
+use crate::experiment::RunConfig;
 use crate::learners::AnyLearner;
 use crate::session::Session;
 
-/// Avoidance moves of a learning episode by default: the learned criterion's test interval.
-pub const EPISODE_MOVES: u32 = 50;
 /// The bound's allowance over the vehicle's L- in the same sessions.
 pub const BOUND_EXTRA_L_MINUS: f64 = 0.02;
 /// The bound's share of the vehicle's net forward distance in the same sessions.
@@ -423,40 +422,6 @@ mod tests {
         assert_ne!(a, episode_arenas(&config, 2, 1_000));
         let distinct: std::collections::BTreeSet<&String> = a.iter().collect();
         assert!(distinct.len() > 1, "{a:?}");
-    }
-
-    #[test]
-    fn learning_goes_through_the_arenas_and_tests_in_the_test_arena() {
-        let mut config = RunConfig::new(Arena::resolve("table").unwrap(), 3);
-        config.train_arenas = ["gen:clutter:1", "gen:pillars:2"]
-            .iter()
-            .map(|n| Arena::resolve(n).unwrap())
-            .collect();
-        config.record_trace = true;
-        let train = crate::experiment::TrainConfig {
-            iterations: 200,
-            test_moves: 30,
-            ..Default::default()
-        };
-        let mut learner = config.build_learner(LearnerKind::Qtable, 3, train.iterations);
-        let r = crate::experiment::train(&config, &mut learner, &train, &mut ()).unwrap();
-        assert_eq!(r.learning.indicators.avoidance_moves, 200);
-        // The test starts at one of the table's start poses.
-        let first = r.test.trace[0];
-        let table = Arena::resolve("table").unwrap();
-        assert!(
-            table
-                .starts
-                .iter()
-                .any(|s| (s.x, s.y) == (first.x, first.y))
-        );
-        // The learning trace leaves the first arena: a jump to another start.
-        let jumps = r
-            .learning
-            .trace
-            .windows(2)
-            .filter(|w| (w[1].x - w[0].x).hypot(w[1].y - w[0].y) > 50.0);
-        assert!(jumps.count() >= 1);
     }
 
     #[test]

@@ -4,10 +4,11 @@
 //! and is learned in one step.
 
 use khepera_lab::Session;
-use khepera_lab::experiment::{RunConfig, TrainConfig, train};
+use khepera_lab::experiment::{RunConfig, TrainConfig};
 use khepera_lab::learners::{AnyLearner, LearnerKind};
 use khepera_lab::reflex::Reflex;
 use khepera_lab::remedy::{Forbid, Remedies};
+use khepera_lab::runs::train;
 use khepera_sim::Arena;
 use qlearn::{
     Behaviour, Braitenberg, Controller, Indicators, Learner, Manoeuvre, Reward, RewardRule,

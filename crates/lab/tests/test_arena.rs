@@ -2,8 +2,9 @@
 //! criterion tests (and its references) run in the test arena, the learning where it was.
 
 use khepera_lab::compare::{CompareConfig, compare, travel_reference, unwatched};
-use khepera_lab::experiment::{RunConfig, TrainConfig, train};
+use khepera_lab::experiment::{RunConfig, TrainConfig};
 use khepera_lab::learners::LearnerKind;
+use khepera_lab::runs::train;
 use khepera_sim::Arena;
 
 fn arena(name: &str) -> Arena {

@@ -6,8 +6,9 @@ use std::path::{Path, PathBuf};
 
 use khepera_lab::LabError;
 use khepera_lab::compare::{Cell, Comparison, Subject};
-use khepera_lab::experiment::{CurvePoint, RunConfig, run_learner};
+use khepera_lab::experiment::{CurvePoint, RunConfig};
 use khepera_lab::learners::LearnerKind;
+use khepera_lab::runs::run_learner;
 use khepera_lab::stats::MeanStd;
 use khepera_sim::Arena;
 use plotters::coord::ranged1d::SegmentValue;

@@ -2,10 +2,11 @@
 
 use std::path::PathBuf;
 
-use khepera_lab::experiment::{TrainConfig, train};
+use khepera_lab::experiment::TrainConfig;
 use khepera_lab::learners::{AnyLearner, LearnerKind};
 use khepera_lab::recipe::Recipe as LabRecipe;
 use khepera_lab::reflex::Reflex;
+use khepera_lab::runs::train;
 use khepera_lab::{LabError, OnLearn, Readings, RunConfig, StepOutcome};
 use khepera_sim::RobotModel;
 use numpy::ndarray::{Array1, Array2, Array3};

@@ -15,10 +15,9 @@ mod results;
 mod step_info;
 mod work;
 
-use khepera_lab::experiment::{
-    ControllerKind, RunConfig, TrainConfig, run_controller, run_learner, train_many,
-};
+use khepera_lab::experiment::{ControllerKind, RunConfig, TrainConfig};
 use khepera_lab::learners::LearnerKind;
+use khepera_lab::runs::{run_controller, run_learner, train_many};
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
 use rayon::prelude::*;

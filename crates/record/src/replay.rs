@@ -5,9 +5,8 @@
 use std::io::{Seek, Write};
 
 use khepera_lab::StepView;
-use khepera_lab::experiment::{
-    RunConfig, RunResult, TrainConfig, TrainResult, run_controller, run_learner,
-};
+use khepera_lab::experiment::{RunConfig, RunResult, TrainConfig, TrainResult};
+use khepera_lab::runs::{run_controller, run_learner};
 use khepera_sim::Pose;
 use qlearn::{Controller, Learner, Observer};
 
@@ -66,7 +65,7 @@ impl<L: Learner + ?Sized, W: Write + Seek> Observer<StepView, L> for RecordingOb
     }
 }
 
-/// [`khepera_lab::experiment::run_controller`], recorded: `controller` (named `name` on
+/// [`khepera_lab::runs::run_controller`], recorded: `controller` (named `name` on
 /// `/learner`) for `steps` control steps.
 pub fn record_controller<W: Write + Seek>(
     config: &RunConfig,
@@ -84,7 +83,7 @@ pub fn record_controller<W: Write + Seek>(
     )
 }
 
-/// [`khepera_lab::experiment::run_learner`], recorded: a trained `learner` run greedily.
+/// [`khepera_lab::runs::run_learner`], recorded: a trained `learner` run greedily.
 pub fn record_learner<L: Learner + ?Sized, W: Write + Seek>(
     config: &RunConfig,
     steps: u32,
@@ -101,7 +100,7 @@ pub fn record_learner<L: Learner + ?Sized, W: Write + Seek>(
     )
 }
 
-/// [`khepera_lab::experiment::train`], recorded: the learning phase, then the test (the
+/// [`khepera_lab::runs::train`], recorded: the learning phase, then the test (the
 /// indicators restart at the test, as in `train`; `/learner` tells the phase).
 pub fn record_training<L: Learner + ?Sized, W: Write + Seek>(
     config: &RunConfig,
@@ -111,7 +110,7 @@ pub fn record_training<L: Learner + ?Sized, W: Write + Seek>(
     recorder: &mut Recorder<W>,
 ) -> Result<TrainResult, Error> {
     let start = config.placed_start()?;
-    khepera_lab::experiment::train(
+    khepera_lab::runs::train(
         config,
         learner,
         train,

@@ -4,8 +4,9 @@
 
 use std::collections::BTreeMap;
 
-use khepera_lab::experiment::{ControllerKind, RunConfig, TrainConfig, run_controller, train};
+use khepera_lab::experiment::{ControllerKind, RunConfig, TrainConfig};
 use khepera_lab::learners::LearnerKind;
+use khepera_lab::runs::{run_controller, train};
 use khepera_record::read::{self, Recording};
 use khepera_record::replay::{record_controller, record_training};
 use khepera_record::{RecordOptions, Recorder, RecordingInfo, topics};

@@ -9,7 +9,8 @@ use std::path::Path;
 use std::time::{Duration, Instant};
 
 use anyhow::Context;
-use khepera_lab::experiment::{ControllerKind, RunConfig, run_controller};
+use khepera_lab::experiment::{ControllerKind, RunConfig};
+use khepera_lab::runs::run_controller;
 use khepera_lab::stats::quantile;
 use khepera_record::RecordSummary;
 use khepera_record::replay::record_controller;

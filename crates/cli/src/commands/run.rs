@@ -4,10 +4,11 @@ use std::path::PathBuf;
 
 use anyhow::{Context, bail};
 use khepera_lab::Readings;
-use khepera_lab::experiment::{ControllerKind, RunConfig, RunResult, run_controller, run_learner};
+use khepera_lab::experiment::{ControllerKind, RunConfig, RunResult};
 use khepera_lab::learners::AnyLearner;
 use khepera_lab::reflex::Reflex;
 use khepera_lab::report::{ModelReport, RunReport, RunsReport};
+use khepera_lab::runs::{run_controller, run_learner};
 use khepera_lab::stats::Summary;
 use khepera_record::replay::{record_controller, record_learner};
 use qlearn::Controller;

@@ -2,7 +2,7 @@
 //! `compare`: the flags resolved, the suite run, and their text.
 
 use khepera_lab::compare::{Comparison, Subject};
-use khepera_lab::experiment::{RunConfig, TrainConfig, TrainResult};
+use khepera_lab::experiment::{EPISODE_MOVES, RunConfig, TrainConfig, TrainResult};
 use khepera_lab::learners::AnyLearner;
 use khepera_lab::recipe::Learning;
 use khepera_lab::reflex::Reflex;
@@ -171,7 +171,7 @@ impl SuiteSettings {
         let episode_moves = match (args.episode_moves, recipe) {
             (Some(moves), _) => moves,
             (None, Some(learning)) if args.train_arenas.is_none() => learning.episode_moves,
-            (None, _) => suite::EPISODE_MOVES,
+            (None, _) => EPISODE_MOVES,
         };
         if args.episode_moves.is_some() && train_arenas.is_empty() {
             anyhow::bail!(

@@ -7,11 +7,13 @@
 use std::fmt::Write as _;
 
 use khepera_lab::compare::Pooled;
-use khepera_lab::experiment::{ControllerKind, RunConfig, TrainConfig, frozen_act, train_many};
+use khepera_lab::drive::frozen_act;
+use khepera_lab::experiment::{ControllerKind, RunConfig, TrainConfig};
 use khepera_lab::frozen_runs::{controller_runs, frozen_runs};
 use khepera_lab::learners::{AnyLearner, LearnerKind};
 use khepera_lab::recipe::Recipe;
 use khepera_lab::report::TrainReport;
+use khepera_lab::runs::train_many;
 use khepera_lab::stats::MeanStd;
 use khepera_sim::Arena;
 

@@ -2,7 +2,8 @@
 //! frozen test of `tests/learning.rs`), their seeds and the random controller they are
 //! measured against.
 
-use khepera_lab::experiment::{ControllerKind, RunConfig, run_controller};
+use khepera_lab::experiment::{ControllerKind, RunConfig};
+use khepera_lab::runs::run_controller;
 use khepera_sim::Arena;
 use rayon::prelude::*;
 

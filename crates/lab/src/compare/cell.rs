@@ -5,7 +5,7 @@ use khepera_sim::Pose;
 use qlearn::{Behaviour, Controller, Learner, Memory, Observer};
 use serde::Serialize;
 
-use super::comparison::{CompareConfig, Horizon};
+use super::config::{CompareConfig, Horizon};
 use super::criterion::Pooled;
 use super::travel_class::TravelClass;
 use crate::error::LabError;
@@ -175,7 +175,7 @@ struct Frozen<'a> {
 impl Controller for Frozen<'_> {
     fn decide(&mut self, situation: &qlearn::Situation) -> qlearn::WheelCommand {
         let mut n = self.reflex.get();
-        let command = crate::experiment::frozen_act(self.base, self.learner, situation, &mut n);
+        let command = crate::drive::frozen_act(self.base, self.learner, situation, &mut n);
         self.reflex.set(n);
         command
     }

@@ -15,6 +15,7 @@
 
 mod cell;
 mod comparison;
+mod config;
 mod criterion;
 mod summary;
 mod travel_class;
@@ -24,9 +25,8 @@ pub use cell::{
     Cell, CellObserver, Subject, learner_cell, learner_cell_from, reference_cell, test_controller,
     test_frozen, test_seed, travel_reference, watched_start,
 };
-pub use comparison::{
-    CellWatch, CompareConfig, Comparison, Horizon, REFERENCES, compare, unwatched,
-};
+pub use comparison::{CellWatch, Comparison, REFERENCES, compare, unwatched};
+pub use config::{CompareConfig, Horizon};
 pub use criterion::{CriterionConfig, Pooled};
 pub use summary::{After, Row, SpeedUp};
 pub use travel_class::{SMALL_SHARE, TravelClass, TravelClasses};

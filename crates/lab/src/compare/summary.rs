@@ -5,7 +5,7 @@ use qlearn::Memory;
 use serde::Serialize;
 
 use super::cell::{Cell, Subject};
-use super::comparison::CompareConfig;
+use super::config::CompareConfig;
 use super::criterion::Pooled;
 use super::travel_class::TravelClasses;
 use crate::stats::{MeanStd, Quartiles, quantile, share_never};

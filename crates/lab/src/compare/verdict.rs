@@ -3,7 +3,7 @@
 use serde::Serialize;
 
 use super::cell::{test_frozen, travel_reference};
-use super::comparison::CompareConfig;
+use super::config::CompareConfig;
 use super::criterion::Pooled;
 use super::travel_class::TravelClass;
 use crate::error::LabError;
