@@ -22,14 +22,3 @@ pub mod runs;
 pub mod session;
 pub mod stats;
 pub mod suite;
-
-pub use error::LabError;
-pub use experiment::{ControllerKind, RunConfig, RunResult};
-pub use observer::{OnLearn, Phase, StepView};
-pub use qlearn::Observer;
-pub use readings::Readings;
-pub use remedy::Remedies;
-pub use report::{RunReport, TrainReport};
-pub use runs::run_controller;
-pub use session::{Session, StepOutcome};
-pub use stats::{MeanStd, Summary};

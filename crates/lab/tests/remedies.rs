@@ -3,12 +3,12 @@
 //! rewards away and leaves forward avoidance's; a reflex acts where the learner knows nothing
 //! and is learned in one step.
 
-use khepera_lab::Session;
 use khepera_lab::experiment::{RunConfig, TrainConfig};
 use khepera_lab::learners::{AnyLearner, LearnerKind};
 use khepera_lab::reflex::Reflex;
 use khepera_lab::remedy::{Forbid, Remedies};
 use khepera_lab::runs::train;
+use khepera_lab::session::Session;
 use khepera_sim::Arena;
 use qlearn::{
     Behaviour, Braitenberg, Controller, Indicators, Learner, Manoeuvre, Reward, RewardRule,

@@ -4,10 +4,12 @@
 use std::sync::{Arc, Mutex};
 
 use khepera_lab::compare::{CellObserver, CompareConfig, Subject, compare, unwatched};
+use khepera_lab::error::LabError;
 use khepera_lab::experiment::RunConfig;
 use khepera_lab::learners::{AnyLearner, LearnerKind};
-use khepera_lab::{LabError, Observer, Phase, StepView};
+use khepera_lab::observer::{Phase, StepView};
 use khepera_sim::Arena;
+use qlearn::Observer;
 
 /// What one cell's observer saw.
 #[derive(Debug, Default, Clone, PartialEq)]

@@ -2,7 +2,7 @@
 
 use std::path::PathBuf;
 
-use khepera_lab::LabError;
+use khepera_lab::error::LabError;
 
 /// Everything that can go wrong while drawing a picture.
 #[derive(Debug, thiserror::Error)]

@@ -4,8 +4,8 @@
 
 use std::path::{Path, PathBuf};
 
-use khepera_lab::LabError;
 use khepera_lab::compare::{Cell, Comparison, Subject};
+use khepera_lab::error::LabError;
 use khepera_lab::experiment::{CurvePoint, RunConfig};
 use khepera_lab::learners::LearnerKind;
 use khepera_lab::runs::run_learner;

@@ -1,13 +1,13 @@
 //! `compare`: `khepera_lab::compare::compare` (every learner under one objective learning
 //! criterion, figures 25, 45 and 46) as plain dicts of numpy arrays.
 
-use khepera_lab::MeanStd;
 use khepera_lab::compare::{
     Cell, CompareConfig, Comparison, CriterionConfig, Horizon, REFERENCES, SpeedUp, Subject,
     TravelClass, compare as lab_compare, unwatched,
 };
 use khepera_lab::experiment::RunConfig;
 use khepera_lab::learners::LearnerKind;
+use khepera_lab::stats::MeanStd;
 use numpy::IntoPyArray;
 use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyList, PyString};

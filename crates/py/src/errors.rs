@@ -1,7 +1,7 @@
 //! The Rust errors as the exceptions of `khepera_rl.errors`: one Python class per error kind,
 //! defined in Python (so that they pickle) and raised from here.
 
-use khepera_lab::LabError;
+use khepera_lab::error::LabError;
 use khepera_sim::ArenaError as SimArenaError;
 use pyo3::PyErr;
 

@@ -3,12 +3,12 @@
 
 use std::cell::RefCell;
 
-use khepera_lab::RunConfig;
 use khepera_lab::compare::{
     CompareConfig, CriterionConfig, Pooled, TravelClass, test_controller, test_frozen, test_seed,
     travel_reference,
 };
 use khepera_lab::experiment::ControllerKind;
+use khepera_lab::experiment::RunConfig;
 use numpy::PyArray1;
 use pyo3::prelude::*;
 use pyo3::types::PyDict;

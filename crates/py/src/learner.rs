@@ -2,12 +2,16 @@
 
 use std::path::PathBuf;
 
+use khepera_lab::error::LabError;
+use khepera_lab::experiment::RunConfig;
 use khepera_lab::experiment::TrainConfig;
 use khepera_lab::learners::{AnyLearner, LearnerKind};
+use khepera_lab::observer::OnLearn;
+use khepera_lab::readings::Readings;
 use khepera_lab::recipe::Recipe as LabRecipe;
 use khepera_lab::reflex::Reflex;
 use khepera_lab::runs::train;
-use khepera_lab::{LabError, OnLearn, Readings, RunConfig, StepOutcome};
+use khepera_lab::session::StepOutcome;
 use khepera_sim::RobotModel;
 use numpy::ndarray::{Array1, Array2, Array3};
 use numpy::{IntoPyArray, PyArray1, PyArray2};

@@ -2,8 +2,8 @@
 //! is named as its type's serde form names it (`seen-pairs`, `actions-stay`, ..., as
 //! `khepera --help`).
 
-use khepera_lab::Readings;
 use khepera_lab::experiment::RunConfig;
+use khepera_lab::readings::Readings;
 use khepera_lab::recipe::Recipe;
 use khepera_lab::reflex::Reflex;
 use khepera_lab::remedy::{Forbid, Remedies};

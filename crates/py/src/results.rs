@@ -1,7 +1,7 @@
 //! Run results as plain dicts of numpy arrays (columns), ready for `pandas.DataFrame`.
 
 use crate::convert::{float_column, int_column, seed_column};
-use khepera_lab::RunResult;
+use khepera_lab::experiment::RunResult;
 use khepera_lab::experiment::TrainResult;
 use pyo3::prelude::*;
 use pyo3::types::PyDict;

@@ -12,7 +12,7 @@ use foxglove::schemas::{
     FrameTransform, Pose as FoxPose, PoseInFrame, SceneEntity, SceneUpdate, Timestamp, Vector3,
 };
 use foxglove::{Channel, Context};
-use khepera_lab::Phase;
+use khepera_lab::observer::Phase;
 use khepera_sim::Pose;
 use qlearn::Behaviour;
 

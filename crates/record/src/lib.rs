@@ -26,7 +26,7 @@ mod writer;
 
 use std::path::PathBuf;
 
-pub use khepera_lab::Phase;
+pub use khepera_lab::observer::Phase;
 pub use live::LiveOptions;
 pub use read::{Recording, ReflexMoves};
 pub use recorder::{
@@ -98,5 +98,5 @@ pub enum Error {
     File(#[from] khepera_files::FileError),
     /// The replayed run failed.
     #[error(transparent)]
-    Lab(#[from] khepera_lab::LabError),
+    Lab(#[from] khepera_lab::error::LabError),
 }

@@ -4,8 +4,8 @@
 
 use std::io::{Seek, Write};
 
-use khepera_lab::StepView;
 use khepera_lab::experiment::{RunConfig, RunResult, TrainConfig, TrainResult};
+use khepera_lab::observer::StepView;
 use khepera_lab::runs::{run_controller, run_learner};
 use khepera_sim::Pose;
 use qlearn::{Controller, Learner, Observer};

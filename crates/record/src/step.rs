@@ -1,7 +1,7 @@
 //! What the control loop records per step: [`StepRecord`] as the caller gives it, and the
 //! owned copy ([`Step`]) that travels to the writer thread in a batch.
 
-use khepera_lab::Phase;
+use khepera_lab::observer::Phase;
 use khepera_sim::Pose;
 use qlearn::{Behaviour, Indicators, Reward, Situation, WheelCommand};
 
@@ -39,7 +39,7 @@ pub struct StepRecord<'a> {
     /// The behaviour that acted.
     pub behaviour: Behaviour,
     /// With a reflex relieving the learner: whether the reflex chose the move
-    /// ([`khepera_lab::StepView::reflex`]); none without a reflex.
+    /// ([`khepera_lab::observer::StepView::reflex`]); none without a reflex.
     pub reflex: Option<bool>,
     /// The reinforcement of the move.
     pub reward: Reward,

@@ -2,7 +2,7 @@
 //! the experiment commands.
 
 use clap::{Args, ValueEnum};
-use khepera_lab::Readings;
+use khepera_lab::readings::Readings;
 use khepera_sim::{RobotModel, SimConfig};
 use qlearn::Rounding;
 use qlearn::tabular::{DynaPlanning, ForwardCluster, MotionRule, Spread};

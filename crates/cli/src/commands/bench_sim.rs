@@ -3,8 +3,8 @@
 
 use std::time::Instant;
 
-use khepera_lab::Readings;
 use khepera_lab::experiment::{ControllerKind, RunConfig};
+use khepera_lab::readings::Readings;
 use khepera_lab::runs::run_controller;
 use khepera_sim::Arena;
 

@@ -5,11 +5,13 @@ use std::fs::File;
 use std::path::{Path, PathBuf};
 
 use khepera_lab::compare::{CellObserver, CompareConfig, Subject, watched_start};
+use khepera_lab::error::LabError;
 use khepera_lab::experiment::RunConfig;
 use khepera_lab::learners::AnyLearner;
-use khepera_lab::{LabError, Observer, StepView};
+use khepera_lab::observer::StepView;
 use khepera_record::replay::RecordingObserver;
 use khepera_record::{Recorder, RecordingInfo};
+use qlearn::Observer;
 use serde_json::json;
 
 /// The directory under `--out` that holds the recordings.

@@ -6,12 +6,12 @@ use std::path::PathBuf;
 use std::time::Instant;
 
 use anyhow::{Context, bail};
-use khepera_lab::Readings;
 use khepera_lab::compare::{
     CompareConfig, Comparison, CriterionConfig, Horizon, Row, Subject, compare,
 };
 use khepera_lab::experiment::RunConfig;
 use khepera_lab::learners::LearnerKind;
+use khepera_lab::readings::Readings;
 use khepera_lab::remedy::Remedies;
 use khepera_lab::report::ComparisonReport;
 use khepera_sim::{Arena, SimConfig};

@@ -11,7 +11,7 @@ use std::sync::atomic::AtomicBool;
 use std::time::Duration;
 
 use anyhow::{Context, bail};
-use khepera_lab::RunConfig;
+use khepera_lab::experiment::RunConfig;
 use khepera_lab::learners::AnyLearner;
 use khepera_lab::remedy::Remedies;
 use khepera_lab::report::ModelReport;
@@ -296,9 +296,9 @@ impl AvoiderHandle {
     fn build(settings: &ControlSettings) -> anyhow::Result<Self> {
         Ok(match settings.controller {
             ControllerArg::Braitenberg => Self::Fixed(Box::new(
-                khepera_lab::Readings {
+                khepera_lab::readings::Readings {
                     robot: settings.model(),
-                    ..khepera_lab::Readings::default()
+                    ..khepera_lab::readings::Readings::default()
                 }
                 .braitenberg(),
             )),

@@ -3,9 +3,9 @@
 use std::path::PathBuf;
 
 use anyhow::{Context, bail};
-use khepera_lab::Readings;
 use khepera_lab::experiment::{ControllerKind, RunConfig, RunResult};
 use khepera_lab::learners::AnyLearner;
+use khepera_lab::readings::Readings;
 use khepera_lab::reflex::Reflex;
 use khepera_lab::report::{ModelReport, RunReport, RunsReport};
 use khepera_lab::runs::{run_controller, run_learner};

@@ -6,7 +6,7 @@ use std::sync::atomic::{AtomicBool, Ordering};
 use std::time::Duration;
 
 use anyhow::Context;
-use khepera_lab::RunConfig;
+use khepera_lab::experiment::RunConfig;
 use khepera_robot::{Dialect, Pace, SimRobot, VirtualRobot, open_pty};
 
 use crate::args::control::ServeArgs;

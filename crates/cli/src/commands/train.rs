@@ -3,12 +3,12 @@
 use std::path::{Path, PathBuf};
 
 use anyhow::Context;
-use khepera_lab::Readings;
 use khepera_lab::compare::{CompareConfig, CriterionConfig};
 use khepera_lab::experiment::{RunConfig, TrainConfig, TrainResult};
 use khepera_lab::inspect::MemoryDescription;
 use khepera_lab::learners::{AnyLearner, LearnerKind};
 use khepera_lab::observer::OnLearn;
+use khepera_lab::readings::Readings;
 use khepera_lab::remedy::Remedies;
 use khepera_lab::report::TrainReport;
 use khepera_lab::runs::{train, train_many};
