@@ -6,7 +6,7 @@ use khepera_lab::experiment::RunConfig;
 use khepera_lab::learners::LearnerKind;
 use khepera_lab::session::Session;
 use khepera_sim::Arena;
-use qlearn::{Behaviour, Experience, Learner};
+use qlearn::Learner;
 
 /// The peak resident set size of this process so far, in kB (Linux `VmHWM`).
 fn peak_rss_kb() -> Option<u64> {
@@ -35,16 +35,9 @@ fn ten_million_steps_with_a_learning_q_kohon() {
     let mut learner = LearnerKind::Som.build(1, 100);
     let mut rss_after_warm_up = None;
     for step in 0..steps {
-        let outcome = session.step(&mut |s| learner.act(s, true));
-        assert!(outcome.command.left.abs() <= 127 && outcome.command.right.abs() <= 127);
-        if outcome.behaviour == Behaviour::Avoidance {
-            learner.learn(&Experience {
-                situation: outcome.situation,
-                action: outcome.command,
-                reward: outcome.reward,
-                next: outcome.next,
-            });
-        }
+        let outcome = session.learn(&mut learner, &mut |l, s| l.act(s, true));
+        let command = outcome.done.command;
+        assert!(command.left.abs() <= 127 && command.right.abs() <= 127);
         if step == 100_000 {
             rss_after_warm_up = peak_rss_kb();
         }

@@ -132,7 +132,7 @@ fn run(variant: &Variant, arena: &Arena, seed: u64, steps: u32) -> (f32, bool, f
     for _ in 0..steps {
         let outcome = session.step(&mut |s| vehicle.decide(s));
         max_front = outcome.next[..6].iter().fold(max_front, |m, &v| m.max(v));
-        poses.push(outcome.pose);
+        poses.push(session.pose());
     }
     let i = session.indicators();
     (i.l_minus(), i.negative > 0, max_front, poses)

@@ -22,7 +22,7 @@ use khepera_lab::reflex::Reflex;
 use khepera_lab::remedy::{Forbid, Remedies};
 use khepera_lab::session::Session;
 use khepera_sim::Arena;
-use qlearn::{Behaviour, Learner, RewardRule, Steady};
+use qlearn::{Learner, RewardRule, Steady};
 use rayon::prelude::*;
 
 mod drift_support;
@@ -32,7 +32,7 @@ use drift_support::{Tests, arg, cell, mean};
 const ARENAS: [&str; 3] = ["a4", "maze", "table"];
 const SHORT: u32 = 50;
 const LONG: u32 = 300;
-const MAX_STEPS_PER_MOVE: u64 = khepera_lab::frozen_runs::MAX_STEPS_PER_MOVE;
+const MAX_STEPS_PER_MOVE: u64 = khepera_lab::frozen_runs::MAX_STEPS_PER_MOVE as u64;
 /// The criterion's test interval and budget for the first passing test.
 const EVERY: u32 = 50;
 const CRITERION_BUDGET: u32 = 5_000;
@@ -151,10 +151,9 @@ fn learn(
     let mut moves = 0u32;
     for (k, target) in [budget, 10 * budget].into_iter().enumerate() {
         while moves < target && steps < limit {
-            let outcome = session.step(&mut |s| learner.act(s, true));
+            let outcome = session.learn(&mut learner, &mut |l, s| l.act(s, true));
             steps += 1;
-            if outcome.behaviour == Behaviour::Avoidance {
-                learner.learn(&outcome.experience());
+            if outcome.learned {
                 moves += 1;
                 let searching = first_pass.is_none() && moves <= CRITERION_BUDGET;
                 if searching && moves.is_multiple_of(EVERY) {

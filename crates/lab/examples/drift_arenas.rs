@@ -24,7 +24,7 @@ use khepera_lab::session::Session;
 use khepera_lab::suite::episode_seed;
 use khepera_sim::{Arena, arena_list};
 use qlearn::rng::streams;
-use qlearn::{Behaviour, Learner, SplitRng};
+use qlearn::{Learner, SplitRng};
 use rayon::prelude::*;
 
 mod drift_support;
@@ -37,7 +37,7 @@ const GENERATED: &str = "gen:rooms:1001..1005,gen:pillars:1001..1005,gen:clutter
 const MIX: &str = "a4,gen:rooms:1..20,gen:pillars:1..20,gen:clutter:1..20,gen:corridors:1..20";
 const SHORT: u32 = 50;
 const LONG: u32 = 300;
-const MAX_STEPS_PER_MOVE: u64 = khepera_lab::frozen_runs::MAX_STEPS_PER_MOVE;
+const MAX_STEPS_PER_MOVE: u64 = khepera_lab::frozen_runs::MAX_STEPS_PER_MOVE as u64;
 const EVERY: u32 = 50;
 const CRITERION_BUDGET: u32 = 5_000;
 /// Generated arenas (of 20) where the bound must hold.
@@ -181,10 +181,9 @@ fn learn(
                     .relocate(arena, config.sim.clone(), start, s)
                     .expect("an episode's start");
             }
-            let outcome = session.step(&mut |s| learner.act(s, true));
+            let outcome = session.learn(&mut learner, &mut |l, s| l.act(s, true));
             steps += 1;
-            if outcome.behaviour == Behaviour::Avoidance {
-                learner.learn(&outcome.experience());
+            if outcome.learned {
                 moves += 1;
                 let searching = first_pass.is_none() && moves <= search_until;
                 if searching && moves.is_multiple_of(EVERY) {

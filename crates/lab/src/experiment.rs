@@ -6,7 +6,7 @@ use khepera_sim::{Arena, Pose, SimConfig};
 use qlearn::rng::streams;
 use qlearn::{
     Arbiter, Behaviour, Controller, Indicators, Memory, RandomAvoider, RewardConfig, SplitRng,
-    Steady,
+    Steady, StepOutcome,
 };
 use serde::Serialize;
 
@@ -14,7 +14,7 @@ use crate::error::LabError;
 use crate::learners::{AnyLearner, LearnerKind};
 use crate::readings::Readings;
 use crate::reflex::Reflex;
-use crate::session::{Session, StepOutcome};
+use crate::session::Session;
 
 /// Avoidance moves of a learning episode by default ([`RunConfig::episode_moves`]): the
 /// learned criterion's test interval.
@@ -177,19 +177,15 @@ impl RunResult {
             .map(|n| n as f32 / self.indicators.avoidance_moves.max(1) as f32)
     }
 
-    pub(crate) fn record(
-        &mut self,
-        outcome: &StepOutcome,
-        indicators: &Indicators,
-        config: &RunConfig,
-    ) {
-        if config.keep_curve && outcome.behaviour == Behaviour::Avoidance {
-            self.curve.push(CurvePoint::from(indicators));
+    /// Counts `outcome`, which left the robot at `pose`, in the run's curve and trace.
+    pub(crate) fn record(&mut self, outcome: &StepOutcome, pose: Pose, config: &RunConfig) {
+        if config.keep_curve && outcome.done.behaviour == Behaviour::Avoidance {
+            self.curve.push(CurvePoint::from(&outcome.indicators));
         }
         if config.record_trace {
-            self.trace.push(outcome.pose);
+            self.trace.push(pose);
         }
-        self.indicators = *indicators;
+        self.indicators = outcome.indicators;
     }
 }
 

@@ -3,10 +3,13 @@
 //! avoidance moves and never cut short, so that a robot stuck against an obstacle counts with
 //! every collision of the rest of its run.
 
+use std::ops::ControlFlow::Continue;
+
 use khepera_sim::Arena;
-use qlearn::Controller;
+use qlearn::{Controller, Span};
 
 use crate::compare::{Pooled, test_seed};
+use crate::drive::drive;
 use crate::error::LabError;
 use crate::experiment::{ControllerKind, RunConfig};
 use crate::learners::AnyLearner;
@@ -14,7 +17,7 @@ use crate::session::Session;
 
 /// Control steps allowed per requested avoidance move (as the criterion's tests): only a run
 /// that stopped far from every obstacle reaches it.
-pub const MAX_STEPS_PER_MOVE: u64 = 50;
+pub const MAX_STEPS_PER_MOVE: u32 = 50;
 
 /// Drives `controller_for(start index)` from each start pose of `arena` in the sessions of the
 /// criterion's tests of `seed` (its sensor noise and reinforcement function from `base`), for
@@ -29,7 +32,7 @@ pub fn frozen_runs<'c>(
     lengths: &[u32],
     controller_for: &mut dyn FnMut(usize) -> Box<dyn Controller + 'c>,
 ) -> Result<Vec<Pooled>, LabError> {
-    let limit = |moves: u32| u64::from(moves) * MAX_STEPS_PER_MOVE + 1_000;
+    let limit = |moves: u32| Span::moves(moves, MAX_STEPS_PER_MOVE);
     let longest = lengths.iter().copied().max().unwrap_or(0);
     let mut pooled = vec![Pooled::default(); lengths.len()];
     for (index, &start) in arena.starts.iter().enumerate() {
@@ -43,17 +46,15 @@ pub fn frozen_runs<'c>(
         )?;
         let mut controller = controller_for(index);
         let mut done: Vec<Option<qlearn::Indicators>> = vec![None; lengths.len()];
-        let mut steps = 0u64;
-        while session.indicators().avoidance_moves < longest && steps < limit(longest) {
-            session.step(&mut |s| controller.decide(s));
-            steps += 1;
-            let i = session.indicators();
+        drive(&mut session, limit(longest), &mut 0, |session, steps| {
+            let i = session.step(&mut |s| controller.decide(s)).indicators;
             for (k, &moves) in lengths.iter().enumerate() {
-                if done[k].is_none() && (i.avoidance_moves >= moves || steps >= limit(moves)) {
-                    done[k] = Some(*i);
+                if done[k].is_none() && limit(moves).over(i.avoidance_moves, steps) {
+                    done[k] = Some(i);
                 }
             }
-        }
+            Ok::<_, LabError>(Continue(()))
+        })?;
         let last = *session.indicators();
         for (p, d) in pooled.iter_mut().zip(done) {
             p.add(&d.unwrap_or(last), 0.0);

@@ -2,11 +2,11 @@
 //! per-neurone Q curves, progress bars, anything that needs every step without a second copy
 //! of the loops.
 
-use qlearn::{Indicators, Observer};
+use khepera_sim::Pose;
+use qlearn::{Observer, StepOutcome};
 use serde::Serialize;
 
 use crate::error::LabError;
-use crate::session::StepOutcome;
 
 /// Which part of a run a step belongs to.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
@@ -20,7 +20,7 @@ pub enum Phase {
     Test,
 }
 
-/// One control step as an experiment loop made it: what [`crate::experiment`]'s loops show
+/// One control step as an experiment loop made it: what [`crate::runs`]'s loops show
 /// their observer (an `impl Observer<StepView, L>`, `L` the learner type the loop drives; a
 /// fixed-controller run passes no learner).
 #[derive(Debug, Clone, Copy)]
@@ -30,14 +30,10 @@ pub struct StepView {
     /// Control steps made so far in the whole run, this one included (1-based): the step ends
     /// at robot time `step · control_step_s`. It does not restart at the test.
     pub step: u64,
-    /// What the step did.
+    /// What the step did (its indicators restart at the test; its updates do not).
     pub outcome: StepOutcome,
-    /// The running indicators after the step (they restart at the test).
-    pub indicators: Indicators,
-    /// Learning updates made so far (hypothetical and generalised ones included).
-    pub updates: u64,
-    /// Whether the learner learned from this step (an avoidance move while learning).
-    pub learned: bool,
+    /// The robot's pose after the step.
+    pub pose: Pose,
     /// Whether the command was chosen with exploration on.
     pub explore: bool,
     /// With a reflex relieving the learner ([`crate::experiment::RunConfig::reflexes`]):
@@ -50,14 +46,12 @@ pub struct StepView {
 impl StepView {
     /// A step of a run without learning: a fixed controller's or a frozen model's
     /// ([`Phase::Run`], no update, no exploration).
-    pub fn run(step: u64, outcome: StepOutcome, indicators: Indicators) -> Self {
+    pub fn run(step: u64, outcome: StepOutcome, pose: Pose) -> Self {
         Self {
             phase: Phase::Run,
             step,
             outcome,
-            indicators,
-            updates: 0,
-            learned: false,
+            pose,
             explore: false,
             reflex: None,
         }
@@ -81,7 +75,7 @@ impl<L: ?Sized, F: FnMut(&L, &StepOutcome)> Observer<StepView, L> for OnLearn<F>
     type Error = LabError;
 
     fn step(&mut self, view: &StepView, learner: Option<&L>) -> Result<(), LabError> {
-        if let (true, Some(learner)) = (view.learned, learner) {
+        if let (true, Some(learner)) = (view.outcome.learned, learner) {
             (self.0)(learner, &view.outcome);
         }
         Ok(())

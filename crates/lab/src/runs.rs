@@ -1,14 +1,16 @@
 //! Runs of fixed controllers and training of learners, seeded and reproducible.
 
-use qlearn::{Behaviour, Controller, Learner, Observer};
+use std::ops::ControlFlow::Continue;
+
+use qlearn::{Controller, Learner, Observer, Span, StepOutcome};
 
 use crate::compare::test_seed;
-use crate::drive::frozen_act;
+use crate::drive::{drive, frozen_act};
 use crate::error::LabError;
 use crate::experiment::{RunConfig, RunResult, TrainConfig, TrainResult, draw_start};
 use crate::learners::{AnyLearner, LearnerKind};
 use crate::observer::{OnLearn, Phase, StepView};
-use crate::session::{Session, StepOutcome};
+
 use crate::suite::Episodes;
 
 /// Runs `controller` for `steps` control steps, showing every step to `observer` (phase
@@ -24,12 +26,17 @@ where
 {
     let mut session = config.session()?;
     let mut result = RunResult::new(config.seed, session.pose(), config.record_trace);
-    for step in 1..=u64::from(steps) {
-        let outcome = session.step(&mut |s| controller.decide(s));
-        result.record(&outcome, session.indicators(), config);
-        let view = StepView::run(step, outcome, *session.indicators());
-        observer.step(&view, None)?;
-    }
+    drive::<O::Error>(
+        &mut session,
+        Span::steps(u64::from(steps)),
+        &mut 0,
+        |session, step| {
+            let outcome = session.step(&mut |s| controller.decide(s));
+            result.record(&outcome, session.pose(), config);
+            observer.step(&StepView::run(step, outcome, session.pose()), None)?;
+            Ok(Continue(()))
+        },
+    )?;
     observer.end()?;
     Ok(result)
 }
@@ -55,77 +62,64 @@ where
         None => config.session()?,
     };
     let mut learning = RunResult::counting(config, session.pose());
-    let mut updates = 0u64;
-    let limit = u64::from(train.iterations) * u64::from(train.max_steps_per_move) + 1_000;
     let mut steps = 0u64;
     let mut reflex = 0u32;
-    while session.indicators().avoidance_moves < train.iterations && steps < limit {
+    let span = Span::moves(train.iterations, train.max_steps_per_move);
+    drive::<O::Error>(&mut session, span, &mut steps, |session, step| {
         if episodes.due(session.indicators().avoidance_moves)
             && let Some(next) = episodes.next(config)?
         {
-            next.relocate(config, &mut session)?;
+            next.relocate(config, session)?;
         }
         let before = reflex;
-        let outcome = session.step(&mut |s| {
-            reflex += u32::from(learner.reflex_acts(s));
-            learner.act(s, true)
+        let outcome = session.learn(&mut *learner, &mut |l, s| {
+            reflex += u32::from(l.reflex_acts(s));
+            l.act(s, true)
         });
-        steps += 1;
-        let learned = outcome.behaviour == Behaviour::Avoidance;
-        if learned {
-            updates += u64::from(learner.learn(&outcome.experience()));
-        }
-        learning.record(&outcome, session.indicators(), config);
+        learning.record(&outcome, session.pose(), config);
         let view = StepView {
             phase: Phase::Learning,
-            step: steps,
+            step,
             outcome,
-            indicators: *session.indicators(),
-            updates,
-            learned,
+            pose: session.pose(),
             explore: true,
             reflex: learning.reflex_moves.map(|_| reflex > before),
         };
         observer.step(&view, Some(&*learner))?;
-    }
+        Ok(Continue(()))
+    })?;
+    let updates = session.updates();
     let memory = learner.memory();
     if let Some(n) = &mut learning.reflex_moves {
         *n = reflex;
     }
-    session.reset_indicators();
     if config.test_arena.is_some() || !config.train_arenas.is_empty() {
         let arena = config.tested_in();
-        session = Session::new(
-            arena,
-            config.sim.clone(),
-            config.arbiter,
-            config.reward,
-            draw_start(arena, "test-arena", config.seed)?,
-            test_seed(config.seed, 0),
-        )
-        .map_err(LabError::from)?;
+        let start = draw_start(arena, "test-arena", config.seed)?;
+        session
+            .restart(arena, config.sim.clone(), start, test_seed(config.seed, 0))
+            .map_err(LabError::from)?;
+    } else {
+        session.reset_indicators();
     }
     let mut test = RunResult::counting(config, session.pose());
-    let limit = u64::from(train.test_moves) * u64::from(train.max_steps_per_move) + 1_000;
-    let mut test_steps = 0u64;
     let mut reflex = 0u32;
-    while session.indicators().avoidance_moves < train.test_moves && test_steps < limit {
+    let span = Span::moves(train.test_moves, train.max_steps_per_move);
+    drive::<O::Error>(&mut session, span, &mut 0, |session, test_step| {
         let before = reflex;
         let outcome = session.step(&mut |s| frozen_act(config, &mut *learner, s, &mut reflex));
-        test_steps += 1;
-        test.record(&outcome, session.indicators(), config);
+        test.record(&outcome, session.pose(), config);
         let view = StepView {
             phase: Phase::Test,
-            step: steps + test_steps,
+            step: steps + test_step,
             outcome,
-            indicators: *session.indicators(),
-            updates,
-            learned: false,
+            pose: session.pose(),
             explore: false,
             reflex: test.reflex_moves.map(|_| reflex > before),
         };
         observer.step(&view, Some(&*learner))?;
-    }
+        Ok(Continue(()))
+    })?;
     if let Some(n) = &mut test.reflex_moves {
         *n = reflex;
     }
@@ -152,14 +146,20 @@ where
     let mut session = config.session()?;
     let mut result = RunResult::counting(config, session.pose());
     let mut reflex = 0u32;
-    for step in 1..=u64::from(steps) {
-        let before = reflex;
-        let outcome = session.step(&mut |s| frozen_act(config, &mut *learner, s, &mut reflex));
-        result.record(&outcome, session.indicators(), config);
-        let mut view = StepView::run(step, outcome, *session.indicators());
-        view.reflex = result.reflex_moves.map(|_| reflex > before);
-        observer.step(&view, Some(&*learner))?;
-    }
+    drive::<O::Error>(
+        &mut session,
+        Span::steps(u64::from(steps)),
+        &mut 0,
+        |session, step| {
+            let before = reflex;
+            let outcome = session.step(&mut |s| frozen_act(config, &mut *learner, s, &mut reflex));
+            result.record(&outcome, session.pose(), config);
+            let mut view = StepView::run(step, outcome, session.pose());
+            view.reflex = result.reflex_moves.map(|_| reflex > before);
+            observer.step(&view, Some(&*learner))?;
+            Ok(Continue(()))
+        },
+    )?;
     if let Some(n) = &mut result.reflex_moves {
         *n = reflex;
     }

@@ -4,42 +4,8 @@
 
 use khepera_sim::{Arena, Pose, SimConfig, Simulator};
 use qlearn::{
-    Arbiter, Behaviour, Episode, Experience, Indicators, Reward, RewardConfig, Situation,
-    WheelCommand,
+    Arbiter, Episode, Indicators, Learner, Move, RewardConfig, Situation, StepOutcome, WheelCommand,
 };
-
-/// What one control step did.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct StepOutcome {
-    /// The behaviour that acted.
-    pub behaviour: Behaviour,
-    /// The readings it acted on.
-    pub situation: Situation,
-    /// The command executed.
-    pub command: WheelCommand,
-    /// The reinforcement of the move (computed for forward moves too, but only avoidance moves
-    /// count in the indicators and are learned from).
-    pub reward: Reward,
-    /// The readings after the move.
-    pub next: Situation,
-    /// The robot's pose after the move.
-    pub pose: Pose,
-    /// Net travel along the heading during the move, mm.
-    pub forward_mm: f32,
-}
-
-impl StepOutcome {
-    /// The move as a learning example: the readings it acted on, the command, the
-    /// reinforcement, the readings after.
-    pub fn experience(&self) -> Experience {
-        Experience {
-            situation: self.situation,
-            action: self.command,
-            reward: self.reward,
-            next: self.next,
-        }
-    }
-}
 
 /// The simulated robot under the paper's arbitration, with running indicators.
 pub struct Session {
@@ -65,6 +31,21 @@ impl Session {
         })
     }
 
+    /// Moves the robot to `start` in another `arena` (a new simulator, seeded `seed`) for a new
+    /// phase of the same run ([`Episode::new_phase`]): the indicators restart and no recent move
+    /// is remembered, as in a new session, but the learning updates go on counting.
+    pub fn restart(
+        &mut self,
+        arena: &Arena,
+        sim: SimConfig,
+        start: Pose,
+        seed: u64,
+    ) -> Result<(), khepera_sim::ArenaError> {
+        self.relocate(arena, sim, start, seed)?;
+        self.episode.new_phase();
+        Ok(())
+    }
+
     /// Moves the robot to `start` in another `arena` (a new simulator, seeded `seed`), keeping
     /// the kernel's state: the indicators and the reinforcement function's go on counting, as
     /// one learning phase through several arenas.
@@ -84,19 +65,32 @@ impl Session {
     /// Runs one control step: the forward behaviour when nothing is detected, otherwise the
     /// avoidance module `avoid`.
     pub fn step(&mut self, avoid: &mut dyn FnMut(&Situation) -> WheelCommand) -> StepOutcome {
+        let (chosen, next, forward_mm) = self.act(avoid);
+        self.episode.outcome(&chosen, &next, forward_mm)
+    }
+
+    /// Runs one control step of a learning phase: [`Session::step`] with `learner`'s
+    /// `act(situation, true)` as the avoidance module (through `avoid`, which may count what
+    /// the learner does), and the avoidance move taught to `learner`.
+    pub fn learn<L: Learner + ?Sized>(
+        &mut self,
+        learner: &mut L,
+        avoid: &mut dyn FnMut(&mut L, &Situation) -> WheelCommand,
+    ) -> StepOutcome {
+        let (chosen, next, forward_mm) = self.act(&mut |s| avoid(learner, s));
+        self.episode.learn(&chosen, &next, forward_mm, learner)
+    }
+
+    /// Decides, moves and senses again: the move, the readings after it and its net travel.
+    fn act(&mut self, avoid: &mut dyn FnMut(&Situation) -> WheelCommand) -> (Move, Situation, f32) {
         let chosen = self.episode.decide(&self.sim.sensors(), avoid);
         let report = self.sim.step(chosen.command);
-        let next = self.sim.sensors();
-        let reward = self.episode.score(&chosen, &next, report.forward_mm);
-        StepOutcome {
-            behaviour: chosen.behaviour,
-            situation: chosen.situation,
-            command: chosen.command,
-            reward,
-            next,
-            pose: self.sim.pose(),
-            forward_mm: report.forward_mm,
-        }
+        (chosen, self.sim.sensors(), report.forward_mm)
+    }
+
+    /// Learning updates made so far.
+    pub fn updates(&self) -> u64 {
+        self.episode.updates()
     }
 
     /// The running indicators.

@@ -19,12 +19,14 @@
 //! vehicle's. The suite's aggregate is the median and the worst arena of both, and the share
 //! of arenas where the bound holds.
 
+use std::ops::ControlFlow::Continue;
+
 use khepera_sim::{Arena, Pose};
 use qlearn::rng::streams;
-use qlearn::{Braitenberg, Controller, SplitRng};
+use qlearn::{Braitenberg, Controller, Span, SplitRng};
 use serde::Serialize;
 
-use crate::drive::frozen_act;
+use crate::drive::{drive, frozen_act};
 use crate::error::LabError;
 use crate::experiment::RunConfig;
 use crate::learners::AnyLearner;
@@ -244,8 +246,7 @@ fn vehicle(config: &RunConfig) -> Braitenberg {
     }
 }
 
-/// One frozen run in `arena` from start `index`, of `moves` avoidance moves at most
-/// `max_steps_per_move` control steps each (plus 1,000).
+/// One frozen run in `arena` from start `index`: [`Span::moves`]`(moves, max_steps_per_move)`.
 fn frozen_run(
     config: &RunConfig,
     arena: &Arena,
@@ -263,12 +264,15 @@ fn frozen_run(
         arena.starts[index],
         crate::compare::test_seed(seed, index),
     )?;
-    let limit = u64::from(moves) * u64::from(max_steps_per_move) + 1_000;
-    let mut steps = 0u64;
-    while session.indicators().avoidance_moves < moves && steps < limit {
-        session.step(avoid);
-        steps += 1;
-    }
+    drive(
+        &mut session,
+        Span::moves(moves, max_steps_per_move),
+        &mut 0,
+        |session, _| {
+            session.step(avoid);
+            Ok::<_, LabError>(Continue(()))
+        },
+    )?;
     Ok(*session.indicators())
 }
 

@@ -46,7 +46,7 @@ fn drive(
     let mut moves = Vec::new();
     for _ in 0..steps {
         let o = session.step(&mut |s| controller.decide(s));
-        moves.push((o.behaviour, o.command, o.reward));
+        moves.push((o.done.behaviour, o.done.command, o.reward));
     }
     (*session.indicators(), moves)
 }

@@ -33,7 +33,7 @@ impl Observer<StepView, AnyLearner> for Counter {
     fn step(&mut self, view: &StepView, learner: Option<&AnyLearner>) -> Result<(), LabError> {
         let mut seen = self.0.lock().unwrap();
         seen.steps += 1;
-        seen.learned += u32::from(view.learned);
+        seen.learned += u32::from(view.outcome.learned);
         assert_eq!(
             view.step,
             seen.last_step + 1,

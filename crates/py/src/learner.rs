@@ -11,7 +11,6 @@ use khepera_lab::readings::Readings;
 use khepera_lab::recipe::Recipe as LabRecipe;
 use khepera_lab::reflex::Reflex;
 use khepera_lab::runs::train;
-use khepera_lab::session::StepOutcome;
 use khepera_sim::RobotModel;
 use numpy::ndarray::{Array1, Array2, Array3};
 use numpy::{IntoPyArray, PyArray1, PyArray2};
@@ -450,7 +449,7 @@ impl PyLearner {
         let name = this.inner.kind().name();
         let learner = &mut this.inner;
         let result = interruptible(py, |progress| {
-            let mut ticks = OnLearn(|_: &AnyLearner, _: &StepOutcome| progress());
+            let mut ticks = OnLearn(|_: &AnyLearner, _: &qlearn::StepOutcome| progress());
             train(&config, learner, &train_config, &mut ticks)
         })?
         .map_err(errors::lab)?;

@@ -1,5 +1,6 @@
 //! The step kernel: the paper's avoidance step (arbitrate, then score the move by the
-//! reinforcement function and count it in the indicators) for one episode. Every loop of the
+//! reinforcement function, count it in the indicators and, while learning, teach an avoidance
+//! move to the learner) for one episode. Every loop of the
 //! project (the simulator's experiments, the Python environments, the real-time controller)
 //! senses and acts in its own way and leaves the rest of the step to an [`Episode`].
 
@@ -7,10 +8,11 @@ use crate::arbitration::{Arbiter, Behaviour};
 use crate::command::WheelCommand;
 use crate::forbidden::Recent;
 use crate::indicators::Indicators;
-use crate::learner::Experience;
+use crate::learner::{Experience, Learner};
 use crate::manoeuvre::Manoeuvre;
 use crate::reward::{Reward, RewardConfig};
 use crate::situation::Situation;
+use crate::step_outcome::StepOutcome;
 
 /// A move chosen for one control step: the behaviour that acts, the readings it acts on and
 /// the command.
@@ -41,7 +43,10 @@ impl Move {
 ///
 /// A loop asks [`Episode::decide`] what to do in the readings it sensed, executes the command,
 /// senses again and hands both readings to [`Episode::score`], which returns the
-/// reinforcement and counts the move. Nothing here senses, moves or allocates.
+/// reinforcement and counts the move; or to [`Episode::outcome`] or, in a learning phase,
+/// [`Episode::learn`], which also teach the learner the avoidance moves (the forward
+/// behaviour's are never learned) and return what the step did. Nothing here senses, moves or
+/// allocates.
 ///
 /// The indicators always count section 1.2's reinforcement, so that L+ and L- measure the same
 /// task whatever the learner is taught; the signal [`Episode::score`] returns, the one to
@@ -54,6 +59,8 @@ pub struct Episode {
     indicators: Indicators,
     /// The robot's latest moves, for the forbidden sequences.
     recent: Recent<4>,
+    /// Learning updates made so far.
+    updates: u64,
 }
 
 impl Default for Episode {
@@ -71,6 +78,7 @@ impl Episode {
             reward,
             indicators: Indicators::new(),
             recent: Recent::default(),
+            updates: 0,
         }
     }
 
@@ -132,6 +140,53 @@ impl Episode {
         }
     }
 
+    /// Scores `done` as [`Episode::score`] does, without learning from it: what the step did.
+    pub fn outcome(&mut self, done: &Move, next: &Situation, forward_mm: f32) -> StepOutcome {
+        self.complete::<dyn Learner>(done, next, forward_mm, None)
+    }
+
+    /// Scores `done` as [`Episode::score`] does and, if it is an avoidance move, teaches it to
+    /// `learner` (counting the updates it makes): what the step of a learning phase did.
+    pub fn learn<L: Learner + ?Sized>(
+        &mut self,
+        done: &Move,
+        next: &Situation,
+        forward_mm: f32,
+        learner: &mut L,
+    ) -> StepOutcome {
+        self.complete(done, next, forward_mm, Some(learner))
+    }
+
+    fn complete<L: Learner + ?Sized>(
+        &mut self,
+        done: &Move,
+        next: &Situation,
+        forward_mm: f32,
+        learner: Option<&mut L>,
+    ) -> StepOutcome {
+        let reward = self.score(done, next, forward_mm);
+        let learner = learner.filter(|_| done.behaviour == Behaviour::Avoidance);
+        let learned = learner.is_some();
+        if let Some(learner) = learner {
+            let updates = learner.learn(&done.experience(reward, *next));
+            self.updates = self.updates.saturating_add(u64::from(updates));
+        }
+        StepOutcome {
+            done: *done,
+            reward,
+            next: *next,
+            forward_mm,
+            indicators: self.indicators,
+            learned,
+            updates: self.updates,
+        }
+    }
+
+    /// Learning updates made so far ([`Episode::learn`]'s).
+    pub fn updates(&self) -> u64 {
+        self.updates
+    }
+
     /// The indicators so far.
     pub fn indicators(&self) -> &Indicators {
         &self.indicators
@@ -140,6 +195,16 @@ impl Episode {
     /// Restarts the indicators (between learning and testing, say).
     pub fn reset_indicators(&mut self) {
         self.indicators = Indicators::new();
+    }
+
+    /// A new phase of the same run somewhere else (the test after learning, in a test arena):
+    /// the indicators restart and no recent move is remembered, as in a fresh episode, but the
+    /// learning updates go on counting.
+    pub fn new_phase(&mut self) {
+        *self = Self {
+            updates: self.updates,
+            ..Self::new(self.arbiter, self.reward)
+        };
     }
 
     /// The arbitration.
@@ -263,6 +328,55 @@ mod tests {
         let turn = episode.commanded(&near(0.6), WheelCommand::new(5, -5));
         assert_eq!(episode.score(&turn, &near(0.3), 0.0), Reward::Positive);
         assert_eq!(episode.indicators().positive, 2);
+    }
+
+    /// Counts what it is taught.
+    struct Counting(u32);
+
+    impl Learner for Counting {
+        fn act(&mut self, _: &Situation, _: bool) -> WheelCommand {
+            WheelCommand::STOP
+        }
+        fn learn(&mut self, e: &Experience) -> u32 {
+            assert_eq!(e.next, near(0.2));
+            self.0 += 1;
+            3
+        }
+        fn memory(&self) -> crate::Memory {
+            crate::Memory::Connections(0)
+        }
+        fn iterations(&self) -> u32 {
+            self.0
+        }
+    }
+
+    #[test]
+    fn only_avoidance_moves_are_learned_and_the_updates_are_counted() {
+        let mut episode = Episode::default();
+        let mut learner = Counting(0);
+        let avoid = episode.commanded(&near(0.5), WheelCommand::new(-5, 5));
+        let first = episode.learn(&avoid, &near(0.2), -3.0, &mut learner);
+        assert!(first.learned);
+        assert_eq!((first.updates, first.reward), (3, Reward::Positive));
+        assert_eq!(
+            first.experience(),
+            avoid.experience(Reward::Positive, near(0.2))
+        );
+        assert_eq!(first.indicators, *episode.indicators());
+        let forward = episode.forward(&[0.0; 8]).unwrap();
+        let second = episode.learn(&forward, &near(0.2), 16.0, &mut learner);
+        assert!(
+            !second.learned,
+            "the forward behaviour's moves are not learned"
+        );
+        assert_eq!((learner.0, second.updates), (1, 3));
+        let frozen = episode.outcome(&avoid, &near(0.2), -3.0);
+        assert!(!frozen.learned);
+        assert_eq!((learner.0, frozen.updates, episode.updates()), (1, 3, 3));
+        assert_eq!(frozen.indicators.steps, 3);
+        episode.new_phase();
+        assert_eq!(*episode.indicators(), Indicators::new());
+        assert_eq!(episode.updates(), 3, "the updates go on counting");
     }
 
     #[test]

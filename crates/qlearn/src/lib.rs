@@ -6,7 +6,8 @@
 //! - [`Forbidden`], [`RewardRule`] and [`Reflexes`]: the biases of section 8 (generic
 //!   forbidden sequences of actions, a local reinforcement rule, a reflex controller);
 //! - [`Episode`]: the step kernel every control loop runs (arbitrate, score the move, count it
-//!   in the indicators), and [`Observer`], what watches a loop step by step;
+//!   in the indicators, teach it to a learner), [`StepOutcome`], what a step did, [`Span`], how
+//!   long a phase lasts, and [`Observer`], what watches a loop step by step;
 //! - [`Braitenberg`] and [`RandomAvoider`]: the benchmark controllers (figures 3 and 14);
 //! - [`Learner`]: the contract every learner implements, and [`Exploration`];
 //! - [`tabular`]: look-up-table Q-learning and its Hamming, clustering and Dyna-Q enhancements;
@@ -45,7 +46,9 @@ mod reward_rule;
 pub mod rng;
 pub mod serde_matrix;
 mod situation;
+mod span;
 pub mod steady;
+mod step_outcome;
 pub mod tabular;
 
 pub use arbitration::{Arbiter, Behaviour};
@@ -66,4 +69,6 @@ pub use reward::{Reward, RewardConfig};
 pub use reward_rule::RewardRule;
 pub use rng::SplitRng;
 pub use situation::{SENSORS, Situation, check_situation};
+pub use span::Span;
 pub use steady::Steady;
+pub use step_outcome::StepOutcome;

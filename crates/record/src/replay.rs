@@ -41,25 +41,26 @@ impl<L: Learner + ?Sized, W: Write + Seek> Observer<StepView, L> for RecordingOb
 
     fn step(&mut self, view: &StepView, learner: Option<&L>) -> Result<(), Error> {
         let outcome = &view.outcome;
-        let assessment = learner.and_then(|l| l.assess(&outcome.situation, outcome.command));
+        let assessment =
+            learner.and_then(|l| l.assess(&outcome.done.situation, outcome.done.command));
         let state = LearnerState {
             name: self.name,
             phase: view.phase,
             iterations: learner.map_or(0, |l| l.iterations()),
-            updates: view.updates,
+            updates: outcome.updates,
             explore: view.explore,
             q_value: assessment.map(|a| a.q_value),
             unit: assessment.map(|a| a.unit),
         };
         self.recorder.record_step(&StepRecord {
             end_ns: view.step * self.recorder.step_ns(),
-            situation: &outcome.situation,
-            command: outcome.command,
-            behaviour: outcome.behaviour,
+            situation: &outcome.done.situation,
+            command: outcome.done.command,
+            behaviour: outcome.done.behaviour,
             reflex: view.reflex,
             reward: outcome.reward,
-            pose: Some(&outcome.pose),
-            indicators: &view.indicators,
+            pose: Some(&view.pose),
+            indicators: &outcome.indicators,
             learner: state,
         })
     }

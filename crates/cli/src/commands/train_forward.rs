@@ -302,7 +302,7 @@ fn suite_lines(
         &learners,
         &suite,
         MOVES,
-        khepera_lab::frozen_runs::MAX_STEPS_PER_MOVE as u32,
+        khepera_lab::frozen_runs::MAX_STEPS_PER_MOVE,
     )?;
     let mut reflex: Vec<f64> = report
         .arenas

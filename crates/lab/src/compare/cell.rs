@@ -1,13 +1,16 @@
 //! One (learner or reference, seed) cell of a comparison: learning with a test every few
 //! moves until the criterion passes or the budget is spent.
 
+use std::ops::ControlFlow::{Break, Continue};
+
 use khepera_sim::Pose;
-use qlearn::{Behaviour, Controller, Learner, Memory, Observer};
+use qlearn::{Controller, Learner, Memory, Observer, Span};
 use serde::Serialize;
 
 use super::config::{CompareConfig, Horizon};
 use super::criterion::Pooled;
 use super::travel_class::TravelClass;
+use crate::drive::{drive, frozen_act};
 use crate::error::LabError;
 use crate::experiment::{ControllerKind, CurvePoint, RunConfig};
 use crate::learners::{AnyLearner, LearnerKind};
@@ -123,7 +126,7 @@ fn run_test<'c>(
     let c = &config.criterion;
     let starts = &base.tested_in().starts;
     let pooled_moves = c.test_moves as f32 * starts.len() as f32;
-    let limit = u64::from(c.test_moves) * u64::from(config.max_steps_per_move) + 1_000;
+    let span = Span::moves(c.test_moves, config.max_steps_per_move);
     let mut pooled = Pooled::default();
     for (index, &start) in starts.iter().enumerate() {
         let mut session = test_session(base, seed, index, start)?;
@@ -131,19 +134,17 @@ fn run_test<'c>(
         let mut watch = watch.as_deref_mut().filter(|_| index == 0);
         let mut steps = 0u64;
         let mut half_mm = None;
-        while session.indicators().avoidance_moves < c.test_moves && steps < limit {
+        let mut hopeless = false;
+        drive(&mut session, span, &mut steps, |session, step| {
             let outcome = session.step(&mut |s| controller.decide(s));
-            steps += 1;
-            let i = session.indicators();
+            let i = &outcome.indicators;
             if half_mm.is_none() && i.avoidance_moves >= Pooled::half_moves(c.test_moves) {
                 half_mm = Some(i.distance_mm);
             }
             if let Some(w) = watch.as_deref_mut() {
-                let view = StepView::run(steps, outcome, *session.indicators());
-                w.step(&view, None)?;
+                w.step(&StepView::run(step, outcome, session.pose()), None)?;
             }
             if cut_short {
-                let i = session.indicators();
                 let negative = (pooled.negative + i.negative) as f32;
                 let done = (pooled.avoidance_moves + i.avoidance_moves) as f32;
                 let unrewarded = done - (pooled.positive + i.positive) as f32;
@@ -152,12 +153,16 @@ fn run_test<'c>(
                 if negative > c.max_collisions * pooled_moves
                     || 1.0 - unrewarded / pooled_moves < c.min_positive
                 {
-                    *steps_done += steps;
-                    return Ok(None);
+                    hopeless = true;
+                    return Ok(Break(()));
                 }
             }
-        }
+            Ok::<_, LabError>(Continue(()))
+        })?;
         *steps_done += steps;
+        if hopeless {
+            return Ok(None);
+        }
         let i = session.indicators();
         pooled.add(i, half_mm.unwrap_or(i.distance_mm));
     }
@@ -175,7 +180,7 @@ struct Frozen<'a> {
 impl Controller for Frozen<'_> {
     fn decide(&mut self, situation: &qlearn::Situation) -> qlearn::WheelCommand {
         let mut n = self.reflex.get();
-        let command = crate::drive::frozen_act(self.base, self.learner, situation, &mut n);
+        let command = frozen_act(self.base, self.learner, situation, &mut n);
         self.reflex.set(n);
         command
     }
@@ -325,15 +330,14 @@ fn learn_from(
         seed,
     )?;
     let every = config.criterion.every;
-    let limit = u64::from(config.budget) * u64::from(config.max_steps_per_move) + 1_000;
+    let limit = Span::moves(config.budget, config.max_steps_per_move);
     let mut learning_steps = 0u64;
     let mut test_steps = 0u64;
-    let mut updates = 0u64;
     let mut tests = 0u32;
     let mut curve = Vec::new();
     let (moves, pooled) = loop {
         let moves = session.indicators().avoidance_moves;
-        let at_end = moves >= config.budget || learning_steps >= limit;
+        let at_end = limit.over(moves, learning_steps);
         if moves > 0 && (moves % every == 0 || at_end) {
             tests += 1;
             // The last test is never cut short: its indicators are reported.
@@ -349,7 +353,7 @@ fn learn_from(
                         seed,
                         None,
                         moves,
-                        updates,
+                        session.updates(),
                         &learner,
                         tests,
                         (pooled, reference_mm),
@@ -371,7 +375,7 @@ fn learn_from(
                 seed,
                 passed.then_some(moves),
                 moves,
-                updates,
+                session.updates(),
                 &learner,
                 tests + 1,
                 (pooled, reference_mm),
@@ -383,42 +387,37 @@ fn learn_from(
         }
         // Learn until the next avoidance move.
         let relieved = base.reflexes != crate::reflex::Reflex::None;
-        loop {
+        let next = Span {
+            moves: moves + 1,
+            ..limit
+        };
+        drive(&mut session, next, &mut learning_steps, |session, step| {
             let mut chose = false;
-            let outcome = session.step(&mut |s| {
-                chose = relieved && learner.reflex_acts(s);
-                learner.act(s, true)
+            let outcome = session.learn(&mut learner, &mut |l, s| {
+                chose = relieved && l.reflex_acts(s);
+                l.act(s, true)
             });
-            learning_steps += 1;
-            let learned = outcome.behaviour == Behaviour::Avoidance;
-            if learned {
-                updates += u64::from(learner.learn(&outcome.experience()));
-                if config.keep_details {
-                    curve.push(CurvePoint::from(session.indicators()));
-                }
+            if outcome.learned && config.keep_details {
+                curve.push(CurvePoint::from(&outcome.indicators));
             }
             let view = StepView {
                 phase: Phase::Learning,
-                step: learning_steps,
+                step,
                 outcome,
-                indicators: *session.indicators(),
-                updates,
-                learned,
+                pose: session.pose(),
                 explore: true,
                 reflex: relieved.then_some(chose),
             };
             observer.step(&view, Some(&learner))?;
-            if learned || learning_steps >= limit {
-                break;
-            }
-        }
+            Ok::<_, LabError>(Continue(()))
+        })?;
     };
     Ok(finish(
         kind,
         seed,
         Some(moves),
         moves,
-        updates,
+        session.updates(),
         &learner,
         tests,
         (pooled, reference_mm),
