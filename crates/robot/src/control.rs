@@ -6,8 +6,8 @@ use std::sync::atomic::{AtomicBool, Ordering};
 use std::time::{Duration, Instant};
 
 use qlearn::{
-    Arbiter, Behaviour, Controller, Episode, Experience, Indicators, Learner, Move, Observer,
-    Reward, RewardConfig, Situation, WheelCommand,
+    Arbiter, Behaviour, Controller, Episode, Indicators, Learner, Move, Observer, Reward,
+    RewardConfig, Situation, StepOutcome, WheelCommand,
 };
 
 use crate::error::RobotError;
@@ -49,13 +49,21 @@ impl Avoider<'_> {
         matches!(self, Self::Learner { learn: true, .. })
     }
 
-    fn learn(&mut self, experience: &Experience) -> u32 {
+    /// Scores `done` in `episode` (the step kernel), teaching it to the learner if the module
+    /// learns online (the kernel teaches avoidance moves only, and counts the updates).
+    fn score(
+        &mut self,
+        episode: &mut Episode,
+        done: &Move,
+        next: &Situation,
+        forward_mm: f32,
+    ) -> StepOutcome {
         match self {
             Self::Learner {
                 learner,
                 learn: true,
-            } => learner.learn(experience),
-            _ => 0,
+            } => episode.learn(done, next, forward_mm, &mut **learner),
+            _ => episode.outcome(done, next, forward_mm),
         }
     }
 }
@@ -236,7 +244,6 @@ pub fn run<O: Observer<CycleRecord, Error = ObserverError> + ?Sized>(
     let mut timing = CycleStats::default();
     let mut episode = Episode::new(config.arbiter, config.reward);
     let period_ns = u64::try_from(config.period.as_nanos()).unwrap_or(u64::MAX);
-    let mut updates = 0u64;
     let mut moves = 0u64;
     // The move commanded last cycle and the counters when it was.
     let mut previous: Option<(Move, [i32; 2])> = None;
@@ -278,12 +285,7 @@ pub fn run<O: Observer<CycleRecord, Error = ObserverError> + ?Sized>(
         let mut scored = None;
         if let Some((done, start)) = previous {
             let forward_mm = mean_travel(start, counters) * robot.mm_per_pulse();
-            let reward = episode.score(&done, &situation, forward_mm);
-            if done.behaviour == Behaviour::Avoidance {
-                updates = updates.saturating_add(u64::from(
-                    avoider.learn(&done.experience(reward, situation)),
-                ));
-            }
+            let outcome = avoider.score(&mut episode, &done, &situation, forward_mm);
             moves = moves.saturating_add(1);
             scored = Some(CycleRecord {
                 step: moves,
@@ -292,10 +294,10 @@ pub fn run<O: Observer<CycleRecord, Error = ObserverError> + ?Sized>(
                 next: situation,
                 command: done.command,
                 behaviour: done.behaviour,
-                reward,
+                reward: outcome.reward,
                 counters: [start, counters],
-                indicators: *episode.indicators(),
-                updates,
+                indicators: outcome.indicators,
+                updates: outcome.updates,
                 learning: avoider.learns(),
             });
         }
@@ -355,7 +357,7 @@ pub fn run<O: Observer<CycleRecord, Error = ObserverError> + ?Sized>(
         ending,
         timing,
         indicators: *episode.indicators(),
-        updates,
+        updates: episode.updates(),
         stopped,
     }
 }
@@ -443,7 +445,7 @@ fn sleep_until(deadline: Instant, stop: &AtomicBool) -> bool {
 #[cfg(test)]
 mod tests {
     use khepera_sim::{Arena, SimConfig};
-    use qlearn::Braitenberg;
+    use qlearn::{Braitenberg, Experience};
 
     use super::*;
     use crate::SimRobot;
