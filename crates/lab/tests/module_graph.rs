@@ -253,7 +253,7 @@ fn graphs() -> Graphs {
             let (Some(from), Some(to)) = (module.get(common), named.get(common)) else {
                 continue;
             };
-            if known.contains(&named[..=common].to_vec()) {
+            if known.contains(&named[..=common]) {
                 graphs
                     .entry(module[..common].to_vec())
                     .or_default()
