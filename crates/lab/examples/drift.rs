@@ -22,7 +22,7 @@ use khepera_lab::reflex::Reflex;
 use khepera_lab::remedy::{Forbid, Remedies};
 use khepera_lab::session::Session;
 use khepera_sim::Arena;
-use qlearn::{Learner, RewardRule, Steady};
+use qlearn::{Learner, RewardRule, Span, Steady};
 use rayon::prelude::*;
 
 mod drift_support;
@@ -32,7 +32,6 @@ use drift_support::{Tests, arg, cell, mean};
 const ARENAS: [&str; 3] = ["a4", "maze", "table"];
 const SHORT: u32 = 50;
 const LONG: u32 = 300;
-const MAX_STEPS_PER_MOVE: u64 = khepera_lab::frozen_runs::MAX_STEPS_PER_MOVE as u64;
 /// The criterion's test interval and budget for the first passing test.
 const EVERY: u32 = 50;
 const CRITERION_BUDGET: u32 = 5_000;
@@ -147,7 +146,7 @@ fn learn(
     let mut tests: [Vec<Tests>; 2] = [Vec::new(), Vec::new()];
     let mut off: [Vec<Tests>; 2] = [Vec::new(), Vec::new()];
     let mut steps = 0u64;
-    let limit = u64::from(10 * budget) * MAX_STEPS_PER_MOVE + 1_000;
+    let limit = Span::moves(10 * budget, khepera_lab::frozen_runs::MAX_STEPS_PER_MOVE).max_steps;
     let mut moves = 0u32;
     for (k, target) in [budget, 10 * budget].into_iter().enumerate() {
         while moves < target && steps < limit {

@@ -24,7 +24,7 @@ use khepera_lab::session::Session;
 use khepera_lab::suite::episode_seed;
 use khepera_sim::{Arena, arena_list};
 use qlearn::rng::streams;
-use qlearn::{Learner, SplitRng};
+use qlearn::{Learner, Span, SplitRng};
 use rayon::prelude::*;
 
 mod drift_support;
@@ -37,7 +37,6 @@ const GENERATED: &str = "gen:rooms:1001..1005,gen:pillars:1001..1005,gen:clutter
 const MIX: &str = "a4,gen:rooms:1..20,gen:pillars:1..20,gen:clutter:1..20,gen:corridors:1..20";
 const SHORT: u32 = 50;
 const LONG: u32 = 300;
-const MAX_STEPS_PER_MOVE: u64 = khepera_lab::frozen_runs::MAX_STEPS_PER_MOVE as u64;
 const EVERY: u32 = 50;
 const CRITERION_BUDGET: u32 = 5_000;
 /// Generated arenas (of 20) where the bound must hold.
@@ -170,7 +169,7 @@ fn learn(
     let mut tests: [Vec<Tests>; 2] = [Vec::new(), Vec::new()];
     let mut off: [Vec<Tests>; 2] = [Vec::new(), Vec::new()];
     let mut steps = 0u64;
-    let limit = u64::from(10 * budget) * MAX_STEPS_PER_MOVE + 1_000;
+    let limit = Span::moves(10 * budget, khepera_lab::frozen_runs::MAX_STEPS_PER_MOVE).max_steps;
     let mut moves = 0u32;
     let search_until = CRITERION_BUDGET.min(10 * budget);
     for (k, target) in [budget, 10 * budget].into_iter().enumerate() {
