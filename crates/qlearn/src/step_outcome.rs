@@ -38,3 +38,15 @@ impl StepOutcome {
         self.done.experience(self.reward, self.next)
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_step_s_record_has_a_fixed_size() {
+        // The move (behaviour, 8 readings, command), the signal, 8 readings, the travel, the
+        // indicators (36 bytes), the flag and the update count, padded to 8.
+        assert_eq!(core::mem::size_of::<StepOutcome>(), 128);
+    }
+}
