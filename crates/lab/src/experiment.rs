@@ -49,7 +49,7 @@ pub struct RunConfig {
     /// forbidden sequences are in `reward`).
     pub reflexes: Reflex,
     /// Whether the reflex relieves the learner in the frozen tests too (the default); off, the
-    /// tests are of the learner alone ([`Learner::act_alone`]) while it learned with the reflex.
+    /// tests are of the learner alone ([`qlearn::Learner::act_alone`]) while it learned with the reflex.
     pub test_reflex: bool,
     /// The arenas of the learning, when it goes through several ([`crate::suite`] has the
     /// rule): empty for learning in `arena` alone. The tests then start afresh in
@@ -148,7 +148,7 @@ pub struct RunResult {
     /// Every pose, the start included, when the trace was recorded.
     pub trace: Vec<Pose>,
     /// With a reflex ([`RunConfig::reflexes`]): the avoidance moves the reflex, not the
-    /// learner, chose ([`Learner::reflex_acts`]); 0 in a test of the learner alone.
+    /// learner, chose ([`qlearn::Learner::reflex_acts`]); 0 in a test of the learner alone.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub reflex_moves: Option<u32>,
 }
