@@ -49,7 +49,8 @@ pub struct RunConfig {
     /// forbidden sequences are in `reward`).
     pub reflexes: Reflex,
     /// Whether the reflex relieves the learner in the frozen tests too (the default); off, the
-    /// tests are of the learner alone ([`qlearn::Learner::act_alone`]) while it learned with the reflex.
+    /// tests are of the learner alone ([`qlearn::Learner::act_alone`]) while it learned with
+    /// the reflex.
     pub test_reflex: bool,
     /// The arenas of the learning, when it goes through several ([`crate::suite`] has the
     /// rule): empty for learning in `arena` alone. The tests then start afresh in

@@ -320,7 +320,8 @@ fn no_two_modules_of_lab_import_each_other_even_through_others() {
 #[test]
 fn a_circle_is_found() {
     let code = code_only(
-        "use crate::b::X; // crate::c::Y\nfn f() { let s = \"crate::c::Z\"; crate::d::{e, f::g}(); }\n\
+        "use crate::b::X; // crate::c::Y\n\
+         fn f() { let s = \"crate::c::Z\"; crate::d::{e, f::g}(); }\n\
          #[cfg(test)]\nmod tests { use super::helper; use super::super::h::I; }",
     );
     let a = vec!["m".to_owned(), "a".to_owned()];

@@ -8,8 +8,8 @@ use super::criterion::CriterionConfig;
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
 #[serde(rename_all = "lowercase")]
 pub enum Horizon {
-    /// At the learner's paper budget ([`crate::learners::LearnerKind::paper_budget`]), the schedule the paper
-    /// ran it with (and `khepera train`'s default).
+    /// At the learner's paper budget ([`crate::learners::LearnerKind::paper_budget`]), the
+    /// schedule the paper ran it with (and `khepera train`'s default).
     Paper,
     /// At the comparison's budget, the same for every learner.
     Budget,
