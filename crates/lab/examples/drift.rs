@@ -18,10 +18,11 @@ use khepera_lab::compare::{CompareConfig, CriterionConfig, Pooled, test_frozen, 
 use khepera_lab::experiment::{ControllerKind, RunConfig};
 use khepera_lab::frozen_runs::{controller_runs, frozen_learner_runs};
 use khepera_lab::learners::{AnyLearner, LearnerKind};
-use khepera_lab::remedy::{Forbid, Reflex, Remedies};
+use khepera_lab::reflex::Reflex;
+use khepera_lab::remedy::{Forbid, Remedies};
 use khepera_lab::session::Session;
 use khepera_sim::Arena;
-use qlearn::{Behaviour, Learner, RewardRule, Steady};
+use qlearn::{Learner, RewardRule, Span, Steady};
 use rayon::prelude::*;
 
 mod drift_support;
@@ -31,7 +32,6 @@ use drift_support::{Tests, arg, cell, mean};
 const ARENAS: [&str; 3] = ["a4", "maze", "table"];
 const SHORT: u32 = 50;
 const LONG: u32 = 300;
-const MAX_STEPS_PER_MOVE: u64 = khepera_lab::frozen_runs::MAX_STEPS_PER_MOVE;
 /// The criterion's test interval and budget for the first passing test.
 const EVERY: u32 = 50;
 const CRITERION_BUDGET: u32 = 5_000;
@@ -146,14 +146,13 @@ fn learn(
     let mut tests: [Vec<Tests>; 2] = [Vec::new(), Vec::new()];
     let mut off: [Vec<Tests>; 2] = [Vec::new(), Vec::new()];
     let mut steps = 0u64;
-    let limit = u64::from(10 * budget) * MAX_STEPS_PER_MOVE + 1_000;
+    let limit = Span::moves(10 * budget, khepera_lab::frozen_runs::MAX_STEPS_PER_MOVE).max_steps;
     let mut moves = 0u32;
     for (k, target) in [budget, 10 * budget].into_iter().enumerate() {
         while moves < target && steps < limit {
-            let outcome = session.step(&mut |s| learner.act(s, true));
+            let outcome = session.learn(&mut learner, &mut |l, s| l.act(s, true));
             steps += 1;
-            if outcome.behaviour == Behaviour::Avoidance {
-                learner.learn(&outcome.experience());
+            if outcome.learned {
                 moves += 1;
                 let searching = first_pass.is_none() && moves <= CRITERION_BUDGET;
                 if searching && moves.is_multiple_of(EVERY) {

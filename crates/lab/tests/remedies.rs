@@ -3,10 +3,12 @@
 //! rewards away and leaves forward avoidance's; a reflex acts where the learner knows nothing
 //! and is learned in one step.
 
-use khepera_lab::Session;
-use khepera_lab::experiment::{RunConfig, TrainConfig, train};
+use khepera_lab::experiment::{RunConfig, TrainConfig};
 use khepera_lab::learners::{AnyLearner, LearnerKind};
-use khepera_lab::remedy::{Forbid, Reflex, Remedies};
+use khepera_lab::reflex::Reflex;
+use khepera_lab::remedy::{Forbid, Remedies};
+use khepera_lab::runs::train;
+use khepera_lab::session::Session;
 use khepera_sim::Arena;
 use qlearn::{
     Behaviour, Braitenberg, Controller, Indicators, Learner, Manoeuvre, Reward, RewardRule,
@@ -44,7 +46,7 @@ fn drive(
     let mut moves = Vec::new();
     for _ in 0..steps {
         let o = session.step(&mut |s| controller.decide(s));
-        moves.push((o.behaviour, o.command, o.reward));
+        moves.push((o.done.behaviour, o.done.command, o.reward));
     }
     (*session.indicators(), moves)
 }

@@ -4,10 +4,12 @@
 use std::sync::{Arc, Mutex};
 
 use khepera_lab::compare::{CellObserver, CompareConfig, Subject, compare, unwatched};
+use khepera_lab::error::LabError;
 use khepera_lab::experiment::RunConfig;
 use khepera_lab::learners::{AnyLearner, LearnerKind};
-use khepera_lab::{LabError, Observer, Phase, StepView};
+use khepera_lab::observer::{Phase, StepView};
 use khepera_sim::Arena;
+use qlearn::Observer;
 
 /// What one cell's observer saw.
 #[derive(Debug, Default, Clone, PartialEq)]
@@ -31,7 +33,7 @@ impl Observer<StepView, AnyLearner> for Counter {
     fn step(&mut self, view: &StepView, learner: Option<&AnyLearner>) -> Result<(), LabError> {
         let mut seen = self.0.lock().unwrap();
         seen.steps += 1;
-        seen.learned += u32::from(view.learned);
+        seen.learned += u32::from(view.outcome.learned);
         assert_eq!(
             view.step,
             seen.last_step + 1,

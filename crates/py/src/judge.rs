@@ -3,11 +3,11 @@
 
 use std::cell::RefCell;
 
-use khepera_lab::RunConfig;
 use khepera_lab::compare::{
     CompareConfig, CriterionConfig, test_controller, test_frozen, test_seed, travel_reference,
 };
 use khepera_lab::experiment::ControllerKind;
+use khepera_lab::experiment::RunConfig;
 use khepera_lab::rows;
 use numpy::PyArray1;
 use pyo3::prelude::*;

@@ -2,10 +2,11 @@
 //! is named as its type's serde form names it (`seen-pairs`, `actions-stay`, ..., as
 //! `khepera --help`).
 
-use khepera_lab::Readings;
 use khepera_lab::experiment::RunConfig;
+use khepera_lab::readings::Readings;
 use khepera_lab::recipe::Recipe;
-use khepera_lab::remedy::{Forbid, Reflex, Remedies};
+use khepera_lab::reflex::Reflex;
+use khepera_lab::remedy::{Forbid, Remedies};
 use khepera_sim::SimConfig;
 use pyo3::PyResult;
 use qlearn::RewardRule;

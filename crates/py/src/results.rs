@@ -1,6 +1,6 @@
 //! Run results as plain dicts of numpy arrays (columns), ready for `pandas.DataFrame`.
 
-use khepera_lab::RunResult;
+use khepera_lab::experiment::RunResult;
 use khepera_lab::experiment::TrainResult;
 use khepera_lab::rows::RunTables;
 use pyo3::prelude::*;

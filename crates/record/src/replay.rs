@@ -4,10 +4,9 @@
 
 use std::io::{Seek, Write};
 
-use khepera_lab::StepView;
-use khepera_lab::experiment::{
-    RunConfig, RunResult, TrainConfig, TrainResult, run_controller, run_learner,
-};
+use khepera_lab::experiment::{RunConfig, RunResult, TrainConfig, TrainResult};
+use khepera_lab::observer::StepView;
+use khepera_lab::runs::{run_controller, run_learner};
 use khepera_sim::Pose;
 use qlearn::{Controller, Learner, Observer};
 
@@ -42,31 +41,32 @@ impl<L: Learner + ?Sized, W: Write + Seek> Observer<StepView, L> for RecordingOb
 
     fn step(&mut self, view: &StepView, learner: Option<&L>) -> Result<(), Error> {
         let outcome = &view.outcome;
-        let assessment = learner.and_then(|l| l.assess(&outcome.situation, outcome.command));
+        let assessment =
+            learner.and_then(|l| l.assess(&outcome.done.situation, outcome.done.command));
         let state = LearnerState {
             name: self.name,
             phase: view.phase,
             iterations: learner.map_or(0, |l| l.iterations()),
-            updates: view.updates,
+            updates: outcome.updates,
             explore: view.explore,
             q_value: assessment.map(|a| a.q_value),
             unit: assessment.map(|a| a.unit),
         };
         self.recorder.record_step(&StepRecord {
             end_ns: view.step * self.recorder.step_ns(),
-            situation: &outcome.situation,
-            command: outcome.command,
-            behaviour: outcome.behaviour,
+            situation: &outcome.done.situation,
+            command: outcome.done.command,
+            behaviour: outcome.done.behaviour,
             reflex: view.reflex,
             reward: outcome.reward,
-            pose: Some(&outcome.pose),
-            indicators: &view.indicators,
+            pose: Some(&view.pose),
+            indicators: &outcome.indicators,
             learner: state,
         })
     }
 }
 
-/// [`khepera_lab::experiment::run_controller`], recorded: `controller` (named `name` on
+/// [`khepera_lab::runs::run_controller`], recorded: `controller` (named `name` on
 /// `/learner`) for `steps` control steps.
 pub fn record_controller<W: Write + Seek>(
     config: &RunConfig,
@@ -84,7 +84,7 @@ pub fn record_controller<W: Write + Seek>(
     )
 }
 
-/// [`khepera_lab::experiment::run_learner`], recorded: a trained `learner` run greedily.
+/// [`khepera_lab::runs::run_learner`], recorded: a trained `learner` run greedily.
 pub fn record_learner<L: Learner + ?Sized, W: Write + Seek>(
     config: &RunConfig,
     steps: u32,
@@ -101,7 +101,7 @@ pub fn record_learner<L: Learner + ?Sized, W: Write + Seek>(
     )
 }
 
-/// [`khepera_lab::experiment::train`], recorded: the learning phase, then the test (the
+/// [`khepera_lab::runs::train`], recorded: the learning phase, then the test (the
 /// indicators restart at the test, as in `train`; `/learner` tells the phase).
 pub fn record_training<L: Learner + ?Sized, W: Write + Seek>(
     config: &RunConfig,
@@ -111,7 +111,7 @@ pub fn record_training<L: Learner + ?Sized, W: Write + Seek>(
     recorder: &mut Recorder<W>,
 ) -> Result<TrainResult, Error> {
     let start = config.placed_start()?;
-    khepera_lab::experiment::train(
+    khepera_lab::runs::train(
         config,
         learner,
         train,

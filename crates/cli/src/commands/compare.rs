@@ -6,10 +6,10 @@ use std::path::PathBuf;
 use std::time::Instant;
 
 use anyhow::{Context, bail};
-use khepera_lab::Readings;
 use khepera_lab::compare::{CompareConfig, Comparison, CriterionConfig, Horizon, Subject, compare};
 use khepera_lab::experiment::RunConfig;
 use khepera_lab::learners::LearnerKind;
+use khepera_lab::readings::Readings;
 use khepera_lab::remedy::Remedies;
 use khepera_lab::report::ComparisonReport;
 use khepera_lab::rows;
@@ -311,7 +311,7 @@ fn travel_share(row: &rows::Subject) -> String {
 
 /// A mean ± std of the rows, at `precision`.
 fn mean_std(mean: f64, std: f64, precision: usize) -> String {
-    format!("{:.precision$}", khepera_lab::MeanStd { mean, std })
+    format!("{:.precision$}", khepera_lab::stats::MeanStd { mean, std })
 }
 
 fn tables(settings: &CompareSettings, c: &Comparison) -> String {

@@ -7,7 +7,7 @@
 use serde::Serializer;
 
 /// An `f32`: its `Display` text, or the value.
-pub fn real<S: Serializer>(v: &f32, s: S) -> Result<S::Ok, S::Error> {
+pub(crate) fn real<S: Serializer>(v: &f32, s: S) -> Result<S::Ok, S::Error> {
     match s.is_human_readable() {
         true => s.collect_str(v),
         false => s.serialize_f32(*v),
@@ -15,7 +15,7 @@ pub fn real<S: Serializer>(v: &f32, s: S) -> Result<S::Ok, S::Error> {
 }
 
 /// An optional `f32`: its `Display` text or an empty field, or the option.
-pub fn real_or_empty<S: Serializer>(v: &Option<f32>, s: S) -> Result<S::Ok, S::Error> {
+pub(crate) fn real_or_empty<S: Serializer>(v: &Option<f32>, s: S) -> Result<S::Ok, S::Error> {
     match (s.is_human_readable(), v) {
         (true, Some(x)) => s.collect_str(x),
         (true, None) => s.serialize_str(""),
@@ -25,7 +25,7 @@ pub fn real_or_empty<S: Serializer>(v: &Option<f32>, s: S) -> Result<S::Ok, S::E
 }
 
 /// An optional count of moves: the count or `never`, or the option.
-pub fn count_or_never<S: Serializer>(v: &Option<u32>, s: S) -> Result<S::Ok, S::Error> {
+pub(crate) fn count_or_never<S: Serializer>(v: &Option<u32>, s: S) -> Result<S::Ok, S::Error> {
     match (s.is_human_readable(), v) {
         (true, Some(n)) => s.serialize_u32(*n),
         (true, None) => s.serialize_str("never"),
