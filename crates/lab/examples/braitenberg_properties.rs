@@ -47,50 +47,26 @@ fn variants() -> Vec<Variant> {
         sim,
         rounding,
     };
+    // A change of the simulator in a4, rounding to nearest.
+    let a4 = |label, f: &dyn Fn(&mut SimConfig)| v(label, "a4", with(f), Rounding::Nearest);
     vec![
         v("default", "a4", d.clone(), Rounding::Nearest),
-        v(
-            "wheel noise 0",
-            "a4",
-            with(&|s| s.drive.speed_noise = 0.0),
-            Rounding::Nearest,
-        ),
-        v(
-            "wheel noise 0.1",
-            "a4",
-            with(&|s| s.drive.speed_noise = 0.1),
-            Rounding::Nearest,
-        ),
-        v(
-            "no sensor noise",
-            "a4",
-            with(&|s| {
-                s.sensor.gain_noise = 0.0;
-                s.sensor.offset_noise = 0.0;
-            }),
-            Rounding::Nearest,
-        ),
-        v(
-            "sensor gain noise 0.1 (Michel)",
-            "a4",
-            with(&|s| s.sensor.gain_noise = 0.1),
-            Rounding::Nearest,
-        ),
-        v(
-            "sensor offset noise 0.034 (Enki sd 20)",
-            "a4",
-            with(&|s| s.sensor.offset_noise = 0.034),
-            Rounding::Nearest,
-        ),
-        v(
-            "gain 0.1 + offset 0.034",
-            "a4",
-            with(&|s| {
-                s.sensor.gain_noise = 0.1;
-                s.sensor.offset_noise = 0.034;
-            }),
-            Rounding::Nearest,
-        ),
+        a4("wheel noise 0", &|s| s.drive.speed_noise = 0.0),
+        a4("wheel noise 0.1", &|s| s.drive.speed_noise = 0.1),
+        a4("no sensor noise", &|s| {
+            s.sensor.gain_noise = 0.0;
+            s.sensor.offset_noise = 0.0;
+        }),
+        a4("sensor gain noise 0.1 (Michel)", &|s| {
+            s.sensor.gain_noise = 0.1
+        }),
+        a4("sensor offset noise 0.034 (Enki sd 20)", &|s| {
+            s.sensor.offset_noise = 0.034
+        }),
+        a4("gain 0.1 + offset 0.034", &|s| {
+            s.sensor.gain_noise = 0.1;
+            s.sensor.offset_noise = 0.034;
+        }),
         v(
             "rounding toward zero",
             "a4",

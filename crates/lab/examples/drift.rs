@@ -14,27 +14,21 @@
 //! without its reflex). Deterministic: the same options print the same tables, whatever the
 //! number of threads.
 
-use khepera_lab::compare::{CompareConfig, CriterionConfig, Pooled, test_frozen, travel_reference};
-use khepera_lab::experiment::{ControllerKind, RunConfig};
-use khepera_lab::frozen_runs::{controller_runs, frozen_learner_runs};
-use khepera_lab::learners::{AnyLearner, LearnerKind};
+use khepera_lab::experiment::RunConfig;
+use khepera_lab::learners::LearnerKind;
 use khepera_lab::remedy::{Forbid, Reflex, Remedies};
-use khepera_lab::session::Session;
 use khepera_sim::Arena;
-use qlearn::{Behaviour, Learner, RewardRule, Steady};
+use qlearn::{RewardRule, Steady};
 use rayon::prelude::*;
 
 mod drift_support;
 
-use drift_support::{Tests, arg, cell, mean};
+use drift_support::{
+    Tests, candidates, cell, first_pass_cell, jobs, learn_to_10b, learners, runs_of, seeds,
+    test_copy, vehicle,
+};
 
 const ARENAS: [&str; 3] = ["a4", "maze", "table"];
-const SHORT: u32 = 50;
-const LONG: u32 = 300;
-const MAX_STEPS_PER_MOVE: u64 = khepera_lab::frozen_runs::MAX_STEPS_PER_MOVE;
-/// The criterion's test interval and budget for the first passing test.
-const EVERY: u32 = 50;
-const CRITERION_BUDGET: u32 = 5_000;
 
 /// A candidate: its name, the drift fixes and the reward rule.
 #[derive(Clone)]
@@ -92,25 +86,6 @@ impl Candidate {
     }
 }
 
-fn tests_of(pooled: Vec<Pooled>) -> Tests {
-    Tests {
-        short: pooled[0],
-        long: pooled[1],
-    }
-}
-
-fn test_copy(base: &RunConfig, arenas: &[Arena], seed: u64, learner: &AnyLearner) -> Vec<Tests> {
-    arenas
-        .iter()
-        .map(|arena| {
-            tests_of(
-                frozen_learner_runs(base, arena, seed, &[SHORT, LONG], learner)
-                    .expect("frozen runs"),
-            )
-        })
-        .collect()
-}
-
 /// One learner-seed run of a candidate.
 struct Outcome {
     /// L- of the first passing criterion test in `a4`, and its learning moves.
@@ -123,53 +98,31 @@ struct Outcome {
 
 fn learn(
     candidate: &Candidate,
-    arenas: &[Arena],
+    arenas: &[&Arena],
     kind: LearnerKind,
     seed: u64,
     reflex_off: bool,
 ) -> Outcome {
-    let config = candidate.config(&arenas[0], kind, seed);
-    let budget = kind.paper_budget();
-    let mut learner = config.build_learner(kind, seed, budget);
-    let mut session = Session::new(
-        &config.arena,
-        config.sim.clone(),
-        config.arbiter,
-        config.reward,
-        config.start_pose().expect("a start pose"),
-        seed,
-    )
-    .expect("the learning session");
-    let criterion = CompareConfig::default();
-    let reference = travel_reference(&config, seed, &criterion).expect("the vehicle's test");
-    let mut first_pass = None;
+    let config = candidate.config(arenas[0], kind, seed);
     let mut tests: [Vec<Tests>; 2] = [Vec::new(), Vec::new()];
     let mut off: [Vec<Tests>; 2] = [Vec::new(), Vec::new()];
-    let mut steps = 0u64;
-    let limit = u64::from(10 * budget) * MAX_STEPS_PER_MOVE + 1_000;
-    let mut moves = 0u32;
-    for (k, target) in [budget, 10 * budget].into_iter().enumerate() {
-        while moves < target && steps < limit {
-            let outcome = session.step(&mut |s| learner.act(s, true));
-            steps += 1;
-            if outcome.behaviour == Behaviour::Avoidance {
-                learner.learn(&outcome.experience());
-                moves += 1;
-                let searching = first_pass.is_none() && moves <= CRITERION_BUDGET;
-                if searching && moves.is_multiple_of(EVERY) {
-                    let (pooled, _) =
-                        test_frozen(&config, seed, &criterion, &learner).expect("a criterion test");
-                    if CriterionConfig::default().passes(&pooled, reference) {
-                        first_pass = Some((moves, pooled.l_minus()));
-                    }
-                }
+    let first_pass = learn_to_10b(
+        &config,
+        kind,
+        seed,
+        (
+            &config.arena,
+            config.start_pose().expect("a start pose"),
+            seed,
+        ),
+        |_, _| {},
+        |k, learner| {
+            tests[k] = test_copy(&config, arenas, seed, learner);
+            if reflex_off {
+                off[k] = test_copy(&config, arenas, seed, learner.without_reflexes());
             }
-        }
-        tests[k] = test_copy(&config, arenas, seed, &learner);
-        if reflex_off {
-            off[k] = test_copy(&config, arenas, seed, learner.without_reflexes());
-        }
-    }
+        },
+    );
     Outcome {
         first_pass,
         tests,
@@ -177,46 +130,16 @@ fn learn(
     }
 }
 
-/// The Braitenberg vehicle's tests of `seed` in each arena.
-fn vehicle(arenas: &[Arena], seed: u64) -> Vec<Tests> {
-    let base = RunConfig::new(arenas[0].clone(), seed);
-    arenas
-        .iter()
-        .map(|arena| {
-            tests_of(
-                controller_runs(
-                    &base,
-                    arena,
-                    seed,
-                    &[SHORT, LONG],
-                    ControllerKind::Braitenberg,
-                )
-                .expect("the vehicle's runs"),
-            )
-        })
-        .collect()
-}
-
 fn main() {
-    let seeds: Vec<u64> =
-        (1..=arg("--seeds").map_or(30, |s| s.parse().expect("--seeds N"))).collect();
-    let candidates: Vec<Candidate> = arg("--candidates")
-        .unwrap_or_else(|| "baseline,replay,floor,anneal,veto,escape".into())
-        .split(',')
-        .map(Candidate::parse)
-        .collect();
-    let learners: Vec<LearnerKind> = match arg("--learners") {
-        Some(list) => list
-            .split(',')
-            .map(|n| LearnerKind::from_name(n).expect("a learner"))
-            .collect(),
-        None => LearnerKind::ALL.to_vec(),
-    };
+    let seeds = seeds();
+    let candidates = candidates("baseline,replay,floor,anneal,veto,escape", Candidate::parse);
+    let learners = learners();
     let reflex_off = std::env::args().any(|a| a == "--reflex-off");
     let arenas: Vec<Arena> = ARENAS
         .iter()
         .map(|n| Arena::resolve(n).expect("a built-in arena"))
         .collect();
+    let arenas: Vec<&Arena> = arenas.iter().collect();
     let started = std::time::Instant::now();
     let vehicles: Vec<Vec<Tests>> = seeds.par_iter().map(|&s| vehicle(&arenas, s)).collect();
     let reference =
@@ -240,14 +163,7 @@ fn main() {
             .collect();
         println!("| {name} | {} |", cells.join(" | "));
     }
-    let mut jobs: Vec<(usize, LearnerKind, u64)> = Vec::new();
-    for c in 0..candidates.len() {
-        for &k in &learners {
-            for &s in &seeds {
-                jobs.push((c, k, s));
-            }
-        }
-    }
+    let jobs = jobs(candidates.len(), &learners, &seeds);
     let outcomes: Vec<Outcome> = jobs
         .par_iter()
         .map(|&(c, k, s)| learn(&candidates[c], &arenas, k, s, reflex_off))
@@ -275,12 +191,7 @@ fn main() {
         println!("{header}|");
         println!("|---|---|---|{}", "---|".repeat(conditions.len()));
         for &kind in &learners {
-            let of: Vec<&Outcome> = jobs
-                .iter()
-                .zip(&outcomes)
-                .filter(|((jc, jk, _), _)| *jc == c && *jk == kind)
-                .map(|(_, o)| o)
-                .collect();
+            let of = runs_of(&jobs, &outcomes, c, kind);
             let mut holds = true;
             let mut cells = String::new();
             for &(b, a, long) in &conditions {
@@ -299,13 +210,7 @@ fn main() {
                 );
             }
             let passed: Vec<(u32, f32)> = of.iter().filter_map(|o| o.first_pass).collect();
-            let first = format!(
-                "{}/{} · {:.0} · {:.3}",
-                passed.len(),
-                of.len(),
-                mean(passed.iter().map(|p| p.0 as f32)),
-                mean(passed.iter().map(|p| p.1))
-            );
+            let first = first_pass_cell(&passed, of.len());
             if holds {
                 holding.push(kind.name());
             }
@@ -346,12 +251,7 @@ fn main() {
             );
             println!("|---|{}", "---|".repeat(conditions.len()));
             for &kind in &learners {
-                let of: Vec<&Outcome> = jobs
-                    .iter()
-                    .zip(&outcomes)
-                    .filter(|((jc, jk, _), _)| *jc == c && *jk == kind)
-                    .map(|(_, o)| o)
-                    .collect();
+                let of = runs_of(&jobs, &outcomes, c, kind);
                 let mut holds = true;
                 let cells: Vec<String> = conditions
                     .iter()

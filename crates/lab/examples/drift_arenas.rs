@@ -15,31 +15,26 @@
 //! (skip the generated arenas' tests at 10 B, to save time). Deterministic: the same options
 //! print the same tables, whatever the number of threads.
 
-use khepera_lab::compare::{CompareConfig, CriterionConfig, test_frozen, travel_reference};
-use khepera_lab::experiment::{ControllerKind, RunConfig};
-use khepera_lab::frozen_runs::{controller_runs, frozen_learner_runs};
-use khepera_lab::learners::{AnyLearner, LearnerKind};
+use khepera_lab::experiment::RunConfig;
+use khepera_lab::learners::LearnerKind;
 use khepera_lab::recipe::Recipe;
-use khepera_lab::session::Session;
 use khepera_lab::suite::episode_seed;
 use khepera_sim::{Arena, arena_list};
+use qlearn::SplitRng;
 use qlearn::rng::streams;
-use qlearn::{Behaviour, Learner, SplitRng};
 use rayon::prelude::*;
 
 mod drift_support;
 
-use drift_support::{Cell, Tests, arg, cell, mean};
+use drift_support::{
+    Cell, Tests, arg, candidates, cell, first_pass_cell, jobs, learn_to_10b, learners, mean,
+    runs_of, seeds, test_copy, vehicle,
+};
 
 const FIXED: [&str; 3] = ["a4", "maze", "table"];
 const GENERATED: &str = "gen:rooms:1001..1005,gen:pillars:1001..1005,gen:clutter:1001..1005,\
                          gen:corridors:1001..1005";
 const MIX: &str = "a4,gen:rooms:1..20,gen:pillars:1..20,gen:clutter:1..20,gen:corridors:1..20";
-const SHORT: u32 = 50;
-const LONG: u32 = 300;
-const MAX_STEPS_PER_MOVE: u64 = khepera_lab::frozen_runs::MAX_STEPS_PER_MOVE;
-const EVERY: u32 = 50;
-const CRITERION_BUDGET: u32 = 5_000;
 /// Generated arenas (of 20) where the bound must hold.
 const GENERATED_NEEDED: usize = 18;
 
@@ -90,20 +85,6 @@ impl Candidate {
     }
 }
 
-fn test_copy(base: &RunConfig, arenas: &[&Arena], seed: u64, learner: &AnyLearner) -> Vec<Tests> {
-    arenas
-        .iter()
-        .map(|arena| {
-            let p = frozen_learner_runs(base, arena, seed, &[SHORT, LONG], learner)
-                .expect("frozen runs");
-            Tests {
-                short: p[0],
-                long: p[1],
-            }
-        })
-        .collect()
-}
-
 /// One learner-seed run of a candidate: per budget (B, 10 B), per test arena, with the reflex
 /// and without.
 struct Outcome {
@@ -138,15 +119,13 @@ fn learn(
     seed: u64,
 ) -> Outcome {
     let config = candidate.config(tested[0], seed);
-    let budget = kind.paper_budget();
-    let mut learner = config.build_learner(kind, seed, budget);
     let mut plan = Plan {
         arenas: &config.train_arenas,
         rng: SplitRng::stream(seed, streams::TRAIN_ARENA),
         drawn: 0,
         moves: config.episode_moves.max(1),
     };
-    let (arena, start, sim_seed) = if config.train_arenas.is_empty() {
+    let start = if config.train_arenas.is_empty() {
         (
             &config.arena,
             config.start_pose().expect("a start pose"),
@@ -155,81 +134,36 @@ fn learn(
     } else {
         plan.next(seed)
     };
-    let mut session = Session::new(
-        arena,
-        config.sim.clone(),
-        config.arbiter,
-        config.reward,
-        start,
-        sim_seed,
-    )
-    .expect("the learning session");
-    let criterion = CompareConfig::default();
-    let reference = travel_reference(&config, seed, &criterion).expect("the vehicle's test");
-    let mut first_pass = None;
     let mut tests: [Vec<Tests>; 2] = [Vec::new(), Vec::new()];
     let mut off: [Vec<Tests>; 2] = [Vec::new(), Vec::new()];
-    let mut steps = 0u64;
-    let limit = u64::from(10 * budget) * MAX_STEPS_PER_MOVE + 1_000;
-    let mut moves = 0u32;
-    let search_until = CRITERION_BUDGET.min(10 * budget);
-    for (k, target) in [budget, 10 * budget].into_iter().enumerate() {
-        while moves < target && steps < limit {
+    let first_pass = learn_to_10b(
+        &config,
+        kind,
+        seed,
+        start,
+        |session, moves| {
             if plan.drawn > 0 && u64::from(moves) >= plan.drawn * u64::from(plan.moves) {
                 let (arena, start, s) = plan.next(seed);
                 session
                     .relocate(arena, config.sim.clone(), start, s)
                     .expect("an episode's start");
             }
-            let outcome = session.step(&mut |s| learner.act(s, true));
-            steps += 1;
-            if outcome.behaviour == Behaviour::Avoidance {
-                learner.learn(&outcome.experience());
-                moves += 1;
-                let searching = first_pass.is_none() && moves <= search_until;
-                if searching && moves.is_multiple_of(EVERY) {
-                    let (pooled, _) =
-                        test_frozen(&config, seed, &criterion, &learner).expect("a criterion test");
-                    if CriterionConfig::default().passes(&pooled, reference) {
-                        first_pass = Some((moves, pooled.l_minus()));
-                    }
-                }
-            }
-        }
-        let arenas = if k == 1 && !generated_10b {
-            &tested[..FIXED.len()]
-        } else {
-            tested
-        };
-        tests[k] = test_copy(&config, arenas, seed, &learner);
-        off[k] = test_copy(&config, arenas, seed, learner.without_reflexes());
-    }
+        },
+        |k, learner| {
+            let arenas = if k == 1 && !generated_10b {
+                &tested[..FIXED.len()]
+            } else {
+                tested
+            };
+            tests[k] = test_copy(&config, arenas, seed, learner);
+            off[k] = test_copy(&config, arenas, seed, learner.without_reflexes());
+        },
+    );
     Outcome {
         first_pass,
         tests,
         off,
     }
-}
-
-fn vehicle(arenas: &[&Arena], seed: u64) -> Vec<Tests> {
-    let base = RunConfig::new(arenas[0].clone(), seed);
-    arenas
-        .iter()
-        .map(|arena| {
-            let p = controller_runs(
-                &base,
-                arena,
-                seed,
-                &[SHORT, LONG],
-                ControllerKind::Braitenberg,
-            )
-            .expect("the vehicle's runs");
-            Tests {
-                short: p[0],
-                long: p[1],
-            }
-        })
-        .collect()
 }
 
 /// One learner's figures under one candidate, with or without the reflex.
@@ -305,20 +239,9 @@ fn figures(of: &[&Outcome], vehicles: &[Vec<Tests>], off: bool) -> Figures {
 }
 
 fn main() {
-    let seeds: Vec<u64> =
-        (1..=arg("--seeds").map_or(30, |s| s.parse().expect("--seeds N"))).collect();
-    let candidates: Vec<Candidate> = arg("--candidates")
-        .unwrap_or_else(|| "a4,clutter,mix,mix-long".into())
-        .split(',')
-        .map(Candidate::parse)
-        .collect();
-    let learners: Vec<LearnerKind> = match arg("--learners") {
-        Some(list) => list
-            .split(',')
-            .map(|n| LearnerKind::from_name(n).expect("a learner"))
-            .collect(),
-        None => LearnerKind::ALL.to_vec(),
-    };
+    let seeds = seeds();
+    let candidates = candidates("a4,clutter,mix,mix-long", Candidate::parse);
+    let learners = learners();
     let generated_10b = arg("--generated-10b").as_deref() != Some("off");
     let mut test_arenas = arenas(&FIXED.join(","));
     test_arenas.extend(arenas(GENERATED));
@@ -362,14 +285,7 @@ fn main() {
             d[d.len() / 2]
         );
     }
-    let mut jobs: Vec<(usize, LearnerKind, u64)> = Vec::new();
-    for c in 0..candidates.len() {
-        for &k in &learners {
-            for &s in &seeds {
-                jobs.push((c, k, s));
-            }
-        }
-    }
+    let jobs = jobs(candidates.len(), &learners, &seeds);
     let outcomes: Vec<Outcome> = jobs
         .par_iter()
         .map(|&(c, k, s)| learn(&candidates[c], &tested, generated_10b, k, s))
@@ -409,22 +325,11 @@ fn main() {
             );
             println!("{header}|\n{rule}");
             for &kind in &learners {
-                let of: Vec<&Outcome> = jobs
-                    .iter()
-                    .zip(&outcomes)
-                    .filter(|((jc, jk, _), _)| *jc == c && *jk == kind)
-                    .map(|(_, o)| o)
-                    .collect();
+                let of = runs_of(&jobs, &outcomes, c, kind);
                 let f = figures(&of, &vehicles, off);
                 let passed: Vec<(u32, f32)> = of.iter().filter_map(|o| o.first_pass).collect();
                 let first_l = mean(passed.iter().map(|p| p.1));
-                let first = format!(
-                    "{}/{} · {:.0} · {:.3}",
-                    passed.len(),
-                    of.len(),
-                    mean(passed.iter().map(|p| p.0 as f32)),
-                    first_l
-                );
+                let first = first_pass_cell(&passed, of.len());
                 if off {
                     if f.holds {
                         holding_off.push(kind.name());
