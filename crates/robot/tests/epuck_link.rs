@@ -3,34 +3,21 @@
 //! robot must retry, give up with a clear error, and leave the motors stopped (its last
 //! command `D,0,0`) whenever the link allows.
 
+#[macro_use]
 mod common;
 
 use std::sync::atomic::AtomicBool;
 use std::sync::{Arc, Mutex};
 use std::time::Duration;
 
-use common::{Fault, ScriptedPort, config};
-use khepera_robot::control::{self, Avoider, ControlConfig, Ending};
-use khepera_robot::{Dialect, LinkFault, Robot, RobotError, SerialRobot};
+use common::{Commands, Fault, Peer, ScriptedPort, config, drive, silence_refuses_the_connection};
+use khepera_robot::control::{self, Ending};
+use khepera_robot::{Dialect, Robot, RobotError, SerialRobot};
 use qlearn::{Braitenberg, WheelCommand};
 
-/// The e-puck's answers: fixed readings.
-fn epuck_answer(line: &str) -> String {
-    match line.as_bytes().first() {
-        Some(b'V') => "v,Version 1.2.2 August 2010 GCtronic".into(),
-        // Something on the front right (ps0, ps1): the Braitenberg vehicle turns.
-        Some(b'N') => "n,300,150,0,0,0,0,0,0".into(),
-        Some(b'Q') => "q,100,100".into(),
-        Some(b'D') => "d".into(),
-        _ => "z,Protocol error".into(),
-    }
-}
-
 /// A scripted e-puck.
-fn scripted(
-    script: impl FnMut(usize, &str) -> Fault + Send + 'static,
-) -> (ScriptedPort, Arc<Mutex<Vec<String>>>) {
-    ScriptedPort::new(epuck_answer, script)
+fn scripted(script: impl FnMut(usize, &str) -> Fault + Send + 'static) -> (ScriptedPort, Commands) {
+    ScriptedPort::new(Peer::Epuck, script)
 }
 
 fn connect(port: ScriptedPort) -> Result<SerialRobot<ScriptedPort>, RobotError> {
@@ -48,20 +35,7 @@ fn connect_asks_the_epuck_for_its_version() {
     assert!(robot.version().bios.starts_with("Version 1.2.2"));
     assert_eq!(commands.lock().unwrap().as_slice(), ["V"]);
 
-    let (port, commands) = scripted(|_, _| Fault::Drop);
-    let error = connect(port).err().expect("no robot");
-    assert!(
-        matches!(
-            error,
-            RobotError::Link {
-                command: 'V',
-                attempts: 3,
-                last: LinkFault::Timeout(_)
-            }
-        ),
-        "{error}"
-    );
-    assert_eq!(commands.lock().unwrap().len(), 3);
+    silence_refuses_the_connection(Peer::Epuck, connect, 'V');
 }
 
 #[test]
@@ -92,11 +66,9 @@ fn run_loop(
     script: impl FnMut(usize, &str) -> Fault + Send + 'static,
     cycles: u64,
     stop_after: Option<Duration>,
-) -> (control::ControlReport, Arc<Mutex<Vec<String>>>) {
+) -> (control::ControlReport, Commands) {
     let (port, commands) = scripted(script);
     let mut robot = connect(port).unwrap();
-    let mut braitenberg = Braitenberg::EPUCK;
-    let config = ControlConfig::new(Duration::from_millis(5), Some(cycles));
     let stop = Arc::new(AtomicBool::new(false));
     if let Some(after) = stop_after {
         let flag = Arc::clone(&stop);
@@ -105,24 +77,32 @@ fn run_loop(
             flag.store(true, std::sync::atomic::Ordering::SeqCst);
         });
     }
-    let report = control::run(
-        &mut robot,
-        &mut Avoider::Fixed(&mut braitenberg),
-        &config,
-        &stop,
-        &mut (),
-    );
+    let report = drive(&mut robot, Braitenberg::EPUCK, Some(cycles), &stop);
     (report, commands)
+}
+
+/// From command 30 on the e-puck meets every command but the stop with `fault` (its motor
+/// board still listens): the run fails, and its last command is the stop.
+fn fails_from_command_30_with_the_stop(fault: Fault) {
+    let (report, commands) = run_loop(
+        move |k, line| {
+            if k >= 30 && line != "D,0,0" {
+                fault
+            } else {
+                Fault::Answer
+            }
+        },
+        1_000,
+        None,
+    );
+    assert_matches!(report.ending, Ending::Failed(_));
+    assert_eq!(last_command(&commands), "D,0,0");
 }
 
 #[test]
 fn a_completed_run_ends_with_the_stop() {
     let (report, commands) = run_loop(|_, _| Fault::Answer, 20, None);
-    assert!(
-        matches!(report.ending, Ending::Completed),
-        "{:?}",
-        report.ending
-    );
+    assert_matches!(report.ending, Ending::Completed);
     assert_eq!(last_command(&commands), "D,0,0");
     // The vehicle turned away from the front-right obstacle: the left wheel slower.
     assert!(
@@ -137,45 +117,13 @@ fn a_completed_run_ends_with_the_stop() {
 #[test]
 fn persistent_garbage_ends_the_run_with_the_motors_stopped() {
     // From command 30 on, every reply but the stop's is garbled.
-    let (report, commands) = run_loop(
-        |k, line| {
-            if k >= 30 && line != "D,0,0" {
-                Fault::Garble
-            } else {
-                Fault::Answer
-            }
-        },
-        1_000,
-        None,
-    );
-    assert!(
-        matches!(report.ending, Ending::Failed(_)),
-        "{:?}",
-        report.ending
-    );
-    assert_eq!(last_command(&commands), "D,0,0");
+    fails_from_command_30_with_the_stop(Fault::Garble);
 }
 
 #[test]
 fn silence_ends_the_run_with_the_stop_tried() {
-    // The e-puck goes quiet after command 30 but for the stop (its motor board still listens).
-    let (report, commands) = run_loop(
-        |k, line| {
-            if k >= 30 && line != "D,0,0" {
-                Fault::Drop
-            } else {
-                Fault::Answer
-            }
-        },
-        1_000,
-        None,
-    );
-    assert!(
-        matches!(report.ending, Ending::Failed(_)),
-        "{:?}",
-        report.ending
-    );
-    assert_eq!(last_command(&commands), "D,0,0");
+    // The e-puck goes quiet after command 30 but for the stop.
+    fails_from_command_30_with_the_stop(Fault::Drop);
 }
 
 #[test]
@@ -185,11 +133,7 @@ fn a_hang_up_mid_run_is_reported_and_stops_at_once() {
         1_000,
         None,
     );
-    assert!(
-        matches!(report.ending, Ending::Failed(_)),
-        "{:?}",
-        report.ending
-    );
+    assert_matches!(report.ending, Ending::Failed(_));
     // The port is gone: nothing more can reach the robot, and nothing was sent after.
     assert_eq!(commands.lock().unwrap().len(), 31);
 }
@@ -201,10 +145,6 @@ fn a_stop_request_ends_the_run_with_the_stop() {
         1_000_000,
         Some(Duration::from_millis(150)),
     );
-    assert!(
-        matches!(report.ending, Ending::Interrupted),
-        "{:?}",
-        report.ending
-    );
+    assert_matches!(report.ending, Ending::Interrupted);
     assert_eq!(last_command(&commands), "D,0,0");
 }

@@ -2,34 +2,21 @@
 //! in-process peer drops, garbles, delays or cuts replies, and the robot must retry, give up
 //! with a clear error, never panic, and leave the motors stopped when the link allows.
 
+#[macro_use]
 mod common;
 
 use std::sync::atomic::AtomicBool;
 use std::sync::{Arc, Mutex};
 use std::time::{Duration, Instant};
 
-use common::{Fault, ScriptedPort, config};
-use khepera_robot::control::{self, Avoider, ControlConfig, Ending};
+use common::{Commands, Fault, Peer, ScriptedPort, config, drive, silence_refuses_the_connection};
+use khepera_robot::control::{self, Ending};
 use khepera_robot::{LinkFault, Robot, RobotError, SerialConfig, SerialRobot};
 use qlearn::{Braitenberg, WheelCommand};
 
-/// The Khepera's answers: fixed readings.
-fn khepera_answer(line: &str) -> String {
-    match line.as_bytes().first() {
-        Some(b'B') => "b,5.02,5.01".into(),
-        // Something on the front right: the Braitenberg vehicle turns.
-        Some(b'N') => "n,0,0,0,0,600,300,0,0".into(),
-        Some(b'H') => "h,100,100".into(),
-        Some(b'D') => "d".into(),
-        _ => "z,Protocol error".into(),
-    }
-}
-
 /// A scripted Khepera.
-fn scripted(
-    script: impl FnMut(usize, &str) -> Fault + Send + 'static,
-) -> (ScriptedPort, Arc<Mutex<Vec<String>>>) {
-    ScriptedPort::new(khepera_answer, script)
+fn scripted(script: impl FnMut(usize, &str) -> Fault + Send + 'static) -> (ScriptedPort, Commands) {
+    ScriptedPort::new(Peer::Khepera, script)
 }
 
 fn last_speed_command(commands: &Mutex<Vec<String>>) -> Option<String> {
@@ -50,22 +37,11 @@ fn connect_checks_the_version() {
     assert_eq!(commands.lock().unwrap().as_slice(), ["B"]);
 
     // A peer that never answers B is not a Khepera: three attempts, then a named error.
-    let (port, commands) = scripted(|_, _| Fault::Drop);
-    let error = SerialRobot::connect(port, config())
-        .err()
-        .expect("no robot");
-    assert!(
-        matches!(
-            error,
-            RobotError::Link {
-                command: 'B',
-                attempts: 3,
-                last: LinkFault::Timeout(_)
-            }
-        ),
-        "{error}"
+    silence_refuses_the_connection(
+        Peer::Khepera,
+        |port| SerialRobot::connect(port, config()),
+        'B',
     );
-    assert_eq!(commands.lock().unwrap().len(), 3);
 }
 
 #[test]
@@ -106,40 +82,38 @@ fn a_late_reply_never_answers_the_next_command() {
     assert_eq!(commands.lock().unwrap()[..4], ["B", "N", "N", "D,3,4"]);
 }
 
+/// The error of the first proximity reading when every command after the version check
+/// meets `fault`, and the commands sent.
+fn proximity_error(fault: Fault) -> (RobotError, Commands) {
+    let (port, commands) = scripted(move |k, _| if k == 0 { Fault::Answer } else { fault });
+    let mut robot = SerialRobot::connect(port, config()).unwrap();
+    (robot.proximity().unwrap_err(), commands)
+}
+
 #[test]
 fn persistent_garbage_is_a_named_failure() {
-    let (port, _) = scripted(|k, _| if k == 0 { Fault::Answer } else { Fault::Garble });
-    let mut robot = SerialRobot::connect(port, config()).unwrap();
-    let error = robot.proximity().unwrap_err();
-    assert!(
-        matches!(
-            error,
-            RobotError::Link {
-                command: 'N',
-                attempts: 3,
-                last: LinkFault::Garbled(_)
-            }
-        ),
-        "{error}"
+    let (error, _) = proximity_error(Fault::Garble);
+    assert_matches!(
+        error,
+        RobotError::Link {
+            command: 'N',
+            attempts: 3,
+            last: LinkFault::Garbled(_)
+        }
     );
     assert!(error.to_string().contains("garbled"), "{error}");
 }
 
 #[test]
 fn a_closed_port_fails_at_once() {
-    let (port, commands) = scripted(|k, _| if k == 0 { Fault::Answer } else { Fault::Close });
-    let mut robot = SerialRobot::connect(port, config()).unwrap();
-    let error = robot.proximity().unwrap_err();
-    assert!(
-        matches!(
-            error,
-            RobotError::Link {
-                command: 'N',
-                attempts: 1,
-                last: LinkFault::Closed
-            }
-        ),
-        "{error}"
+    let (error, commands) = proximity_error(Fault::Close);
+    assert_matches!(
+        error,
+        RobotError::Link {
+            command: 'N',
+            attempts: 1,
+            last: LinkFault::Closed
+        }
     );
     assert_eq!(commands.lock().unwrap().len(), 2);
 }
@@ -147,19 +121,11 @@ fn a_closed_port_fails_at_once() {
 fn run_loop(
     script: impl FnMut(usize, &str) -> Fault + Send + 'static,
     cycles: u64,
-) -> (control::ControlReport, Arc<Mutex<Vec<String>>>) {
+) -> (control::ControlReport, Commands) {
     let (port, commands) = scripted(script);
     let mut robot = SerialRobot::connect(port, config()).unwrap();
-    let mut braitenberg = Braitenberg::default();
-    let config = ControlConfig::new(Duration::from_millis(5), Some(cycles));
     let stop = AtomicBool::new(false);
-    let report = control::run(
-        &mut robot,
-        &mut Avoider::Fixed(&mut braitenberg),
-        &config,
-        &stop,
-        &mut (),
-    );
+    let report = drive(&mut robot, Braitenberg::default(), Some(cycles), &stop);
     (report, commands)
 }
 
@@ -176,13 +142,9 @@ fn the_loop_stops_the_motors_when_sensing_fails() {
         },
         100,
     );
-    assert!(
-        matches!(
-            report.ending,
-            Ending::Failed(RobotError::Link { command: 'N', .. })
-        ),
-        "{:?}",
-        report.ending
+    assert_matches!(
+        report.ending,
+        Ending::Failed(RobotError::Link { command: 'N', .. })
     );
     assert!(report.stopped.is_ok());
     assert_eq!(last_speed_command(&commands).as_deref(), Some("D,0,0"));
@@ -198,16 +160,12 @@ fn the_loop_reports_a_port_closed_mid_run() {
         |k, _| if k >= 12 { Fault::Close } else { Fault::Answer },
         100,
     );
-    assert!(
-        matches!(
-            report.ending,
-            Ending::Failed(RobotError::Link {
-                last: LinkFault::Closed,
-                ..
-            })
-        ),
-        "{:?}",
-        report.ending
+    assert_matches!(
+        report.ending,
+        Ending::Failed(RobotError::Link {
+            last: LinkFault::Closed,
+            ..
+        })
     );
     // The final D,0,0 cannot get through a closed port, and that is reported too.
     assert!(report.stopped.is_err());
@@ -225,11 +183,7 @@ fn the_loop_rides_out_occasional_faults() {
         },
         40,
     );
-    assert!(
-        matches!(report.ending, Ending::Completed),
-        "{:?}",
-        report.ending
-    );
+    assert_matches!(report.ending, Ending::Completed);
     assert_eq!(report.timing.cycles, 40);
     // Each fault costs a timeout of 30 ms, six times the 5 ms period: overruns, counted.
     assert!(report.timing.overruns > 0);
@@ -243,17 +197,9 @@ fn the_loop_rides_out_occasional_faults() {
 fn the_loop_stops_when_asked() {
     let (port, commands) = scripted(|_, _| Fault::Answer);
     let mut robot = SerialRobot::connect(port, config()).unwrap();
-    let mut braitenberg = Braitenberg::default();
-    let config = ControlConfig::new(Duration::from_millis(5), None);
     let stop = AtomicBool::new(true);
-    let report = control::run(
-        &mut robot,
-        &mut Avoider::Fixed(&mut braitenberg),
-        &config,
-        &stop,
-        &mut (),
-    );
-    assert!(matches!(report.ending, Ending::Interrupted));
+    let report = drive(&mut robot, Braitenberg::default(), None, &stop);
+    assert_matches!(report.ending, Ending::Interrupted);
     assert_eq!(report.timing.cycles, 0);
     assert_eq!(last_speed_command(&commands).as_deref(), Some("D,0,0"));
 }
@@ -275,10 +221,7 @@ fn an_interrupt_ends_the_wait_for_a_silent_robot_and_the_stop_is_still_tried() {
     });
     let sensed = robot.proximity();
     let waited = started.elapsed();
-    assert!(
-        matches!(sensed, Err(RobotError::Interrupted { command: 'N' })),
-        "{sensed:?}"
-    );
+    assert_matches!(sensed, Err(RobotError::Interrupted { command: 'N' }));
     // Not the three 5 s attempts.
     assert!(waited < Duration::from_secs(2), "{waited:?}");
     // Still interrupted, the stop is sent, and tried for the stop budget only.

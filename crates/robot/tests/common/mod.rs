@@ -4,10 +4,51 @@
 
 use std::collections::VecDeque;
 use std::io::{self, Read, Write};
+use std::sync::atomic::AtomicBool;
 use std::sync::{Arc, Mutex};
 use std::time::{Duration, Instant};
 
-use khepera_robot::{Link, SerialConfig};
+use khepera_robot::control::{self, Avoider, ControlConfig, ControlReport};
+use khepera_robot::{Link, LinkFault, Robot, RobotError, SerialConfig};
+use qlearn::Braitenberg;
+
+/// The robot the scripted peer plays, with fixed readings.
+#[allow(dead_code)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Peer {
+    Khepera,
+    Epuck,
+}
+
+impl Peer {
+    /// The good answer to a command line, without its line ending.
+    fn answer(self, line: &str) -> String {
+        let reply = match (self, line.as_bytes().first()) {
+            (Self::Khepera, Some(b'B')) => "b,5.02,5.01",
+            // Something on the front right: the Braitenberg vehicle turns.
+            (Self::Khepera, Some(b'N')) => "n,0,0,0,0,600,300,0,0",
+            (Self::Khepera, Some(b'H')) => "h,100,100",
+            (Self::Epuck, Some(b'V')) => "v,Version 1.2.2 August 2010 GCtronic",
+            // Something on the front right (ps0, ps1): the Braitenberg vehicle turns.
+            (Self::Epuck, Some(b'N')) => "n,300,150,0,0,0,0,0,0",
+            (Self::Epuck, Some(b'Q')) => "q,100,100",
+            (_, Some(b'D')) => "d",
+            _ => "z,Protocol error",
+        };
+        reply.into()
+    }
+}
+
+/// The command lines the peer received, in order.
+pub type Commands = Arc<Mutex<Vec<String>>>;
+
+/// Asserts that `value` matches `pattern`, showing it if not.
+macro_rules! assert_matches {
+    ($value:expr, $pattern:pat $(if $guard:expr)?) => {{
+        let value = &$value;
+        assert!(matches!(value, $pattern $(if $guard)?), "{value:?}");
+    }};
+}
 
 /// What the scripted peer does with one command.
 #[allow(dead_code)]
@@ -28,10 +69,10 @@ pub enum Fault {
 pub type Script = Box<dyn FnMut(usize, &str) -> Fault + Send>;
 
 /// The peer: a robot with fixed readings whose answer to a command line, when it answers
-/// well, is `answer(line)` (its dialect's), and whose fate for the k-th command (0-based) is
+/// well, is `peer`'s, and whose fate for the k-th command (0-based) is
 /// decided by `script(k, command_line)`.
 pub struct ScriptedPort {
-    answer: fn(&str) -> String,
+    peer: Peer,
     script: Script,
     received: Vec<u8>,
     /// Bytes on the wire with the time they arrive.
@@ -41,14 +82,14 @@ pub struct ScriptedPort {
 }
 
 impl ScriptedPort {
-    /// A port answering in `answer`'s dialect, and the command lines it receives.
+    /// A port answering as `peer`, and the command lines it receives.
     pub fn new(
-        answer: fn(&str) -> String,
+        peer: Peer,
         script: impl FnMut(usize, &str) -> Fault + Send + 'static,
-    ) -> (Self, Arc<Mutex<Vec<String>>>) {
+    ) -> (Self, Commands) {
         let commands = Arc::new(Mutex::new(Vec::new()));
         let port = Self {
-            answer,
+            peer,
             script: Box::new(script),
             received: Vec::new(),
             outgoing: VecDeque::new(),
@@ -72,10 +113,10 @@ impl ScriptedPort {
         match (self.script)(k, &line) {
             Fault::Answer => self
                 .outgoing
-                .extend(at(Duration::ZERO, &((self.answer)(&line) + "\r\n"))),
+                .extend(at(Duration::ZERO, &(self.peer.answer(&line) + "\r\n"))),
             Fault::Drop => {}
             Fault::Garble => {
-                let mut reply = (self.answer)(&line).into_bytes();
+                let mut reply = self.peer.answer(&line).into_bytes();
                 // A flipped bit in the echo letter and noise in the values.
                 reply[0] ^= 0x20;
                 reply.extend_from_slice(b",\xff7\r\n");
@@ -84,11 +125,11 @@ impl ScriptedPort {
             }
             Fault::Late(d) => self
                 .outgoing
-                .extend(at(d, &((self.answer)(&line) + "\r\n"))),
+                .extend(at(d, &(self.peer.answer(&line) + "\r\n"))),
             Fault::Close => self.closed = true,
             Fault::Unended => self
                 .outgoing
-                .extend(at(Duration::ZERO, &(self.answer)(&line))),
+                .extend(at(Duration::ZERO, &self.peer.answer(&line))),
         }
     }
 }
@@ -158,4 +199,44 @@ pub fn config() -> SerialConfig {
         attempts: 3,
         idle_gap: khepera_robot::MIN_IDLE_GAP,
     }
+}
+
+/// Drives `robot` with `braitenberg` every 5 ms for `cycles` control cycles (without end if
+/// `None`) or until `stop` is set.
+#[allow(dead_code)]
+pub fn drive(
+    robot: &mut dyn Robot,
+    mut braitenberg: Braitenberg,
+    cycles: Option<u64>,
+    stop: &AtomicBool,
+) -> ControlReport {
+    let config = ControlConfig::new(Duration::from_millis(5), cycles);
+    control::run(
+        robot,
+        &mut Avoider::Fixed(&mut braitenberg),
+        &config,
+        stop,
+        &mut (),
+    )
+}
+
+/// Connecting to `peer` gone silent gives up after three timed-out attempts at its version
+/// command `version`, sent three times.
+#[allow(dead_code)]
+pub fn silence_refuses_the_connection<R>(
+    peer: Peer,
+    connect: impl FnOnce(ScriptedPort) -> Result<R, RobotError>,
+    version: char,
+) {
+    let (port, commands) = ScriptedPort::new(peer, |_, _| Fault::Drop);
+    let error = connect(port).err().expect("no robot");
+    assert_matches!(
+        error,
+        RobotError::Link {
+            command,
+            attempts: 3,
+            last: LinkFault::Timeout(_)
+        } if *command == version
+    );
+    assert_eq!(commands.lock().unwrap().len(), 3);
 }
