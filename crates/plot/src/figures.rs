@@ -16,6 +16,7 @@ use plotters::prelude::*;
 use plotters::style::text_anchor::{HPos, Pos, VPos};
 
 use crate::error::PlotError;
+use crate::svg::{DrawError, write_svg};
 
 /// Control steps of the traces after learning.
 pub const TRACE_STEPS: u32 = 150;
@@ -26,16 +27,13 @@ pub const DISTANCE_RUNS: usize = 4;
 type LineChart<'a, 'b> =
     ChartContext<'a, SVGBackend<'b>, Cartesian2d<RangedCoordf64, RangedCoordf64>>;
 
-/// The drawing error of a line chart.
-type DrawError<'b> = DrawingAreaErrorKind<<SVGBackend<'b> as DrawingBackend>::ErrorType>;
-
 /// Draws `points` as a 2-pixel line of `color`, named `label` in the legend.
 fn labelled_line<'b>(
     chart: &mut LineChart<'_, 'b>,
     points: Vec<(f64, f64)>,
     color: RGBAColor,
     label: impl Into<String>,
-) -> Result<(), DrawError<'b>> {
+) -> Result<(), DrawError> {
     chart
         .draw_series(LineSeries::new(points, color.stroke_width(2)))?
         .label(label)
@@ -47,7 +45,7 @@ fn labelled_line<'b>(
 fn draw_legend<'b>(
     chart: &mut LineChart<'b, 'b>,
     position: SeriesLabelPosition,
-) -> Result<(), DrawError<'b>> {
+) -> Result<(), DrawError> {
     chart
         .configure_series_labels()
         .background_style(WHITE.mix(0.85))
@@ -213,66 +211,53 @@ fn write_curves(
     y_max: f64,
     curves: &[(LearnerKind, Vec<MeanStd>)],
 ) -> Result<(), PlotError> {
-    let err = PlotError::draw(path);
     let x_max = curves
         .iter()
         .map(|(_, c)| c.len())
         .max()
         .unwrap_or(1)
         .max(1) as f64;
-    // Drawn in memory, then written (and checked) as one file: plotters' own file
-    // output does not report a failed write.
-    let mut svg = String::new();
-    let root = SVGBackend::with_string(&mut svg, (900, 560)).into_drawing_area();
-    root.fill(&WHITE).map_err(|e| err(&e))?;
-    let mut chart = ChartBuilder::on(&root)
-        .caption(title, ("sans-serif", 18))
-        .margin(12)
-        .x_label_area_size(40)
-        .y_label_area_size(50)
-        .build_cartesian_2d(0f64..x_max, 0f64..y_max)
-        .map_err(|e| err(&e))?;
-    chart
-        .configure_mesh()
-        .x_desc("learning moves")
-        .y_desc(y_desc)
-        .draw()
-        .map_err(|e| err(&e))?;
-    for (i, (kind, curve)) in curves.iter().enumerate() {
-        if curve.is_empty() {
-            continue;
-        }
-        let color = Palette99::pick(i).to_rgba();
-        let upper = curve
-            .iter()
-            .enumerate()
-            .map(|(k, m)| ((k + 1) as f64, (m.mean + m.std).min(y_max)));
-        let lower = curve
-            .iter()
-            .enumerate()
-            .rev()
-            .map(|(k, m)| ((k + 1) as f64, (m.mean - m.std).max(0.0)));
-        let band: Vec<(f64, f64)> = upper.chain(lower).collect();
+    write_svg(path, (900, 560), |root| {
+        let mut chart = ChartBuilder::on(root)
+            .caption(title, ("sans-serif", 18))
+            .margin(12)
+            .x_label_area_size(40)
+            .y_label_area_size(50)
+            .build_cartesian_2d(0f64..x_max, 0f64..y_max)?;
         chart
-            .draw_series(std::iter::once(Polygon::new(band, color.mix(0.12))))
-            .map_err(|e| err(&e))?;
-        let line: Vec<(f64, f64)> = curve
-            .iter()
-            .enumerate()
-            .map(|(k, m)| ((k + 1) as f64, m.mean))
-            .collect();
-        labelled_line(&mut chart, line, color, kind.name()).map_err(|e| err(&e))?;
-    }
-    draw_legend(&mut chart, SeriesLabelPosition::UpperRight).map_err(|e| err(&e))?;
-    root.present().map_err(|e| err(&e))?;
-    drop(chart);
-    drop(root);
-    khepera_files::write_atomic(path, svg.as_bytes())?;
-    Ok(())
+            .configure_mesh()
+            .x_desc("learning moves")
+            .y_desc(y_desc)
+            .draw()?;
+        for (i, (kind, curve)) in curves.iter().enumerate() {
+            if curve.is_empty() {
+                continue;
+            }
+            let color = Palette99::pick(i).to_rgba();
+            let upper = curve
+                .iter()
+                .enumerate()
+                .map(|(k, m)| ((k + 1) as f64, (m.mean + m.std).min(y_max)));
+            let lower = curve
+                .iter()
+                .enumerate()
+                .rev()
+                .map(|(k, m)| ((k + 1) as f64, (m.mean - m.std).max(0.0)));
+            let band: Vec<(f64, f64)> = upper.chain(lower).collect();
+            chart.draw_series(std::iter::once(Polygon::new(band, color.mix(0.12))))?;
+            let line: Vec<(f64, f64)> = curve
+                .iter()
+                .enumerate()
+                .map(|(k, m)| ((k + 1) as f64, m.mean))
+                .collect();
+            labelled_line(&mut chart, line, color, kind.name())?;
+        }
+        draw_legend(&mut chart, SeriesLabelPosition::UpperRight)?;
+        Ok(())
+    })
 }
 
 fn write_distances(path: &Path, kind: LearnerKind, cells: &[&Cell]) -> Result<(), PlotError> {
-    let err = PlotError::draw(path);
     let runs: Vec<&&Cell> = cells.iter().take(DISTANCE_RUNS).collect();
     let x_max = runs.iter().map(|c| c.curve.len()).max().unwrap_or(1).max(1) as f64;
     let (lo, hi) = runs
@@ -284,53 +269,43 @@ fn write_distances(path: &Path, kind: LearnerKind, cells: &[&Cell]) -> Result<()
                 hi.max(f64::from(p.distance_mm)),
             )
         });
-    // Drawn in memory, then written (and checked) as one file: plotters' own file
-    // output does not report a failed write.
-    let mut svg = String::new();
-    let root = SVGBackend::with_string(&mut svg, (900, 560)).into_drawing_area();
-    root.fill(&WHITE).map_err(|e| err(&e))?;
-    let title = format!(
-        "{}: distance covered during learning, {} runs (figure 47)",
-        kind.name(),
-        runs.len()
-    );
-    let mut chart = ChartBuilder::on(&root)
-        .caption(title, ("sans-serif", 18))
-        .margin(12)
-        .x_label_area_size(40)
-        .y_label_area_size(70)
-        .build_cartesian_2d(0f64..x_max, (lo * 1.05)..(hi * 1.05))
-        .map_err(|e| err(&e))?;
-    chart
-        .configure_mesh()
-        .x_desc("learning moves")
-        .y_desc("net forward distance (mm)")
-        .draw()
-        .map_err(|e| err(&e))?;
-    for (i, cell) in runs.iter().enumerate() {
-        let color = Palette99::pick(i).to_rgba();
-        let line: Vec<(f64, f64)> = cell
-            .curve
-            .iter()
-            .enumerate()
-            .map(|(k, p)| ((k + 1) as f64, f64::from(p.distance_mm)))
-            .collect();
-        let label = match cell.moves_to_learn {
-            Some(m) => format!("seed {} (learned at {m})", cell.seed),
-            None => format!("seed {} (never)", cell.seed),
-        };
-        labelled_line(&mut chart, line, color, label).map_err(|e| err(&e))?;
-    }
-    draw_legend(&mut chart, SeriesLabelPosition::UpperLeft).map_err(|e| err(&e))?;
-    root.present().map_err(|e| err(&e))?;
-    drop(chart);
-    drop(root);
-    khepera_files::write_atomic(path, svg.as_bytes())?;
-    Ok(())
+    write_svg(path, (900, 560), |root| {
+        let title = format!(
+            "{}: distance covered during learning, {} runs (figure 47)",
+            kind.name(),
+            runs.len()
+        );
+        let mut chart = ChartBuilder::on(root)
+            .caption(title, ("sans-serif", 18))
+            .margin(12)
+            .x_label_area_size(40)
+            .y_label_area_size(70)
+            .build_cartesian_2d(0f64..x_max, (lo * 1.05)..(hi * 1.05))?;
+        chart
+            .configure_mesh()
+            .x_desc("learning moves")
+            .y_desc("net forward distance (mm)")
+            .draw()?;
+        for (i, cell) in runs.iter().enumerate() {
+            let color = Palette99::pick(i).to_rgba();
+            let line: Vec<(f64, f64)> = cell
+                .curve
+                .iter()
+                .enumerate()
+                .map(|(k, p)| ((k + 1) as f64, f64::from(p.distance_mm)))
+                .collect();
+            let label = match cell.moves_to_learn {
+                Some(m) => format!("seed {} (learned at {m})", cell.seed),
+                None => format!("seed {} (never)", cell.seed),
+            };
+            labelled_line(&mut chart, line, color, label)?;
+        }
+        draw_legend(&mut chart, SeriesLabelPosition::UpperLeft)?;
+        Ok(())
+    })
 }
 
 fn write_learning_times(path: &Path, comparison: &Comparison) -> Result<(), PlotError> {
-    let err = PlotError::draw(path);
     let cap = f64::from(comparison.config.budget) * comparison.config.seconds_per_move;
     let bars: Vec<(&'static str, Option<f64>)> = comparison
         .rows
@@ -339,37 +314,30 @@ fn write_learning_times(path: &Path, comparison: &Comparison) -> Result<(), Plot
         .map(|r| (r.subject.name(), r.learning_time_s))
         .collect();
     let n = bars.len().max(1) as u32;
-    // Drawn in memory, then written (and checked) as one file: plotters' own file
-    // output does not report a failed write.
-    let mut svg = String::new();
-    let root = SVGBackend::with_string(&mut svg, (900, 560)).into_drawing_area();
-    root.fill(&WHITE).map_err(|e| err(&e))?;
-    let mut chart = ChartBuilder::on(&root)
-        .caption(
-            "Median learning time (robot s, 0.4 s per real move; grey: never within the budget)",
-            ("sans-serif", 18),
-        )
-        .margin(12)
-        .x_label_area_size(40)
-        .y_label_area_size(60)
-        .build_cartesian_2d((0u32..(n - 1).max(1)).into_segmented(), 0f64..cap * 1.08)
-        .map_err(|e| err(&e))?;
-    let names: Vec<&str> = bars.iter().map(|(name, _)| *name).collect();
-    chart
-        .configure_mesh()
-        .disable_x_mesh()
-        .x_labels(n as usize)
-        .x_label_formatter(&|v| match v {
-            SegmentValue::CenterOf(i) | SegmentValue::Exact(i) => {
-                names.get(*i as usize).unwrap_or(&"").to_string()
-            }
-            SegmentValue::Last => String::new(),
-        })
-        .y_desc("learning time (s)")
-        .draw()
-        .map_err(|e| err(&e))?;
-    chart
-        .draw_series(bars.iter().enumerate().map(|(i, (_, t))| {
+    write_svg(path, (900, 560), |root| {
+        let mut chart = ChartBuilder::on(root)
+            .caption(
+                "Median learning time (robot s, 0.4 s per real move; grey: never within the budget)",
+                ("sans-serif", 18),
+            )
+            .margin(12)
+            .x_label_area_size(40)
+            .y_label_area_size(60)
+            .build_cartesian_2d((0u32..(n - 1).max(1)).into_segmented(), 0f64..cap * 1.08)?;
+        let names: Vec<&str> = bars.iter().map(|(name, _)| *name).collect();
+        chart
+            .configure_mesh()
+            .disable_x_mesh()
+            .x_labels(n as usize)
+            .x_label_formatter(&|v| match v {
+                SegmentValue::CenterOf(i) | SegmentValue::Exact(i) => {
+                    names.get(*i as usize).unwrap_or(&"").to_string()
+                }
+                SegmentValue::Last => String::new(),
+            })
+            .y_desc("learning time (s)")
+            .draw()?;
+        chart.draw_series(bars.iter().enumerate().map(|(i, (_, t))| {
             let i = i as u32;
             let (height, style) = match t {
                 Some(t) => (*t, Palette99::pick(i as usize).filled()),
@@ -384,10 +352,8 @@ fn write_learning_times(path: &Path, comparison: &Comparison) -> Result<(), Plot
             );
             bar.set_margin(0, 0, 12, 12);
             bar
-        }))
-        .map_err(|e| err(&e))?;
-    chart
-        .draw_series(bars.iter().enumerate().map(|(i, (_, t))| {
+        }))?;
+        chart.draw_series(bars.iter().enumerate().map(|(i, (_, t))| {
             let label = t.map_or_else(|| "never".to_string(), |t| format!("{t:.0} s"));
             let y = t.unwrap_or(cap);
             Text::new(
@@ -395,11 +361,7 @@ fn write_learning_times(path: &Path, comparison: &Comparison) -> Result<(), Plot
                 (SegmentValue::CenterOf(i as u32), y + cap * 0.01),
                 TextStyle::from(("sans-serif", 14)).pos(Pos::new(HPos::Center, VPos::Bottom)),
             )
-        }))
-        .map_err(|e| err(&e))?;
-    root.present().map_err(|e| err(&e))?;
-    drop(chart);
-    drop(root);
-    khepera_files::write_atomic(path, svg.as_bytes())?;
-    Ok(())
+        }))?;
+        Ok(())
+    })
 }

@@ -7,6 +7,7 @@ pub mod error;
 pub mod figures;
 pub mod prototypes_svg;
 pub mod sensor_svg;
+mod svg;
 pub mod trace_svg;
 
 pub use error::PlotError;

@@ -9,6 +9,7 @@ use plotters::prelude::*;
 use som::QKohon;
 
 use crate::error::PlotError;
+use crate::svg::write_svg;
 
 /// Side of one neurone's panel, pixels.
 const PANEL: u32 = 200;
@@ -30,106 +31,79 @@ pub fn write_prototypes(path: &Path, learner: &QKohon, title: &str) -> Result<()
 /// Draws a map learner's [`MapSummary`] (Q-KOHON's or `som-qvec`'s) as figure 42: see
 /// [`write_prototypes`].
 pub fn write_map(path: &Path, map: &MapSummary, title: &str) -> Result<(), PlotError> {
-    let fail = PlotError::draw(path);
     let (columns, rows) = (map.columns.max(1) as u32, map.rows.max(1) as u32);
-    // Drawn in memory, then written (and checked) as one file: plotters' own file
-    // output does not report a failed write.
-    let mut svg = String::new();
-    let root = SVGBackend::with_string(&mut svg, (columns * PANEL, rows * PANEL + TITLE))
-        .into_drawing_area();
-    root.fill(&WHITE).map_err(|e| fail(&e))?;
-    root.draw(&Text::new(title.to_string(), (10, 10), ("sans-serif", 15)))
-        .map_err(|e| fail(&e))?;
-    let sim = SimConfig::default();
-    let radius = f64::from(sim.body.radius_mm);
-    for neuron in &map.neurons {
-        let origin = (
-            neuron.column as u32 * PANEL,
-            neuron.row as u32 * PANEL + TITLE,
-        );
-        let panel = root.clone().shrink(origin, (PANEL, PANEL));
-        panel
-            .draw(&Rectangle::new(
+    write_svg(path, (columns * PANEL, rows * PANEL + TITLE), |root| {
+        root.draw(&Text::new(title.to_string(), (10, 10), ("sans-serif", 15)))?;
+        let sim = SimConfig::default();
+        let radius = f64::from(sim.body.radius_mm);
+        for neuron in &map.neurons {
+            let origin = (
+                neuron.column as u32 * PANEL,
+                neuron.row as u32 * PANEL + TITLE,
+            );
+            let panel = root.clone().shrink(origin, (PANEL, PANEL));
+            panel.draw(&Rectangle::new(
                 [(0, 0), (PANEL as i32 - 1, PANEL as i32 - 1)],
                 RGBColor(180, 180, 180),
-            ))
-            .map_err(|e| fail(&e))?;
-        let centre = (f64::from(PANEL) / 2.0, f64::from(PANEL) / 2.0 + 8.0);
-        // Robot frame: forward drawn upwards, left to the left.
-        let px = |x: f64, y: f64| -> (i32, i32) {
-            (
-                (centre.0 - y * PANEL_SCALE).round() as i32,
-                (centre.1 - x * PANEL_SCALE).round() as i32,
-            )
-        };
-        panel
-            .draw(&Circle::new(
+            ))?;
+            let centre = (f64::from(PANEL) / 2.0, f64::from(PANEL) / 2.0 + 8.0);
+            // Robot frame: forward drawn upwards, left to the left.
+            let px = |x: f64, y: f64| -> (i32, i32) {
+                (
+                    (centre.0 - y * PANEL_SCALE).round() as i32,
+                    (centre.1 - x * PANEL_SCALE).round() as i32,
+                )
+            };
+            panel.draw(&Circle::new(
                 px(0.0, 0.0),
                 ((radius + UNIT_MM) * PANEL_SCALE) as i32,
                 RGBColor(215, 215, 215),
-            ))
-            .map_err(|e| fail(&e))?;
-        panel
-            .draw(&Circle::new(
+            ))?;
+            panel.draw(&Circle::new(
                 px(0.0, 0.0),
                 (radius * PANEL_SCALE) as i32,
                 BLACK.stroke_width(1),
-            ))
-            .map_err(|e| fail(&e))?;
-        for (k, &weight) in neuron.sensors.iter().enumerate() {
-            let [sx, sy] = sim.sensor.positions_mm[k].map(f64::from);
-            let norm = sx.hypot(sy).max(1e-6);
-            let length = f64::from(weight.clamp(0.0, 1.5)) * UNIT_MM;
-            let end = (sx + length * sx / norm, sy + length * sy / norm);
-            panel
-                .draw(&PathElement::new(
+            ))?;
+            for (k, &weight) in neuron.sensors.iter().enumerate() {
+                let [sx, sy] = sim.sensor.positions_mm[k].map(f64::from);
+                let norm = sx.hypot(sy).max(1e-6);
+                let length = f64::from(weight.clamp(0.0, 1.5)) * UNIT_MM;
+                let end = (sx + length * sx / norm, sy + length * sy / norm);
+                panel.draw(&PathElement::new(
                     vec![px(sx, sy), px(end.0, end.1)],
                     BLUE.stroke_width(3),
-                ))
-                .map_err(|e| fail(&e))?;
-            panel
-                .draw(&Circle::new(px(sx, sy), 2, BLACK.filled()))
-                .map_err(|e| fail(&e))?;
-            let label = px(sx * 0.6, sy * 0.6);
-            panel
-                .draw(&Text::new(
+                ))?;
+                panel.draw(&Circle::new(px(sx, sy), 2, BLACK.filled()))?;
+                let label = px(sx * 0.6, sy * 0.6);
+                panel.draw(&Text::new(
                     format!("{}", k + 1),
                     (label.0 - 3, label.1 - 5),
                     ("sans-serif", 10),
-                ))
-                .map_err(|e| fail(&e))?;
-        }
-        let q_colour = if neuron.q >= 0.0 {
-            RGBColor(0, 130, 0)
-        } else {
-            RGBColor(200, 0, 0)
-        };
-        panel
-            .draw(&Text::new(
+                ))?;
+            }
+            let q_colour = if neuron.q >= 0.0 {
+                RGBColor(0, 130, 0)
+            } else {
+                RGBColor(200, 0, 0)
+            };
+            panel.draw(&Text::new(
                 format!("N{}", neuron.index + 1),
                 (6, 5),
                 ("sans-serif", 13).into_font().color(&BLACK),
-            ))
-            .map_err(|e| fail(&e))?;
-        panel
-            .draw(&Text::new(
+            ))?;
+            panel.draw(&Text::new(
                 format!("Q {:+.2}", neuron.q),
                 (PANEL as i32 - 62, 5),
                 ("sans-serif", 13).into_font().color(&q_colour),
-            ))
-            .map_err(|e| fail(&e))?;
-        panel
-            .draw(&Text::new(
+            ))?;
+            panel.draw(&Text::new(
                 format!("action ({}, {})", neuron.command[0], neuron.command[1]),
                 (6, PANEL as i32 - 18),
                 ("sans-serif", 12),
-            ))
-            .map_err(|e| fail(&e))?;
-    }
-    root.present().map_err(|e| fail(&e))?;
-    drop(root);
-    khepera_files::write_atomic(path, svg.as_bytes())?;
-    Ok(())
+            ))?;
+        }
+        Ok(())
+    })
 }
 
 #[cfg(test)]

@@ -8,6 +8,7 @@ use khepera_sim::sensor_response::PenResponse;
 use plotters::prelude::*;
 
 use crate::error::PlotError;
+use crate::svg::write_svg;
 
 /// Picture size, pixels.
 const SIZE: u32 = 520;
@@ -20,61 +21,48 @@ const UNIT_MM: f64 = 25.0;
 /// towards the bearing of its maximum whose length is the reading, and a grey circle marking a
 /// reading of 1.0.
 pub fn write_figure_2(path: &Path, config: &SimConfig, pen: &PenResponse) -> Result<(), PlotError> {
-    let fail = PlotError::draw(path);
-    // Drawn in memory, then written (and checked) as one file: plotters' own file
-    // output does not report a failed write.
-    let mut svg = String::new();
-    let root = SVGBackend::with_string(&mut svg, (SIZE, SIZE + 40)).into_drawing_area();
-    root.fill(&WHITE).map_err(|e| fail(&e))?;
-    let centre = (f64::from(SIZE) / 2.0, f64::from(SIZE) / 2.0 + 40.0);
-    // Robot frame: x forward is drawn upwards, y (left) to the left.
-    let px = |x: f64, y: f64| -> (i32, i32) {
-        (
-            (centre.0 - y * SCALE).round() as i32,
-            (centre.1 - x * SCALE).round() as i32,
-        )
-    };
-    let radius = f64::from(config.body.radius_mm);
-    root.draw(&Circle::new(
-        px(0.0, 0.0),
-        ((radius + UNIT_MM) * SCALE) as i32,
-        RGBColor(200, 200, 200).stroke_width(2),
-    ))
-    .map_err(|e| fail(&e))?;
-    root.draw(&Circle::new(
-        px(0.0, 0.0),
-        (radius * SCALE) as i32,
-        BLACK.stroke_width(2),
-    ))
-    .map_err(|e| fail(&e))?;
-    for k in 0..qlearn::SENSORS {
-        let [sx, sy] = config.sensor.positions_mm[k].map(f64::from);
-        let bearing = f64::from(pen.bearings_deg[k]).to_radians();
-        let length = f64::from(pen.maxima[k]) * UNIT_MM;
-        let end = (sx + length * bearing.cos(), sy + length * bearing.sin());
-        root.draw(&PathElement::new(
-            vec![px(sx, sy), px(end.0, end.1)],
-            BLUE.stroke_width(4),
-        ))
-        .map_err(|e| fail(&e))?;
-        root.draw(&Circle::new(px(sx, sy), 4, BLACK.filled()))
-            .map_err(|e| fail(&e))?;
-        let label = (sx * 0.55, sy * 0.55);
-        root.draw(&Text::new(
-            format!("{}", k + 1),
-            px(label.0, label.1),
-            ("sans-serif", 16),
-        ))
-        .map_err(|e| fail(&e))?;
-    }
-    let title = format!(
-        "Figure 2: maximum reading per sensor, {} mm pen rotating {} mm from the body (grey: 1.0)",
-        pen.pen_diameter_mm, pen.gap_mm
-    );
-    root.draw(&Text::new(title, (10, 10), ("sans-serif", 13)))
-        .map_err(|e| fail(&e))?;
-    root.present().map_err(|e| fail(&e))?;
-    drop(root);
-    khepera_files::write_atomic(path, svg.as_bytes())?;
-    Ok(())
+    write_svg(path, (SIZE, SIZE + 40), |root| {
+        let centre = (f64::from(SIZE) / 2.0, f64::from(SIZE) / 2.0 + 40.0);
+        // Robot frame: x forward is drawn upwards, y (left) to the left.
+        let px = |x: f64, y: f64| -> (i32, i32) {
+            (
+                (centre.0 - y * SCALE).round() as i32,
+                (centre.1 - x * SCALE).round() as i32,
+            )
+        };
+        let radius = f64::from(config.body.radius_mm);
+        root.draw(&Circle::new(
+            px(0.0, 0.0),
+            ((radius + UNIT_MM) * SCALE) as i32,
+            RGBColor(200, 200, 200).stroke_width(2),
+        ))?;
+        root.draw(&Circle::new(
+            px(0.0, 0.0),
+            (radius * SCALE) as i32,
+            BLACK.stroke_width(2),
+        ))?;
+        for k in 0..qlearn::SENSORS {
+            let [sx, sy] = config.sensor.positions_mm[k].map(f64::from);
+            let bearing = f64::from(pen.bearings_deg[k]).to_radians();
+            let length = f64::from(pen.maxima[k]) * UNIT_MM;
+            let end = (sx + length * bearing.cos(), sy + length * bearing.sin());
+            root.draw(&PathElement::new(
+                vec![px(sx, sy), px(end.0, end.1)],
+                BLUE.stroke_width(4),
+            ))?;
+            root.draw(&Circle::new(px(sx, sy), 4, BLACK.filled()))?;
+            let label = (sx * 0.55, sy * 0.55);
+            root.draw(&Text::new(
+                format!("{}", k + 1),
+                px(label.0, label.1),
+                ("sans-serif", 16),
+            ))?;
+        }
+        let title = format!(
+            "Figure 2: maximum reading per sensor, {} mm pen rotating {} mm from the body (grey: 1.0)",
+            pen.pen_diameter_mm, pen.gap_mm
+        );
+        root.draw(&Text::new(title, (10, 10), ("sans-serif", 13)))?;
+        Ok(())
+    })
 }

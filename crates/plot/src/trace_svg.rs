@@ -6,6 +6,7 @@ use khepera_sim::{Arena, Obstacle, Pose};
 use plotters::prelude::*;
 
 use crate::error::PlotError;
+use crate::svg::write_svg;
 
 /// Pixels per millimetre.
 const SCALE: f64 = 2.0;
@@ -62,75 +63,56 @@ pub fn write_trace(
     trace: &[Pose],
     title: &str,
 ) -> Result<(), PlotError> {
-    let plot_err = PlotError::draw(path);
     let frame = Frame::of(arena);
-    // Drawn in memory, then written (and checked) as one file: plotters' own file
-    // output does not report a failed write.
-    let mut svg = String::new();
-    let root = SVGBackend::with_string(&mut svg, frame.size()).into_drawing_area();
-    root.fill(&WHITE).map_err(|e| plot_err(&e))?;
-    draw_arena(&root, &frame, arena).map_err(|e| plot_err(&e))?;
-    let body = RGBColor(150, 150, 150).stroke_width(1);
-    for pose in trace {
-        let centre = frame.px(f64::from(pose.x), f64::from(pose.y));
-        root.draw(&Circle::new(centre, (BODY_RADIUS_MM * SCALE) as i32, body))
-            .map_err(|e| plot_err(&e))?;
-    }
-    let points: Vec<(i32, i32)> = trace
-        .iter()
-        .map(|p| frame.px(f64::from(p.x), f64::from(p.y)))
-        .collect();
-    root.draw(&PathElement::new(points.clone(), BLACK.stroke_width(1)))
-        .map_err(|e| plot_err(&e))?;
-    for centre in points {
-        root.draw(&Circle::new(centre, 2, BLACK.filled()))
-            .map_err(|e| plot_err(&e))?;
-    }
-    root.draw(&Text::new(
-        title.to_string(),
-        (MARGIN as i32, (MARGIN * 0.5) as i32),
-        ("sans-serif", 16),
-    ))
-    .map_err(|e| plot_err(&e))?;
-    root.present().map_err(|e| plot_err(&e))?;
-    drop(root);
-    khepera_files::write_atomic(path, svg.as_bytes())?;
-    Ok(())
+    write_svg(path, frame.size(), |root| {
+        draw_arena(root, &frame, arena)?;
+        let body = RGBColor(150, 150, 150).stroke_width(1);
+        for pose in trace {
+            let centre = frame.px(f64::from(pose.x), f64::from(pose.y));
+            root.draw(&Circle::new(centre, (BODY_RADIUS_MM * SCALE) as i32, body))?;
+        }
+        let points: Vec<(i32, i32)> = trace
+            .iter()
+            .map(|p| frame.px(f64::from(p.x), f64::from(p.y)))
+            .collect();
+        root.draw(&PathElement::new(points.clone(), BLACK.stroke_width(1)))?;
+        for centre in points {
+            root.draw(&Circle::new(centre, 2, BLACK.filled()))?;
+        }
+        root.draw(&Text::new(
+            title.to_string(),
+            (MARGIN as i32, (MARGIN * 0.5) as i32),
+            ("sans-serif", 16),
+        ))?;
+        Ok(())
+    })
 }
 
 /// Writes an SVG of `arena` alone: walls, obstacles in dark grey, each start pose as the body's
 /// outline with a stroke along its heading, and `title` above.
 pub fn write_arena(path: &Path, arena: &Arena, title: &str) -> Result<(), PlotError> {
-    let plot_err = PlotError::draw(path);
     let frame = Frame::of(arena);
-    let mut svg = String::new();
-    let root = SVGBackend::with_string(&mut svg, frame.size()).into_drawing_area();
-    root.fill(&WHITE).map_err(|e| plot_err(&e))?;
-    draw_arena(&root, &frame, arena).map_err(|e| plot_err(&e))?;
-    let start = RGBColor(30, 110, 200).stroke_width(2);
-    for pose in &arena.starts {
-        let (x, y) = (f64::from(pose.x), f64::from(pose.y));
-        let (s, c) = f64::from(pose.heading).sin_cos();
-        root.draw(&Circle::new(
-            frame.px(x, y),
-            (BODY_RADIUS_MM * SCALE) as i32,
-            start,
-        ))
-        .map_err(|e| plot_err(&e))?;
-        let tip = frame.px(x + BODY_RADIUS_MM * c, y + BODY_RADIUS_MM * s);
-        root.draw(&PathElement::new(vec![frame.px(x, y), tip], start))
-            .map_err(|e| plot_err(&e))?;
-    }
-    root.draw(&Text::new(
-        title.to_string(),
-        (MARGIN as i32, (MARGIN * 0.5) as i32),
-        ("sans-serif", 16),
-    ))
-    .map_err(|e| plot_err(&e))?;
-    root.present().map_err(|e| plot_err(&e))?;
-    drop(root);
-    khepera_files::write_atomic(path, svg.as_bytes())?;
-    Ok(())
+    write_svg(path, frame.size(), |root| {
+        draw_arena(root, &frame, arena)?;
+        let start = RGBColor(30, 110, 200).stroke_width(2);
+        for pose in &arena.starts {
+            let (x, y) = (f64::from(pose.x), f64::from(pose.y));
+            let (s, c) = f64::from(pose.heading).sin_cos();
+            root.draw(&Circle::new(
+                frame.px(x, y),
+                (BODY_RADIUS_MM * SCALE) as i32,
+                start,
+            ))?;
+            let tip = frame.px(x + BODY_RADIUS_MM * c, y + BODY_RADIUS_MM * s);
+            root.draw(&PathElement::new(vec![frame.px(x, y), tip], start))?;
+        }
+        root.draw(&Text::new(
+            title.to_string(),
+            (MARGIN as i32, (MARGIN * 0.5) as i32),
+            ("sans-serif", 16),
+        ))?;
+        Ok(())
+    })
 }
 
 fn draw_arena<DB: DrawingBackend>(
