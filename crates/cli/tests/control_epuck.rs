@@ -6,13 +6,11 @@
 
 use std::io::{BufRead, BufReader, Read};
 use std::process::{Child, Command, Output, Stdio};
-use std::sync::atomic::{AtomicBool, Ordering};
-use std::sync::{Arc, Mutex};
 use std::time::Duration;
 
 mod common;
 
-use common::pty_peer::{Dialect, Fault, peer};
+use common::pty_peer::{Dialect, Fault, control_against, last_speed};
 use common::{KHEPERA, json, signal};
 
 /// A running virtual e-puck (`serve --pty --lockstep --robot-model epuck`) and its path.
@@ -178,33 +176,20 @@ fn answer(line: &str) -> String {
     }
 }
 
-/// One controller and its peer at a time (the faults are timed against a 50 ms timeout).
-static ONE_AT_A_TIME: Mutex<()> = Mutex::new(());
-
 fn run(script: fn(usize, &str) -> Fault) -> (Output, Vec<String>) {
-    let _turn = ONE_AT_A_TIME.lock().unwrap_or_else(|e| e.into_inner());
-    let stop = Arc::new(AtomicBool::new(false));
-    let (path, handle) = peer(EPUCK_DIALECT, script, Arc::clone(&stop));
-    let robot = format!("epuck:{path}");
-    let out = Command::new(KHEPERA)
-        .args(["control", "--robot", &robot, "--json"])
-        .args(["--period-ms", "20", "--reply-timeout-ms", "50"])
-        .args(["--duration-s", "5"])
-        .output()
-        .unwrap();
-    stop.store(true, Ordering::SeqCst);
-    let commands = handle.join().expect("the peer never panics");
-    let stderr = String::from_utf8_lossy(&out.stderr);
-    assert!(!stderr.contains("panicked"), "{stderr}");
-    (out, commands)
-}
-
-fn last_speed(commands: &[String]) -> Option<&str> {
-    commands
-        .iter()
-        .rev()
-        .find(|c| c.starts_with('D'))
-        .map(String::as_str)
+    control_against(
+        EPUCK_DIALECT,
+        script,
+        |path| format!("epuck:{path}"),
+        &[
+            "--period-ms",
+            "20",
+            "--reply-timeout-ms",
+            "50",
+            "--duration-s",
+            "5",
+        ],
+    )
 }
 
 #[test]

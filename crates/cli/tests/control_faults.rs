@@ -5,13 +5,13 @@
 
 use std::process::{Command, Output};
 use std::sync::atomic::{AtomicBool, Ordering};
-use std::sync::{Arc, Mutex};
+use std::sync::Arc;
 use std::time::Duration;
 
 mod common;
 
-use common::KHEPERA;
-use common::pty_peer::{Dialect, Fault, mix, peer};
+use common::pty_peer::{Dialect, Fault, control_against, last_speed, mix, peer};
+use common::{KHEPERA, json};
 
 /// The Khepera's answers.
 const KHEPERA_DIALECT: Dialect = Dialect {
@@ -37,44 +37,18 @@ fn run(script: fn(usize, &str) -> Fault, duration_s: &str) -> (Output, Vec<Strin
     )
 }
 
-/// One controller and its peer at a time: the faults are defined against a 50 ms reply
-/// timeout, and six controllers and peers at once on a loaded 2-core machine can miss that
-/// deadline with no fault at all.
-static ONE_AT_A_TIME: Mutex<()> = Mutex::new(());
-
 fn run_with(
     script: fn(usize, &str) -> Fault,
     timing: &[&str],
     duration_s: &str,
 ) -> (Output, Vec<String>) {
-    let _turn = ONE_AT_A_TIME.lock().unwrap_or_else(|e| e.into_inner());
-    let stop = Arc::new(AtomicBool::new(false));
-    let (path, handle) = peer(KHEPERA_DIALECT, script, Arc::clone(&stop));
-    let robot = format!("serial:{path}@38400");
-    let out = Command::new(KHEPERA)
-        .args(["control", "--robot", &robot, "--json"])
-        .args(timing)
-        .args(["--duration-s", duration_s])
-        .output()
-        .expect("khepera control runs");
-    stop.store(true, Ordering::SeqCst);
-    let commands = handle.join().expect("the peer never panics");
-    let stderr = String::from_utf8_lossy(&out.stderr);
-    assert!(!stderr.contains("panicked"), "{stderr}");
-    (out, commands)
-}
-
-fn last_speed(commands: &[String]) -> Option<&str> {
-    commands
-        .iter()
-        .rev()
-        .find(|c| c.starts_with('D'))
-        .map(String::as_str)
-}
-
-fn report(out: &Output) -> serde_json::Value {
-    serde_json::from_slice(&out.stdout)
-        .unwrap_or_else(|e| panic!("{e}: {}", String::from_utf8_lossy(&out.stdout)))
+    let args = [timing, &["--duration-s", duration_s]].concat();
+    control_against(
+        KHEPERA_DIALECT,
+        script,
+        |path| format!("serial:{path}@38400"),
+        &args,
+    )
 }
 
 #[test]
@@ -97,7 +71,7 @@ fn dropped_sensor_replies_stop_the_robot_and_fail_clearly() {
         "{stderr}"
     );
     assert!(stderr.contains("motors stopped"), "{stderr}");
-    let r = report(&out);
+    let r = json(&out);
     assert_eq!(r["ending"], "failed");
     assert_eq!(r["cycles"], 11);
     assert_eq!(r["indicators"]["steps"], 9);
@@ -121,9 +95,7 @@ fn garbled_sensor_replies_stop_the_robot_and_fail_clearly() {
     assert!(stderr.contains("garbled reply"), "{stderr}");
     assert!(stderr.contains("motors stopped"), "{stderr}");
     assert_eq!(
-        report(&out)["error"]
-            .as_str()
-            .map(|e| e.contains("garbled")),
+        json(&out)["error"].as_str().map(|e| e.contains("garbled")),
         Some(true)
     );
     assert_eq!(last_speed(&commands), Some("D,0,0"));
@@ -145,7 +117,7 @@ fn a_port_closed_mid_run_is_reported_without_a_panic() {
         stderr.contains("D,0,0 was not acknowledged, the motors may still run"),
         "{stderr}"
     );
-    let r = report(&out);
+    let r = json(&out);
     assert_eq!(r["ending"], "failed");
     assert_eq!(r["motors_stopped"], false);
     assert_eq!(commands.len(), 41);
@@ -200,21 +172,13 @@ fn a_port_closed_mid_run_leaves_the_old_recording_and_model_as_they_were() {
         .arg(dir.path().join("path.svg"))
         .output()
         .unwrap();
-    assert!(
-        traced.status.success(),
-        "{}",
-        String::from_utf8_lossy(&traced.stderr)
-    );
+    common::assert_success(&traced);
     let reloaded = Command::new(KHEPERA)
         .args(["inspect"])
         .arg(&save_partial)
         .output()
         .unwrap();
-    assert!(
-        reloaded.status.success(),
-        "{}",
-        String::from_utf8_lossy(&reloaded.stderr)
-    );
+    common::assert_success(&reloaded);
 }
 
 #[test]
@@ -229,7 +193,7 @@ fn occasional_late_or_lost_replies_are_retried_and_counted() {
     );
     let stderr = String::from_utf8_lossy(&out.stderr);
     assert!(out.status.success(), "{stderr}");
-    let r = report(&out);
+    let r = json(&out);
     assert_eq!(r["ending"], "completed");
     // --duration-s is wall-clock: the cycles run plus the deadlines the overruns skipped
     // fill the second's 50 slots of the 20 ms grid.
@@ -258,7 +222,7 @@ fn a_noisy_link_is_ridden_out_within_the_duration_and_its_quality_reported() {
     let elapsed = started.elapsed();
     let stderr = String::from_utf8_lossy(&out.stderr);
     assert!(out.status.success(), "{stderr}");
-    let r = report(&out);
+    let r = json(&out);
     assert_eq!(r["ending"], "completed", "{r}");
     assert_eq!(r["motors_stopped"], true, "{r}");
     assert_eq!(last_speed(&commands), Some("D,0,0"));
@@ -308,7 +272,7 @@ fn ctrl_c_with_a_silent_robot_stops_at_once_and_says_the_stop_was_not_acknowledg
             && stderr.contains("tried for 500 ms"),
         "{stderr}"
     );
-    let r = report(&out);
+    let r = json(&out);
     assert_eq!(r["ending"], "interrupted");
     assert_eq!(r["signal"], "SIGINT");
     assert_eq!(r["motors_stopped"], false);

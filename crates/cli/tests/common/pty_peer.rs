@@ -3,12 +3,15 @@
 //! port, as a script says, and returns every command line it received.
 
 use std::io::{Read, Write};
+use std::process::{Command, Output};
 use std::sync::atomic::{AtomicBool, Ordering};
 use std::sync::{Arc, Mutex};
 use std::thread::JoinHandle;
 use std::time::Duration;
 
 use khepera_robot::open_pty;
+
+use super::KHEPERA;
 
 /// How a scripted robot answers well, and what it sends when it garbles.
 #[derive(Clone, Copy)]
@@ -113,4 +116,42 @@ pub fn peer(
         commands.lock().unwrap().clone()
     });
     (path, handle)
+}
+
+/// One controller and its peer at a time: the faults are defined against a short reply
+/// timeout, and six controllers and peers at once on a loaded 2-core machine can miss that
+/// deadline with no fault at all.
+static ONE_AT_A_TIME: Mutex<()> = Mutex::new(());
+
+/// Runs `khepera control --robot ROBOT --json ARGS` against a scripted peer answering in
+/// `dialect` as `script` says, `robot(path)` naming the robot on the peer's pty; returns the
+/// controller's output and the commands the peer received. Neither may panic.
+pub fn control_against(
+    dialect: Dialect,
+    script: fn(usize, &str) -> Fault,
+    robot: impl Fn(&str) -> String,
+    args: &[&str],
+) -> (Output, Vec<String>) {
+    let _turn = ONE_AT_A_TIME.lock().unwrap_or_else(|e| e.into_inner());
+    let stop = Arc::new(AtomicBool::new(false));
+    let (path, handle) = peer(dialect, script, Arc::clone(&stop));
+    let out = Command::new(KHEPERA)
+        .args(["control", "--robot", &robot(&path), "--json"])
+        .args(args)
+        .output()
+        .expect("khepera control runs");
+    stop.store(true, Ordering::SeqCst);
+    let commands = handle.join().expect("the peer never panics");
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert!(!stderr.contains("panicked"), "{stderr}");
+    (out, commands)
+}
+
+/// The last speed command the peer received.
+pub fn last_speed(commands: &[String]) -> Option<&str> {
+    commands
+        .iter()
+        .rev()
+        .find(|c| c.starts_with('D'))
+        .map(String::as_str)
 }
