@@ -4,65 +4,16 @@
 //! motors stopped: the peer's last speed command is `D,0,0`. And a model learned for one
 //! robot refuses to drive the other unless asked.
 
-use std::io::{BufRead, BufReader, Read};
-use std::process::{Child, Command, Output, Stdio};
-use std::time::Duration;
+use std::process::{Command, Output};
 
 mod common;
 
 use common::pty_peer::{Dialect, Fault, control_against, last_speed};
-use common::{KHEPERA, json, signal};
-
-/// A running virtual e-puck (`serve --pty --lockstep --robot-model epuck`) and its path.
-struct EpuckServer {
-    child: Child,
-    path: String,
-}
-
-impl EpuckServer {
-    fn start() -> Self {
-        let mut child = Command::new(KHEPERA)
-            .args(["serve", "--pty", "--lockstep", "--seed", "3"])
-            .args(["--robot-model", "epuck"])
-            .stdin(Stdio::piped())
-            .stdout(Stdio::piped())
-            .stderr(Stdio::null())
-            .spawn()
-            .expect("khepera serve starts");
-        let mut stdout = BufReader::new(child.stdout.take().unwrap());
-        let mut path = String::new();
-        stdout.read_line(&mut path).unwrap();
-        let path = path.trim().to_owned();
-        assert!(path.starts_with("/dev/"), "{path:?}");
-        child.stdout = Some(stdout.into_inner());
-        Self { child, path }
-    }
-
-    /// Closes stdin and returns the server's closing summary.
-    fn finish(mut self) -> String {
-        drop(self.child.stdin.take());
-        let mut rest = String::new();
-        self.child
-            .stdout
-            .take()
-            .unwrap()
-            .read_to_string(&mut rest)
-            .unwrap();
-        assert!(self.child.wait().unwrap().success());
-        rest
-    }
-}
-
-impl Drop for EpuckServer {
-    fn drop(&mut self) {
-        let _ = self.child.kill();
-        let _ = self.child.wait();
-    }
-}
+use common::{KHEPERA, Server, control_until_signal, json};
 
 #[test]
 fn braitenberg_drives_the_virtual_epuck_and_stops_it() {
-    let server = EpuckServer::start();
+    let server = Server::start_with(&["--robot-model", "epuck"]);
     let robot = format!("epuck:{}", server.path);
     let out = Command::new(KHEPERA)
         .args(["control", "--robot", &robot, "--period-ms", "20"])
@@ -77,20 +28,16 @@ fn braitenberg_drives_the_virtual_epuck_and_stops_it() {
     // N, Q and D each cycle, the version check and the final stop.
     assert_eq!(report["link"]["completed"], 3 * 100 + 2, "{report}");
     assert!(report["indicators"]["avoidance_moves"].as_u64().unwrap() > 0);
-    let summary = server.finish();
+    let summary = server.finish_stopped();
     assert!(
         summary.contains("101 speed commands, 101 control steps"),
-        "{summary}"
-    );
-    assert!(
-        summary.trim_end().ends_with("last speed command D,0,0"),
         "{summary}"
     );
 }
 
 #[test]
 fn an_epuck_recording_dead_reckons_with_the_epucks_wheels() {
-    let server = EpuckServer::start();
+    let server = Server::start_with(&["--robot-model", "epuck"]);
     let robot = format!("epuck:{}", server.path);
     let dir = tempfile::tempdir().unwrap();
     let mcap = dir.path().join("epuck.mcap");
@@ -121,27 +68,15 @@ fn an_epuck_recording_dead_reckons_with_the_epucks_wheels() {
 }
 
 fn a_signal_stops_the_epuck(name: &str, status: i32) {
-    let server = EpuckServer::start();
-    let robot = format!("epuck:{}", server.path);
-    let child = Command::new(KHEPERA)
-        .args(["control", "--robot", &robot, "--period-ms", "20"])
-        .stdout(Stdio::piped())
-        .stderr(Stdio::piped())
-        .spawn()
-        .unwrap();
-    std::thread::sleep(Duration::from_millis(700));
-    let out = signal(child, name);
+    let server = Server::start_with(&["--robot-model", "epuck"]);
+    let out = control_until_signal(&format!("epuck:{}", server.path), &[], name);
     let stderr = String::from_utf8_lossy(&out.stderr);
     assert_eq!(out.status.code(), Some(status), "{stderr}");
     assert!(
         stderr.contains("motors stopped (D,0,0 acknowledged)"),
         "{stderr}"
     );
-    let summary = server.finish();
-    assert!(
-        summary.trim_end().ends_with("last speed command D,0,0"),
-        "{summary}"
-    );
+    server.finish_stopped();
 }
 
 #[test]

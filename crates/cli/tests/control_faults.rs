@@ -4,8 +4,8 @@
 //! what happened: its statistics, a clear message and a non-zero exit.
 
 use std::process::{Command, Output};
-use std::sync::atomic::{AtomicBool, Ordering};
 use std::sync::Arc;
+use std::sync::atomic::{AtomicBool, Ordering};
 use std::time::Duration;
 
 mod common;

@@ -7,7 +7,7 @@
 //! named.
 
 use std::path::Path;
-use std::process::{Command, Output, Stdio};
+use std::process::Output;
 
 use khepera_record::read::{self, Recording};
 use khepera_record::topics;
@@ -15,7 +15,7 @@ use serde_json::Value;
 
 mod common;
 
-use common::{KHEPERA, Server, khepera, signal};
+use common::{Server, control_until_signal, khepera};
 
 fn succeeded(out: &Output) -> Value {
     common::assert_success(out);
@@ -58,11 +58,7 @@ fn a_learning_model_on_a_serial_robot_is_recorded_move_by_move() {
     let cycles = report["cycles"].as_u64().unwrap();
     assert_eq!(cycles, 50);
     // The stop is still the last speed command the robot got.
-    let summary = server.finish();
-    assert!(
-        summary.trim_end().ends_with("last speed command D,0,0"),
-        "{summary}"
-    );
+    server.finish_stopped();
 
     let rec = Recording::open(&mcap).unwrap();
     assert!(rec.complete, "the recording was finished");
@@ -247,22 +243,7 @@ fn an_unwritable_recording_fails_before_the_robot_moves() {
 fn a_signal_finishes_the_recording(name: &str, status: i32, said: &str) {
     let dir = tempfile::tempdir().unwrap();
     let mcap = dir.path().join("interrupted.mcap");
-    let child = Command::new(KHEPERA)
-        .args([
-            "control",
-            "--robot",
-            "sim:a4",
-            "--period-ms",
-            "20",
-            "--mcap",
-        ])
-        .arg(&mcap)
-        .stdout(Stdio::piped())
-        .stderr(Stdio::piped())
-        .spawn()
-        .unwrap();
-    std::thread::sleep(std::time::Duration::from_millis(700));
-    let out = signal(child, name);
+    let out = control_until_signal("sim:a4", &["--mcap".as_ref(), mcap.as_os_str()], name);
     let (stdout, stderr) = (
         String::from_utf8_lossy(&out.stdout),
         String::from_utf8_lossy(&out.stderr),

@@ -8,7 +8,7 @@ use std::time::Duration;
 
 mod common;
 
-use common::{KHEPERA, Server, json, signal};
+use common::{KHEPERA, Server, control_until_signal, json, signal};
 
 fn control(path: &str, extra: &[&str]) -> Output {
     common::control(path, &[&["--json"], extra].concat())
@@ -41,14 +41,10 @@ fn braitenberg_drives_the_virtual_robot_and_stops_it() {
     common::assert_success(&out);
     let report = json(&out);
     assert_avoided(&report, 150);
-    let summary = server.finish();
+    let summary = server.finish_stopped();
     // 150 cycles plus the final stop; lockstep: one control step per D.
     assert!(
         summary.contains("151 speed commands, 151 control steps"),
-        "{summary}"
-    );
-    assert!(
-        summary.trim_end().ends_with("last speed command D,0,0"),
         "{summary}"
     );
 }
@@ -92,11 +88,7 @@ fn a_trained_model_drives_learns_and_is_saved() {
     let report = json(&out);
     assert!(report["learning_updates"].as_u64().unwrap() > 0, "{report}");
     assert!(Path::new(&learned).exists());
-    let summary = server.finish();
-    assert!(
-        summary.trim_end().ends_with("last speed command D,0,0"),
-        "{summary}"
-    );
+    server.finish_stopped();
 
     // The saved model loads and runs.
     common::assert_success(&briefly_on_the_simulator(
@@ -109,15 +101,7 @@ fn a_trained_model_drives_learns_and_is_saved() {
 /// stopped (`D,0,0` last) and the exit status is 128 + the signal's number.
 fn a_signal_prints_the_statistics_and_stops_the_motors(name: &str, status: i32, said: &str) {
     let server = Server::start();
-    let robot = format!("serial:{}", server.path);
-    let child = Command::new(KHEPERA)
-        .args(["control", "--robot", &robot, "--period-ms", "20"])
-        .stdout(Stdio::piped())
-        .stderr(Stdio::piped())
-        .spawn()
-        .unwrap();
-    std::thread::sleep(Duration::from_millis(700));
-    let out = signal(child, name);
+    let out = control_until_signal(&format!("serial:{}", server.path), &[], name);
     let (stdout, stderr) = (
         String::from_utf8_lossy(&out.stdout),
         String::from_utf8_lossy(&out.stderr),
@@ -130,11 +114,7 @@ fn a_signal_prints_the_statistics_and_stops_the_motors(name: &str, status: i32, 
             && stderr.contains("motors stopped (D,0,0 acknowledged)"),
         "{stderr}"
     );
-    let summary = server.finish();
-    assert!(
-        summary.trim_end().ends_with("last speed command D,0,0"),
-        "{summary}"
-    );
+    server.finish_stopped();
 }
 
 #[test]

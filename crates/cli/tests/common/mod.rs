@@ -5,6 +5,7 @@
 
 pub mod pty_peer;
 
+use std::ffi::OsStr;
 use std::io::{BufRead, BufReader, Read};
 use std::process::{Child, ChildStdin, ChildStdout, Command, Output, Stdio};
 
@@ -101,8 +102,14 @@ pub struct Server {
 impl Server {
     /// Starts the server (seed 3) and reads its device path.
     pub fn start() -> Self {
+        Self::start_with(&[])
+    }
+
+    /// Starts the server (seed 3) with `extra` arguments and reads its device path.
+    pub fn start_with(extra: &[&str]) -> Self {
         let mut child = Command::new(KHEPERA)
             .args(["serve", "--pty", "--lockstep", "--seed", "3"])
+            .args(extra)
             .stdin(Stdio::piped())
             .stdout(Stdio::piped())
             .stderr(Stdio::null())
@@ -132,6 +139,16 @@ impl Server {
         assert!(self.child.wait().unwrap().success());
         rest
     }
+
+    /// [`finish`](Self::finish), checking that the robot's last speed command was the stop.
+    pub fn finish_stopped(self) -> String {
+        let summary = self.finish();
+        assert!(
+            summary.trim_end().ends_with("last speed command D,0,0"),
+            "{summary}"
+        );
+        summary
+    }
 }
 
 impl Drop for Server {
@@ -139,6 +156,20 @@ impl Drop for Server {
         let _ = self.child.kill();
         let _ = self.child.wait();
     }
+}
+
+/// Runs `khepera control --robot ROBOT --period-ms 20 EXTRA` for 700 ms, then sends it the
+/// signal named `name` and collects its output.
+pub fn control_until_signal(robot: &str, extra: &[&OsStr], name: &str) -> Output {
+    let child = Command::new(KHEPERA)
+        .args(["control", "--robot", robot, "--period-ms", "20"])
+        .args(extra)
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped())
+        .spawn()
+        .unwrap();
+    std::thread::sleep(std::time::Duration::from_millis(700));
+    signal(child, name)
 }
 
 /// Sends `child` the signal named `name` (`INT`, `TERM`, `HUP`) and collects its output.
