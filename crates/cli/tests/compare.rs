@@ -4,18 +4,16 @@
 
 use std::process::Command;
 
+mod common;
+
 fn compare(threads: &str, extra: &[&str]) -> Vec<u8> {
-    let out = Command::new(env!("CARGO_BIN_EXE_khepera"))
+    let out = Command::new(common::KHEPERA)
         .args(["compare", "--runs", "2", "--budget", "200", "--json"])
         .args(extra)
         .env("RAYON_NUM_THREADS", threads)
         .output()
         .expect("khepera runs");
-    assert!(
-        out.status.success(),
-        "khepera compare failed: {}",
-        String::from_utf8_lossy(&out.stderr)
-    );
+    common::assert_success(&out);
     out.stdout
 }
 
@@ -154,7 +152,7 @@ fn bad_settings_are_refused() {
         &["--wheel-noise", "1.5"],
         &["--sensor-offset-noise", "-0.1"],
     ] {
-        let out = Command::new(env!("CARGO_BIN_EXE_khepera"))
+        let out = Command::new(common::KHEPERA)
             .args(["compare", "--runs", "1", "--budget", "50"])
             .args(args)
             .output()
@@ -212,7 +210,7 @@ fn mcap_records_every_cell_without_changing_the_results() {
 
 #[test]
 fn mcap_needs_out() {
-    let out = Command::new(env!("CARGO_BIN_EXE_khepera"))
+    let out = Command::new(common::KHEPERA)
         .args(["compare", "--runs", "1", "--budget", "50", "--mcap"])
         .output()
         .expect("khepera runs");

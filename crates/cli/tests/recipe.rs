@@ -3,58 +3,32 @@
 //! replaces that one setting of it. And the main job (`train --learner som`) ends on the
 //! forward recipe's Q-KOHON-family learner.
 
-use std::process::Command;
+mod common;
 
-const KHEPERA: &str = env!("CARGO_BIN_EXE_khepera");
+use common::{fails, stdout, words};
 
-fn khepera(args: &[&str]) -> String {
-    let out = Command::new(KHEPERA)
-        .args(args)
-        .output()
-        .expect("khepera runs");
-    assert!(
-        out.status.success(),
-        "{args:?}: {}",
-        String::from_utf8_lossy(&out.stderr)
-    );
-    String::from_utf8_lossy(&out.stdout).into_owned()
+/// The training every recipe is compared on.
+fn train() -> Vec<&'static str> {
+    words("train --learner qtable --runs 2 --iterations 150 --test-moves 50 --json")
 }
-
-const TRAIN: [&str; 10] = [
-    "train",
-    "--learner",
-    "qtable",
-    "--runs",
-    "2",
-    "--iterations",
-    "150",
-    "--test-moves",
-    "50",
-    "--json",
-];
 
 fn with(base: &[&str], extra: &[&str]) -> Vec<String> {
     base.iter().chain(extra).map(|s| s.to_string()).collect()
 }
 
 fn run(args: &[String]) -> String {
-    khepera(&args.iter().map(String::as_str).collect::<Vec<_>>())
+    stdout(&args.iter().map(String::as_str).collect::<Vec<_>>())
 }
 
 #[test]
 fn the_paper_recipe_is_the_default_to_the_byte() {
-    let compare = [
-        "compare",
-        "--runs",
-        "2",
-        "--learners",
-        "qtable,som",
-        "--json",
-    ];
-    for base in [&TRAIN[..], &compare[..]] {
+    for base in [
+        train(),
+        words("compare --runs 2 --learners qtable,som --json"),
+    ] {
         assert_eq!(
-            run(&with(base, &[])),
-            run(&with(base, &["--recipe", "paper"])),
+            run(&with(&base, &[])),
+            run(&with(&base, &["--recipe", "paper"])),
             "{base:?}"
         );
     }
@@ -62,7 +36,7 @@ fn the_paper_recipe_is_the_default_to_the_byte() {
 
 #[test]
 fn the_forward_recipe_holds_the_three_remedies_and_a_flag_replaces_one_of_them() {
-    let forward = run(&with(&TRAIN, &["--recipe", "forward"]));
+    let forward = run(&with(&train(), &["--recipe", "forward"]));
     let json: serde_json::Value = serde_json::from_str(&forward).unwrap();
     let remedies = &json["remedies"];
     assert_eq!(remedies["forbid"], "shuttle", "{remedies}");
@@ -72,7 +46,7 @@ fn the_forward_recipe_holds_the_three_remedies_and_a_flag_replaces_one_of_them()
         "{remedies}"
     );
     let no_reflex = run(&with(
-        &TRAIN,
+        &train(),
         &["--recipe", "forward", "--reflexes", "none"],
     ));
     let json: serde_json::Value = serde_json::from_str(&no_reflex).unwrap();
@@ -80,13 +54,16 @@ fn the_forward_recipe_holds_the_three_remedies_and_a_flag_replaces_one_of_them()
     assert_eq!(json["remedies"]["forbid"], "shuttle");
     assert_ne!(forward, no_reflex);
     // Under the paper's recipe a flag is the remedy it always was.
-    let paper_forbid = run(&with(&TRAIN, &["--recipe", "paper", "--forbid", "shuttle"]));
-    assert_eq!(paper_forbid, run(&with(&TRAIN, &["--forbid", "shuttle"])));
+    let paper_forbid = run(&with(
+        &train(),
+        &["--recipe", "paper", "--forbid", "shuttle"],
+    ));
+    assert_eq!(paper_forbid, run(&with(&train(), &["--forbid", "shuttle"])));
 }
 
 #[test]
 fn train_under_the_forward_recipe_learns_through_its_arenas_unless_train_arenas_replaces_them() {
-    let forward = run(&with(&TRAIN, &["--recipe", "forward"]));
+    let forward = run(&with(&train(), &["--recipe", "forward"]));
     let json: serde_json::Value = serde_json::from_str(&forward).unwrap();
     let arenas = json["train_arenas"].as_array().expect("learning arenas");
     assert_eq!(arenas.len(), 81, "{arenas:?}");
@@ -95,7 +72,7 @@ fn train_under_the_forward_recipe_learns_through_its_arenas_unless_train_arenas_
     // The test after learning is in --arena.
     assert_eq!(json["test_arena"], "a4", "{}", json["test_arena"]);
     let own = run(&with(
-        &TRAIN,
+        &train(),
         &["--recipe", "forward", "--train-arenas", "gen:clutter:3"],
     ));
     let json: serde_json::Value = serde_json::from_str(&own).unwrap();
@@ -103,26 +80,18 @@ fn train_under_the_forward_recipe_learns_through_its_arenas_unless_train_arenas_
     assert_ne!(forward, own);
     // The recipe's episode length applies to its own arenas; --episode-moves replaces it.
     let short = run(&with(
-        &TRAIN,
+        &train(),
         &["--recipe", "forward", "--episode-moves", "50"],
     ));
     assert_ne!(forward, short);
     // Without learning arenas there are no episodes to cut.
-    let out = Command::new(KHEPERA)
-        .args(with(&TRAIN, &["--episode-moves", "50"]))
-        .output()
-        .unwrap();
-    assert!(!out.status.success());
-    assert!(
-        String::from_utf8_lossy(&out.stderr).contains("--episode-moves"),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
+    let err = fails(&[&train()[..], &["--episode-moves", "50"]].concat());
+    assert!(err.contains("--episode-moves"), "{err}");
 }
 
 #[test]
 fn the_main_job_ends_on_the_forward_recipe_beside_the_vehicle_and_the_random_controller() {
-    let out = khepera(&["train", "--learner", "som", "--runs", "2"]);
+    let out = stdout(&words("train --learner som --runs 2"));
     assert!(out.contains("the literal Q-KOHON (section 6)"), "{out}");
     assert!(out.contains("under --recipe forward"), "{out}");
     assert!(

@@ -2,15 +2,13 @@
 //! is refused naming its line and field; the remedies reach the learner; the defaults are the
 //! paper's.
 
-use std::process::Command;
+mod common;
 
-const KHEPERA: &str = env!("CARGO_BIN_EXE_khepera");
+use common::words;
 
+/// Runs `khepera args`: whether it succeeded, its stdout and its stderr.
 fn khepera(args: &[&str]) -> (bool, String, String) {
-    let out = Command::new(KHEPERA)
-        .args(args)
-        .output()
-        .expect("khepera runs");
+    let out = common::khepera(args);
     (
         out.status.success(),
         String::from_utf8_lossy(&out.stdout).into_owned(),
@@ -18,17 +16,10 @@ fn khepera(args: &[&str]) -> (bool, String, String) {
     )
 }
 
-const TRAIN: [&str; 9] = [
-    "train",
-    "--learner",
-    "qtable",
-    "--runs",
-    "2",
-    "--iterations",
-    "100",
-    "--test-moves",
-    "50",
-];
+/// The training every remedy is tried on.
+fn train() -> Vec<&'static str> {
+    words("train --learner qtable --runs 2 --iterations 100 --test-moves 50")
+}
 
 #[test]
 fn a_bad_forbidden_sequence_file_names_its_line_and_field() {
@@ -40,11 +31,8 @@ fn a_bad_forbidden_sequence_file_names_its_line_and_field() {
     )
     .unwrap();
     let file = path.to_str().unwrap();
-    for command in [
-        &TRAIN[..],
-        &["compare", "--runs", "1", "--learners", "qtable"][..],
-    ] {
-        let mut args = command.to_vec();
+    for command in [train(), words("compare --runs 1 --learners qtable")] {
+        let mut args = command;
         args.extend(["--forbid", file]);
         let (ok, _, err) = khepera(&args);
         assert!(!ok);
@@ -70,7 +58,7 @@ fn a_bad_forbidden_sequence_file_names_its_line_and_field() {
 #[test]
 fn the_remedies_reach_the_learner_and_the_defaults_are_the_papers() {
     let json = |extra: &[&str]| {
-        let mut args = TRAIN.to_vec();
+        let mut args = train();
         args.push("--json");
         args.extend(extra);
         let (ok, out, err) = khepera(&args);
@@ -80,14 +68,7 @@ fn the_remedies_reach_the_learner_and_the_defaults_are_the_papers() {
     let plain = json(&[]);
     assert_eq!(
         plain,
-        json(&[
-            "--forbid",
-            "none",
-            "--reward",
-            "paper",
-            "--reflexes",
-            "none"
-        ])
+        json(&words("--forbid none --reward paper --reflexes none"))
     );
     assert!(!plain.contains("\"remedies\""));
     for remedy in [

@@ -4,7 +4,7 @@
 //! children, so no other test may spawn one meanwhile.) `SOAK_RUN_STEPS` sets the shorter
 //! run's control steps (`scripts/soak.sh` runs it longer, in release).
 
-use std::process::Command;
+mod common;
 
 use nix::sys::resource::{UsageWho, getrusage};
 
@@ -17,15 +17,7 @@ fn children_peak_kb() -> i64 {
 
 /// Runs `khepera args` to its end; the largest child peak after it, kB.
 fn peak_after(args: &[String]) -> i64 {
-    let out = Command::new(env!("CARGO_BIN_EXE_khepera"))
-        .args(args)
-        .output()
-        .expect("khepera runs");
-    assert!(
-        out.status.success(),
-        "{args:?}: {}",
-        String::from_utf8_lossy(&out.stderr)
-    );
+    common::succeeds(&args.iter().map(String::as_str).collect::<Vec<_>>());
     children_peak_kb()
 }
 
@@ -35,28 +27,20 @@ fn memory_is_flat_in_the_length_of_a_run_and_of_a_training() {
         .ok()
         .and_then(|s| s.parse().ok())
         .unwrap_or(40_000);
-    let run = |steps: u64| -> Vec<String> {
-        ["run", "--runs", "1", "--controller", "random", "--steps"]
-            .iter()
-            .map(|s| s.to_string())
-            .chain([steps.to_string()])
+    // `line` and then `n`.
+    let with = |line: &str, n: u64| -> Vec<String> {
+        common::words(line)
+            .into_iter()
+            .map(str::to_owned)
+            .chain([n.to_string()])
             .collect()
     };
-    let train = |moves: u64| -> Vec<String> {
-        [
-            "train",
-            "--learner",
-            "qtable",
-            "--runs",
-            "1",
-            "--test-moves",
-            "10",
-            "--iterations",
-        ]
-        .iter()
-        .map(|s| s.to_string())
-        .chain([moves.to_string()])
-        .collect()
+    let run = |steps: u64| with("run --runs 1 --controller random --steps", steps);
+    let train = |moves: u64| {
+        with(
+            "train --learner qtable --runs 1 --test-moves 10 --iterations",
+            moves,
+        )
     };
     // The short ones first: a later, longer one can only raise the largest peak.
     let short = peak_after(&run(n)).max(peak_after(&train(n / 2)));

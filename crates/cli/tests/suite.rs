@@ -5,7 +5,7 @@
 
 mod common;
 
-use common::{khepera, succeeds};
+use common::{khepera, succeeds, words};
 
 fn json(args: &[&str]) -> serde_json::Value {
     serde_json::from_slice(&succeeds(args).stdout).expect("valid JSON")
@@ -17,15 +17,8 @@ fn stderr(args: &[&str]) -> String {
     String::from_utf8_lossy(&out.stderr).into_owned()
 }
 
-const REMEDIES: [&str; 6] = [
-    "--forbid",
-    "shuttle",
-    "--reward",
-    "forward",
-    "--reflexes",
-    "braitenberg",
-];
-
+/// The forward recipe's remedies, one by one.
+const REMEDIES: &str = "--forbid shuttle --reward forward --reflexes braitenberg";
 #[test]
 fn arenas_lists_the_styles_and_shows_and_draws_one() {
     let list = String::from_utf8(succeeds(&["arenas"]).stdout).unwrap();
@@ -118,7 +111,7 @@ fn train_through_arenas_and_over_a_suite() {
         "maze,gen:rooms:1001..1003",
         "--json",
     ];
-    args.extend(REMEDIES);
+    args.extend(words(REMEDIES));
     let t = json(&args);
     assert_eq!(t["arena"], "a4,gen:clutter:1..4");
     assert_eq!(t["train_arenas"].as_array().unwrap().len(), 5);
@@ -198,7 +191,7 @@ fn the_reflex_share_is_reported_and_off_tests_the_learner_alone() {
         "100",
         "--json",
     ];
-    args.extend(REMEDIES);
+    args.extend(words(REMEDIES));
     let on = json(&args);
     let share = on["reflex_share"]["mean"].as_f64().unwrap();
     assert!(share > 0.0 && share <= 1.0, "{share}");
@@ -222,11 +215,11 @@ fn the_reflex_share_is_reported_and_off_tests_the_learner_alone() {
         "--test-moves",
         "100",
     ];
-    text.extend(REMEDIES);
+    text.extend(words(REMEDIES));
     let text = String::from_utf8(succeeds(&text).stdout).unwrap();
     assert!(text.contains("the reflex chose"), "{text}");
     let mut c = vec!["compare", "--learners", "som", "--runs", "2", "--json"];
-    c.extend(REMEDIES);
+    c.extend(words(REMEDIES));
     let compared = json(&c);
     let row = &compared["rows"][0]["after"]["reflex_share"]["mean"];
     assert!(row.as_f64().unwrap() > 0.0, "{row}");

@@ -12,6 +12,11 @@ use std::process::{Child, ChildStdin, ChildStdout, Command, Output, Stdio};
 /// The `khepera` binary under test.
 pub const KHEPERA: &str = env!("CARGO_BIN_EXE_khepera");
 
+/// The words of a command line: the tests' argument lists, written as one would type them.
+pub fn words(line: &str) -> Vec<&str> {
+    line.split_whitespace().collect()
+}
+
 /// Runs `khepera args` to the end.
 pub fn khepera(args: &[&str]) -> Output {
     Command::new(KHEPERA)
