@@ -9,7 +9,7 @@ use std::process::{Command, Output};
 mod common;
 
 use common::pty_peer::{Dialect, Fault, control_against, last_speed};
-use common::{KHEPERA, Server, control_until_signal, json};
+use common::{KHEPERA, Server, control_until_signal, json, words};
 
 #[test]
 fn braitenberg_drives_the_virtual_epuck_and_stops_it() {
@@ -116,14 +116,7 @@ fn run(script: fn(usize, &str) -> Fault) -> (Output, Vec<String>) {
         EPUCK_DIALECT,
         script,
         |path| format!("epuck:{path}"),
-        &[
-            "--period-ms",
-            "20",
-            "--reply-timeout-ms",
-            "50",
-            "--duration-s",
-            "5",
-        ],
+        &words("--period-ms 20 --reply-timeout-ms 50 --duration-s 5"),
     )
 }
 

@@ -8,7 +8,7 @@ use std::time::Duration;
 
 mod common;
 
-use common::{KHEPERA, Server, control_until_signal, json, signal};
+use common::{KHEPERA, Server, control_until_signal, json, signal, words};
 
 fn control(path: &str, extra: &[&str]) -> Output {
     common::control(path, &[&["--json"], extra].concat())
@@ -189,14 +189,7 @@ fn briefly_on_the_simulator(args: &[&str], path: &Path) -> Output {
 /// `control --learn --save SAVE` on the simulator: it must fail before loading the model.
 fn learn_and_save(save: &Path) -> (Option<i32>, String) {
     let out = briefly_on_the_simulator(
-        &[
-            "--controller",
-            "model",
-            "--model",
-            "unused.kmodel",
-            "--learn",
-            "--save",
-        ],
+        &words("--controller model --model unused.kmodel --learn --save"),
         save,
     );
     (

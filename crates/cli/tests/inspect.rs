@@ -6,7 +6,7 @@ use std::path::Path;
 
 mod common;
 
-use common::{khepera, stdout as ok};
+use common::{khepera, stdout as ok, words};
 
 fn trained(dir: &Path, learner: &str, iterations: &str) -> String {
     let path = dir.join(format!("{learner}.kmodel"));
@@ -201,16 +201,9 @@ fn record_q_gives_sixteen_q_per_learning_move_without_changing_the_runs() {
         "som always reports the share"
     );
 
-    let out = khepera(&[
-        "train",
-        "--learner",
-        "qtable",
-        "--record-q",
-        "--runs",
-        "1",
-        "--iterations",
-        "10",
-    ]);
+    let out = khepera(&words(
+        "train --learner qtable --record-q --runs 1 --iterations 10",
+    ));
     assert!(!out.status.success());
     assert!(String::from_utf8_lossy(&out.stderr).contains("--learner som"));
 }

@@ -11,7 +11,7 @@ use std::time::{Duration, Instant};
 
 mod common;
 
-use common::{assert_success, fails, khepera, succeeds};
+use common::{assert_success, fails, khepera, succeeds, words};
 
 fn s(path: &Path) -> &str {
     path.to_str().expect("UTF-8 path")
@@ -272,17 +272,9 @@ fn a_save_into_a_directory_is_refused_with_the_reason() {
             "{err}"
         );
     }
-    let err = fails(&[
-        "train",
-        "--learner",
-        "qtable",
-        "--runs",
-        "2",
-        "--iterations",
-        "20",
-        "--save",
-        ".",
-    ]);
+    let err = fails(&words(
+        "train --learner qtable --runs 2 --iterations 20 --save .",
+    ));
     assert!(err.contains("its last part `.` names a directory"), "{err}");
     let names: Vec<_> = std::fs::read_dir(dir.path()).unwrap().collect();
     assert_eq!(names.len(), 1, "something was written beside the directory");

@@ -14,7 +14,7 @@ use std::time::{Duration, Instant};
 
 mod common;
 
-use common::{KHEPERA, fails};
+use common::{KHEPERA, fails, words};
 
 /// Runs `args`, which must succeed; returns stderr (what it wrote where).
 fn ok(args: &[&str]) -> String {
@@ -25,31 +25,17 @@ fn s(path: &Path) -> &str {
     path.to_str().expect("UTF-8 path")
 }
 
-const TRAIN: &[&str] = &[
-    "train",
-    "--learner",
-    "som",
-    "--runs",
-    "1",
-    "--iterations",
-    "5",
-    "--test-moves",
-    "5",
-];
+/// A short training of one map.
+const TRAIN: &str = "train --learner som --runs 1 --iterations 5 --test-moves 5";
 
 /// A comparison of one learner on one seed, 20 moves at most.
-const COMPARE_SOM: &[&str] = &[
-    "compare",
-    "--learners",
-    "som",
-    "--runs",
-    "1",
-    "--budget",
-    "20",
-];
+const COMPARE_SOM: &str = "compare --learners som --runs 1 --budget 20";
 
 fn train_args<'a>(extra: &[&'a str]) -> Vec<&'a str> {
-    TRAIN.iter().copied().chain(extra.iter().copied()).collect()
+    words(TRAIN)
+        .into_iter()
+        .chain(extra.iter().copied())
+        .collect()
 }
 
 fn model(dir: &Path) -> PathBuf {
@@ -127,7 +113,7 @@ fn every_command_fails_when_stdout_cannot_be_written() {
         vec!["inspect", s(&model)],
         vec!["inspect", s(&model), "--json"],
         train_args(&[]),
-        [COMPARE_SOM, &["--json"]].concat(),
+        [&words(COMPARE_SOM)[..], &["--json"]].concat(),
     ];
     for args in commands {
         let out = Command::new(KHEPERA)
@@ -161,7 +147,7 @@ fn a_full_file_system_is_an_error_not_written() {
     assert!(!err.contains("saved"), "{err}");
     assert!(!save.exists(), "a partial model was left");
     let csv = fs.path().join("rows.csv");
-    let err = fails(&[COMPARE_SOM, &["--csv", s(&csv)][..]].concat());
+    let err = fails(&[&words(COMPARE_SOM)[..], &["--csv", s(&csv)][..]].concat());
     assert!(err.contains("No space left on device"), "{err}");
     let names: Vec<_> = std::fs::read_dir(fs.path())
         .unwrap()

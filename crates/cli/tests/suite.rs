@@ -42,47 +42,23 @@ fn arenas_lists_the_styles_and_shows_and_draws_one() {
 
 #[test]
 fn a_generated_arena_works_wherever_an_arena_name_does() {
-    let run = json(&[
-        "run",
-        "--arena",
-        "gen:pillars:5",
-        "--runs",
-        "2",
-        "--steps",
-        "200",
-        "--json",
-    ]);
+    let run = json(&words(
+        "run --arena gen:pillars:5 --runs 2 --steps 200 --json",
+    ));
     assert_eq!(run["arena"], "gen:pillars:5");
     assert!(run["summary"]["distance_mm"]["mean"].as_f64().unwrap() > 0.0);
-    let t = json(&[
-        "train",
-        "--learner",
-        "qtable",
-        "--iterations",
-        "100",
-        "--test-moves",
-        "30",
-        "--runs",
-        "1",
-        "--test-arena",
-        "gen:corridors:4:900x600",
-        "--json",
-    ]);
+    let t = json(&words(
+        "train --learner qtable --iterations 100 --test-moves 30 --runs 1 --test-arena \
+            gen:corridors:4:900x600 --json",
+    ));
     assert_eq!(t["test_arena"], "gen:corridors:4:900x600");
 }
 
 #[test]
 fn without_the_new_flags_no_new_field_appears() {
-    let t = json(&[
-        "train",
-        "--learner",
-        "som",
-        "--runs",
-        "2",
-        "--test-moves",
-        "30",
-        "--json",
-    ]);
+    let t = json(&words(
+        "train --learner som --runs 2 --test-moves 30 --json",
+    ));
     for key in ["reflex_share", "suite", "train_arenas", "learner_alone"] {
         assert!(t.get(key).is_none(), "{key}");
         assert!(t["runs"][0].get(key).is_none(), "{key}");
@@ -95,22 +71,10 @@ fn without_the_new_flags_no_new_field_appears() {
 
 #[test]
 fn train_through_arenas_and_over_a_suite() {
-    let mut args = vec![
-        "train",
-        "--learner",
-        "som-qvec",
-        "--runs",
-        "2",
-        "--iterations",
-        "200",
-        "--test-moves",
-        "40",
-        "--train-arenas",
-        "a4,gen:clutter:1..4",
-        "--test-suite",
-        "maze,gen:rooms:1001..1003",
-        "--json",
-    ];
+    let mut args = words(
+        "train --learner som-qvec --runs 2 --iterations 200 --test-moves 40 --train-arenas \
+            a4,gen:clutter:1..4 --test-suite maze,gen:rooms:1001..1003 --json",
+    );
     args.extend(words(REMEDIES));
     let t = json(&args);
     assert_eq!(t["arena"], "a4,gen:clutter:1..4");
@@ -143,34 +107,17 @@ fn train_through_arenas_and_over_a_suite() {
 
 #[test]
 fn a_suite_that_shares_an_arena_with_the_learning_is_refused() {
-    let e = stderr(&[
-        "train",
-        "--learner",
-        "qtable",
-        "--train-arenas",
-        "a4,gen:clutter:1..50",
-        "--test-suite",
-        "maze,gen:clutter:50:700x700",
-    ]);
+    let e = stderr(&words(
+        "train --learner qtable --train-arenas a4,gen:clutter:1..50 --test-suite \
+            maze,gen:clutter:50:700x700",
+    ));
     assert!(
         e.contains("gen:clutter:50:700x700 is also among the learning arenas"),
         "{e}"
     );
-    let e = stderr(&[
-        "compare",
-        "--learners",
-        "qtable",
-        "--test-suite",
-        "table,a4",
-    ]);
+    let e = stderr(&words("compare --learners qtable --test-suite table,a4"));
     assert!(e.contains("a4 is also among the learning arenas"), "{e}");
-    let e = stderr(&[
-        "train",
-        "--learner",
-        "qtable",
-        "--test-suite",
-        "gen:rooms:3..1",
-    ]);
+    let e = stderr(&words("train --learner qtable --test-suite gen:rooms:3..1"));
     assert!(
         e.contains("`gen:rooms:3..1`: seed: the range 3..1 is empty"),
         "{e}"
@@ -181,16 +128,7 @@ fn a_suite_that_shares_an_arena_with_the_learning_is_refused() {
 
 #[test]
 fn the_reflex_share_is_reported_and_off_tests_the_learner_alone() {
-    let mut args = vec![
-        "train",
-        "--learner",
-        "som",
-        "--runs",
-        "3",
-        "--test-moves",
-        "100",
-        "--json",
-    ];
+    let mut args = words("train --learner som --runs 3 --test-moves 100 --json");
     args.extend(words(REMEDIES));
     let on = json(&args);
     let share = on["reflex_share"]["mean"].as_f64().unwrap();
@@ -206,15 +144,7 @@ fn the_reflex_share_is_reported_and_off_tests_the_learner_alone() {
     // The same learning, another test: the learning phases are the same, the tests differ.
     assert_eq!(on["runs"][0]["learning"], off["runs"][0]["learning"]);
     assert_ne!(on["summary"], off["summary"]);
-    let mut text = vec![
-        "train",
-        "--learner",
-        "som",
-        "--runs",
-        "3",
-        "--test-moves",
-        "100",
-    ];
+    let mut text = words("train --learner som --runs 3 --test-moves 100");
     text.extend(words(REMEDIES));
     let text = String::from_utf8(succeeds(&text).stdout).unwrap();
     assert!(text.contains("the reflex chose"), "{text}");
