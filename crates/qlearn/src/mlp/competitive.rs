@@ -413,34 +413,39 @@ mod tests {
         let g = n.gradients(&n.forward(&S), targets);
         let h = 1e-2;
         let tolerance = |fd: f32, bp: f32| (fd - bp).abs() <= 2e-3 + 2e-2 * bp.abs();
-        for i in 0..HIDDEN {
-            for j in 0..HIDDEN_IN {
-                let mut p = n.clone();
-                p.layers_mut().0.weights_mut()[i][j] += h;
-                let mut m = n.clone();
-                m.layers_mut().0.weights_mut()[i][j] -= h;
-                let fd = (p.loss(&S, targets) - m.loss(&S, targets)) / (2.0 * h);
-                assert!(
-                    tolerance(fd, g.hidden[i][j]),
-                    "hidden {i} {j}: {fd} vs {}",
-                    g.hidden[i][j]
-                );
+        // One layer: `bump(net, i, j, d)` moves its weight (i, j) by d, `grad(i, j)` is its
+        // backpropagated gradient.
+        let check_layer = |name: &str,
+                           (rows, columns): (usize, usize),
+                           bump: &dyn Fn(&mut CompetitiveMlp, usize, usize, f32),
+                           grad: &dyn Fn(usize, usize) -> f32| {
+            for i in 0..rows {
+                for j in 0..columns {
+                    let mut p = n.clone();
+                    bump(&mut p, i, j, h);
+                    let mut m = n.clone();
+                    bump(&mut m, i, j, -h);
+                    let fd = (p.loss(&S, targets) - m.loss(&S, targets)) / (2.0 * h);
+                    assert!(
+                        tolerance(fd, grad(i, j)),
+                        "{name} {i} {j}: {fd} vs {}",
+                        grad(i, j)
+                    );
+                }
             }
-        }
-        for i in 0..OUTPUTS {
-            for j in 0..OUTPUT_IN {
-                let mut p = n.clone();
-                p.layers_mut().1.weights_mut()[i][j] += h;
-                let mut m = n.clone();
-                m.layers_mut().1.weights_mut()[i][j] -= h;
-                let fd = (p.loss(&S, targets) - m.loss(&S, targets)) / (2.0 * h);
-                assert!(
-                    tolerance(fd, g.output[i][j]),
-                    "output {i} {j}: {fd} vs {}",
-                    g.output[i][j]
-                );
-            }
-        }
+        };
+        check_layer(
+            "hidden",
+            (HIDDEN, HIDDEN_IN),
+            &|net, i, j, d| net.layers_mut().0.weights_mut()[i][j] += d,
+            &|i, j| g.hidden[i][j],
+        );
+        check_layer(
+            "output",
+            (OUTPUTS, OUTPUT_IN),
+            &|net, i, j, d| net.layers_mut().1.weights_mut()[i][j] += d,
+            &|i, j| g.output[i][j],
+        );
     }
 
     #[test]

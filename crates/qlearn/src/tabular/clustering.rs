@@ -215,17 +215,9 @@ impl Clustering {
         }
     }
 
-    /// The look-up table, for inspection.
-    pub fn table(&self) -> &Table {
-        &self.table
-    }
-}
-
-impl Learner for Clustering {
-    table_learner_methods!();
-
-    fn learn(&mut self, experience: &Experience) -> u32 {
-        let (code, action, next) = self.table.encode(experience);
+    /// Updates the entries the move from situation `code` by `action` to `next` reaches (of
+    /// `experience`); the number of updates.
+    fn update_move(&mut self, code: u8, action: usize, next: u8, experience: &Experience) -> u32 {
         let target = self.table.target(experience.reward.value(), next);
         let cluster = Cluster::with(code, action, self.forward, self.motion);
         match self.spread {
@@ -242,9 +234,17 @@ impl Learner for Clustering {
                 }
             }
         }
-        self.table.count_move();
         cluster.codes().len() as u32
     }
+
+    /// The look-up table, for inspection.
+    pub fn table(&self) -> &Table {
+        &self.table
+    }
+}
+
+impl Learner for Clustering {
+    table_learner_methods!();
 }
 
 #[cfg(test)]
@@ -255,6 +255,17 @@ mod tests {
 
     fn action(left: i16, right: i16) -> usize {
         actions::index(WheelCommand::new(left, right)).expect("a grid action")
+    }
+
+    /// `l` learns a full-speed forward move from `situation` with `reward`, into a clear
+    /// situation; the number of updates.
+    fn learn_forward(l: &mut Clustering, situation: Situation, reward: Reward) -> u32 {
+        l.learn(&Experience {
+            situation,
+            action: WheelCommand::new(10, 10),
+            reward,
+            next: [0.0; 8],
+        })
     }
 
     fn sorted9(c: Cluster) -> ([u8; 8], usize) {
@@ -352,12 +363,7 @@ mod tests {
     fn learning_updates_the_cluster() {
         let mut l = Clustering::new(ClusteringConfig::default(), 4);
         let s = [0.0, 0.0, 0.5, 0.5, 0.0, 0.0, 0.0, 0.0]; // 0b1100
-        let n = l.learn(&Experience {
-            situation: s,
-            action: WheelCommand::new(10, 10),
-            reward: Reward::Positive,
-            next: [0.0; 8],
-        });
+        let n = learn_forward(&mut l, s, Reward::Positive);
         assert_eq!(n, 3);
         assert_eq!(l.config(), ClusteringConfig::default());
         let a = action(10, 10);
@@ -454,12 +460,7 @@ mod tests {
         };
         let mut l = Clustering::new(config, 4);
         let s = [0.0, 0.0, 0.5, 0.5, 0.0, 0.0, 0.0, 0.5]; // 0b1000_1100
-        let n = l.learn(&Experience {
-            situation: s,
-            action: WheelCommand::new(10, 10),
-            reward: Reward::Positive,
-            next: [0.0; 8],
-        });
+        let n = learn_forward(&mut l, s, Reward::Positive);
         assert_eq!(n, 8);
         assert_eq!(l.table().non_null(), 8);
         assert_eq!(l.config(), config);
@@ -482,12 +483,7 @@ mod tests {
             for (k, v) in s.iter_mut().enumerate() {
                 *v = if bits & (1 << k) != 0 { 0.5 } else { 0.0 };
             }
-            l.learn(&Experience {
-                situation: s,
-                action: WheelCommand::new(10, 10),
-                reward,
-                next: [0.0; 8],
-            });
+            learn_forward(&mut l, s, reward);
         }
         assert_eq!(l.config().spread, spread);
         l

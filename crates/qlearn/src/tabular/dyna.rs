@@ -221,6 +221,22 @@ impl DynaQ {
         }
     }
 
+    /// Updates the entries the move from situation `code` by `action` to `next` reaches (of
+    /// `experience`); the number of updates.
+    fn update_move(&mut self, code: u8, action: usize, next: u8, experience: &Experience) -> u32 {
+        // Sutton's order: learn from the real move, update the model, then plan.
+        self.table
+            .update(code, action, experience.reward.value(), next);
+        // A full model refuses a new pair and counts the move (`Model::unmodelled`): the real
+        // update above stands, the pair is never replayed.
+        let _ = self.model.record(code, action, experience.reward, next);
+        1u32.saturating_add(match self.mode {
+            DynaPlanning::SeenPairs => self.replay_seen_pairs(),
+            DynaPlanning::ActionsStay => self.try_actions(code, code),
+            DynaPlanning::ActionsLikeReal => self.try_actions(code, next),
+        })
+    }
+
     /// The look-up table, for inspection.
     pub fn table(&self) -> &Table {
         &self.table
@@ -234,23 +250,6 @@ impl DynaQ {
 
 impl Learner for DynaQ {
     table_learner_methods!();
-
-    fn learn(&mut self, experience: &Experience) -> u32 {
-        let (code, action, next) = self.table.encode(experience);
-        // Sutton's order: learn from the real move, update the model, then plan.
-        self.table
-            .update(code, action, experience.reward.value(), next);
-        // A full model refuses a new pair and counts the move (`Model::unmodelled`): the real
-        // update above stands, the pair is never replayed.
-        let _ = self.model.record(code, action, experience.reward, next);
-        let updates = 1u32.saturating_add(match self.mode {
-            DynaPlanning::SeenPairs => self.replay_seen_pairs(),
-            DynaPlanning::ActionsStay => self.try_actions(code, code),
-            DynaPlanning::ActionsLikeReal => self.try_actions(code, next),
-        });
-        self.table.count_move();
-        updates
-    }
 }
 
 impl DynaQ {

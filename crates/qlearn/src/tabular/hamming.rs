@@ -100,6 +100,18 @@ impl Hamming {
         }
     }
 
+    /// Updates the entries the move from situation `code` by `action` to `next` reaches (of
+    /// `experience`); the number of updates.
+    fn update_move(&mut self, code: u8, action: usize, next: u8, experience: &Experience) -> u32 {
+        let target = self.table.target(experience.reward.value(), next);
+        let mut updates = 0;
+        for member in self.neighbourhood.around(code) {
+            self.table.move_towards(member, action, target);
+            updates += 1;
+        }
+        updates
+    }
+
     /// The look-up table, for inspection.
     pub fn table(&self) -> &Table {
         &self.table
@@ -113,18 +125,6 @@ impl Hamming {
 
 impl Learner for Hamming {
     table_learner_methods!();
-
-    fn learn(&mut self, experience: &Experience) -> u32 {
-        let (code, action, next) = self.table.encode(experience);
-        let target = self.table.target(experience.reward.value(), next);
-        let mut updates = 0;
-        for member in self.neighbourhood.around(code) {
-            self.table.move_towards(member, action, target);
-            updates += 1;
-        }
-        self.table.count_move();
-        updates
-    }
 }
 
 #[cfg(test)]

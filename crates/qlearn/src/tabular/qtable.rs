@@ -32,6 +32,14 @@ impl QTable {
         self.table.config()
     }
 
+    /// Updates the entries the move from situation `code` by `action` to `next` reaches (of
+    /// `experience`); the number of updates.
+    fn update_move(&mut self, code: u8, action: usize, next: u8, experience: &Experience) -> u32 {
+        self.table
+            .update(code, action, experience.reward.value(), next);
+        1
+    }
+
     /// The look-up table, for inspection.
     pub fn table(&self) -> &Table {
         &self.table
@@ -40,14 +48,6 @@ impl QTable {
 
 impl Learner for QTable {
     table_learner_methods!();
-
-    fn learn(&mut self, experience: &Experience) -> u32 {
-        let (code, action, next) = self.table.encode(experience);
-        self.table
-            .update(code, action, experience.reward.value(), next);
-        self.table.count_move();
-        1
-    }
 }
 
 #[cfg(test)]

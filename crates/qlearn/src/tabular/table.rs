@@ -69,10 +69,19 @@ impl Default for QTableConfig {
 pub const REFLEX_Q: f32 = 1.0;
 
 /// The [`crate::Learner`] methods every table learner answers from its `table` field alone
-/// (acting, the memory indicator, the move count, assessments); each learner writes only its
-/// own `learn`, where they differ.
+/// (acting, the memory indicator, the move count, assessments), and its `learn`: the move's
+/// situation, action and next situation coded, the entries it reaches updated by the
+/// learner's own `update_move(code, action, next, experience) -> updates`, where they differ,
+/// and the move counted.
 macro_rules! table_learner_methods {
     () => {
+        fn learn(&mut self, experience: &Experience) -> u32 {
+            let (code, action, next) = self.table.encode(experience);
+            let updates = self.update_move(code, action, next, experience);
+            self.table.count_move();
+            updates
+        }
+
         fn act(&mut self, situation: &Situation, explore: bool) -> WheelCommand {
             self.table.select(situation, explore)
         }
