@@ -207,30 +207,22 @@ impl Arena {
         let too_many = |what: &str, n: usize, limit: usize| {
             format!("{n} {what}, more than the limit of {limit}")
         };
+        let walls = |reason: String| problem(Entry::Walls, "walls".into(), reason);
         if self.walls.len() < 3 {
-            return problem(
-                Entry::Walls,
-                "walls".into(),
-                "need at least 3 points".into(),
-            );
+            return walls("need at least 3 points".into());
         }
         if self.walls.len() > limits::MAX_POLYGON_POINTS {
-            let reason = too_many("points", self.walls.len(), limits::MAX_POLYGON_POINTS);
-            return problem(Entry::Walls, "walls".into(), reason);
+            return walls(too_many(
+                "points",
+                self.walls.len(),
+                limits::MAX_POLYGON_POINTS,
+            ));
         }
         if !self.walls.as_flattened().iter().all(|v| v.is_finite()) {
-            return problem(
-                Entry::Walls,
-                "walls".into(),
-                "must be finite numbers".into(),
-            );
+            return walls("must be finite numbers".into());
         }
         if geometry::double_area(&self.walls).abs() <= 0.0 || !geometry::is_simple(&self.walls) {
-            return problem(
-                Entry::Walls,
-                "walls".into(),
-                "must form a simple polygon of positive area (no crossing edges)".into(),
-            );
+            return walls("must form a simple polygon of positive area (no crossing edges)".into());
         }
         if self.obstacles.len() > limits::MAX_OBSTACLES {
             let reason = too_many("obstacles", self.obstacles.len(), limits::MAX_OBSTACLES);

@@ -476,20 +476,18 @@ fn rooms(layout: &mut Layout) {
     let line = |n: u32, side: f32, k: u32, jitter: f32| {
         round(side * k as f32 / n as f32 + jitter * side / n as f32)
     };
-    let xs: Vec<f32> = (0..=nx)
-        .map(|k| match k {
-            0 => 0.0,
-            k if k == nx => w,
-            k => line(nx, w, k, layout.rng.symmetric(0.15)),
-        })
-        .collect();
-    let ys: Vec<f32> = (0..=ny)
-        .map(|k| match k {
-            0 => 0.0,
-            k if k == ny => h,
-            k => line(ny, h, k, layout.rng.symmetric(0.15)),
-        })
-        .collect();
+    // The n + 1 lines across `side`: its two ends and the inner lines, jittered.
+    let mut lines = |n: u32, side: f32| -> Vec<f32> {
+        (0..=n)
+            .map(|k| match k {
+                0 => 0.0,
+                k if k == n => side,
+                k => line(n, side, k, layout.rng.symmetric(0.15)),
+            })
+            .collect()
+    };
+    let xs = lines(nx, w);
+    let ys = lines(ny, h);
     // Each inner wall runs the whole width (or height), one board per room it borders, with a
     // door in every board.
     for &x in &xs[1..xs.len() - 1] {
