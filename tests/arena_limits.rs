@@ -9,6 +9,17 @@ fn parse(text: &str) -> Result<Arena, String> {
     Arena::from_toml(text, "large.toml", "large").map_err(|e| e.to_string())
 }
 
+/// The error of resolving the arena file at `path`.
+fn resolve_err(path: &str) -> String {
+    Arena::resolve(path).unwrap_err().to_string()
+}
+
+/// Checks that `text` is refused with an error containing `message`.
+fn assert_refused(text: &str, message: &str) {
+    let err = parse(text).unwrap_err();
+    assert!(err.contains(message), "{err}");
+}
+
 #[test]
 fn the_largest_arena_is_valid() {
     let arena = parse(&khepera_rl::large_arena_toml()).unwrap();
@@ -21,21 +32,16 @@ fn the_largest_arena_is_valid() {
 #[test]
 fn one_more_wall_point_is_refused() {
     let text = khepera_rl::large_arena_toml().replacen("points = [", "points = [[50000, 9000],", 1);
-    let err = parse(&text).unwrap_err();
-    assert!(
-        err.contains("walls: 10001 points, more than the limit of 10000"),
-        "{err}"
-    );
+    assert_refused(&text, "walls: 10001 points, more than the limit of 10000");
 }
 
 #[test]
 fn one_more_obstacle_is_refused() {
     let text = khepera_rl::large_arena_toml()
         + "[[cylinder]]\ncenter = [50000.0, 50000.0]\nradius = 1.0\n";
-    let err = parse(&text).unwrap_err();
-    assert!(
-        err.contains("obstacles: 10001 obstacles, more than the limit of 10000"),
-        "{err}"
+    assert_refused(
+        &text,
+        "obstacles: 10001 obstacles, more than the limit of 10000",
     );
 }
 
@@ -67,7 +73,7 @@ fn a_huge_size_is_named_as_written_with_its_line() {
 
 #[test]
 fn dev_zero_and_a_fifo_are_refused_without_reading() {
-    let err = Arena::resolve("/dev/zero").unwrap_err().to_string();
+    let err = resolve_err("/dev/zero");
     assert_eq!(err, "/dev/zero: is a character device, not a regular file");
     let dir = tempfile::tempdir().unwrap();
     let fifo = dir.path().join("arena.toml");
@@ -76,9 +82,7 @@ fn dev_zero_and_a_fifo_are_refused_without_reading() {
         .status()
         .unwrap();
     assert!(status.success());
-    let err = Arena::resolve(fifo.to_str().unwrap())
-        .unwrap_err()
-        .to_string();
+    let err = resolve_err(fifo.to_str().unwrap());
     assert!(
         err.ends_with("is a FIFO (named pipe), not a regular file"),
         "{err}"
@@ -94,9 +98,7 @@ fn an_arena_file_over_the_limit_is_refused() {
         text.push_str("# padding padding padding padding padding padding padding padding\n");
     }
     std::fs::write(&path, text).unwrap();
-    let err = Arena::resolve(path.to_str().unwrap())
-        .unwrap_err()
-        .to_string();
+    let err = resolve_err(path.to_str().unwrap());
     assert!(
         err.contains("larger than the 4 MiB limit for an arena file"),
         "{err}"

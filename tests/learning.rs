@@ -56,29 +56,24 @@ fn assert_clearly_below_random(kind: LearnerKind, iterations: u32) {
     );
 }
 
-#[test]
-fn qtable_after_4000_moves() {
-    assert_clearly_below_random(LearnerKind::Qtable, 4_000);
+/// One test per learner and paper budget: `name: kind, moves;`.
+macro_rules! clearly_below_random {
+    ($($name:ident: $kind:ident, $moves:expr;)*) => {
+        $(
+            #[test]
+            fn $name() {
+                assert_clearly_below_random(LearnerKind::$kind, $moves);
+            }
+        )*
+    };
 }
 
-#[test]
-fn hamming1_after_2000_moves() {
-    assert_clearly_below_random(LearnerKind::Hamming1, 2_000);
-}
-
-#[test]
-fn clustering_after_2000_moves() {
-    assert_clearly_below_random(LearnerKind::Cluster, 2_000);
-}
-
-#[test]
-fn dyna_after_1000_real_moves() {
-    assert_clearly_below_random(LearnerKind::Dyna, 1_000);
-}
-
-#[test]
-fn competitive_mlp_after_500_moves() {
-    assert_clearly_below_random(LearnerKind::Mlp, 500);
+clearly_below_random! {
+    qtable_after_4000_moves: Qtable, 4_000;
+    hamming1_after_2000_moves: Hamming1, 2_000;
+    clustering_after_2000_moves: Cluster, 2_000;
+    dyna_after_1000_real_moves: Dyna, 1_000;
+    competitive_mlp_after_500_moves: Mlp, 500;
 }
 
 /// The paper's headline claim. It does not hold in our simulator with Q-KOHON as the paper

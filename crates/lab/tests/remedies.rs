@@ -57,6 +57,16 @@ fn count(moves: &[Scored], reward: Reward) -> usize {
         .count()
 }
 
+/// 600 control steps of `controller` on `seed`, under the paper's rules and under `remedies`.
+fn paper_and(
+    remedies: &Remedies,
+    seed: u64,
+    controller: &mut dyn Controller,
+) -> ((Indicators, Vec<Scored>), (Indicators, Vec<Scored>)) {
+    let paper = drive(&config(seed, &Remedies::default()), controller, 600);
+    (paper, drive(&config(seed, remedies), controller, 600))
+}
+
 /// Spins on the spot away from the side that senses more.
 struct Spin;
 
@@ -79,8 +89,7 @@ fn the_shuttle_is_punished_when_forbidden_and_measured_as_before() {
         ..Remedies::default()
     };
     for seed in 1..=3 {
-        let (plain, plain_moves) = drive(&config(seed, &Remedies::default()), &mut Shuttle, 600);
-        let (forbidden, moves) = drive(&config(seed, &forbid), &mut Shuttle, 600);
+        let ((plain, plain_moves), (forbidden, moves)) = paper_and(&forbid, seed, &mut Shuttle);
         assert_eq!(
             plain, forbidden,
             "seed {seed}: the indicators count section 1.2"
@@ -117,16 +126,14 @@ fn the_forward_rule_rewards_forward_avoidance_only() {
         ..Remedies::default()
     };
     for seed in 1..=3 {
-        let (_, paper) = drive(&config(seed, &Remedies::default()), &mut Shuttle, 600);
-        let (_, local) = drive(&config(seed, &forward), &mut Shuttle, 600);
+        let ((_, paper), (_, local)) = paper_and(&forward, seed, &mut Shuttle);
         assert!(count(&paper, Reward::Positive) > 10);
         assert_eq!(
             count(&local, Reward::Positive),
             0,
             "seed {seed}: every +1 of the shuttle came from backing away"
         );
-        let (_, paper) = drive(&config(seed, &Remedies::default()), &mut Spin, 600);
-        let (_, local) = drive(&config(seed, &forward), &mut Spin, 600);
+        let ((_, paper), (_, local)) = paper_and(&forward, seed, &mut Spin);
         assert!(count(&paper, Reward::Positive) > 10);
         assert_eq!(
             paper, local,

@@ -11,19 +11,19 @@ use som::{QKohonConfig, QVecConfig};
 /// Exploration horizon of every learner built here.
 pub const HORIZON: u32 = 1_000;
 
-/// Calls `$m!(name, Type, constructor)` for every learner.
+/// Calls `$m!(name, "name", "feature", Type, constructor)` for every learner, its cargo feature named.
 #[macro_export]
 macro_rules! for_each_learner {
     ($m:ident) => {
-        $m!(qtable, $crate::QTable, $crate::qtable);
-        $m!(hamming1, $crate::Hamming, $crate::hamming1);
-        $m!(hamming2, $crate::Hamming, $crate::hamming2);
-        $m!(cluster, $crate::Clustering, $crate::cluster);
-        $m!(dyna, $crate::DynaQ, $crate::dyna);
-        $m!(qcon, $crate::Qcon, $crate::qcon);
-        $m!(mlp, $crate::CompetitiveMlp, $crate::mlp);
-        $m!(som, $crate::QKohon, $crate::som);
-        $m!(som_qvec, $crate::QVecKohon, $crate::som_qvec);
+        $m!(qtable, "qtable", $crate::QTable, $crate::qtable);
+        $m!(hamming1, "hamming1", $crate::Hamming, $crate::hamming1);
+        $m!(hamming2, "hamming2", $crate::Hamming, $crate::hamming2);
+        $m!(cluster, "cluster", $crate::Clustering, $crate::cluster);
+        $m!(dyna, "dyna", $crate::DynaQ, $crate::dyna);
+        $m!(qcon, "qcon", $crate::Qcon, $crate::qcon);
+        $m!(mlp, "mlp", $crate::CompetitiveMlp, $crate::mlp);
+        $m!(som, "som", $crate::QKohon, $crate::som);
+        $m!(som_qvec, "som_qvec", $crate::QVecKohon, $crate::som_qvec);
     };
 }
 
@@ -33,11 +33,36 @@ pub use qlearn::tabular::{Clustering, DynaQ, Hamming, QTable};
 pub use som::{QKohon, QVecKohon};
 
 
-/// Look-up-table Q-learning.
-pub fn qtable(seed: u64) -> QTable {
-    let mut c = QTableConfig::default();
-    c.exploration.horizon = HORIZON;
-    QTable::new(c, seed)
+/// Defines `pub fn name(seed) -> Learner`: the learner with its configuration's defaults but
+/// the exploration horizon [`HORIZON`].
+macro_rules! with_horizon {
+    ($($(#[$doc:meta])* $name:ident: $learner:ident($config:ident);)*) => {
+        $(
+            $(#[$doc])*
+            pub fn $name(seed: u64) -> $learner {
+                let mut c = $config::default();
+                c.exploration.horizon = HORIZON;
+                $learner::new(c, seed)
+            }
+        )*
+    };
+}
+
+with_horizon! {
+    /// Look-up-table Q-learning.
+    qtable: QTable(QTableConfig);
+    /// Statistical clustering.
+    cluster: Clustering(ClusteringConfig);
+    /// Dyna-Q.
+    dyna: DynaQ(DynaQConfig);
+    /// QCON.
+    qcon: Qcon(QconConfig);
+    /// The competitive multilayer perceptron.
+    mlp: CompetitiveMlp(CompetitiveConfig);
+    /// Q-KOHON.
+    som: QKohon(QKohonConfig);
+    /// som-qvec, the Q-KOHON variant with a Q per action in each neurone.
+    som_qvec: QVecKohon(QVecConfig);
 }
 
 fn hamming(seed: u64, radius: u8) -> Hamming {
@@ -55,48 +80,6 @@ pub fn hamming1(seed: u64) -> Hamming {
 /// Hamming generalisation, distance 2.
 pub fn hamming2(seed: u64) -> Hamming {
     hamming(seed, 2)
-}
-
-/// Statistical clustering.
-pub fn cluster(seed: u64) -> Clustering {
-    let mut c = ClusteringConfig::default();
-    c.exploration.horizon = HORIZON;
-    Clustering::new(c, seed)
-}
-
-/// Dyna-Q.
-pub fn dyna(seed: u64) -> DynaQ {
-    let mut c = DynaQConfig::default();
-    c.exploration.horizon = HORIZON;
-    DynaQ::new(c, seed)
-}
-
-/// QCON.
-pub fn qcon(seed: u64) -> Qcon {
-    let mut c = QconConfig::default();
-    c.exploration.horizon = HORIZON;
-    Qcon::new(c, seed)
-}
-
-/// The competitive multilayer perceptron.
-pub fn mlp(seed: u64) -> CompetitiveMlp {
-    let mut c = CompetitiveConfig::default();
-    c.exploration.horizon = HORIZON;
-    CompetitiveMlp::new(c, seed)
-}
-
-/// Q-KOHON.
-pub fn som(seed: u64) -> QKohon {
-    let mut c = QKohonConfig::default();
-    c.exploration.horizon = HORIZON;
-    QKohon::new(c, seed)
-}
-
-/// som-qvec, the Q-KOHON variant with a Q per action in each neurone.
-pub fn som_qvec(seed: u64) -> QVecKohon {
-    let mut c = QVecConfig::default();
-    c.exploration.horizon = HORIZON;
-    QVecKohon::new(c, seed)
 }
 
 /// A fixed pseudo-random sensor vector for step `i` (xorshift; no float division by zero).

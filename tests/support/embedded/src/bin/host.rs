@@ -18,7 +18,7 @@ fn main() {
     let args: Vec<String> = std::env::args().collect();
     if args.get(1).map(String::as_str) == Some("sizes") {
         macro_rules! size {
-            ($name:ident, $ty:ty, $new:path) => {
+            ($name:ident, $feature:literal, $ty:ty, $new:path) => {
                 println!("{} {}", stringify!($name), std::mem::size_of::<$ty>());
             };
         }
@@ -31,7 +31,7 @@ fn main() {
     let learn = mode == "step";
     let n: u32 = n.parse().expect("N");
     macro_rules! go {
-        ($name:ident, $ty:ty, $new:path) => {
+        ($name:ident, $feature:literal, $ty:ty, $new:path) => {
             if name == stringify!($name) {
                 run($new(7), learn, n);
                 return;

@@ -14,42 +14,16 @@ fn panic(_: &core::panic::PanicInfo) -> ! {
     loop {}
 }
 
-#[cfg(feature = "qtable")]
-fn learner() -> budget::QTable {
-    budget::qtable(black_box(7))
+/// `learner()`: the learner whose feature is on.
+macro_rules! learner_of_feature {
+    ($name:ident, $feature:literal, $ty:ty, $new:path) => {
+        #[cfg(feature = $feature)]
+        fn learner() -> $ty {
+            $new(black_box(7))
+        }
+    };
 }
-#[cfg(feature = "hamming1")]
-fn learner() -> budget::Hamming {
-    budget::hamming1(black_box(7))
-}
-#[cfg(feature = "hamming2")]
-fn learner() -> budget::Hamming {
-    budget::hamming2(black_box(7))
-}
-#[cfg(feature = "cluster")]
-fn learner() -> budget::Clustering {
-    budget::cluster(black_box(7))
-}
-#[cfg(feature = "dyna")]
-fn learner() -> budget::DynaQ {
-    budget::dyna(black_box(7))
-}
-#[cfg(feature = "qcon")]
-fn learner() -> budget::Qcon {
-    budget::qcon(black_box(7))
-}
-#[cfg(feature = "mlp")]
-fn learner() -> budget::CompetitiveMlp {
-    budget::mlp(black_box(7))
-}
-#[cfg(feature = "som")]
-fn learner() -> budget::QKohon {
-    budget::som(black_box(7))
-}
-#[cfg(feature = "som_qvec")]
-fn learner() -> budget::QVecKohon {
-    budget::som_qvec(black_box(7))
-}
+budget::for_each_learner!(learner_of_feature);
 
 /// The entry point: build the learner, then decide and learn forever.
 #[unsafe(no_mangle)]
