@@ -325,6 +325,17 @@ def assert_same_info(ia: dict[str, Any], ib: dict[str, Any]) -> None:
             assert np.array_equal(ia[key], ib[key]), key
 
 
+def assert_random_steps_alike(vec: Any, sync: Any, seed: int) -> None:
+    """Ten steps of the same random actions (drawn from ``seed``) give the same values."""
+    rng = np.random.default_rng(seed)
+    for _ in range(10):
+        actions = rng.integers(0, 25, size=3)
+        a, b = vec.step(actions), sync.step(actions)
+        for x, y in zip(a[:4], b[:4]):
+            assert x.dtype == y.dtype and np.array_equal(x, y)
+        assert_same_info(a[4], b[4])
+
+
 def test_same_step_autoreset_equals_sync_value_for_value() -> None:
     from gymnasium.vector import AutoresetMode
 
@@ -334,13 +345,7 @@ def test_same_step_autoreset_equals_sync_value_for_value() -> None:
     sync = gym.make_vec(k.ENV_ID, num_envs=3, max_episode_steps=4, vectorization_mode="sync",
                         vector_kwargs={"autoreset_mode": mode})
     assert np.array_equal(vec.reset(seed=[1, 2, 3])[0], sync.reset(seed=[1, 2, 3])[0])
-    rng = np.random.default_rng(0)
-    for _ in range(10):
-        actions = rng.integers(0, 25, size=3)
-        a, b = vec.step(actions), sync.step(actions)
-        for x, y in zip(a[:4], b[:4]):
-            assert x.dtype == y.dtype and np.array_equal(x, y)
-        assert_same_info(a[4], b[4])
+    assert_random_steps_alike(vec, sync, 0)
 
 
 @pytest.mark.parametrize("mode", ["NextStep", "SameStep"])
@@ -353,13 +358,7 @@ def test_the_package_make_vec_takes_syncs_vector_kwargs(mode: str) -> None:
     assert vec.metadata["autoreset_mode"] == sync.metadata["autoreset_mode"]
     assert vec.metadata["autoreset_mode"].value == mode
     assert np.array_equal(vec.reset(seed=5)[0], sync.reset(seed=5)[0])
-    rng = np.random.default_rng(1)
-    for _ in range(10):
-        actions = rng.integers(0, 25, size=3)
-        a, b = vec.step(actions), sync.step(actions)
-        for x, y in zip(a[:4], b[:4]):
-            assert x.dtype == y.dtype and np.array_equal(x, y)
-        assert_same_info(a[4], b[4])
+    assert_random_steps_alike(vec, sync, 1)
     # Gymnasium's own make_vec refuses the same call in this mode, before the env is built.
     with pytest.raises(gym.error.Error, match="vector_kwargs"):
         gym.make_vec(k.ENV_ID, num_envs=3, vectorization_mode="vector_entry_point", **kwargs)
