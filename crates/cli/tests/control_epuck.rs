@@ -8,7 +8,7 @@ use std::process::{Command, Output};
 
 mod common;
 
-use common::pty_peer::{Dialect, Fault, control_against, last_speed};
+use common::pty_peer::{Dialect, Fault, control_against, last_speed, sensing_fails_after_30};
 use common::{KHEPERA, Server, control_until_signal, json, words};
 
 #[test]
@@ -122,13 +122,7 @@ fn run(script: fn(usize, &str) -> Fault) -> (Output, Vec<String>) {
 
 #[test]
 fn garbled_replies_fail_clearly_with_the_motors_stopped() {
-    let (out, commands) = run(|k, line| {
-        if k > 30 && line == "N" {
-            Fault::Garble
-        } else {
-            Fault::Answer
-        }
-    });
+    let (out, commands) = run(|k, line| sensing_fails_after_30(k, line, Fault::Garble));
     let stderr = String::from_utf8_lossy(&out.stderr);
     assert_eq!(out.status.code(), Some(1), "{stderr}");
     assert!(stderr.contains("command `N` failed 3 times"), "{stderr}");
@@ -139,13 +133,7 @@ fn garbled_replies_fail_clearly_with_the_motors_stopped() {
 
 #[test]
 fn silence_fails_clearly_with_the_motors_stopped() {
-    let (out, commands) = run(|k, line| {
-        if k > 30 && line == "N" {
-            Fault::Drop
-        } else {
-            Fault::Answer
-        }
-    });
+    let (out, commands) = run(|k, line| sensing_fails_after_30(k, line, Fault::Drop));
     let stderr = String::from_utf8_lossy(&out.stderr);
     assert_eq!(out.status.code(), Some(1), "{stderr}");
     assert!(stderr.contains("no reply within 50ms"), "{stderr}");

@@ -10,7 +10,9 @@ use std::time::Duration;
 
 mod common;
 
-use common::pty_peer::{Dialect, Fault, control_against, last_speed, mix, peer};
+use common::pty_peer::{
+    Dialect, Fault, control_against, last_speed, mix, peer, sensing_fails_after_30,
+};
 use common::{KHEPERA, json};
 
 /// The Khepera's answers.
@@ -53,16 +55,7 @@ fn run_with(
 
 #[test]
 fn dropped_sensor_replies_stop_the_robot_and_fail_clearly() {
-    let (out, commands) = run(
-        |k, line| {
-            if k > 30 && line == "N" {
-                Fault::Drop
-            } else {
-                Fault::Answer
-            }
-        },
-        "5",
-    );
+    let (out, commands) = run(|k, line| sensing_fails_after_30(k, line, Fault::Drop), "5");
     let stderr = String::from_utf8_lossy(&out.stderr);
     assert_eq!(out.status.code(), Some(1), "{stderr}");
     assert!(stderr.contains("robot failed after 11 cycles"), "{stderr}");
@@ -81,13 +74,7 @@ fn dropped_sensor_replies_stop_the_robot_and_fail_clearly() {
 #[test]
 fn garbled_sensor_replies_stop_the_robot_and_fail_clearly() {
     let (out, commands) = run(
-        |k, line| {
-            if k > 30 && line == "N" {
-                Fault::Garble
-            } else {
-                Fault::Answer
-            }
-        },
+        |k, line| sensing_fails_after_30(k, line, Fault::Garble),
         "5",
     );
     let stderr = String::from_utf8_lossy(&out.stderr);

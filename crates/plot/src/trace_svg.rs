@@ -6,7 +6,7 @@ use khepera_sim::{Arena, Obstacle, Pose};
 use plotters::prelude::*;
 
 use crate::error::PlotError;
-use crate::svg::write_svg;
+use crate::svg::{DrawError, Svg, write_svg};
 
 /// Pixels per millimetre.
 const SCALE: f64 = 2.0;
@@ -79,12 +79,7 @@ pub fn write_trace(
         for centre in points {
             root.draw(&Circle::new(centre, 2, BLACK.filled()))?;
         }
-        root.draw(&Text::new(
-            title.to_string(),
-            (MARGIN as i32, (MARGIN * 0.5) as i32),
-            ("sans-serif", 16),
-        ))?;
-        Ok(())
+        draw_title(root, title)
     })
 }
 
@@ -106,13 +101,17 @@ pub fn write_arena(path: &Path, arena: &Arena, title: &str) -> Result<(), PlotEr
             let tip = frame.px(x + BODY_RADIUS_MM * c, y + BODY_RADIUS_MM * s);
             root.draw(&PathElement::new(vec![frame.px(x, y), tip], start))?;
         }
-        root.draw(&Text::new(
-            title.to_string(),
-            (MARGIN as i32, (MARGIN * 0.5) as i32),
-            ("sans-serif", 16),
-        ))?;
-        Ok(())
+        draw_title(root, title)
     })
+}
+
+/// `title` above the arena.
+fn draw_title(root: &Svg<'_>, title: &str) -> Result<(), DrawError> {
+    root.draw(&Text::new(
+        title.to_string(),
+        (MARGIN as i32, (MARGIN * 0.5) as i32),
+        ("sans-serif", 16),
+    ))
 }
 
 fn draw_arena<DB: DrawingBackend>(

@@ -34,6 +34,16 @@ pub enum Fault {
     Corrupt,
 }
 
+/// The script of a robot whose sensing fails after command 30: every `N` from then on meets
+/// `fault`, every other command is answered.
+pub fn sensing_fails_after_30(k: usize, line: &str, fault: Fault) -> Fault {
+    if k > 30 && line == "N" {
+        fault
+    } else {
+        Fault::Answer
+    }
+}
+
 /// SplitMix64: the noise of [`Fault::Corrupt`], a pure function of the command's index.
 pub fn mix(mut z: u64) -> u64 {
     z = z.wrapping_add(0x9E37_79B9_7F4A_7C15);
