@@ -11,25 +11,9 @@ use std::time::Duration;
 mod common;
 
 use common::pty_peer::{
-    Dialect, Fault, control_against, last_speed, mix, peer, sensing_fails_after_30,
+    Fault, KHEPERA_DIALECT, control_against, last_speed, mix, peer, sensing_fails_after_30,
 };
 use common::{KHEPERA, json};
-
-/// The Khepera's answers.
-const KHEPERA_DIALECT: Dialect = Dialect {
-    answer,
-    garbled: b"N,\xff\xfe12,,7\r\n",
-};
-
-fn answer(line: &str) -> String {
-    match line.as_bytes().first() {
-        Some(b'B') => "b,5.02,5.01\r\n".into(),
-        Some(b'N') => "n,0,0,0,0,600,300,0,0\r\n".into(),
-        Some(b'H') => "h,0,0\r\n".into(),
-        Some(b'D') => "d\r\n".into(),
-        _ => "z,Protocol error\r\n".into(),
-    }
-}
 
 fn run(script: fn(usize, &str) -> Fault, duration_s: &str) -> (Output, Vec<String>) {
     run_with(

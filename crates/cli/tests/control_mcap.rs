@@ -15,7 +15,7 @@ use serde_json::Value;
 
 mod common;
 
-use common::{Server, control_until_signal, khepera};
+use common::{Server, control_until_signal, khepera, words_then};
 
 fn succeeded(out: &Output) -> Value {
     common::assert_success(out);
@@ -37,18 +37,16 @@ fn a_learning_model_on_a_serial_robot_is_recorded_move_by_move() {
     let server = Server::start();
     let out = common::control(
         &server.path,
-        &[
-            "--cycles",
-            "50",
-            "--controller",
-            "model",
-            "--model",
-            &model,
-            "--learn",
-            "--json",
-            "--mcap",
-            mcap.to_str().unwrap(),
-        ],
+        &words_then(
+            "--cycles 50 --controller model --model",
+            &[
+                &model,
+                "--learn",
+                "--json",
+                "--mcap",
+                mcap.to_str().unwrap(),
+            ],
+        ),
     );
     let report = succeeded(&out);
     assert_eq!(report["ending"], "completed", "{report}");
@@ -146,33 +144,16 @@ fn a_simulated_robots_odometry_follows_the_simulated_path() {
     let dir = tempfile::tempdir().unwrap();
     let control = dir.path().join("control.mcap");
     let run = dir.path().join("run.mcap");
-    let report = succeeded(&khepera(&[
-        "control",
-        "--robot",
-        "sim:a4",
-        "--seed",
-        "2",
-        "--period-ms",
-        "2",
-        "--cycles",
-        "100",
-        "--json",
-        "--mcap",
-        control.to_str().unwrap(),
-    ]));
+    let report = succeeded(&khepera(&words_then(
+        "control --robot sim:a4 --seed 2 --period-ms 2 --cycles 100 --json --mcap",
+        &[control.to_str().unwrap()],
+    )));
     assert_eq!(report["cycles"], 100);
     // The same vehicle, seed and arena, recorded by `run`: the simulator's true poses.
-    let out = khepera(&[
-        "run",
-        "--runs",
-        "1",
-        "--seed",
-        "2",
-        "--steps",
-        "99",
-        "--mcap",
-        run.to_str().unwrap(),
-    ]);
+    let out = khepera(&words_then(
+        "run --runs 1 --seed 2 --steps 99 --mcap",
+        &[run.to_str().unwrap()],
+    ));
     common::assert_success(&out);
     let (estimated, truth) = (
         Recording::open(&control).unwrap(),

@@ -1,8 +1,9 @@
 //! `khepera control` stops the motors when its learner panics, and a signal waits for no more
 //! than the piece of work under way. The robot is an independent stand-in: a child process (this
 //! test binary run again, as [`stand_in`]) answering the serial protocol on a pseudo-terminal
-//! with fixed readings, and logging every command line it receives. The faults come from the
-//! debug builds' test hook `KHEPERA_TEST_LEARNER_FAULT` (`crates/cli/src/commands/control/fault.rs`).
+//! with the fixed readings of `pty_peer::KHEPERA_DIALECT`, and logging every command line it
+//! receives. The faults come from the debug builds' test hook `KHEPERA_TEST_LEARNER_FAULT`
+//! (`crates/cli/src/commands/control/fault.rs`).
 #![cfg(debug_assertions)]
 
 use std::io::{BufRead, BufReader, Read, Write};
@@ -17,22 +18,10 @@ use khepera_robot::{STOP_BUDGET, open_pty};
 mod common;
 
 use common::KHEPERA;
+use common::pty_peer::{Lines, khepera_answer};
 
 /// Set in the stand-in child's environment.
 const STAND_IN: &str = "KHEPERA_STAND_IN_ROBOT";
-
-/// The replies of a Khepera whose front-right sensors see an obstacle (so every move is the
-/// avoidance module's, and every cycle after the first learns); the same fixed readings as
-/// the fault peer of `control_faults.rs`.
-fn answer(line: &str) -> &'static str {
-    match line.as_bytes().first() {
-        Some(b'B') => "b,5.02,5.01\r\n",
-        Some(b'N') => "n,0,0,0,0,600,300,0,0\r\n",
-        Some(b'H') => "h,0,0\r\n",
-        Some(b'D') => "d\r\n",
-        _ => "z,Protocol error\r\n",
-    }
-}
 
 /// The stand-in robot: when run by [`StandIn::start`], prints `path DEVICE`, then `got LINE`
 /// for every command line before answering it, until its stdin closes.
@@ -51,24 +40,15 @@ fn stand_in() {
         let _ = std::io::stdin().read_to_end(&mut Vec::new());
         std::process::exit(0);
     });
-    let (mut line, mut buf) = (Vec::new(), [0u8; 256]);
+    let (mut lines, mut buf) = (Lines::default(), [0u8; 256]);
     loop {
         let Ok(n) = served.read(&mut buf) else {
             continue;
         };
-        for &b in &buf[..n] {
-            if b != b'\n' && b != b'\r' {
-                line.push(b);
-                continue;
-            }
-            if line.is_empty() {
-                continue;
-            }
-            let text = String::from_utf8_lossy(&line).into_owned();
-            line.clear();
+        for text in lines.complete(&buf[..n]) {
             writeln!(out, "got {text}").unwrap();
             out.flush().unwrap();
-            served.write_all(answer(&text).as_bytes()).unwrap();
+            served.write_all(khepera_answer(&text).as_bytes()).unwrap();
         }
     }
 }

@@ -31,18 +31,26 @@ fn json(args: &[&str]) -> serde_json::Value {
     common::json(&common::succeeds(args))
 }
 
+/// `learner` trained for `iterations` moves and saved in `dir`, then inspected: as text and as
+/// JSON.
+fn inspected(dir: &Path, learner: &str, iterations: &str) -> (String, serde_json::Value) {
+    let model = trained(dir, learner, iterations);
+    (
+        ok(&["inspect", &model]),
+        json(&["inspect", &model, "--json"]),
+    )
+}
+
 #[test]
 fn a_saved_som_shows_its_four_by_four_map() {
     let dir = tempfile::tempdir().unwrap();
-    let model = trained(dir.path(), "som", "40");
-    let text = ok(&["inspect", &model]);
+    let (text, j) = inspected(dir.path(), "som", "40");
     assert!(
         text.contains("Q-KOHON") && text.contains("176 connections"),
         "{text}"
     );
     assert!(text.contains("learned from 40 moves"), "{text}");
     assert!(text.contains("N1 ") && text.contains("N16 "), "{text}");
-    let j = json(&["inspect", &model, "--json"]);
     assert_eq!(j["learner"], "som");
     assert_eq!(j["iterations"], 40);
     assert_eq!(j["memory"]["connections"], 176);
@@ -58,13 +66,11 @@ fn a_saved_som_shows_its_four_by_four_map() {
 #[test]
 fn a_saved_qtable_shows_its_table() {
     let dir = tempfile::tempdir().unwrap();
-    let model = trained(dir.path(), "qtable", "100");
-    let text = ok(&["inspect", &model]);
+    let (text, j) = inspected(dir.path(), "qtable", "100");
     assert!(
         text.contains("non-null Q values") && text.contains("situations seen"),
         "{text}"
     );
-    let j = json(&["inspect", &model, "--json"]);
     assert_eq!(j["learner"], "qtable");
     assert_eq!(j["memory"]["entries"], 6400);
     let details = &j["details"];
@@ -82,13 +88,11 @@ fn a_saved_qtable_shows_its_table() {
 #[test]
 fn a_saved_mlp_shows_its_weight_matrices() {
     let dir = tempfile::tempdir().unwrap();
-    let model = trained(dir.path(), "mlp", "30");
-    let text = ok(&["inspect", &model]);
+    let (text, j) = inspected(dir.path(), "mlp", "30");
     assert!(
         text.contains("hidden (tanh)") && text.contains("right-"),
         "{text}"
     );
-    let j = json(&["inspect", &model, "--json"]);
     let layers = j["details"]["layers"].as_array().unwrap();
     let connections: usize = layers
         .iter()

@@ -11,7 +11,7 @@ use std::time::{Duration, Instant};
 
 mod common;
 
-use common::{assert_success, fails, khepera, succeeds, words};
+use common::{assert_success, fails, khepera, succeeds, words, words_then};
 
 fn s(path: &Path) -> &str {
     path.to_str().expect("UTF-8 path")
@@ -88,35 +88,21 @@ fn a_busy_live_port_leaves_every_old_output_as_it_was() {
             "--trace",
             old.path(1),
         ],
-        vec![
-            "train",
-            "--learner",
-            "qtable",
-            "--runs",
-            "1",
-            "--iterations",
-            "50",
-            "--mcap",
-            old.path(0),
-            "--save",
-            old.path(2),
-        ],
-        vec![
-            "control",
-            "--robot",
-            "sim",
-            "--cycles",
-            "5",
-            "--controller",
-            "model",
-            "--model",
-            s(&model),
-            "--learn",
-            "--save",
-            old.path(2),
-            "--mcap",
-            old.path(0),
-        ],
+        words_then(
+            "train --learner qtable --runs 1 --iterations 50 --mcap",
+            &[old.path(0), "--save", old.path(2)],
+        ),
+        words_then(
+            "control --robot sim --cycles 5 --controller model --model",
+            &[
+                s(&model),
+                "--learn",
+                "--save",
+                old.path(2),
+                "--mcap",
+                old.path(0),
+            ],
+        ),
     ];
     for args in &mut commands {
         args.extend(["--live", &addr]);
@@ -167,17 +153,10 @@ fn a_later_check_failing_leaves_every_old_output_as_it_was() {
             "--record-q records a map's",
         ),
         (
-            vec![
-                "control",
-                "--robot",
-                "sim",
-                "--cycles",
-                "5",
-                "--mcap",
-                old.path(0),
-                "--live",
-                "127.0.0.1:99999",
-            ],
+            words_then(
+                "control --robot sim --cycles 5 --mcap",
+                &[old.path(0), "--live", "127.0.0.1:99999"],
+            ),
             "is not 0-65535",
         ),
         (
@@ -199,20 +178,10 @@ fn a_later_check_failing_leaves_every_old_output_as_it_was() {
         (vec!["--test-arena", "no-such-arena"], "no-such-arena"),
         (vec!["--every", "0"], "every"),
     ] {
-        let mut args = vec![
-            "compare",
-            "--learners",
-            "qtable",
-            "--runs",
-            "1",
-            "--budget",
-            "50",
-            "--out",
-            s(&out),
-            "--mcap",
-            "--csv",
-            old.path(3),
-        ];
+        let mut args = words_then(
+            "compare --learners qtable --runs 1 --budget 50 --out",
+            &[s(&out), "--mcap", "--csv", old.path(3)],
+        );
         args.extend(extra);
         let err = fails(&args);
         assert!(err.contains(reason), "{args:?}: {err}");
@@ -228,19 +197,10 @@ fn a_figure_name_that_is_a_directory_is_refused_before_the_comparison() {
     let out = dir.path().join("out");
     std::fs::create_dir_all(out.join("l_plus.svg")).unwrap();
     let csv = dir.path().join("rows.csv");
-    let err = fails(&[
-        "compare",
-        "--learners",
-        "qtable",
-        "--runs",
-        "1",
-        "--budget",
-        "100",
-        "--csv",
-        s(&csv),
-        "--out",
-        s(&out),
-    ]);
+    let err = fails(&words_then(
+        "compare --learners qtable --runs 1 --budget 100 --csv",
+        &[s(&csv), "--out", s(&out)],
+    ));
     assert!(
         err.contains("l_plus.svg: is a directory, not a regular file"),
         "{err}"
@@ -286,44 +246,22 @@ fn every_picture_command_refuses_a_directory_spelling_before_its_work() {
     let dir = tempfile::tempdir().unwrap();
     let slash = format!("{}/", s(dir.path()));
     let model = dir.path().join("som.kmodel");
-    succeeds(&[
-        "train",
-        "--learner",
-        "som",
-        "--runs",
-        "1",
-        "--iterations",
-        "5",
-        "--test-moves",
-        "5",
-        "--save",
-        s(&model),
-    ]);
+    succeeds(&words_then(
+        "train --learner som --runs 1 --iterations 5 --test-moves 5 --save",
+        &[s(&model)],
+    ));
     let recording = dir.path().join("rec.mcap");
-    succeeds(&[
-        "run",
-        "--runs",
-        "1",
-        "--steps",
-        "20",
-        "--mcap",
-        s(&recording),
-    ]);
+    succeeds(&words_then(
+        "run --runs 1 --steps 20 --mcap",
+        &[s(&recording)],
+    ));
     for args in [
         vec!["sensor-response", "--svg", &slash],
         vec!["inspect", s(&model), "--svg", &slash],
         vec!["trace", s(&recording), "--svg", &slash],
         vec!["run", "--steps", "20", "--trace", &slash],
         vec!["run", "--steps", "20", "--mcap", &slash],
-        vec![
-            "compare",
-            "--learners",
-            "qtable",
-            "--runs",
-            "1",
-            "--csv",
-            &slash,
-        ],
+        words_then("compare --learners qtable --runs 1 --csv", &[&slash]),
     ] {
         let err = fails(&args);
         assert!(
@@ -354,20 +292,10 @@ fn names_at_the_length_limit_work_and_derived_names_beyond_it_fail_first() {
     // must fit too, so 247 bytes is its longest name, and 250 bytes is refused before the
     // robot moves.
     let control = |model: &Path| {
-        khepera(&[
-            "control",
-            "--robot",
-            "sim",
-            "--cycles",
-            "10",
-            "--controller",
-            "model",
-            "--model",
-            s(&start),
-            "--learn",
-            "--save",
-            s(model),
-        ])
+        khepera(&words_then(
+            "control --robot sim --cycles 10 --controller model --model",
+            &[s(&start), "--learn", "--save", s(model)],
+        ))
     };
     let model = dir.path().join(format!("{}.kmodel", "n".repeat(240)));
     assert_success(&control(&model));
@@ -382,32 +310,18 @@ fn names_at_the_length_limit_work_and_derived_names_beyond_it_fail_first() {
     );
     assert!(!too_long.exists());
     let csv = name(".csv");
-    succeeds(&[
-        "compare",
-        "--learners",
-        "qtable",
-        "--runs",
-        "1",
-        "--budget",
-        "50",
-        "--csv",
-        s(&csv),
-    ]);
+    succeeds(&words_then(
+        "compare --learners qtable --runs 1 --budget 50 --csv",
+        &[s(&csv)],
+    ));
     assert!(csv.is_file());
     // Derived names longer than the limit: refused before any learning or recording.
     let save = dir.path().join(format!("{}.kmodel", "m".repeat(245)));
     let mcap = dir.path().join("rec.mcap");
-    let err = fails(&[
-        "train",
-        "--learner",
-        "qtable",
-        "--runs",
-        "2",
-        "--save",
-        s(&save),
-        "--mcap",
-        s(&mcap),
-    ]);
+    let err = fails(&words_then(
+        "train --learner qtable --runs 2 --save",
+        &[s(&save), "--mcap", s(&mcap)],
+    ));
     assert!(
         err.contains(
             "-run1.kmodel: cannot be written: its file name is 257 bytes, longer than \
@@ -436,19 +350,10 @@ fn train_with_a_busy_port_fails_before_any_run_starts() {
     let started = Instant::now();
     // Four runs of ten million learning moves take minutes (two at a time on two cores: a run
     // started beside the first would go on to its end); the port is bound before the first.
-    let err = fails(&[
-        "train",
-        "--learner",
-        "qtable",
-        "--runs",
-        "4",
-        "--iterations",
-        "10000000",
-        "--test-moves",
-        "10",
-        "--live",
-        &addr,
-    ]);
+    let err = fails(&words_then(
+        "train --learner qtable --runs 4 --iterations 10000000 --test-moves 10 --live",
+        &[&addr],
+    ));
     assert!(err.contains("cannot serve the live view"), "{err}");
     assert!(
         started.elapsed() < Duration::from_secs(15),
@@ -505,16 +410,10 @@ fn names_from_files_are_printed_with_control_characters_escaped() {
         !stdout.contains('\x1b'),
         "a raw escape reached the terminal: {stdout:?}"
     );
-    let json = succeeds(&[
-        "run",
-        "--runs",
-        "1",
-        "--steps",
-        "20",
-        "--arena",
-        s(&arena),
-        "--json",
-    ]);
+    let json = succeeds(&words_then(
+        "run --runs 1 --steps 20 --arena",
+        &[s(&arena), "--json"],
+    ));
     let report: serde_json::Value = serde_json::from_slice(&json.stdout).unwrap();
     assert_eq!(
         report["arena"], "evil\x1b[31m",

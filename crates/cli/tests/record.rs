@@ -15,6 +15,8 @@ use serde_json::Value;
 
 mod common;
 
+use common::words_then;
+
 use common::stdout as khepera;
 
 fn assert_indicators(recording: &Recording, run: &Value) {
@@ -66,20 +68,10 @@ fn train_mcap_records_learning_and_test_of_the_first_seed() {
     let dir = tempfile::tempdir().unwrap();
     let path = dir.path().join("train.mcap");
     let p = path.to_str().unwrap();
-    let out = khepera(&[
-        "train",
-        "--learner",
-        "qtable",
-        "--iterations",
-        "80",
-        "--test-moves",
-        "40",
-        "--runs",
-        "2",
-        "--json",
-        "--mcap",
-        p,
-    ]);
+    let out = khepera(&words_then(
+        "train --learner qtable --iterations 80 --test-moves 40 --runs 2 --json --mcap",
+        &[p],
+    ));
     let json: Value = serde_json::from_str(&out).unwrap();
     let rec = Recording::open(&path).unwrap();
     assert_eq!(rec.seed(), Some(1));
@@ -128,17 +120,10 @@ fn trace_draws_the_recorded_path() {
     let dir = tempfile::tempdir().unwrap();
     let path = dir.path().join("run.mcap");
     let svg = dir.path().join("trace.svg");
-    khepera(&[
-        "run",
-        "--runs",
-        "1",
-        "--steps",
-        "300",
-        "--arena",
-        "cluttered",
-        "--mcap",
-        path.to_str().unwrap(),
-    ]);
+    khepera(&words_then(
+        "run --runs 1 --steps 300 --arena cluttered --mcap",
+        &[path.to_str().unwrap()],
+    ));
     khepera(&[
         "trace",
         path.to_str().unwrap(),
@@ -286,15 +271,10 @@ fn a_killed_run_leaves_a_readable_file() {
 fn bench_record_reports_the_recording_it_kept() {
     let dir = tempfile::tempdir().unwrap();
     let path = dir.path().join("bench.mcap");
-    let out = khepera(&[
-        "bench-record",
-        "--steps",
-        "300",
-        "--repeats",
-        "2",
-        "--keep",
-        path.to_str().unwrap(),
-    ]);
+    let out = khepera(&words_then(
+        "bench-record --steps 300 --repeats 2 --keep",
+        &[path.to_str().unwrap()],
+    ));
     for part in [
         "plain run",
         "recorded run",

@@ -11,6 +11,8 @@ use serde_json::Value;
 
 mod common;
 
+use common::words_then;
+
 fn stderr(args: &[&str]) -> String {
     String::from_utf8(common::succeeds(args).stderr).expect("UTF-8 output")
 }
@@ -116,22 +118,10 @@ fn a_relieved_model_records_the_moves_its_reflex_chose() {
 fn a_relieved_training_records_the_reflex_share_of_each_phase() {
     let dir = tempfile::tempdir().unwrap();
     let path = dir.path().join("train.mcap");
-    let out = common::stdout(&[
-        "train",
-        "--learner",
-        "qtable",
-        "--runs",
-        "1",
-        "--iterations",
-        "300",
-        "--test-moves",
-        "100",
-        "--reflexes",
-        "braitenberg",
-        "--json",
-        "--mcap",
-        path.to_str().unwrap(),
-    ]);
+    let out = common::stdout(&words_then(
+        "train --learner qtable --runs 1 --iterations 300 --test-moves 100 --reflexes braitenberg --json --mcap",
+        &[path.to_str().unwrap()],
+    ));
     let json: Value = serde_json::from_str(&out).unwrap();
     let run = &json["runs"][0];
     let rec = Recording::open(&path).unwrap();
@@ -152,20 +142,10 @@ fn a_relieved_training_records_the_reflex_share_of_each_phase() {
 fn a_relieved_compare_cell_records_its_learning_reflex_moves() {
     let dir = tempfile::tempdir().unwrap();
     let out = dir.path().join("out");
-    common::succeeds(&[
-        "compare",
-        "--runs",
-        "1",
-        "--budget",
-        "50",
-        "--learners",
-        "qtable",
-        "--reflexes",
-        "braitenberg",
-        "--out",
-        out.to_str().unwrap(),
-        "--mcap",
-    ]);
+    common::succeeds(&words_then(
+        "compare --runs 1 --budget 50 --learners qtable --reflexes braitenberg --out",
+        &[out.to_str().unwrap(), "--mcap"],
+    ));
     let rec = Recording::open(&out.join("mcap").join("qtable-seed1.mcap")).unwrap();
     assert_eq!(rec.reflex.keys().collect::<Vec<_>>(), ["learning"]);
     let moves = rec.reflex["learning"];

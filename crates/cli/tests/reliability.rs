@@ -14,7 +14,7 @@ use std::time::{Duration, Instant};
 
 mod common;
 
-use common::{KHEPERA, fails, words};
+use common::{KHEPERA, fails, words, words_then};
 
 /// Runs `args`, which must succeed; returns stderr (what it wrote where).
 fn ok(args: &[&str]) -> String {
@@ -166,17 +166,10 @@ fn a_write_failing_at_the_end_leaves_the_old_recording_and_model_as_they_were() 
     let mcap = dir.path().join("old.mcap");
     std::fs::write(&mcap, b"an earlier recording").unwrap();
     let svg = fs.path().join("trace.svg");
-    let err = fails(&[
-        "run",
-        "--runs",
-        "1",
-        "--steps",
-        "300",
-        "--mcap",
-        s(&mcap),
-        "--trace",
-        s(&svg),
-    ]);
+    let err = fails(&words_then(
+        "run --runs 1 --steps 300 --mcap",
+        &[s(&mcap), "--trace", s(&svg)],
+    ));
     assert!(err.contains("No space left on device"), "{err}");
     assert_eq!(std::fs::read(&mcap).unwrap(), b"an earlier recording");
     // What the run recorded stays beside it, complete, under the partial name.
@@ -241,17 +234,10 @@ fn the_same_file_as_input_and_output_is_refused_before_any_work() {
     );
     let saved = std::fs::read(&model).unwrap();
     let control = |extra: &[&str]| {
-        let mut args = vec![
-            "control",
-            "--robot",
-            "sim",
-            "--controller",
-            "model",
-            "--model",
-            s(&model),
-            "--cycles",
-            "5",
-        ];
+        let mut args = words_then(
+            "control --robot sim --controller model --model",
+            &[s(&model), "--cycles", "5"],
+        );
         args.extend_from_slice(extra);
         fails(&args)
     };

@@ -17,6 +17,14 @@ pub fn words(line: &str) -> Vec<&str> {
     line.split_whitespace().collect()
 }
 
+/// The words of the command line `line`, then `rest` (paths and the like).
+pub fn words_then<'a>(line: &'a str, rest: &[&'a str]) -> Vec<&'a str> {
+    words(line)
+        .into_iter()
+        .chain(rest.iter().copied())
+        .collect()
+}
+
 /// Runs `khepera args` to the end.
 pub fn khepera(args: &[&str]) -> Output {
     Command::new(KHEPERA)

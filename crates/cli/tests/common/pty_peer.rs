@@ -22,6 +22,45 @@ pub struct Dialect {
     pub garbled: &'static [u8],
 }
 
+/// A Khepera whose front-right sensors see an obstacle: every move is the avoidance
+/// module's.
+pub const KHEPERA_DIALECT: Dialect = Dialect {
+    answer: khepera_answer,
+    garbled: b"N,\xff\xfe12,,7\r\n",
+};
+
+/// [`KHEPERA_DIALECT`]'s answer to a command line.
+pub fn khepera_answer(line: &str) -> String {
+    match line.as_bytes().first() {
+        Some(b'B') => "b,5.02,5.01\r\n".into(),
+        Some(b'N') => "n,0,0,0,0,600,300,0,0\r\n".into(),
+        Some(b'H') => "h,0,0\r\n".into(),
+        Some(b'D') => "d\r\n".into(),
+        _ => "z,Protocol error\r\n".into(),
+    }
+}
+
+/// Splits the bytes a port receives into command lines: either line ending ends one, empty
+/// lines are skipped.
+#[derive(Default)]
+pub struct Lines(Vec<u8>);
+
+impl Lines {
+    /// The command lines that `bytes` completes.
+    pub fn complete(&mut self, bytes: &[u8]) -> Vec<String> {
+        let mut lines = Vec::new();
+        for &b in bytes {
+            if b != b'\n' && b != b'\r' {
+                self.0.push(b);
+            } else if !self.0.is_empty() {
+                lines.push(String::from_utf8_lossy(&self.0).into_owned());
+                self.0.clear();
+            }
+        }
+        lines
+    }
+}
+
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum Fault {
     Answer,
@@ -76,23 +115,14 @@ pub fn peer(
     let handle = std::thread::spawn(move || {
         let mut client = Some(client);
         let commands = Arc::new(Mutex::new(Vec::new()));
-        let mut line = Vec::new();
+        let mut lines = Lines::default();
         let mut buf = [0u8; 256];
         while !stop.load(Ordering::SeqCst) {
             let n = match served.read(&mut buf) {
                 Ok(n) => n,
                 Err(_) => continue,
             };
-            for &b in &buf[..n] {
-                if b != b'\n' && b != b'\r' {
-                    line.push(b);
-                    continue;
-                }
-                if line.is_empty() {
-                    continue;
-                }
-                let text = String::from_utf8_lossy(&line).into_owned();
-                line.clear();
+            for text in lines.complete(&buf[..n]) {
                 let k = {
                     let mut c = commands.lock().unwrap();
                     c.push(text.clone());
