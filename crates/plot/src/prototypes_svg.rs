@@ -115,13 +115,10 @@ mod tests {
 
     #[test]
     fn the_prototypes_svg_has_sixteen_panels() {
-        let dir = tempfile::tempdir().unwrap();
-        let path = dir.path().join("map.svg");
         let AnyLearner::Som(learner) = LearnerKind::Som.build(3, 100) else {
             unreachable!()
         };
-        write_prototypes(&path, &learner, "test").unwrap();
-        let svg = std::fs::read_to_string(&path).unwrap();
+        let svg = crate::svg::drawn(|path| write_prototypes(path, &learner, "test"));
         assert_eq!(
             (1..=16)
                 .filter(|k| svg.contains(&format!("\nN{k}\n</text>")))
@@ -133,8 +130,7 @@ mod tests {
             panic!("som-qvec has a map")
         };
         assert_eq!(map.neurons.len(), 16);
-        write_map(&path, &map, "test").unwrap();
-        let svg = std::fs::read_to_string(&path).unwrap();
+        let svg = crate::svg::drawn(|path| write_map(path, &map, "test"));
         assert!(svg.contains("\nN16\n</text>"));
     }
 }

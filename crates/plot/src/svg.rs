@@ -32,3 +32,12 @@ pub(crate) fn write_svg(
     khepera_files::write_atomic(path, svg.as_bytes())?;
     Ok(())
 }
+
+/// The SVG text `write` draws into a file of a fresh directory.
+#[cfg(test)]
+pub(crate) fn drawn(write: impl FnOnce(&Path) -> Result<(), PlotError>) -> String {
+    let dir = tempfile::tempdir().unwrap();
+    let path = dir.path().join("picture.svg");
+    write(&path).unwrap();
+    std::fs::read_to_string(&path).unwrap()
+}

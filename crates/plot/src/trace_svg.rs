@@ -164,11 +164,8 @@ mod tests {
 
     #[test]
     fn an_arena_is_drawn_with_every_obstacle_and_start_pose() {
-        let dir = tempfile::tempdir().unwrap();
-        let path = dir.path().join("arena.svg");
         let arena = Arena::resolve("gen:clutter:7").unwrap();
-        write_arena(&path, &arena, &arena.name).unwrap();
-        let svg = std::fs::read_to_string(&path).unwrap();
+        let svg = crate::svg::drawn(|path| write_arena(path, &arena, &arena.name));
         assert!(svg.contains("gen:clutter:7"));
         // One outline per start pose, one disc per cylinder: plotters draws both as circles.
         let cylinders = arena
