@@ -104,9 +104,7 @@ fn learn(
     reflex_off: bool,
 ) -> Outcome {
     let config = candidate.config(arenas[0], kind, seed);
-    let mut tests: [Vec<Tests>; 2] = [Vec::new(), Vec::new()];
-    let mut off: [Vec<Tests>; 2] = [Vec::new(), Vec::new()];
-    let first_pass = learn_to_10b(
+    let learned = learn_to_10b(
         &config,
         kind,
         seed,
@@ -116,17 +114,20 @@ fn learn(
             seed,
         ),
         |_, _| {},
-        |k, learner| {
-            tests[k] = test_copy(&config, arenas, seed, learner);
-            if reflex_off {
-                off[k] = test_copy(&config, arenas, seed, learner.without_reflexes());
-            }
+        |_, learner| {
+            let tests = test_copy(&config, arenas, seed, learner);
+            let off = if reflex_off {
+                test_copy(&config, arenas, seed, learner.without_reflexes())
+            } else {
+                Vec::new()
+            };
+            (tests, off)
         },
     );
     Outcome {
-        first_pass,
-        tests,
-        reflex_off: reflex_off.then_some(off),
+        first_pass: learned.first_pass,
+        tests: learned.tests,
+        reflex_off: reflex_off.then_some(learned.off),
     }
 }
 

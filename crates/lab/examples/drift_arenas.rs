@@ -134,9 +134,7 @@ fn learn(
     } else {
         plan.next(seed)
     };
-    let mut tests: [Vec<Tests>; 2] = [Vec::new(), Vec::new()];
-    let mut off: [Vec<Tests>; 2] = [Vec::new(), Vec::new()];
-    let first_pass = learn_to_10b(
+    let learned = learn_to_10b(
         &config,
         kind,
         seed,
@@ -155,14 +153,16 @@ fn learn(
             } else {
                 tested
             };
-            tests[k] = test_copy(&config, arenas, seed, learner);
-            off[k] = test_copy(&config, arenas, seed, learner.without_reflexes());
+            (
+                test_copy(&config, arenas, seed, learner),
+                test_copy(&config, arenas, seed, learner.without_reflexes()),
+            )
         },
     );
     Outcome {
-        first_pass,
-        tests,
-        off,
+        first_pass: learned.first_pass,
+        tests: learned.tests,
+        off: learned.off,
     }
 }
 

@@ -97,17 +97,16 @@ pub fn vehicle(arenas: &[&Arena], seed: u64) -> Vec<Tests> {
 
 /// Learns `kind` from `start` (arena, pose, simulator seed) to its paper budget B and on to 10 B, testing the copy in the
 /// criterion's test every `EVERY` moves up to `CRITERION_BUDGET` until one passes.
-/// `before_step(session, moves)` may move the robot between episodes; `at_budget(k, learner)`
-/// sees the copy at B (`k` 0) and at 10 B (`k` 1). Returns the first pass: its learning moves
-/// and L-.
+/// `before_step(session, moves)` may move the robot between episodes; `test(k, learner)` tests
+/// the copy at B (`k` 0) and at 10 B (`k` 1), with its reflex and without.
 pub fn learn_to_10b(
     config: &RunConfig,
     kind: LearnerKind,
     seed: u64,
     (arena, pose, sim_seed): (&Arena, Pose, u64),
     mut before_step: impl FnMut(&mut Session, u32),
-    mut at_budget: impl FnMut(usize, &AnyLearner),
-) -> Option<(u32, f32)> {
+    mut test: impl FnMut(usize, &AnyLearner) -> (Vec<Tests>, Vec<Tests>),
+) -> Learned {
     let mut session = Session::new(
         arena,
         config.sim.clone(),
@@ -122,6 +121,8 @@ pub fn learn_to_10b(
     let criterion = CompareConfig::default();
     let reference = travel_reference(config, seed, &criterion).expect("the vehicle's test");
     let mut first_pass = None;
+    let mut tests: [Vec<Tests>; 2] = [Vec::new(), Vec::new()];
+    let mut off: [Vec<Tests>; 2] = [Vec::new(), Vec::new()];
     let mut steps = 0u64;
     let limit = u64::from(10 * budget) * MAX_STEPS_PER_MOVE + 1_000;
     let mut moves = 0u32;
@@ -144,9 +145,22 @@ pub fn learn_to_10b(
                 }
             }
         }
-        at_budget(k, &learner);
+        (tests[k], off[k]) = test(k, &learner);
     }
-    first_pass
+    Learned {
+        first_pass,
+        tests,
+        off,
+    }
+}
+
+/// What [`learn_to_10b`] found.
+pub struct Learned {
+    /// L- of the first passing criterion test in `a4`, and its learning moves.
+    pub first_pass: Option<(u32, f32)>,
+    /// The tests of the copies at B and at 10 B, with the reflex and without.
+    pub tests: [Vec<Tests>; 2],
+    pub off: [Vec<Tests>; 2],
 }
 
 /// The first passes' cell: how many of `runs` passed, their mean learning moves and mean L-.
