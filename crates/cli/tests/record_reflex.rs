@@ -4,6 +4,7 @@
 //! file's `khepera.reflex` record says the same, and `khepera trace` prints it. A recording
 //! without a reflex has neither flags, nor that record, nor a share line.
 
+use std::collections::BTreeMap;
 use std::path::Path;
 
 use khepera_record::read::Recording;
@@ -17,6 +18,19 @@ fn stderr(args: &[&str]) -> String {
     String::from_utf8(common::succeeds(args).stderr).expect("UTF-8 output")
 }
 
+/// Checks that in `phase` of `rec` neither the reflex nor the learner made every avoidance
+/// move; the recording's reflex summary.
+fn reflex_and_learner<'a>(rec: &'a Recording, phase: &str) -> &'a BTreeMap<String, String> {
+    let moves = rec.reflex[phase];
+    assert!(
+        moves.reflex > 0 && moves.reflex < moves.avoidance,
+        "{phase}: {moves:?}"
+    );
+    rec.reflex_summary
+        .as_ref()
+        .expect("a reflex summary record")
+}
+
 /// The recording's reflex moves of `phase`, checked against `share` (a run report's
 /// `reflex_share`) and `avoidance_moves`, and against the file's reflex summary record.
 fn assert_phase(rec: &Recording, phase: &str, share: &Value, avoidance_moves: &Value) {
@@ -28,14 +42,7 @@ fn assert_phase(rec: &Recording, phase: &str, share: &Value, avoidance_moves: &V
     );
     assert_eq!(moves.share(), share.as_f64().unwrap() as f32, "{phase}");
     // Neither side of the arbitration alone: the flags tell the two apart.
-    assert!(
-        moves.reflex > 0 && moves.reflex < moves.avoidance,
-        "{phase}: {moves:?}"
-    );
-    let summary = rec
-        .reflex_summary
-        .as_ref()
-        .expect("a reflex summary record");
+    let summary = reflex_and_learner(rec, phase);
     let get = |k: &str| summary[&format!("{phase}.{k}")].clone();
     assert_eq!(get("reflex_moves"), moves.reflex.to_string());
     assert_eq!(get("avoidance_moves"), moves.avoidance.to_string());
@@ -151,14 +158,7 @@ fn a_relieved_compare_cell_records_its_learning_reflex_moves() {
     let moves = rec.reflex["learning"];
     let last = rec.indicators.expect("indicators recorded");
     assert_eq!(moves.avoidance, last.avoidance_moves);
-    assert!(
-        moves.reflex > 0 && moves.reflex < moves.avoidance,
-        "{moves:?}"
-    );
-    let summary = rec
-        .reflex_summary
-        .as_ref()
-        .expect("a reflex summary record");
+    let summary = reflex_and_learner(&rec, "learning");
     assert_eq!(summary["learning.reflex_moves"], moves.reflex.to_string());
     // The fixed controllers' cells have no reflex to flag.
     let fixed = Recording::open(&out.join("mcap").join("braitenberg-seed1.mcap")).unwrap();
