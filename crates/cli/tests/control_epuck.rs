@@ -70,8 +70,7 @@ fn an_epuck_recording_dead_reckons_with_the_epucks_wheels() {
 fn a_signal_stops_the_epuck(name: &str, status: i32) {
     let server = Server::start_with(&["--robot-model", "epuck"]);
     let out = control_until_signal(&format!("epuck:{}", server.path), &[], name);
-    let stderr = String::from_utf8_lossy(&out.stderr);
-    assert_eq!(out.status.code(), Some(status), "{stderr}");
+    let stderr = common::exited(&out, status);
     assert!(
         stderr.contains("motors stopped (D,0,0 acknowledged)"),
         "{stderr}"
@@ -123,8 +122,7 @@ fn run(script: fn(usize, &str) -> Fault) -> (Output, Vec<String>) {
 #[test]
 fn garbled_replies_fail_clearly_with_the_motors_stopped() {
     let (out, commands) = run(|k, line| sensing_fails_after_30(k, line, Fault::Garble));
-    let stderr = String::from_utf8_lossy(&out.stderr);
-    assert_eq!(out.status.code(), Some(1), "{stderr}");
+    let stderr = common::exited(&out, 1);
     assert!(stderr.contains("command `N` failed 3 times"), "{stderr}");
     assert!(stderr.contains("motors stopped"), "{stderr}");
     assert_eq!(json(&out)["ending"], "failed");
@@ -134,8 +132,7 @@ fn garbled_replies_fail_clearly_with_the_motors_stopped() {
 #[test]
 fn silence_fails_clearly_with_the_motors_stopped() {
     let (out, commands) = run(|k, line| sensing_fails_after_30(k, line, Fault::Drop));
-    let stderr = String::from_utf8_lossy(&out.stderr);
-    assert_eq!(out.status.code(), Some(1), "{stderr}");
+    let stderr = common::exited(&out, 1);
     assert!(stderr.contains("no reply within 50ms"), "{stderr}");
     assert!(stderr.contains("motors stopped"), "{stderr}");
     assert_eq!(last_speed(&commands), Some("D,0,0"));
@@ -144,8 +141,7 @@ fn silence_fails_clearly_with_the_motors_stopped() {
 #[test]
 fn a_hang_up_is_reported_without_a_panic() {
     let (out, commands) = run(|k, _| if k > 30 { Fault::Close } else { Fault::Answer });
-    let stderr = String::from_utf8_lossy(&out.stderr);
-    assert_eq!(out.status.code(), Some(1), "{stderr}");
+    common::exited(&out, 1);
     assert_eq!(json(&out)["ending"], "failed");
     // Before the hang-up every speed command went out in steps/s.
     assert!(

@@ -40,8 +40,7 @@ fn run_with(
 #[test]
 fn dropped_sensor_replies_stop_the_robot_and_fail_clearly() {
     let (out, commands) = run(|k, line| sensing_fails_after_30(k, line, Fault::Drop), "5");
-    let stderr = String::from_utf8_lossy(&out.stderr);
-    assert_eq!(out.status.code(), Some(1), "{stderr}");
+    let stderr = common::exited(&out, 1);
     assert!(stderr.contains("robot failed after 11 cycles"), "{stderr}");
     assert!(
         stderr.contains("command `N` failed 3 times") && stderr.contains("no reply within 50ms"),
@@ -61,8 +60,7 @@ fn garbled_sensor_replies_stop_the_robot_and_fail_clearly() {
         |k, line| sensing_fails_after_30(k, line, Fault::Garble),
         "5",
     );
-    let stderr = String::from_utf8_lossy(&out.stderr);
-    assert_eq!(out.status.code(), Some(1), "{stderr}");
+    let stderr = common::exited(&out, 1);
     assert!(stderr.contains("garbled reply"), "{stderr}");
     assert!(stderr.contains("motors stopped"), "{stderr}");
     assert_eq!(
@@ -81,8 +79,7 @@ fn a_port_closed_mid_run_is_reported_without_a_panic() {
         &["--period-ms", "20", "--reply-timeout-ms", "1000"],
         "5",
     );
-    let stderr = String::from_utf8_lossy(&out.stderr);
-    assert_eq!(out.status.code(), Some(1), "{stderr}");
+    let stderr = common::exited(&out, 1);
     assert!(stderr.contains("the port was closed"), "{stderr}");
     assert!(
         stderr.contains("D,0,0 was not acknowledged, the motors may still run"),
@@ -126,8 +123,7 @@ fn a_port_closed_mid_run_leaves_the_old_recording_and_model_as_they_were() {
         ],
         "5",
     );
-    let stderr = String::from_utf8_lossy(&out.stderr);
-    assert_eq!(out.status.code(), Some(1), "{stderr}");
+    let stderr = common::exited(&out, 1);
     // The failed run replaced neither file; what it recorded and learned is beside them.
     assert_eq!(std::fs::read(&mcap).unwrap(), b"an earlier recording");
     assert_eq!(std::fs::read(&save).unwrap(), b"an earlier model");
@@ -232,8 +228,7 @@ fn ctrl_c_with_a_silent_robot_stops_at_once_and_says_the_stop_was_not_acknowledg
     let took = signalled.elapsed();
     stop.store(true, Ordering::SeqCst);
     let commands = handle.join().unwrap();
-    let stderr = String::from_utf8_lossy(&out.stderr);
-    assert_eq!(out.status.code(), Some(130), "{stderr}");
+    let stderr = common::exited(&out, 130);
     // Not the 15 s of three 5 s attempts: the wait ends at once, then D,0,0 is tried for
     // the stop budget (500 ms).
     assert!(took < Duration::from_millis(2500), "{took:?}");

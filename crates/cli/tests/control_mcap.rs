@@ -202,8 +202,7 @@ fn an_unwritable_recording_fails_before_the_robot_moves() {
     for path in paths {
         let server = Server::start();
         let out = common::control(&server.path, &["--duration-s", "1", "--mcap", &path]);
-        let stderr = String::from_utf8_lossy(&out.stderr);
-        assert_eq!(out.status.code(), Some(1), "{stderr}");
+        let stderr = common::exited(&out, 1);
         assert!(
             stderr.contains(&format!("cannot write --mcap {path}")),
             "{stderr}"
@@ -225,11 +224,8 @@ fn a_signal_finishes_the_recording(name: &str, status: i32, said: &str) {
     let dir = tempfile::tempdir().unwrap();
     let mcap = dir.path().join("interrupted.mcap");
     let out = control_until_signal("sim:a4", &["--mcap".as_ref(), mcap.as_os_str()], name);
-    let (stdout, stderr) = (
-        String::from_utf8_lossy(&out.stdout),
-        String::from_utf8_lossy(&out.stderr),
-    );
-    assert_eq!(out.status.code(), Some(status), "{stderr}");
+    let stderr = common::exited(&out, status);
+    let stdout = String::from_utf8_lossy(&out.stdout);
     assert!(
         stderr.contains(&format!("interrupted by {said}")),
         "{stderr}"

@@ -102,11 +102,8 @@ fn a_trained_model_drives_learns_and_is_saved() {
 fn a_signal_prints_the_statistics_and_stops_the_motors(name: &str, status: i32, said: &str) {
     let server = Server::start();
     let out = control_until_signal(&format!("serial:{}", server.path), &[], name);
-    let (stdout, stderr) = (
-        String::from_utf8_lossy(&out.stdout),
-        String::from_utf8_lossy(&out.stderr),
-    );
-    assert_eq!(out.status.code(), Some(status), "{stderr}");
+    let stderr = common::exited(&out, status);
+    let stdout = String::from_utf8_lossy(&out.stdout);
     assert!(stdout.contains("cycles, interrupted"), "{stdout}");
     assert!(stdout.contains("jitter"), "{stdout}");
     assert!(
@@ -151,8 +148,7 @@ fn what_was_learned_is_saved_when_a_signal_ends_the_run() {
         .unwrap();
     std::thread::sleep(Duration::from_millis(1000));
     let out = signal(child, "TERM");
-    let stderr = String::from_utf8_lossy(&out.stderr);
-    assert_eq!(out.status.code(), Some(143), "{stderr}");
+    let stderr = common::exited(&out, 143);
     let report = json(&out);
     assert_eq!(report["ending"], "interrupted", "{report}");
     assert!(report["learning_updates"].as_u64().unwrap() > 0, "{report}");

@@ -172,8 +172,7 @@ fn a_learner_that_panics_mid_run_leaves_the_motors_stopped() {
     .output()
     .unwrap();
     let commands = robot.finish();
-    let stderr = String::from_utf8_lossy(&out.stderr);
-    assert_eq!(out.status.code(), Some(1), "{stderr}");
+    let stderr = common::exited(&out, 1);
     assert!(
         stderr.contains("the control loop panicked: injected fault: learning update 5 panics"),
         "{stderr}"
@@ -218,8 +217,7 @@ fn sigterm_during_a_slow_learning_update_stops_before_the_next_command() {
     let out = common::signal(child, "TERM");
     let took = signalled.elapsed();
     let after = robot.finish();
-    let stderr = String::from_utf8_lossy(&out.stderr);
-    assert_eq!(out.status.code(), Some(143), "{stderr}");
+    let stderr = common::exited(&out, 143);
     assert!(stderr.contains("interrupted by SIGTERM"), "{stderr}");
     assert!(
         stderr.contains("motors stopped (D,0,0 acknowledged)"),

@@ -33,6 +33,13 @@ pub fn khepera(args: &[&str]) -> Output {
         .expect("khepera runs")
 }
 
+/// Checks that `out` exited with `code`, showing its stderr otherwise; its stderr.
+pub fn exited(out: &Output, code: i32) -> String {
+    let stderr = String::from_utf8_lossy(&out.stderr).into_owned();
+    assert_eq!(out.status.code(), Some(code), "{stderr}");
+    stderr
+}
+
 /// Checks that `out` is a success, showing its stderr otherwise.
 pub fn assert_success(out: &Output) {
     assert!(
