@@ -8,7 +8,9 @@ use std::process::{Command, Output};
 
 mod common;
 
-use common::pty_peer::{Dialect, Fault, control_against, last_speed, sensing_fails_after_30};
+use common::pty_peer::{
+    Dialect, Fault, control_against, failed_with_the_stop, sensing_fails_after_30,
+};
 use common::{KHEPERA, Server, control_until_signal, json, words};
 
 #[test]
@@ -122,20 +124,16 @@ fn run(script: fn(usize, &str) -> Fault) -> (Output, Vec<String>) {
 #[test]
 fn garbled_replies_fail_clearly_with_the_motors_stopped() {
     let (out, commands) = run(|k, line| sensing_fails_after_30(k, line, Fault::Garble));
-    let stderr = common::exited(&out, 1);
+    let stderr = failed_with_the_stop(&out, &commands);
     assert!(stderr.contains("command `N` failed 3 times"), "{stderr}");
-    assert!(stderr.contains("motors stopped"), "{stderr}");
     assert_eq!(json(&out)["ending"], "failed");
-    assert_eq!(last_speed(&commands), Some("D,0,0"));
 }
 
 #[test]
 fn silence_fails_clearly_with_the_motors_stopped() {
     let (out, commands) = run(|k, line| sensing_fails_after_30(k, line, Fault::Drop));
-    let stderr = common::exited(&out, 1);
+    let stderr = failed_with_the_stop(&out, &commands);
     assert!(stderr.contains("no reply within 50ms"), "{stderr}");
-    assert!(stderr.contains("motors stopped"), "{stderr}");
-    assert_eq!(last_speed(&commands), Some("D,0,0"));
 }
 
 #[test]

@@ -11,7 +11,8 @@ use std::time::Duration;
 mod common;
 
 use common::pty_peer::{
-    Fault, KHEPERA_DIALECT, control_against, last_speed, mix, peer, sensing_fails_after_30,
+    Fault, KHEPERA_DIALECT, control_against, failed_with_the_stop, last_speed, mix, peer,
+    sensing_fails_after_30,
 };
 use common::{KHEPERA, json};
 
@@ -40,18 +41,16 @@ fn run_with(
 #[test]
 fn dropped_sensor_replies_stop_the_robot_and_fail_clearly() {
     let (out, commands) = run(|k, line| sensing_fails_after_30(k, line, Fault::Drop), "5");
-    let stderr = common::exited(&out, 1);
+    let stderr = failed_with_the_stop(&out, &commands);
     assert!(stderr.contains("robot failed after 11 cycles"), "{stderr}");
     assert!(
         stderr.contains("command `N` failed 3 times") && stderr.contains("no reply within 50ms"),
         "{stderr}"
     );
-    assert!(stderr.contains("motors stopped"), "{stderr}");
     let r = json(&out);
     assert_eq!(r["ending"], "failed");
     assert_eq!(r["cycles"], 11);
     assert_eq!(r["indicators"]["steps"], 9);
-    assert_eq!(last_speed(&commands), Some("D,0,0"));
 }
 
 #[test]
@@ -60,14 +59,12 @@ fn garbled_sensor_replies_stop_the_robot_and_fail_clearly() {
         |k, line| sensing_fails_after_30(k, line, Fault::Garble),
         "5",
     );
-    let stderr = common::exited(&out, 1);
+    let stderr = failed_with_the_stop(&out, &commands);
     assert!(stderr.contains("garbled reply"), "{stderr}");
-    assert!(stderr.contains("motors stopped"), "{stderr}");
     assert_eq!(
         json(&out)["error"].as_str().map(|e| e.contains("garbled")),
         Some(true)
     );
-    assert_eq!(last_speed(&commands), Some("D,0,0"));
 }
 
 #[test]

@@ -187,6 +187,15 @@ pub fn control_against(
     (out, commands)
 }
 
+/// Checks that a controller's run failed (exit status 1) saying the motors were stopped, and
+/// that the stop was the last speed command the peer received; the controller's stderr.
+pub fn failed_with_the_stop(out: &Output, commands: &[String]) -> String {
+    let stderr = super::exited(out, 1);
+    assert!(stderr.contains("motors stopped"), "{stderr}");
+    assert_eq!(last_speed(commands), Some("D,0,0"));
+    stderr
+}
+
 /// The last speed command the peer received.
 pub fn last_speed(commands: &[String]) -> Option<&str> {
     commands
