@@ -31,10 +31,10 @@ fn json(args: &[&str]) -> serde_json::Value {
     common::json(&common::succeeds(args))
 }
 
-/// `learner` trained for `iterations` moves and saved in `dir`, then inspected: as text and as
-/// JSON.
-fn inspected(dir: &Path, learner: &str, iterations: &str) -> (String, serde_json::Value) {
-    let model = trained(dir, learner, iterations);
+/// `learner` trained for `iterations` moves and saved, then inspected: as text and as JSON.
+fn inspected(learner: &str, iterations: &str) -> (String, serde_json::Value) {
+    let dir = tempfile::tempdir().unwrap();
+    let model = trained(dir.path(), learner, iterations);
     (
         ok(&["inspect", &model]),
         json(&["inspect", &model, "--json"]),
@@ -43,8 +43,7 @@ fn inspected(dir: &Path, learner: &str, iterations: &str) -> (String, serde_json
 
 #[test]
 fn a_saved_som_shows_its_four_by_four_map() {
-    let dir = tempfile::tempdir().unwrap();
-    let (text, j) = inspected(dir.path(), "som", "40");
+    let (text, j) = inspected("som", "40");
     assert!(
         text.contains("Q-KOHON") && text.contains("176 connections"),
         "{text}"
@@ -65,8 +64,7 @@ fn a_saved_som_shows_its_four_by_four_map() {
 
 #[test]
 fn a_saved_qtable_shows_its_table() {
-    let dir = tempfile::tempdir().unwrap();
-    let (text, j) = inspected(dir.path(), "qtable", "100");
+    let (text, j) = inspected("qtable", "100");
     assert!(
         text.contains("non-null Q values") && text.contains("situations seen"),
         "{text}"
@@ -87,8 +85,7 @@ fn a_saved_qtable_shows_its_table() {
 
 #[test]
 fn a_saved_mlp_shows_its_weight_matrices() {
-    let dir = tempfile::tempdir().unwrap();
-    let (text, j) = inspected(dir.path(), "mlp", "30");
+    let (text, j) = inspected("mlp", "30");
     assert!(
         text.contains("hidden (tanh)") && text.contains("right-"),
         "{text}"
