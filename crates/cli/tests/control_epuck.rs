@@ -4,67 +4,18 @@
 //! motors stopped: the peer's last speed command is `D,0,0`. And a model learned for one
 //! robot refuses to drive the other unless asked.
 
-use std::io::{BufRead, BufReader, Read};
-use std::process::{Child, Command, Output, Stdio};
-use std::sync::atomic::{AtomicBool, Ordering};
-use std::sync::{Arc, Mutex};
-use std::time::Duration;
+use std::process::{Command, Output};
 
 mod common;
 
-use common::pty_peer::{Dialect, Fault, peer};
-use common::{KHEPERA, json, signal};
-
-/// A running virtual e-puck (`serve --pty --lockstep --robot-model epuck`) and its path.
-struct EpuckServer {
-    child: Child,
-    path: String,
-}
-
-impl EpuckServer {
-    fn start() -> Self {
-        let mut child = Command::new(KHEPERA)
-            .args(["serve", "--pty", "--lockstep", "--seed", "3"])
-            .args(["--robot-model", "epuck"])
-            .stdin(Stdio::piped())
-            .stdout(Stdio::piped())
-            .stderr(Stdio::null())
-            .spawn()
-            .expect("khepera serve starts");
-        let mut stdout = BufReader::new(child.stdout.take().unwrap());
-        let mut path = String::new();
-        stdout.read_line(&mut path).unwrap();
-        let path = path.trim().to_owned();
-        assert!(path.starts_with("/dev/"), "{path:?}");
-        child.stdout = Some(stdout.into_inner());
-        Self { child, path }
-    }
-
-    /// Closes stdin and returns the server's closing summary.
-    fn finish(mut self) -> String {
-        drop(self.child.stdin.take());
-        let mut rest = String::new();
-        self.child
-            .stdout
-            .take()
-            .unwrap()
-            .read_to_string(&mut rest)
-            .unwrap();
-        assert!(self.child.wait().unwrap().success());
-        rest
-    }
-}
-
-impl Drop for EpuckServer {
-    fn drop(&mut self) {
-        let _ = self.child.kill();
-        let _ = self.child.wait();
-    }
-}
+use common::pty_peer::{
+    Dialect, Fault, control_against, failed_with_the_stop, sensing_fails_after_30,
+};
+use common::{KHEPERA, Server, control_until_signal, json, words};
 
 #[test]
 fn braitenberg_drives_the_virtual_epuck_and_stops_it() {
-    let server = EpuckServer::start();
+    let server = Server::start_with(&["--robot-model", "epuck"]);
     let robot = format!("epuck:{}", server.path);
     let out = Command::new(KHEPERA)
         .args(["control", "--robot", &robot, "--period-ms", "20"])
@@ -79,20 +30,16 @@ fn braitenberg_drives_the_virtual_epuck_and_stops_it() {
     // N, Q and D each cycle, the version check and the final stop.
     assert_eq!(report["link"]["completed"], 3 * 100 + 2, "{report}");
     assert!(report["indicators"]["avoidance_moves"].as_u64().unwrap() > 0);
-    let summary = server.finish();
+    let summary = server.finish_stopped();
     assert!(
         summary.contains("101 speed commands, 101 control steps"),
-        "{summary}"
-    );
-    assert!(
-        summary.trim_end().ends_with("last speed command D,0,0"),
         "{summary}"
     );
 }
 
 #[test]
 fn an_epuck_recording_dead_reckons_with_the_epucks_wheels() {
-    let server = EpuckServer::start();
+    let server = Server::start_with(&["--robot-model", "epuck"]);
     let robot = format!("epuck:{}", server.path);
     let dir = tempfile::tempdir().unwrap();
     let mcap = dir.path().join("epuck.mcap");
@@ -123,27 +70,14 @@ fn an_epuck_recording_dead_reckons_with_the_epucks_wheels() {
 }
 
 fn a_signal_stops_the_epuck(name: &str, status: i32) {
-    let server = EpuckServer::start();
-    let robot = format!("epuck:{}", server.path);
-    let child = Command::new(KHEPERA)
-        .args(["control", "--robot", &robot, "--period-ms", "20"])
-        .stdout(Stdio::piped())
-        .stderr(Stdio::piped())
-        .spawn()
-        .unwrap();
-    std::thread::sleep(Duration::from_millis(700));
-    let out = signal(child, name);
-    let stderr = String::from_utf8_lossy(&out.stderr);
-    assert_eq!(out.status.code(), Some(status), "{stderr}");
+    let server = Server::start_with(&["--robot-model", "epuck"]);
+    let out = control_until_signal(&format!("epuck:{}", server.path), &[], name);
+    let stderr = common::exited(&out, status);
     assert!(
         stderr.contains("motors stopped (D,0,0 acknowledged)"),
         "{stderr}"
     );
-    let summary = server.finish();
-    assert!(
-        summary.trim_end().ends_with("last speed command D,0,0"),
-        "{summary}"
-    );
+    server.finish_stopped();
 }
 
 #[test]
@@ -178,73 +112,34 @@ fn answer(line: &str) -> String {
     }
 }
 
-/// One controller and its peer at a time (the faults are timed against a 50 ms timeout).
-static ONE_AT_A_TIME: Mutex<()> = Mutex::new(());
-
 fn run(script: fn(usize, &str) -> Fault) -> (Output, Vec<String>) {
-    let _turn = ONE_AT_A_TIME.lock().unwrap_or_else(|e| e.into_inner());
-    let stop = Arc::new(AtomicBool::new(false));
-    let (path, handle) = peer(EPUCK_DIALECT, script, Arc::clone(&stop));
-    let robot = format!("epuck:{path}");
-    let out = Command::new(KHEPERA)
-        .args(["control", "--robot", &robot, "--json"])
-        .args(["--period-ms", "20", "--reply-timeout-ms", "50"])
-        .args(["--duration-s", "5"])
-        .output()
-        .unwrap();
-    stop.store(true, Ordering::SeqCst);
-    let commands = handle.join().expect("the peer never panics");
-    let stderr = String::from_utf8_lossy(&out.stderr);
-    assert!(!stderr.contains("panicked"), "{stderr}");
-    (out, commands)
-}
-
-fn last_speed(commands: &[String]) -> Option<&str> {
-    commands
-        .iter()
-        .rev()
-        .find(|c| c.starts_with('D'))
-        .map(String::as_str)
+    control_against(
+        EPUCK_DIALECT,
+        script,
+        |path| format!("epuck:{path}"),
+        &words("--period-ms 20 --reply-timeout-ms 50 --duration-s 5"),
+    )
 }
 
 #[test]
 fn garbled_replies_fail_clearly_with_the_motors_stopped() {
-    let (out, commands) = run(|k, line| {
-        if k > 30 && line == "N" {
-            Fault::Garble
-        } else {
-            Fault::Answer
-        }
-    });
-    let stderr = String::from_utf8_lossy(&out.stderr);
-    assert_eq!(out.status.code(), Some(1), "{stderr}");
+    let (out, commands) = run(|k, line| sensing_fails_after_30(k, line, Fault::Garble));
+    let stderr = failed_with_the_stop(&out, &commands);
     assert!(stderr.contains("command `N` failed 3 times"), "{stderr}");
-    assert!(stderr.contains("motors stopped"), "{stderr}");
     assert_eq!(json(&out)["ending"], "failed");
-    assert_eq!(last_speed(&commands), Some("D,0,0"));
 }
 
 #[test]
 fn silence_fails_clearly_with_the_motors_stopped() {
-    let (out, commands) = run(|k, line| {
-        if k > 30 && line == "N" {
-            Fault::Drop
-        } else {
-            Fault::Answer
-        }
-    });
-    let stderr = String::from_utf8_lossy(&out.stderr);
-    assert_eq!(out.status.code(), Some(1), "{stderr}");
+    let (out, commands) = run(|k, line| sensing_fails_after_30(k, line, Fault::Drop));
+    let stderr = failed_with_the_stop(&out, &commands);
     assert!(stderr.contains("no reply within 50ms"), "{stderr}");
-    assert!(stderr.contains("motors stopped"), "{stderr}");
-    assert_eq!(last_speed(&commands), Some("D,0,0"));
 }
 
 #[test]
 fn a_hang_up_is_reported_without_a_panic() {
     let (out, commands) = run(|k, _| if k > 30 { Fault::Close } else { Fault::Answer });
-    let stderr = String::from_utf8_lossy(&out.stderr);
-    assert_eq!(out.status.code(), Some(1), "{stderr}");
+    common::exited(&out, 1);
     assert_eq!(json(&out)["ending"], "failed");
     // Before the hang-up every speed command went out in steps/s.
     assert!(

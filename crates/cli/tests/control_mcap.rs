@@ -7,7 +7,7 @@
 //! named.
 
 use std::path::Path;
-use std::process::{Command, Output, Stdio};
+use std::process::Output;
 
 use khepera_record::read::{self, Recording};
 use khepera_record::topics;
@@ -15,7 +15,7 @@ use serde_json::Value;
 
 mod common;
 
-use common::{KHEPERA, Server, khepera, signal};
+use common::{Server, control_until_signal, khepera, words_then};
 
 fn succeeded(out: &Output) -> Value {
     common::assert_success(out);
@@ -37,18 +37,16 @@ fn a_learning_model_on_a_serial_robot_is_recorded_move_by_move() {
     let server = Server::start();
     let out = common::control(
         &server.path,
-        &[
-            "--cycles",
-            "50",
-            "--controller",
-            "model",
-            "--model",
-            &model,
-            "--learn",
-            "--json",
-            "--mcap",
-            mcap.to_str().unwrap(),
-        ],
+        &words_then(
+            "--cycles 50 --controller model --model",
+            &[
+                &model,
+                "--learn",
+                "--json",
+                "--mcap",
+                mcap.to_str().unwrap(),
+            ],
+        ),
     );
     let report = succeeded(&out);
     assert_eq!(report["ending"], "completed", "{report}");
@@ -58,11 +56,7 @@ fn a_learning_model_on_a_serial_robot_is_recorded_move_by_move() {
     let cycles = report["cycles"].as_u64().unwrap();
     assert_eq!(cycles, 50);
     // The stop is still the last speed command the robot got.
-    let summary = server.finish();
-    assert!(
-        summary.trim_end().ends_with("last speed command D,0,0"),
-        "{summary}"
-    );
+    server.finish_stopped();
 
     let rec = Recording::open(&mcap).unwrap();
     assert!(rec.complete, "the recording was finished");
@@ -150,33 +144,16 @@ fn a_simulated_robots_odometry_follows_the_simulated_path() {
     let dir = tempfile::tempdir().unwrap();
     let control = dir.path().join("control.mcap");
     let run = dir.path().join("run.mcap");
-    let report = succeeded(&khepera(&[
-        "control",
-        "--robot",
-        "sim:a4",
-        "--seed",
-        "2",
-        "--period-ms",
-        "2",
-        "--cycles",
-        "100",
-        "--json",
-        "--mcap",
-        control.to_str().unwrap(),
-    ]));
+    let report = succeeded(&khepera(&words_then(
+        "control --robot sim:a4 --seed 2 --period-ms 2 --cycles 100 --json --mcap",
+        &[control.to_str().unwrap()],
+    )));
     assert_eq!(report["cycles"], 100);
     // The same vehicle, seed and arena, recorded by `run`: the simulator's true poses.
-    let out = khepera(&[
-        "run",
-        "--runs",
-        "1",
-        "--seed",
-        "2",
-        "--steps",
-        "99",
-        "--mcap",
-        run.to_str().unwrap(),
-    ]);
+    let out = khepera(&words_then(
+        "run --runs 1 --seed 2 --steps 99 --mcap",
+        &[run.to_str().unwrap()],
+    ));
     common::assert_success(&out);
     let (estimated, truth) = (
         Recording::open(&control).unwrap(),
@@ -225,8 +202,7 @@ fn an_unwritable_recording_fails_before_the_robot_moves() {
     for path in paths {
         let server = Server::start();
         let out = common::control(&server.path, &["--duration-s", "1", "--mcap", &path]);
-        let stderr = String::from_utf8_lossy(&out.stderr);
-        assert_eq!(out.status.code(), Some(1), "{stderr}");
+        let stderr = common::exited(&out, 1);
         assert!(
             stderr.contains(&format!("cannot write --mcap {path}")),
             "{stderr}"
@@ -247,27 +223,9 @@ fn an_unwritable_recording_fails_before_the_robot_moves() {
 fn a_signal_finishes_the_recording(name: &str, status: i32, said: &str) {
     let dir = tempfile::tempdir().unwrap();
     let mcap = dir.path().join("interrupted.mcap");
-    let child = Command::new(KHEPERA)
-        .args([
-            "control",
-            "--robot",
-            "sim:a4",
-            "--period-ms",
-            "20",
-            "--mcap",
-        ])
-        .arg(&mcap)
-        .stdout(Stdio::piped())
-        .stderr(Stdio::piped())
-        .spawn()
-        .unwrap();
-    std::thread::sleep(std::time::Duration::from_millis(700));
-    let out = signal(child, name);
-    let (stdout, stderr) = (
-        String::from_utf8_lossy(&out.stdout),
-        String::from_utf8_lossy(&out.stderr),
-    );
-    assert_eq!(out.status.code(), Some(status), "{stderr}");
+    let out = control_until_signal("sim:a4", &["--mcap".as_ref(), mcap.as_os_str()], name);
+    let stderr = common::exited(&out, status);
+    let stdout = String::from_utf8_lossy(&out.stdout);
     assert!(
         stderr.contains(&format!("interrupted by {said}")),
         "{stderr}"

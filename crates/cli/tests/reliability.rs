@@ -14,7 +14,7 @@ use std::time::{Duration, Instant};
 
 mod common;
 
-use common::{KHEPERA, fails};
+use common::{KHEPERA, fails, words, words_then};
 
 /// Runs `args`, which must succeed; returns stderr (what it wrote where).
 fn ok(args: &[&str]) -> String {
@@ -25,31 +25,17 @@ fn s(path: &Path) -> &str {
     path.to_str().expect("UTF-8 path")
 }
 
-const TRAIN: &[&str] = &[
-    "train",
-    "--learner",
-    "som",
-    "--runs",
-    "1",
-    "--iterations",
-    "5",
-    "--test-moves",
-    "5",
-];
+/// A short training of one map.
+const TRAIN: &str = "train --learner som --runs 1 --iterations 5 --test-moves 5";
 
 /// A comparison of one learner on one seed, 20 moves at most.
-const COMPARE_SOM: &[&str] = &[
-    "compare",
-    "--learners",
-    "som",
-    "--runs",
-    "1",
-    "--budget",
-    "20",
-];
+const COMPARE_SOM: &str = "compare --learners som --runs 1 --budget 20";
 
 fn train_args<'a>(extra: &[&'a str]) -> Vec<&'a str> {
-    TRAIN.iter().copied().chain(extra.iter().copied()).collect()
+    words(TRAIN)
+        .into_iter()
+        .chain(extra.iter().copied())
+        .collect()
 }
 
 fn model(dir: &Path) -> PathBuf {
@@ -127,7 +113,7 @@ fn every_command_fails_when_stdout_cannot_be_written() {
         vec!["inspect", s(&model)],
         vec!["inspect", s(&model), "--json"],
         train_args(&[]),
-        [COMPARE_SOM, &["--json"]].concat(),
+        [&words(COMPARE_SOM)[..], &["--json"]].concat(),
     ];
     for args in commands {
         let out = Command::new(KHEPERA)
@@ -161,7 +147,7 @@ fn a_full_file_system_is_an_error_not_written() {
     assert!(!err.contains("saved"), "{err}");
     assert!(!save.exists(), "a partial model was left");
     let csv = fs.path().join("rows.csv");
-    let err = fails(&[COMPARE_SOM, &["--csv", s(&csv)][..]].concat());
+    let err = fails(&[&words(COMPARE_SOM)[..], &["--csv", s(&csv)][..]].concat());
     assert!(err.contains("No space left on device"), "{err}");
     let names: Vec<_> = std::fs::read_dir(fs.path())
         .unwrap()
@@ -180,17 +166,10 @@ fn a_write_failing_at_the_end_leaves_the_old_recording_and_model_as_they_were() 
     let mcap = dir.path().join("old.mcap");
     std::fs::write(&mcap, b"an earlier recording").unwrap();
     let svg = fs.path().join("trace.svg");
-    let err = fails(&[
-        "run",
-        "--runs",
-        "1",
-        "--steps",
-        "300",
-        "--mcap",
-        s(&mcap),
-        "--trace",
-        s(&svg),
-    ]);
+    let err = fails(&words_then(
+        "run --runs 1 --steps 300 --mcap",
+        &[s(&mcap), "--trace", s(&svg)],
+    ));
     assert!(err.contains("No space left on device"), "{err}");
     assert_eq!(std::fs::read(&mcap).unwrap(), b"an earlier recording");
     // What the run recorded stays beside it, complete, under the partial name.
@@ -255,17 +234,10 @@ fn the_same_file_as_input_and_output_is_refused_before_any_work() {
     );
     let saved = std::fs::read(&model).unwrap();
     let control = |extra: &[&str]| {
-        let mut args = vec![
-            "control",
-            "--robot",
-            "sim",
-            "--controller",
-            "model",
-            "--model",
-            s(&model),
-            "--cycles",
-            "5",
-        ];
+        let mut args = words_then(
+            "control --robot sim --controller model --model",
+            &[s(&model), "--cycles", "5"],
+        );
         args.extend_from_slice(extra);
         fails(&args)
     };

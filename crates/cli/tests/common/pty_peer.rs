@@ -3,12 +3,15 @@
 //! port, as a script says, and returns every command line it received.
 
 use std::io::{Read, Write};
+use std::process::{Command, Output};
 use std::sync::atomic::{AtomicBool, Ordering};
 use std::sync::{Arc, Mutex};
 use std::thread::JoinHandle;
 use std::time::Duration;
 
 use khepera_robot::open_pty;
+
+use super::KHEPERA;
 
 /// How a scripted robot answers well, and what it sends when it garbles.
 #[derive(Clone, Copy)]
@@ -17,6 +20,45 @@ pub struct Dialect {
     pub answer: fn(&str) -> String,
     /// A garbled reply.
     pub garbled: &'static [u8],
+}
+
+/// A Khepera whose front-right sensors see an obstacle: every move is the avoidance
+/// module's.
+pub const KHEPERA_DIALECT: Dialect = Dialect {
+    answer: khepera_answer,
+    garbled: b"N,\xff\xfe12,,7\r\n",
+};
+
+/// [`KHEPERA_DIALECT`]'s answer to a command line.
+pub fn khepera_answer(line: &str) -> String {
+    match line.as_bytes().first() {
+        Some(b'B') => "b,5.02,5.01\r\n".into(),
+        Some(b'N') => "n,0,0,0,0,600,300,0,0\r\n".into(),
+        Some(b'H') => "h,0,0\r\n".into(),
+        Some(b'D') => "d\r\n".into(),
+        _ => "z,Protocol error\r\n".into(),
+    }
+}
+
+/// Splits the bytes a port receives into command lines: either line ending ends one, empty
+/// lines are skipped.
+#[derive(Default)]
+pub struct Lines(Vec<u8>);
+
+impl Lines {
+    /// The command lines that `bytes` completes.
+    pub fn complete(&mut self, bytes: &[u8]) -> Vec<String> {
+        let mut lines = Vec::new();
+        for &b in bytes {
+            if b != b'\n' && b != b'\r' {
+                self.0.push(b);
+            } else if !self.0.is_empty() {
+                lines.push(String::from_utf8_lossy(&self.0).into_owned());
+                self.0.clear();
+            }
+        }
+        lines
+    }
 }
 
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -29,6 +71,16 @@ pub enum Fault {
     /// The answer with 1 to 3 of its bytes (the line ending included) replaced by random
     /// printable ones, drawn from the command's index: line noise, the same on every run.
     Corrupt,
+}
+
+/// The script of a robot whose sensing fails after command 30: every `N` from then on meets
+/// `fault`, every other command is answered.
+pub fn sensing_fails_after_30(k: usize, line: &str, fault: Fault) -> Fault {
+    if k > 30 && line == "N" {
+        fault
+    } else {
+        Fault::Answer
+    }
 }
 
 /// SplitMix64: the noise of [`Fault::Corrupt`], a pure function of the command's index.
@@ -63,23 +115,14 @@ pub fn peer(
     let handle = std::thread::spawn(move || {
         let mut client = Some(client);
         let commands = Arc::new(Mutex::new(Vec::new()));
-        let mut line = Vec::new();
+        let mut lines = Lines::default();
         let mut buf = [0u8; 256];
         while !stop.load(Ordering::SeqCst) {
             let n = match served.read(&mut buf) {
                 Ok(n) => n,
                 Err(_) => continue,
             };
-            for &b in &buf[..n] {
-                if b != b'\n' && b != b'\r' {
-                    line.push(b);
-                    continue;
-                }
-                if line.is_empty() {
-                    continue;
-                }
-                let text = String::from_utf8_lossy(&line).into_owned();
-                line.clear();
+            for text in lines.complete(&buf[..n]) {
                 let k = {
                     let mut c = commands.lock().unwrap();
                     c.push(text.clone());
@@ -113,4 +156,51 @@ pub fn peer(
         commands.lock().unwrap().clone()
     });
     (path, handle)
+}
+
+/// One controller and its peer at a time: the faults are defined against a short reply
+/// timeout, and six controllers and peers at once on a loaded 2-core machine can miss that
+/// deadline with no fault at all.
+static ONE_AT_A_TIME: Mutex<()> = Mutex::new(());
+
+/// Runs `khepera control --robot ROBOT --json ARGS` against a scripted peer answering in
+/// `dialect` as `script` says, `robot(path)` naming the robot on the peer's pty; returns the
+/// controller's output and the commands the peer received. Neither may panic.
+pub fn control_against(
+    dialect: Dialect,
+    script: fn(usize, &str) -> Fault,
+    robot: impl Fn(&str) -> String,
+    args: &[&str],
+) -> (Output, Vec<String>) {
+    let _turn = ONE_AT_A_TIME.lock().unwrap_or_else(|e| e.into_inner());
+    let stop = Arc::new(AtomicBool::new(false));
+    let (path, handle) = peer(dialect, script, Arc::clone(&stop));
+    let out = Command::new(KHEPERA)
+        .args(["control", "--robot", &robot(&path), "--json"])
+        .args(args)
+        .output()
+        .expect("khepera control runs");
+    stop.store(true, Ordering::SeqCst);
+    let commands = handle.join().expect("the peer never panics");
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert!(!stderr.contains("panicked"), "{stderr}");
+    (out, commands)
+}
+
+/// Checks that a controller's run failed (exit status 1) saying the motors were stopped, and
+/// that the stop was the last speed command the peer received; the controller's stderr.
+pub fn failed_with_the_stop(out: &Output, commands: &[String]) -> String {
+    let stderr = super::exited(out, 1);
+    assert!(stderr.contains("motors stopped"), "{stderr}");
+    assert_eq!(last_speed(commands), Some("D,0,0"));
+    stderr
+}
+
+/// The last speed command the peer received.
+pub fn last_speed(commands: &[String]) -> Option<&str> {
+    commands
+        .iter()
+        .rev()
+        .find(|c| c.starts_with('D'))
+        .map(String::as_str)
 }
