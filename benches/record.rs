@@ -21,7 +21,9 @@ use std::io::{Cursor, Seek, Write};
 use criterion::{Criterion, criterion_group, criterion_main};
 use khepera_lab::experiment::{ControllerKind, RunConfig, RunResult, run_controller};
 use khepera_record::replay::record_controller;
-use khepera_record::{LiveOptions, RecordOptions, Recorder, RecordingInfo};
+use khepera_record::{
+    CommandSettings, LiveOptions, RecordOptions, Recorder, RecordingInfo, RunDescription,
+};
 use khepera_sim::Arena;
 
 /// Control steps per run.
@@ -31,18 +33,25 @@ fn config() -> RunConfig {
     RunConfig::new(Arena::resolve("a4").expect("built-in arena"), 1)
 }
 
-fn info<'a>(
-    config: &'a RunConfig,
-    json: &'a khepera_record::serde_json::Value,
-) -> RecordingInfo<'a> {
+fn info<'a>(config: &'a RunConfig, description: &'a RunDescription) -> RecordingInfo<'a> {
     RecordingInfo {
         arena: &config.arena,
         sim: &config.sim,
-        config: json,
-        seed: config.seed,
+        config: description,
         version: "bench",
-        command: "bench",
         note: "bench",
+    }
+}
+
+/// The description of the benched run.
+fn describe(config: &RunConfig) -> RunDescription {
+    RunDescription {
+        arena: config.arena.name.clone(),
+        seed: config.seed,
+        sim: Some(config.sim.clone()),
+        arbiter: config.arbiter,
+        reward: config.reward,
+        command: CommandSettings::BenchRecord { steps: STEPS },
     }
 }
 
@@ -66,7 +75,7 @@ fn recorded_run<W: Write + Seek + Send + 'static>(
 
 fn bench(c: &mut Criterion) {
     let config = config();
-    let json = khepera_record::serde_json::json!({});
+    let json = describe(&config);
     let dir = tempfile::tempdir().expect("temporary directory");
     let path = dir.path().join("bench.mcap");
     let mut group = c.benchmark_group(format!("braitenberg in a4, {STEPS} steps"));
@@ -139,10 +148,7 @@ fn bench(c: &mut Criterion) {
 
 /// The uncompressed contents of every chunk of the run recorded without compression: the bytes
 /// a recorder of these messages has to compress.
-fn uncompressed_chunks(
-    config: &RunConfig,
-    json: &khepera_record::serde_json::Value,
-) -> Vec<Vec<u8>> {
+fn uncompressed_chunks(config: &RunConfig, json: &RunDescription) -> Vec<Vec<u8>> {
     let options = RecordOptions {
         compress: false,
         ..RecordOptions::default()

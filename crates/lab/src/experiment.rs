@@ -6,7 +6,7 @@ use qlearn::{
     Arbiter, Behaviour, Controller, Indicators, Learner, Memory, Observer, RandomAvoider,
     RewardConfig, SplitRng, Steady,
 };
-use serde::Serialize;
+use serde::{Deserialize, Serialize};
 
 use crate::error::LabError;
 use crate::learners::{AnyLearner, LearnerKind};
@@ -243,7 +243,7 @@ where
 }
 
 /// How a learner is trained and then tested.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct TrainConfig {
     /// Learning moves (avoidance moves learned from).
     pub iterations: u32,

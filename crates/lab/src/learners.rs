@@ -10,7 +10,7 @@ use qlearn::tabular::{
     QTable, QTableConfig, UncheckedDynaQ,
 };
 use qlearn::{ConfigError, Experience, Learner, Memory, Reflexes, Situation, WheelCommand};
-use serde::Serialize;
+use serde::{Deserialize, Serialize};
 use som::{QKohon, QKohonConfig, QVecConfig, QVecKohon};
 
 use crate::error::LabError;
@@ -18,7 +18,7 @@ use crate::model_file::{self, ModelFileError};
 use crate::readings::Readings;
 
 /// The learners, by the names the CLI and Python use.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize, Deserialize)]
 #[serde(rename_all = "lowercase")]
 pub enum LearnerKind {
     /// Look-up-table Q-learning (section 2.2).

@@ -2,7 +2,7 @@
 //! Python binding are all produced from these, so a result has one shape wherever it is read.
 
 use qlearn::IndicatorReport;
-use serde::Serialize;
+use serde::{Deserialize, Serialize};
 
 use crate::compare::{Comparison, CriterionConfig, Verdict};
 use crate::experiment::{RunResult, TrainConfig, TrainResult};
@@ -44,7 +44,7 @@ pub fn reflex_share<'a>(runs: impl IntoIterator<Item = &'a RunReport>) -> Option
 }
 
 /// The saved model a run used.
-#[derive(Debug, Clone, PartialEq, Serialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct ModelReport {
     /// Its file.
     pub path: std::path::PathBuf,

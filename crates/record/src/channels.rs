@@ -12,14 +12,13 @@ use foxglove::schemas::{
     FrameTransform, Pose as FoxPose, PoseInFrame, SceneEntity, SceneUpdate, Timestamp, Vector3,
 };
 use foxglove::{Channel, Context};
-use khepera_lab::Phase;
 use khepera_sim::Pose;
 use qlearn::Behaviour;
 
 use crate::messages;
 use crate::recorder::RecordingInfo;
 use crate::scene::{self, ARENA_FRAME, ROBOT_FRAME, RobotScene};
-use crate::step::Step;
+use crate::step::{Phase, Step};
 use crate::topics;
 
 /// The name of `phase` on `/learner`.
@@ -75,11 +74,7 @@ impl Channels {
                     .collect()
             })
             .collect();
-        let detection_threshold = info
-            .config
-            .pointer("/arbiter/detection_threshold")
-            .and_then(|v| v.as_f64())
-            .map_or(qlearn::Arbiter::default().detection_threshold, |t| t as f32);
+        let detection_threshold = info.config.arbiter.detection_threshold;
         let step_ns = step_ns(info.sim);
         let c = |topic: &str| context.channel_builder(topic);
         Self {

@@ -3,8 +3,10 @@
 //! - [`Recorder`]: writes one run, control step by control step, into an MCAP file with the
 //!   Foxglove SDK: chunked, zstd-compressed, protobuf messages (Foxglove's well-known schemas for
 //!   the scene, the transforms and the pose; [`messages`] for the project's own), at robot time,
-//!   with a `khepera` metadata record holding the full configuration, the seed and the program
-//!   version ([`topics`] lists the channels);
+//!   with a `khepera` metadata record holding the full configuration ([`metadata`]), the seed
+//!   and the program version ([`topics`] lists the channels);
+//! - [`ScoredMove`]: the one adapter from a control loop's scored move to a recorded step,
+//!   used by the experiment loops' observer and by the robot's real-time loop;
 //! - [`live`]: the same channels served over the Foxglove WebSocket protocol while the run goes
 //!   on;
 //! - [`replay`]: records a run as [`khepera_lab::experiment`]'s loops make it, through their
@@ -16,24 +18,25 @@
 mod channels;
 pub mod live;
 pub mod messages;
+pub mod metadata;
 pub mod read;
 pub mod recorder;
 pub mod replay;
 pub mod scene;
+mod scored;
 mod step;
 pub mod topics;
 mod writer;
 
 use std::path::PathBuf;
 
-pub use khepera_lab::Phase;
 pub use live::LiveOptions;
+pub use metadata::{CommandSettings, ControlSettings, PoseSource, RunDescription};
 pub use read::{Recording, ReflexMoves};
 pub use recorder::{
-    LearnerState, RecordOptions, RecordSummary, Recorder, RecordingInfo, StepRecord,
+    LearnerState, Phase, RecordOptions, RecordSummary, Recorder, RecordingInfo, StepRecord,
 };
-/// The JSON library of [`RecordingInfo::config`], for callers without their own.
-pub use serde_json;
+pub use scored::ScoredMove;
 
 /// Name of the metadata record that describes a recording.
 pub const METADATA_NAME: &str = "khepera";

@@ -99,7 +99,11 @@ impl Live {
         let channels = Channels::new(&context, info);
         let server = WebSocketServer::new()
             .context(&context)
-            .name(format!("khepera {} (seed {})", info.command, info.seed))
+            .name(format!(
+                "khepera {} (seed {})",
+                info.config.command.name(),
+                info.config.seed
+            ))
             .bind(options.host.clone(), options.port)
             .listener(Arc::new(Listener(Arc::clone(&subscriptions))))
             .start_blocking()

@@ -391,6 +391,19 @@ impl Recording {
         self.poses.len().saturating_sub(1)
     }
 
+    /// The run's full configuration, typed ([`crate::RunDescription`]; the metadata's
+    /// `config`).
+    pub fn description(&self) -> Result<crate::RunDescription, Error> {
+        let config = self
+            .metadata
+            .get("config")
+            .ok_or_else(|| Error::Format("the metadata has no `config`".into()))?;
+        serde_json::from_str(config).map_err(|e| Error::Damaged {
+            at: "in its `khepera` metadata record (the configuration)".into(),
+            reason: format!("it does not parse: {e}"),
+        })
+    }
+
     /// The recorded run's seed.
     pub fn seed(&self) -> Option<u64> {
         self.metadata.get("seed").and_then(|s| s.parse().ok())

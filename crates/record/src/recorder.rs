@@ -19,8 +19,9 @@ use khepera_sim::{Arena, Pose, SimConfig};
 use crate::Error;
 pub use crate::channels::{RAY_HYSTERESIS_TENTHS, follow};
 use crate::live::{Live, LiveOptions};
+use crate::metadata::RunDescription;
 use crate::step::{Item, Step};
-pub use crate::step::{LearnerState, StepRecord};
+pub use crate::step::{LearnerState, Phase, StepRecord};
 use crate::writer::{self, Batch, Flush, Sink};
 
 /// What a recording says about itself (the `khepera` metadata record).
@@ -30,14 +31,10 @@ pub struct RecordingInfo<'a> {
     pub arena: &'a Arena,
     /// The simulator's parameters: the control step and the sensors drawn on `/robot`.
     pub sim: &'a SimConfig,
-    /// The full configuration of the run, as JSON.
-    pub config: &'a serde_json::Value,
-    /// The seed of the recorded run.
-    pub seed: u64,
+    /// The full configuration of the run: the command, its settings, the seed.
+    pub config: &'a RunDescription,
     /// The program's version.
     pub version: &'a str,
-    /// The command that made the recording (`run`, `train`, `control`, ...).
-    pub command: &'a str,
     /// What the recording holds, in one sentence.
     pub note: &'a str,
 }

@@ -11,11 +11,10 @@ use khepera_lab::experiment::{
 use khepera_sim::Pose;
 use qlearn::{Controller, Learner, Observer};
 
-use crate::{Error, LearnerState, Recorder, StepRecord};
+use crate::{Error, Phase, Recorder, ScoredMove};
 
-/// An [`Observer`] that writes every step of an experiment loop to a [`Recorder`], the
-/// learner's state included: its Q value for the performed command and the unit holding it
-/// ([`Learner::assess`]), read after the step's learning update.
+/// An [`Observer`] that writes every step of an experiment loop to a [`Recorder`] through
+/// the recording's one adapter ([`Recorder::record_move`]), the learner's state included.
 pub struct RecordingObserver<'r, W: Write + Seek> {
     recorder: &'r mut Recorder<W>,
     name: &'r str,
@@ -42,17 +41,7 @@ impl<L: Learner + ?Sized, W: Write + Seek> Observer<StepView, L> for RecordingOb
 
     fn step(&mut self, view: &StepView, learner: Option<&L>) -> Result<(), Error> {
         let outcome = &view.outcome;
-        let assessment = learner.and_then(|l| l.assess(&outcome.situation, outcome.command));
-        let state = LearnerState {
-            name: self.name,
-            phase: view.phase,
-            iterations: learner.map_or(0, |l| l.iterations()),
-            updates: view.updates,
-            explore: view.explore,
-            q_value: assessment.map(|a| a.q_value),
-            unit: assessment.map(|a| a.unit),
-        };
-        self.recorder.record_step(&StepRecord {
+        let scored = ScoredMove {
             end_ns: view.step * self.recorder.step_ns(),
             situation: &outcome.situation,
             command: outcome.command,
@@ -61,8 +50,20 @@ impl<L: Learner + ?Sized, W: Write + Seek> Observer<StepView, L> for RecordingOb
             reward: outcome.reward,
             pose: Some(&outcome.pose),
             indicators: &view.indicators,
-            learner: state,
-        })
+            phase: phase(view.phase),
+            updates: view.updates,
+            explore: view.explore,
+        };
+        self.recorder.record_move(&scored, self.name, learner)
+    }
+}
+
+/// The recorded phase of an experiment loop's phase.
+fn phase(phase: khepera_lab::Phase) -> Phase {
+    match phase {
+        khepera_lab::Phase::Run => Phase::Run,
+        khepera_lab::Phase::Learning => Phase::Learning,
+        khepera_lab::Phase::Test => Phase::Test,
     }
 }
 

@@ -1,9 +1,19 @@
 //! What the control loop records per step: [`StepRecord`] as the caller gives it, and the
 //! owned copy ([`Step`]) that travels to the writer thread in a batch.
 
-use khepera_lab::Phase;
 use khepera_sim::Pose;
 use qlearn::{Behaviour, Indicators, Reward, Situation, WheelCommand};
+
+/// The phase a step belongs to, as `/learner` names it.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Phase {
+    /// A fixed controller, a frozen model, or a robot's loop that does not learn.
+    Run,
+    /// Learning (exploration on, learning from avoidance moves).
+    Learning,
+    /// The test after learning (exploration off, learning frozen).
+    Test,
+}
 
 /// What the avoidance module was after a step (the `/learner` channel).
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -39,7 +49,7 @@ pub struct StepRecord<'a> {
     /// The behaviour that acted.
     pub behaviour: Behaviour,
     /// With a reflex relieving the learner: whether the reflex chose the move
-    /// ([`khepera_lab::StepView::reflex`]); none without a reflex.
+    /// (as the experiment loops tell it); none without a reflex.
     pub reflex: Option<bool>,
     /// The reinforcement of the move.
     pub reward: Reward,

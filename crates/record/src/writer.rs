@@ -57,23 +57,6 @@ pub(crate) struct Sink {
     path: PathBuf,
 }
 
-/// The `khepera` metadata record of `info`.
-pub(crate) fn metadata(info: &RecordingInfo<'_>) -> Result<BTreeMap<String, String>, Error> {
-    let mut metadata = BTreeMap::new();
-    metadata.insert("config".to_string(), serde_json::to_string(info.config)?);
-    metadata.insert("arena".to_string(), serde_json::to_string(info.arena)?);
-    metadata.insert("sim".to_string(), serde_json::to_string(info.sim)?);
-    metadata.insert("seed".to_string(), info.seed.to_string());
-    metadata.insert("version".to_string(), info.version.to_string());
-    metadata.insert("command".to_string(), info.command.to_string());
-    metadata.insert("note".to_string(), info.note.to_string());
-    metadata.insert(
-        "units".to_string(),
-        "foxglove topics in metres and radians; /indicators distance in mm".into(),
-    );
-    Ok(metadata)
-}
-
 /// The reflex summary record: per phase, `PHASE.reflex_moves` (the avoidance moves the reflex
 /// chose), `PHASE.avoidance_moves` and `PHASE.reflex_share` (their ratio, as a run's report
 /// gives it).
@@ -110,7 +93,7 @@ impl Sink {
             .mcap_writer_with_options(write_options)
             .create(out)
             .map_err(|e| foxglove_error(&path, e))?;
-        mcap.write_metadata(METADATA_NAME, metadata(info)?)
+        mcap.write_metadata(METADATA_NAME, crate::metadata::record(info)?)
             .map_err(|e| foxglove_error(&path, e))?;
         let mut channels = Channels::new(&context, info);
         channels.arena(0);

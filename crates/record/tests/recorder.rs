@@ -8,19 +8,35 @@ use khepera_lab::experiment::{ControllerKind, RunConfig, TrainConfig, run_contro
 use khepera_lab::learners::LearnerKind;
 use khepera_record::read::{self, Recording};
 use khepera_record::replay::{record_controller, record_training};
-use khepera_record::{RecordOptions, Recorder, RecordingInfo, topics};
+use khepera_record::{
+    CommandSettings, RecordOptions, Recorder, RecordingInfo, RunDescription, topics,
+};
 use khepera_sim::Arena;
 use serde_json::{Value, json};
 
-fn info<'a>(arena: &'a Arena, config: &'a RunConfig, json: &'a Value) -> RecordingInfo<'a> {
+fn info<'a>(
+    arena: &'a Arena,
+    config: &'a RunConfig,
+    description: &'a RunDescription,
+) -> RecordingInfo<'a> {
     RecordingInfo {
         arena,
         sim: &config.sim,
-        config: json,
-        seed: config.seed,
+        config: description,
         version: "test",
-        command: "test",
         note: "a test recording",
+    }
+}
+
+/// The description of a run of `config` recorded for `steps` steps.
+fn describe(config: &RunConfig, steps: u32) -> RunDescription {
+    RunDescription {
+        arena: config.arena.name.clone(),
+        seed: config.seed,
+        sim: Some(config.sim.clone()),
+        arbiter: config.arbiter,
+        reward: config.reward,
+        command: CommandSettings::BenchRecord { steps },
     }
 }
 
@@ -43,7 +59,7 @@ fn a_recorded_run_is_the_run_and_reads_back() {
         &mut (),
     )
     .unwrap();
-    let json = json!({"steps": steps});
+    let json = describe(&config, steps);
     let mut recorder = Recorder::create(&path, &info(&config.arena, &config, &json)).unwrap();
     let got = record_controller(
         &config,
@@ -72,10 +88,15 @@ fn a_recorded_run_is_the_run_and_reads_back() {
     assert_eq!(rec.arena, config.arena);
     assert_eq!(rec.seed(), Some(3));
     assert_eq!(rec.metadata["version"], "test");
-    assert_eq!(
-        serde_json::from_str::<Value>(&rec.metadata["config"]).unwrap(),
-        json
-    );
+    assert_eq!(rec.metadata["command"], "bench-record");
+    assert_eq!(rec.description().unwrap(), json);
+    // The keys every recording has had, flat beside the command's own.
+    let config: Value = serde_json::from_str(&rec.metadata["config"]).unwrap();
+    assert_eq!(config["command"], "bench-record");
+    assert_eq!(config["steps"], steps);
+    assert_eq!(config["arena"], "a4");
+    assert_eq!(config["seed"], 3);
+    assert!(config["arbiter"]["detection_threshold"].as_f64().unwrap() > 0.0);
     let n = u64::from(steps);
     let mut want: BTreeMap<String, u64> = topics::ALL
         .iter()
@@ -149,7 +170,7 @@ fn a_recorded_training_is_the_training() {
         &mut (),
     )
     .unwrap();
-    let json = json!({});
+    let json = describe(&config, 0);
     let mut recorder = Recorder::create(&path, &info(&config.arena, &config, &json)).unwrap();
     let got = record_training(
         &config,
@@ -189,7 +210,7 @@ fn a_recorded_q_kohon_names_its_winning_neurone_and_its_q() {
         test_moves: 20,
         ..TrainConfig::default()
     };
-    let json = json!({});
+    let json = describe(&config, 0);
     let mut recorder = Recorder::create(&path, &info(&config.arena, &config, &json)).unwrap();
     let mut learner = LearnerKind::Som.build(3, tc.iterations);
     record_training(&config, &mut learner, &tc, "som", &mut recorder).unwrap();
@@ -217,7 +238,7 @@ fn every_message_decodes_by_its_schema() {
     // `cluttered` has every kind of obstacle.
     let mut config = RunConfig::new(Arena::resolve("cluttered").unwrap(), 1);
     config.record_trace = false;
-    let json = json!({});
+    let json = describe(&config, 0);
     let mut recorder = Recorder::create(&path, &info(&config.arena, &config, &json)).unwrap();
     record_controller(
         &config,
@@ -260,7 +281,7 @@ fn a_torn_file_reads_up_to_its_last_complete_chunk() {
     let dir = tempfile::tempdir().unwrap();
     let path = dir.path().join("whole.mcap");
     let config = a4(2);
-    let json = json!({});
+    let json = describe(&config, 0);
     let options = RecordOptions {
         chunk_size: 4 * 1024,
         flush_every_steps: 0,
@@ -301,7 +322,7 @@ fn the_foxglove_layout_names_recorded_fields() {
     let dir = tempfile::tempdir().unwrap();
     let path = dir.path().join("layout.mcap");
     let config = a4(1);
-    let json = json!({});
+    let json = describe(&config, 0);
     let mut recorder = Recorder::create(&path, &info(&config.arena, &config, &json)).unwrap();
     record_controller(
         &config,
@@ -395,7 +416,7 @@ impl std::io::Seek for Failing {
 #[test]
 fn a_write_error_on_the_writer_thread_surfaces() {
     let config = a4(1);
-    let json = json!({});
+    let json = describe(&config, 0);
     let failing = Failing {
         written: 0,
         limit: 256 * 1024,
@@ -428,7 +449,7 @@ fn a_dropped_recorder_finishes_its_partial_file_and_the_summary_indexes_it() {
     std::fs::write(&target, b"an earlier recording").unwrap();
     let path = dir.path().join("dropped.mcap.partial");
     let config = a4(4);
-    let json = json!({});
+    let json = describe(&config, 0);
     {
         let mut recorder = Recorder::create(&target, &info(&config.arena, &config, &json)).unwrap();
         assert_eq!(recorder.partial_path(), Some(path.as_path()));
@@ -480,7 +501,7 @@ fn a_finished_recording_replaces_the_earlier_file_and_leaves_no_partial() {
     let path = dir.path().join("run.mcap");
     std::fs::write(&path, b"an earlier recording").unwrap();
     let config = a4(5);
-    let json = json!({});
+    let json = describe(&config, 0);
     let mut recorder = Recorder::create(&path, &info(&config.arena, &config, &json)).unwrap();
     record_controller(
         &config,
@@ -521,7 +542,7 @@ fn recordings_of_the_same_seed_are_the_same_bytes() {
     let record = |name: &str, seed: u64| {
         let path = dir.path().join(name);
         let config = a4(seed);
-        let json = json!({"seed": seed});
+        let json = describe(&config, 0);
         let mut recorder = Recorder::create(&path, &info(&config.arena, &config, &json)).unwrap();
         record_controller(
             &config,

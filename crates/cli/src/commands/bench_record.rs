@@ -11,11 +11,10 @@ use std::time::{Duration, Instant};
 use anyhow::Context;
 use khepera_lab::experiment::{ControllerKind, RunConfig, run_controller};
 use khepera_lab::stats::quantile;
-use khepera_record::RecordSummary;
 use khepera_record::replay::record_controller;
+use khepera_record::{CommandSettings, RecordSummary};
 use khepera_sim::Arena;
 use nix::sys::resource::{UsageWho, getrusage};
-use serde_json::json;
 
 use crate::args::BenchRecordArgs;
 use crate::output;
@@ -80,13 +79,8 @@ fn plain(config: &RunConfig, steps: u32) -> anyhow::Result<()> {
 /// the file complete) included.
 fn recorded(config: &RunConfig, steps: u32, path: &Path) -> anyhow::Result<RecordSummary> {
     let note = format!("bench-record: the Braitenberg vehicle, {steps} steps");
-    let mut recorder = super::trace::open_recorder(
-        path,
-        config,
-        "bench-record",
-        &note,
-        json!({ "steps": steps }),
-    )?;
+    let mut recorder =
+        super::trace::open_recorder(path, config, &note, CommandSettings::BenchRecord { steps })?;
     let mut controller = ControllerKind::Braitenberg.build(config.seed);
     record_controller(
         config,

@@ -9,8 +9,7 @@ use khepera_lab::experiment::RunConfig;
 use khepera_lab::learners::AnyLearner;
 use khepera_lab::{LabError, Observer, StepView};
 use khepera_record::replay::RecordingObserver;
-use khepera_record::{Recorder, RecordingInfo};
-use serde_json::json;
+use khepera_record::{CommandSettings, Recorder, RecordingInfo, RunDescription};
 
 /// The directory under `--out` that holds the recordings.
 pub const SUBDIRECTORY: &str = "mcap";
@@ -51,23 +50,22 @@ impl CellRecording {
             Subject::Learner(_) => &base.arena,
             Subject::Reference(_) => base.tested_in(),
         };
-        let full = json!({
-            "command": "compare",
-            "subject": subject.name(),
-            "arena": arena.name,
-            "seed": seed,
-            "compare": config,
-            "sim": base.sim,
-            "arbiter": base.arbiter,
-            "reward": base.reward,
-        });
+        let full = RunDescription {
+            arena: arena.name.clone(),
+            seed,
+            sim: Some(base.sim.clone()),
+            arbiter: base.arbiter,
+            reward: base.reward,
+            command: CommandSettings::Compare {
+                subject: subject.name().to_owned(),
+                compare: *config,
+            },
+        };
         let info = RecordingInfo {
             arena,
             sim: &base.sim,
             config: &full,
-            seed,
             version: super::trace::VERSION,
-            command: "compare",
             note: &note,
         };
         let start = watched_start(base, subject, seed)?;

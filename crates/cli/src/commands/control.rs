@@ -24,7 +24,6 @@ use khepera_sim::Pose;
 use khepera_sim::{Arena, SimConfig};
 use qlearn::rng::streams;
 use qlearn::{Controller, RandomAvoider, SplitRng};
-use serde_json::json;
 use serialport::TTYPort;
 
 use crate::args::ControllerArg;
@@ -410,15 +409,14 @@ fn start_recording(
         period: settings.period,
         name: avoider.name(settings),
         seed: settings.seed,
-        settings: json!({
-            "controller": controller_name(settings),
-            "model": model,
-            "learn": settings.learn,
-            "cycles": settings.cycles,
-        }),
+        controller: controller_name(settings),
+        model_file: model,
+        learn: settings.learn,
+        cycles: settings.cycles,
+        arbiter: config.arbiter,
+        reward: config.reward,
     };
-    let loop_config = json!({ "arbiter": config.arbiter, "reward": config.reward });
-    ControlRecording::create(path, settings.live.as_ref(), &run, &loop_config)
+    ControlRecording::create(path, settings.live.as_ref(), &run)
 }
 
 /// Runs the control loop on its own thread and prints what it measured; an error (the link,

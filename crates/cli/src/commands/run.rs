@@ -9,9 +9,9 @@ use khepera_lab::learners::AnyLearner;
 use khepera_lab::remedy::Reflex;
 use khepera_lab::report::{ModelReport, RunReport, RunsReport};
 use khepera_lab::stats::Summary;
+use khepera_record::CommandSettings;
 use khepera_record::replay::{record_controller, record_learner};
 use qlearn::Controller;
-use serde_json::json;
 
 use crate::args::{ControllerArg, RunArgs};
 use crate::output;
@@ -226,15 +226,18 @@ fn record_first(
     controller: &mut dyn Controller,
 ) -> anyhow::Result<(RunResult, Option<khepera_files::PartialFile>)> {
     let path = settings.mcap.as_deref();
-    let extra = json!({"command": "run", "controller": settings.controller.json_name(),
-        "model": settings.controller.model(), "steps": settings.steps,
-        "runs": settings.seeds.len()});
+    let command = CommandSettings::Run {
+        controller: settings.controller.json_name().to_owned(),
+        model: settings.controller.model(),
+        steps: settings.steps,
+        runs: settings.seeds.len(),
+    };
     let note = format!(
         "khepera run: the first run (seed {}), {} control steps",
         config.seed, settings.steps
     );
     let mut recorder =
-        super::trace::open_outputs(path, settings.live.as_ref(), config, "run", &note, extra)?;
+        super::trace::open_outputs(path, settings.live.as_ref(), config, &note, command)?;
     let name = settings.controller.name();
     // A relieved model runs as a learner, as unrecorded, so that the reflex's moves are counted.
     let result = match &settings.controller {

@@ -9,8 +9,9 @@ use std::path::Path;
 use anyhow::{Context, bail};
 use khepera_lab::experiment::RunConfig;
 use khepera_record::live::Live;
-use khepera_record::{LiveOptions, Recorder, Recording, RecordingInfo};
-use serde_json::json;
+use khepera_record::{
+    CommandSettings, LiveOptions, Recorder, Recording, RecordingInfo, RunDescription,
+};
 
 use crate::args::TraceArgs;
 use crate::output;
@@ -18,33 +19,28 @@ use crate::output;
 /// The program's version, as written in recordings.
 pub const VERSION: &str = env!("CARGO_PKG_VERSION");
 
-/// The full configuration of a run, for the metadata: `extra` (the command's own settings)
-/// plus the simulator, the arbitration and the reinforcement function.
-fn full_config(config: &RunConfig, extra: serde_json::Value) -> serde_json::Value {
-    let mut value = json!({
-        "arena": config.arena.name,
-        "seed": config.seed,
-        "sim": config.sim,
-        "arbiter": config.arbiter,
-        "reward": config.reward,
-    });
-    if let (Some(map), serde_json::Value::Object(extra)) = (value.as_object_mut(), extra) {
-        map.extend(extra);
+/// The full configuration of a run, for the metadata: the command's own settings plus the
+/// arena, the seed, the simulator, the arbitration and the reinforcement function.
+pub fn description(config: &RunConfig, command: CommandSettings) -> RunDescription {
+    RunDescription {
+        arena: config.arena.name.clone(),
+        seed: config.seed,
+        sim: Some(config.sim.clone()),
+        arbiter: config.arbiter,
+        reward: config.reward,
+        command,
     }
-    value
 }
 
 /// Opens the recording of the run `config` describes, made by `command`: the metadata holds
-/// the full configuration (`extra` plus the simulator, the arbitration and the reward) and
-/// `note`.
+/// the full configuration ([`description`]) and `note`.
 pub fn open_recorder(
     path: &Path,
     config: &RunConfig,
-    command: &str,
     note: &str,
-    extra: serde_json::Value,
+    command: CommandSettings,
 ) -> anyhow::Result<Recorder> {
-    open_outputs(Some(path), None, config, command, note, extra)
+    open_outputs(Some(path), None, config, note, command)
 }
 
 /// Opens the recording into `path`, the live view `live`, or both (one of them at least).
@@ -52,12 +48,18 @@ pub fn open_outputs(
     path: Option<&Path>,
     live: Option<&LiveOptions>,
     config: &RunConfig,
-    command: &str,
     note: &str,
-    extra: serde_json::Value,
+    command: CommandSettings,
 ) -> anyhow::Result<Recorder> {
-    let full = full_config(config, extra);
-    recorder_of(path, live, &info(config, &full, command, note))
+    let full = description(config, command);
+    let info = RecordingInfo {
+        arena: &config.arena,
+        sim: &config.sim,
+        config: &full,
+        version: VERSION,
+        note,
+    };
+    recorder_of(path, live, &info)
 }
 
 /// The recorder of `info` writing to `path` and/or serving `live` (at least one), its live
@@ -115,23 +117,6 @@ pub fn finish_partial(
         .finish_partial()
         .with_context(|| format!("cannot finish {what}"))?;
     Ok(partial)
-}
-
-fn info<'a>(
-    config: &'a RunConfig,
-    full: &'a serde_json::Value,
-    command: &'a str,
-    note: &'a str,
-) -> RecordingInfo<'a> {
-    RecordingInfo {
-        arena: &config.arena,
-        sim: &config.sim,
-        config: full,
-        seed: config.seed,
-        version: VERSION,
-        command,
-        note,
-    }
 }
 
 /// Draws the recorded path over the recorded arena.

@@ -13,7 +13,6 @@ use khepera_lab::remedy::Remedies;
 use khepera_lab::report::TrainReport;
 use khepera_record::replay::RecordingObserver;
 use khepera_sim::{Arena, SimConfig};
-use serde_json::json;
 
 use crate::args::TrainArgs;
 use crate::commands::run::indicator_table;
@@ -313,14 +312,17 @@ fn open_recorder(
     let seed = settings.seeds[0];
     let mut config = base.clone();
     config.seed = seed;
-    let extra = json!({"command": "train", "learner": settings.kind.name(),
-        "train": settings.train, "runs": settings.seeds.len()});
+    let command = khepera_record::CommandSettings::Train {
+        learner: settings.kind.name().to_owned(),
+        train: settings.train,
+        runs: settings.seeds.len(),
+    };
     let note = format!(
         "khepera train: the first run (seed {seed}), {} learning moves then {} test moves",
         settings.train.iterations, settings.train.test_moves
     );
     let recorder =
-        super::trace::open_outputs(path, settings.live.as_ref(), &config, "train", &note, extra)?;
+        super::trace::open_outputs(path, settings.live.as_ref(), &config, &note, command)?;
     Ok(Some(recorder))
 }
 

@@ -1,7 +1,7 @@
 //! The objective learning criterion and the indicators it judges, pooled over the test runs.
 
 use qlearn::Indicators;
-use serde::Serialize;
+use serde::{Deserialize, Serialize};
 
 use crate::error::LabError;
 
@@ -41,7 +41,7 @@ use crate::error::LabError;
 /// robot's heading, summed over every control step of the test run, both behaviours
 /// ([`qlearn::Indicators::distance_mm`]): a move backwards counts negative, a turn on the spot
 /// zero, so a shuttle scores about 0 whatever its speed.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct CriterionConfig {
     /// Real learning moves between two tests (E).
     pub every: u32,

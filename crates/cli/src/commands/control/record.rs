@@ -12,14 +12,15 @@ use std::path::{Path, PathBuf};
 use std::time::Duration;
 
 use anyhow::Context;
+use khepera_lab::report::ModelReport;
 use khepera_record::{
-    LearnerState, LiveOptions, Phase, RecordSummary, Recorder, RecordingInfo, StepRecord,
+    CommandSettings, LiveOptions, Phase, PoseSource, RecordSummary, Recorder, RecordingInfo,
+    RunDescription, ScoredMove,
 };
 use khepera_robot::Odometry;
 use khepera_robot::control::{CycleRecord, ObserverError};
 use khepera_sim::{Arena, Pose, RobotModel, SimConfig};
-use qlearn::{Learner, Observer};
-use serde_json::json;
+use qlearn::{Arbiter, Learner, Observer, RewardConfig};
 
 /// The program's version, as written in recordings.
 const VERSION: &str = env!("CARGO_PKG_VERSION");
@@ -42,8 +43,18 @@ pub struct RecordedRun<'a> {
     pub name: &'a str,
     /// The seed.
     pub seed: u64,
-    /// `control`'s own settings, merged into the metadata's configuration.
-    pub settings: serde_json::Value,
+    /// `braitenberg`, `random` or `model`.
+    pub controller: &'a str,
+    /// The saved model a `model` controller runs.
+    pub model_file: Option<ModelReport>,
+    /// Whether the avoidance module learns online.
+    pub learn: bool,
+    /// The cycles asked for, if bounded.
+    pub cycles: Option<u64>,
+    /// The loop's arbitration.
+    pub arbiter: Arbiter,
+    /// The loop's reinforcement function.
+    pub reward: RewardConfig,
 }
 
 /// The arena of a serial robot's recording: no walls, no obstacles (its surroundings are
@@ -79,7 +90,6 @@ impl ControlRecording {
         path: Option<&Path>,
         live: Option<&LiveOptions>,
         run: &RecordedRun<'_>,
-        loop_config: &serde_json::Value,
     ) -> anyhow::Result<Self> {
         // The start as the odometry holds it: its heading in (-π, π].
         let start = Odometry::new(run.start, [0, 0]).pose();
@@ -103,27 +113,35 @@ impl ControlRecording {
              pulse) {origin}; odometry drifts, so it is the robot's belief, not where it went",
             run.robot
         );
-        let mut config = json!({
-            "command": "control",
-            "robot": run.robot,
-            "arena": run.arena.name,
-            "seed": run.seed,
-            "period_ms": period_ms,
-            "time": "robot time: move k ends at k × period_ms (not wall time)",
-            "sim": run.sim,
-            "pose": {
-                "source": "odometry",
-                "start": start,
-                "start_from": if simulated { "the simulator's start pose" } else { "the origin" },
-                "wheel_base_mm": wheel_base_mm,
-                "mm_per_pulse": mm_per_pulse,
-            },
-        });
-        for extra in [loop_config, &run.settings] {
-            if let (Some(map), Some(extra)) = (config.as_object_mut(), extra.as_object()) {
-                map.extend(extra.clone());
-            }
-        }
+        let config = RunDescription {
+            arena: run.arena.name.clone(),
+            seed: run.seed,
+            sim: run.sim.cloned(),
+            arbiter: run.arbiter,
+            reward: run.reward,
+            command: CommandSettings::Control(khepera_record::ControlSettings {
+                robot: run.robot.to_owned(),
+                robot_model: Some(run.model),
+                period_ms,
+                time: "robot time: move k ends at k × period_ms (not wall time)".to_owned(),
+                pose: PoseSource {
+                    source: "odometry".to_owned(),
+                    start,
+                    start_from: if simulated {
+                        "the simulator's start pose"
+                    } else {
+                        "the origin"
+                    }
+                    .to_owned(),
+                    wheel_base_mm,
+                    mm_per_pulse,
+                },
+                controller: run.controller.to_owned(),
+                model: run.model_file.clone(),
+                learn: run.learn,
+                cycles: run.cycles,
+            }),
+        };
         // The recorder stamps what a move acted on one control step before its end: here
         // that step is the period. The simulator's own parameters are in `config.sim`.
         let mut sim = run.sim.cloned().unwrap_or_default();
@@ -132,9 +150,7 @@ impl ControlRecording {
             arena: run.arena,
             sim: &sim,
             config: &config,
-            seed: run.seed,
             version: VERSION,
-            command: "control",
             note: &note,
         };
         let what = path.map_or("the live view".into(), |p| p.display().to_string());
@@ -207,21 +223,7 @@ impl ControlRecording {
             Odometry::with_geometry(start, r.counters[0], wheel_base_mm, mm_per_pulse)
         });
         let pose = odometry.update(r.counters[1]);
-        let assessment = learner.and_then(|l| l.assess(&r.situation, r.command));
-        let state = LearnerState {
-            name: &self.name,
-            phase: if r.learning {
-                Phase::Learning
-            } else {
-                Phase::Run
-            },
-            iterations: learner.map_or(0, |l| l.iterations()),
-            updates: r.updates,
-            explore: r.learning,
-            q_value: assessment.map(|a| a.q_value),
-            unit: assessment.map(|a| a.unit),
-        };
-        self.recorder.record_step(&StepRecord {
+        let scored = ScoredMove {
             end_ns: r.end_ns,
             situation: &r.situation,
             command: r.command,
@@ -230,8 +232,15 @@ impl ControlRecording {
             reward: r.reward,
             pose: Some(&pose),
             indicators: &r.indicators,
-            learner: state,
-        })
+            phase: if r.learning {
+                Phase::Learning
+            } else {
+                Phase::Run
+            },
+            updates: r.updates,
+            explore: r.learning,
+        };
+        self.recorder.record_move(&scored, &self.name, learner)
     }
 }
 
