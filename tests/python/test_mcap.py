@@ -28,13 +28,12 @@ CHANNELS = {
     "/robot": "foxglove.SceneUpdate",
     "/tf": "foxglove.FrameTransform",
     "/robot/pose": "foxglove.PoseInFrame",
-    "/sensors": "sensors.Sensors",
-    "/command": "wheelcommand.WheelCommand",
-    "/reward": "reward.Reward",
-    "/behaviour": "behaviour.Behaviour",
-    "/learner": "learnerstate.LearnerState",
-    "/indicators": "indicators.Indicators",
+    "/step": "step.Step",
 }
+# A recording made before /step, with a channel per part of a step (`khepera run --arena
+# cluttered --runs 1 --seed 3 --steps 40 --mcap`).
+BEFORE_STEP = ROOT / "crates" / "record" / "tests" / "data" / "before-step.mcap"
+PARTS = ["sensors", "command", "reward", "behaviour", "learner", "indicators"]
 
 
 @pytest.fixture(scope="module")
@@ -82,8 +81,7 @@ def test_channels_schemas_and_counts(recording):
         counts[topic] = counts.get(topic, 0) + 1
     assert counts["/arena"] == 1
     assert counts["/tf"] == counts["/robot/pose"] == STEPS + 1
-    for topic in ["/sensors", "/command", "/reward", "/behaviour", "/learner", "/indicators"]:
-        assert counts[topic] == STEPS, topic
+    assert counts["/step"] == STEPS
     assert 2 <= counts["/robot"] <= STEPS + 2
     assert summary.statistics.message_count == len(messages)
     assert len(summary.chunk_indexes) > 1
@@ -110,6 +108,10 @@ def test_decoded_values(recording):
     for topic, _, message, decoded in messages:
         by_topic.setdefault(topic, []).append((message.log_time, decoded))
     assert set(by_topic) == set(CHANNELS)
+    # One /step a control step, at its end; its parts as the channels they were.
+    assert [t for t, _ in by_topic["/step"]] == [k * 200_000_000 for k in range(1, STEPS + 1)]
+    for part in PARTS:
+        by_topic[f"/{part}"] = [(t, getattr(s, part)) for t, s in by_topic["/step"]]
 
     # Robot time: 0.2 s per control step.
     poses = by_topic["/robot/pose"]
@@ -220,3 +222,30 @@ def test_a_file_without_summary_reads_linearly(recording, tmp_path):
             for _ in NonSeekingReader(f, validate_crcs=True).iter_messages(log_time_order=False):
                 read += 1
     assert read > 1000
+
+
+def test_a_recording_made_before_step_reads_into_the_same_frames(tmp_path):
+    import importlib.util
+
+    source = ROOT / "crates" / "py" / "python" / "khepera_rl" / "recording.py"
+    spec = importlib.util.spec_from_file_location("khepera_recording_old", source)
+    module = importlib.util.module_from_spec(spec)
+    sys.modules[spec.name] = module
+    spec.loader.exec_module(module)
+    old = module.read_recording(BEFORE_STEP)
+    assert old.complete and "/step" not in old.counts and old.counts["/sensors"] == 40
+    path = tmp_path / "now.mcap"
+    subprocess.run(
+        [KHEPERA, "run", "--arena", "cluttered", "--runs", "1", "--seed", "3", "--steps", "40",
+         "--mcap", str(path)],
+        check=True, capture_output=True, text=True,
+    )
+    now = module.read_recording(path)
+    assert now.counts["/step"] == 40
+    assert (now.poses == old.poses).all()
+    for part in PARTS:
+        was, is_ = old.frames[f"/{part}"], now.frames[f"/{part}"]
+        assert list(is_.columns) == list(was.columns), part
+        # The parts all stand at the step's end now; they were at its start for some.
+        values = [c for c in was.columns if c != "time_s"]
+        assert is_[values].equals(was[values]), part

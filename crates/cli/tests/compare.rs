@@ -188,8 +188,9 @@ fn mcap_records_every_cell_without_changing_the_results() {
         assert!(rec.complete, "{} is not finished", path.display());
         assert_eq!(rec.metadata["command"], "compare");
         let last = rec.indicators.expect("indicators recorded");
-        let learner = khepera_record::read::messages(&path, khepera_record::topics::LEARNER)
-            .expect("/learner");
+        let learner =
+            khepera_record::read::messages(&path, khepera_record::topics::before_step::LEARNER)
+                .expect("/learner");
         let (_, state) = learner.last().expect("a /learner message per step");
         assert_eq!(state["name"], name);
         match name {

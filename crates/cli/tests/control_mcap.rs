@@ -97,16 +97,7 @@ fn a_learning_model_on_a_serial_robot_is_recorded_move_by_move() {
             rec.counts
         );
     }
-    for topic in [
-        topics::SENSORS,
-        topics::COMMAND,
-        topics::REWARD,
-        topics::BEHAVIOUR,
-        topics::LEARNER,
-        topics::INDICATORS,
-    ] {
-        assert_eq!(rec.counts[topic], moves, "{topic}");
-    }
+    assert_eq!(rec.counts[topics::STEP], moves);
     assert_eq!(rec.counts[topics::POSE], cycles);
     assert_eq!(rec.counts[topics::TF], cycles);
     assert_eq!(rec.counts[topics::ARENA], 1);
@@ -124,7 +115,7 @@ fn a_learning_model_on_a_serial_robot_is_recorded_move_by_move() {
         i["avoidance_moves"].as_u64().unwrap()
     );
     assert_eq!(last.distance_mm, i["distance_mm"].as_f64().unwrap() as f32);
-    let learner = read::messages(&mcap, topics::LEARNER).unwrap();
+    let learner = read::messages(&mcap, topics::before_step::LEARNER).unwrap();
     let (_, state) = learner.last().unwrap();
     assert_eq!(state["name"], "qtable");
     assert_eq!(state["phase"], "learning");
@@ -198,7 +189,7 @@ fn a_simulated_robots_odometry_follows_the_simulated_path() {
         e.x == t.x && e.y == t.y && (e.heading - t.heading).abs() < 1e-6,
         "the start pose: {e:?} vs {t:?}"
     );
-    let learner = read::messages(&control, topics::LEARNER).unwrap();
+    let learner = read::messages(&control, topics::before_step::LEARNER).unwrap();
     assert_eq!(learner[0].1["name"], "braitenberg");
     assert!(learner[0].1["q_value"].is_null());
     // The simulated counters follow the simulator's heading and its travel along it, so the
@@ -285,7 +276,7 @@ fn a_signal_finishes_the_recording(name: &str, status: i32, said: &str) {
     );
     let rec = Recording::open(&mcap).unwrap();
     assert!(rec.complete, "finished after {name}");
-    assert_eq!(rec.counts[topics::SENSORS], cycles - 1);
+    assert_eq!(rec.counts[topics::STEP], cycles - 1);
     assert_eq!(rec.poses.len() as u64, cycles);
 }
 

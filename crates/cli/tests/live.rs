@@ -222,7 +222,7 @@ fn a_stuck_then_vanished_client_does_not_hold_up_the_control_loop() {
     let mut moves = 0;
     while moves < 3 {
         let (sub, _, _) = message(&mut vanishing);
-        if sub as usize == all.iter().position(|t| *t == topics::COMMAND).unwrap() + 1 {
+        if sub as usize == all.iter().position(|t| *t == topics::STEP).unwrap() + 1 {
             moves += 1;
         }
     }

@@ -58,7 +58,7 @@ fn run_mcap_records_the_first_seed_with_its_indicators() {
     assert_eq!(rec.arena.name, "a4");
     assert_indicators(&rec, &json["runs"][0]);
     assert_eq!(rec.poses.len(), 601);
-    assert_eq!(rec.counts[topics::SENSORS], 600);
+    assert_eq!(rec.counts[topics::STEP], 600);
 }
 
 #[test]
@@ -85,7 +85,7 @@ fn train_mcap_records_learning_and_test_of_the_first_seed() {
     assert_eq!(rec.seed(), Some(1));
     // The last indicators are the test's (they restart after learning, as in the run).
     assert_indicators(&rec, &json["runs"][0]);
-    let learner = read::messages(&path, topics::LEARNER).unwrap();
+    let learner = read::messages(&path, topics::before_step::LEARNER).unwrap();
     assert_eq!(learner.last().unwrap().1["phase"], "test");
     assert_eq!(learner.last().unwrap().1["iterations"], 80);
     assert_eq!(
@@ -117,7 +117,7 @@ fn recording_changes_no_result_and_goes_with_record_q() {
     ))
     .unwrap();
     assert_eq!(plain, recorded, "recording changed the training");
-    let learner = read::messages(&path, topics::LEARNER).unwrap();
+    let learner = read::messages(&path, topics::before_step::LEARNER).unwrap();
     let (_, last) = learner.last().unwrap();
     assert_eq!(last["name"], "som");
     assert!(last["unit"].as_u64().unwrap() < 16, "{last}");

@@ -21,7 +21,7 @@ use crate::scene::{self, ARENA_FRAME, ROBOT_FRAME, RobotScene};
 use crate::step::{Phase, Step};
 use crate::topics;
 
-/// The name of `phase` on `/learner`.
+/// The name of `phase` on `/step.learner`.
 fn phase_name(phase: Phase) -> &'static str {
     match phase {
         Phase::Run => "run",
@@ -37,12 +37,7 @@ pub(crate) struct Channels {
     robot: Channel<SceneUpdate>,
     tf: Channel<FrameTransform>,
     pose: Channel<PoseInFrame>,
-    sensors: Channel<messages::Sensors>,
-    command: Channel<messages::WheelCommand>,
-    reward: Channel<messages::Reward>,
-    behaviour: Channel<messages::Behaviour>,
-    learner: Channel<messages::LearnerState>,
-    indicators: Channel<messages::Indicators>,
+    step: Channel<messages::Step>,
     /// The arena scene, published at time 0 (and again to a live view's new subscribers).
     arena_scene: SceneUpdate,
     robot_scene: RobotScene,
@@ -55,7 +50,7 @@ pub(crate) struct Channels {
     /// The messages reused step after step (their strings are never rebuilt).
     transform: FrameTransform,
     pose_msg: PoseInFrame,
-    learner_msg: messages::LearnerState,
+    step_msg: messages::Step,
     /// Messages logged.
     pub(crate) messages: u64,
     /// Per phase, with a reflex relieving the learner: the avoidance moves the reflex chose,
@@ -82,12 +77,7 @@ impl Channels {
             robot: c(topics::ROBOT).build(),
             tf: c(topics::TF).build(),
             pose: c(topics::POSE).build(),
-            sensors: c(topics::SENSORS).build(),
-            command: c(topics::COMMAND).build(),
-            reward: c(topics::REWARD).build(),
-            behaviour: c(topics::BEHAVIOUR).build(),
-            learner: c(topics::LEARNER).build(),
-            indicators: c(topics::INDICATORS).build(),
+            step: c(topics::STEP).build(),
             arena_scene: scene::arena_scene(info.arena, scene::time(0)),
             robot_scene,
             rays,
@@ -106,14 +96,41 @@ impl Channels {
                 frame_id: ARENA_FRAME.into(),
                 pose: None,
             },
-            learner_msg: messages::LearnerState {
-                name: String::new(),
-                phase: phase_name(Phase::Run).into(),
-                iterations: 0,
-                updates: 0,
-                explore: false,
-                q_value: None,
-                unit: None,
+            step_msg: messages::Step {
+                sensors: messages::Sensors {
+                    readings: [0.0; 8],
+                    max: 0.0,
+                    detected: false,
+                },
+                command: messages::WheelCommand { left: 0, right: 0 },
+                reward: messages::Reward {
+                    value: 0,
+                    counted: false,
+                },
+                behaviour: messages::Behaviour {
+                    avoidance: 0,
+                    reflex: None,
+                },
+                learner: messages::LearnerState {
+                    name: String::new(),
+                    phase: phase_name(Phase::Run).into(),
+                    iterations: 0,
+                    updates: 0,
+                    explore: false,
+                    q_value: None,
+                    unit: None,
+                },
+                indicators: messages::Indicators {
+                    l_plus: 0.0,
+                    l_minus: 0.0,
+                    g: 0.0,
+                    distance_mm: 0.0,
+                    avoidance_moves: 0,
+                    steps: 0,
+                    positive: 0,
+                    negative: 0,
+                    encounters: 0,
+                },
             },
             messages: 0,
             reflex: BTreeMap::new(),
@@ -141,9 +158,9 @@ impl Channels {
         Self::log(&mut self.messages, &self.arena, &scene, ns);
     }
 
-    /// The learner's name on `/learner` from the next step on.
+    /// The learner's name on `/step.learner` from the next step on.
     pub(crate) fn name(&mut self, name: &str) {
-        name.clone_into(&mut self.learner_msg.name);
+        name.clone_into(&mut self.step_msg.learner.name);
     }
 
     /// The start at `ns`: the pose when known, the robot's body and every ray (unlit), as
@@ -213,35 +230,11 @@ impl Channels {
         Self::log(&mut self.messages, &self.robot, &update, ns);
     }
 
-    /// One step: what it acted on at its start (`end_ns` minus a step), what it led to at its
-    /// end.
+    /// One step: its rays on `/robot` at its start (`end_ns` minus a step), its pose and
+    /// `/step` at its end.
     pub(crate) fn step(&mut self, s: &Step) {
         let end = s.end_ns;
         let start = end.saturating_sub(self.step_ns);
-        let n = &mut self.messages;
-        let max = s.situation.iter().copied().fold(0.0f32, f32::max);
-        let sensors = messages::Sensors {
-            readings: s.situation,
-            max,
-            detected: max >= self.detection_threshold,
-        };
-        Self::log(n, &self.sensors, &sensors, start);
-        let avoidance = s.behaviour == Behaviour::Avoidance;
-        let behaviour = messages::Behaviour {
-            avoidance: u32::from(avoidance),
-            reflex: s.reflex,
-        };
-        if let Some(chose) = s.reflex {
-            let moves = self.reflex.entry(phase_name(s.phase)).or_default();
-            moves.0 += u32::from(chose);
-            moves.1 += u32::from(avoidance);
-        }
-        Self::log(n, &self.behaviour, &behaviour, start);
-        let command = messages::WheelCommand {
-            left: i32::from(s.command.left),
-            right: i32::from(s.command.right),
-        };
-        Self::log(n, &self.command, &command, start);
         let levels = match self.lit {
             Some(lit) => follow(lit, &s.situation),
             None => RobotScene::levels(&s.situation),
@@ -250,14 +243,33 @@ impl Channels {
         if let Some(pose) = &s.pose {
             self.pose(end, pose);
         }
-        let n = &mut self.messages;
-        let reward = messages::Reward {
+        let avoidance = s.behaviour == Behaviour::Avoidance;
+        if let Some(chose) = s.reflex {
+            let moves = self.reflex.entry(phase_name(s.phase)).or_default();
+            moves.0 += u32::from(chose);
+            moves.1 += u32::from(avoidance);
+        }
+        let m = &mut self.step_msg;
+        let max = s.situation.iter().copied().fold(0.0f32, f32::max);
+        m.sensors = messages::Sensors {
+            readings: s.situation,
+            max,
+            detected: max >= self.detection_threshold,
+        };
+        m.command = messages::WheelCommand {
+            left: i32::from(s.command.left),
+            right: i32::from(s.command.right),
+        };
+        m.reward = messages::Reward {
             value: i32::from(s.reward.sign()),
             counted: avoidance,
         };
-        Self::log(n, &self.reward, &reward, end);
+        m.behaviour = messages::Behaviour {
+            avoidance: u32::from(avoidance),
+            reflex: s.reflex,
+        };
         let i = &s.indicators;
-        let indicators = messages::Indicators {
+        m.indicators = messages::Indicators {
             l_plus: i.l_plus(),
             l_minus: i.l_minus(),
             g: i.g(),
@@ -268,8 +280,7 @@ impl Channels {
             negative: i.negative,
             encounters: i.encounters,
         };
-        Self::log(n, &self.indicators, &indicators, end);
-        let l = &mut self.learner_msg;
+        let l = &mut m.learner;
         let phase = phase_name(s.phase);
         if l.phase != phase {
             phase.clone_into(&mut l.phase);
@@ -279,7 +290,7 @@ impl Channels {
         l.explore = s.explore;
         l.q_value = s.q_value;
         l.unit = s.unit;
-        Self::log(n, &self.learner, &self.learner_msg, end);
+        Self::log(&mut self.messages, &self.step, &self.step_msg, end);
     }
 }
 
@@ -295,7 +306,7 @@ pub const RAY_HYSTERESIS_TENTHS: f32 = 0.8;
 /// The ray levels after `lit` for `readings`: a ray follows its reading in tenths
 /// ([`RobotScene::levels`]) once the reading is more than [`RAY_HYSTERESIS_TENTHS`] away from
 /// the ray's level, so that noise at the boundary between two tenths does not republish the
-/// ray every step. The readings themselves are on `/sensors`.
+/// ray every step. The readings themselves are on `/step.sensors`.
 pub fn follow(lit: [u8; 8], readings: &[f32; 8]) -> [u8; 8] {
     let now = RobotScene::levels(readings);
     std::array::from_fn(|k| {

@@ -1,10 +1,32 @@
 //! The project's own messages, typed: the Foxglove SDK's derive gives each its protobuf schema
 //! (a message `Name` in package `name`, fields numbered in the order written here) and its
 //! encoding. Readings are fractions of the sensor's full scale, lengths in mm.
+//!
+//! A recording carries one [`Step`] per control step on `/step`, its parts as fields; the
+//! parts were channels of their own (`/sensors`, `/command`, ...) in recordings made before
+//! `/step`, which the readers still read.
 
 use foxglove::Encode;
 
-/// `/sensors`: the readings a step acted on.
+/// `/step`: one control step, what it acted on and what it led to, in one message (one
+/// message a step, not six: the SDK's cost is per message).
+#[derive(Debug, Clone, PartialEq, Encode)]
+pub struct Step {
+    /// The readings the step acted on.
+    pub sensors: Sensors,
+    /// The wheel command executed.
+    pub command: WheelCommand,
+    /// The reinforcement of the move.
+    pub reward: Reward,
+    /// Which behaviour acted.
+    pub behaviour: Behaviour,
+    /// The avoidance module's state after the step.
+    pub learner: LearnerState,
+    /// The running indicators after the step.
+    pub indicators: Indicators,
+}
+
+/// `/step.sensors` (`/sensors` before `/step`): the readings a step acted on.
 #[derive(Debug, Clone, Copy, PartialEq, Encode)]
 pub struct Sensors {
     /// The eight readings, 0-1, sensor 0 (left) to 7 (rear left).
@@ -15,7 +37,7 @@ pub struct Sensors {
     pub detected: bool,
 }
 
-/// `/command`: the wheel command executed, in speed units.
+/// `/step.command` (`/command`): the wheel command executed, in speed units.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Encode)]
 pub struct WheelCommand {
     /// Left wheel.
@@ -24,7 +46,7 @@ pub struct WheelCommand {
     pub right: i32,
 }
 
-/// `/reward`: the reinforcement of the move.
+/// `/step.reward` (`/reward`): the reinforcement of the move.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Encode)]
 pub struct Reward {
     /// -1, 0 or +1.
@@ -33,7 +55,7 @@ pub struct Reward {
     pub counted: bool,
 }
 
-/// `/behaviour`: which behaviour acted.
+/// `/step.behaviour` (`/behaviour`): which behaviour acted.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Encode)]
 pub struct Behaviour {
     /// 1 for avoidance, 0 for forward (a number, to plot).
@@ -43,7 +65,7 @@ pub struct Behaviour {
     pub reflex: Option<bool>,
 }
 
-/// `/learner`: the avoidance module's state after the step.
+/// `/step.learner` (`/learner`): the avoidance module's state after the step.
 #[derive(Debug, Clone, PartialEq, Encode)]
 pub struct LearnerState {
     /// Learner or controller name (`qtable`, `som`, `braitenberg`, ...).
@@ -62,7 +84,7 @@ pub struct LearnerState {
     pub unit: Option<u32>,
 }
 
-/// `/indicators`: the running indicators after the step (read back from JSON by the reader).
+/// `/step.indicators` (`/indicators`): the running indicators after the step (read back from JSON by the reader).
 #[derive(Debug, Clone, Copy, PartialEq, Encode, serde::Deserialize)]
 pub struct Indicators {
     /// L+: avoiding moves / t.

@@ -131,7 +131,7 @@ pub struct PoseSource {
 }
 
 /// What [`crate::METADATA_NAME`] holds beyond the configuration: units of the channels.
-const UNITS: &str = "foxglove topics in metres and radians; /indicators distance in mm";
+const UNITS: &str = "foxglove topics in metres and radians; /step.indicators distance in mm";
 
 /// The `khepera` metadata record of `info`: `config` ([`RunDescription`]), `arena` and `sim`
 /// as JSON, `seed`, `version`, `command`, `note` and `units`.

@@ -21,9 +21,10 @@ use mcap::records::Record;
 use mcap::sans_io::LinearReaderOptions;
 use prost_reflect::{DescriptorPool, DynamicMessage, MessageDescriptor, SerializeOptions};
 
-use crate::{Error, METADATA_NAME, REFLEX_METADATA_NAME, topics};
+use crate::topics::{self, before_step};
+use crate::{Error, METADATA_NAME, REFLEX_METADATA_NAME};
 
-/// The last `/indicators` message of a recording.
+/// The last indicators of a recording (`/step.indicators`, `/indicators` before `/step`).
 pub use crate::messages::Indicators as RecordedIndicators;
 
 /// A recording, read.
@@ -36,7 +37,7 @@ pub struct Recording {
     pub arena: Arena,
     /// The robot's poses on `/robot/pose`, in order (mm, rad): the start, then one per step.
     pub poses: Vec<Pose>,
-    /// The last indicators recorded.
+    /// The last indicators recorded (on `/step`, or `/indicators` before it).
     pub indicators: Option<RecordedIndicators>,
     /// Messages read per topic.
     pub counts: BTreeMap<String, u64>,
@@ -47,7 +48,8 @@ pub struct Recording {
     /// Why reading stopped before the end of the file, for a torn file (a killed writer).
     pub torn: Option<String>,
     /// Per phase (`learning`, `test`, `run`, as on `/learner`), the moves a reflex relieving
-    /// the learner chose, from the `reflex` flag on `/behaviour`; empty without a reflex.
+    /// the learner chose, from the `reflex` flag of `/step.behaviour` (of `/behaviour` before
+    /// `/step`); empty without a reflex.
     pub reflex: BTreeMap<String, ReflexMoves>,
     /// The reflex summary record a finished recording with a reflex ends with
     /// ([`crate::REFLEX_METADATA_NAME`]: per phase, `PHASE.reflex_moves`,
@@ -252,18 +254,25 @@ pub fn for_each_message(
 }
 
 /// Every message on `topic` of the file at `path`: log time (ns) and the message decoded into
-/// JSON ([`Decoder`]).
+/// JSON ([`Decoder`]). A topic of the recordings made before `/step`
+/// ([`topics::before_step`]) reads, from a recording made since, as that field of each
+/// `/step` message, at the step's end.
 pub fn messages(path: &Path, topic: &str) -> Result<Vec<(u64, serde_json::Value)>, Error> {
     let bytes = khepera_files::read_limited(path, khepera_files::Limit::RECORDING)?;
     let mut out = Vec::new();
+    let mut in_steps = Vec::new();
+    let field = before_step::field(topic);
     let mut decoder = Decoder::default();
     for_each_message(&bytes, |channel, time, data| {
         if channel.topic == topic {
             out.push((time, decoder.json(channel, data)?));
+        } else if let (Some(field), true) = (field, channel.topic == topics::STEP) {
+            let mut step = decoder.json(channel, data)?;
+            in_steps.push((time, step[field].take()));
         }
         Ok(())
     })?;
-    Ok(out)
+    Ok(if out.is_empty() { in_steps } else { out })
 }
 
 /// Why the summary section of a finished file fails its checksum, if it does: the message
@@ -314,8 +323,8 @@ impl Recording {
         let mut schemas = BTreeMap::new();
         let mut decoder = Decoder::default();
         let mut reflex: BTreeMap<String, ReflexMoves> = BTreeMap::new();
-        // The step's `/behaviour` (avoidance, the reflex's flag), until its `/learner` tells
-        // the phase.
+        // In recordings before `/step`: the step's `/behaviour` (avoidance, the reflex's
+        // flag), until its `/learner` tells the phase.
         let mut acted: Option<(bool, bool)> = None;
         let torn = for_each_message(bytes, |channel, _, data| {
             *counts.entry(channel.topic.clone()).or_insert(0u64) += 1;
@@ -329,15 +338,25 @@ impl Recording {
             }
             if channel.topic == topics::POSE {
                 poses.push(decode_pose(data)?);
-            } else if channel.topic == topics::INDICATORS {
+            } else if channel.topic == topics::STEP {
+                let mut msg = decoder.json(channel, data)?;
+                indicators = Some(serde_json::from_value(msg["indicators"].take())?);
+                let b = &msg["behaviour"];
+                if let Some(chose) = b["reflex"].as_bool() {
+                    let phase = msg["learner"]["phase"].as_str().unwrap_or_default();
+                    let moves = reflex.entry(phase.to_string()).or_default();
+                    moves.avoidance += u32::from(b["avoidance"].as_u64() == Some(1));
+                    moves.reflex += u32::from(chose);
+                }
+            } else if channel.topic == before_step::INDICATORS {
                 indicators = Some(serde_json::from_value(decoder.json(channel, data)?)?);
-            } else if channel.topic == topics::BEHAVIOUR {
+            } else if channel.topic == before_step::BEHAVIOUR {
                 let msg = decoder.json(channel, data)?;
                 acted = msg["reflex"].as_bool().map(|chose| {
                     let avoidance = msg["avoidance"].as_u64() == Some(1);
                     (avoidance, chose)
                 });
-            } else if channel.topic == topics::LEARNER
+            } else if channel.topic == before_step::LEARNER
                 && let Some((avoidance, chose)) = acted.take()
             {
                 let msg = decoder.json(channel, data)?;

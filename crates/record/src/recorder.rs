@@ -339,9 +339,9 @@ impl<W: Write + Seek> Recorder<W> {
         Ok(())
     }
 
-    /// Records one control step: what the step acted on (`/sensors`, `/behaviour`, `/command`)
-    /// is stamped at the step's start, `end_ns` minus one control step; what it led to (`/tf`,
-    /// `/robot/pose`, `/reward`, `/indicators`, `/learner`) at `end_ns`. On `/robot`, a ray's
+    /// Records one control step: its pose (`/tf`, `/robot/pose`) and the step itself
+    /// (`/step`: sensors, command, reward, behaviour, learner, indicators) at `end_ns`. On
+    /// `/robot`, stamped at the step's start (`end_ns` minus one control step), a ray's
     /// entity (`ray-K`, lit by its reading in tenths) is republished at the step's start only
     /// when its level changes: entities persist in Foxglove until replaced.
     pub fn record_step(&mut self, step: &StepRecord<'_>) -> Result<(), Error> {

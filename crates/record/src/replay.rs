@@ -22,7 +22,7 @@ pub struct RecordingObserver<'r, W: Write + Seek> {
 
 impl<'r, W: Write + Seek> RecordingObserver<'r, W> {
     /// Records a run starting at `start` into `recorder` (the start first, at time 0), naming
-    /// the learner or controller `name` on `/learner`. The start of a seeded run is
+    /// the learner or controller `name` on `/step.learner`. The start of a seeded run is
     /// [`RunConfig::placed_start`].
     pub fn new(recorder: &'r mut Recorder<W>, name: &'r str, start: &Pose) -> Result<Self, Error> {
         recorder.record_start(0, Some(start))?;
@@ -68,7 +68,7 @@ fn phase(phase: khepera_lab::Phase) -> Phase {
 }
 
 /// [`khepera_lab::experiment::run_controller`], recorded: `controller` (named `name` on
-/// `/learner`) for `steps` control steps.
+/// `/step.learner`) for `steps` control steps.
 pub fn record_controller<W: Write + Seek>(
     config: &RunConfig,
     steps: u32,
@@ -103,7 +103,7 @@ pub fn record_learner<L: Learner + ?Sized, W: Write + Seek>(
 }
 
 /// [`khepera_lab::experiment::train`], recorded: the learning phase, then the test (the
-/// indicators restart at the test, as in `train`; `/learner` tells the phase).
+/// indicators restart at the test, as in `train`; `/step.learner` tells the phase).
 pub fn record_training<L: Learner + ?Sized, W: Write + Seek>(
     config: &RunConfig,
     learner: &mut L,

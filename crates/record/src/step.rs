@@ -4,7 +4,7 @@
 use khepera_sim::Pose;
 use qlearn::{Behaviour, Indicators, Reward, Situation, WheelCommand};
 
-/// The phase a step belongs to, as `/learner` names it.
+/// The phase a step belongs to, as `/step.learner` names it.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum Phase {
     /// A fixed controller, a frozen model, or a robot's loop that does not learn.
@@ -15,7 +15,7 @@ pub enum Phase {
     Test,
 }
 
-/// What the avoidance module was after a step (the `/learner` channel).
+/// What the avoidance module was after a step (the `/step.learner` channel).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct LearnerState<'a> {
     /// Learner or controller name (`qtable`, `som`, `braitenberg`, ...).
@@ -112,7 +112,7 @@ pub(crate) enum Item {
         ns: u64,
         pose: Option<Pose>,
     },
-    /// The learner's name on `/learner` from the next step on.
+    /// The learner's name on `/step.learner` from the next step on.
     Name(String),
     Step(Step),
 }

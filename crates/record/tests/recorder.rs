@@ -189,7 +189,7 @@ fn a_recorded_training_is_the_training() {
         expected.test.indicators.avoidance_moves
     );
     assert_eq!(last.l_plus, expected.test.indicators.l_plus());
-    let learner = read::messages(&path, topics::LEARNER).unwrap();
+    let learner = read::messages(&path, topics::before_step::LEARNER).unwrap();
     let phases: Vec<&str> = learner
         .iter()
         .map(|(_, v)| v["phase"].as_str().unwrap())
@@ -215,7 +215,7 @@ fn a_recorded_q_kohon_names_its_winning_neurone_and_its_q() {
     let mut learner = LearnerKind::Som.build(3, tc.iterations);
     record_training(&config, &mut learner, &tc, "som", &mut recorder).unwrap();
     recorder.finish().unwrap();
-    let messages = read::messages(&path, topics::LEARNER).unwrap();
+    let messages = read::messages(&path, topics::before_step::LEARNER).unwrap();
     let units: Vec<u64> = messages
         .iter()
         .map(|(_, v)| v["unit"].as_u64().expect("Q-KOHON reports its neurone"))
@@ -257,7 +257,7 @@ fn every_message_decodes_by_its_schema() {
         assert!(!messages.is_empty(), "{topic}: no message");
         assert_eq!(messages.len() as u64, rec.counts[topic]);
     }
-    let sensors = read::messages(&path, topics::SENSORS).unwrap();
+    let sensors = read::messages(&path, topics::before_step::SENSORS).unwrap();
     for (_, s) in &sensors {
         let readings = s["readings"].as_array().unwrap();
         assert_eq!(readings.len(), 8);
@@ -303,7 +303,14 @@ fn a_torn_file_reads_up_to_its_last_complete_chunk() {
     let mut previous = 0;
     for k in 1..=40 {
         let cut = bytes.len() * k / 41;
-        let torn = Recording::from_bytes(&bytes[..cut]).unwrap();
+        let torn = match Recording::from_bytes(&bytes[..cut]) {
+            // A cut before the end of the metadata record holds no run.
+            Err(khepera_record::Error::Truncated { before, .. }) if previous == 0 => {
+                assert_eq!(before, "its `khepera` metadata record");
+                continue;
+            }
+            other => other.unwrap(),
+        };
         assert!(!torn.complete);
         assert!(torn.poses.len() >= previous, "fewer poses at a later cut");
         assert_eq!(torn.poses[..], whole.poses[..torn.poses.len()]);
@@ -569,4 +576,61 @@ fn recordings_of_the_same_seed_are_the_same_bytes() {
     );
     assert_eq!(a.counts[topics::POSE], 201);
     assert_eq!(other.counts[topics::POSE], 201);
+}
+
+/// A recording made before `/step` (`khepera run --arena cluttered --runs 1 --seed 3 --steps
+/// 40 --mcap`, a channel per part of a step) reads as it did, and holds what the same run
+/// recorded now holds: the poses, the indicators, the learner's states.
+#[test]
+fn a_recording_made_before_step_reads_as_the_same_run_recorded_now() {
+    let old_path = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("tests")
+        .join("data")
+        .join("before-step.mcap");
+    let old = Recording::open(&old_path).unwrap();
+    assert!(old.complete);
+    assert_eq!(old.counts[topics::before_step::SENSORS], 40);
+    assert!(!old.counts.contains_key(topics::STEP));
+    let description = old.description().unwrap();
+    assert_eq!(description.seed, 3);
+    assert!(matches!(
+        description.command,
+        CommandSettings::Run {
+            steps: 40,
+            runs: 1,
+            ..
+        }
+    ));
+
+    let dir = tempfile::tempdir().unwrap();
+    let path = dir.path().join("now.mcap");
+    let config = RunConfig::new(Arena::resolve("cluttered").unwrap(), 3);
+    let json = describe(&config, 40);
+    let mut recorder = Recorder::create(&path, &info(&config.arena, &config, &json)).unwrap();
+    record_controller(
+        &config,
+        40,
+        ControllerKind::Braitenberg.build(3).as_mut(),
+        "braitenberg",
+        &mut recorder,
+    )
+    .unwrap();
+    recorder.finish().unwrap();
+    let now = Recording::open(&path).unwrap();
+    assert_eq!(now.counts[topics::STEP], 40);
+    assert_eq!(now.poses, old.poses);
+    assert_eq!(now.indicators, old.indicators);
+    for (topic, _) in topics::before_step::FIELDS {
+        let was: Vec<Value> = read::messages(&old_path, topic)
+            .unwrap()
+            .into_iter()
+            .map(|(_, m)| m)
+            .collect();
+        let is: Vec<Value> = read::messages(&path, topic)
+            .unwrap()
+            .into_iter()
+            .map(|(_, m)| m)
+            .collect();
+        assert_eq!(is, was, "{topic}");
+    }
 }

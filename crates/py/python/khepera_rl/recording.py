@@ -34,6 +34,17 @@ _SCENES = {"/arena", "/robot"}
 _POSES = {"/robot/pose", "/tf"}
 # 64-bit integers come as strings in protobuf's JSON mapping.
 _INTEGERS = ("updates",)
+# A `/step` message holds one control step; recordings made before it had a channel per part.
+# Its parts are read as rows of those channels' frames, so old and new files read alike.
+_STEP = "/step"
+_STEP_PARTS = {
+    "sensors": "/sensors",
+    "command": "/command",
+    "reward": "/reward",
+    "behaviour": "/behaviour",
+    "learner": "/learner",
+    "indicators": "/indicators",
+}
 
 
 @dataclass
@@ -44,7 +55,11 @@ class Recording:
       from JSON);
     - ``poses``: one row per ``/robot/pose`` message: time (s), x (mm), y (mm), heading (rad);
     - ``frames``: one DataFrame per channel but the scenes, a row per message, a ``time_s``
-      column (robot time) and the message's fields, flat: ``readings`` as eight columns
+      column (robot time) and the message's fields; a ``/step`` message (one per control
+      step, at its end) is a row of each of ``/sensors``, ``/command``, ``/reward``,
+      ``/behaviour``, ``/learner`` and ``/indicators``, the channels of the recordings made
+      before it, whose files read into the same frames. The fields are flat: ``readings`` as
+      eight columns
       ``reading_0``..``reading_7``; ``/robot/pose`` and ``/tf`` as ``x``, ``y`` (mm) and
       ``heading`` (rad) beside their frame ids and ``timestamp``; any other nested field as
       one column per leaf, its path joined with ``_``;
@@ -165,7 +180,12 @@ def read_recording(path: str | os.PathLike[str]) -> Recording:
                 if topic == "/robot/pose":
                     p, q = decoded.pose.position, decoded.pose.orientation
                     poses.append((t, p.x * 1000.0, p.y * 1000.0, _heading(q)))
-                if topic not in _SCENES:
+                if topic == _STEP:
+                    for part, legacy in _STEP_PARTS.items():
+                        row = _row(legacy, getattr(decoded, part), to_dict)
+                        row["time_s"] = t
+                        rows.setdefault(legacy, []).append(row)
+                elif topic not in _SCENES:
                     row = _row(topic, decoded, to_dict)
                     row["time_s"] = t
                     rows.setdefault(topic, []).append(row)
@@ -176,7 +196,7 @@ def read_recording(path: str | os.PathLike[str]) -> Recording:
                 ) from e
             if not _torn(e):
                 raise
-            steps = counts.get("/indicators", 0)
+            steps = counts.get(_STEP, 0) + counts.get("/indicators", 0)
             missing = (
                 f"the file is torn (its writer was killed): it ends inside a record after "
                 f"{read} messages, so the end of the run after its last complete chunk, the "

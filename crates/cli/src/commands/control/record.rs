@@ -39,7 +39,7 @@ pub struct RecordedRun<'a> {
     pub model: RobotModel,
     /// The control period.
     pub period: Duration,
-    /// The learner or controller on `/learner` (`qtable`, `braitenberg`, ...).
+    /// The learner or controller on `/step.learner` (`qtable`, `braitenberg`, ...).
     pub name: &'a str,
     /// The seed.
     pub seed: u64,
