@@ -13,6 +13,7 @@ import pathlib
 import subprocess
 import sys
 
+import numpy as np
 import pytest
 from google.protobuf.json_format import MessageToDict
 from mcap.exceptions import EndOfFile
@@ -80,7 +81,8 @@ def test_channels_schemas_and_counts(recording):
     for topic, _, _, _ in messages:
         counts[topic] = counts.get(topic, 0) + 1
     assert counts["/arena"] == 1
-    assert counts["/tf"] == counts["/robot/pose"] == STEPS + 1
+    # The robot placed at the start and once a robot second (every 5th step; 500 is a multiple).
+    assert counts["/tf"] == counts["/robot/pose"] == 1 + STEPS // 5
     assert counts["/step"] == STEPS
     assert 2 <= counts["/robot"] <= STEPS + 2
     assert summary.statistics.message_count == len(messages)
@@ -115,7 +117,7 @@ def test_decoded_values(recording):
 
     # Robot time: 0.2 s per control step.
     poses = by_topic["/robot/pose"]
-    assert [t for t, _ in poses] == [k * 200_000_000 for k in range(STEPS + 1)]
+    assert [t for t, _ in poses] == [k * 200_000_000 for k in range(0, STEPS + 1, 5)]
     last_time, last_pose = poses[-1]
     assert (last_pose.timestamp.seconds, last_pose.timestamp.nanos) == (STEPS // 5, 0)
     assert last_pose.frame_id == "arena"
@@ -127,6 +129,12 @@ def test_decoded_values(recording):
     tf = by_topic["/tf"][-1][1]
     assert tf.parent_frame_id == "arena" and tf.child_frame_id == "robot"
     assert (tf.translation.x, tf.translation.y, tf.translation.z) == (p.x, p.y, p.z)
+    # /step holds every step's pose, in mm; the placements are those of their steps.
+    steps = by_topic["/step"]
+    assert all(s.HasField("pose") for _, s in steps)
+    last_step = steps[-1][1].pose
+    assert math.isclose(last_step.x_mm, p.x * 1000, rel_tol=1e-6, abs_tol=1e-6)
+    assert math.isclose(last_step.y_mm, p.y * 1000, rel_tol=1e-6, abs_tol=1e-6)
 
     arena = by_topic["/arena"][0][1]
     ids = [e.id for e in arena.entities]
@@ -221,7 +229,8 @@ def test_a_file_without_summary_reads_linearly(recording, tmp_path):
         with pytest.raises(EndOfFile):  # the torn end, after every completed chunk
             for _ in NonSeekingReader(f, validate_crcs=True).iter_messages(log_time_order=False):
                 read += 1
-    assert read > 1000
+    # Cut in the chunk spanning the middle: the messages of every chunk before it read.
+    assert read > summary.statistics.message_count // 3, (read, summary.statistics.message_count)
 
 
 def test_a_recording_made_before_step_reads_into_the_same_frames(tmp_path):
@@ -242,7 +251,7 @@ def test_a_recording_made_before_step_reads_into_the_same_frames(tmp_path):
     )
     now = module.read_recording(path)
     assert now.counts["/step"] == 40
-    assert (now.poses == old.poses).all()
+    assert np.allclose(now.poses, old.poses, rtol=0, atol=1e-3)
     for part in PARTS:
         was, is_ = old.frames[f"/{part}"], now.frames[f"/{part}"]
         assert list(is_.columns) == list(was.columns), part

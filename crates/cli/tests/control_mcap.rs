@@ -98,8 +98,11 @@ fn a_learning_model_on_a_serial_robot_is_recorded_move_by_move() {
         );
     }
     assert_eq!(rec.counts[topics::STEP], moves);
-    assert_eq!(rec.counts[topics::POSE], cycles);
-    assert_eq!(rec.counts[topics::TF], cycles);
+    // A pose per move on /step; the robot placed at the start, every 5th move and the last.
+    assert_eq!(rec.poses.len() as u64, cycles);
+    let placed = 1 + moves / 5 + u64::from(moves % 5 != 0);
+    assert_eq!(rec.counts[topics::POSE], placed);
+    assert_eq!(rec.counts[topics::TF], placed);
     assert_eq!(rec.counts[topics::ARENA], 1);
     // The serial robot's odometry starts at the origin.
     let first = rec.poses[0];
@@ -127,13 +130,20 @@ fn a_learning_model_on_a_serial_robot_is_recorded_move_by_move() {
     let times: Vec<u64> = learner.iter().map(|(t, _)| *t).collect();
     let expected: Vec<u64> = (1..=moves).map(|k| k * 20_000_000).collect();
     assert_eq!(times, expected);
+    let steps: Vec<u64> = read::messages(&mcap, topics::STEP)
+        .unwrap()
+        .iter()
+        .map(|(t, _)| *t)
+        .collect();
+    assert_eq!(steps, expected);
     let poses: Vec<u64> = read::messages(&mcap, topics::POSE)
         .unwrap()
         .iter()
         .map(|(t, _)| *t)
         .collect();
     assert_eq!(poses[0], 0);
-    assert_eq!(&poses[1..], &expected[..]);
+    assert!(poses[1..].iter().all(|t| expected.contains(t)), "{poses:?}");
+    assert_eq!(poses.last(), expected.last());
 }
 
 #[test]

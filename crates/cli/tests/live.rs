@@ -175,14 +175,12 @@ fn run_live_serves_the_runs_poses() {
     let status = run.0.wait().unwrap();
     assert!(status.success());
     // Each pose received is the run's pose at that robot time, as the recording holds it.
-    let recorded = read::messages(&mcap, topics::POSE).unwrap();
+    // The live view places the robot at every step it sends; the file holds every step's pose.
     let poses = Recording::open(&mcap).unwrap().poses;
     assert_eq!(poses.len(), 31);
     for (time, pose) in &received {
-        let k = recorded
-            .iter()
-            .position(|(t, _)| t == time)
-            .unwrap_or_else(|| panic!("no recorded pose at {time} ns"));
+        assert_eq!(time % 200_000_000, 0, "{time} ns is a step's end");
+        let k = (time / 200_000_000) as usize;
         assert_eq!(*pose, poses[k], "the pose at {time} ns");
     }
     assert!(

@@ -246,8 +246,8 @@ fn a_killed_run_leaves_a_readable_file() {
     assert!(rec.poses.len() > 100, "only {} poses", rec.poses.len());
     assert_eq!(rec.counts[topics::ARENA], 1);
     assert_eq!(rec.seed(), Some(1));
-    // Poses come back in order, one control step apart.
-    let times: Vec<u64> = read::messages(&partial, topics::POSE)
+    // Steps come back in order, one control step apart.
+    let times: Vec<u64> = read::messages(&partial, topics::STEP)
         .unwrap()
         .iter()
         .map(|(t, _)| *t)

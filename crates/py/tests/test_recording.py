@@ -69,7 +69,9 @@ def test_torn_recordings_read_what_trace_reads(recording: Path, tmp_path: Path) 
         assert not rec.complete, offset
         assert rec.missing is not None and "summary" in rec.missing, offset
         assert f"{poses} poses" in rec.missing, offset
-        assert rec.counts["/robot/pose"] == poses
+        # The start and a placement every 5 steps on /robot/pose; every step's pose on /step.
+        assert rec.counts.get("/robot/pose", 0) <= poses
+        assert rec.counts.get("/step", 0) == poses - 1
         read += 1
     assert read >= TORN // 2 and refused >= 1, (read, refused)
 
@@ -78,7 +80,11 @@ def test_frames_are_flat_columns(recording: Path) -> None:
     rec = read_recording(recording)
     pose = rec.frames["/robot/pose"]
     assert {"x", "y", "heading", "time_s", "frame_id"} <= set(pose.columns)
-    assert np.allclose(pose[["time_s", "x", "y", "heading"]].to_numpy(), rec.poses)
+    # /robot/pose places the robot every 5 steps (0.2 s each): those rows of the poses.
+    placed = pose[["time_s", "x", "y", "heading"]].to_numpy()
+    rows = np.rint(placed[:, 0] / 0.2).astype(int)
+    assert list(rows) == list(range(0, STEPS + 1, 5))
+    assert np.allclose(placed, rec.poses[rows], rtol=0, atol=1e-3)
     tf = rec.frames["/tf"]
     assert {"x", "y", "heading", "parent_frame_id", "child_frame_id"} <= set(tf.columns)
     assert np.allclose(tf[["x", "y"]].to_numpy(), pose[["x", "y"]].to_numpy())

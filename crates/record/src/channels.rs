@@ -47,6 +47,12 @@ pub(crate) struct Channels {
     lit: Option<[u8; 8]>,
     detection_threshold: f32,
     step_ns: u64,
+    /// `/tf` and `/robot/pose` every this many steps (and at the start and the last step).
+    pose_every: u64,
+    /// Steps seen.
+    steps: u64,
+    /// The last step's pose and end, when it is not on `/tf` yet (the file's last step).
+    unplaced: Option<(u64, Pose)>,
     /// The messages reused step after step (their strings are never rebuilt).
     transform: FrameTransform,
     pose_msg: PoseInFrame,
@@ -59,8 +65,9 @@ pub(crate) struct Channels {
 }
 
 impl Channels {
-    /// The channels of a recording described by `info`, on `context`.
-    pub(crate) fn new(context: &Arc<Context>, info: &RecordingInfo<'_>) -> Self {
+    /// The channels of a recording described by `info`, on `context`, placing the robot on
+    /// `/tf` and `/robot/pose` every `pose_every` steps (at least 1).
+    pub(crate) fn new(context: &Arc<Context>, info: &RecordingInfo<'_>, pose_every: u32) -> Self {
         let robot_scene = RobotScene::new(info.sim.body.radius_mm, &info.sim.sensor);
         let rays = (0..robot_scene.ray_count())
             .map(|k| {
@@ -84,6 +91,9 @@ impl Channels {
             lit: None,
             detection_threshold,
             step_ns,
+            pose_every: u64::from(pose_every.max(1)),
+            steps: 0,
+            unplaced: None,
             transform: FrameTransform {
                 timestamp: None,
                 parent_frame_id: ARENA_FRAME.into(),
@@ -131,6 +141,7 @@ impl Channels {
                     negative: 0,
                     encounters: 0,
                 },
+                pose: None,
             },
             messages: 0,
             reflex: BTreeMap::new(),
@@ -178,6 +189,14 @@ impl Channels {
     pub(crate) fn body(&mut self, ns: u64) {
         let body = self.robot_scene.body(scene::time(ns)).clone();
         Self::log(&mut self.messages, &self.robot, &body, ns);
+    }
+
+    /// Places the robot on `/tf` and `/robot/pose` at the last step, if that step's pose is
+    /// not there yet (the end of a file).
+    pub(crate) fn place_last(&mut self) {
+        if let Some((ns, pose)) = self.unplaced.take() {
+            self.pose(ns, &pose);
+        }
     }
 
     /// Forgets the rays' levels: the next step republishes every ray.
@@ -240,8 +259,14 @@ impl Channels {
             None => RobotScene::levels(&s.situation),
         };
         self.rays(start, levels);
+        self.steps += 1;
+        self.unplaced = None;
         if let Some(pose) = &s.pose {
-            self.pose(end, pose);
+            if self.steps % self.pose_every == 0 {
+                self.pose(end, pose);
+            } else {
+                self.unplaced = Some((end, *pose));
+            }
         }
         let avoidance = s.behaviour == Behaviour::Avoidance;
         if let Some(chose) = s.reflex {
@@ -290,6 +315,11 @@ impl Channels {
         l.explore = s.explore;
         l.q_value = s.q_value;
         l.unit = s.unit;
+        m.pose = s.pose.map(|p| messages::Pose {
+            x_mm: p.x,
+            y_mm: p.y,
+            heading: p.heading,
+        });
         Self::log(&mut self.messages, &self.step, &self.step_msg, end);
     }
 }

@@ -96,7 +96,8 @@ impl Live {
     pub fn start(info: &RecordingInfo<'_>, options: &LiveOptions) -> Result<Self, Error> {
         let context = Context::new();
         let subscriptions = Arc::new(Subscriptions::default());
-        let channels = Channels::new(&context, info);
+        // Every step the view sends places the robot.
+        let channels = Channels::new(&context, info, 1);
         let server = WebSocketServer::new()
             .context(&context)
             .name(format!(

@@ -24,6 +24,20 @@ pub struct Step {
     pub learner: LearnerState,
     /// The running indicators after the step.
     pub indicators: Indicators,
+    /// The robot's pose after the step, in the arena (absent when it is not known): every
+    /// step's, where `/tf` and `/robot/pose` place the robot at a lower rate.
+    pub pose: Option<Pose>,
+}
+
+/// `/step.pose`: the robot's pose in the arena, in the project's units.
+#[derive(Debug, Clone, Copy, PartialEq, Encode)]
+pub struct Pose {
+    /// x, mm.
+    pub x_mm: f32,
+    /// y, mm.
+    pub y_mm: f32,
+    /// Heading, radians counter-clockwise from +x.
+    pub heading: f32,
 }
 
 /// `/step.sensors` (`/sensors` before `/step`): the readings a step acted on.

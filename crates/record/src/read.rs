@@ -35,7 +35,8 @@ pub struct Recording {
     pub metadata: BTreeMap<String, String>,
     /// The arena, from the metadata.
     pub arena: Arena,
-    /// The robot's poses on `/robot/pose`, in order (mm, rad): the start, then one per step.
+    /// The robot's poses, in order (mm, rad): the start (on `/robot/pose`), then one per step
+    /// (on `/step`; on `/robot/pose` in recordings made before `/step`).
     pub poses: Vec<Pose>,
     /// The last indicators recorded (on `/step`, or `/indicators` before it).
     pub indicators: Option<RecordedIndicators>,
@@ -317,7 +318,11 @@ impl Recording {
             at: "in its `khepera` metadata record (the arena)".into(),
             reason: format!("it does not parse: {e}"),
         })?;
-        let mut poses = Vec::new();
+        // The poses on `/robot/pose`, and those of `/step` (every step's, where `/robot/pose`
+        // has the start and then one every few steps; recordings before `/step` have them all
+        // on `/robot/pose`).
+        let mut placed = Vec::new();
+        let mut stepped = Vec::new();
         let mut indicators = None;
         let mut counts = BTreeMap::new();
         let mut schemas = BTreeMap::new();
@@ -337,9 +342,17 @@ impl Recording {
                 schemas.insert(channel.topic.clone(), name);
             }
             if channel.topic == topics::POSE {
-                poses.push(decode_pose(data)?);
+                placed.push(decode_pose(data)?);
             } else if channel.topic == topics::STEP {
                 let mut msg = decoder.json(channel, data)?;
+                let p = &msg["pose"];
+                if let (Some(x), Some(y), Some(heading)) = (
+                    p["x_mm"].as_f64(),
+                    p["y_mm"].as_f64(),
+                    p["heading"].as_f64(),
+                ) {
+                    stepped.push(Pose::new(x as f32, y as f32, heading as f32));
+                }
                 indicators = Some(serde_json::from_value(msg["indicators"].take())?);
                 let b = &msg["behaviour"];
                 if let Some(chose) = b["reflex"].as_bool() {
@@ -367,6 +380,10 @@ impl Recording {
             }
             Ok(())
         })?;
+        let poses = match placed.first() {
+            Some(start) if !stepped.is_empty() => std::iter::once(*start).chain(stepped).collect(),
+            _ => placed,
+        };
         if torn.is_none()
             && let Some(reason) = summary_damage(bytes)
         {

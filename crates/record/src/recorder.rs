@@ -54,6 +54,11 @@ pub struct RecordOptions {
     pub compression_level: u32,
     /// Compress the chunks (zstd). Off only to measure what compression costs.
     pub compress: bool,
+    /// Place the robot on `/tf` and `/robot/pose` every this many control steps (5 by
+    /// default: once a robot second; 1: every step), and at the start and the last step.
+    /// `/step` holds every step's pose whatever this is. Foxglove's 3D panel interpolates
+    /// the transform between two placements.
+    pub pose_every_steps: u32,
 }
 
 impl Default for RecordOptions {
@@ -63,6 +68,7 @@ impl Default for RecordOptions {
             flush_every_steps: 50,
             compression_level: 1,
             compress: true,
+            pose_every_steps: 5,
         }
     }
 }
@@ -339,8 +345,9 @@ impl<W: Write + Seek> Recorder<W> {
         Ok(())
     }
 
-    /// Records one control step: its pose (`/tf`, `/robot/pose`) and the step itself
-    /// (`/step`: sensors, command, reward, behaviour, learner, indicators) at `end_ns`. On
+    /// Records one control step: the step itself (`/step`: sensors, command, reward,
+    /// behaviour, learner, indicators, pose) and, every [`RecordOptions::pose_every_steps`]
+    /// steps and at the last, its pose on `/tf` and `/robot/pose`, at `end_ns`. On
     /// `/robot`, stamped at the step's start (`end_ns` minus one control step), a ray's
     /// entity (`ray-K`, lit by its reading in tenths) is republished at the step's start only
     /// when its level changes: entities persist in Foxglove until replaced.

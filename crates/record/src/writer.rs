@@ -95,7 +95,7 @@ impl Sink {
             .map_err(|e| foxglove_error(&path, e))?;
         mcap.write_metadata(METADATA_NAME, crate::metadata::record(info)?)
             .map_err(|e| foxglove_error(&path, e))?;
-        let mut channels = Channels::new(&context, info);
+        let mut channels = Channels::new(&context, info, options.pose_every_steps);
         channels.arena(0);
         let mut sink = Sink {
             _context: context,
@@ -128,7 +128,8 @@ impl Sink {
 
     /// Writes the reflex summary (with a reflex), the summary and the footer; returns the
     /// messages written.
-    fn finish(self) -> Result<u64, Error> {
+    fn finish(mut self) -> Result<u64, Error> {
+        self.channels.place_last();
         let messages = self.channels.messages;
         if !self.channels.reflex.is_empty() {
             self.mcap

@@ -103,8 +103,9 @@ fn a_recorded_run_is_the_run_and_reads_back() {
         .map(|(t, _)| (t.to_string(), n))
         .collect();
     want.insert(topics::ARENA.into(), 1);
+    // The robot placed at the start and every 5 steps (400 is a multiple: the last is one).
     for t in [topics::TF, topics::POSE] {
-        want.insert(t.into(), n + 1);
+        want.insert(t.into(), 1 + n / 5);
     }
     // `/robot`: the body and the unlit rays at the start, then the rays when their levels change.
     let robot = rec.counts[topics::ROBOT];
@@ -141,10 +142,20 @@ fn a_recorded_run_is_the_run_and_reads_back() {
             i.steps
         )
     );
-    // Robot time: the last pose at steps × 0.2 s.
+    // Robot time: placed every 5 steps of 0.2 s, the last at steps × 0.2 s.
     let poses = read::messages(&path, topics::POSE).unwrap();
-    assert_eq!(poses.first().unwrap().0, 0);
-    assert_eq!(poses.last().unwrap().0, n * 200_000_000);
+    let times: Vec<u64> = poses.iter().map(|(t, _)| *t).collect();
+    let every: Vec<u64> = (0..=n).step_by(5).map(|k| k * 200_000_000).collect();
+    assert_eq!(times, every);
+    // Each placement is the step's pose on /step.
+    for (time, msg) in &poses {
+        let k = (time / 200_000_000) as usize;
+        let x = msg["pose"]["position"]["x"].as_f64().unwrap();
+        assert!(
+            (x * 1000.0 - f64::from(rec.poses[k].x)).abs() < 1e-3,
+            "{time}"
+        );
+    }
     // google.protobuf.Timestamp, in JSON: RFC 3339 (400 steps: 80 s).
     assert_eq!(n, 400);
     assert_eq!(
@@ -574,8 +585,8 @@ fn recordings_of_the_same_seed_are_the_same_bytes() {
         Recording::from_bytes(&a).unwrap(),
         Recording::from_bytes(&other).unwrap(),
     );
-    assert_eq!(a.counts[topics::POSE], 201);
-    assert_eq!(other.counts[topics::POSE], 201);
+    assert_eq!(a.poses.len(), 201);
+    assert_eq!(other.poses.len(), 201);
 }
 
 /// A recording made before `/step` (`khepera run --arena cluttered --runs 1 --seed 3 --steps
@@ -632,5 +643,50 @@ fn a_recording_made_before_step_reads_as_the_same_run_recorded_now() {
             .map(|(_, m)| m)
             .collect();
         assert_eq!(is, was, "{topic}");
+    }
+}
+
+/// The last step is placed on `/tf` and `/robot/pose` even when it does not fall on the
+/// placement rate, and a rate of 1 places every step.
+#[test]
+fn the_last_step_is_placed_and_a_rate_of_one_places_every_step() {
+    let dir = tempfile::tempdir().unwrap();
+    let config = a4(4);
+    let json = describe(&config, 0);
+    for (every, steps, placed) in [
+        (5, 23, vec![0, 5, 10, 15, 20, 23]),
+        (1, 4, vec![0, 1, 2, 3, 4]),
+    ] {
+        let path = dir.path().join(format!("every-{every}.mcap"));
+        let options = RecordOptions {
+            pose_every_steps: every,
+            ..RecordOptions::default()
+        };
+        let mut recorder =
+            Recorder::create_with(&path, &info(&config.arena, &config, &json), options).unwrap();
+        record_controller(
+            &config,
+            steps,
+            ControllerKind::Braitenberg.build(4).as_mut(),
+            "braitenberg",
+            &mut recorder,
+        )
+        .unwrap();
+        recorder.finish().unwrap();
+        let rec = Recording::open(&path).unwrap();
+        assert_eq!(rec.poses.len(), steps as usize + 1);
+        for topic in [topics::TF, topics::POSE] {
+            let times: Vec<u64> = read::messages(&path, topic)
+                .unwrap()
+                .iter()
+                .map(|(t, _)| t / 200_000_000)
+                .collect();
+            assert_eq!(times, placed, "{topic} every {every}");
+        }
+        let last = read::messages(&path, topics::POSE).unwrap();
+        let x = last.last().unwrap().1["pose"]["position"]["x"]
+            .as_f64()
+            .unwrap();
+        assert!((x * 1000.0 - f64::from(rec.poses[steps as usize].x)).abs() < 1e-3);
     }
 }

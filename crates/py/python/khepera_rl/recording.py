@@ -53,7 +53,9 @@ class Recording:
 
     - ``metadata``: the ``khepera`` metadata record (``config``, ``arena`` and ``sim`` parsed
       from JSON);
-    - ``poses``: one row per ``/robot/pose`` message: time (s), x (mm), y (mm), heading (rad);
+    - ``poses``: the start (on ``/robot/pose``), then one row per step (``/step.pose``; on
+      ``/robot/pose`` in recordings made before ``/step``): time (s), x (mm), y (mm),
+      heading (rad);
     - ``frames``: one DataFrame per channel but the scenes, a row per message, a ``time_s``
       column (robot time) and the message's fields; a ``/step`` message (one per control
       step, at its end) is a row of each of ``/sensors``, ``/command``, ``/reward``,
@@ -123,6 +125,17 @@ def _row(topic: str, message: Any, to_dict: Any) -> dict[str, Any]:
     return row
 
 
+def _poses(
+    placed: list[tuple[float, float, float, float]],
+    stepped: list[tuple[float, float, float, float]],
+) -> list[tuple[float, float, float, float]]:
+    """The start (the first pose on /robot/pose), then every step's pose from /step; or, for a
+    recording made before /step, every pose on /robot/pose."""
+    if placed and stepped:
+        return placed[:1] + stepped
+    return placed
+
+
 def _torn(error: BaseException) -> bool:
     """Whether ``error``, raised while reading records, is the end of a torn file: the mcap
     reader raises ``EndOfFile`` where a record header is cut and ``struct.error`` where a
@@ -147,7 +160,11 @@ def read_recording(path: str | os.PathLike[str]) -> Recording:
     decoder_factory = importlib.import_module("mcap_protobuf.decoder").DecoderFactory
     name = os.fspath(path)
     metadata: dict[str, Any] = {}
-    poses: list[tuple[float, float, float, float]] = []
+    # The poses on /robot/pose, and those of /step (every step's, where /robot/pose has the
+    # start and then one every few steps; recordings before /step have them all on
+    # /robot/pose).
+    placed: list[tuple[float, float, float, float]] = []
+    stepped: list[tuple[float, float, float, float]] = []
     rows: dict[str, list[dict[str, Any]]] = {}
     counts: dict[str, int] = {}
     missing: str | None = None
@@ -179,8 +196,11 @@ def read_recording(path: str | os.PathLike[str]) -> Recording:
                 t = message.log_time / 1e9
                 if topic == "/robot/pose":
                     p, q = decoded.pose.position, decoded.pose.orientation
-                    poses.append((t, p.x * 1000.0, p.y * 1000.0, _heading(q)))
+                    placed.append((t, p.x * 1000.0, p.y * 1000.0, _heading(q)))
                 if topic == _STEP:
+                    if decoded.HasField("pose"):
+                        s = decoded.pose
+                        stepped.append((t, s.x_mm, s.y_mm, s.heading))
                     for part, legacy in _STEP_PARTS.items():
                         row = _row(legacy, getattr(decoded, part), to_dict)
                         row["time_s"] = t
@@ -201,7 +221,7 @@ def read_recording(path: str | os.PathLike[str]) -> Recording:
                 f"the file is torn (its writer was killed): it ends inside a record after "
                 f"{read} messages, so the end of the run after its last complete chunk, the "
                 f"summary and the footer are missing; {steps} steps and "
-                f"{counts.get('/robot/pose', 0)} poses were read"
+                f"{len(_poses(placed, stepped))} poses were read"
             )
     for key in ("config", "arena", "sim"):
         if key in metadata:
@@ -209,7 +229,7 @@ def read_recording(path: str | os.PathLike[str]) -> Recording:
     frames = {topic: pd.DataFrame(r) for topic, r in rows.items()}
     return Recording(
         metadata=metadata,
-        poses=np.array(poses, dtype=np.float64).reshape(-1, 4),
+        poses=np.array(_poses(placed, stepped), dtype=np.float64).reshape(-1, 4),
         frames=frames,
         counts=counts,
         complete=missing is None,
