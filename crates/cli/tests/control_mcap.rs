@@ -100,7 +100,7 @@ fn a_learning_model_on_a_serial_robot_is_recorded_move_by_move() {
     assert_eq!(rec.counts[topics::STEP], moves);
     // A pose per move on /step; the robot placed at the start, every 5th move and the last.
     assert_eq!(rec.poses.len() as u64, cycles);
-    let placed = 1 + moves / 5 + u64::from(moves % 5 != 0);
+    let placed = 1 + moves / 5 + u64::from(!moves.is_multiple_of(5));
     assert_eq!(rec.counts[topics::POSE], placed);
     assert_eq!(rec.counts[topics::TF], placed);
     assert_eq!(rec.counts[topics::ARENA], 1);

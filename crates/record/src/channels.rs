@@ -262,7 +262,7 @@ impl Channels {
         self.steps += 1;
         self.unplaced = None;
         if let Some(pose) = &s.pose {
-            if self.steps % self.pose_every == 0 {
+            if self.steps.is_multiple_of(self.pose_every) {
                 self.pose(end, pose);
             } else {
                 self.unplaced = Some((end, *pose));
