@@ -91,18 +91,12 @@ fn a_learning_model_on_a_serial_robot_is_recorded_move_by_move() {
             rec.counts
         );
     }
-    for topic in [
-        topics::SENSORS,
-        topics::COMMAND,
-        topics::REWARD,
-        topics::BEHAVIOUR,
-        topics::LEARNER,
-        topics::INDICATORS,
-    ] {
-        assert_eq!(rec.counts[topic], moves, "{topic}");
-    }
-    assert_eq!(rec.counts[topics::POSE], cycles);
-    assert_eq!(rec.counts[topics::TF], cycles);
+    assert_eq!(rec.counts[topics::STEP], moves);
+    // A pose per move on /step; the robot placed at the start, every 5th move and the last.
+    assert_eq!(rec.poses.len() as u64, cycles);
+    let placed = 1 + moves / 5 + u64::from(!moves.is_multiple_of(5));
+    assert_eq!(rec.counts[topics::POSE], placed);
+    assert_eq!(rec.counts[topics::TF], placed);
     assert_eq!(rec.counts[topics::ARENA], 1);
     // The serial robot's odometry starts at the origin.
     let first = rec.poses[0];
@@ -118,7 +112,7 @@ fn a_learning_model_on_a_serial_robot_is_recorded_move_by_move() {
         i["avoidance_moves"].as_u64().unwrap()
     );
     assert_eq!(last.distance_mm, i["distance_mm"].as_f64().unwrap() as f32);
-    let learner = read::messages(&mcap, topics::LEARNER).unwrap();
+    let learner = read::messages(&mcap, topics::before_step::LEARNER).unwrap();
     let (_, state) = learner.last().unwrap();
     assert_eq!(state["name"], "qtable");
     assert_eq!(state["phase"], "learning");
@@ -130,13 +124,20 @@ fn a_learning_model_on_a_serial_robot_is_recorded_move_by_move() {
     let times: Vec<u64> = learner.iter().map(|(t, _)| *t).collect();
     let expected: Vec<u64> = (1..=moves).map(|k| k * 20_000_000).collect();
     assert_eq!(times, expected);
+    let steps: Vec<u64> = read::messages(&mcap, topics::STEP)
+        .unwrap()
+        .iter()
+        .map(|(t, _)| *t)
+        .collect();
+    assert_eq!(steps, expected);
     let poses: Vec<u64> = read::messages(&mcap, topics::POSE)
         .unwrap()
         .iter()
         .map(|(t, _)| *t)
         .collect();
     assert_eq!(poses[0], 0);
-    assert_eq!(&poses[1..], &expected[..]);
+    assert!(poses[1..].iter().all(|t| expected.contains(t)), "{poses:?}");
+    assert_eq!(poses.last(), expected.last());
 }
 
 #[test]
@@ -175,7 +176,7 @@ fn a_simulated_robots_odometry_follows_the_simulated_path() {
         e.x == t.x && e.y == t.y && (e.heading - t.heading).abs() < 1e-6,
         "the start pose: {e:?} vs {t:?}"
     );
-    let learner = read::messages(&control, topics::LEARNER).unwrap();
+    let learner = read::messages(&control, topics::before_step::LEARNER).unwrap();
     assert_eq!(learner[0].1["name"], "braitenberg");
     assert!(learner[0].1["q_value"].is_null());
     // The simulated counters follow the simulator's heading and its travel along it, so the
@@ -243,7 +244,7 @@ fn a_signal_finishes_the_recording(name: &str, status: i32, said: &str) {
     );
     let rec = Recording::open(&mcap).unwrap();
     assert!(rec.complete, "finished after {name}");
-    assert_eq!(rec.counts[topics::SENSORS], cycles - 1);
+    assert_eq!(rec.counts[topics::STEP], cycles - 1);
     assert_eq!(rec.poses.len() as u64, cycles);
 }
 

@@ -8,7 +8,7 @@ use qlearn::{
     Arbiter, Behaviour, Controller, Indicators, Memory, RandomAvoider, RewardConfig, SplitRng,
     Steady, StepOutcome,
 };
-use serde::Serialize;
+use serde::{Deserialize, Serialize};
 
 use crate::error::LabError;
 use crate::learners::{AnyLearner, LearnerKind};
@@ -227,7 +227,7 @@ impl ControllerKind {
 }
 
 /// How a learner is trained and then tested.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct TrainConfig {
     /// Learning moves (avoidance moves learned from).
     pub iterations: u32,

@@ -96,10 +96,15 @@ impl Live {
     pub fn start(info: &RecordingInfo<'_>, options: &LiveOptions) -> Result<Self, Error> {
         let context = Context::new();
         let subscriptions = Arc::new(Subscriptions::default());
-        let channels = Channels::new(&context, info);
+        // Every step the view sends places the robot.
+        let channels = Channels::new(&context, info, 1);
         let server = WebSocketServer::new()
             .context(&context)
-            .name(format!("khepera {} (seed {})", info.command, info.seed))
+            .name(format!(
+                "khepera {} (seed {})",
+                info.config.command.name(),
+                info.config.seed
+            ))
             .bind(options.host.clone(), options.port)
             .listener(Arc::new(Listener(Arc::clone(&subscriptions))))
             .start_blocking()

@@ -21,9 +21,10 @@ use mcap::records::Record;
 use mcap::sans_io::LinearReaderOptions;
 use prost_reflect::{DescriptorPool, DynamicMessage, MessageDescriptor, SerializeOptions};
 
-use crate::{Error, METADATA_NAME, REFLEX_METADATA_NAME, topics};
+use crate::topics::{self, before_step};
+use crate::{Error, METADATA_NAME, REFLEX_METADATA_NAME};
 
-/// The last `/indicators` message of a recording.
+/// The last indicators of a recording (`/step.indicators`, `/indicators` before `/step`).
 pub use crate::messages::Indicators as RecordedIndicators;
 
 /// A recording, read.
@@ -34,9 +35,10 @@ pub struct Recording {
     pub metadata: BTreeMap<String, String>,
     /// The arena, from the metadata.
     pub arena: Arena,
-    /// The robot's poses on `/robot/pose`, in order (mm, rad): the start, then one per step.
+    /// The robot's poses, in order (mm, rad): the start (on `/robot/pose`), then one per step
+    /// (on `/step`; on `/robot/pose` in recordings made before `/step`).
     pub poses: Vec<Pose>,
-    /// The last indicators recorded.
+    /// The last indicators recorded (on `/step`, or `/indicators` before it).
     pub indicators: Option<RecordedIndicators>,
     /// Messages read per topic.
     pub counts: BTreeMap<String, u64>,
@@ -47,7 +49,8 @@ pub struct Recording {
     /// Why reading stopped before the end of the file, for a torn file (a killed writer).
     pub torn: Option<String>,
     /// Per phase (`learning`, `test`, `run`, as on `/learner`), the moves a reflex relieving
-    /// the learner chose, from the `reflex` flag on `/behaviour`; empty without a reflex.
+    /// the learner chose, from the `reflex` flag of `/step.behaviour` (of `/behaviour` before
+    /// `/step`); empty without a reflex.
     pub reflex: BTreeMap<String, ReflexMoves>,
     /// The reflex summary record a finished recording with a reflex ends with
     /// ([`crate::REFLEX_METADATA_NAME`]: per phase, `PHASE.reflex_moves`,
@@ -252,18 +255,25 @@ pub fn for_each_message(
 }
 
 /// Every message on `topic` of the file at `path`: log time (ns) and the message decoded into
-/// JSON ([`Decoder`]).
+/// JSON ([`Decoder`]). A topic of the recordings made before `/step`
+/// ([`topics::before_step`]) reads, from a recording made since, as that field of each
+/// `/step` message, at the step's end.
 pub fn messages(path: &Path, topic: &str) -> Result<Vec<(u64, serde_json::Value)>, Error> {
     let bytes = khepera_files::read_limited(path, khepera_files::Limit::RECORDING)?;
     let mut out = Vec::new();
+    let mut in_steps = Vec::new();
+    let field = before_step::field(topic);
     let mut decoder = Decoder::default();
     for_each_message(&bytes, |channel, time, data| {
         if channel.topic == topic {
             out.push((time, decoder.json(channel, data)?));
+        } else if let (Some(field), true) = (field, channel.topic == topics::STEP) {
+            let mut step = decoder.json(channel, data)?;
+            in_steps.push((time, step[field].take()));
         }
         Ok(())
     })?;
-    Ok(out)
+    Ok(if out.is_empty() { in_steps } else { out })
 }
 
 /// Why the summary section of a finished file fails its checksum, if it does: the message
@@ -308,14 +318,18 @@ impl Recording {
             at: "in its `khepera` metadata record (the arena)".into(),
             reason: format!("it does not parse: {e}"),
         })?;
-        let mut poses = Vec::new();
+        // The poses on `/robot/pose`, and those of `/step` (every step's, where `/robot/pose`
+        // has the start and then one every few steps; recordings before `/step` have them all
+        // on `/robot/pose`).
+        let mut placed = Vec::new();
+        let mut stepped = Vec::new();
         let mut indicators = None;
         let mut counts = BTreeMap::new();
         let mut schemas = BTreeMap::new();
         let mut decoder = Decoder::default();
         let mut reflex: BTreeMap<String, ReflexMoves> = BTreeMap::new();
-        // The step's `/behaviour` (avoidance, the reflex's flag), until its `/learner` tells
-        // the phase.
+        // In recordings before `/step`: the step's `/behaviour` (avoidance, the reflex's
+        // flag), until its `/learner` tells the phase.
         let mut acted: Option<(bool, bool)> = None;
         let torn = for_each_message(bytes, |channel, _, data| {
             *counts.entry(channel.topic.clone()).or_insert(0u64) += 1;
@@ -328,16 +342,34 @@ impl Recording {
                 schemas.insert(channel.topic.clone(), name);
             }
             if channel.topic == topics::POSE {
-                poses.push(decode_pose(data)?);
-            } else if channel.topic == topics::INDICATORS {
+                placed.push(decode_pose(data)?);
+            } else if channel.topic == topics::STEP {
+                let mut msg = decoder.json(channel, data)?;
+                let p = &msg["pose"];
+                if let (Some(x), Some(y), Some(heading)) = (
+                    p["x_mm"].as_f64(),
+                    p["y_mm"].as_f64(),
+                    p["heading"].as_f64(),
+                ) {
+                    stepped.push(Pose::new(x as f32, y as f32, heading as f32));
+                }
+                indicators = Some(serde_json::from_value(msg["indicators"].take())?);
+                let b = &msg["behaviour"];
+                if let Some(chose) = b["reflex"].as_bool() {
+                    let phase = msg["learner"]["phase"].as_str().unwrap_or_default();
+                    let moves = reflex.entry(phase.to_string()).or_default();
+                    moves.avoidance += u32::from(b["avoidance"].as_u64() == Some(1));
+                    moves.reflex += u32::from(chose);
+                }
+            } else if channel.topic == before_step::INDICATORS {
                 indicators = Some(serde_json::from_value(decoder.json(channel, data)?)?);
-            } else if channel.topic == topics::BEHAVIOUR {
+            } else if channel.topic == before_step::BEHAVIOUR {
                 let msg = decoder.json(channel, data)?;
                 acted = msg["reflex"].as_bool().map(|chose| {
                     let avoidance = msg["avoidance"].as_u64() == Some(1);
                     (avoidance, chose)
                 });
-            } else if channel.topic == topics::LEARNER
+            } else if channel.topic == before_step::LEARNER
                 && let Some((avoidance, chose)) = acted.take()
             {
                 let msg = decoder.json(channel, data)?;
@@ -348,6 +380,10 @@ impl Recording {
             }
             Ok(())
         })?;
+        let poses = match placed.first() {
+            Some(start) if !stepped.is_empty() => std::iter::once(*start).chain(stepped).collect(),
+            _ => placed,
+        };
         if torn.is_none()
             && let Some(reason) = summary_damage(bytes)
         {
@@ -389,6 +425,19 @@ impl Recording {
     /// The control steps the recording holds: its poses after the start's (one per step).
     pub fn steps(&self) -> usize {
         self.poses.len().saturating_sub(1)
+    }
+
+    /// The run's full configuration, typed ([`crate::RunDescription`]; the metadata's
+    /// `config`).
+    pub fn description(&self) -> Result<crate::RunDescription, Error> {
+        let config = self
+            .metadata
+            .get("config")
+            .ok_or_else(|| Error::Format("the metadata has no `config`".into()))?;
+        serde_json::from_str(config).map_err(|e| Error::Damaged {
+            at: "in its `khepera` metadata record (the configuration)".into(),
+            reason: format!("it does not parse: {e}"),
+        })
     }
 
     /// The recorded run's seed.

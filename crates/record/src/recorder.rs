@@ -19,8 +19,9 @@ use khepera_sim::{Arena, Pose, SimConfig};
 use crate::Error;
 pub use crate::channels::{RAY_HYSTERESIS_TENTHS, follow};
 use crate::live::{Live, LiveOptions};
+use crate::metadata::RunDescription;
 use crate::step::{Item, Step};
-pub use crate::step::{LearnerState, StepRecord};
+pub use crate::step::{LearnerState, Phase, StepRecord};
 use crate::writer::{self, Batch, Flush, Sink};
 
 /// What a recording says about itself (the `khepera` metadata record).
@@ -30,14 +31,10 @@ pub struct RecordingInfo<'a> {
     pub arena: &'a Arena,
     /// The simulator's parameters: the control step and the sensors drawn on `/robot`.
     pub sim: &'a SimConfig,
-    /// The full configuration of the run, as JSON.
-    pub config: &'a serde_json::Value,
-    /// The seed of the recorded run.
-    pub seed: u64,
+    /// The full configuration of the run: the command, its settings, the seed.
+    pub config: &'a RunDescription,
     /// The program's version.
     pub version: &'a str,
-    /// The command that made the recording (`run`, `train`, `control`, ...).
-    pub command: &'a str,
     /// What the recording holds, in one sentence.
     pub note: &'a str,
 }
@@ -57,6 +54,11 @@ pub struct RecordOptions {
     pub compression_level: u32,
     /// Compress the chunks (zstd). Off only to measure what compression costs.
     pub compress: bool,
+    /// Place the robot on `/tf` and `/robot/pose` every this many control steps (5 by
+    /// default: once a robot second; 1: every step), and at the start and the last step.
+    /// `/step` holds every step's pose whatever this is. Foxglove's 3D panel interpolates
+    /// the transform between two placements.
+    pub pose_every_steps: u32,
 }
 
 impl Default for RecordOptions {
@@ -66,6 +68,7 @@ impl Default for RecordOptions {
             flush_every_steps: 50,
             compression_level: 1,
             compress: true,
+            pose_every_steps: 5,
         }
     }
 }
@@ -342,9 +345,10 @@ impl<W: Write + Seek> Recorder<W> {
         Ok(())
     }
 
-    /// Records one control step: what the step acted on (`/sensors`, `/behaviour`, `/command`)
-    /// is stamped at the step's start, `end_ns` minus one control step; what it led to (`/tf`,
-    /// `/robot/pose`, `/reward`, `/indicators`, `/learner`) at `end_ns`. On `/robot`, a ray's
+    /// Records one control step: the step itself (`/step`: sensors, command, reward,
+    /// behaviour, learner, indicators, pose) and, every [`RecordOptions::pose_every_steps`]
+    /// steps and at the last, its pose on `/tf` and `/robot/pose`, at `end_ns`. On
+    /// `/robot`, stamped at the step's start (`end_ns` minus one control step), a ray's
     /// entity (`ray-K`, lit by its reading in tenths) is republished at the step's start only
     /// when its level changes: entities persist in Foxglove until replaced.
     pub fn record_step(&mut self, step: &StepRecord<'_>) -> Result<(), Error> {

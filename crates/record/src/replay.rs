@@ -10,11 +10,10 @@ use khepera_lab::runs::{run_controller, run_learner};
 use khepera_sim::Pose;
 use qlearn::{Controller, Learner, Observer};
 
-use crate::{Error, LearnerState, Recorder, StepRecord};
+use crate::{Error, Phase, Recorder, ScoredMove};
 
-/// An [`Observer`] that writes every step of an experiment loop to a [`Recorder`], the
-/// learner's state included: its Q value for the performed command and the unit holding it
-/// ([`Learner::assess`]), read after the step's learning update.
+/// An [`Observer`] that writes every step of an experiment loop to a [`Recorder`] through
+/// the recording's one adapter ([`Recorder::record_move`]), the learner's state included.
 pub struct RecordingObserver<'r, W: Write + Seek> {
     recorder: &'r mut Recorder<W>,
     name: &'r str,
@@ -22,7 +21,7 @@ pub struct RecordingObserver<'r, W: Write + Seek> {
 
 impl<'r, W: Write + Seek> RecordingObserver<'r, W> {
     /// Records a run starting at `start` into `recorder` (the start first, at time 0), naming
-    /// the learner or controller `name` on `/learner`. The start of a seeded run is
+    /// the learner or controller `name` on `/step.learner`. The start of a seeded run is
     /// [`RunConfig::placed_start`].
     pub fn new(recorder: &'r mut Recorder<W>, name: &'r str, start: &Pose) -> Result<Self, Error> {
         recorder.record_start(0, Some(start))?;
@@ -41,18 +40,7 @@ impl<L: Learner + ?Sized, W: Write + Seek> Observer<StepView, L> for RecordingOb
 
     fn step(&mut self, view: &StepView, learner: Option<&L>) -> Result<(), Error> {
         let outcome = &view.outcome;
-        let assessment =
-            learner.and_then(|l| l.assess(&outcome.done.situation, outcome.done.command));
-        let state = LearnerState {
-            name: self.name,
-            phase: view.phase,
-            iterations: learner.map_or(0, |l| l.iterations()),
-            updates: outcome.updates,
-            explore: view.explore,
-            q_value: assessment.map(|a| a.q_value),
-            unit: assessment.map(|a| a.unit),
-        };
-        self.recorder.record_step(&StepRecord {
+        let scored = ScoredMove {
             end_ns: view.step * self.recorder.step_ns(),
             situation: &outcome.done.situation,
             command: outcome.done.command,
@@ -61,13 +49,25 @@ impl<L: Learner + ?Sized, W: Write + Seek> Observer<StepView, L> for RecordingOb
             reward: outcome.reward,
             pose: Some(&view.pose),
             indicators: &outcome.indicators,
-            learner: state,
-        })
+            phase: phase(view.phase),
+            updates: outcome.updates,
+            explore: view.explore,
+        };
+        self.recorder.record_move(&scored, self.name, learner)
+    }
+}
+
+/// The recorded phase of an experiment loop's phase.
+fn phase(phase: khepera_lab::observer::Phase) -> Phase {
+    match phase {
+        khepera_lab::observer::Phase::Run => Phase::Run,
+        khepera_lab::observer::Phase::Learning => Phase::Learning,
+        khepera_lab::observer::Phase::Test => Phase::Test,
     }
 }
 
 /// [`khepera_lab::runs::run_controller`], recorded: `controller` (named `name` on
-/// `/learner`) for `steps` control steps.
+/// `/step.learner`) for `steps` control steps.
 pub fn record_controller<W: Write + Seek>(
     config: &RunConfig,
     steps: u32,
@@ -102,7 +102,7 @@ pub fn record_learner<L: Learner + ?Sized, W: Write + Seek>(
 }
 
 /// [`khepera_lab::runs::train`], recorded: the learning phase, then the test (the
-/// indicators restart at the test, as in `train`; `/learner` tells the phase).
+/// indicators restart at the test, as in `train`; `/step.learner` tells the phase).
 pub fn record_training<L: Learner + ?Sized, W: Write + Seek>(
     config: &RunConfig,
     learner: &mut L,

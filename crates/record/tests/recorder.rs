@@ -9,19 +9,35 @@ use khepera_lab::learners::LearnerKind;
 use khepera_lab::runs::{run_controller, train};
 use khepera_record::read::{self, Recording};
 use khepera_record::replay::{record_controller, record_training};
-use khepera_record::{RecordOptions, Recorder, RecordingInfo, topics};
+use khepera_record::{
+    CommandSettings, RecordOptions, Recorder, RecordingInfo, RunDescription, topics,
+};
 use khepera_sim::Arena;
 use serde_json::{Value, json};
 
-fn info<'a>(arena: &'a Arena, config: &'a RunConfig, json: &'a Value) -> RecordingInfo<'a> {
+fn info<'a>(
+    arena: &'a Arena,
+    config: &'a RunConfig,
+    description: &'a RunDescription,
+) -> RecordingInfo<'a> {
     RecordingInfo {
         arena,
         sim: &config.sim,
-        config: json,
-        seed: config.seed,
+        config: description,
         version: "test",
-        command: "test",
         note: "a test recording",
+    }
+}
+
+/// The description of a run of `config` recorded for `steps` steps.
+fn describe(config: &RunConfig, steps: u32) -> RunDescription {
+    RunDescription {
+        arena: config.arena.name.clone(),
+        seed: config.seed,
+        sim: Some(config.sim.clone()),
+        arbiter: config.arbiter,
+        reward: config.reward,
+        command: CommandSettings::BenchRecord { steps },
     }
 }
 
@@ -44,7 +60,7 @@ fn a_recorded_run_is_the_run_and_reads_back() {
         &mut (),
     )
     .unwrap();
-    let json = json!({"steps": steps});
+    let json = describe(&config, steps);
     let mut recorder = Recorder::create(&path, &info(&config.arena, &config, &json)).unwrap();
     let got = record_controller(
         &config,
@@ -73,18 +89,24 @@ fn a_recorded_run_is_the_run_and_reads_back() {
     assert_eq!(rec.arena, config.arena);
     assert_eq!(rec.seed(), Some(3));
     assert_eq!(rec.metadata["version"], "test");
-    assert_eq!(
-        serde_json::from_str::<Value>(&rec.metadata["config"]).unwrap(),
-        json
-    );
+    assert_eq!(rec.metadata["command"], "bench-record");
+    assert_eq!(rec.description().unwrap(), json);
+    // The keys every recording has had, flat beside the command's own.
+    let config: Value = serde_json::from_str(&rec.metadata["config"]).unwrap();
+    assert_eq!(config["command"], "bench-record");
+    assert_eq!(config["steps"], steps);
+    assert_eq!(config["arena"], "a4");
+    assert_eq!(config["seed"], 3);
+    assert!(config["arbiter"]["detection_threshold"].as_f64().unwrap() > 0.0);
     let n = u64::from(steps);
     let mut want: BTreeMap<String, u64> = topics::ALL
         .iter()
         .map(|(t, _)| (t.to_string(), n))
         .collect();
     want.insert(topics::ARENA.into(), 1);
+    // The robot placed at the start and every 5 steps (400 is a multiple: the last is one).
     for t in [topics::TF, topics::POSE] {
-        want.insert(t.into(), n + 1);
+        want.insert(t.into(), 1 + n / 5);
     }
     // `/robot`: the body and the unlit rays at the start, then the rays when their levels change.
     let robot = rec.counts[topics::ROBOT];
@@ -121,10 +143,20 @@ fn a_recorded_run_is_the_run_and_reads_back() {
             i.steps
         )
     );
-    // Robot time: the last pose at steps × 0.2 s.
+    // Robot time: placed every 5 steps of 0.2 s, the last at steps × 0.2 s.
     let poses = read::messages(&path, topics::POSE).unwrap();
-    assert_eq!(poses.first().unwrap().0, 0);
-    assert_eq!(poses.last().unwrap().0, n * 200_000_000);
+    let times: Vec<u64> = poses.iter().map(|(t, _)| *t).collect();
+    let every: Vec<u64> = (0..=n).step_by(5).map(|k| k * 200_000_000).collect();
+    assert_eq!(times, every);
+    // Each placement is the step's pose on /step.
+    for (time, msg) in &poses {
+        let k = (time / 200_000_000) as usize;
+        let x = msg["pose"]["position"]["x"].as_f64().unwrap();
+        assert!(
+            (x * 1000.0 - f64::from(rec.poses[k].x)).abs() < 1e-3,
+            "{time}"
+        );
+    }
     // google.protobuf.Timestamp, in JSON: RFC 3339 (400 steps: 80 s).
     assert_eq!(n, 400);
     assert_eq!(
@@ -150,7 +182,7 @@ fn a_recorded_training_is_the_training() {
         &mut (),
     )
     .unwrap();
-    let json = json!({});
+    let json = describe(&config, 0);
     let mut recorder = Recorder::create(&path, &info(&config.arena, &config, &json)).unwrap();
     let got = record_training(
         &config,
@@ -169,7 +201,7 @@ fn a_recorded_training_is_the_training() {
         expected.test.indicators.avoidance_moves
     );
     assert_eq!(last.l_plus, expected.test.indicators.l_plus());
-    let learner = read::messages(&path, topics::LEARNER).unwrap();
+    let learner = read::messages(&path, topics::before_step::LEARNER).unwrap();
     let phases: Vec<&str> = learner
         .iter()
         .map(|(_, v)| v["phase"].as_str().unwrap())
@@ -190,12 +222,12 @@ fn a_recorded_q_kohon_names_its_winning_neurone_and_its_q() {
         test_moves: 20,
         ..TrainConfig::default()
     };
-    let json = json!({});
+    let json = describe(&config, 0);
     let mut recorder = Recorder::create(&path, &info(&config.arena, &config, &json)).unwrap();
     let mut learner = LearnerKind::Som.build(3, tc.iterations);
     record_training(&config, &mut learner, &tc, "som", &mut recorder).unwrap();
     recorder.finish().unwrap();
-    let messages = read::messages(&path, topics::LEARNER).unwrap();
+    let messages = read::messages(&path, topics::before_step::LEARNER).unwrap();
     let units: Vec<u64> = messages
         .iter()
         .map(|(_, v)| v["unit"].as_u64().expect("Q-KOHON reports its neurone"))
@@ -218,7 +250,7 @@ fn every_message_decodes_by_its_schema() {
     // `cluttered` has every kind of obstacle.
     let mut config = RunConfig::new(Arena::resolve("cluttered").unwrap(), 1);
     config.record_trace = false;
-    let json = json!({});
+    let json = describe(&config, 0);
     let mut recorder = Recorder::create(&path, &info(&config.arena, &config, &json)).unwrap();
     record_controller(
         &config,
@@ -237,7 +269,7 @@ fn every_message_decodes_by_its_schema() {
         assert!(!messages.is_empty(), "{topic}: no message");
         assert_eq!(messages.len() as u64, rec.counts[topic]);
     }
-    let sensors = read::messages(&path, topics::SENSORS).unwrap();
+    let sensors = read::messages(&path, topics::before_step::SENSORS).unwrap();
     for (_, s) in &sensors {
         let readings = s["readings"].as_array().unwrap();
         assert_eq!(readings.len(), 8);
@@ -261,7 +293,7 @@ fn a_torn_file_reads_up_to_its_last_complete_chunk() {
     let dir = tempfile::tempdir().unwrap();
     let path = dir.path().join("whole.mcap");
     let config = a4(2);
-    let json = json!({});
+    let json = describe(&config, 0);
     let options = RecordOptions {
         chunk_size: 4 * 1024,
         flush_every_steps: 0,
@@ -283,7 +315,14 @@ fn a_torn_file_reads_up_to_its_last_complete_chunk() {
     let mut previous = 0;
     for k in 1..=40 {
         let cut = bytes.len() * k / 41;
-        let torn = Recording::from_bytes(&bytes[..cut]).unwrap();
+        let torn = match Recording::from_bytes(&bytes[..cut]) {
+            // A cut before the end of the metadata record holds no run.
+            Err(khepera_record::Error::Truncated { before, .. }) if previous == 0 => {
+                assert_eq!(before, "its `khepera` metadata record");
+                continue;
+            }
+            other => other.unwrap(),
+        };
         assert!(!torn.complete);
         assert!(torn.poses.len() >= previous, "fewer poses at a later cut");
         assert_eq!(torn.poses[..], whole.poses[..torn.poses.len()]);
@@ -302,7 +341,7 @@ fn the_foxglove_layout_names_recorded_fields() {
     let dir = tempfile::tempdir().unwrap();
     let path = dir.path().join("layout.mcap");
     let config = a4(1);
-    let json = json!({});
+    let json = describe(&config, 0);
     let mut recorder = Recorder::create(&path, &info(&config.arena, &config, &json)).unwrap();
     record_controller(
         &config,
@@ -396,7 +435,7 @@ impl std::io::Seek for Failing {
 #[test]
 fn a_write_error_on_the_writer_thread_surfaces() {
     let config = a4(1);
-    let json = json!({});
+    let json = describe(&config, 0);
     let failing = Failing {
         written: 0,
         limit: 256 * 1024,
@@ -429,7 +468,7 @@ fn a_dropped_recorder_finishes_its_partial_file_and_the_summary_indexes_it() {
     std::fs::write(&target, b"an earlier recording").unwrap();
     let path = dir.path().join("dropped.mcap.partial");
     let config = a4(4);
-    let json = json!({});
+    let json = describe(&config, 0);
     {
         let mut recorder = Recorder::create(&target, &info(&config.arena, &config, &json)).unwrap();
         assert_eq!(recorder.partial_path(), Some(path.as_path()));
@@ -481,7 +520,7 @@ fn a_finished_recording_replaces_the_earlier_file_and_leaves_no_partial() {
     let path = dir.path().join("run.mcap");
     std::fs::write(&path, b"an earlier recording").unwrap();
     let config = a4(5);
-    let json = json!({});
+    let json = describe(&config, 0);
     let mut recorder = Recorder::create(&path, &info(&config.arena, &config, &json)).unwrap();
     record_controller(
         &config,
@@ -522,7 +561,7 @@ fn recordings_of_the_same_seed_are_the_same_bytes() {
     let record = |name: &str, seed: u64| {
         let path = dir.path().join(name);
         let config = a4(seed);
-        let json = json!({"seed": seed});
+        let json = describe(&config, 0);
         let mut recorder = Recorder::create(&path, &info(&config.arena, &config, &json)).unwrap();
         record_controller(
             &config,
@@ -547,6 +586,108 @@ fn recordings_of_the_same_seed_are_the_same_bytes() {
         Recording::from_bytes(&a).unwrap(),
         Recording::from_bytes(&other).unwrap(),
     );
-    assert_eq!(a.counts[topics::POSE], 201);
-    assert_eq!(other.counts[topics::POSE], 201);
+    assert_eq!(a.poses.len(), 201);
+    assert_eq!(other.poses.len(), 201);
+}
+
+/// A recording made before `/step` (`khepera run --arena cluttered --runs 1 --seed 3 --steps
+/// 40 --mcap`, a channel per part of a step) reads as it did, and holds what the same run
+/// recorded now holds: the poses, the indicators, the learner's states.
+#[test]
+fn a_recording_made_before_step_reads_as_the_same_run_recorded_now() {
+    let old_path = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("tests")
+        .join("data")
+        .join("before-step.mcap");
+    let old = Recording::open(&old_path).unwrap();
+    assert!(old.complete);
+    assert_eq!(old.counts[topics::before_step::SENSORS], 40);
+    assert!(!old.counts.contains_key(topics::STEP));
+    let description = old.description().unwrap();
+    assert_eq!(description.seed, 3);
+    assert!(matches!(
+        description.command,
+        CommandSettings::Run {
+            steps: 40,
+            runs: 1,
+            ..
+        }
+    ));
+
+    let dir = tempfile::tempdir().unwrap();
+    let path = dir.path().join("now.mcap");
+    let config = RunConfig::new(Arena::resolve("cluttered").unwrap(), 3);
+    let json = describe(&config, 40);
+    let mut recorder = Recorder::create(&path, &info(&config.arena, &config, &json)).unwrap();
+    record_controller(
+        &config,
+        40,
+        ControllerKind::Braitenberg.build(3).as_mut(),
+        "braitenberg",
+        &mut recorder,
+    )
+    .unwrap();
+    recorder.finish().unwrap();
+    let now = Recording::open(&path).unwrap();
+    assert_eq!(now.counts[topics::STEP], 40);
+    assert_eq!(now.poses, old.poses);
+    assert_eq!(now.indicators, old.indicators);
+    for (topic, _) in topics::before_step::FIELDS {
+        let was: Vec<Value> = read::messages(&old_path, topic)
+            .unwrap()
+            .into_iter()
+            .map(|(_, m)| m)
+            .collect();
+        let is: Vec<Value> = read::messages(&path, topic)
+            .unwrap()
+            .into_iter()
+            .map(|(_, m)| m)
+            .collect();
+        assert_eq!(is, was, "{topic}");
+    }
+}
+
+/// The last step is placed on `/tf` and `/robot/pose` even when it does not fall on the
+/// placement rate, and a rate of 1 places every step.
+#[test]
+fn the_last_step_is_placed_and_a_rate_of_one_places_every_step() {
+    let dir = tempfile::tempdir().unwrap();
+    let config = a4(4);
+    let json = describe(&config, 0);
+    for (every, steps, placed) in [
+        (5, 23, vec![0, 5, 10, 15, 20, 23]),
+        (1, 4, vec![0, 1, 2, 3, 4]),
+    ] {
+        let path = dir.path().join(format!("every-{every}.mcap"));
+        let options = RecordOptions {
+            pose_every_steps: every,
+            ..RecordOptions::default()
+        };
+        let mut recorder =
+            Recorder::create_with(&path, &info(&config.arena, &config, &json), options).unwrap();
+        record_controller(
+            &config,
+            steps,
+            ControllerKind::Braitenberg.build(4).as_mut(),
+            "braitenberg",
+            &mut recorder,
+        )
+        .unwrap();
+        recorder.finish().unwrap();
+        let rec = Recording::open(&path).unwrap();
+        assert_eq!(rec.poses.len(), steps as usize + 1);
+        for topic in [topics::TF, topics::POSE] {
+            let times: Vec<u64> = read::messages(&path, topic)
+                .unwrap()
+                .iter()
+                .map(|(t, _)| t / 200_000_000)
+                .collect();
+            assert_eq!(times, placed, "{topic} every {every}");
+        }
+        let last = read::messages(&path, topics::POSE).unwrap();
+        let x = last.last().unwrap().1["pose"]["position"]["x"]
+            .as_f64()
+            .unwrap();
+        assert!((x * 1000.0 - f64::from(rec.poses[steps as usize].x)).abs() < 1e-3);
+    }
 }

@@ -12,11 +12,10 @@ use anyhow::Context;
 use khepera_lab::experiment::{ControllerKind, RunConfig};
 use khepera_lab::runs::run_controller;
 use khepera_lab::stats::quantile;
-use khepera_record::RecordSummary;
 use khepera_record::replay::record_controller;
+use khepera_record::{CommandSettings, RecordSummary};
 use khepera_sim::Arena;
 use nix::sys::resource::{UsageWho, getrusage};
-use serde_json::json;
 
 use crate::args::BenchRecordArgs;
 use crate::output;
@@ -81,13 +80,8 @@ fn plain(config: &RunConfig, steps: u32) -> anyhow::Result<()> {
 /// the file complete) included.
 fn recorded(config: &RunConfig, steps: u32, path: &Path) -> anyhow::Result<RecordSummary> {
     let note = format!("bench-record: the Braitenberg vehicle, {steps} steps");
-    let mut recorder = super::trace::open_recorder(
-        path,
-        config,
-        "bench-record",
-        &note,
-        json!({ "steps": steps }),
-    )?;
+    let mut recorder =
+        super::trace::open_recorder(path, config, &note, CommandSettings::BenchRecord { steps })?;
     let mut controller = ControllerKind::Braitenberg.build(config.seed);
     record_controller(
         config,

@@ -1,11 +1,11 @@
 //! The settings of a comparison.
 
-use serde::Serialize;
+use serde::{Deserialize, Serialize};
 
 use super::criterion::CriterionConfig;
 
 /// Where a learner's exploration fades to zero.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "lowercase")]
 pub enum Horizon {
     /// At the learner's paper budget ([`crate::learners::LearnerKind::paper_budget`]), the
@@ -16,7 +16,7 @@ pub enum Horizon {
 }
 
 /// Everything about a comparison but the arena and the seeds.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct CompareConfig {
     /// The learning criterion.
     pub criterion: CriterionConfig,
