@@ -1,16 +1,22 @@
 //! `EnvCore` and `VecEnvCore`: the Rust side of `KheperaAvoidEnv` and its vector version.
 
 use numpy::ndarray::Array2;
-use numpy::{IntoPyArray, PyArray1, PyArray2, PyArray3, PyReadonlyArray1, PyReadonlyArray2};
+use numpy::{
+    IntoPyArray, PyArray1, PyArray2, PyArray3, PyArrayMethods, PyReadonlyArray1, PyReadonlyArray2,
+};
+use pyo3::exceptions::PyAssertionError;
 use pyo3::prelude::*;
-use pyo3::types::PyDict;
+use pyo3::types::{IntoPyDict, PyDict};
 use qlearn::{WheelCommand, actions};
-use rayon::prelude::*;
 
 use crate::convert;
 use crate::env::{EnvCore as Core, StepMode, Transition};
 use crate::errors::{self, InputError};
 use crate::step_info::StepInfo;
+use crate::vec_info::{InfoColumns, Row};
+
+/// From how many environments a vector step is split over rayon's threads by default.
+const PARALLEL_FROM: usize = 64;
 
 /// Full speed of the action sets, Khepera units (`qlearn::actions::SPEEDS`).
 pub const MAX_SPEED: i16 = 10;
@@ -195,161 +201,175 @@ impl EnvCore {
     }
 }
 
+/// When a truncated environment starts its next episode: Gymnasium's `AutoresetMode`, by its
+/// value.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum Autoreset {
+    /// At the step after the truncation, which returns the new first observation, reward 0.
+    NextStep,
+    /// Within the step that truncates it; the last observation and info go to `final_obs` and
+    /// `final_info`.
+    SameStep,
+    /// Never: the caller resets it, and stepping it before is an error.
+    Disabled,
+}
+
+impl Autoreset {
+    fn from_name(name: &str) -> PyResult<Self> {
+        match name {
+            "NextStep" => Ok(Self::NextStep),
+            "SameStep" => Ok(Self::SameStep),
+            "Disabled" => Ok(Self::Disabled),
+            _ => Err(errors::config(format!(
+                "autoreset_mode must be \"NextStep\", \"SameStep\" or \"Disabled\", not {name:?}"
+            ))),
+        }
+    }
+}
+
+/// One environment of the vector env: its core, its episode's step count, whether it was
+/// truncated at the previous step, and the seed its next episode starts with.
+struct Slot {
+    env: Core,
+    elapsed: u32,
+    needs_reset: bool,
+    next_seed: u64,
+}
+
+/// What one environment's share of a vector step gave.
+struct Outcome {
+    obs: qlearn::Situation,
+    reward: f64,
+    truncated: bool,
+    row: Row,
+    /// `SameStep`: the observation and info of the episode that ended in this step.
+    ended: Option<(qlearn::Situation, Row)>,
+    /// Whether the environment started an episode with its next seed.
+    seeded: bool,
+}
+
+impl Slot {
+    fn row(&self, t: Option<&Transition>) -> Row {
+        let p = self.env.pose();
+        Row {
+            pose: [p.x, p.y, p.heading].map(f64::from),
+            info: StepInfo::new(&self.env, t),
+        }
+    }
+
+    /// Starts an episode seeded with `seed`.
+    fn reset(&mut self, seed: u64) -> PyResult<qlearn::Situation> {
+        let obs = self.env.reset(seed)?;
+        self.elapsed = 0;
+        self.needs_reset = false;
+        Ok(obs)
+    }
+
+    /// The state after a reset, as an outcome.
+    fn restarted(&mut self, seed: u64) -> PyResult<Outcome> {
+        let obs = self.reset(seed)?;
+        Ok(Outcome {
+            obs,
+            reward: 0.0,
+            truncated: false,
+            row: self.row(None),
+            ended: None,
+            seeded: false,
+        })
+    }
+
+    /// One vector step of this environment under `mode`, episodes truncated after `max` steps.
+    fn step(&mut self, command: WheelCommand, mode: Autoreset, max: u32) -> PyResult<Outcome> {
+        if self.needs_reset && mode == Autoreset::NextStep {
+            let mut o = self.restarted(self.next_seed)?;
+            o.seeded = true;
+            return Ok(o);
+        }
+        let t = self.env.step(command);
+        self.elapsed += 1;
+        let truncated = self.elapsed >= max;
+        let reward = f64::from(t.reward.value());
+        if truncated && mode == Autoreset::SameStep {
+            let ended = (t.obs, self.row(Some(&t)));
+            let mut o = self.restarted(self.next_seed)?;
+            o.reward = reward;
+            o.truncated = true;
+            o.ended = Some(ended);
+            o.seeded = true;
+            return Ok(o);
+        }
+        self.needs_reset = truncated;
+        Ok(Outcome {
+            obs: t.obs,
+            reward,
+            truncated,
+            row: self.row(Some(&t)),
+            ended: None,
+            seeded: false,
+        })
+    }
+}
+
+/// Runs `f` on every slot with its input, writing `out`, in `chunks` contiguous chunks: the
+/// calling thread runs the first and rayon's pool the others, so that one chunk costs no
+/// hand-over and no wake-up.
+fn split<I, R, F>(slots: &mut [Slot], inputs: &[I], out: &mut [R], chunks: usize, f: F)
+where
+    I: Sync,
+    R: Send,
+    F: Fn(&mut Slot, &I) -> R + Sync,
+{
+    let run = |s: &mut [Slot], i: &[I], o: &mut [R]| {
+        for ((s, i), o) in s.iter_mut().zip(i).zip(o) {
+            *o = f(s, i);
+        }
+    };
+    if chunks <= 1 || slots.len() < 2 {
+        run(slots, inputs, out);
+        return;
+    }
+    let size = slots.len().div_ceil(chunks);
+    let run = &run;
+    rayon::in_place_scope(|scope| {
+        let mut parts = slots
+            .chunks_mut(size)
+            .zip(inputs.chunks(size))
+            .zip(out.chunks_mut(size));
+        let first = parts.next();
+        for ((s, i), o) in parts {
+            scope.spawn(move |_| run(s, i, o));
+        }
+        if let Some(((s, i), o)) = first {
+            run(s, i, o);
+        }
+    });
+}
+
+/// The arrays a vector step returns, kept from step to step: with `copy` off, the step writes
+/// into them and returns them.
+struct Buffers {
+    obs: Py<PyArray2<f32>>,
+    rewards: Py<PyArray1<f64>>,
+    terminated: Py<PyArray1<bool>>,
+    truncated: Py<PyArray1<bool>>,
+}
+
 /// N simulated robots stepped together in Rust, with the GIL released (the Rust side of
-/// `KheperaAvoidVectorEnv`). Episodes are truncated after `max_episode_steps` steps and reset
-/// on the next step (Gymnasium's "next step" autoreset) with the seed the caller gives for
-/// that environment.
+/// `KheperaAvoidVectorEnv`): episodes are truncated after `max_episode_steps` steps and
+/// restarted as `autoreset_mode` says, each with the seed the caller set for that
+/// environment's next episode (`set_next_seed`).
 #[pyclass(module = "khepera_rl._core")]
 pub struct VecEnvCore {
-    envs: Vec<EnvCore>,
-    elapsed: Vec<u32>,
-    needs_reset: Vec<bool>,
+    slots: Vec<Slot>,
     max_episode_steps: u32,
-    parallel: bool,
-}
-
-/// One vector step's outputs, written in place: every key of the single environment's info,
-/// per environment.
-struct Outputs {
-    obs: Array2<f32>,
-    reward: Vec<f64>,
-    truncated: Vec<bool>,
-    /// Whether the environment was reset in this step (its info is a reset's).
-    reset: Vec<bool>,
-    pose: Array2<f64>,
-    avoidance_moves: Vec<i64>,
-    control_steps: Vec<i64>,
-    l_plus: Vec<f64>,
-    l_minus: Vec<f64>,
-    g: Vec<f64>,
-    distance_mm: Vec<f64>,
-    forward_steps: Vec<i64>,
-    forward_mm: Vec<f64>,
-    avoidance: Vec<bool>,
-    contact: Vec<bool>,
-}
-
-impl Outputs {
-    fn new(n: usize) -> Self {
-        Self {
-            obs: Array2::zeros((n, 8)),
-            reward: vec![0.0; n],
-            truncated: vec![false; n],
-            reset: vec![false; n],
-            pose: Array2::zeros((n, 3)),
-            avoidance_moves: vec![0; n],
-            control_steps: vec![0; n],
-            l_plus: vec![0.0; n],
-            l_minus: vec![0.0; n],
-            g: vec![0.0; n],
-            distance_mm: vec![0.0; n],
-            forward_steps: vec![0; n],
-            forward_mm: vec![0.0; n],
-            avoidance: vec![false; n],
-            contact: vec![false; n],
-        }
-    }
-
-    /// Environment `i`'s observation, its state's info keys and, after a step (not a reset),
-    /// the step's.
-    fn set(&mut self, i: usize, env: &Core, step: Option<(f64, bool, &Transition)>) {
-        let obs = env.obs();
-        self.obs
-            .row_mut(i)
-            .assign(&numpy::ndarray::ArrayView1::from(&obs));
-        let pose = env.pose();
-        for (j, v) in [pose.x, pose.y, pose.heading].into_iter().enumerate() {
-            self.pose[(i, j)] = f64::from(v);
-        }
-        let ind = env.indicators();
-        self.avoidance_moves[i] = i64::from(ind.avoidance_moves);
-        self.control_steps[i] = i64::from(ind.steps);
-        self.l_plus[i] = f64::from(ind.l_plus());
-        self.l_minus[i] = f64::from(ind.l_minus());
-        self.g[i] = f64::from(ind.g());
-        self.distance_mm[i] = f64::from(ind.distance_mm);
-        match step {
-            None => self.reset[i] = true,
-            Some((reward, truncated, t)) => {
-                self.reward[i] = reward;
-                self.truncated[i] = truncated;
-                self.forward_steps[i] = i64::from(t.forward_steps);
-                self.forward_mm[i] = f64::from(t.forward_mm);
-                self.avoidance[i] = t.avoidance;
-                self.contact[i] = t.contact;
-            }
-        }
-    }
-}
-
-/// One environment's share of a vector step: its core, step count and reset flag, its command
-/// and, when it must reset first, its new episode's seed.
-type Job<'a> = (
-    ((&'a mut Core, &'a mut u32), &'a mut bool),
-    (WheelCommand, u64),
-);
-
-/// What one environment's step did: reset (`None`) or stepped (reward, truncated, transition).
-type EnvStep = Option<(f64, bool, Transition)>;
-
-impl VecEnvCore {
-    fn step_all(
-        &mut self,
-        py: Python<'_>,
-        commands: Vec<WheelCommand>,
-        reset_seeds: &[u64],
-    ) -> PyResult<Outputs> {
-        let n = self.envs.len();
-        if commands.len() != n {
-            return Err(InputError::new_err(format!(
-                "step() takes one action per environment: {n} actions, not {}",
-                commands.len()
-            )));
-        }
-        if reset_seeds.len() != n {
-            return Err(InputError::new_err(format!(
-                "the seeds of the episodes that start at this step: one per environment \
-                 ({n}), not {}",
-                reset_seeds.len()
-            )));
-        }
-        let max_steps = self.max_episode_steps;
-        let parallel = self.parallel;
-        let results: Vec<PyResult<EnvStep>> = py.detach(|| {
-            let one = |(((env, elapsed), needs_reset), (command, seed)): Job<'_>| {
-                if *needs_reset {
-                    env.reset(seed)?;
-                    *elapsed = 0;
-                    *needs_reset = false;
-                    return Ok(None);
-                }
-                let t = env.step(command);
-                *elapsed += 1;
-                let truncated = *elapsed >= max_steps;
-                *needs_reset = truncated;
-                Ok(Some((f64::from(t.reward.value()), truncated, t)))
-            };
-            let work = self
-                .envs
-                .iter_mut()
-                .map(|e| &mut e.inner)
-                .zip(self.elapsed.iter_mut())
-                .zip(self.needs_reset.iter_mut())
-                .zip(commands.into_iter().zip(reset_seeds.iter().copied()));
-            if parallel {
-                work.collect::<Vec<_>>().into_par_iter().map(one).collect()
-            } else {
-                work.map(one).collect()
-            }
-        });
-        let mut out = Outputs::new(n);
-        for (i, r) in results.into_iter().enumerate() {
-            let step = r?;
-            let step = step.as_ref().map(|(r, tr, t)| (*r, *tr, t));
-            out.set(i, &self.envs[i].inner, step);
-        }
-        Ok(out)
-    }
+    autoreset: Autoreset,
+    /// How many chunks a step is split into (1: the calling thread alone).
+    chunks: usize,
+    copy: bool,
+    buffers: Buffers,
+    /// The environments that started an episode with their next seed since
+    /// `take_used_seeds`.
+    used_seeds: Vec<usize>,
 }
 
 type VecStep<'py> = (
@@ -360,38 +380,183 @@ type VecStep<'py> = (
     Bound<'py, PyDict>,
 );
 
-/// The step's results, and its info as one numpy array per key of the single environment's
-/// info plus `reset` (the environments reset in this step, whose info has no step keys).
-fn vec_step<'py>(py: Python<'py>, out: Outputs) -> PyResult<VecStep<'py>> {
-    let n = out.reward.len();
-    let info = PyDict::new(py);
-    info.set_item("reset", out.reset.into_pyarray(py))?;
-    info.set_item("pose", out.pose.into_pyarray(py))?;
-    info.set_item("avoidance_moves", out.avoidance_moves.into_pyarray(py))?;
-    info.set_item("control_steps", out.control_steps.into_pyarray(py))?;
-    info.set_item("l_plus", out.l_plus.into_pyarray(py))?;
-    info.set_item("l_minus", out.l_minus.into_pyarray(py))?;
-    info.set_item("g", out.g.into_pyarray(py))?;
-    info.set_item("distance_mm", out.distance_mm.into_pyarray(py))?;
-    info.set_item("forward_steps", out.forward_steps.into_pyarray(py))?;
-    info.set_item("forward_mm", out.forward_mm.into_pyarray(py))?;
-    info.set_item("avoidance", out.avoidance.into_pyarray(py))?;
-    info.set_item("contact", out.contact.into_pyarray(py))?;
-    Ok((
-        out.obs.into_pyarray(py),
-        out.reward.into_pyarray(py),
-        vec![false; n].into_pyarray(py),
-        out.truncated.into_pyarray(py),
-        info,
-    ))
+/// Per-environment outcomes, one slot each, filled by `split`.
+type Outcomes = Vec<Option<PyResult<Outcome>>>;
+
+fn outcomes(n: usize) -> Outcomes {
+    (0..n).map(|_| None).collect()
+}
+
+impl VecEnvCore {
+    fn n(&self) -> usize {
+        self.slots.len()
+    }
+
+    /// The observations as a new (N, 8) array.
+    fn obs_array<'py>(py: Python<'py>, obs: Vec<f32>) -> PyResult<Bound<'py, PyArray2<f32>>> {
+        let n = obs.len() / 8;
+        let a = Array2::from_shape_vec((n, 8), obs).map_err(|e| errors::config(e.to_string()))?;
+        Ok(a.into_pyarray(py))
+    }
+
+    fn step_commands<'py>(
+        &mut self,
+        py: Python<'py>,
+        commands: Vec<WheelCommand>,
+    ) -> PyResult<VecStep<'py>> {
+        let n = self.n();
+        if commands.len() != n {
+            return Err(InputError::new_err(format!(
+                "step() takes one action per environment: {n} actions, not {}",
+                commands.len()
+            )));
+        }
+        if self.autoreset == Autoreset::Disabled {
+            if let Some(i) = self.slots.iter().position(|s| s.needs_reset) {
+                return Err(PyAssertionError::new_err(format!(
+                    "environment {i} was truncated at the previous step: with autoreset_mode \
+                     Disabled, reset it first (reset(options={{\"reset_mask\": mask}}))"
+                )));
+            }
+        }
+        let (mode, max, chunks) = (self.autoreset, self.max_episode_steps, self.chunks);
+        let mut out = outcomes(n);
+        py.detach(|| {
+            split(&mut self.slots, &commands, &mut out, chunks, |s, &c| {
+                Some(s.step(c, mode, max))
+            })
+        });
+        let mut obs = vec![0.0; n * 8];
+        let mut rewards = vec![0.0; n];
+        let mut truncated = vec![false; n];
+        let mut info = InfoColumns::new(n);
+        let mut ended: Option<(InfoColumns, Vec<Option<qlearn::Situation>>)> = None;
+        for (i, o) in out.into_iter().enumerate() {
+            let o = o.expect("split runs every environment")?;
+            obs[8 * i..8 * i + 8].copy_from_slice(&o.obs);
+            rewards[i] = o.reward;
+            truncated[i] = o.truncated;
+            info.set(i, &o.row);
+            if o.seeded {
+                self.used_seeds.push(i);
+            }
+            if let Some((last_obs, last_row)) = o.ended {
+                let (cols, last) =
+                    ended.get_or_insert_with(|| (InfoColumns::new(n), vec![None; n]));
+                cols.set(i, &last_row);
+                last[i] = Some(last_obs);
+            }
+        }
+        let mut entries = info.entries(py)?;
+        if let Some((cols, last)) = ended {
+            let mask: Vec<bool> = last.iter().map(Option::is_some).collect();
+            let objects = numpy::ndarray::Array1::from_iter(last.iter().map(|o| match o {
+                Some(o) => PyArray1::from_slice(py, o).into_any().unbind(),
+                None => py.None(),
+            }));
+            entries.push((
+                "final_obs",
+                PyArray1::from_owned_object_array(py, objects).into_any(),
+            ));
+            entries.push(("_final_obs", PyArray1::from_slice(py, &mask).into_any()));
+            entries.push(("final_info", cols.into_dict(py)?.into_any()));
+            entries.push(("_final_info", PyArray1::from_slice(py, &mask).into_any()));
+        }
+        let info = entries.into_py_dict(py)?;
+        if self.copy {
+            return Ok((
+                Self::obs_array(py, obs)?,
+                rewards.into_pyarray(py),
+                vec![false; n].into_pyarray(py),
+                truncated.into_pyarray(py),
+                info,
+            ));
+        }
+        let b = &self.buffers;
+        let (o, r, te, tr) = (
+            b.obs.bind(py),
+            b.rewards.bind(py),
+            b.terminated.bind(py),
+            b.truncated.bind(py),
+        );
+        fill(o, &obs)?;
+        fill(r, &rewards)?;
+        fill(tr, &truncated)?;
+        Ok((o.clone(), r.clone(), te.clone(), tr.clone(), info))
+    }
+
+    /// Resets the environments of `mask` (all of them with `None`), environment `i` with
+    /// `seeds[i]`; returns every observation and the info of the environments reset.
+    fn reset_where<'py>(
+        &mut self,
+        py: Python<'py>,
+        mask: Option<Vec<bool>>,
+        seeds: Vec<u64>,
+    ) -> PyResult<(Bound<'py, PyArray2<f32>>, Bound<'py, PyDict>)> {
+        let n = self.n();
+        let mask = mask.unwrap_or_else(|| vec![true; n]);
+        if mask.len() != n || seeds.len() != n {
+            return Err(errors::config(format!(
+                "reset takes one seed (and one mask entry) per environment ({n}), not {} and {}",
+                seeds.len(),
+                mask.len()
+            )));
+        }
+        let inputs: Vec<(bool, u64)> = mask.iter().copied().zip(seeds).collect();
+        let chunks = self.chunks;
+        let mut out = outcomes(n);
+        py.detach(|| {
+            split(
+                &mut self.slots,
+                &inputs,
+                &mut out,
+                chunks,
+                |s, &(m, seed)| m.then(|| s.restarted(seed)),
+            )
+        });
+        let mut obs = vec![0.0; n * 8];
+        let mut info = InfoColumns::new(n);
+        for (i, o) in out.into_iter().enumerate() {
+            match o {
+                Some(o) => {
+                    let o = o?;
+                    info.set(i, &o.row);
+                }
+                None => {}
+            }
+            obs[8 * i..8 * i + 8].copy_from_slice(&self.slots[i].env.obs());
+        }
+        let obs = if self.copy {
+            Self::obs_array(py, obs)?
+        } else {
+            let o = self.buffers.obs.bind(py);
+            fill(o, &obs)?;
+            o.clone()
+        };
+        Ok((obs, info.into_dict(py)?))
+    }
+}
+
+/// Writes `values` into the persistent array `array`.
+fn fill<T: numpy::Element + Copy, D: numpy::ndarray::Dimension>(
+    array: &Bound<'_, numpy::PyArray<T, D>>,
+    values: &[T],
+) -> PyResult<()> {
+    let mut array = array.readwrite();
+    let slice = array
+        .as_slice_mut()
+        .map_err(|e| errors::config(e.to_string()))?;
+    slice.copy_from_slice(values);
+    Ok(())
 }
 
 #[pymethods]
 impl VecEnvCore {
     #[new]
-    #[pyo3(signature = (num_envs, arena = crate::convert::Place::named("a4"), step_mode = "avoidance", max_forward_steps = 200, random_start = true, max_episode_steps = 500, parallel = None, seed = 0, forbid = crate::convert::Place::named("none"), reward = "paper", robot_model = "khepera1"))]
+    #[pyo3(signature = (num_envs, arena = crate::convert::Place::named("a4"), step_mode = "avoidance", max_forward_steps = 200, random_start = true, max_episode_steps = 500, parallel = None, seed = 0, forbid = crate::convert::Place::named("none"), reward = "paper", robot_model = "khepera1", autoreset_mode = "NextStep", copy = true))]
     #[allow(clippy::too_many_arguments)]
     fn new(
+        py: Python<'_>,
         #[pyo3(from_py_with = crate::convert::int)] num_envs: i128,
         arena: crate::convert::Place,
         step_mode: &str,
@@ -403,6 +568,8 @@ impl VecEnvCore {
         forbid: crate::convert::Place,
         reward: &str,
         robot_model: &str,
+        autoreset_mode: &str,
+        copy: bool,
     ) -> PyResult<Self> {
         let sim_config = crate::readings::robot(robot_model)?.sim_config();
         let arena = arena.as_str();
@@ -411,77 +578,95 @@ impl VecEnvCore {
         let max_forward_steps = convert::count("max_forward_steps", max_forward_steps, 0)?;
         let max_episode_steps = convert::count("max_episode_steps", max_episode_steps, 1)?;
         let seed = convert::seed("seed", seed)?;
+        let autoreset = Autoreset::from_name(autoreset_mode)?;
         let arena = resolve_arena(arena)?;
         let mode = mode(step_mode)?;
         let reward = crate::readings::reward(forbid, reward)?;
-        let envs = (0..num_envs)
+        let slots = (0..num_envs)
             .map(|i| {
+                let seed = seed.wrapping_add(i as u64);
                 Core::new(
                     arena.clone(),
                     mode,
                     max_forward_steps,
                     random_start,
-                    seed.wrapping_add(i as u64),
+                    seed,
                     sim_config.clone(),
                 )
-                .map(|mut inner| {
-                    inner.set_reward(reward);
-                    EnvCore { inner }
+                .map(|mut env| {
+                    env.set_reward(reward);
+                    Slot {
+                        env,
+                        elapsed: 0,
+                        needs_reset: false,
+                        next_seed: seed,
+                    }
                 })
             })
             .collect::<PyResult<Vec<_>>>()?;
+        let threads = rayon::current_num_threads();
+        // Measured (docs/PERFORMANCE.md): PARALLEL_FROM environments of a few µs each are
+        // enough work for a second thread to pay for its hand-over.
+        let parallel = parallel.unwrap_or(num_envs >= PARALLEL_FROM && threads > 1);
         Ok(Self {
-            envs,
-            elapsed: vec![0; num_envs],
-            needs_reset: vec![false; num_envs],
+            slots,
             max_episode_steps,
-            // A step is a few µs: rayon pays for its overhead from about 64 environments on.
-            parallel: parallel.unwrap_or(num_envs >= 64 && rayon::current_num_threads() > 1),
+            autoreset,
+            chunks: if parallel { threads.min(num_envs) } else { 1 },
+            copy,
+            buffers: Buffers {
+                obs: PyArray2::zeros(py, [num_envs, 8], false).unbind(),
+                rewards: PyArray1::zeros(py, num_envs, false).unbind(),
+                terminated: PyArray1::zeros(py, num_envs, false).unbind(),
+                truncated: PyArray1::zeros(py, num_envs, false).unbind(),
+            },
+            used_seeds: Vec::new(),
         })
     }
 
     /// Number of environments.
     #[getter]
     fn num_envs(&self) -> usize {
-        self.envs.len()
+        self.n()
+    }
+
+    /// Whether a step is split over rayon's threads.
+    #[getter]
+    fn parallel(&self) -> bool {
+        self.chunks > 1
+    }
+
+    /// Sets the seed of environment `index`'s next episode (the one an autoreset starts).
+    fn set_next_seed(&mut self, index: usize, seed: u64) -> PyResult<()> {
+        let n = self.n();
+        let slot = self.slots.get_mut(index).ok_or_else(|| {
+            errors::config(format!(
+                "environment {index} does not exist (num_envs = {n})"
+            ))
+        })?;
+        slot.next_seed = seed;
+        Ok(())
+    }
+
+    /// The environments that started an episode with their next seed since the last call, in
+    /// order (each needs a new next seed).
+    fn take_used_seeds(&mut self) -> Vec<usize> {
+        std::mem::take(&mut self.used_seeds)
     }
 
     /// Resets every environment, environment `i` with `seeds[i]`; returns the observations
-    /// and the info arrays (as `step`'s, every environment marked `reset`).
+    /// and the info (every environment reporting its state).
     fn reset<'py>(
         &mut self,
         py: Python<'py>,
         seeds: PyReadonlyArray1<'py, u64>,
     ) -> PyResult<(Bound<'py, PyArray2<f32>>, Bound<'py, PyDict>)> {
-        let seeds = seeds.as_array().to_vec();
-        let n = self.envs.len();
-        if seeds.len() != n {
-            return Err(errors::config(format!(
-                "expected {n} seeds, one per environment, not {}",
-                seeds.len()
-            )));
-        }
-        let results: Vec<PyResult<qlearn::Situation>> = py.detach(|| {
-            self.envs
-                .par_iter_mut()
-                .zip(seeds.par_iter())
-                .map(|(e, &seed)| e.inner.reset(seed))
-                .collect()
-        });
-        let mut out = Outputs::new(n);
-        for (i, r) in results.into_iter().enumerate() {
-            r?;
-            out.set(i, &self.envs[i].inner, None);
-        }
-        self.elapsed.iter_mut().for_each(|e| *e = 0);
-        self.needs_reset.iter_mut().for_each(|r| *r = false);
-        let (obs, _, _, _, info) = vec_step(py, out)?;
-        Ok((obs, info))
+        self.reset_where(py, None, seeds.as_array().to_vec())
     }
 
     /// Resets the environments of `mask` (bool, shape (N,)), environment `i` with `seeds[i]`
     /// (the other entries are not used); the others keep their episodes. Returns every
-    /// observation and the info arrays, `reset` marking the environments reset.
+    /// observation and the info of the environments reset.
     fn reset_some<'py>(
         &mut self,
         py: Python<'py>,
@@ -489,46 +674,23 @@ impl VecEnvCore {
         seeds: PyReadonlyArray1<'py, u64>,
     ) -> PyResult<(Bound<'py, PyArray2<f32>>, Bound<'py, PyDict>)> {
         let mask = mask.as_array().to_vec();
-        let seeds = seeds.as_array().to_vec();
-        let n = self.envs.len();
-        if mask.len() != n || seeds.len() != n {
-            return Err(errors::config(format!(
-                "reset_mask and its seeds have one entry per environment ({n}), not {} and {}",
-                mask.len(),
-                seeds.len()
-            )));
-        }
-        for i in (0..n).filter(|&i| mask[i]) {
-            self.envs[i].inner.reset(seeds[i])?;
-            self.elapsed[i] = 0;
-            self.needs_reset[i] = false;
-        }
-        let mut out = Outputs::new(n);
-        for i in 0..n {
-            out.set(i, &self.envs[i].inner, None);
-        }
-        out.reset = mask;
-        let (obs, _, _, _, info) = vec_step(py, out)?;
-        Ok((obs, info))
+        self.reset_where(py, Some(mask), seeds.as_array().to_vec())
     }
 
-    /// One step of every environment with discrete actions (int array of shape (N,), 0-24);
-    /// an environment truncated at the previous step is reset instead, with its entry of
-    /// `reset_seeds` (uint64, shape (N,); the other entries are not used). Returns (obs,
-    /// rewards, terminated, truncated, info).
+    /// One step of every environment with discrete actions (int64 array of shape (N,), 0-24),
+    /// the autoresets included. Returns (obs, rewards, terminated, truncated, info), the info
+    /// in Gymnasium's vector layout.
     fn step<'py>(
         &mut self,
         py: Python<'py>,
         actions: PyReadonlyArray1<'py, i64>,
-        reset_seeds: PyReadonlyArray1<'py, u64>,
     ) -> PyResult<VecStep<'py>> {
         let commands = actions
             .as_array()
             .iter()
             .map(|&a| convert::action_index(i128::from(a)))
             .collect::<PyResult<Vec<_>>>()?;
-        let out = self.step_all(py, commands, &reset_seeds.as_array().to_vec())?;
-        vec_step(py, out)
+        self.step_commands(py, commands)
     }
 
     /// `step` with continuous actions (float32 array (N, 2) in [-1, 1]).
@@ -536,7 +698,6 @@ impl VecEnvCore {
         &mut self,
         py: Python<'py>,
         actions: PyReadonlyArray2<'py, f32>,
-        reset_seeds: PyReadonlyArray1<'py, u64>,
     ) -> PyResult<VecStep<'py>> {
         let a = actions.as_array();
         if a.ncols() != 2 {
@@ -550,8 +711,52 @@ impl VecEnvCore {
             .into_iter()
             .map(|r| wheels(r[0], r[1]))
             .collect::<PyResult<Vec<_>>>()?;
-        let out = self.step_all(py, commands, &reset_seeds.as_array().to_vec())?;
-        vec_step(py, out)
+        self.step_commands(py, commands)
+    }
+
+    /// Steps environment `i` through `actions[:, i]` (int64, shape (T, N), discrete) in one
+    /// call, with no info, no truncation and no autoreset: the simulator alone, as the
+    /// benchmarks measure it. Returns the rewards, shape (T, N).
+    fn rollout<'py>(
+        &mut self,
+        py: Python<'py>,
+        actions: PyReadonlyArray2<'py, i64>,
+    ) -> PyResult<Bound<'py, PyArray2<f64>>> {
+        let a = actions.as_array();
+        let n = self.n();
+        if a.ncols() != n {
+            return Err(InputError::new_err(format!(
+                "rollout() takes one column of actions per environment: {n}, not {}",
+                a.ncols()
+            )));
+        }
+        let columns = a
+            .columns()
+            .into_iter()
+            .map(|c| {
+                c.iter()
+                    .map(|&x| convert::action_index(i128::from(x)))
+                    .collect::<PyResult<Vec<_>>>()
+            })
+            .collect::<PyResult<Vec<_>>>()?;
+        let chunks = self.chunks;
+        let mut out: Vec<Vec<f64>> = vec![Vec::new(); n];
+        py.detach(|| {
+            split(
+                &mut self.slots,
+                &columns,
+                &mut out,
+                chunks,
+                |s, commands| {
+                    commands
+                        .iter()
+                        .map(|&c| f64::from(s.env.step(c).reward.value()))
+                        .collect()
+                },
+            )
+        });
+        let t = a.nrows();
+        Ok(Array2::from_shape_fn((t, n), |(row, col)| out[col][row]).into_pyarray(py))
     }
 
     /// A picture of environment `index`.
@@ -562,13 +767,21 @@ impl VecEnvCore {
         index: usize,
         width: usize,
     ) -> PyResult<Bound<'py, PyArray3<u8>>> {
-        let n = self.envs.len();
-        let env = self.envs.get_mut(index).ok_or_else(|| {
+        let n = self.n();
+        let slot = self.slots.get_mut(index).ok_or_else(|| {
             errors::config(format!(
                 "environment {index} does not exist (num_envs = {n})"
             ))
         })?;
-        env.render_rgb(py, width)
+        if !(16..=4096).contains(&width) {
+            return Err(errors::config(format!(
+                "render width must be 16-4096 pixels, not {width}"
+            )));
+        }
+        let (h, w, bytes) = slot.env.render_rgb(width);
+        let array = numpy::ndarray::Array3::from_shape_vec((h, w, 3), bytes)
+            .map_err(|e| errors::config(e.to_string()))?;
+        Ok(array.into_pyarray(py))
     }
 }
 

@@ -13,6 +13,7 @@ mod readings;
 mod render;
 mod results;
 mod step_info;
+mod vec_info;
 mod work;
 
 use khepera_lab::experiment::{

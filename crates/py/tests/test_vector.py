@@ -34,7 +34,7 @@ def test_vector_env_matches_the_single_env_core() -> None:
     rng = np.random.default_rng(0)
     for _ in range(50):
         actions = rng.integers(0, 25, size=3)
-        obs, reward, _, _, _ = vec.step(actions, seeds)
+        obs, reward, _, _, _ = vec.step(actions)
         for i, s in enumerate(singles):
             o, r, _ = s.step(int(actions[i]))
             assert np.array_equal(obs[i], o) and reward[i] == r
@@ -72,9 +72,7 @@ def test_continuous_vector_env() -> None:
     obs, *_ = envs.step(envs.action_space.sample())
     assert obs.shape == (4, 8)
     with pytest.raises(k.InputError):
-        envs._core.step_continuous(
-            np.zeros((4, 3), dtype=np.float32), np.zeros(4, dtype=np.uint64)
-        )
+        envs._core.step_continuous(np.zeros((4, 3), dtype=np.float32))
 
 
 def test_wrong_number_of_actions_is_an_input_error() -> None:

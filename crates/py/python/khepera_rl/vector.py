@@ -26,30 +26,6 @@ from khepera_rl.env import (
 )
 from khepera_rl.errors import ConfigError, InputError
 
-# The info keys every step and reset has (the robot's state), and those only a step has.
-_STATE_KEYS = ("pose", "avoidance_moves", "control_steps", "l_plus", "l_minus", "g", "distance_mm")
-_STEP_KEYS = ("forward_steps", "forward_mm", "avoidance", "contact")
-
-
-def _gym_info(raw: dict[str, Any]) -> dict[str, Any]:
-    """The Rust arrays as Gymnasium's vector info: each key of the single environment's info
-    with its ``_key`` mask, the step's keys masked off for the environments reset in this step
-    (and left out when every one was)."""
-    reset = raw["reset"]
-    n = len(reset)
-    info: dict[str, Any] = {}
-    for key in _STATE_KEYS:
-        info[key] = raw[key]
-        info[f"_{key}"] = np.ones(n, dtype=np.bool_)
-    stepped = ~reset
-    if stepped.any():
-        for key in _STEP_KEYS:
-            info[key] = np.where(stepped if raw[key].ndim == 1 else stepped[:, None], raw[key], 0)
-            info[key] = info[key].astype(raw[key].dtype)
-            info[f"_{key}"] = stepped.copy()
-    return info
-
-
 def _reset_mask(mask: Any, n: int) -> npt.NDArray[np.bool_]:
     """``options["reset_mask"]``, checked as ``sync`` checks it."""
     if not isinstance(mask, np.ndarray) or mask.shape != (n,) or mask.dtype != np.bool_:
@@ -108,6 +84,7 @@ class KheperaAvoidVectorEnv(VectorEnv[npt.NDArray[np.float32], npt.NDArray[Any],
         reward: str = "paper",
         robot_model: str = "khepera1",
         autoreset_mode: AutoresetMode | str = AutoresetMode.NEXT_STEP,
+        copy: bool = True,
     ) -> None:
         try:
             self.autoreset_mode = AutoresetMode(autoreset_mode)
@@ -116,6 +93,8 @@ class KheperaAvoidVectorEnv(VectorEnv[npt.NDArray[np.float32], npt.NDArray[Any],
                 f"autoreset_mode must be one of {[m.value for m in AutoresetMode]}, "
                 f"not {autoreset_mode!r}"
             ) from e
+        if not isinstance(copy, bool):
+            raise ConfigError(f"copy must be True or False, not {copy!r}")
         self.metadata = {**self.metadata, "autoreset_mode": self.autoreset_mode}
         self._kwargs: dict[str, Any] = {
             "autoreset_mode": self.autoreset_mode,
@@ -132,6 +111,7 @@ class KheperaAvoidVectorEnv(VectorEnv[npt.NDArray[np.float32], npt.NDArray[Any],
             "forbid": forbid,
             "reward": reward,
             "robot_model": robot_model,
+            "copy": copy,
         }
         if render_mode not in (None, "rgb_array"):
             raise ConfigError(f"render_mode must be None or 'rgb_array', not {render_mode!r}")
@@ -142,6 +122,7 @@ class KheperaAvoidVectorEnv(VectorEnv[npt.NDArray[np.float32], npt.NDArray[Any],
         self.single_action_space = action_space(action_type)
         self.observation_space = batch_space(self.single_observation_space, self.num_envs)
         self.action_space = batch_space(self.single_action_space, self.num_envs)
+        self.copy = copy
         self._continuous = action_type == "continuous"
         self._core = _core.VecEnvCore(
             self.num_envs,
@@ -154,20 +135,42 @@ class KheperaAvoidVectorEnv(VectorEnv[npt.NDArray[np.float32], npt.NDArray[Any],
             forbid=place(forbid),
             reward=reward,
             robot_model=robot_model,
+            autoreset_mode=self.autoreset_mode.value,
+            copy=copy,
         )
-        # One generator per environment, as each sub-environment of a sync vector env has.
+        # One generator per environment, as each sub-environment of a sync vector env has,
+        # and the seed each has drawn for its next episode: drawn one episode ahead, so that
+        # the autoresets in Rust need nothing from Python.
         self._rngs: list[np.random.Generator | None] = [None] * self.num_envs
-        self._autoreset = np.zeros(self.num_envs, dtype=np.bool_)
+        self._next: list[int | None] = [None] * self.num_envs
         self._reset_done = False
 
-    def _episode_seed(self, i: int) -> int:
-        """The core seed of environment ``i``'s next episode, drawn as the single environment
-        draws it from its generator."""
+    def _draw(self, i: int) -> int:
+        """A seed of environment ``i``'s generator, drawn as the single environment draws
+        its episode's core seed."""
         rng = self._rngs[i]
         if rng is None:
             rng, _ = seeding.np_random(None)
             self._rngs[i] = rng
         return int(rng.integers(0, 2**63 - 1))
+
+    def _start(self, i: int, seed: int | None) -> int:
+        """The core seed of environment ``i``'s episode starting now (from ``seed`` when given,
+        else its generator's next), its next episode's drawn and handed to the core."""
+        if seed is not None:
+            self._rngs[i], _ = seeding.np_random(seed)
+            self._next[i] = None
+        pending = self._next[i]
+        now = self._draw(i) if pending is None else pending
+        self._next[i] = self._draw(i)
+        self._core.set_next_seed(i, self._next[i])
+        return now
+
+    def _refill(self) -> None:
+        """Draws a next seed for every environment whose autoreset used its own."""
+        for i in self._core.take_used_seeds():
+            self._next[i] = self._draw(i)
+            self._core.set_next_seed(i, self._next[i])
 
     def reset(
         self,
@@ -193,32 +196,16 @@ class KheperaAvoidVectorEnv(VectorEnv[npt.NDArray[np.float32], npt.NDArray[Any],
                 )
         else:
             raise ConfigError(f"seed must be None, an int or a list of ints, not {seed!r}")
+        self._core.take_used_seeds()
         if mask is not None:
-            for i, s in enumerate(seeds):
-                if s is not None and mask[i]:
-                    self._rngs[i], _ = seeding.np_random(s)
             core = np.array(
-                [self._episode_seed(i) if mask[i] else 0 for i in range(self.num_envs)],
+                [self._start(i, s) if mask[i] else 0 for i, s in enumerate(seeds)],
                 dtype=np.uint64,
             )
-            obs, raw = self._core.reset_some(mask, core)
-            self._autoreset[mask] = False
-            # As sync's: only the environments reset report their (reset's) info.
-            info: dict[str, Any] = {}
-            for key in _STATE_KEYS:
-                column = raw[key]
-                info[key] = np.where(mask if column.ndim == 1 else mask[:, None], column, 0)
-                info[key] = info[key].astype(column.dtype)
-                info[f"_{key}"] = mask.copy()
-            return obs, info
-        for i, s in enumerate(seeds):
-            if s is not None:
-                self._rngs[i], _ = seeding.np_random(s)
-        core = np.array([self._episode_seed(i) for i in range(self.num_envs)], dtype=np.uint64)
-        obs, raw = self._core.reset(core)
-        self._autoreset[:] = False
+            return self._core.reset_some(mask, core)
+        core = np.array([self._start(i, s) for i, s in enumerate(seeds)], dtype=np.uint64)
         self._reset_done = True
-        return obs, _gym_info(raw)
+        return self._core.reset(core)
 
     def step(
         self, actions: npt.NDArray[Any]
@@ -231,69 +218,15 @@ class KheperaAvoidVectorEnv(VectorEnv[npt.NDArray[np.float32], npt.NDArray[Any],
     ]:
         if not self._reset_done:
             raise ResetNeeded("Cannot call env.step() before calling env.reset()")
-        reset_seeds = np.zeros(self.num_envs, dtype=np.uint64)
-        if self.autoreset_mode == AutoresetMode.DISABLED:
-            assert not self._autoreset.any(), f"{self._autoreset=}"
-        elif self.autoreset_mode == AutoresetMode.NEXT_STEP:
-            for i in np.flatnonzero(self._autoreset):
-                reset_seeds[i] = self._episode_seed(int(i))
         if self._continuous:
             a = np.ascontiguousarray(actions, dtype=np.float32).reshape(self.num_envs, 2)
-            obs, rewards, terminated, truncated, raw = self._core.step_continuous(a, reset_seeds)
+            out = self._core.step_continuous(a)
+        elif type(actions) is np.ndarray and actions.dtype == np.int64 and actions.ndim == 1:
+            out = self._core.step(actions)
         else:
-            a = np.asarray(actions)
-            if not np.issubdtype(a.dtype, np.integer):
-                raise InputError(
-                    f"discrete actions are integers from 0 to {_core.ACTIONS - 1}, "
-                    f"not an array of {a.dtype}"
-                )
-            ints = np.ascontiguousarray(a, dtype=np.int64).reshape(-1)
-            obs, rewards, terminated, truncated, raw = self._core.step(ints, reset_seeds)
-        self._autoreset = truncated.copy()
-        if self.autoreset_mode == AutoresetMode.SAME_STEP and truncated.any():
-            return self._reset_truncated(obs, rewards, terminated, truncated, raw)
-        return obs, rewards, terminated, truncated, _gym_info(raw)
-
-    def _reset_truncated(
-        self,
-        obs: npt.NDArray[np.float32],
-        rewards: npt.NDArray[np.float64],
-        terminated: npt.NDArray[np.bool_],
-        truncated: npt.NDArray[np.bool_],
-        raw: dict[str, Any],
-    ) -> tuple[
-        npt.NDArray[np.float32],
-        npt.NDArray[np.float64],
-        npt.NDArray[np.bool_],
-        npt.NDArray[np.bool_],
-        dict[str, Any],
-    ]:
-        """``SAME_STEP``: the environments truncated by this step are reset in it; their last
-        observation and info go to ``final_obs`` and ``final_info``, as ``sync`` gives them."""
-        mask = truncated.copy()
-        final_obs = np.full(self.num_envs, None, dtype=object)
-        for i in np.flatnonzero(mask):
-            final_obs[i] = obs[i].copy()
-        final_info: dict[str, Any] = {}
-        for key in (*_STATE_KEYS, *_STEP_KEYS):
-            column = raw[key]
-            final_info[key] = np.where(mask if column.ndim == 1 else mask[:, None], column, 0)
-            final_info[key] = final_info[key].astype(column.dtype)
-            final_info[f"_{key}"] = mask.copy()
-        seeds = np.array(
-            [self._episode_seed(i) if mask[i] else 0 for i in range(self.num_envs)],
-            dtype=np.uint64,
-        )
-        new_obs, reset = self._core.reset_some(mask, seeds)
-        self._autoreset[:] = False
-        merged = {key: raw[key].copy() for key in (*_STATE_KEYS, *_STEP_KEYS)}
-        for key in _STATE_KEYS:
-            merged[key][mask] = reset[key][mask]
-        merged["reset"] = raw["reset"] | mask
-        info = _gym_info(merged)
-        info["final_obs"], info["_final_obs"] = final_obs, mask.copy()
-        info["final_info"], info["_final_info"] = final_info, mask.copy()
-        return new_obs, rewards, terminated, truncated, info
+            out = self._core.step(_discrete(actions))
+        self._refill()
+        return out
 
     def render(self) -> tuple[npt.NDArray[np.uint8], ...] | None:
         if self.render_mode != "rgb_array":
@@ -304,6 +237,7 @@ class KheperaAvoidVectorEnv(VectorEnv[npt.NDArray[np.float32], npt.NDArray[Any],
         return {
             "kwargs": self._kwargs,
             "rngs": [None if g is None else g.bit_generator.state for g in self._rngs],
+            "next": self._next,
             "spec": self.spec,
         }
 
@@ -315,6 +249,19 @@ class KheperaAvoidVectorEnv(VectorEnv[npt.NDArray[np.float32], npt.NDArray[Any],
                 rng = np.random.Generator(np.random.PCG64())
                 rng.bit_generator.state = saved
                 self._rngs[i] = rng
+        self._next = list(state["next"])
+
+
+def _discrete(actions: Any) -> npt.NDArray[np.int64]:
+    """Discrete actions as the core's int64 array; anything but integers is an
+    ``InputError``."""
+    a = np.asarray(actions)
+    if not np.issubdtype(a.dtype, np.integer):
+        raise InputError(
+            f"discrete actions are integers from 0 to {_core.ACTIONS - 1}, "
+            f"not an array of {a.dtype}"
+        )
+    return np.ascontiguousarray(a, dtype=np.int64).reshape(-1)
 
 
 # The keywords of ``SyncVectorEnv`` and what the Rust vector environment does with each.
