@@ -365,11 +365,7 @@ def test_the_package_make_vec_takes_syncs_vector_kwargs(mode: str) -> None:
         gym.make_vec(k.ENV_ID, num_envs=3, vectorization_mode="vector_entry_point", **kwargs)
 
 
-def test_the_package_make_vec_refuses_single_env_wrappers_saying_why() -> None:
-    from gymnasium.wrappers import ClipReward
-
-    with pytest.raises(k.ConfigError, match="steps its sub-environments together in Rust"):
-        k.make_vec(2, wrappers=[lambda env: ClipReward(env, 0, 1)])
+def test_the_package_make_vec_refuses_unknown_vector_kwargs_saying_why() -> None:
     with pytest.raises(k.ConfigError, match=r"not \['shared_memory'\]"):
         k.make_vec(2, vector_kwargs={"shared_memory": True})
     with pytest.raises(k.ConfigError, match="'same'"):

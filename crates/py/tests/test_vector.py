@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+from typing import Any
+
 import gymnasium as gym
 import numpy as np
 import pytest
@@ -120,3 +122,66 @@ def test_the_vector_env_pickles() -> None:
         y = copy.step(actions)
         for u, v in zip(x[:4], y[:4], strict=True):
             assert np.array_equal(u, v)
+
+
+def test_make_vec_applies_wrappers_as_sync_does() -> None:
+    from gymnasium.wrappers import ClipReward, TransformObservation
+
+    def wrappers() -> list[Any]:
+        return [
+            lambda env: ClipReward(env, 0, 1),
+            lambda env: TransformObservation(env, lambda o: o * 2, env.observation_space),
+        ]
+
+    kwargs: dict[str, Any] = {"max_episode_steps": 4, "vector_kwargs": {"autoreset_mode": "SameStep"}}
+    ours = k.make_vec(3, wrappers=wrappers(), **kwargs)
+    sync = gym.make_vec(k.ENV_ID, num_envs=3, vectorization_mode="sync", wrappers=wrappers(),
+                        **kwargs)
+    assert ours.metadata["autoreset_mode"] == sync.metadata["autoreset_mode"]
+    plain = k.KheperaAvoidVectorEnv(num_envs=3, max_episode_steps=4, autoreset_mode="SameStep")
+    a, _ = ours.reset(seed=2)
+    b, _ = sync.reset(seed=2)
+    c, _ = plain.reset(seed=2)
+    # The wrappers ran: observations doubled.
+    assert np.array_equal(a, b) and np.array_equal(a, 2 * c)
+    rng = np.random.default_rng(3)
+    rewards = []
+    for _ in range(10):
+        actions = rng.integers(0, 25, size=3)
+        x, y, z = ours.step(actions), sync.step(actions), plain.step(actions)
+        for u, v in zip(x[:4], y[:4], strict=True):
+            assert np.array_equal(u, v)
+        assert sorted(x[4]) == sorted(y[4])
+        assert np.array_equal(x[1], np.clip(z[1], 0, 1))
+        rewards.append(z[1])
+    # The unwrapped rewards had collisions (-1) that the wrapped ones clip to 0.
+    assert (np.concatenate(rewards) == -1).any()
+    with pytest.raises(k.ConfigError, match="parallel"):
+        k.make_vec(2, wrappers=wrappers(), parallel=True)
+
+
+def test_copy_false_returns_the_envs_own_buffers() -> None:
+    envs = k.make_vec(2, vector_kwargs={"copy": False})
+    obs, _ = envs.reset(seed=0)
+    first = envs.step(np.array([3, 4]))
+    second = envs.step(np.array([5, 6]))
+    for x, y in zip(first[:4], second[:4], strict=True):
+        assert x is y
+    copied = k.make_vec(2)
+    copied.reset(seed=0)
+    a, b = copied.step(np.array([3, 4])), copied.step(np.array([5, 6]))
+    assert a[0] is not b[0] and np.array_equal(first[0], b[0])
+
+
+def test_rollout_steps_as_step_does_without_the_info() -> None:
+    a = k._core.VecEnvCore(3, max_episode_steps=2**32 - 1)
+    b = k._core.VecEnvCore(3, max_episode_steps=2**32 - 1)
+    seeds = np.array([4, 5, 6], dtype=np.uint64)
+    a.reset(seeds)
+    b.reset(seeds)
+    actions = np.random.default_rng(0).integers(0, 25, size=(40, 3))
+    rewards = a.rollout(actions)
+    assert rewards.shape == (40, 3)
+    for t, row in enumerate(actions):
+        assert np.array_equal(b.step(row)[1], rewards[t])
+    assert np.array_equal(a.step(actions[0])[0], b.step(actions[0])[0])

@@ -275,33 +275,33 @@ def make_vec(
     wrappers: Sequence[Callable[[gym.Env[Any, Any]], gym.Wrapper[Any, Any, Any, Any]]]
     | None = None,
     **kwargs: Any,
-) -> KheperaAvoidVectorEnv:
-    """``gymnasium.make_vec(ENV_ID, num_envs, ...)`` in the package's vector mode, taking what
-    ``vectorization_mode="sync"`` takes (Gymnasium's own ``make_vec`` refuses ``vector_kwargs``
-    and ``wrappers`` in ``vector_entry_point`` mode before the environment is built).
+) -> VectorEnv[Any, Any, Any]:
+    """``gymnasium.make_vec(ENV_ID, num_envs, ...)`` taking what ``vectorization_mode="sync"``
+    takes (Gymnasium's own ``make_vec`` refuses ``vector_kwargs`` and ``wrappers`` in
+    ``vector_entry_point`` mode before the environment is built).
 
-    ``vector_kwargs`` are ``SyncVectorEnv``'s: ``autoreset_mode`` (as the constructor's),
-    ``copy`` (either value: every step returns new arrays, which is what ``copy=True`` asks)
-    and ``observation_mode="same"`` (the only mode of identical sub-environments); any other
-    key is a ``ConfigError``. ``wrappers`` must be empty: the sub-environments are stepped
-    together in Rust, so a wrapper of one single environment has nothing to wrap; wrap the
-    vector environment with ``gymnasium.wrappers.vector`` instead, or use ``"sync"``.
-    ``kwargs`` are the constructor's.
+    Without ``wrappers`` it is the package's vector environment
+    (:class:`KheperaAvoidVectorEnv`, stepped in Rust). ``vector_kwargs`` are
+    ``SyncVectorEnv``'s: ``autoreset_mode`` (``NEXT_STEP``, ``SAME_STEP`` or ``DISABLED``, as
+    the constructor's), ``copy`` (``False``: the observations, rewards, terminations and
+    truncations are the environment's own arrays, overwritten by the next step) and
+    ``observation_mode="same"`` (the only mode of identical sub-environments); any other key is
+    a ``ConfigError``. ``kwargs`` are the constructor's.
+
+    With ``wrappers`` (functions of one environment, as ``sync`` takes them) each
+    sub-environment is ``gymnasium.make(ENV_ID, **kwargs)`` wrapped by them in order, and the
+    vector env is Gymnasium's ``SyncVectorEnv`` over them with ``vector_kwargs``: exactly what
+    ``vectorization_mode="sync"`` builds, since a wrapper runs Python on one environment at a
+    time and the robots cannot be stepped together under it. ``parallel`` is then refused.
     """
-    if wrappers:
-        raise ConfigError(
-            "wrappers= wraps each single environment in Python, but the package's vector "
-            "environment steps its sub-environments together in Rust: wrap the vector "
-            "environment with gymnasium.wrappers.vector (TransformObservation, "
-            "TransformReward, ...) or use vectorization_mode='sync'"
-        )
     options = dict(vector_kwargs or {})
     unknown = sorted(set(options) - set(_SYNC_VECTOR_KWARGS))
     if unknown:
         raise ConfigError(
             f"vector_kwargs may hold {list(_SYNC_VECTOR_KWARGS)}, not {unknown}"
         )
-    if not isinstance(options.pop("copy", True), bool):
+    copy = options.pop("copy", True)
+    if not isinstance(copy, bool):
         raise ConfigError("vector_kwargs['copy'] must be True or False")
     mode = options.pop("observation_mode", "same")
     if mode != "same":
@@ -309,14 +309,32 @@ def make_vec(
             f"vector_kwargs['observation_mode'] must be 'same' (the sub-environments' "
             f"spaces are identical), not {mode!r}"
         )
-    if "autoreset_mode" in options:
+    if "autoreset_mode" in options and "autoreset_mode" in kwargs:
+        raise ConfigError("autoreset_mode is given twice: as a keyword and in vector_kwargs")
+    if wrappers:
+        if "parallel" in kwargs:
+            raise ConfigError(
+                "parallel is the Rust vector environment's: with wrappers the "
+                "sub-environments are stepped one by one by gymnasium's SyncVectorEnv"
+            )
+        sync_kwargs = {**(vector_kwargs or {})}
         if "autoreset_mode" in kwargs:
-            raise ConfigError("autoreset_mode is given twice: as a keyword and in vector_kwargs")
+            sync_kwargs["autoreset_mode"] = AutoresetMode(kwargs.pop("autoreset_mode"))
+        return gym.make_vec(
+            "khepera_rl/KheperaAvoid-v0",
+            num_envs=num_envs,
+            vectorization_mode="sync",
+            vector_kwargs=sync_kwargs,
+            wrappers=wrappers,
+            **kwargs,
+        )
+    if "autoreset_mode" in options:
         kwargs["autoreset_mode"] = options.pop("autoreset_mode")
     env = gym.make_vec(
         "khepera_rl/KheperaAvoid-v0",
         num_envs=num_envs,
         vectorization_mode="vector_entry_point",
+        **({} if copy else {"copy": False}),
         **kwargs,
     )
     return cast(KheperaAvoidVectorEnv, env)
