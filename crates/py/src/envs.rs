@@ -13,7 +13,7 @@ use crate::convert;
 use crate::env::{EnvCore as Core, StepMode, Transition};
 use crate::errors::{self, InputError};
 use crate::step_info::StepInfo;
-use crate::vec_info::{InfoColumns, Row};
+use crate::vec_info::{InfoColumns, KeptInfo, Row, key, matrix};
 
 /// From how many environments a vector step is split over rayon's threads by default.
 const PARALLEL_FROM: usize = 64;
@@ -352,6 +352,7 @@ struct Buffers {
     rewards: Py<PyArray1<f64>>,
     terminated: Py<PyArray1<bool>>,
     truncated: Py<PyArray1<bool>>,
+    info: KeptInfo,
 }
 
 /// N simulated robots stepped together in Rust, with the GIL released (the Rust side of
@@ -393,10 +394,8 @@ impl VecEnvCore {
     }
 
     /// The observations as a new (N, 8) array.
-    fn obs_array<'py>(py: Python<'py>, obs: Vec<f32>) -> PyResult<Bound<'py, PyArray2<f32>>> {
-        let n = obs.len() / 8;
-        let a = Array2::from_shape_vec((n, 8), obs).map_err(|e| errors::config(e.to_string()))?;
-        Ok(a.into_pyarray(py))
+    fn obs_array<'py>(py: Python<'py>, obs: &[f32]) -> Bound<'py, PyArray2<f32>> {
+        matrix(py, obs, [obs.len() / 8, 8])
     }
 
     fn step_commands<'py>(
@@ -411,13 +410,12 @@ impl VecEnvCore {
                 commands.len()
             )));
         }
-        if self.autoreset == Autoreset::Disabled {
-            if let Some(i) = self.slots.iter().position(|s| s.needs_reset) {
-                return Err(PyAssertionError::new_err(format!(
-                    "environment {i} was truncated at the previous step: with autoreset_mode \
-                     Disabled, reset it first (reset(options={{\"reset_mask\": mask}}))"
-                )));
-            }
+        let truncated_before = self.slots.iter().position(|s| s.needs_reset);
+        if let (Autoreset::Disabled, Some(i)) = (self.autoreset, truncated_before) {
+            return Err(PyAssertionError::new_err(format!(
+                "environment {i} was truncated at the previous step: with autoreset_mode \
+                 Disabled, reset it first (reset(options={{\"reset_mask\": mask}}))"
+            )));
         }
         let (mode, max, chunks) = (self.autoreset, self.max_episode_steps, self.chunks);
         let mut out = outcomes(n);
@@ -447,28 +445,41 @@ impl VecEnvCore {
                 last[i] = Some(last_obs);
             }
         }
-        let mut entries = info.entries(py)?;
-        if let Some((cols, last)) = ended {
-            let mask: Vec<bool> = last.iter().map(Option::is_some).collect();
-            let objects = numpy::ndarray::Array1::from_iter(last.iter().map(|o| match o {
-                Some(o) => PyArray1::from_slice(py, o).into_any().unbind(),
-                None => py.None(),
-            }));
-            entries.push((
-                "final_obs",
-                PyArray1::from_owned_object_array(py, objects).into_any(),
-            ));
-            entries.push(("_final_obs", PyArray1::from_slice(py, &mask).into_any()));
-            entries.push(("final_info", cols.into_dict(py)?.into_any()));
-            entries.push(("_final_info", PyArray1::from_slice(py, &mask).into_any()));
-        }
-        let info = entries.into_py_dict(py)?;
+        let kept = match (&ended, self.copy) {
+            (None, false) => self.buffers.info.write(py, &info)?,
+            _ => None,
+        };
+        let info = match kept {
+            Some(info) => info,
+            None => {
+                let mut entries = info.entries(py)?;
+                if let Some((cols, last)) = ended {
+                    let mask: Vec<bool> = last.iter().map(Option::is_some).collect();
+                    let objects = numpy::ndarray::Array1::from_iter(last.iter().map(|o| match o {
+                        Some(o) => PyArray1::from_slice(py, o).into_any().unbind(),
+                        None => py.None(),
+                    }));
+                    let objects = PyArray1::from_owned_object_array(py, objects).into_any();
+                    entries.push((key!(py, "final_obs"), objects));
+                    entries.push((
+                        key!(py, "_final_obs"),
+                        PyArray1::from_slice(py, &mask).into_any(),
+                    ));
+                    entries.push((key!(py, "final_info"), cols.into_dict(py)?.into_any()));
+                    entries.push((
+                        key!(py, "_final_info"),
+                        PyArray1::from_slice(py, &mask).into_any(),
+                    ));
+                }
+                entries.into_py_dict(py)?
+            }
+        };
         if self.copy {
             return Ok((
-                Self::obs_array(py, obs)?,
-                rewards.into_pyarray(py),
-                vec![false; n].into_pyarray(py),
-                truncated.into_pyarray(py),
+                Self::obs_array(py, &obs),
+                PyArray1::from_slice(py, &rewards),
+                PyArray1::from_slice(py, &vec![false; n]),
+                PyArray1::from_slice(py, &truncated),
                 info,
             ));
         }
@@ -517,17 +528,13 @@ impl VecEnvCore {
         let mut obs = vec![0.0; n * 8];
         let mut info = InfoColumns::new(n);
         for (i, o) in out.into_iter().enumerate() {
-            match o {
-                Some(o) => {
-                    let o = o?;
-                    info.set(i, &o.row);
-                }
-                None => {}
+            if let Some(o) = o {
+                info.set(i, &o?.row);
             }
             obs[8 * i..8 * i + 8].copy_from_slice(&self.slots[i].env.obs());
         }
         let obs = if self.copy {
-            Self::obs_array(py, obs)?
+            Self::obs_array(py, &obs)
         } else {
             let o = self.buffers.obs.bind(py);
             fill(o, &obs)?;
@@ -619,6 +626,7 @@ impl VecEnvCore {
                 rewards: PyArray1::zeros(py, num_envs, false).unbind(),
                 terminated: PyArray1::zeros(py, num_envs, false).unbind(),
                 truncated: PyArray1::zeros(py, num_envs, false).unbind(),
+                info: KeptInfo::new(py, num_envs)?,
             },
             used_seeds: Vec::new(),
         })

@@ -2,10 +2,10 @@
 //! single environment's info, each with its `_key` mask, built from the environments' rows
 //! in one pass.
 
-use numpy::ndarray::Array2;
-use numpy::{IntoPyArray, PyArray1};
+use numpy::ndarray::ArrayView1;
+use numpy::{PyArray1, PyArray2, PyArrayMethods};
 use pyo3::prelude::*;
-use pyo3::types::{IntoPyDict, PyDict};
+use pyo3::types::{IntoPyDict, PyDict, PyDictMethods, PyString};
 
 use crate::step_info::StepInfo;
 
@@ -37,8 +37,17 @@ pub struct InfoColumns {
     contact: Vec<bool>,
 }
 
+/// The interned Python string of a key: made once, its hash kept, so a step's dict costs no
+/// string.
+macro_rules! key {
+    ($py:expr, $text:literal) => {
+        pyo3::intern!($py, $text).clone()
+    };
+}
+pub(crate) use key;
+
 /// A dict's entries before the dict: one key and its value each.
-pub type Entries<'py> = Vec<(&'static str, Bound<'py, PyAny>)>;
+pub type Entries<'py> = Vec<(Bound<'py, PyString>, Bound<'py, PyAny>)>;
 
 impl InfoColumns {
     /// Columns for `n` environments, none reporting yet.
@@ -86,33 +95,34 @@ impl InfoColumns {
         let mut e: Entries<'py> = Vec::with_capacity(22);
         if self.reported.iter().any(|&r| r) {
             let mask = |py| PyArray1::from_slice(py, &self.reported).into_any();
-            let pose = Array2::from_shape_vec((n, 3), self.pose)
-                .map_err(|e| crate::errors::config(e.to_string()))?;
-            e.push(("pose", pose.into_pyarray(py).into_any()));
-            e.push(("_pose", mask(py)));
-            e.push(("avoidance_moves", column(py, &self.avoidance_moves)));
-            e.push(("_avoidance_moves", mask(py)));
-            e.push(("control_steps", column(py, &self.control_steps)));
-            e.push(("_control_steps", mask(py)));
-            e.push(("l_plus", column(py, &self.l_plus)));
-            e.push(("_l_plus", mask(py)));
-            e.push(("l_minus", column(py, &self.l_minus)));
-            e.push(("_l_minus", mask(py)));
-            e.push(("g", column(py, &self.g)));
-            e.push(("_g", mask(py)));
-            e.push(("distance_mm", column(py, &self.distance_mm)));
-            e.push(("_distance_mm", mask(py)));
+            e.push((key!(py, "pose"), matrix(py, &self.pose, [n, 3]).into_any()));
+            e.push((key!(py, "_pose"), mask(py)));
+            e.push((
+                key!(py, "avoidance_moves"),
+                column(py, &self.avoidance_moves),
+            ));
+            e.push((key!(py, "_avoidance_moves"), mask(py)));
+            e.push((key!(py, "control_steps"), column(py, &self.control_steps)));
+            e.push((key!(py, "_control_steps"), mask(py)));
+            e.push((key!(py, "l_plus"), column(py, &self.l_plus)));
+            e.push((key!(py, "_l_plus"), mask(py)));
+            e.push((key!(py, "l_minus"), column(py, &self.l_minus)));
+            e.push((key!(py, "_l_minus"), mask(py)));
+            e.push((key!(py, "g"), column(py, &self.g)));
+            e.push((key!(py, "_g"), mask(py)));
+            e.push((key!(py, "distance_mm"), column(py, &self.distance_mm)));
+            e.push((key!(py, "_distance_mm"), mask(py)));
         }
         if self.stepped.iter().any(|&s| s) {
             let mask = |py| PyArray1::from_slice(py, &self.stepped).into_any();
-            e.push(("forward_steps", column(py, &self.forward_steps)));
-            e.push(("_forward_steps", mask(py)));
-            e.push(("forward_mm", column(py, &self.forward_mm)));
-            e.push(("_forward_mm", mask(py)));
-            e.push(("avoidance", column(py, &self.avoidance)));
-            e.push(("_avoidance", mask(py)));
-            e.push(("contact", column(py, &self.contact)));
-            e.push(("_contact", mask(py)));
+            e.push((key!(py, "forward_steps"), column(py, &self.forward_steps)));
+            e.push((key!(py, "_forward_steps"), mask(py)));
+            e.push((key!(py, "forward_mm"), column(py, &self.forward_mm)));
+            e.push((key!(py, "_forward_mm"), mask(py)));
+            e.push((key!(py, "avoidance"), column(py, &self.avoidance)));
+            e.push((key!(py, "_avoidance"), mask(py)));
+            e.push((key!(py, "contact"), column(py, &self.contact)));
+            e.push((key!(py, "_contact"), mask(py)));
         }
         Ok(e)
     }
@@ -123,6 +133,132 @@ impl InfoColumns {
     }
 }
 
+/// A new (rows, columns) array holding `values`, row-major.
+pub fn matrix<'py, T: numpy::Element + Copy>(
+    py: Python<'py>,
+    values: &[T],
+    [rows, columns]: [usize; 2],
+) -> Bound<'py, PyArray2<T>> {
+    let view = numpy::ndarray::ArrayView2::from_shape((rows, columns), &values[..rows * columns])
+        .expect("rows * columns values");
+    PyArray2::from_array(py, &view)
+}
+
 fn column<'py, T: numpy::Element>(py: Python<'py>, values: &[T]) -> Bound<'py, PyAny> {
     PyArray1::from_slice(py, values).into_any()
+}
+
+/// The arrays of a complete info (every environment stepped, none reset) kept from step to
+/// step, for `copy=False`: each step writes the values into them, and the info is a copy of
+/// one dict of these arrays and their masks (all true), so a step creates no array.
+pub struct KeptInfo {
+    pose: Py<PyArray2<f64>>,
+    /// Rows: `l_plus`, `l_minus`, `g`, `distance_mm`, `forward_mm`.
+    reals: Py<PyArray2<f64>>,
+    /// Rows: `avoidance_moves`, `control_steps`, `forward_steps`.
+    counts: Py<PyArray2<i64>>,
+    /// Rows: `avoidance`, `contact`.
+    flags: Py<PyArray2<bool>>,
+    dict: Py<PyDict>,
+}
+
+impl KeptInfo {
+    /// The arrays and the dict for `n` environments.
+    pub fn new<'py>(py: Python<'py>, n: usize) -> PyResult<Self> {
+        let pose = PyArray2::<f64>::zeros(py, [n, 3], false);
+        let reals = PyArray2::<f64>::zeros(py, [5, n], false);
+        let counts = PyArray2::<i64>::zeros(py, [3, n], false);
+        let flags = PyArray2::<bool>::zeros(py, [2, n], false);
+        let mask = || PyArray1::from_slice(py, &vec![true; n]).into_any();
+        let row = |a: &Bound<'py, PyAny>, i: usize| a.get_item(i);
+        let (r, c, f) = (reals.as_any(), counts.as_any(), flags.as_any());
+        let entries: Entries<'py> = vec![
+            (key!(py, "pose"), pose.clone().into_any()),
+            (key!(py, "_pose"), mask()),
+            (key!(py, "avoidance_moves"), row(c, 0)?),
+            (key!(py, "_avoidance_moves"), mask()),
+            (key!(py, "control_steps"), row(c, 1)?),
+            (key!(py, "_control_steps"), mask()),
+            (key!(py, "l_plus"), row(r, 0)?),
+            (key!(py, "_l_plus"), mask()),
+            (key!(py, "l_minus"), row(r, 1)?),
+            (key!(py, "_l_minus"), mask()),
+            (key!(py, "g"), row(r, 2)?),
+            (key!(py, "_g"), mask()),
+            (key!(py, "distance_mm"), row(r, 3)?),
+            (key!(py, "_distance_mm"), mask()),
+            (key!(py, "forward_steps"), row(c, 2)?),
+            (key!(py, "_forward_steps"), mask()),
+            (key!(py, "forward_mm"), row(r, 4)?),
+            (key!(py, "_forward_mm"), mask()),
+            (key!(py, "avoidance"), row(f, 0)?),
+            (key!(py, "_avoidance"), mask()),
+            (key!(py, "contact"), row(f, 1)?),
+            (key!(py, "_contact"), mask()),
+        ];
+        Ok(Self {
+            dict: entries.into_py_dict(py)?.unbind(),
+            pose: pose.unbind(),
+            reals: reals.unbind(),
+            counts: counts.unbind(),
+            flags: flags.unbind(),
+        })
+    }
+
+    /// The info of `cols` in the kept arrays, if it is complete (else `None`: the caller
+    /// builds it anew).
+    pub fn write<'py>(
+        &self,
+        py: Python<'py>,
+        cols: &InfoColumns,
+    ) -> PyResult<Option<Bound<'py, PyDict>>> {
+        if !(cols.reported.iter().all(|&r| r) && cols.stepped.iter().all(|&s| s)) {
+            return Ok(None);
+        }
+        let shape = |e: numpy::ndarray::ShapeError| crate::errors::config(e.to_string());
+        self.pose
+            .bind(py)
+            .readwrite()
+            .as_slice_mut()
+            .map_err(|e| crate::errors::config(e.to_string()))?
+            .copy_from_slice(&cols.pose);
+        let mut reals = self.reals.bind(py).readwrite();
+        let mut reals = reals.as_array_mut();
+        for (i, column) in [
+            &cols.l_plus,
+            &cols.l_minus,
+            &cols.g,
+            &cols.distance_mm,
+            &cols.forward_mm,
+        ]
+        .into_iter()
+        .enumerate()
+        {
+            reals
+                .row_mut(i)
+                .assign(&ArrayView1::from_shape(column.len(), column).map_err(shape)?);
+        }
+        let mut counts = self.counts.bind(py).readwrite();
+        let mut counts = counts.as_array_mut();
+        for (i, column) in [
+            &cols.avoidance_moves,
+            &cols.control_steps,
+            &cols.forward_steps,
+        ]
+        .into_iter()
+        .enumerate()
+        {
+            counts
+                .row_mut(i)
+                .assign(&ArrayView1::from_shape(column.len(), column).map_err(shape)?);
+        }
+        let mut flags = self.flags.bind(py).readwrite();
+        let mut flags = flags.as_array_mut();
+        for (i, column) in [&cols.avoidance, &cols.contact].into_iter().enumerate() {
+            flags
+                .row_mut(i)
+                .assign(&ArrayView1::from_shape(column.len(), column).map_err(shape)?);
+        }
+        Ok(Some(self.dict.bind(py).copy()?))
+    }
 }

@@ -111,9 +111,11 @@ def test_bad_uses_say_why() -> None:
 
 
 def test_ppo_learns_through_it() -> None:
-    """A short PPO run through the adapter avoids obstacles better than its untrained self:
-    the criterion's frozen test (``judge``, 50 moves from each start pose of a4) of the trained
-    policy collides less than a third as often as the same network before training."""
+    """A short PPO run through the adapter (8,192 moves) learns the paper's avoidance: in the
+    criterion's frozen test (``judge``: 50 moves from each start pose of a4) the trained policy
+    collides no more than the criterion allows, and its L+ - L- beats the same network's before
+    training and the random policy's by 0.3 or more. (Over PPO seeds 0-3 the trained policy's
+    L+ - L- was 0.94-0.97, the untrained ones' -0.39 to 0.49, random's 0.29.)"""
     import torch
     from stable_baselines3 import PPO
 
@@ -122,11 +124,15 @@ def test_ppo_learns_through_it() -> None:
     model = PPO("MlpPolicy", envs, n_steps=64, batch_size=128, n_epochs=4, seed=0,
                 learning_rate=3e-3, ent_coef=0.01, device="cpu")
 
-    def judged() -> dict[str, Any]:
-        return k.judge(lambda s: int(model.predict(s, deterministic=True)[0]), seed=1)
+    def margin(policy: Any) -> float:
+        out = k.judge(policy, seed=1)
+        return float(out["l_plus"]) - float(out["l_minus"])
 
-    before = judged()
-    model.learn(total_timesteps=8 * 64 * 8)
-    after = judged()
-    assert after["l_minus"] < before["l_minus"] / 3, (before, after)
-    assert after["l_plus"] > before["l_plus"], (before, after)
+    def greedy(s: Any) -> int:
+        return int(model.predict(s, deterministic=True)[0])
+
+    before, random = margin(greedy), margin("random")
+    model.learn(total_timesteps=8 * 64 * 16)
+    after = k.judge(greedy, seed=1)
+    assert after["l_minus"] <= after["max_collisions"], after
+    assert margin(greedy) >= max(before, random) + 0.3, (before, random, after)

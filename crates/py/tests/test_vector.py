@@ -185,3 +185,27 @@ def test_rollout_steps_as_step_does_without_the_info() -> None:
     for t, row in enumerate(actions):
         assert np.array_equal(b.step(row)[1], rewards[t])
     assert np.array_equal(a.step(actions[0])[0], b.step(actions[0])[0])
+
+
+@pytest.mark.parametrize("mode", ["NextStep", "SameStep"])
+def test_copy_false_gives_the_same_values_and_info(mode: str) -> None:
+    kept = k.KheperaAvoidVectorEnv(num_envs=3, max_episode_steps=4, autoreset_mode=mode,
+                                   copy=False)
+    fresh = k.KheperaAvoidVectorEnv(num_envs=3, max_episode_steps=4, autoreset_mode=mode)
+    kept.reset(seed=8)
+    fresh.reset(seed=8)
+    rng = np.random.default_rng(5)
+    infos = []
+    for _ in range(11):
+        actions = rng.integers(0, 25, size=3)
+        a, b = kept.step(actions), fresh.step(actions)
+        for x, y in zip(a[:4], b[:4], strict=True):
+            assert x.dtype == y.dtype and np.array_equal(x, y)
+        assert sorted(a[4]) == sorted(b[4])
+        for key, value in b[4].items():
+            if key not in ("final_obs", "final_info"):
+                assert value.dtype == a[4][key].dtype and np.array_equal(value, a[4][key]), key
+        infos.append(a[4])
+    # A kept info is a new dict each step: a key added to one is not in the next.
+    infos[0]["episode"] = 1
+    assert "episode" not in infos[1]

@@ -128,7 +128,7 @@ class KheperaVecEnv(VecEnv):
         dones = terminated | truncated
         if dones.any():
             ended = _per_env(info["final_info"], self.num_envs)
-            for i in np.flatnonzero(dones):
+            for i in np.flatnonzero(dones).tolist():
                 self.reset_infos[i] = infos[i]
                 infos[i] = ended[i]
                 infos[i]["terminal_observation"] = info["final_obs"][i]

@@ -162,15 +162,17 @@ class KheperaAvoidVectorEnv(VectorEnv[npt.NDArray[np.float32], npt.NDArray[Any],
             self._next[i] = None
         pending = self._next[i]
         now = self._draw(i) if pending is None else pending
-        self._next[i] = self._draw(i)
-        self._core.set_next_seed(i, self._next[i])
+        following = self._draw(i)
+        self._next[i] = following
+        self._core.set_next_seed(i, following)
         return now
 
     def _refill(self) -> None:
         """Draws a next seed for every environment whose autoreset used its own."""
         for i in self._core.take_used_seeds():
-            self._next[i] = self._draw(i)
-            self._core.set_next_seed(i, self._next[i])
+            following = self._draw(i)
+            self._next[i] = following
+            self._core.set_next_seed(i, following)
 
     def reset(
         self,
@@ -330,11 +332,12 @@ def make_vec(
         )
     if "autoreset_mode" in options:
         kwargs["autoreset_mode"] = options.pop("autoreset_mode")
+    if not copy:
+        kwargs["copy"] = False
     env = gym.make_vec(
         "khepera_rl/KheperaAvoid-v0",
         num_envs=num_envs,
         vectorization_mode="vector_entry_point",
-        **({} if copy else {"copy": False}),
         **kwargs,
     )
     return cast(KheperaAvoidVectorEnv, env)
