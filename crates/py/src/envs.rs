@@ -16,7 +16,7 @@ use crate::step_info::StepInfo;
 use crate::vec_info::{InfoColumns, KeptInfo, Row, key, matrix};
 
 /// From how many environments a vector step is split over rayon's threads by default.
-const PARALLEL_FROM: usize = 64;
+const PARALLEL_FROM: usize = 256;
 
 /// Full speed of the action sets, Khepera units (`qlearn::actions::SPEEDS`).
 pub const MAX_SPEED: i16 = 10;

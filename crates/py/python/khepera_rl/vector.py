@@ -39,8 +39,9 @@ def _reset_mask(mask: Any, n: int) -> npt.NDArray[np.bool_]:
 
 class KheperaAvoidVectorEnv(VectorEnv[npt.NDArray[np.float32], npt.NDArray[Any], npt.NDArray[Any]]):
     """``num_envs`` copies of :class:`~khepera_rl.KheperaAvoidEnv` stepped in one Rust call with
-    the GIL released (in parallel over the cores from 64 environments on: below that a step is
-    too short for threads to pay).
+    the GIL released (split over rayon's threads from 256 environments on: below that, on the
+    loaded two-core machine of docs/PERFORMANCE.md, a second thread did not pay for its
+    hand-over).
 
     It behaves as ``gymnasium.make_vec(ENV_ID, num_envs, vectorization_mode="sync")`` does,
     value for value: the same spaces and rewards (float64), episodes truncated after
@@ -61,6 +62,11 @@ class KheperaAvoidVectorEnv(VectorEnv[npt.NDArray[np.float32], npt.NDArray[Any],
     resets with ``reset(options={"reset_mask": mask})``; stepping a truncated environment is an
     ``AssertionError``, as in ``sync``). Gymnasium's ``make_vec`` passes ``vector_kwargs`` only
     to ``sync`` and ``async``: give ``autoreset_mode=`` as a keyword of ``make_vec`` itself.
+
+    ``copy=False`` returns the environment's own observation, reward, termination and
+    truncation arrays, overwritten by the next step, and, at a step where every environment
+    stepped and none was reset, an info dict of arrays also kept from step to step (a new
+    dict each step); ``copy=True`` (the default, as ``sync``'s) returns new arrays.
 
     ``pickle`` and ``copy.deepcopy`` give an environment built with the same arguments and the
     same generators, that must be reset before it steps: the robots' states are not copied.
