@@ -1,0 +1,72 @@
+"""What one vector step costs beyond the simulation (a benchmark script, not a test).
+
+1. ``timeit`` (best of 7 repeats of 1,000 calls) of ``VecEnvCore.step`` with ``copy=True`` and
+   ``copy=False`` against ``VecEnvCore.rollout`` of one row (the simulation alone), in raw mode
+   with the robots standing still (action 12), so that every call simulates the same step;
+2. ``VecEnvCore.step`` with ``copy=True`` and ``copy=False`` in avoidance mode on the same
+   trajectories (same starts, same random actions), taking turns on chunks of 64 steps: the
+   mean time of a step of each.
+
+Build the wheel in release first (see bench_vector.py), then
+``python crates/py/bench/bench_step_cost.py [--num-envs 16]``.
+"""
+
+from __future__ import annotations
+
+import argparse
+import os
+import time
+import timeit
+
+import numpy as np
+
+import khepera_rl as k
+from khepera_rl import _core
+
+ENDLESS = 2**32 - 1
+
+
+def fixed_step(n: int) -> None:
+    x = np.full(n, 12, dtype=np.int64)
+    for copy in (True, False):
+        core = _core.VecEnvCore(n, parallel=False, max_episode_steps=ENDLESS, step_mode="raw",
+                                max_forward_steps=0, copy=copy)
+        core.reset(np.arange(n, dtype=np.uint64))
+        for name, call in (("step", lambda: core.step(x)),
+                           ("rollout of one row", lambda: core.rollout(x[None]))):
+            best = min(timeit.repeat(call, number=1000, repeat=7)) / 1000 * 1e6
+            print(f"raw, {n:3} envs, copy={copy!s:5} {name:18} {best:8.2f} us")
+
+
+def paired(n: int, chunks: int) -> None:
+    cores = {}
+    for copy in (True, False):
+        env = k.KheperaAvoidVectorEnv(n, copy=copy, max_episode_steps=ENDLESS)
+        env.reset(seed=0)
+        cores[copy] = env._core
+    rng = np.random.default_rng(0)
+    spent = dict.fromkeys(cores, 0.0)
+    for _ in range(chunks):
+        chunk = rng.integers(0, 25, size=(64, n), dtype=np.int64)
+        for copy, core in cores.items():
+            start = time.perf_counter()
+            for row in chunk:
+                core.step(row)
+            spent[copy] += time.perf_counter() - start
+    for copy, s in spent.items():
+        print(f"avoidance, {n} envs, copy={copy!s:5} step {s / (chunks * 64) * 1e6:8.1f} us")
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--num-envs", type=int, default=16)
+    parser.add_argument("--chunks", type=int, default=30)
+    args = parser.parse_args()
+    print(f"{os.cpu_count()} logical CPUs, load average {os.getloadavg()[0]:.1f}")
+    for n in (1, args.num_envs):
+        fixed_step(n)
+    paired(args.num_envs, args.chunks)
+
+
+if __name__ == "__main__":
+    main()
