@@ -5,7 +5,10 @@
    with the robots standing still (action 12), so that every call simulates the same step;
 2. ``VecEnvCore.step`` with ``copy=True`` and ``copy=False`` in avoidance mode on the same
    trajectories (same starts, same random actions), taking turns on chunks of 64 steps: the
-   mean time of a step of each.
+   mean time of a step of each;
+3. lockstep: on the same trajectories, ``rollout`` of a whole chunk (one robot at a time),
+   ``rollout`` called once per row (every robot once per call, no info) and ``step`` with
+   ``copy=False``, each as a ratio to the first.
 
 Build the wheel in release first (see bench_vector.py), then
 ``python crates/py/bench/bench_step_cost.py [--num-envs 16]``.
@@ -17,6 +20,7 @@ import argparse
 import os
 import time
 import timeit
+from collections.abc import Callable
 
 import numpy as np
 
@@ -57,6 +61,32 @@ def paired(n: int, chunks: int) -> None:
         print(f"avoidance, {n} envs, copy={copy!s:5} step {s / (chunks * 64) * 1e6:8.1f} us")
 
 
+def lockstep(n: int, chunks: int) -> None:
+    def env(copy: bool = True) -> k.KheperaAvoidVectorEnv:
+        e = k.KheperaAvoidVectorEnv(n, max_episode_steps=ENDLESS, parallel=False, copy=copy)
+        e.reset(seed=0)
+        return e
+
+    a, b, c = env(), env(), env(copy=False)
+    subjects: dict[str, Callable[[np.ndarray], object]] = {
+        "rollout of a chunk": lambda rows: a._core.rollout(rows),
+        "rollout per row": lambda rows: [b._core.rollout(r[None]) for r in rows],
+        "step, copy=False": lambda rows: [c.step(r) for r in rows],
+    }
+    rng = np.random.default_rng(0)
+    spent = dict.fromkeys(subjects, 0.0)
+    for _ in range(chunks):
+        rows = rng.integers(0, 25, size=(64, n), dtype=np.int64)
+        for name, run in subjects.items():
+            start = time.perf_counter()
+            run(rows)
+            spent[name] += time.perf_counter() - start
+    base = spent["rollout of a chunk"]
+    for name, s in spent.items():
+        print(f"lockstep, {n} envs, {name:18} {s / (chunks * 64) * 1e6:7.1f} us a row, "
+              f"{base / s:.3f}x the chunked rollout")
+
+
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--num-envs", type=int, default=16)
@@ -66,6 +96,7 @@ def main() -> None:
     for n in (1, args.num_envs):
         fixed_step(n)
     paired(args.num_envs, args.chunks)
+    lockstep(args.num_envs, args.chunks)
 
 
 if __name__ == "__main__":
