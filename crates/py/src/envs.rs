@@ -4,6 +4,9 @@ use numpy::ndarray::Array2;
 use numpy::{
     IntoPyArray, PyArray1, PyArray2, PyArray3, PyArrayMethods, PyReadonlyArray1, PyReadonlyArray2,
 };
+use std::sync::atomic::{AtomicUsize, Ordering};
+use std::sync::{Arc, Mutex, MutexGuard, PoisonError};
+
 use pyo3::exceptions::PyAssertionError;
 use pyo3::prelude::*;
 use pyo3::types::{IntoPyDict, PyDict};
@@ -310,39 +313,84 @@ impl Slot {
     }
 }
 
-/// Runs `f` on every slot with its input, writing `out`, in `chunks` contiguous chunks: the
-/// calling thread runs the first and rayon's pool the others, so that one chunk costs no
-/// hand-over and no wake-up.
-fn split<I, R, F>(slots: &mut [Slot], inputs: &[I], out: &mut [R], chunks: usize, f: F)
-where
-    I: Sync,
-    R: Send,
-    F: Fn(&mut Slot, &I) -> R + Sync,
-{
-    let run = |s: &mut [Slot], i: &[I], o: &mut [R]| {
-        for ((s, i), o) in s.iter_mut().zip(i).zip(o) {
-            *o = f(s, i);
+/// The environments, each behind its own lock so that a step can hand them to another
+/// thread; a lock is only ever contended by the two threads of one split step.
+type Slots = Arc<[Mutex<Slot>]>;
+
+fn lock(slot: &Mutex<Slot>) -> MutexGuard<'_, Slot> {
+    // A panic while stepping is a bug that already reached Python; the state is still whole.
+    slot.lock().unwrap_or_else(PoisonError::into_inner)
+}
+
+/// One split step: the environments are claimed one at a time, by the calling thread and by
+/// the helpers given to rayon's pool, so that a helper that starts late (a busy machine) finds
+/// nothing left and the caller never waits for it to be scheduled; it only waits for the
+/// environments a helper has claimed.
+struct Batch<I, R, F> {
+    slots: Slots,
+    inputs: Vec<I>,
+    out: Vec<Mutex<Option<R>>>,
+    next: AtomicUsize,
+    done: AtomicUsize,
+    f: F,
+}
+
+impl<I, R, F: Fn(&mut Slot, &I) -> R> Batch<I, R, F> {
+    fn work(&self) {
+        loop {
+            let i = self.next.fetch_add(1, Ordering::AcqRel);
+            let Some(input) = self.inputs.get(i) else {
+                return;
+            };
+            let r = (self.f)(&mut lock(&self.slots[i]), input);
+            *self.out[i].lock().unwrap_or_else(PoisonError::into_inner) = Some(r);
+            self.done.fetch_add(1, Ordering::AcqRel);
         }
-    };
-    if chunks <= 1 || slots.len() < 2 {
-        run(slots, inputs, out);
-        return;
     }
-    let size = slots.len().div_ceil(chunks);
-    let run = &run;
-    rayon::in_place_scope(|scope| {
-        let mut parts = slots
-            .chunks_mut(size)
-            .zip(inputs.chunks(size))
-            .zip(out.chunks_mut(size));
-        let first = parts.next();
-        for ((s, i), o) in parts {
-            scope.spawn(move |_| run(s, i, o));
-        }
-        if let Some(((s, i), o)) = first {
-            run(s, i, o);
-        }
+}
+
+/// Runs `f` on every slot with its input and returns the results in order: on the calling
+/// thread alone with `threads` 1, else with `threads - 1` helpers from rayon's pool.
+fn split<I, R, F>(slots: &Slots, inputs: Vec<I>, threads: usize, f: F) -> Vec<R>
+where
+    I: Send + Sync + 'static,
+    R: Send + 'static,
+    F: Fn(&mut Slot, &I) -> R + Send + Sync + 'static,
+{
+    if threads <= 1 || slots.len() < 2 {
+        return slots
+            .iter()
+            .zip(&inputs)
+            .map(|(s, i)| f(&mut lock(s), i))
+            .collect();
+    }
+    let n = inputs.len();
+    let batch = Arc::new(Batch {
+        slots: Arc::clone(slots),
+        out: (0..n).map(|_| Mutex::new(None)).collect(),
+        inputs,
+        next: AtomicUsize::new(0),
+        done: AtomicUsize::new(0),
+        f,
     });
+    for _ in 1..threads {
+        let helper = Arc::clone(&batch);
+        rayon::spawn(move || helper.work());
+    }
+    batch.work();
+    while batch.done.load(Ordering::Acquire) < n {
+        std::thread::yield_now();
+    }
+    batch
+        .out
+        .iter()
+        .map(|o| {
+            o.lock()
+                .unwrap_or_else(PoisonError::into_inner)
+                .take()
+                .expect("every environment was stepped")
+        })
+        .collect()
 }
 
 /// The arrays a vector step returns, kept from step to step: with `copy` off, the step writes
@@ -361,10 +409,10 @@ struct Buffers {
 /// environment's next episode (`set_next_seed`).
 #[pyclass(module = "khepera_rl._core")]
 pub struct VecEnvCore {
-    slots: Vec<Slot>,
+    slots: Slots,
     max_episode_steps: u32,
     autoreset: Autoreset,
-    /// How many chunks a step is split into (1: the calling thread alone).
+    /// How many threads share a step (1: the calling thread alone).
     chunks: usize,
     copy: bool,
     buffers: Buffers,
@@ -380,13 +428,6 @@ type VecStep<'py> = (
     Bound<'py, PyArray1<bool>>,
     Bound<'py, PyDict>,
 );
-
-/// Per-environment outcomes, one slot each, filled by `split`.
-type Outcomes = Vec<Option<PyResult<Outcome>>>;
-
-fn outcomes(n: usize) -> Outcomes {
-    (0..n).map(|_| None).collect()
-}
 
 impl VecEnvCore {
     fn n(&self) -> usize {
@@ -410,7 +451,7 @@ impl VecEnvCore {
                 commands.len()
             )));
         }
-        let truncated_before = self.slots.iter().position(|s| s.needs_reset);
+        let truncated_before = self.slots.iter().position(|s| lock(s).needs_reset);
         if let (Autoreset::Disabled, Some(i)) = (self.autoreset, truncated_before) {
             return Err(PyAssertionError::new_err(format!(
                 "environment {i} was truncated at the previous step: with autoreset_mode \
@@ -418,19 +459,15 @@ impl VecEnvCore {
             )));
         }
         let (mode, max, chunks) = (self.autoreset, self.max_episode_steps, self.chunks);
-        let mut out = outcomes(n);
-        py.detach(|| {
-            split(&mut self.slots, &commands, &mut out, chunks, |s, &c| {
-                Some(s.step(c, mode, max))
-            })
-        });
+        let slots = &self.slots;
+        let out = py.detach(|| split(slots, commands, chunks, move |s, &c| s.step(c, mode, max)));
         let mut obs = vec![0.0; n * 8];
         let mut rewards = vec![0.0; n];
         let mut truncated = vec![false; n];
         let mut info = InfoColumns::new(n);
         let mut ended: Option<(InfoColumns, Vec<Option<qlearn::Situation>>)> = None;
         for (i, o) in out.into_iter().enumerate() {
-            let o = o.expect("split runs every environment")?;
+            let o = o?;
             obs[8 * i..8 * i + 8].copy_from_slice(&o.obs);
             rewards[i] = o.reward;
             truncated[i] = o.truncated;
@@ -515,15 +552,11 @@ impl VecEnvCore {
         }
         let inputs: Vec<(bool, u64)> = mask.iter().copied().zip(seeds).collect();
         let chunks = self.chunks;
-        let mut out = outcomes(n);
-        py.detach(|| {
-            split(
-                &mut self.slots,
-                &inputs,
-                &mut out,
-                chunks,
-                |s, &(m, seed)| m.then(|| s.restarted(seed)),
-            )
+        let slots = &self.slots;
+        let out = py.detach(|| {
+            split(slots, inputs, chunks, |s, &(m, seed)| {
+                m.then(|| s.restarted(seed))
+            })
         });
         let mut obs = vec![0.0; n * 8];
         let mut info = InfoColumns::new(n);
@@ -531,7 +564,7 @@ impl VecEnvCore {
             if let Some(o) = o {
                 info.set(i, &o?.row);
             }
-            obs[8 * i..8 * i + 8].copy_from_slice(&self.slots[i].env.obs());
+            obs[8 * i..8 * i + 8].copy_from_slice(&lock(&self.slots[i]).env.obs());
         }
         let obs = if self.copy {
             Self::obs_array(py, &obs)
@@ -602,15 +635,16 @@ impl VecEnvCore {
                 )
                 .map(|mut env| {
                     env.set_reward(reward);
-                    Slot {
+                    Mutex::new(Slot {
                         env,
                         elapsed: 0,
                         needs_reset: false,
                         next_seed: seed,
-                    }
+                    })
                 })
             })
             .collect::<PyResult<Vec<_>>>()?;
+        let slots: Slots = slots.into();
         let threads = rayon::current_num_threads();
         // Measured (docs/PERFORMANCE.md): PARALLEL_FROM environments of a few µs each are
         // enough work for a second thread to pay for its hand-over.
@@ -647,12 +681,12 @@ impl VecEnvCore {
     /// Sets the seed of environment `index`'s next episode (the one an autoreset starts).
     fn set_next_seed(&mut self, index: usize, seed: u64) -> PyResult<()> {
         let n = self.n();
-        let slot = self.slots.get_mut(index).ok_or_else(|| {
+        let slot = self.slots.get(index).ok_or_else(|| {
             errors::config(format!(
                 "environment {index} does not exist (num_envs = {n})"
             ))
         })?;
-        slot.next_seed = seed;
+        lock(slot).next_seed = seed;
         Ok(())
     }
 
@@ -748,20 +782,14 @@ impl VecEnvCore {
             })
             .collect::<PyResult<Vec<_>>>()?;
         let chunks = self.chunks;
-        let mut out: Vec<Vec<f64>> = vec![Vec::new(); n];
-        py.detach(|| {
-            split(
-                &mut self.slots,
-                &columns,
-                &mut out,
-                chunks,
-                |s, commands| {
-                    commands
-                        .iter()
-                        .map(|&c| f64::from(s.env.step(c).reward.value()))
-                        .collect()
-                },
-            )
+        let slots = &self.slots;
+        let out: Vec<Vec<f64>> = py.detach(|| {
+            split(slots, columns, chunks, |s, commands: &Vec<WheelCommand>| {
+                commands
+                    .iter()
+                    .map(|&c| f64::from(s.env.step(c).reward.value()))
+                    .collect()
+            })
         });
         let t = a.nrows();
         Ok(Array2::from_shape_fn((t, n), |(row, col)| out[col][row]).into_pyarray(py))
@@ -776,7 +804,7 @@ impl VecEnvCore {
         width: usize,
     ) -> PyResult<Bound<'py, PyArray3<u8>>> {
         let n = self.n();
-        let slot = self.slots.get_mut(index).ok_or_else(|| {
+        let slot = self.slots.get(index).ok_or_else(|| {
             errors::config(format!(
                 "environment {index} does not exist (num_envs = {n})"
             ))
@@ -786,7 +814,7 @@ impl VecEnvCore {
                 "render width must be 16-4096 pixels, not {width}"
             )));
         }
-        let (h, w, bytes) = slot.env.render_rgb(width);
+        let (h, w, bytes) = lock(slot).env.render_rgb(width);
         let array = numpy::ndarray::Array3::from_shape_vec((h, w, 3), bytes)
             .map_err(|e| errors::config(e.to_string()))?;
         Ok(array.into_pyarray(py))

@@ -42,9 +42,13 @@ def test_vector_env_matches_the_single_env_core() -> None:
             assert np.array_equal(obs[i], o) and reward[i] == r
 
 
-def test_parallel_and_sequential_stepping_agree() -> None:
-    a = k.KheperaAvoidVectorEnv(num_envs=8, parallel=True, max_episode_steps=20)
-    b = k.KheperaAvoidVectorEnv(num_envs=8, parallel=False, max_episode_steps=20)
+@pytest.mark.parametrize("mode", ["NextStep", "SameStep"])
+def test_parallel_and_sequential_stepping_agree(mode: str) -> None:
+    a = k.KheperaAvoidVectorEnv(num_envs=8, parallel=True, max_episode_steps=20,
+                                autoreset_mode=mode)
+    b = k.KheperaAvoidVectorEnv(num_envs=8, parallel=False, max_episode_steps=20,
+                                autoreset_mode=mode)
+    assert a._core.parallel and not b._core.parallel
     oa, _ = a.reset(seed=5)
     ob, _ = b.reset(seed=5)
     assert np.array_equal(oa, ob)
@@ -54,6 +58,14 @@ def test_parallel_and_sequential_stepping_agree() -> None:
         ra, rb = a.step(actions), b.step(actions)
         for x, y in zip(ra[:4], rb[:4]):
             assert np.array_equal(x, y)
+        assert sorted(ra[4]) == sorted(rb[4])
+        for key, value in ra[4].items():
+            if key not in ("final_obs", "final_info"):
+                assert np.array_equal(value, rb[4][key]), key
+    ca = k._core.VecEnvCore(8, parallel=True)
+    cb = k._core.VecEnvCore(8, parallel=False)
+    actions = rng.integers(0, 25, size=(30, 8))
+    assert np.array_equal(ca.rollout(actions), cb.rollout(actions))
 
 
 def test_next_step_autoreset() -> None:
