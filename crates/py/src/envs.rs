@@ -19,7 +19,7 @@ use crate::step_info::StepInfo;
 use crate::vec_info::{InfoColumns, KeptInfo, Row, key, matrix};
 
 /// From how many environments a vector step is split over rayon's threads by default.
-const PARALLEL_FROM: usize = 256;
+const PARALLEL_FROM: usize = 64;
 
 /// Full speed of the action sets, Khepera units (`qlearn::actions::SPEEDS`).
 pub const MAX_SPEED: i16 = 10;
@@ -646,8 +646,8 @@ impl VecEnvCore {
             .collect::<PyResult<Vec<_>>>()?;
         let slots: Slots = slots.into();
         let threads = rayon::current_num_threads();
-        // Measured (docs/PERFORMANCE.md): PARALLEL_FROM environments of a few µs each are
-        // enough work for a second thread to pay for its hand-over.
+        // Measured (docs/PERFORMANCE.md): from PARALLEL_FROM environments a second thread
+        // paid on the loaded two-core machine in every run; with 16 in half of them.
         let parallel = parallel.unwrap_or(num_envs >= PARALLEL_FROM && threads > 1);
         Ok(Self {
             slots,

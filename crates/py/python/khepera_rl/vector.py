@@ -39,9 +39,8 @@ def _reset_mask(mask: Any, n: int) -> npt.NDArray[np.bool_]:
 
 class KheperaAvoidVectorEnv(VectorEnv[npt.NDArray[np.float32], npt.NDArray[Any], npt.NDArray[Any]]):
     """``num_envs`` copies of :class:`~khepera_rl.KheperaAvoidEnv` stepped in one Rust call with
-    the GIL released (split over rayon's threads from 256 environments on: below that, on the
-    loaded two-core machine of docs/PERFORMANCE.md, a second thread did not pay for its
-    hand-over).
+    the GIL released (split over rayon's threads from 64 environments on: below that, on the
+    loaded two-core machine of docs/PERFORMANCE.md, a second thread did not reliably pay).
 
     It behaves as ``gymnasium.make_vec(ENV_ID, num_envs, vectorization_mode="sync")`` does,
     value for value: the same spaces and rewards (float64), episodes truncated after
