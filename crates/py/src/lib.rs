@@ -14,6 +14,7 @@ mod readings;
 mod render;
 mod results;
 mod step_info;
+mod vec_info;
 mod work;
 
 use khepera_lab::experiment::{ControllerKind, RunConfig, TrainConfig};

@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+from typing import Any
+
 import gymnasium as gym
 import numpy as np
 import pytest
@@ -34,15 +36,19 @@ def test_vector_env_matches_the_single_env_core() -> None:
     rng = np.random.default_rng(0)
     for _ in range(50):
         actions = rng.integers(0, 25, size=3)
-        obs, reward, _, _, _ = vec.step(actions, seeds)
+        obs, reward, _, _, _ = vec.step(actions)
         for i, s in enumerate(singles):
             o, r, _ = s.step(int(actions[i]))
             assert np.array_equal(obs[i], o) and reward[i] == r
 
 
-def test_parallel_and_sequential_stepping_agree() -> None:
-    a = k.KheperaAvoidVectorEnv(num_envs=8, parallel=True, max_episode_steps=20)
-    b = k.KheperaAvoidVectorEnv(num_envs=8, parallel=False, max_episode_steps=20)
+@pytest.mark.parametrize("mode", ["NextStep", "SameStep"])
+def test_parallel_and_sequential_stepping_agree(mode: str) -> None:
+    a = k.KheperaAvoidVectorEnv(num_envs=8, parallel=True, max_episode_steps=20,
+                                autoreset_mode=mode)
+    b = k.KheperaAvoidVectorEnv(num_envs=8, parallel=False, max_episode_steps=20,
+                                autoreset_mode=mode)
+    assert a._core.parallel and not b._core.parallel
     oa, _ = a.reset(seed=5)
     ob, _ = b.reset(seed=5)
     assert np.array_equal(oa, ob)
@@ -52,6 +58,14 @@ def test_parallel_and_sequential_stepping_agree() -> None:
         ra, rb = a.step(actions), b.step(actions)
         for x, y in zip(ra[:4], rb[:4]):
             assert np.array_equal(x, y)
+        assert sorted(ra[4]) == sorted(rb[4])
+        for key, value in ra[4].items():
+            if key not in ("final_obs", "final_info"):
+                assert np.array_equal(value, rb[4][key]), key
+    ca = k._core.VecEnvCore(8, parallel=True)
+    cb = k._core.VecEnvCore(8, parallel=False)
+    actions = rng.integers(0, 25, size=(30, 8))
+    assert np.array_equal(ca.rollout(actions), cb.rollout(actions))
 
 
 def test_next_step_autoreset() -> None:
@@ -72,9 +86,7 @@ def test_continuous_vector_env() -> None:
     obs, *_ = envs.step(envs.action_space.sample())
     assert obs.shape == (4, 8)
     with pytest.raises(k.InputError):
-        envs._core.step_continuous(
-            np.zeros((4, 3), dtype=np.float32), np.zeros(4, dtype=np.uint64)
-        )
+        envs._core.step_continuous(np.zeros((4, 3), dtype=np.float32))
 
 
 def test_wrong_number_of_actions_is_an_input_error() -> None:
@@ -122,3 +134,90 @@ def test_the_vector_env_pickles() -> None:
         y = copy.step(actions)
         for u, v in zip(x[:4], y[:4], strict=True):
             assert np.array_equal(u, v)
+
+
+def test_make_vec_applies_wrappers_as_sync_does() -> None:
+    from gymnasium.wrappers import ClipReward, TransformObservation
+
+    def wrappers() -> list[Any]:
+        return [
+            lambda env: ClipReward(env, 0, 1),
+            lambda env: TransformObservation(env, lambda o: o * 2, env.observation_space),
+        ]
+
+    kwargs: dict[str, Any] = {"max_episode_steps": 4, "vector_kwargs": {"autoreset_mode": "SameStep"}}
+    ours = k.make_vec(3, wrappers=wrappers(), **kwargs)
+    sync = gym.make_vec(k.ENV_ID, num_envs=3, vectorization_mode="sync", wrappers=wrappers(),
+                        **kwargs)
+    assert ours.metadata["autoreset_mode"] == sync.metadata["autoreset_mode"]
+    plain = k.KheperaAvoidVectorEnv(num_envs=3, max_episode_steps=4, autoreset_mode="SameStep")
+    a, _ = ours.reset(seed=2)
+    b, _ = sync.reset(seed=2)
+    c, _ = plain.reset(seed=2)
+    # The wrappers ran: observations doubled.
+    assert np.array_equal(a, b) and np.array_equal(a, 2 * c)
+    rng = np.random.default_rng(3)
+    rewards = []
+    for _ in range(10):
+        actions = rng.integers(0, 25, size=3)
+        x, y, z = ours.step(actions), sync.step(actions), plain.step(actions)
+        for u, v in zip(x[:4], y[:4], strict=True):
+            assert np.array_equal(u, v)
+        assert sorted(x[4]) == sorted(y[4])
+        assert np.array_equal(x[1], np.clip(z[1], 0, 1))
+        rewards.append(z[1])
+    # The unwrapped rewards had collisions (-1) that the wrapped ones clip to 0.
+    assert (np.concatenate(rewards) == -1).any()
+    with pytest.raises(k.ConfigError, match="parallel"):
+        k.make_vec(2, wrappers=wrappers(), parallel=True)
+
+
+def test_copy_false_returns_the_envs_own_buffers() -> None:
+    envs = k.make_vec(2, vector_kwargs={"copy": False})
+    obs, _ = envs.reset(seed=0)
+    first = envs.step(np.array([3, 4]))
+    second = envs.step(np.array([5, 6]))
+    for x, y in zip(first[:4], second[:4], strict=True):
+        assert x is y
+    copied = k.make_vec(2)
+    copied.reset(seed=0)
+    a, b = copied.step(np.array([3, 4])), copied.step(np.array([5, 6]))
+    assert a[0] is not b[0] and np.array_equal(first[0], b[0])
+
+
+def test_rollout_steps_as_step_does_without_the_info() -> None:
+    a = k._core.VecEnvCore(3, max_episode_steps=2**32 - 1)
+    b = k._core.VecEnvCore(3, max_episode_steps=2**32 - 1)
+    seeds = np.array([4, 5, 6], dtype=np.uint64)
+    a.reset(seeds)
+    b.reset(seeds)
+    actions = np.random.default_rng(0).integers(0, 25, size=(40, 3))
+    rewards = a.rollout(actions)
+    assert rewards.shape == (40, 3)
+    for t, row in enumerate(actions):
+        assert np.array_equal(b.step(row)[1], rewards[t])
+    assert np.array_equal(a.step(actions[0])[0], b.step(actions[0])[0])
+
+
+@pytest.mark.parametrize("mode", ["NextStep", "SameStep"])
+def test_copy_false_gives_the_same_values_and_info(mode: str) -> None:
+    kept = k.KheperaAvoidVectorEnv(num_envs=3, max_episode_steps=4, autoreset_mode=mode,
+                                   copy=False)
+    fresh = k.KheperaAvoidVectorEnv(num_envs=3, max_episode_steps=4, autoreset_mode=mode)
+    kept.reset(seed=8)
+    fresh.reset(seed=8)
+    rng = np.random.default_rng(5)
+    infos = []
+    for _ in range(11):
+        actions = rng.integers(0, 25, size=3)
+        a, b = kept.step(actions), fresh.step(actions)
+        for x, y in zip(a[:4], b[:4], strict=True):
+            assert x.dtype == y.dtype and np.array_equal(x, y)
+        assert sorted(a[4]) == sorted(b[4])
+        for key, value in b[4].items():
+            if key not in ("final_obs", "final_info"):
+                assert value.dtype == a[4][key].dtype and np.array_equal(value, a[4][key]), key
+        infos.append(a[4])
+    # A kept info is a new dict each step: a key added to one is not in the next.
+    infos[0]["episode"] = 1
+    assert "episode" not in infos[1]
