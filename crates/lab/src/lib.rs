@@ -17,6 +17,7 @@ pub mod recipe;
 pub mod remedy;
 pub mod report;
 pub mod session;
+pub mod settings;
 pub mod stats;
 pub mod suite;
 

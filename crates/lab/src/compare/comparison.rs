@@ -1,6 +1,6 @@
 //! A whole comparison: every cell in parallel, then the rows.
 
-use serde::Serialize;
+use serde::{Deserialize, Serialize};
 
 use super::cell::{Cell, CellObserver, Subject, learner_cell_against, reference_cell_against};
 use super::criterion::CriterionConfig;
@@ -10,7 +10,7 @@ use crate::experiment::{ControllerKind, RunConfig};
 use crate::learners::LearnerKind;
 
 /// Where a learner's exploration fades to zero.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "lowercase")]
 pub enum Horizon {
     /// At the learner's paper budget ([`LearnerKind::paper_budget`]), the schedule the paper

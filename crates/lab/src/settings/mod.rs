@@ -1,0 +1,52 @@
+//! The settings of `run`, `train`, `compare` and `judge`, declared once for the `khepera`
+//! command line (whose arguments build them) and the Python package (whose keyword arguments
+//! deserialise into them): each field's name is its keyword, its default is the command's
+//! default, [`validate`](CompareSettings::validate) checks its range and names it, and
+//! `resolve` turns a whole set into the experiment's configuration types
+//! ([`crate::experiment::RunConfig`], [`crate::compare::CompareConfig`], ...).
+//!
+//! A set is flat, as keyword arguments are: the pieces several commands share
+//! ([`LearnerSettings`], [`SimSettings`], [`RemedySettings`], [`CriterionSettings`],
+//! [`TrainSettings`]) are `#[serde(flatten)]`ed into the commands' sets. serde refuses
+//! `deny_unknown_fields` on a flattened piece (it would refuse its siblings' fields), so only
+//! the commands' sets deny unknown fields; the pieces are never deserialised alone.
+
+mod compare;
+mod criterion;
+mod error;
+mod judge;
+mod learner;
+mod remedies;
+mod run;
+mod sim;
+mod train;
+
+pub use compare::{CompareSettings, CompareSetup};
+pub use criterion::CriterionSettings;
+pub use error::SettingsError;
+pub use judge::{JudgeSettings, JudgeSetup};
+pub use learner::LearnerSettings;
+pub use remedies::RemedySettings;
+pub use run::{RunSettings, RunSetup};
+pub use sim::SimSettings;
+pub use train::TrainSettings;
+
+/// `runs` seeds from `seed` (run k uses seed + k), or an error naming `seed` when the last
+/// would pass `u64::MAX`.
+fn seeds(seed: u64, runs: u32) -> Result<Vec<u64>, SettingsError> {
+    let last = u64::MAX - u64::from(runs.max(1) - 1);
+    if seed > last {
+        return Err(SettingsError::new(
+            "seed",
+            format!(
+                "{seed} with {runs} runs would pass the largest seed, {}: run k uses seed + k, \
+                 so seed must be at most {last}",
+                u64::MAX
+            ),
+        ));
+    }
+    Ok((0..u64::from(runs)).map(|k| seed + k).collect())
+}
+
+#[cfg(test)]
+mod tests;
