@@ -4,6 +4,9 @@ use std::path::PathBuf;
 
 use clap::{Args, ValueEnum};
 
+use khepera_lab::compare::Horizon;
+use khepera_lab::settings::{CompareSettings, CriterionSettings};
+
 use super::readings::{LearnerReadingArgs, RoundingArg, SimArgs};
 
 /// `khepera compare`.
@@ -22,14 +25,14 @@ pub struct CompareArgs {
     #[arg(long, value_name = "NAME|PATH")]
     pub test_arena: Option<String>,
     /// Seeds per learner; run k uses seed + k.
-    #[arg(long, default_value_t = 30, value_parser = clap::value_parser!(u32).range(1..=10_000))]
+    #[arg(long, default_value_t = CompareSettings::default().runs, value_parser = clap::value_parser!(u32).range(1..=10_000))]
     pub runs: u32,
     /// Maximum real learning moves per run; a learner that has not passed a test by then has
     /// "never" learned.
-    #[arg(long, default_value_t = 5_000, value_parser = clap::value_parser!(u32).range(1..))]
+    #[arg(long, default_value_t = CompareSettings::default().budget, value_parser = clap::value_parser!(u32).range(1..))]
     pub budget: u32,
     /// Seed of the first run.
-    #[arg(long, default_value_t = 1)]
+    #[arg(long, default_value_t = CompareSettings::default().seed)]
     pub seed: u64,
     /// Real learning moves between two tests (E). Default 50.
     #[arg(long, value_parser = clap::value_parser!(u32).range(1..))]
@@ -88,4 +91,38 @@ pub enum HorizonArg {
     Paper,
     /// At --budget, for every learner.
     Budget,
+}
+
+impl CompareArgs {
+    /// The settings these arguments select (the learners are `compare`'s subject, not a
+    /// setting); a flag left out is the settings' default.
+    pub fn settings(&self) -> CompareSettings {
+        let defaults = CompareSettings::default();
+        let test = defaults.criterion;
+        CompareSettings {
+            arena: self.arena.clone(),
+            test_arena: self.test_arena.clone(),
+            runs: self.runs,
+            budget: self.budget,
+            seed: self.seed,
+            every: self.every.unwrap_or(defaults.every),
+            criterion: CriterionSettings {
+                test_moves: self.test_moves.unwrap_or(test.test_moves),
+                max_collisions: self.max_collisions.unwrap_or(test.max_collisions),
+                min_positive: self.min_positive.unwrap_or(test.min_positive),
+                min_travel: self.min_travel.unwrap_or(test.min_travel),
+            },
+            horizon: match self.horizon {
+                HorizonArg::Paper => Horizon::Paper,
+                HorizonArg::Budget => Horizon::Budget,
+            },
+            // The figures and a suite need the curves and the learners the cells keep.
+            curves: self.out.is_some() || self.suite.test_suite.is_some(),
+            braitenberg_rounding: self.braitenberg_rounding.into(),
+            learner: self.readings.settings(),
+            sim: self.sim.settings(),
+            remedies: self.remedies.to_settings(),
+            ..defaults
+        }
+    }
 }

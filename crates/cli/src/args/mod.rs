@@ -14,6 +14,7 @@ use std::path::PathBuf;
 
 use clap::{Args, Parser, Subcommand, ValueEnum};
 use khepera_lab::learners::LearnerKind;
+use khepera_lab::settings::{CriterionSettings, RunSettings, TrainSettings};
 use readings::{LearnerReadingArgs, RoundingArg, SimArgs};
 
 /// Reproduce Touzet's "Neural reinforcement learning for behaviour synthesis" with a
@@ -137,6 +138,15 @@ pub fn resolve_arena(what: &str, name: &str) -> anyhow::Result<khepera_sim::Aren
     khepera_sim::Arena::resolve(name).with_context(|| format!("cannot use {what} `{name}`"))
 }
 
+/// A setting out of its range, named as its flag is (`min-travel` for `min_travel`).
+pub fn flag_error(e: khepera_lab::settings::SettingsError) -> anyhow::Error {
+    anyhow::anyhow!(
+        "invalid setting `{}`: {}",
+        e.field.replace('_', "-"),
+        e.reason
+    )
+}
+
 /// `khepera run`.
 #[derive(Debug, Args)]
 pub struct RunArgs {
@@ -147,7 +157,7 @@ pub struct RunArgs {
     #[arg(long, value_name = "FILE")]
     pub model: Option<PathBuf>,
     /// Control steps per run (200 ms of robot time each).
-    #[arg(long, default_value_t = 1_000, value_parser = clap::value_parser!(u32).range(1..))]
+    #[arg(long, default_value_t = RunSettings::default().steps, value_parser = clap::value_parser!(u32).range(1..))]
     pub steps: u32,
     /// Draw the first run's path over the arena as an SVG, like the paper's figure 5.
     #[arg(long, value_name = "SVG")]
@@ -170,6 +180,21 @@ pub struct RunArgs {
     pub remedies: remedy::RemedyArgs,
     #[command(flatten)]
     pub experiment: ExperimentArgs,
+}
+
+impl RunArgs {
+    /// The settings these arguments select, for the runs of `seeds` (`--seed` and `--runs`).
+    pub fn settings(&self, seeds: Vec<u64>) -> RunSettings {
+        RunSettings {
+            arena: self.experiment.arena.clone(),
+            seeds: Some(seeds),
+            steps: self.steps,
+            braitenberg_rounding: self.braitenberg_rounding.into(),
+            sim: self.experiment.sim.settings(),
+            remedies: self.remedies.to_settings(),
+            ..RunSettings::default()
+        }
+    }
 }
 
 /// The controllers `run` can drive.
@@ -195,7 +220,7 @@ pub struct TrainArgs {
     #[arg(long, value_parser = clap::value_parser!(u32).range(1..))]
     pub iterations: Option<u32>,
     /// Avoidance moves of the test after learning (exploration off, learning frozen).
-    #[arg(long, default_value_t = 300, value_parser = clap::value_parser!(u32).range(1..))]
+    #[arg(long, default_value_t = TrainSettings::default().test_moves, value_parser = clap::value_parser!(u32).range(1..))]
     pub test_moves: u32,
     /// Test frozen in this arena instead (a built-in name or a TOML file): the learner learns
     /// in --arena, then its test, and the learned criterion's test, start from this arena's
@@ -230,6 +255,26 @@ pub struct TrainArgs {
     pub suite: suite::SuiteArgs,
     #[command(flatten)]
     pub experiment: ExperimentArgs,
+}
+
+impl TrainArgs {
+    /// The training these arguments select.
+    pub fn train_settings(&self) -> TrainSettings {
+        TrainSettings {
+            iterations: self.iterations,
+            test_moves: self.test_moves,
+            ..TrainSettings::default()
+        }
+    }
+
+    /// The learned criterion reported after the test: `compare`'s, with `--min-travel`.
+    pub fn criterion_settings(&self) -> CriterionSettings {
+        let defaults = CriterionSettings::default();
+        CriterionSettings {
+            min_travel: self.min_travel.unwrap_or(defaults.min_travel),
+            ..defaults
+        }
+    }
 }
 
 /// The learner names `train` accepts, with their descriptions in `--help`: built from

@@ -2,7 +2,7 @@
 //! the experiment commands.
 
 use clap::{Args, ValueEnum};
-use khepera_lab::Readings;
+use khepera_lab::settings::{LearnerSettings, SimSettings};
 use khepera_sim::{RobotModel, SimConfig};
 use qlearn::Rounding;
 use qlearn::tabular::{DynaPlanning, ForwardCluster, MotionRule, Spread};
@@ -32,25 +32,27 @@ pub struct LearnerReadingArgs {
 }
 
 impl LearnerReadingArgs {
-    /// These options, into `readings`.
-    pub fn apply(&self, readings: &mut Readings) {
-        readings.dyna_planning = match self.dyna_planning {
-            DynaPlanningArg::SeenPairs => DynaPlanning::SeenPairs,
-            DynaPlanningArg::ActionsStay => DynaPlanning::ActionsStay,
-            DynaPlanningArg::ActionsLikeReal => DynaPlanning::ActionsLikeReal,
-        };
-        readings.cluster_forward = match self.cluster_forward {
-            ClusterForwardArg::OneFewer => ForwardCluster::OneFewer,
-            ClusterForwardArg::AllFewer => ForwardCluster::AllFewer,
-        };
-        readings.cluster_motion = match self.cluster_motion {
-            ClusterMotionArg::WheelSigns => MotionRule::WheelSigns,
-            ClusterMotionArg::NetTranslation => MotionRule::NetTranslation,
-        };
-        readings.cluster_spread = match self.cluster_spread {
-            ClusterSpreadArg::Target => Spread::Target,
-            ClusterSpreadArg::Share => Spread::Share,
-        };
+    /// The settings these options select.
+    pub fn settings(&self) -> LearnerSettings {
+        LearnerSettings {
+            dyna_planning: match self.dyna_planning {
+                DynaPlanningArg::SeenPairs => DynaPlanning::SeenPairs,
+                DynaPlanningArg::ActionsStay => DynaPlanning::ActionsStay,
+                DynaPlanningArg::ActionsLikeReal => DynaPlanning::ActionsLikeReal,
+            },
+            cluster_forward: match self.cluster_forward {
+                ClusterForwardArg::OneFewer => ForwardCluster::OneFewer,
+                ClusterForwardArg::AllFewer => ForwardCluster::AllFewer,
+            },
+            cluster_motion: match self.cluster_motion {
+                ClusterMotionArg::WheelSigns => MotionRule::WheelSigns,
+                ClusterMotionArg::NetTranslation => MotionRule::NetTranslation,
+            },
+            cluster_spread: match self.cluster_spread {
+                ClusterSpreadArg::Target => Spread::Target,
+                ClusterSpreadArg::Share => Spread::Share,
+            },
+        }
     }
 }
 
@@ -139,34 +141,19 @@ pub fn parse_robot_model(name: &str) -> Result<RobotModel, String> {
 }
 
 impl SimArgs {
-    /// The robot model's simulator configuration with these options' noise.
-    pub fn config(&self) -> anyhow::Result<SimConfig> {
-        let mut sim = self.robot_model.sim_config();
-        self.apply(&mut sim)?;
-        Ok(sim)
+    /// The settings these options select.
+    pub fn settings(&self) -> SimSettings {
+        SimSettings {
+            robot_model: self.robot_model,
+            wheel_noise: self.wheel_noise,
+            sensor_gain_noise: self.sensor_gain_noise,
+            sensor_offset_noise: self.sensor_offset_noise,
+        }
     }
 
-    /// These options' noise, into `sim`; a value out of range is named by its flag.
-    pub fn apply(&self, sim: &mut SimConfig) -> anyhow::Result<()> {
-        type Field = fn(&mut SimConfig) -> &mut f32;
-        let options: [(&str, Option<f32>, Field); 3] = [
-            ("--wheel-noise", self.wheel_noise, |s| {
-                &mut s.drive.speed_noise
-            }),
-            ("--sensor-gain-noise", self.sensor_gain_noise, |s| {
-                &mut s.sensor.gain_noise
-            }),
-            ("--sensor-offset-noise", self.sensor_offset_noise, |s| {
-                &mut s.sensor.offset_noise
-            }),
-        ];
-        for (flag, value, field) in options {
-            if let Some(f) = value {
-                *field(sim) = f;
-                sim.validate()
-                    .map_err(|e| anyhow::anyhow!("{flag} {f}: {e}"))?;
-            }
-        }
-        Ok(())
+    /// The robot model's simulator configuration with these options' noise; a value out of
+    /// range is named by its flag.
+    pub fn config(&self) -> anyhow::Result<SimConfig> {
+        self.settings().resolve().map_err(super::flag_error)
     }
 }

@@ -3,7 +3,8 @@
 
 use clap::{Args, ValueEnum};
 use khepera_lab::recipe::{Recipe, Settings};
-use khepera_lab::remedy::{Forbid, Reflex, Remedies};
+use khepera_lab::remedy::{Reflex, Remedies};
+use khepera_lab::settings::RemedySettings;
 use qlearn::RewardRule;
 
 /// Biases a learner may be given (the paper's section 8). The defaults are the paper's
@@ -71,36 +72,30 @@ pub enum ReflexArg {
 }
 
 impl RemedyArgs {
-    /// The recipe named.
-    pub fn recipe(&self) -> Recipe {
-        match self.recipe {
-            RecipeArg::Paper => Recipe::Paper,
-            RecipeArg::Forward => Recipe::Forward,
-        }
-    }
-
-    /// The settings these arguments select: the recipe's, each explicit flag replacing its own
-    /// (a forbidden-sequence file is read when applied).
-    pub fn settings(&self) -> Settings {
-        let mut settings = self.recipe().settings();
-        let r = &mut settings.remedies;
-        if let Some(forbid) = &self.forbid {
-            r.forbid = Forbid::parse(forbid);
-        }
-        if let Some(reward) = self.reward {
-            r.reward = match reward {
+    /// The settings these arguments select: the recipe, and each remedy given.
+    pub fn to_settings(&self) -> RemedySettings {
+        RemedySettings {
+            recipe: match self.recipe {
+                RecipeArg::Paper => Recipe::Paper,
+                RecipeArg::Forward => Recipe::Forward,
+            },
+            forbid: self.forbid.clone(),
+            reward: self.reward.map(|reward| match reward {
                 RewardArg::Paper => RewardRule::Paper,
                 RewardArg::Forward => RewardRule::Forward,
                 RewardArg::ForwardEscape => RewardRule::ForwardEscape,
-            };
-        }
-        if let Some(reflexes) = self.reflexes {
-            r.reflexes = match reflexes {
+            }),
+            reflexes: self.reflexes.map(|reflexes| match reflexes {
                 ReflexArg::None => Reflex::None,
                 ReflexArg::Braitenberg => Reflex::Braitenberg,
-            };
+            }),
         }
-        settings
+    }
+
+    /// The recipe's settings, each explicit flag replacing its own (a forbidden-sequence file
+    /// is read when applied).
+    pub fn settings(&self) -> Settings {
+        self.to_settings().resolve()
     }
 
     /// The remedies of [`RemedyArgs::settings`].
@@ -110,6 +105,6 @@ impl RemedyArgs {
 
     /// Whether `--reflexes` was given with a reflex (not the recipe's).
     pub fn explicit_reflex(&self) -> bool {
-        self.reflexes.is_some_and(|r| r != ReflexArg::None)
+        self.to_settings().explicit_reflex()
     }
 }

@@ -7,9 +7,7 @@ use std::time::Instant;
 
 use anyhow::{Context, bail};
 use khepera_lab::Readings;
-use khepera_lab::compare::{
-    CompareConfig, Comparison, CriterionConfig, Horizon, Row, Subject, compare,
-};
+use khepera_lab::compare::{CompareConfig, Comparison, Row, Subject, compare};
 use khepera_lab::experiment::RunConfig;
 use khepera_lab::learners::LearnerKind;
 use khepera_lab::remedy::Remedies;
@@ -18,12 +16,14 @@ use khepera_sim::{Arena, SimConfig};
 use qlearn::Memory;
 
 use super::cell_recording::{self, CellRecording};
-use crate::args::compare::{CompareArgs, HorizonArg};
+use crate::args::compare::CompareArgs;
 use crate::args::resolve_arena;
 use crate::{output, progress};
 
 /// `compare`'s arguments, resolved.
 struct CompareSettings {
+    /// Every cell's run but its seed (a forbidden-sequence file read once, here).
+    base: RunConfig,
     arena: Arena,
     /// The arena of the frozen tests, if not `arena`.
     test_arena: Option<Arena>,
@@ -59,35 +59,15 @@ impl CompareSettings {
         if let (Some(out), true) = (&args.out, args.mcap) {
             check_recordings(&out.join(cell_recording::SUBDIRECTORY), &learners, &seeds)?;
         }
-        let defaults = CriterionConfig::default();
-        let criterion = CriterionConfig {
-            every: args.every.unwrap_or(defaults.every),
-            test_moves: args.test_moves.unwrap_or(defaults.test_moves),
-            max_collisions: args.max_collisions.unwrap_or(defaults.max_collisions),
-            min_positive: args.min_positive.unwrap_or(defaults.min_positive),
-            min_travel: args.min_travel.unwrap_or(defaults.min_travel),
-        };
-        criterion.validate()?;
-        let config = CompareConfig {
-            criterion,
-            budget: args.budget,
-            horizon: match args.horizon {
-                HorizonArg::Paper => Horizon::Paper,
-                HorizonArg::Budget => Horizon::Budget,
-            },
-            // A suite tests the learners the cells keep.
-            keep_details: args.out.is_some() || args.suite.test_suite.is_some(),
-            ..CompareConfig::default()
-        };
-        let sim = args.sim.config()?;
-        let mut readings = Readings {
-            braitenberg_rounding: args.braitenberg_rounding.into(),
-            robot: args.sim.robot_model,
-            ..Readings::default()
-        };
-        args.readings.apply(&mut readings);
-        let remedies = args.remedies.remedies();
-        let steady = args.remedies.settings().steady;
+        let setup = args
+            .settings()
+            .resolve_in(arena.clone(), test_arena.clone())
+            .map_err(settings_error)?;
+        let config = setup.config;
+        let sim = setup.base.sim.clone();
+        let readings = setup.base.readings;
+        let remedies = setup.recipe.remedies;
+        let steady = setup.recipe.steady;
 
         let suite = super::suite::SuiteTest::resolve(
             &args.suite,
@@ -95,6 +75,7 @@ impl CompareSettings {
             &remedies,
         )?;
         Ok(Self {
+            base: setup.base,
             suite,
             sim,
             readings,
@@ -110,6 +91,16 @@ impl CompareSettings {
             mcap: args.mcap,
             out: args.out,
         })
+    }
+}
+
+/// A setting out of its range named as its flag is; any other error as it is.
+pub(super) fn settings_error(e: khepera_lab::LabError) -> anyhow::Error {
+    match e {
+        khepera_lab::LabError::Config { field, reason } => {
+            crate::args::flag_error(khepera_lab::settings::SettingsError { field, reason })
+        }
+        other => other.into(),
     }
 }
 
@@ -193,13 +184,7 @@ fn parse_learners(list: &str) -> anyhow::Result<Vec<LearnerKind>> {
 /// Runs the comparison and prints it.
 pub fn execute(args: CompareArgs) -> anyhow::Result<()> {
     let settings = CompareSettings::resolve(args)?;
-    let mut base = RunConfig::new(settings.arena.clone(), settings.seeds[0]);
-    base.test_arena = settings.test_arena.clone();
-    base.sim = settings.sim.clone();
-    base.readings = settings.readings;
-    settings.remedies.apply(&mut base)?;
-    base.steady = settings.steady;
-
+    let mut base = settings.base.clone();
     settings.suite.apply(&mut base);
     let cells =
         (settings.learners.len() + khepera_lab::compare::REFERENCES.len()) * settings.seeds.len();

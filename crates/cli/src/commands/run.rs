@@ -74,8 +74,9 @@ struct RunSettings {
 
 impl RunSettings {
     fn resolve(args: RunArgs) -> anyhow::Result<Self> {
+        let seeds = super::outputs::seeds(args.experiment.seed, args.experiment.runs)?;
+        let settings = args.settings(seeds.clone());
         let e = args.experiment;
-        let seeds = super::outputs::seeds(e.seed, e.runs)?;
         let mut files = super::outputs::Files::default();
         files.input("--model", args.model.as_deref());
         files.arena(&e.arena);
@@ -99,24 +100,18 @@ impl RunSettings {
             (_, Some(_)) => bail!("--model goes with --controller model"),
         };
         let arena = e.resolve_arena()?;
-        let sim = e.sim_config()?;
-        let readings = Readings {
-            braitenberg_rounding: args.braitenberg_rounding.into(),
-            robot: e.sim.robot_model,
-            ..Readings::default()
-        };
-        let recipe = args.remedies.settings();
-        let remedies = &recipe.remedies;
-        if args.remedies.explicit_reflex() && !matches!(controller, ControllerSource::Model { .. })
+        if settings.remedies.explicit_reflex()
+            && !matches!(controller, ControllerSource::Model { .. })
         {
             bail!("--reflexes relieves a learner: use it with --controller model --model FILE");
         }
-        let mut base = RunConfig::new(arena, 0);
+        let setup = settings
+            .resolve_in(arena)
+            .map_err(super::compare::settings_error)?;
+        let (mut base, recipe) = (setup.base, setup.recipe);
+        let (readings, remedies) = (base.readings, &recipe.remedies);
         // The report needs only the final indicators: memory stays flat however long the run.
         base.keep_curve = false;
-        base.sim = sim;
-        base.readings = readings;
-        recipe.apply(&mut base)?;
         let controller = match controller {
             ControllerSource::Model { learner, path } => ControllerSource::Model {
                 learner: remedies
@@ -129,7 +124,7 @@ impl RunSettings {
         Ok(Self {
             base,
             controller,
-            steps: args.steps,
+            steps: settings.steps,
             seeds,
             json: e.json,
             trace: args.trace,

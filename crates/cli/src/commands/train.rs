@@ -4,7 +4,7 @@ use std::path::{Path, PathBuf};
 
 use anyhow::Context;
 use khepera_lab::Readings;
-use khepera_lab::compare::{CompareConfig, CriterionConfig};
+use khepera_lab::compare::CompareConfig;
 use khepera_lab::experiment::{RunConfig, TrainConfig, TrainResult, train, train_many};
 use khepera_lab::inspect::MemoryDescription;
 use khepera_lab::learners::{AnyLearner, LearnerKind};
@@ -45,6 +45,7 @@ struct TrainSettings {
 
 impl TrainSettings {
     fn resolve(args: TrainArgs) -> anyhow::Result<Self> {
+        let (train, criterion) = (args.train_settings(), args.criterion_settings());
         let e = args.experiment;
         let seeds = super::outputs::seeds(e.seed, e.runs)?;
         if let Some(path) = &args.save {
@@ -81,16 +82,13 @@ impl TrainSettings {
                 args.test_arena.as_deref().unwrap_or_default()
             );
         }
+        let defaults = CompareConfig::default();
         let criterion = CompareConfig {
-            criterion: CriterionConfig {
-                min_travel: args
-                    .min_travel
-                    .unwrap_or(CriterionConfig::default().min_travel),
-                ..CriterionConfig::default()
-            },
-            ..CompareConfig::default()
+            criterion: criterion
+                .resolve(defaults.criterion.every)
+                .map_err(crate::args::flag_error)?,
+            ..defaults
         };
-        criterion.criterion.validate()?;
         let kind = args.learner;
         if args.record_q && !matches!(kind, LearnerKind::Som | LearnerKind::SomQvec) {
             anyhow::bail!(
@@ -100,11 +98,10 @@ impl TrainSettings {
             );
         }
         let sim = e.sim_config()?;
-        let mut readings = Readings {
-            robot: e.sim.robot_model,
-            ..Readings::default()
-        };
-        args.readings.apply(&mut readings);
+        let readings = args
+            .readings
+            .settings()
+            .resolve(qlearn::Rounding::default(), e.sim.robot_model);
         let remedies = args.remedies.remedies();
         let live = args.live.options()?;
         let suite = super::suite::SuiteSettings::resolve(
@@ -125,11 +122,7 @@ impl TrainSettings {
             test_arena,
             criterion,
             kind,
-            train: TrainConfig {
-                iterations: args.iterations.unwrap_or_else(|| kind.paper_budget()),
-                test_moves: args.test_moves,
-                ..TrainConfig::default()
-            },
+            train: train.resolve(kind).map_err(crate::args::flag_error)?,
             seeds,
             save: args.save,
             mcap: args.mcap,

@@ -37,10 +37,20 @@ impl CriterionSettings {
     /// Checks each setting's range, naming the first out of it.
     pub fn validate(&self) -> Result<(), SettingsError> {
         SettingsError::positive("test_moves", self.test_moves)?;
-        let share = |field, value: f32| SettingsError::within(field, value, 0.0, 1.0);
-        share("max_collisions", self.max_collisions)?;
-        share("min_positive", self.min_positive)?;
-        share("min_travel", self.min_travel)
+        let share = |field, value: f32, what: &str| match (0.0..=1.0).contains(&value) {
+            true => Ok(()),
+            false => Err(SettingsError::new(
+                field,
+                format!("must be within [0, 1]{what}, not {value}"),
+            )),
+        };
+        share("max_collisions", self.max_collisions, "")?;
+        share("min_positive", self.min_positive, "")?;
+        share(
+            "min_travel",
+            self.min_travel,
+            " (a share of the Braitenberg vehicle's travel)",
+        )
     }
 
     /// The criterion, a test every `every` real learning moves.
