@@ -3,18 +3,17 @@
 
 use khepera_lab::MeanStd;
 use khepera_lab::compare::{
-    Cell, CompareConfig, Comparison, CriterionConfig, Horizon, REFERENCES, SpeedUp, Subject,
-    TravelClass, compare as lab_compare, unwatched,
+    Cell, Comparison, Horizon, REFERENCES, SpeedUp, Subject, TravelClass, compare as lab_compare,
+    unwatched,
 };
-use khepera_lab::experiment::RunConfig;
 use khepera_lab::learners::LearnerKind;
+use khepera_lab::settings::{CompareSettings, CompareSetup};
 use numpy::IntoPyArray;
 use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyList, PyString};
 use qlearn::Memory;
 
-use crate::convert::{float_column, int_column, seed_column, shortest_f64, within};
-use crate::envs::resolve_arena;
+use crate::convert::{float_column, int_column, seed_column, shortest_f64};
 use crate::errors;
 use crate::learner;
 use crate::work::interruptible;
@@ -292,97 +291,26 @@ fn to_dict<'py>(py: Python<'py>, c: &Comparison) -> PyResult<Bound<'py, PyDict>>
 }
 
 /// Every learner under one objective learning criterion, with Braitenberg and random as
-/// references. See the package's `compare` for the arguments.
+/// references. See the package's `compare` for the arguments: `settings` are
+/// `khepera_lab::settings::CompareSettings`.
 #[pyfunction]
-#[pyo3(signature = (learners = None, *, arena = crate::convert::Place::named("a4"), test_arena = None, runs = 30, budget = 5000, seed = 1, every = 50, test_moves = 50, max_collisions = 0.02, min_positive = 0.05, min_travel = 0.5, horizon = "paper", max_steps_per_move = 50, seconds_per_move = 0.4, curves = true, dyna_planning = "seen-pairs", cluster_forward = "one-fewer", cluster_motion = "wheel-signs", cluster_spread = "target", braitenberg_rounding = "nearest", wheel_noise = None, sensor_gain_noise = None, sensor_offset_noise = None, forbid = crate::convert::Place::named("none"), reward = "paper", reflexes = "none", recipe = "paper", robot_model = "khepera1"))]
-#[allow(clippy::too_many_arguments)]
+#[pyo3(signature = (learners = None, **settings))]
 pub fn compare<'py>(
     py: Python<'py>,
     learners: Option<&Bound<'py, PyAny>>,
-    arena: crate::convert::Place,
-    test_arena: Option<crate::convert::Place>,
-    #[pyo3(from_py_with = crate::convert::int)] runs: i128,
-    #[pyo3(from_py_with = crate::convert::int)] budget: i128,
-    #[pyo3(from_py_with = crate::convert::int)] seed: i128,
-    #[pyo3(from_py_with = crate::convert::int)] every: i128,
-    #[pyo3(from_py_with = crate::convert::int)] test_moves: i128,
-    max_collisions: f64,
-    min_positive: f64,
-    min_travel: f64,
-    horizon: &str,
-    #[pyo3(from_py_with = crate::convert::int)] max_steps_per_move: i128,
-    seconds_per_move: f64,
-    curves: bool,
-    dyna_planning: &str,
-    cluster_forward: &str,
-    cluster_motion: &str,
-    cluster_spread: &str,
-    braitenberg_rounding: &str,
-    wheel_noise: Option<f32>,
-    sensor_gain_noise: Option<f32>,
-    sensor_offset_noise: Option<f32>,
-    forbid: crate::convert::Place,
-    reward: &str,
-    reflexes: &str,
-    recipe: &str,
-    robot_model: &str,
+    settings: Option<&Bound<'py, PyDict>>,
 ) -> PyResult<Bound<'py, PyDict>> {
-    let arena = arena.as_str();
-    let test_arena = test_arena.as_ref().map(crate::convert::Place::as_str);
-    let forbid = forbid.as_str();
+    let settings: CompareSettings = crate::settings::from_kwargs(py, "compare", settings)?;
     let kinds = match learners {
         None => LearnerKind::ALL.to_vec(),
         Some(v) => self::learners(v)?,
     };
-    let big = i128::from(u32::MAX);
-    let runs: u64 = within("runs", runs, 1, 10_000)?;
-    let seed: u64 = within("seed", seed, 0, i128::from(u64::MAX) - i128::from(runs))?;
-    let horizon = match horizon {
-        "paper" => Horizon::Paper,
-        "budget" => Horizon::Budget,
-        other => {
-            return Err(errors::config(format!(
-                "horizon must be \"paper\" or \"budget\", not {other:?}"
-            )));
-        }
-    };
-    if !(seconds_per_move.is_finite() && seconds_per_move > 0.0) {
-        return Err(errors::config(format!(
-            "seconds_per_move must be a positive number, not {seconds_per_move}"
-        )));
-    }
-    let config = CompareConfig {
-        criterion: CriterionConfig {
-            every: within("every", every, 1, big)?,
-            test_moves: within("test_moves", test_moves, 1, big)?,
-            max_collisions: max_collisions as f32,
-            min_positive: min_positive as f32,
-            min_travel: min_travel as f32,
-        },
-        budget: within("budget", budget, 1, big)?,
-        horizon,
-        max_steps_per_move: within("max_steps_per_move", max_steps_per_move, 1, big)?,
-        seconds_per_move,
-        keep_details: curves,
-    };
-    config.criterion.validate().map_err(errors::lab)?;
-    let seeds: Vec<u64> = (0..runs).map(|k| seed + k).collect();
-    let mut base = RunConfig::new(resolve_arena(arena)?, seeds[0]);
-    base.test_arena = test_arena.map(resolve_arena).transpose()?;
-    crate::readings::Settings {
-        readings: [
-            dyna_planning,
-            cluster_forward,
-            cluster_motion,
-            cluster_spread,
-        ],
-        braitenberg_rounding,
-        noise: [wheel_noise, sensor_gain_noise, sensor_offset_noise],
-        remedies: [forbid, reward, reflexes],
-        recipe,
-        robot_model,
-    }
-    .apply(&mut base)?;
+    let CompareSetup {
+        base,
+        seeds,
+        config,
+        ..
+    } = settings.resolve().map_err(errors::lab)?;
     let comparison = interruptible(py, |progress| {
         lab_compare(
             &base, &kinds, &seeds, &config, progress, progress, &unwatched,

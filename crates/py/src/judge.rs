@@ -3,19 +3,18 @@
 
 use std::cell::RefCell;
 
-use khepera_lab::RunConfig;
 use khepera_lab::compare::{
-    CompareConfig, CriterionConfig, Pooled, TravelClass, test_controller, test_frozen, test_seed,
-    travel_reference,
+    CriterionConfig, Pooled, TravelClass, test_controller, test_frozen, test_seed, travel_reference,
 };
 use khepera_lab::experiment::ControllerKind;
+use khepera_lab::settings::{JudgeSettings, JudgeSetup};
 use numpy::PyArray1;
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
 use qlearn::{Controller, Situation, WheelCommand};
 
-use crate::convert::{self, shortest_f64, within};
-use crate::envs::{MAX_SPEED, resolve_arena};
+use crate::convert::{self, shortest_f64};
+use crate::envs::MAX_SPEED;
 use crate::errors;
 use crate::learner::PyLearner;
 
@@ -72,38 +71,17 @@ fn outcome<'py>(
     Ok(d)
 }
 
-/// Runs the frozen test of `compare`'s criterion on `policy`. See the package's `judge`.
+/// Runs the frozen test of `compare`'s criterion on `policy`. See the package's `judge`:
+/// `settings` are `khepera_lab::settings::JudgeSettings`.
 #[pyfunction]
-#[pyo3(signature = (policy, *, arena = crate::convert::Place::named("a4"), seed = 1, test_moves = 50, max_collisions = 0.02, min_positive = 0.05, min_travel = 0.5, max_steps_per_move = 50))]
-#[allow(clippy::too_many_arguments)]
+#[pyo3(signature = (policy, **settings))]
 pub fn judge<'py>(
     py: Python<'py>,
     policy: &Bound<'py, PyAny>,
-    arena: crate::convert::Place,
-    #[pyo3(from_py_with = crate::convert::int)] seed: i128,
-    #[pyo3(from_py_with = crate::convert::int)] test_moves: i128,
-    max_collisions: f64,
-    min_positive: f64,
-    min_travel: f64,
-    #[pyo3(from_py_with = crate::convert::int)] max_steps_per_move: i128,
+    settings: Option<&Bound<'py, PyDict>>,
 ) -> PyResult<Bound<'py, PyDict>> {
-    let arena = arena.as_str();
-    let big = i128::from(u32::MAX);
-    let criterion = CriterionConfig {
-        test_moves: within("test_moves", test_moves, 1, big)?,
-        max_collisions: max_collisions as f32,
-        min_positive: min_positive as f32,
-        min_travel: min_travel as f32,
-        ..CriterionConfig::default()
-    };
-    criterion.validate().map_err(errors::lab)?;
-    let config = CompareConfig {
-        criterion,
-        max_steps_per_move: within("max_steps_per_move", max_steps_per_move, 1, big)?,
-        ..CompareConfig::default()
-    };
-    let seed = convert::seed("seed", seed)?;
-    let base = RunConfig::new(resolve_arena(arena)?, seed);
+    let settings: JudgeSettings = crate::settings::from_kwargs(py, "judge", settings)?;
+    let JudgeSetup { base, seed, config } = settings.resolve().map_err(errors::lab)?;
     let (pooled, steps) = if let Ok(learner) = policy.cast::<PyLearner>() {
         let learner = PyLearner::read(learner)?.inner.clone();
         py.detach(|| test_frozen(&base, seed, &config, &learner))

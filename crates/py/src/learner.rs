@@ -2,11 +2,12 @@
 
 use std::path::PathBuf;
 
-use khepera_lab::experiment::{TrainConfig, train};
+use khepera_lab::experiment::train;
 use khepera_lab::learners::{AnyLearner, LearnerKind};
 use khepera_lab::recipe::Recipe as LabRecipe;
 use khepera_lab::remedy::Reflex;
-use khepera_lab::{LabError, OnLearn, Readings, RunConfig, StepOutcome};
+use khepera_lab::settings::{LearnerTrainSettings, LearnerTrainSetup, Trainee};
+use khepera_lab::{LabError, OnLearn, Readings, StepOutcome};
 use khepera_sim::RobotModel;
 use numpy::ndarray::{Array1, Array2, Array3};
 use numpy::{IntoPyArray, PyArray1, PyArray2};
@@ -16,7 +17,7 @@ use qlearn::tabular::Table;
 use qlearn::{Experience, Learner as _, Memory, Situation, Steady, WheelCommand};
 
 use crate::convert;
-use crate::envs::{MAX_SPEED, resolve_arena};
+use crate::envs::MAX_SPEED;
 use crate::errors::{self, ModelError};
 use crate::results::Collector;
 use crate::work::interruptible;
@@ -391,52 +392,28 @@ impl PyLearner {
     /// A learner built without a `horizon` that has neither acted nor learned yet explores over
     /// these `iterations` (see the class). The simulator is the learner's robot's. `recipe`
     /// (by default the learner's) gives the forbidden sequences and the reward rule; `forbid`
-    /// and `reward` other than the paper's replace the recipe's (the reflex is the
-    /// constructor's). Returns a `RunResults`, as `run` does: the summary (a `learning` and a
-    /// `test` row), with `curves`. `arena`, `test_arena` and `forbid` take a name or a path
-    /// (`str` or `os.PathLike`).
-    #[pyo3(signature = (arena = crate::convert::Place::named("a4"), iterations = None, test_moves = 300, seed = None, max_steps_per_move = 50, record_trace = false, test_arena = None, *, forbid = crate::convert::Place::named("none"), reward = "paper", recipe = None))]
-    #[allow(clippy::too_many_arguments)]
+    /// and `reward`, when given, replace the recipe's (the reflex is the constructor's).
+    /// Returns a `RunResults`, as `run` does: the summary (a `learning` and a `test` row), with
+    /// `curves`. `arena`, `test_arena` and `forbid` take a name or a path (`str` or
+    /// `os.PathLike`). The settings are `khepera_lab::settings::LearnerTrainSettings`.
+    #[pyo3(signature = (**settings))]
     fn train<'py>(
         slf: &Bound<'_, Self>,
         py: Python<'py>,
-        arena: crate::convert::Place,
-        #[pyo3(from_py_with = crate::convert::int_opt)] iterations: Option<i128>,
-        #[pyo3(from_py_with = crate::convert::int)] test_moves: i128,
-        #[pyo3(from_py_with = crate::convert::int_opt)] seed: Option<i128>,
-        #[pyo3(from_py_with = crate::convert::int)] max_steps_per_move: i128,
-        record_trace: bool,
-        test_arena: Option<crate::convert::Place>,
-        forbid: crate::convert::Place,
-        reward: &str,
-        recipe: Option<&str>,
+        settings: Option<&Bound<'py, PyDict>>,
     ) -> PyResult<Bound<'py, PyAny>> {
-        let arena = arena.as_str();
-        let test_arena = test_arena.as_ref().map(crate::convert::Place::as_str);
-        let forbid = forbid.as_str();
+        let settings: LearnerTrainSettings = crate::settings::from_kwargs(py, "train", settings)?;
         let mut this = Self::write(slf)?;
-        let seed = match seed {
-            Some(s) => convert::seed("seed", s)?,
-            None => this.seed,
+        let trainee = Trainee {
+            kind: this.inner.kind(),
+            seed: this.seed,
+            robot: this.robot,
+            recipe: this.recipe,
         };
-        let mut config = RunConfig::new(resolve_arena(arena)?, seed);
-        config.test_arena = test_arena.map(resolve_arena).transpose()?;
-        config.record_trace = record_trace;
-        config.readings.robot = this.robot;
-        config.sim = this.robot.sim_config();
-        let recipe = recipe.unwrap_or(this.recipe.name());
-        config.reward = crate::readings::recipe_settings(recipe, forbid, reward, "none")?
-            .remedies
-            .reward(qlearn::RewardConfig::default())
-            .map_err(errors::lab)?;
-        let train_config = TrainConfig {
-            iterations: match iterations {
-                Some(n) => convert::count("iterations", n, 0)?,
-                None => this.inner.kind().paper_budget(),
-            },
-            test_moves: convert::count("test_moves", test_moves, 0)?,
-            max_steps_per_move: convert::count("max_steps_per_move", max_steps_per_move, 1)?,
-        };
+        let LearnerTrainSetup {
+            config,
+            train: train_config,
+        } = settings.resolve(trainee).map_err(errors::lab)?;
         // A learner built without a horizon explores over this training, as one trained by
         // `run` or `khepera train` for as many iterations does.
         if let Some(build) = this.open_horizon.take() {

@@ -12,13 +12,13 @@ mod learner;
 mod readings;
 mod render;
 mod results;
+mod settings;
 mod step_info;
 mod work;
 
-use khepera_lab::experiment::{
-    ControllerKind, RunConfig, TrainConfig, run_controller, run_learner, train_many,
-};
+use khepera_lab::experiment::{ControllerKind, run_controller, run_learner, train_many};
 use khepera_lab::learners::LearnerKind;
+use khepera_lab::settings::{RunSettings, RunSetup};
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
 use rayon::prelude::*;
@@ -115,68 +115,17 @@ fn check_situation(situation: &Bound<'_, PyAny>) -> PyResult<()> {
 }
 
 /// Runs a controller or trains a learner over `seeds`, in parallel, without the GIL. See the
-/// package's `run` for the arguments.
+/// package's `run` for the arguments: `settings` are `khepera_lab::settings::RunSettings`.
 #[pyfunction]
-#[pyo3(signature = (controller, *, arena = crate::convert::Place::named("a4"), seeds = None, steps = 1000, iterations = None, test_moves = 300, max_steps_per_move = 50, record_trace = false, dyna_planning = "seen-pairs", cluster_forward = "one-fewer", cluster_motion = "wheel-signs", cluster_spread = "target", braitenberg_rounding = "nearest", wheel_noise = None, sensor_gain_noise = None, sensor_offset_noise = None, forbid = crate::convert::Place::named("none"), reward = "paper", reflexes = "none", recipe = "paper", robot_model = "khepera1"))]
-#[allow(clippy::too_many_arguments)]
+#[pyo3(signature = (controller, **settings))]
 fn run<'py>(
     py: Python<'py>,
     controller: &Bound<'py, PyAny>,
-    arena: crate::convert::Place,
-    seeds: Option<Vec<i128>>,
-    #[pyo3(from_py_with = crate::convert::int)] steps: i128,
-    #[pyo3(from_py_with = crate::convert::int_opt)] iterations: Option<i128>,
-    #[pyo3(from_py_with = crate::convert::int)] test_moves: i128,
-    #[pyo3(from_py_with = crate::convert::int)] max_steps_per_move: i128,
-    record_trace: bool,
-    dyna_planning: &str,
-    cluster_forward: &str,
-    cluster_motion: &str,
-    cluster_spread: &str,
-    braitenberg_rounding: &str,
-    wheel_noise: Option<f32>,
-    sensor_gain_noise: Option<f32>,
-    sensor_offset_noise: Option<f32>,
-    forbid: crate::convert::Place,
-    reward: &str,
-    reflexes: &str,
-    recipe: &str,
-    robot_model: &str,
+    settings: Option<&Bound<'py, PyDict>>,
 ) -> PyResult<Bound<'py, PyDict>> {
-    let arena = arena.as_str();
-    let forbid = forbid.as_str();
-    let seeds = match seeds {
-        Some(seeds) => seeds
-            .into_iter()
-            .map(|s| convert::seed("seeds", s))
-            .collect::<PyResult<Vec<u64>>>()?,
-        None => (0..5).collect(),
-    };
-    let steps = convert::count("steps", steps, 0)?;
-    let iterations = iterations
-        .map(|n| convert::count("iterations", n, 0))
-        .transpose()?;
-    let test_moves = convert::count("test_moves", test_moves, 0)?;
-    let max_steps_per_move = convert::count("max_steps_per_move", max_steps_per_move, 1)?;
-    if seeds.is_empty() {
-        return Err(errors::config("seeds must name at least one run"));
-    }
-    let mut base = RunConfig::new(resolve_arena(arena)?, seeds[0]);
-    base.record_trace = record_trace;
-    readings::Settings {
-        readings: [
-            dyna_planning,
-            cluster_forward,
-            cluster_motion,
-            cluster_spread,
-        ],
-        braitenberg_rounding,
-        noise: [wheel_noise, sensor_gain_noise, sensor_offset_noise],
-        remedies: [forbid, reward, reflexes],
-        recipe,
-        robot_model,
-    }
-    .apply(&mut base)?;
+    let settings: RunSettings = settings::from_kwargs(py, "run", settings)?;
+    let RunSetup { base, seeds, .. } = settings.resolve().map_err(errors::lab)?;
+    let steps = settings.steps;
     let at = |seed: u64| {
         let mut c = base.clone();
         c.seed = seed;
@@ -239,11 +188,10 @@ fn run<'py>(
             learner_names().join(", ")
         ))
     })?;
-    let train_config = TrainConfig {
-        iterations: iterations.unwrap_or_else(|| kind.paper_budget()),
-        test_moves,
-        max_steps_per_move: max_steps_per_move.max(1),
-    };
+    let train_config = settings
+        .train
+        .resolve(kind)
+        .map_err(|e| errors::lab(e.into()))?;
     let results = interruptible(py, |progress| {
         train_many(&base, kind, &seeds, &train_config, progress)
     })?
@@ -252,6 +200,22 @@ fn run<'py>(
         collector.train(kind.name(), r);
     }
     collector.into_dict(py)
+}
+
+/// The defaults of the keyword settings of `function` (`"run"`, `"train"` for
+/// `Learner.train`, `"compare"` or `"judge"`), as the keywords name them.
+#[pyfunction]
+fn settings_defaults<'py>(py: Python<'py>, function: &str) -> PyResult<Bound<'py, PyDict>> {
+    use khepera_lab::settings::{CompareSettings, JudgeSettings, LearnerTrainSettings};
+    match function {
+        "run" => settings::defaults::<RunSettings>(py),
+        "train" => settings::defaults::<LearnerTrainSettings>(py),
+        "compare" => settings::defaults::<CompareSettings>(py),
+        "judge" => settings::defaults::<JudgeSettings>(py),
+        other => Err(errors::config(format!(
+            "no settings for {other:?} (run, train, compare or judge)"
+        ))),
+    }
 }
 
 /// The index (0-24) of the action `(left, right)` of the tabular set (speeds -10, -5, 0, 5,
@@ -298,6 +262,7 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(run, m)?)?;
     m.add_function(wrap_pyfunction!(compare::compare, m)?)?;
     m.add_function(wrap_pyfunction!(judge::judge, m)?)?;
+    m.add_function(wrap_pyfunction!(settings_defaults, m)?)?;
     m.add_function(wrap_pyfunction!(envs::action_table, m)?)?;
     m.add_function(wrap_pyfunction!(action_index, m)?)?;
     m.add_function(wrap_pyfunction!(action_command, m)?)?;

@@ -1,15 +1,13 @@
-//! The reading options and the simulator's noise, from Python's keyword arguments. A reading
-//! is named as its type's serde form names it (`seen-pairs`, `actions-stay`, ..., as
+//! The reading options of `Learner` and the environments, from their keyword arguments (the
+//! settings of `run`, `compare`, `judge` and `Learner.train` are `crate::settings`'). A
+//! reading is named as its type's serde form names it (`seen-pairs`, `actions-stay`, ..., as
 //! `khepera --help`).
 
 use khepera_lab::Readings;
-use khepera_lab::experiment::RunConfig;
 use khepera_lab::recipe::Recipe;
 use khepera_lab::remedy::{Forbid, Reflex, Remedies};
-use khepera_sim::SimConfig;
 use pyo3::PyResult;
 use qlearn::RewardRule;
-use qlearn::Rounding;
 use serde::de::{DeserializeOwned, IntoDeserializer};
 
 use crate::errors;
@@ -42,33 +40,6 @@ pub fn learner_readings(
 /// The robot model named `value` (`"khepera1"` or `"epuck"`).
 pub fn robot(value: &str) -> PyResult<khepera_sim::RobotModel> {
     pick("robot_model", value)
-}
-
-/// The Braitenberg vehicle's rounding.
-pub fn rounding(value: &str) -> PyResult<Rounding> {
-    pick("braitenberg_rounding", value)
-}
-
-/// The simulator of `robot` with the noise levels given (None: the robot's).
-pub fn sim(
-    robot: khepera_sim::RobotModel,
-    wheel_noise: Option<f32>,
-    sensor_gain_noise: Option<f32>,
-    sensor_offset_noise: Option<f32>,
-) -> PyResult<SimConfig> {
-    let mut sim = robot.sim_config();
-    if let Some(f) = wheel_noise {
-        sim.drive.speed_noise = f;
-    }
-    if let Some(f) = sensor_gain_noise {
-        sim.sensor.gain_noise = f;
-    }
-    if let Some(f) = sensor_offset_noise {
-        sim.sensor.offset_noise = f;
-    }
-    sim.validate()
-        .map_err(|e| errors::config(format!("noise: {e}")))?;
-    Ok(sim)
 }
 
 /// Section 8's remedies (`forbid`: "none", "shuttle" or a file; `reward`: "paper" or
@@ -120,40 +91,4 @@ pub fn recipe_settings(
         settings.remedies.reflexes = given.reflexes;
     }
     Ok(settings)
-}
-
-/// The keyword arguments that `run` and `compare` share: the learners' readings
-/// (`dyna_planning`, `cluster_forward`, `cluster_motion`, `cluster_spread`), the Braitenberg
-/// vehicle's rounding, the simulator's noise, section 8's remedies and the recipe.
-pub struct Settings<'a> {
-    /// `dyna_planning`, `cluster_forward`, `cluster_motion`, `cluster_spread`.
-    pub readings: [&'a str; 4],
-    /// `braitenberg_rounding`.
-    pub braitenberg_rounding: &'a str,
-    /// `wheel_noise`, `sensor_gain_noise`, `sensor_offset_noise` (None: the default).
-    pub noise: [Option<f32>; 3],
-    /// `forbid`, `reward`, `reflexes`: each one not at the paper's value replaces the
-    /// recipe's value of that remedy (as the command line's flags do).
-    pub remedies: [&'a str; 3],
-    /// `recipe`: `"paper"` or `"forward"` (`khepera_lab::recipe`).
-    pub recipe: &'a str,
-    /// `robot_model`: the simulated robot (`"khepera1"` or `"epuck"`), its simulator and its
-    /// Braitenberg vehicle's weights.
-    pub robot_model: &'a str,
-}
-
-impl Settings<'_> {
-    /// Gives `base` these settings (a forbidden-sequence file is read here).
-    pub fn apply(&self, base: &mut RunConfig) -> PyResult<()> {
-        let [dyna, forward, motion, spread] = self.readings;
-        base.readings = learner_readings(dyna, forward, motion, spread)?;
-        base.readings.braitenberg_rounding = rounding(self.braitenberg_rounding)?;
-        base.readings.robot = robot(self.robot_model)?;
-        let [wheel, gain, offset] = self.noise;
-        base.sim = sim(base.readings.robot, wheel, gain, offset)?;
-        let [forbid, reward, reflexes] = self.remedies;
-        recipe_settings(self.recipe, forbid, reward, reflexes)?
-            .apply(base)
-            .map_err(errors::lab)
-    }
 }

@@ -154,3 +154,43 @@ fn a_setting_out_of_range_is_named() {
     };
     assert_eq!(run.validate().unwrap_err().field, "seeds");
 }
+
+#[test]
+fn learner_train_defaults_are_the_training_of_before() {
+    let trainee = Trainee {
+        kind: LearnerKind::Dyna,
+        seed: 7,
+        robot: khepera_sim::RobotModel::Epuck,
+        recipe: Recipe::Paper,
+    };
+    let setup = LearnerTrainSettings::default().resolve(trainee).unwrap();
+    let mut before = RunConfig::new(a4(), 7);
+    before.readings.robot = khepera_sim::RobotModel::Epuck;
+    before.sim = khepera_sim::RobotModel::Epuck.sim_config();
+    before.reward = crate::remedy::Remedies::default()
+        .reward(qlearn::RewardConfig::default())
+        .unwrap();
+    assert_eq!(format!("{:?}", setup.config), format!("{before:?}"));
+    let train = TrainConfig {
+        iterations: LearnerKind::Dyna.paper_budget(),
+        test_moves: 300,
+        max_steps_per_move: 50,
+    };
+    assert_eq!(setup.train, train);
+    // The learner's recipe gives the reward rule unless the settings name another.
+    let forward = Trainee {
+        recipe: Recipe::Forward,
+        ..trainee
+    };
+    let setup = LearnerTrainSettings::default().resolve(forward).unwrap();
+    assert_eq!(setup.config.reward.rule, qlearn::RewardRule::ForwardEscape);
+    assert_eq!(setup.config.reflexes, crate::remedy::Reflex::None);
+    let paper = LearnerTrainSettings {
+        recipe: Some(Recipe::Paper),
+        seed: Some(9),
+        ..LearnerTrainSettings::default()
+    };
+    let setup = paper.resolve(forward).unwrap();
+    assert_eq!(setup.config.reward.rule, qlearn::RewardRule::Paper);
+    assert_eq!(setup.config.seed, 9);
+}

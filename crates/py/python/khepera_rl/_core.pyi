@@ -2,7 +2,9 @@
 
 import os
 from collections.abc import Sequence
-from typing import Any, final
+from typing import Any, TypedDict, final, type_check_only
+
+from typing_extensions import Unpack
 
 from khepera_rl.results import RunResults
 
@@ -27,6 +29,7 @@ __all__ = [
     "run",
     "compare",
     "judge",
+    "settings_defaults",
     "action_table",
     "action_index",
     "action_command",
@@ -40,6 +43,88 @@ SENSORS: int
 __version__: str
 
 _Obs = npt.NDArray[np.float32]
+
+# The keyword settings of run, Learner.train, compare and judge: each set is
+# khepera_lab::settings' type of the same name (crates/lab/src/settings/), which holds the
+# defaults, the ranges and what each setting does; a keyword not in its set is a TypeError.
+# The pieces several sets share are TypedDicts of their own, as they are flattened structs
+# there. Type-checking only: the native module checks the keywords itself.
+
+@type_check_only
+class LearnerSettings(TypedDict, total=False):
+    # The learners' readings of the text (docs/REPRODUCTION.md), as `khepera --dyna-planning`...
+    dyna_planning: str  # "seen-pairs", "actions-stay" or "actions-like-real"
+    cluster_forward: str  # "one-fewer" or "all-fewer"
+    cluster_motion: str  # "wheel-signs" or "net-translation"
+    cluster_spread: str  # "target" or "share"
+
+@type_check_only
+class SimSettings(TypedDict, total=False):
+    robot_model: str  # "khepera1" (the paper's) or "epuck"
+    # None: the robot model's noise.
+    wheel_noise: float | None
+    sensor_gain_noise: float | None
+    sensor_offset_noise: float | None
+
+@type_check_only
+class RemedySettings(TypedDict, total=False):
+    recipe: str  # "paper" or "forward"
+    # Section 8's remedies; given, each replaces the recipe's; None: the recipe's.
+    forbid: _Place | None  # "none", "shuttle" or a TOML file
+    reward: str | None  # "paper", "forward" or "forward-escape"
+    reflexes: str | None  # "none" or "braitenberg"
+
+@type_check_only
+class CriterionSettings(TypedDict, total=False):
+    # The learning criterion's frozen test (T, and the thresholds within [0, 1]).
+    test_moves: int
+    max_collisions: float
+    min_positive: float
+    min_travel: float
+
+@type_check_only
+class TrainSettings(TypedDict, total=False):
+    iterations: int | None  # None: the learner's paper budget
+    test_moves: int
+    max_steps_per_move: int
+
+@type_check_only
+class RunSettings(TrainSettings, LearnerSettings, SimSettings, RemedySettings, total=False):
+    arena: _Place
+    seeds: Sequence[int] | None  # None: 0 to 4
+    steps: int
+    record_trace: bool
+    braitenberg_rounding: str  # "nearest" or "toward-zero"
+
+@type_check_only
+class LearnerTrainSettings(TrainSettings, total=False):
+    arena: _Place
+    test_arena: _Place | None
+    seed: int | None  # None: the learner's
+    record_trace: bool
+    forbid: _Place | None
+    reward: str | None
+    recipe: str | None  # None: the learner's
+
+@type_check_only
+class CompareSettings(CriterionSettings, LearnerSettings, SimSettings, RemedySettings, total=False):
+    arena: _Place
+    test_arena: _Place | None
+    runs: int
+    budget: int
+    seed: int
+    every: int
+    horizon: str  # "paper" or "budget"
+    max_steps_per_move: int
+    seconds_per_move: float
+    curves: bool
+    braitenberg_rounding: str
+
+@type_check_only
+class JudgeSettings(CriterionSettings, total=False):
+    arena: _Place
+    seed: int
+    max_steps_per_move: int
 
 @final
 class EnvCore:
@@ -143,20 +228,7 @@ class Learner:
     def learn(
         self, situation: _Situation, action: int | tuple[int, int], reward: float, next: _Situation
     ) -> int: ...
-    def train(
-        self,
-        arena: _Place = ...,  # "a4"
-        iterations: int | None = None,
-        test_moves: int = 300,
-        seed: int | None = None,
-        max_steps_per_move: int = 50,
-        record_trace: bool = False,
-        test_arena: _Place | None = None,
-        *,
-        forbid: _Place = ...,  # "none"
-        reward: str = "paper",
-        recipe: str | None = None,
-    ) -> RunResults: ...
+    def train(self, **settings: Unpack[LearnerTrainSettings]) -> RunResults: ...
     def save(self, path: str | os.PathLike[str]) -> None: ...
     @staticmethod
     def load(
@@ -190,68 +262,10 @@ def action_table() -> npt.NDArray[np.int16]: ...
 def action_index(left: int, right: int, *, nearest: bool = False) -> int: ...
 def action_command(index: int) -> tuple[int, int]: ...
 def run(
-    controller: str | Learner,
-    *,
-    arena: _Place = ...,  # "a4"
-    seeds: list[int] | None = None,
-    steps: int = 1000,
-    iterations: int | None = None,
-    test_moves: int = 300,
-    max_steps_per_move: int = 50,
-    record_trace: bool = False,
-    dyna_planning: str = "seen-pairs",
-    cluster_forward: str = "one-fewer",
-    cluster_motion: str = "wheel-signs",
-    cluster_spread: str = "target",
-    braitenberg_rounding: str = "nearest",
-    wheel_noise: float | None = None,
-    sensor_gain_noise: float | None = None,
-    sensor_offset_noise: float | None = None,
-    forbid: _Place = ...,  # "none"
-    reward: str = "paper",
-    reflexes: str = "none",
-    recipe: str = "paper",
-    robot_model: str = "khepera1",
+    controller: str | Learner, **settings: Unpack[RunSettings]
 ) -> dict[str, dict[str, npt.NDArray[Any]]]: ...
 def compare(
-    learners: str | Sequence[str] | None = None,
-    *,
-    arena: _Place = ...,  # "a4"
-    test_arena: _Place | None = None,
-    runs: int = 30,
-    budget: int = 5000,
-    seed: int = 1,
-    every: int = 50,
-    test_moves: int = 50,
-    max_collisions: float = 0.02,
-    min_positive: float = 0.05,
-    min_travel: float = 0.5,
-    horizon: str = "paper",
-    max_steps_per_move: int = 50,
-    seconds_per_move: float = 0.4,
-    curves: bool = True,
-    dyna_planning: str = "seen-pairs",
-    cluster_forward: str = "one-fewer",
-    cluster_motion: str = "wheel-signs",
-    cluster_spread: str = "target",
-    braitenberg_rounding: str = "nearest",
-    wheel_noise: float | None = None,
-    sensor_gain_noise: float | None = None,
-    sensor_offset_noise: float | None = None,
-    forbid: _Place = ...,  # "none"
-    reward: str = "paper",
-    reflexes: str = "none",
-    recipe: str = "paper",
-    robot_model: str = "khepera1",
+    learners: str | Sequence[str] | None = None, **settings: Unpack[CompareSettings]
 ) -> dict[str, Any]: ...
-def judge(
-    policy: Any,
-    *,
-    arena: _Place = ...,  # "a4"
-    seed: int = 1,
-    test_moves: int = 50,
-    max_collisions: float = 0.02,
-    min_positive: float = 0.05,
-    min_travel: float = 0.5,
-    max_steps_per_move: int = 50,
-) -> dict[str, Any]: ...
+def judge(policy: Any, **settings: Unpack[JudgeSettings]) -> dict[str, Any]: ...
+def settings_defaults(function: str) -> dict[str, Any]: ...

@@ -3,15 +3,19 @@ arrays (``dict`` subclasses that ``pandas.DataFrame`` loads)."""
 
 from __future__ import annotations
 
-import os
 from collections.abc import Callable, Sequence
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 import numpy.typing as npt
 
 from khepera_rl import _core
 from khepera_rl.results import Table
+
+if TYPE_CHECKING:
+    from typing_extensions import Unpack
+
+    from khepera_rl._core import CompareSettings, JudgeSettings
 
 
 class ComparisonResults(Table):
@@ -98,35 +102,7 @@ class ComparisonResults(Table):
 
 
 def compare(
-    learners: str | Sequence[str] = "all",
-    *,
-    arena: str | os.PathLike[str] = "a4",
-    test_arena: str | os.PathLike[str] | None = None,
-    runs: int = 30,
-    budget: int = 5000,
-    seed: int = 1,
-    every: int = 50,
-    test_moves: int = 50,
-    max_collisions: float = 0.02,
-    min_positive: float = 0.05,
-    min_travel: float = 0.5,
-    horizon: str = "paper",
-    max_steps_per_move: int = 50,
-    seconds_per_move: float = 0.4,
-    curves: bool = True,
-    dyna_planning: str = "seen-pairs",
-    cluster_forward: str = "one-fewer",
-    cluster_motion: str = "wheel-signs",
-    cluster_spread: str = "target",
-    braitenberg_rounding: str = "nearest",
-    wheel_noise: float | None = None,
-    sensor_gain_noise: float | None = None,
-    sensor_offset_noise: float | None = None,
-    forbid: str | os.PathLike[str] = "none",
-    reward: str = "paper",
-    reflexes: str = "none",
-    recipe: str = "paper",
-    robot_model: str = "khepera1",
+    learners: str | Sequence[str] = "all", **settings: Unpack[CompareSettings]
 ) -> ComparisonResults:
     """Learns every learner from ``runs`` seeds under one objective learning criterion, and
     tests Braitenberg and random with the same protocol (``khepera compare``; the paper's
@@ -143,91 +119,28 @@ def compare(
     Args:
         learners: ``"all"``, a comma-separated string, or a list of learner names
             (:func:`learner_names`).
-        arena: a built-in arena name (:func:`arena_names`) or a TOML file (a ``str`` or
-            ``os.PathLike`` path).
-        test_arena: test frozen in this arena instead (a name or a TOML file): the learners
-            learn in ``arena``; the criterion's tests, the travel reference and the references'
-            rows run from this arena's start poses. ``None``: the learning arena.
-        runs: seeds per subject; run ``k`` uses seed ``seed + k``.
-        budget: maximum real learning moves per cell.
-        seed: the seed of the first run.
-        every: real learning moves between two tests (E).
-        test_moves: avoidance moves of a test from each start pose (T).
-        max_collisions: a test passes only if its L- is at most this (within [0, 1]).
-        min_positive: a test passes only if its L+ is at least this (within [0, 1]).
-        min_travel: a test passes only if its mean net forward distance per run (signed
-            odometry along the heading; a shuttle scores about 0) is at least this share of the
-            Braitenberg vehicle's in the same tests (within [0, 1]; 0 drops the requirement).
-        horizon: where a learner's exploration fades to zero: ``"paper"`` (at its paper budget,
-            :func:`paper_budget`) or ``"budget"`` (at ``budget``, for every learner).
-        max_steps_per_move: a phase gives up after this many control steps per avoidance move.
-        seconds_per_move: robot seconds per real move, for ``learning_time_s`` (the paper: 0.4).
-        curves: keep the learning curves (``curves`` is empty without).
-        dyna_planning: Dyna-Q's hypothetical experiences: ``"seen-pairs"`` (replayed seen
-            pairs), ``"actions-stay"`` or ``"actions-like-real"`` (distinct actions tried in the
-            real move's situation; an unseen pair gets reward 0 and stays in the situation, or
-            leads where the real move led). As ``khepera compare --dyna-planning``.
-        cluster_forward: clustering's forward clusters: ``"one-fewer"`` (one obstacle fewer) or
-            ``"all-fewer"`` (any number fewer).
-        cluster_motion: which actions have clusters: ``"wheel-signs"`` or ``"net-translation"``
-            (only spins on the spot are rotations).
-        braitenberg_rounding: the Braitenberg reference's rounding of its speeds:
-            ``"nearest"`` or ``"toward-zero"``.
-        wheel_noise: each wheel's speed is multiplied by U(1 - f, 1 + f) (default 0.05).
-        sensor_gain_noise: each reading is multiplied by U(1 - f, 1 + f) (default 0.05).
-        sensor_offset_noise: then U(-f, f) is added (default 0.002).
-        forbid: section 8's forbidden sequences of avoidance moves, each completing move
-            reinforced -1: ``"none"``, ``"shuttle"`` (forward then backward or the reverse) or
-            the path of a TOML file (as ``khepera compare --forbid``).
-        reward: ``"paper"`` (section 1.2) or ``"forward"`` (an avoiding move that backs the
-            robot gets 0 instead of +1).
-        reflexes: ``"none"`` or ``"braitenberg"``: figure 3's vehicle acts wherever the learner's
-            memory holds nothing for the situation and is learned in one step (figure 48).
-        recipe: ``"paper"`` (the paper's learning) or ``"forward"`` (``forbid="shuttle"``,
-            ``reward="forward-escape"``, ``reflexes="braitenberg"``, as ``khepera compare
-            --recipe forward``); ``forbid``, ``reward`` or ``reflexes`` not at the paper's
-            value replaces the recipe's value of that remedy.
-        robot_model: ``"khepera1"`` (the paper's) or ``"epuck"``: the simulated robot and its
-            Braitenberg vehicle's weights, as ``--robot-model``.
+        **settings: the keyword settings, ``CompareSettings`` of ``khepera_rl/_core.pyi``
+            (``arena``, ``test_arena``, ``runs``, ``budget``, ``seed``, ``every``,
+            ``test_moves``, ``max_collisions``, ``min_positive``, ``min_travel``, ``horizon``,
+            ``curves``, the learners' readings, ``braitenberg_rounding``, the simulator's
+            ``robot_model`` and noise, section 8's remedies and the ``recipe``): the settings
+            of ``khepera compare``, named as its flags with ``_`` for ``-``, declared once with
+            their defaults and ranges in ``khepera_lab::settings::CompareSettings`` (the same
+            defaults as the flags', but ``curves=True``, and ``max_steps_per_move=50`` and
+            ``seconds_per_move=0.4``, which have no flag). ``arena``,
+            ``test_arena`` and ``forbid`` take a name or a path (``str`` or ``os.PathLike``);
+            ``forbid``, ``reward`` and ``reflexes``, when given, replace the recipe's value of
+            their remedy.
         L+, L-, G and the distance always count section 1.2's reinforcement.
 
     Raises:
-        ConfigError: a setting out of its range, an unknown learner name, or a forbidden-sequence
-            file that is not valid (the message names its line and field).
+        TypeError: a keyword that is not a setting of ``CompareSettings``.
+        ConfigError: a setting out of its range or of the wrong type (the message names it), an
+            unknown learner name, or a forbidden-sequence file that is not valid (the message
+            names its line and field).
         ArenaError: the arena cannot be loaded.
     """
-    return ComparisonResults.from_core(
-        _core.compare(
-            learners,
-            arena=arena,
-            test_arena=test_arena,
-            runs=runs,
-            budget=budget,
-            seed=seed,
-            every=every,
-            test_moves=test_moves,
-            max_collisions=max_collisions,
-            min_positive=min_positive,
-            min_travel=min_travel,
-            horizon=horizon,
-            max_steps_per_move=max_steps_per_move,
-            seconds_per_move=seconds_per_move,
-            curves=curves,
-            dyna_planning=dyna_planning,
-            cluster_forward=cluster_forward,
-            cluster_motion=cluster_motion,
-            cluster_spread=cluster_spread,
-            braitenberg_rounding=braitenberg_rounding,
-            wheel_noise=wheel_noise,
-            sensor_gain_noise=sensor_gain_noise,
-            sensor_offset_noise=sensor_offset_noise,
-            forbid=forbid,
-            reward=reward,
-            reflexes=reflexes,
-            recipe=recipe,
-            robot_model=robot_model,
-        )
-    )
+    return ComparisonResults.from_core(_core.compare(learners, **settings))
 
 
 Policy = Callable[[npt.NDArray[np.float32]], Any]
@@ -236,15 +149,7 @@ Policy = Callable[[npt.NDArray[np.float32]], Any]
 
 
 def judge(
-    policy: str | _core.Learner | Policy,
-    *,
-    arena: str | os.PathLike[str] = "a4",
-    seed: int = 1,
-    test_moves: int = 50,
-    max_collisions: float = 0.02,
-    min_positive: float = 0.05,
-    min_travel: float = 0.5,
-    max_steps_per_move: int = 50,
+    policy: str | _core.Learner | Policy, **settings: Unpack[JudgeSettings]
 ) -> dict[str, Any]:
     """Runs the frozen test of :func:`compare`'s criterion on any policy: a test of
     ``test_moves`` avoidance moves from every start pose of the arena, in the sessions (seeds,
@@ -257,15 +162,11 @@ def judge(
             callable mapping a situation to an action index or ``(left, right)`` speeds (called
             from Rust for every avoidance move, e.g. ``lambda s: model.predict(s,
             deterministic=True)[0]`` for a Stable-Baselines3 agent).
-        arena: a built-in arena name (:func:`arena_names`) or a TOML file (a ``str`` or
-            ``os.PathLike`` path).
-        seed: the seed of the cell whose test this is.
-        test_moves: avoidance moves from each start pose (T).
-        max_collisions: the test passes only if its pooled L- is at most this.
-        min_positive: the test passes only if its pooled L+ is at least this.
-        min_travel: the test passes only if its mean net forward distance per run is at least
-            this share of the Braitenberg vehicle's in the same sessions (0: not asked).
-        max_steps_per_move: a test run gives up after this many control steps per move.
+        **settings: the keyword settings, ``JudgeSettings`` of ``khepera_rl/_core.pyi``:
+            ``arena`` (a name or a path), ``seed`` (of the cell whose test this is),
+            ``test_moves``, ``max_collisions``, ``min_positive``, ``min_travel`` and
+            ``max_steps_per_move``, as :func:`compare`'s (declared once in
+            ``khepera_lab::settings::JudgeSettings``, with :func:`compare`'s defaults).
 
     Returns:
         ``passed``, ``runs`` (start poses), ``test_moves`` (pooled avoidance moves),
@@ -275,17 +176,10 @@ def judge(
         or ``changes``), ``steps`` (control steps simulated) and the thresholds.
 
     Raises:
-        ConfigError: a setting out of its range, or an unknown reference name.
+        TypeError: a keyword that is not a setting of ``JudgeSettings``.
+        ConfigError: a setting out of its range or of the wrong type (the message names it), or
+            an unknown reference name.
         InputError: the callable returned something that is not an action.
         Exception: whatever the callable raised (the test stops there).
     """
-    return _core.judge(
-        policy,
-        arena=arena,
-        seed=seed,
-        test_moves=test_moves,
-        max_collisions=max_collisions,
-        min_positive=min_positive,
-        min_travel=min_travel,
-        max_steps_per_move=max_steps_per_move,
-    )
+    return _core.judge(policy, **settings)

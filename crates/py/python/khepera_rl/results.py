@@ -4,14 +4,17 @@
 from __future__ import annotations
 
 import importlib
-import os
-from collections.abc import Sequence
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 import numpy.typing as npt
 
 from khepera_rl import _core
+
+if TYPE_CHECKING:
+    from typing_extensions import Unpack
+
+    from khepera_rl._core import RunSettings
 
 
 class Table(dict[str, npt.NDArray[Any]]):
@@ -82,30 +85,7 @@ class RunResults(Table):
         )
 
 
-def run(
-    controller: str | _core.Learner,
-    *,
-    arena: str | os.PathLike[str] = "a4",
-    seeds: Sequence[int] | None = None,
-    steps: int = 1000,
-    iterations: int | None = None,
-    test_moves: int = 300,
-    max_steps_per_move: int = 50,
-    record_trace: bool = False,
-    dyna_planning: str = "seen-pairs",
-    cluster_forward: str = "one-fewer",
-    cluster_motion: str = "wheel-signs",
-    cluster_spread: str = "target",
-    braitenberg_rounding: str = "nearest",
-    wheel_noise: float | None = None,
-    sensor_gain_noise: float | None = None,
-    sensor_offset_noise: float | None = None,
-    forbid: str | os.PathLike[str] = "none",
-    reward: str = "paper",
-    reflexes: str = "none",
-    recipe: str = "paper",
-    robot_model: str = "khepera1",
-) -> RunResults:
+def run(controller: str | _core.Learner, **settings: Unpack[RunSettings]) -> RunResults:
     """Runs a controller, or trains a learner, once per seed, in parallel in Rust with the GIL
     released (Ctrl-C stops it).
 
@@ -115,57 +95,26 @@ def run(
             afresh per seed for ``iterations`` avoidance moves (default: the paper's budget)
             and then tested greedily for ``test_moves``; or a trained :class:`Learner`, run
             greedily for ``steps`` control steps.
-        arena: a built-in arena name (:func:`arena_names`) or a TOML file (a ``str`` or
-            ``os.PathLike`` path).
-        seeds: the runs' seeds (default ``0..4``): each seeds the start pose, the simulator's
-            noise and the learner.
-        steps: control steps of a controller run.
-        iterations: learning moves of a training.
-        test_moves: avoidance moves of the test after a training.
-        max_steps_per_move: a training phase gives up after this many control steps per
-            requested avoidance move.
-        record_trace: keep every pose in ``traces``.
-        dyna_planning, cluster_forward, cluster_motion: the readings of a learner trained
-            afresh (as :func:`compare`'s; a trained :class:`Learner` keeps its own).
-        braitenberg_rounding: ``"nearest"`` or ``"toward-zero"`` (figure 3's speeds to units).
-        wheel_noise, sensor_gain_noise, sensor_offset_noise: the simulator's noise (as
-            :func:`compare`'s; ``None``: the default).
-        forbid, reward, reflexes: section 8's remedies, as :func:`compare`'s (a trained
-            :class:`Learner` may be given ``reflexes`` here too).
-        recipe: ``"paper"`` or ``"forward"``, as :func:`compare`'s.
-        robot_model: ``"khepera1"`` or ``"epuck"``, as :func:`compare`'s.
+        **settings: the keyword settings, ``RunSettings`` of ``khepera_rl/_core.pyi``,
+            declared once with their defaults and ranges in
+            ``khepera_lab::settings::RunSettings``: ``arena`` (a name or a path), ``seeds`` (the
+            runs' seeds, default ``0..4``: each seeds the start pose, the simulator's noise and
+            the learner), ``steps`` (control steps of a controller run, default 1000),
+            ``iterations``, ``test_moves`` (default 300) and ``max_steps_per_move`` (default
+            50) of a training, ``record_trace`` (keep every pose in ``traces``), and, as
+            :func:`compare`'s, the readings of a learner trained afresh (a trained
+            :class:`Learner` keeps its own), ``braitenberg_rounding``, the simulator's
+            ``robot_model`` and noise, section 8's remedies (a trained :class:`Learner` may be
+            given ``reflexes`` here too) and the ``recipe``.
 
     Returns:
         A :class:`RunResults`: the summary table, with ``curves`` and ``traces``.
 
     Raises:
-        ConfigError: an unknown controller, a seed or count outside its range (a
-            ``ValueError``).
+        TypeError: a keyword that is not a setting of ``RunSettings``.
+        ConfigError: an unknown controller, a seed or count outside its range or a setting of
+            the wrong type (a ``ValueError``; the message names it).
         ArenaError: the arena cannot be loaded.
         MissingFileError: the arena file does not exist (a ``FileNotFoundError``).
     """
-    return RunResults.from_core(
-        _core.run(
-            controller,
-            arena=arena,
-            seeds=None if seeds is None else [int(s) for s in seeds],
-            steps=steps,
-            iterations=iterations,
-            test_moves=test_moves,
-            max_steps_per_move=max_steps_per_move,
-            record_trace=record_trace,
-            dyna_planning=dyna_planning,
-            cluster_forward=cluster_forward,
-            cluster_motion=cluster_motion,
-            cluster_spread=cluster_spread,
-            braitenberg_rounding=braitenberg_rounding,
-            wheel_noise=wheel_noise,
-            sensor_gain_noise=sensor_gain_noise,
-            sensor_offset_noise=sensor_offset_noise,
-            forbid=forbid,
-            reward=reward,
-            reflexes=reflexes,
-            recipe=recipe,
-            robot_model=robot_model,
-        )
-    )
+    return RunResults.from_core(_core.run(controller, **settings))

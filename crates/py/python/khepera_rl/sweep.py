@@ -29,18 +29,12 @@ from khepera_rl.errors import ConfigError
 
 REFERENCES = ("braitenberg", "random")
 
-# compare()'s and AgentConfig's defaults for the settings a row needs.
-_BUDGET = 5000
-_SECONDS_PER_MOVE = 0.4
+# compare()'s settings, with their defaults (declared once, in khepera_lab::settings).
+_COMPARE = _core.settings_defaults("compare")
 
-# compare()'s settings that a judge() of a reference takes too.
-_TEST_SETTINGS = (
-    "arena",
-    "test_moves",
-    "max_collisions",
-    "min_positive",
-    "min_travel",
-    "max_steps_per_move",
+# compare()'s settings that a judge() of a reference takes too (the seed is the cell's own).
+_TEST_SETTINGS = tuple(
+    k for k in _core.settings_defaults("judge") if k in _COMPARE and k != "seed"
 )
 
 # compare()'s settings that change a reference's test but that judge() does not take: a
@@ -52,12 +46,6 @@ _SIMULATION_SETTINGS = (
     "sensor_offset_noise",
     "braitenberg_rounding",
 )
-_DEFAULTS: dict[str, Any] = {
-    "wheel_noise": None,
-    "sensor_gain_noise": None,
-    "sensor_offset_noise": None,
-    "braitenberg_rounding": "nearest",
-}
 
 
 @dataclass(frozen=True)
@@ -94,7 +82,7 @@ def run_cell(cell: SweepCell) -> dict[str, Any]:
         return agent_cell(AgentConfig(cell.subject.removeprefix("sb3-"), **settings), cell.seed)
     if cell.subject in REFERENCES:
         unsupported = sorted(
-            k for k, v in settings.items() if k in _SIMULATION_SETTINGS and v != _DEFAULTS[k]
+            k for k, v in settings.items() if k in _SIMULATION_SETTINGS and v != _COMPARE[k]
         )
         if unsupported:
             raise ConfigError(
@@ -253,14 +241,14 @@ def sweep(
         summarize(
             group,
             seconds_per_move=float(
-                settings[str(group[0]["subject"])].get("seconds_per_move", _SECONDS_PER_MOVE)
+                settings[str(group[0]["subject"])].get("seconds_per_move", _COMPARE["seconds_per_move"])
             ),
         )
         for group in by_subject.values()
     ]
     qtable = next((r["median"] for r in rows if r["learner"] == "qtable"), None)
     for row in rows:
-        budget = int(settings[str(row["learner"])].get("budget", _BUDGET))
+        budget = int(settings[str(row["learner"])].get("budget", _COMPARE["budget"]))
         row["speed_up"], row["speed_up_kind"] = _speed_up(row, qtable, budget)
     total = int(sum(int(r["steps"]) for r in results))
     config = {"cells": [[c.subject, c.seed, c.settings] for c in cells]}
