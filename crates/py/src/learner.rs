@@ -6,7 +6,7 @@ use khepera_lab::experiment::train;
 use khepera_lab::learners::{AnyLearner, LearnerKind};
 use khepera_lab::recipe::Recipe as LabRecipe;
 use khepera_lab::remedy::Reflex;
-use khepera_lab::settings::{LearnerTrainSettings, LearnerTrainSetup, Trainee};
+use khepera_lab::settings::{LearnerSettings, LearnerTrainSettings, LearnerTrainSetup, Trainee};
 use khepera_lab::{LabError, OnLearn, Readings, StepOutcome};
 use khepera_sim::RobotModel;
 use numpy::ndarray::{Array1, Array2, Array3};
@@ -86,14 +86,15 @@ impl Build {
 }
 
 /// A learner of the avoidance behaviour (section 2-6 of the paper), by name: `Learner(name,
-/// seed=0, horizon=None, *, dyna_planning=..., cluster_forward=..., cluster_motion=...,
-/// cluster_spread=..., reflexes="none", recipe="paper", robot_model="khepera1")`.
+/// seed=0, horizon=None, **settings)`, the settings (`dyna_planning`, `cluster_forward`,
+/// `cluster_motion`, `cluster_spread`, `reflexes`, `recipe`, `robot_model`) being
+/// `khepera_lab::settings::LearnerSettings`.
 ///
 /// `robot_model` (`"khepera1"` or `"epuck"`) is the robot it learns for: `train` runs that
 /// robot's simulator, its Braitenberg reflex has that robot's weights, `save` writes a model
 /// of that robot and `load` refuses another robot's. `recipe` (`"paper"` or `"forward"`, as
-/// `run`'s) gives its reflex (the forward recipe's is `"braitenberg"`; `reflexes` other than
-/// `"none"` replaces it) and the default `forbid` and `reward` of `train`.
+/// `run`'s) gives its reflex (the forward recipe's is `"braitenberg"`; `reflexes`, given,
+/// replaces it) and the default `forbid` and `reward` of `train`.
 ///
 /// `seed` seeds its weights and its exploration (and, by default, the simulator of `train`).
 /// `horizon` is the number of learning moves over which its exploration fades to zero. Without
@@ -222,19 +223,13 @@ impl PyLearner {
 #[pymethods]
 impl PyLearner {
     #[new]
-    #[pyo3(signature = (name, seed = 0, horizon = None, *, dyna_planning = "seen-pairs", cluster_forward = "one-fewer", cluster_motion = "wheel-signs", cluster_spread = "target", reflexes = "none", recipe = "paper", robot_model = "khepera1"))]
-    #[allow(clippy::too_many_arguments)]
+    #[pyo3(signature = (name, seed = 0, horizon = None, **settings))]
     fn new(
+        py: Python<'_>,
         name: &str,
         #[pyo3(from_py_with = crate::convert::int)] seed: i128,
         #[pyo3(from_py_with = crate::convert::int_opt)] horizon: Option<i128>,
-        dyna_planning: &str,
-        cluster_forward: &str,
-        cluster_motion: &str,
-        cluster_spread: &str,
-        reflexes: &str,
-        recipe: &str,
-        robot_model: &str,
+        settings: Option<&Bound<'_, PyDict>>,
     ) -> PyResult<Self> {
         let kind = kind(name)?;
         let seed = convert::seed("seed", seed)?;
@@ -243,17 +238,11 @@ impl PyLearner {
             Some(h) => convert::count("horizon", h, 1)?,
             None => kind.paper_budget(),
         };
-        let robot = crate::readings::robot(robot_model)?;
-        let readings = Readings {
-            robot,
-            ..crate::readings::learner_readings(
-                dyna_planning,
-                cluster_forward,
-                cluster_motion,
-                cluster_spread,
-            )?
-        };
-        let settings = crate::readings::recipe_settings(recipe, "none", "paper", reflexes)?;
+        let settings: LearnerSettings = crate::settings::from_kwargs(py, "Learner", settings)?;
+        let robot = settings.robot_model;
+        let readings = settings.readings();
+        let recipe = settings.recipe;
+        let settings = settings.recipe();
         let build = Build {
             kind,
             readings,
@@ -261,7 +250,7 @@ impl PyLearner {
             steady: settings.steady,
         };
         let mut learner = Self::for_robot(build.build(seed, horizon), seed, robot);
-        learner.recipe = crate::readings::recipe(recipe)?;
+        learner.recipe = recipe;
         if given.is_none() {
             learner.open_horizon = Some(build);
         }

@@ -49,7 +49,7 @@ def test_a_bad_forbidden_sequence_file_names_line_and_field(tmp_path: Path) -> N
         k.KheperaAvoidEnv(forbid=str(path))
     with pytest.raises(k.ConfigError, match="unknown move"):
         k.compare(["qtable"], runs=1, budget=50, forbid=str(path))
-    with pytest.raises(k.ConfigError, match="reflexes must be one of"):
+    with pytest.raises(k.ConfigError, match="`reflexes`"):
         k.Learner("qtable", reflexes="instinct")
 
 
@@ -88,7 +88,7 @@ def test_the_forward_recipe_is_its_three_remedies() -> None:
     assert forward.equals(by_hand)  # type: ignore[attr-defined]
     assert not forward.equals(paper)  # type: ignore[attr-defined]
     assert cells(recipe="paper").equals(paper)  # type: ignore[attr-defined]
-    # A remedy not at the paper's value replaces the recipe's value of it.
+    # A remedy given replaces the recipe's value of it.
     assert cells(recipe="forward", reward="forward").equals(  # type: ignore[attr-defined]
         cells(forbid="shuttle", reward="forward", reflexes="braitenberg")
     )

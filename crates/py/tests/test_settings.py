@@ -53,6 +53,7 @@ CALLS: list[tuple[str, Callable[..., Any]]] = [
     ("judge", lambda **kw: k.judge("braitenberg", **kw)),
     ("run", lambda **kw: k.run("braitenberg", **kw)),
     ("train", lambda **kw: k.Learner("qtable").train(**kw)),
+    ("Learner", lambda **kw: k.Learner("qtable", **kw)),
 ]
 
 
@@ -90,11 +91,37 @@ def test_a_keyword_of_another_command_is_unknown_there() -> None:
         (lambda: k.run("qtable", max_steps_per_move=0), "max_steps_per_move"),
         (lambda: k.Learner("qtable").train(iterations="ten"), "iterations"),
         (lambda: k.Learner("qtable").train(recipe="fast"), "recipe"),
+        (lambda: k.Learner("cluster", cluster_spread="sideways"), "cluster_spread"),
+        (lambda: k.Learner("qtable", reflexes="instinct"), "reflexes"),
     ],
 )
 def test_a_bad_value_is_a_config_error_naming_its_setting(call: Callable[[], Any], field: str) -> None:
     with pytest.raises(k.ConfigError, match=f"`{field}`"):
         call()
+
+
+def test_a_learner_takes_the_readings_of_compare() -> None:
+    def trained(**kw: str) -> Any:
+        learner = k.Learner("cluster", seed=4, **kw)  # type: ignore[arg-type]
+        learner.train(iterations=200, test_moves=10)
+        return learner.q_table()
+    plain, shared = trained(), trained(cluster_spread="share")
+    assert np.array_equal(plain, trained(cluster_spread="target"))
+    assert not np.array_equal(plain, shared)
+
+
+
+def test_a_reflex_given_replaces_the_recipes_even_tabula_rasa() -> None:
+    situations = np.array([[0.9, 0.8, 0.0, 0.0, 0.0, 0.0, 0.3, 0.0],
+                           [0.0, 0.0, 0.2, 0.9, 0.9, 0.1, 0.0, 0.0],
+                           [0.0, 0.0, 0.0, 0.0, 0.5, 0.9, 0.0, 0.4]], dtype=np.float32)
+
+    def acts(**kw: str) -> Any:
+        return k.Learner("qtable", **kw).act(situations).tolist()  # type: ignore[arg-type]
+
+    assert acts(recipe="forward") == acts(reflexes="braitenberg")
+    assert acts(recipe="forward", reflexes="none") == acts()
+    assert acts(reflexes="braitenberg") != acts()
 
 
 def test_the_defaults_are_the_settings_of_the_command_line() -> None:

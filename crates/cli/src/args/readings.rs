@@ -2,7 +2,7 @@
 //! the experiment commands.
 
 use clap::{Args, ValueEnum};
-use khepera_lab::settings::{LearnerSettings, SimSettings};
+use khepera_lab::settings::{ReadingSettings, SimSettings};
 use khepera_sim::{RobotModel, SimConfig};
 use qlearn::Rounding;
 use qlearn::tabular::{DynaPlanning, ForwardCluster, MotionRule, Spread};
@@ -33,8 +33,8 @@ pub struct LearnerReadingArgs {
 
 impl LearnerReadingArgs {
     /// The settings these options select.
-    pub fn settings(&self) -> LearnerSettings {
-        LearnerSettings {
+    pub fn settings(&self) -> ReadingSettings {
+        ReadingSettings {
             dyna_planning: match self.dyna_planning {
                 DynaPlanningArg::SeenPairs => DynaPlanning::SeenPairs,
                 DynaPlanningArg::ActionsStay => DynaPlanning::ActionsStay,

@@ -5,7 +5,7 @@ use qlearn::Rounding;
 use serde::{Deserialize, Serialize};
 
 use super::{
-    CriterionSettings, LearnerSettings, RemedySettings, SettingsError, SimSettings, seeds,
+    CriterionSettings, ReadingSettings, RemedySettings, SettingsError, SimSettings, seeds,
 };
 use crate::LabError;
 use crate::compare::{CompareConfig, Horizon};
@@ -43,7 +43,7 @@ pub struct CompareSettings {
     pub braitenberg_rounding: Rounding,
     /// The learners' readings.
     #[serde(flatten)]
-    pub learner: LearnerSettings,
+    pub learner: ReadingSettings,
     /// The robot and the simulator's noise.
     #[serde(flatten)]
     pub sim: SimSettings,
@@ -68,7 +68,7 @@ impl Default for CompareSettings {
             seconds_per_move: config.seconds_per_move,
             curves: true,
             braitenberg_rounding: Rounding::default(),
-            learner: LearnerSettings::default(),
+            learner: ReadingSettings::default(),
             sim: SimSettings::default(),
             remedies: RemedySettings::default(),
         }

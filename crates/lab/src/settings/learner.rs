@@ -1,39 +1,44 @@
-//! The learners' readings of the text where it admits more than one (docs/REPRODUCTION.md,
-//! "Readings behind the remaining differences").
+//! `Learner`'s settings: what a learner is built with besides its kind, seed and horizon.
 
 use khepera_sim::RobotModel;
 use qlearn::Rounding;
-use qlearn::tabular::{DynaPlanning, ForwardCluster, MotionRule, Spread};
 use serde::{Deserialize, Serialize};
 
+use super::{ReadingSettings, RemedySettings};
 use crate::readings::Readings;
+use crate::recipe::{self, Recipe};
+use crate::remedy::Reflex;
 
-/// `dyna_planning`, `cluster_forward`, `cluster_motion`, `cluster_spread`: named as their
-/// types' serde forms name them (`seen-pairs`, `one-fewer`, ...). The defaults are the readings
-/// the text supports best.
+/// The readings a learner follows, its reflex, its recipe and its robot.
 #[derive(Debug, Clone, Copy, Default, PartialEq, Eq, Serialize, Deserialize)]
-#[serde(default)]
+#[serde(default, deny_unknown_fields)]
 pub struct LearnerSettings {
-    /// Dyna-Q's hypothetical experiences (section 3.4).
-    pub dyna_planning: DynaPlanning,
-    /// The members of a forward action's statistical cluster (section 3.3).
-    pub cluster_forward: ForwardCluster,
-    /// Which actions have statistical clusters (section 3.3).
-    pub cluster_motion: MotionRule,
-    /// How a reinforcement reaches a statistical cluster's members (section 3.3).
-    pub cluster_spread: Spread,
+    /// The learners' readings.
+    #[serde(flatten)]
+    pub readings: ReadingSettings,
+    /// The reflex it starts from, replacing the recipe's; `None`: the recipe's.
+    pub reflexes: Option<Reflex>,
+    /// The recipe of its reflex and drift fixes, and of its training's remedies.
+    pub recipe: Recipe,
+    /// The robot it learns for.
+    pub robot_model: RobotModel,
 }
 
 impl LearnerSettings {
-    /// The readings of a run of `robot`, its Braitenberg vehicle rounding as `rounding`.
-    pub fn resolve(&self, rounding: Rounding, robot: RobotModel) -> Readings {
-        Readings {
-            dyna_planning: self.dyna_planning,
-            cluster_forward: self.cluster_forward,
-            cluster_motion: self.cluster_motion,
-            cluster_spread: self.cluster_spread,
-            braitenberg_rounding: rounding,
-            robot,
+    /// The readings of the learner (its reflex's Braitenberg vehicle rounds to the nearest
+    /// unit).
+    pub fn readings(&self) -> Readings {
+        self.readings.resolve(Rounding::default(), self.robot_model)
+    }
+
+    /// The recipe's settings with the reflex given (the recipe's forbidden sequences and
+    /// reward rule are its training's, not the learner's).
+    pub fn recipe(&self) -> recipe::Settings {
+        RemedySettings {
+            recipe: self.recipe,
+            reflexes: self.reflexes,
+            ..RemedySettings::default()
         }
+        .resolve()
     }
 }

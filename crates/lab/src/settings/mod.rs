@@ -6,7 +6,7 @@
 //! ([`crate::experiment::RunConfig`], [`crate::compare::CompareConfig`], ...).
 //!
 //! A set is flat, as keyword arguments are: the pieces several commands share
-//! ([`LearnerSettings`], [`SimSettings`], [`RemedySettings`], [`CriterionSettings`],
+//! ([`ReadingSettings`], [`SimSettings`], [`RemedySettings`], [`CriterionSettings`],
 //! [`TrainSettings`]) are `#[serde(flatten)]`ed into the commands' sets. serde refuses
 //! `deny_unknown_fields` on a flattened piece (it would refuse its siblings' fields), so only
 //! the commands' sets deny unknown fields; the pieces are never deserialised alone.
@@ -17,6 +17,7 @@ mod error;
 mod judge;
 mod learner;
 mod learner_train;
+mod readings;
 mod remedies;
 mod run;
 mod sim;
@@ -28,6 +29,7 @@ pub use error::SettingsError;
 pub use judge::{JudgeSettings, JudgeSetup};
 pub use learner::LearnerSettings;
 pub use learner_train::{LearnerTrainSettings, LearnerTrainSetup, Trainee};
+pub use readings::ReadingSettings;
 pub use remedies::RemedySettings;
 pub use run::{RunSettings, RunSetup};
 pub use sim::SimSettings;

@@ -4,7 +4,7 @@ use khepera_sim::Arena;
 use qlearn::Rounding;
 use serde::{Deserialize, Serialize};
 
-use super::{LearnerSettings, RemedySettings, SettingsError, SimSettings, TrainSettings};
+use super::{ReadingSettings, RemedySettings, SettingsError, SimSettings, TrainSettings};
 use crate::LabError;
 use crate::experiment::RunConfig;
 use crate::recipe;
@@ -28,7 +28,7 @@ pub struct RunSettings {
     pub braitenberg_rounding: Rounding,
     /// The learners' readings.
     #[serde(flatten)]
-    pub learner: LearnerSettings,
+    pub learner: ReadingSettings,
     /// The robot and the simulator's noise.
     #[serde(flatten)]
     pub sim: SimSettings,
@@ -49,7 +49,7 @@ impl Default for RunSettings {
             train: TrainSettings::default(),
             record_trace: false,
             braitenberg_rounding: Rounding::default(),
-            learner: LearnerSettings::default(),
+            learner: ReadingSettings::default(),
             sim: SimSettings::default(),
             remedies: RemedySettings::default(),
         }

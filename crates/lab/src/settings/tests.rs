@@ -194,3 +194,19 @@ fn learner_train_defaults_are_the_training_of_before() {
     assert_eq!(setup.config.reward.rule, qlearn::RewardRule::Paper);
     assert_eq!(setup.config.seed, 9);
 }
+
+#[test]
+fn learner_defaults_are_the_learner_of_before() {
+    let s = LearnerSettings::default();
+    assert_eq!(s.readings(), Readings::default());
+    assert!(s.recipe().is_paper());
+    let forward: LearnerSettings =
+        serde_json::from_str(r#"{"recipe": "forward", "reflexes": "none"}"#).unwrap();
+    // The reflex given replaces the recipe's, even tabula rasa.
+    assert_eq!(
+        forward.recipe().remedies.reflexes,
+        crate::remedy::Reflex::None
+    );
+    let e = serde_json::from_str::<LearnerSettings>(r#"{"forbid": "none"}"#).unwrap_err();
+    assert!(e.to_string().contains("forbid"), "{e}");
+}

@@ -51,12 +51,18 @@ _Obs = npt.NDArray[np.float32]
 # there. Type-checking only: the native module checks the keywords itself.
 
 @type_check_only
-class LearnerSettings(TypedDict, total=False):
+class ReadingSettings(TypedDict, total=False):
     # The learners' readings of the text (docs/REPRODUCTION.md), as `khepera --dyna-planning`...
     dyna_planning: str  # "seen-pairs", "actions-stay" or "actions-like-real"
     cluster_forward: str  # "one-fewer" or "all-fewer"
     cluster_motion: str  # "wheel-signs" or "net-translation"
     cluster_spread: str  # "target" or "share"
+
+@type_check_only
+class LearnerSettings(ReadingSettings, total=False):
+    reflexes: str | None  # "none" or "braitenberg"; None: the recipe's
+    recipe: str  # "paper" or "forward"
+    robot_model: str  # "khepera1" or "epuck"
 
 @type_check_only
 class SimSettings(TypedDict, total=False):
@@ -89,7 +95,7 @@ class TrainSettings(TypedDict, total=False):
     max_steps_per_move: int
 
 @type_check_only
-class RunSettings(TrainSettings, LearnerSettings, SimSettings, RemedySettings, total=False):
+class RunSettings(TrainSettings, ReadingSettings, SimSettings, RemedySettings, total=False):
     arena: _Place
     seeds: Sequence[int] | None  # None: 0 to 4
     steps: int
@@ -107,7 +113,7 @@ class LearnerTrainSettings(TrainSettings, total=False):
     recipe: str | None  # None: the learner's
 
 @type_check_only
-class CompareSettings(CriterionSettings, LearnerSettings, SimSettings, RemedySettings, total=False):
+class CompareSettings(CriterionSettings, ReadingSettings, SimSettings, RemedySettings, total=False):
     arena: _Place
     test_arena: _Place | None
     runs: int
@@ -195,18 +201,7 @@ _Situation = npt.ArrayLike
 @final
 class Learner:
     def __new__(
-        cls,
-        name: str,
-        seed: int = 0,
-        horizon: int | None = None,
-        *,
-        dyna_planning: str = "seen-pairs",
-        cluster_forward: str = "one-fewer",
-        cluster_motion: str = "wheel-signs",
-        cluster_spread: str = "target",
-        reflexes: str = "none",
-        recipe: str = "paper",
-        robot_model: str = "khepera1",
+        cls, name: str, seed: int = 0, horizon: int | None = None, **settings: Unpack[LearnerSettings]
     ) -> Learner: ...
     @property
     def name(self) -> str: ...
