@@ -119,7 +119,7 @@ impl CompareArgs {
             // The figures and a suite need the curves and the learners the cells keep.
             curves: self.out.is_some() || self.suite.test_suite.is_some(),
             braitenberg_rounding: self.braitenberg_rounding.into(),
-            learner: self.readings.settings(),
+            readings: self.readings.settings(),
             sim: self.sim.settings(),
             remedies: self.remedies.to_settings(),
             ..defaults

@@ -43,7 +43,7 @@ pub struct CompareSettings {
     pub braitenberg_rounding: Rounding,
     /// The learners' readings.
     #[serde(flatten)]
-    pub learner: ReadingSettings,
+    pub readings: ReadingSettings,
     /// The robot and the simulator's noise.
     #[serde(flatten)]
     pub sim: SimSettings,
@@ -68,7 +68,7 @@ impl Default for CompareSettings {
             seconds_per_move: config.seconds_per_move,
             curves: true,
             braitenberg_rounding: Rounding::default(),
-            learner: ReadingSettings::default(),
+            readings: ReadingSettings::default(),
             sim: SimSettings::default(),
             remedies: RemedySettings::default(),
         }
@@ -138,7 +138,7 @@ impl CompareSettings {
         base.test_arena = test_arena;
         base.sim = self.sim.resolve()?;
         base.readings = self
-            .learner
+            .readings
             .resolve(self.braitenberg_rounding, self.sim.robot_model);
         let recipe = self.remedies.resolve();
         recipe.apply(&mut base)?;

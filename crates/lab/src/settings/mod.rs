@@ -5,6 +5,12 @@
 //! `resolve` turns a whole set into the experiment's configuration types
 //! ([`crate::experiment::RunConfig`], [`crate::compare::CompareConfig`], ...).
 //!
+//! The sets: [`RunSettings`], [`CompareSettings`], [`JudgeSettings`], and Python's
+//! [`LearnerSettings`] (a `Learner`'s construction) and [`LearnerTrainSettings`]
+//! (`Learner.train`); `khepera train` takes the pieces. Where the command line and Python
+//! differ, the type's default is Python's and the command's flag gives its own (`run`'s seeds
+//! are `--seed` and `--runs`; `compare` keeps its curves only for `--out` and suites).
+//!
 //! A set is flat, as keyword arguments are: the pieces several commands share
 //! ([`ReadingSettings`], [`SimSettings`], [`RemedySettings`], [`CriterionSettings`],
 //! [`TrainSettings`]) are `#[serde(flatten)]`ed into the commands' sets. serde refuses

@@ -28,7 +28,7 @@ pub struct RunSettings {
     pub braitenberg_rounding: Rounding,
     /// The learners' readings.
     #[serde(flatten)]
-    pub learner: ReadingSettings,
+    pub readings: ReadingSettings,
     /// The robot and the simulator's noise.
     #[serde(flatten)]
     pub sim: SimSettings,
@@ -49,7 +49,7 @@ impl Default for RunSettings {
             train: TrainSettings::default(),
             record_trace: false,
             braitenberg_rounding: Rounding::default(),
-            learner: ReadingSettings::default(),
+            readings: ReadingSettings::default(),
             sim: SimSettings::default(),
             remedies: RemedySettings::default(),
         }
@@ -99,7 +99,7 @@ impl RunSettings {
         base.record_trace = self.record_trace;
         base.sim = self.sim.resolve()?;
         base.readings = self
-            .learner
+            .readings
             .resolve(self.braitenberg_rounding, self.sim.robot_model);
         let recipe = self.remedies.resolve();
         recipe.apply(&mut base)?;

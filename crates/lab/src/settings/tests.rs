@@ -84,7 +84,7 @@ fn keywords_deserialise_into_their_fields() {
             "recipe": "forward", "reward": "forward", "wheel_noise": 0.1}"#,
     )
     .unwrap();
-    assert_eq!(s.learner.cluster_spread, Spread::Share);
+    assert_eq!(s.readings.cluster_spread, Spread::Share);
     assert_eq!(s.horizon, Horizon::Budget);
     assert_eq!(s.runs, 3);
     assert_eq!(s.criterion.min_travel, 0.0);
