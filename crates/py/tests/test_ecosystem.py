@@ -151,7 +151,7 @@ def test_a_missing_file_is_a_file_not_found_error(tmp_path: Path) -> None:
 def test_an_out_of_range_seed_is_a_value_error(seed: int) -> None:
     with pytest.raises(ValueError, match="seed must be an integer from 0 to"):
         k.Learner("qtable", seed=seed)
-    with pytest.raises(ValueError, match="seeds must be an integer from 0 to"):
+    with pytest.raises(ValueError, match="invalid setting `seeds`"):
         k.run("braitenberg", seeds=[seed], steps=5)
 
 

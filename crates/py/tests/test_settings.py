@@ -37,10 +37,13 @@ def test_compare_takes_every_reading_noise_and_remedy_keyword() -> None:
 
 def test_numpy_values_and_paths_are_taken_as_their_python_values(tmp_path: pathlib.Path) -> None:
     by_python = k.compare(["qtable"], runs=2, budget=100, seed=3, curves=False)
-    by_numpy = k.compare(["qtable"], runs=np.int64(2), budget=np.uint32(100),  # type: ignore[arg-type]
-                         seed=np.int32(3), curves=False)
+    by_numpy = k.compare(
+        ["qtable"], runs=np.int64(2), budget=np.uint32(100), seed=np.int32(3),  # type: ignore[arg-type]
+        curves=False,
+    )
     assert by_python.cells.to_pandas().equals(by_numpy.cells.to_pandas())
-    ran = k.run("braitenberg", seeds=np.arange(2, dtype=np.uint64), steps=50)  # type: ignore[arg-type]
+    seeds = np.arange(2, dtype=np.uint64)
+    ran = k.run("braitenberg", seeds=seeds, steps=50)  # type: ignore[arg-type]
     assert list(ran["seed"]) == [0, 1]
     assert list(k.run("braitenberg", seeds=(0, 1), steps=50)["seed"]) == [0, 1]
     arena = pathlib.Path(k.__file__).parent  # any os.PathLike reaches the arena loader
@@ -59,7 +62,8 @@ CALLS: list[tuple[str, Callable[..., Any]]] = [
 
 @pytest.mark.parametrize(("name", "call"), CALLS)
 def test_an_unknown_keyword_is_a_type_error_naming_it(name: str, call: Callable[..., Any]) -> None:
-    with pytest.raises(TypeError, match=rf"{name}\(\) got an unexpected keyword argument 'cluster_sprad'"):
+    unexpected = rf"{name}\(\) got an unexpected keyword argument 'cluster_sprad'"
+    with pytest.raises(TypeError, match=unexpected):
         call(cluster_sprad="share")
 
 
@@ -95,7 +99,9 @@ def test_a_keyword_of_another_command_is_unknown_there() -> None:
         (lambda: k.Learner("qtable", reflexes="instinct"), "reflexes"),
     ],
 )
-def test_a_bad_value_is_a_config_error_naming_its_setting(call: Callable[[], Any], field: str) -> None:
+def test_a_bad_value_is_a_config_error_naming_its_setting(
+    call: Callable[[], Any], field: str
+) -> None:
     with pytest.raises(k.ConfigError, match=f"`{field}`"):
         call()
 

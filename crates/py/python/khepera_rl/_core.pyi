@@ -201,7 +201,11 @@ _Situation = npt.ArrayLike
 @final
 class Learner:
     def __new__(
-        cls, name: str, seed: int = 0, horizon: int | None = None, **settings: Unpack[LearnerSettings]
+        cls,
+        name: str,
+        seed: int = 0,
+        horizon: int | None = None,
+        **settings: Unpack[LearnerSettings],
     ) -> Learner: ...
     @property
     def name(self) -> str: ...
