@@ -37,8 +37,10 @@ where
         // Alone, so that a value of the wrong kind is named by its keyword.
         let alone = PyDict::new(py);
         alone.set_item(&key, &value)?;
-        pythonize::depythonize::<T>(&alone)
-            .map_err(|e| errors::config(format!("invalid setting `{name}`: {e}")))?;
+        pythonize::depythonize::<T>(&alone).map_err(|e| {
+            let given = value.repr().map(|r| r.to_string()).unwrap_or_default();
+            errors::config(format!("invalid setting `{name}` = {given}: {e}"))
+        })?;
         plain.set_item(&key, value)?;
     }
     pythonize::depythonize::<T>(&plain).map_err(|e| errors::config(e.to_string()))

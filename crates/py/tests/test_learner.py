@@ -203,7 +203,7 @@ def test_readings_change_what_a_learner_updates() -> None:
     s[7] = 0.8  # three obstacles: 7 strict subsets
     assert wide.learn(s, (10, 10), 1.0, np.zeros(8, dtype=np.float32)) == 8
     assert k.Learner("cluster", seed=1).learn(s, (10, 10), 1.0, np.zeros(8, dtype=np.float32)) == 4
-    with pytest.raises(k.ConfigError, match="`dyna_planning`: unknown variant `nope`"):
+    with pytest.raises(k.ConfigError, match="`dyna_planning` = 'nope': unknown variant"):
         k.Learner("dyna", dyna_planning="nope")
     with pytest.raises(k.ConfigError, match="cluster_spread"):
         k.Learner("cluster", cluster_spread="nope")
