@@ -21,5 +21,6 @@ pub mod report;
 pub mod rows;
 pub mod runs;
 pub mod session;
+pub mod settings;
 pub mod stats;
 pub mod suite;

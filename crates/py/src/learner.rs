@@ -3,14 +3,13 @@
 use std::path::PathBuf;
 
 use khepera_lab::error::LabError;
-use khepera_lab::experiment::RunConfig;
-use khepera_lab::experiment::TrainConfig;
 use khepera_lab::learners::{AnyLearner, LearnerKind};
 use khepera_lab::observer::OnLearn;
 use khepera_lab::readings::Readings;
 use khepera_lab::recipe::Recipe as LabRecipe;
 use khepera_lab::reflex::Reflex;
 use khepera_lab::runs::train;
+use khepera_lab::settings::{LearnerSettings, LearnerTrainSettings, LearnerTrainSetup, Trainee};
 use khepera_sim::RobotModel;
 use numpy::ndarray::{Array1, Array2, Array3};
 use numpy::{IntoPyArray, PyArray1, PyArray2};
@@ -21,7 +20,7 @@ use qlearn::{Experience, Learner as _, Memory, Situation, Steady, WheelCommand};
 use serde::Serialize;
 
 use crate::convert;
-use crate::envs::{MAX_SPEED, resolve_arena};
+use crate::envs::MAX_SPEED;
 use crate::errors::{self, ModelError};
 use crate::results::Collector;
 use crate::work::interruptible;
@@ -102,14 +101,15 @@ impl Build {
 }
 
 /// A learner of the avoidance behaviour (section 2-6 of the paper), by name: `Learner(name,
-/// seed=0, horizon=None, *, dyna_planning=..., cluster_forward=..., cluster_motion=...,
-/// cluster_spread=..., reflexes="none", recipe="paper", robot_model="khepera1")`.
+/// seed=0, horizon=None, **settings)`, the settings (`dyna_planning`, `cluster_forward`,
+/// `cluster_motion`, `cluster_spread`, `reflexes`, `recipe`, `robot_model`) being
+/// `khepera_lab::settings::LearnerSettings`.
 ///
 /// `robot_model` (`"khepera1"` or `"epuck"`) is the robot it learns for: `train` runs that
 /// robot's simulator, its Braitenberg reflex has that robot's weights, `save` writes a model
 /// of that robot and `load` refuses another robot's. `recipe` (`"paper"` or `"forward"`, as
-/// `run`'s) gives its reflex (the forward recipe's is `"braitenberg"`; `reflexes` other than
-/// `"none"` replaces it) and the default `forbid` and `reward` of `train`.
+/// `run`'s) gives its reflex (the forward recipe's is `"braitenberg"`; `reflexes`, given,
+/// replaces it) and the default `forbid` and `reward` of `train`.
 ///
 /// `seed` seeds its weights and its exploration (and, by default, the simulator of `train`).
 /// `horizon` is the number of learning moves over which its exploration fades to zero. Without
@@ -238,19 +238,13 @@ impl PyLearner {
 #[pymethods]
 impl PyLearner {
     #[new]
-    #[pyo3(signature = (name, seed = 0, horizon = None, *, dyna_planning = "seen-pairs", cluster_forward = "one-fewer", cluster_motion = "wheel-signs", cluster_spread = "target", reflexes = "none", recipe = "paper", robot_model = "khepera1"))]
-    #[allow(clippy::too_many_arguments)]
+    #[pyo3(signature = (name, seed = 0, horizon = None, **settings))]
     fn new(
+        py: Python<'_>,
         name: &str,
         #[pyo3(from_py_with = crate::convert::int)] seed: i128,
         #[pyo3(from_py_with = crate::convert::int_opt)] horizon: Option<i128>,
-        dyna_planning: &str,
-        cluster_forward: &str,
-        cluster_motion: &str,
-        cluster_spread: &str,
-        reflexes: &str,
-        recipe: &str,
-        robot_model: &str,
+        settings: Option<&Bound<'_, PyDict>>,
     ) -> PyResult<Self> {
         let kind = kind(name)?;
         let seed = convert::seed("seed", seed)?;
@@ -259,17 +253,11 @@ impl PyLearner {
             Some(h) => convert::count("horizon", h, 1)?,
             None => kind.paper_budget(),
         };
-        let robot = crate::readings::robot(robot_model)?;
-        let readings = Readings {
-            robot,
-            ..crate::readings::learner_readings(
-                dyna_planning,
-                cluster_forward,
-                cluster_motion,
-                cluster_spread,
-            )?
-        };
-        let settings = crate::readings::recipe_settings(recipe, "none", "paper", reflexes)?;
+        let settings: LearnerSettings = crate::settings::from_kwargs(py, "Learner", settings)?;
+        let robot = settings.robot_model;
+        let readings = settings.readings();
+        let recipe = settings.recipe;
+        let settings = settings.recipe();
         let build = Build {
             kind,
             readings,
@@ -277,7 +265,7 @@ impl PyLearner {
             steady: settings.steady,
         };
         let mut learner = Self::for_robot(build.build(seed, horizon), seed, robot);
-        learner.recipe = crate::readings::recipe(recipe)?;
+        learner.recipe = recipe;
         if given.is_none() {
             learner.open_horizon = Some(build);
         }
@@ -408,52 +396,28 @@ impl PyLearner {
     /// A learner built without a `horizon` that has neither acted nor learned yet explores over
     /// these `iterations` (see the class). The simulator is the learner's robot's. `recipe`
     /// (by default the learner's) gives the forbidden sequences and the reward rule; `forbid`
-    /// and `reward` other than the paper's replace the recipe's (the reflex is the
-    /// constructor's). Returns a `RunResults`, as `run` does: the summary (a `learning` and a
-    /// `test` row), with `curves`. `arena`, `test_arena` and `forbid` take a name or a path
-    /// (`str` or `os.PathLike`).
-    #[pyo3(signature = (arena = crate::convert::Place::named("a4"), iterations = None, test_moves = 300, seed = None, max_steps_per_move = 50, record_trace = false, test_arena = None, *, forbid = crate::convert::Place::named("none"), reward = "paper", recipe = None))]
-    #[allow(clippy::too_many_arguments)]
+    /// and `reward`, when given, replace the recipe's (the reflex is the constructor's).
+    /// Returns a `RunResults`, as `run` does: the summary (a `learning` and a `test` row), with
+    /// `curves`. `arena`, `test_arena` and `forbid` take a name or a path (`str` or
+    /// `os.PathLike`). The settings are `khepera_lab::settings::LearnerTrainSettings`.
+    #[pyo3(signature = (**settings))]
     fn train<'py>(
         slf: &Bound<'_, Self>,
         py: Python<'py>,
-        arena: crate::convert::Place,
-        #[pyo3(from_py_with = crate::convert::int_opt)] iterations: Option<i128>,
-        #[pyo3(from_py_with = crate::convert::int)] test_moves: i128,
-        #[pyo3(from_py_with = crate::convert::int_opt)] seed: Option<i128>,
-        #[pyo3(from_py_with = crate::convert::int)] max_steps_per_move: i128,
-        record_trace: bool,
-        test_arena: Option<crate::convert::Place>,
-        forbid: crate::convert::Place,
-        reward: &str,
-        recipe: Option<&str>,
+        settings: Option<&Bound<'py, PyDict>>,
     ) -> PyResult<Bound<'py, PyAny>> {
-        let arena = arena.as_str();
-        let test_arena = test_arena.as_ref().map(crate::convert::Place::as_str);
-        let forbid = forbid.as_str();
+        let settings: LearnerTrainSettings = crate::settings::from_kwargs(py, "train", settings)?;
         let mut this = Self::write(slf)?;
-        let seed = match seed {
-            Some(s) => convert::seed("seed", s)?,
-            None => this.seed,
+        let trainee = Trainee {
+            kind: this.inner.kind(),
+            seed: this.seed,
+            robot: this.robot,
+            recipe: this.recipe,
         };
-        let mut config = RunConfig::new(resolve_arena(arena)?, seed);
-        config.test_arena = test_arena.map(resolve_arena).transpose()?;
-        config.record_trace = record_trace;
-        config.readings.robot = this.robot;
-        config.sim = this.robot.sim_config();
-        let recipe = recipe.unwrap_or(this.recipe.name());
-        config.reward = crate::readings::recipe_settings(recipe, forbid, reward, "none")?
-            .remedies
-            .reward(qlearn::RewardConfig::default())
-            .map_err(errors::lab)?;
-        let train_config = TrainConfig {
-            iterations: match iterations {
-                Some(n) => convert::count("iterations", n, 0)?,
-                None => this.inner.kind().paper_budget(),
-            },
-            test_moves: convert::count("test_moves", test_moves, 0)?,
-            max_steps_per_move: convert::count("max_steps_per_move", max_steps_per_move, 1)?,
-        };
+        let LearnerTrainSetup {
+            config,
+            train: train_config,
+        } = settings.resolve(trainee).map_err(errors::lab)?;
         // A learner built without a horizon explores over this training, as one trained by
         // `run` or `khepera train` for as many iterations does.
         if let Some(build) = this.open_horizon.take() {
