@@ -31,7 +31,9 @@ step "one build: the main job's binary is the one the tests built"
 # The feature pins (crates/khepera-sim/Cargo.toml, crates/cli/Cargo.toml) make `cargo run -p cli`
 # (README's main job) resolve every crate as `cargo test` does; if they drift, a fresh machine
 # compiles the workspace twice.
-if cargo build -p cli 2>&1 | tee /dev/stderr | grep -q '^ *Compiling '; then
+cli_build=$(cargo build -p cli 2>&1)
+printf '%s\n' "$cli_build"
+if grep -q '^ *Compiling ' <<<"$cli_build"; then
     echo "cargo build -p cli compiled crates that cargo test had built: a feature pin drifted" >&2
     exit 1
 fi
