@@ -44,18 +44,6 @@ fn info<'a>(config: &'a RunConfig, description: &'a RunDescription) -> Recording
     }
 }
 
-/// The description of the benched run.
-fn describe(config: &RunConfig) -> RunDescription {
-    RunDescription {
-        arena: config.arena.name.clone(),
-        seed: config.seed,
-        sim: Some(config.sim.clone()),
-        arbiter: config.arbiter,
-        reward: config.reward,
-        command: CommandSettings::BenchRecord { steps: STEPS },
-    }
-}
-
 /// The Braitenberg run recorded into `recorder`, the file completed (`finish`) before it returns.
 fn recorded_run<W: Write + Seek + Send + 'static>(
     config: &RunConfig,
@@ -76,7 +64,7 @@ fn recorded_run<W: Write + Seek + Send + 'static>(
 
 fn bench(c: &mut Criterion) {
     let config = config();
-    let json = describe(&config);
+    let json = RunDescription::of_run(&config, CommandSettings::BenchRecord { steps: STEPS });
     let dir = tempfile::tempdir().expect("temporary directory");
     let path = dir.path().join("bench.mcap");
     let mut group = c.benchmark_group(format!("braitenberg in a4, {STEPS} steps"));

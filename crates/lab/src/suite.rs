@@ -295,30 +295,26 @@ pub fn test_suite(
             let (mut learned, mut reference) = (Pool::default(), Pool::default());
             for &(seed, learner) in learners {
                 for index in 0..arena.starts.len() {
+                    let run =
+                        |avoid: &mut dyn FnMut(&qlearn::Situation) -> qlearn::WheelCommand| {
+                            frozen_run(
+                                config,
+                                arena,
+                                seed,
+                                index,
+                                test_moves,
+                                max_steps_per_move,
+                                avoid,
+                            )
+                        };
                     let mut frozen = learner.clone();
                     let mut reflex = 0u32;
-                    let i = frozen_run(
-                        config,
-                        arena,
-                        seed,
-                        index,
-                        test_moves,
-                        max_steps_per_move,
-                        &mut |s| frozen_act(config, &mut frozen, s, &mut reflex),
-                    )?;
+                    let i = run(&mut |s| frozen_act(config, &mut frozen, s, &mut reflex))?;
                     let mut one = Pool::default();
                     one.add(&i, counting.then_some(reflex));
                     learned.merge(&one);
                     let mut avoider = vehicle(config);
-                    let i = frozen_run(
-                        config,
-                        arena,
-                        seed,
-                        index,
-                        test_moves,
-                        max_steps_per_move,
-                        &mut |s| avoider.decide(s),
-                    )?;
+                    let i = run(&mut |s| avoider.decide(s))?;
                     reference.add(&i, None);
                 }
             }

@@ -20,7 +20,8 @@ import argparse
 import os
 import time
 import timeit
-from collections.abc import Callable
+from collections.abc import Callable, Mapping
+from typing import TypeVar
 
 import numpy as np
 
@@ -28,6 +29,7 @@ import khepera_rl as k
 from khepera_rl import _core
 
 ENDLESS = 2**32 - 1
+K = TypeVar("K")
 
 
 def fixed_step(n: int) -> None:
@@ -42,21 +44,36 @@ def fixed_step(n: int) -> None:
             print(f"raw, {n:3} envs, copy={copy!s:5} {name:18} {best:8.2f} us")
 
 
+def taking_turns(subjects: Mapping[K, Callable[[np.ndarray], object]], n: int,
+                 chunks: int) -> dict[K, float]:
+    """The seconds each subject spends on the same ``chunks`` random chunks of 64 action rows
+    for ``n`` environments, the subjects taking turns chunk by chunk."""
+    rng = np.random.default_rng(0)
+    spent = dict.fromkeys(subjects, 0.0)
+    for _ in range(chunks):
+        rows = rng.integers(0, 25, size=(64, n), dtype=np.int64)
+        for name, run in subjects.items():
+            start = time.perf_counter()
+            run(rows)
+            spent[name] += time.perf_counter() - start
+    return spent
+
+
+def stepping(core: _core.VecEnvCore) -> Callable[[np.ndarray], None]:
+    def run(rows: np.ndarray) -> None:
+        for row in rows:
+            core.step(row)
+
+    return run
+
+
 def paired(n: int, chunks: int) -> None:
     cores = {}
     for copy in (True, False):
         env = k.KheperaAvoidVectorEnv(n, copy=copy, max_episode_steps=ENDLESS)
         env.reset(seed=0)
         cores[copy] = env._core
-    rng = np.random.default_rng(0)
-    spent = dict.fromkeys(cores, 0.0)
-    for _ in range(chunks):
-        chunk = rng.integers(0, 25, size=(64, n), dtype=np.int64)
-        for copy, core in cores.items():
-            start = time.perf_counter()
-            for row in chunk:
-                core.step(row)
-            spent[copy] += time.perf_counter() - start
+    spent = taking_turns({copy: stepping(core) for copy, core in cores.items()}, n, chunks)
     for copy, s in spent.items():
         print(f"avoidance, {n} envs, copy={copy!s:5} step {s / (chunks * 64) * 1e6:8.1f} us")
 
@@ -73,14 +90,7 @@ def lockstep(n: int, chunks: int) -> None:
         "rollout per row": lambda rows: [b._core.rollout(r[None]) for r in rows],
         "step, copy=False": lambda rows: [c.step(r) for r in rows],
     }
-    rng = np.random.default_rng(0)
-    spent = dict.fromkeys(subjects, 0.0)
-    for _ in range(chunks):
-        rows = rng.integers(0, 25, size=(64, n), dtype=np.int64)
-        for name, run in subjects.items():
-            start = time.perf_counter()
-            run(rows)
-            spent[name] += time.perf_counter() - start
+    spent = taking_turns(subjects, n, chunks)
     base = spent["rollout of a chunk"]
     for name, s in spent.items():
         print(f"lockstep, {n} envs, {name:18} {s / (chunks * 64) * 1e6:7.1f} us a row, "

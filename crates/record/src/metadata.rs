@@ -10,7 +10,7 @@
 use std::collections::BTreeMap;
 
 use khepera_lab::compare::CompareConfig;
-use khepera_lab::experiment::TrainConfig;
+use khepera_lab::experiment::{RunConfig, TrainConfig};
 use khepera_lab::report::ModelReport;
 use khepera_sim::{Pose, RobotModel, SimConfig};
 use qlearn::{Arbiter, RewardConfig};
@@ -35,6 +35,21 @@ pub struct RunDescription {
     /// The command that made the recording, and its own settings.
     #[serde(flatten)]
     pub command: CommandSettings,
+}
+
+impl RunDescription {
+    /// The description of a run of `config` made by `command`: the command's own settings
+    /// plus the arena, the seed, the simulator, the arbitration and the reinforcement function.
+    pub fn of_run(config: &RunConfig, command: CommandSettings) -> Self {
+        Self {
+            arena: config.arena.name.clone(),
+            seed: config.seed,
+            sim: Some(config.sim.clone()),
+            arbiter: config.arbiter,
+            reward: config.reward,
+            command,
+        }
+    }
 }
 
 /// The recording command's own settings, tagged by `command`.

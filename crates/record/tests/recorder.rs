@@ -31,14 +31,7 @@ fn info<'a>(
 
 /// The description of a run of `config` recorded for `steps` steps.
 fn describe(config: &RunConfig, steps: u32) -> RunDescription {
-    RunDescription {
-        arena: config.arena.name.clone(),
-        seed: config.seed,
-        sim: Some(config.sim.clone()),
-        arbiter: config.arbiter,
-        reward: config.reward,
-        command: CommandSettings::BenchRecord { steps },
-    }
+    RunDescription::of_run(config, CommandSettings::BenchRecord { steps })
 }
 
 fn a4(seed: u64) -> RunConfig {

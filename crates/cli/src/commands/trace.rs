@@ -19,21 +19,8 @@ use crate::output;
 /// The program's version, as written in recordings.
 pub const VERSION: &str = env!("CARGO_PKG_VERSION");
 
-/// The full configuration of a run, for the metadata: the command's own settings plus the
-/// arena, the seed, the simulator, the arbitration and the reinforcement function.
-pub fn description(config: &RunConfig, command: CommandSettings) -> RunDescription {
-    RunDescription {
-        arena: config.arena.name.clone(),
-        seed: config.seed,
-        sim: Some(config.sim.clone()),
-        arbiter: config.arbiter,
-        reward: config.reward,
-        command,
-    }
-}
-
 /// Opens the recording of the run `config` describes, made by `command`: the metadata holds
-/// the full configuration ([`description`]) and `note`.
+/// the full configuration ([`RunDescription::of_run`]) and `note`.
 pub fn open_recorder(
     path: &Path,
     config: &RunConfig,
@@ -51,7 +38,7 @@ pub fn open_outputs(
     note: &str,
     command: CommandSettings,
 ) -> anyhow::Result<Recorder> {
-    let full = description(config, command);
+    let full = RunDescription::of_run(config, command);
     let info = RecordingInfo {
         arena: &config.arena,
         sim: &config.sim,
