@@ -3,6 +3,7 @@
 //! schema in the file, and a torn file (a killed writer) still reads up to its last completed chunk.
 
 use std::collections::BTreeMap;
+use std::path::Path;
 
 use khepera_lab::experiment::{ControllerKind, RunConfig, TrainConfig};
 use khepera_lab::learners::LearnerKind;
@@ -32,6 +33,30 @@ fn info<'a>(
 /// The description of a run of `config` recorded for `steps` steps.
 fn describe(config: &RunConfig, steps: u32) -> RunDescription {
     RunDescription::of_run(config, CommandSettings::BenchRecord { steps })
+}
+
+/// Records `steps` steps of the `kind` controller seeded `seed`, run as `config`, to a finished
+/// file at `path` whose metadata describes a run of `described` steps.
+fn record_finished(
+    path: &Path,
+    config: &RunConfig,
+    described: u32,
+    steps: u32,
+    kind: ControllerKind,
+    seed: u64,
+) {
+    let json = describe(config, described);
+    let mut recorder = Recorder::create(path, &info(&config.arena, config, &json)).unwrap();
+    let mut controller = kind.build(seed);
+    record_controller(
+        config,
+        steps,
+        controller.as_mut(),
+        kind.name(),
+        &mut recorder,
+    )
+    .unwrap();
+    recorder.finish().unwrap();
 }
 
 fn a4(seed: u64) -> RunConfig {
@@ -243,17 +268,7 @@ fn every_message_decodes_by_its_schema() {
     // `cluttered` has every kind of obstacle.
     let mut config = RunConfig::new(Arena::resolve("cluttered").unwrap(), 1);
     config.record_trace = false;
-    let json = describe(&config, 0);
-    let mut recorder = Recorder::create(&path, &info(&config.arena, &config, &json)).unwrap();
-    record_controller(
-        &config,
-        50,
-        ControllerKind::Random.build(1).as_mut(),
-        "random",
-        &mut recorder,
-    )
-    .unwrap();
-    recorder.finish().unwrap();
+    record_finished(&path, &config, 0, 50, ControllerKind::Random, 1);
     let rec = Recording::open(&path).unwrap();
     for (topic, schema_name) in topics::ALL {
         assert_eq!(rec.schemas[topic], schema_name);
@@ -334,17 +349,7 @@ fn the_foxglove_layout_names_recorded_fields() {
     let dir = tempfile::tempdir().unwrap();
     let path = dir.path().join("layout.mcap");
     let config = a4(1);
-    let json = describe(&config, 0);
-    let mut recorder = Recorder::create(&path, &info(&config.arena, &config, &json)).unwrap();
-    record_controller(
-        &config,
-        5,
-        ControllerKind::Braitenberg.build(1).as_mut(),
-        "braitenberg",
-        &mut recorder,
-    )
-    .unwrap();
-    recorder.finish().unwrap();
+    record_finished(&path, &config, 0, 5, ControllerKind::Braitenberg, 1);
     let bytes = std::fs::read(&path).unwrap();
     let summary = mcap::read::Summary::read(&bytes).unwrap().unwrap();
     let types: BTreeMap<String, prost_reflect::MessageDescriptor> = summary
@@ -554,17 +559,7 @@ fn recordings_of_the_same_seed_are_the_same_bytes() {
     let record = |name: &str, seed: u64| {
         let path = dir.path().join(name);
         let config = a4(seed);
-        let json = describe(&config, 0);
-        let mut recorder = Recorder::create(&path, &info(&config.arena, &config, &json)).unwrap();
-        record_controller(
-            &config,
-            200,
-            ControllerKind::Braitenberg.build(seed).as_mut(),
-            "braitenberg",
-            &mut recorder,
-        )
-        .unwrap();
-        recorder.finish().unwrap();
+        record_finished(&path, &config, 0, 200, ControllerKind::Braitenberg, seed);
         std::fs::read(path).unwrap()
     };
     let (a, b, other) = std::thread::scope(|s| {
@@ -610,17 +605,7 @@ fn a_recording_made_before_step_reads_as_the_same_run_recorded_now() {
     let dir = tempfile::tempdir().unwrap();
     let path = dir.path().join("now.mcap");
     let config = RunConfig::new(Arena::resolve("cluttered").unwrap(), 3);
-    let json = describe(&config, 40);
-    let mut recorder = Recorder::create(&path, &info(&config.arena, &config, &json)).unwrap();
-    record_controller(
-        &config,
-        40,
-        ControllerKind::Braitenberg.build(3).as_mut(),
-        "braitenberg",
-        &mut recorder,
-    )
-    .unwrap();
-    recorder.finish().unwrap();
+    record_finished(&path, &config, 40, 40, ControllerKind::Braitenberg, 3);
     let now = Recording::open(&path).unwrap();
     assert_eq!(now.counts[topics::STEP], 40);
     assert_eq!(now.poses, old.poses);
