@@ -47,13 +47,29 @@ impl StepView {
     /// A step of a run without learning: a fixed controller's or a frozen model's
     /// ([`Phase::Run`], no update, no exploration).
     pub fn run(step: u64, outcome: StepOutcome, pose: Pose) -> Self {
+        Self::of(Phase::Run, step, outcome, pose, None)
+    }
+
+    /// A learning step ([`Phase::Learning`], exploration on).
+    pub fn learning(step: u64, outcome: StepOutcome, pose: Pose, reflex: Option<bool>) -> Self {
+        Self::of(Phase::Learning, step, outcome, pose, reflex)
+    }
+
+    /// A step of the test after learning ([`Phase::Test`], the learner frozen, no
+    /// exploration).
+    pub fn test(step: u64, outcome: StepOutcome, pose: Pose, reflex: Option<bool>) -> Self {
+        Self::of(Phase::Test, step, outcome, pose, reflex)
+    }
+
+    /// A step of `phase`: only learning explores.
+    fn of(phase: Phase, step: u64, outcome: StepOutcome, pose: Pose, reflex: Option<bool>) -> Self {
         Self {
-            phase: Phase::Run,
+            phase,
             step,
             outcome,
             pose,
-            explore: false,
-            reflex: None,
+            explore: phase == Phase::Learning,
+            reflex,
         }
     }
 }

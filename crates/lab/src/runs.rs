@@ -9,12 +9,12 @@ use crate::drive::{drive, frozen_act};
 use crate::error::LabError;
 use crate::experiment::{RunConfig, RunResult, TrainConfig, TrainResult, draw_start};
 use crate::learners::{AnyLearner, LearnerKind};
-use crate::observer::{OnLearn, Phase, StepView};
+use crate::observer::{OnLearn, StepView};
 
 use crate::suite::Episodes;
 
 /// Runs `controller` for `steps` control steps, showing every step to `observer` (phase
-/// [`Phase::Run`], no learner; `&mut ()` watches nothing).
+/// [`Phase::Run`](crate::observer::Phase::Run), no learner; `&mut ()` watches nothing).
 pub fn run_controller<O: Observer<StepView, dyn Learner> + ?Sized>(
     config: &RunConfig,
     steps: u32,
@@ -77,14 +77,12 @@ where
             l.act(s, true)
         });
         learning.record(&outcome, session.pose(), config);
-        let view = StepView {
-            phase: Phase::Learning,
+        let view = StepView::learning(
             step,
             outcome,
-            pose: session.pose(),
-            explore: true,
-            reflex: learning.reflex_moves.map(|_| reflex > before),
-        };
+            session.pose(),
+            learning.reflex_moves.map(|_| reflex > before),
+        );
         observer.step(&view, Some(&*learner))?;
         Ok(Continue(()))
     })?;
@@ -109,14 +107,12 @@ where
         let before = reflex;
         let outcome = session.step(&mut |s| frozen_act(config, &mut *learner, s, &mut reflex));
         test.record(&outcome, session.pose(), config);
-        let view = StepView {
-            phase: Phase::Test,
-            step: steps + test_step,
+        let view = StepView::test(
+            steps + test_step,
             outcome,
-            pose: session.pose(),
-            explore: false,
-            reflex: test.reflex_moves.map(|_| reflex > before),
-        };
+            session.pose(),
+            test.reflex_moves.map(|_| reflex > before),
+        );
         observer.step(&view, Some(&*learner))?;
         Ok(Continue(()))
     })?;
@@ -133,7 +129,7 @@ where
 }
 
 /// Runs a trained `learner` greedily (exploration off, no learning) for `steps` control steps,
-/// showing every step to `observer` (phase [`Phase::Run`]).
+/// showing every step to `observer` (phase [`Phase::Run`](crate::observer::Phase::Run)).
 pub fn run_learner<L: Learner + ?Sized, O: Observer<StepView, L> + ?Sized>(
     config: &RunConfig,
     steps: u32,

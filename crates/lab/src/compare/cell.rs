@@ -14,7 +14,7 @@ use crate::drive::{drive, frozen_act};
 use crate::error::LabError;
 use crate::experiment::{ControllerKind, CurvePoint, RunConfig};
 use crate::learners::{AnyLearner, LearnerKind};
-use crate::observer::{Phase, StepView};
+use crate::observer::StepView;
 use crate::session::Session;
 
 /// A row of the comparison: a learner, or a fixed reference controller.
@@ -400,14 +400,7 @@ fn learn_from(
             if outcome.learned && config.keep_details {
                 curve.push(CurvePoint::from(&outcome.indicators));
             }
-            let view = StepView {
-                phase: Phase::Learning,
-                step,
-                outcome,
-                pose: session.pose(),
-                explore: true,
-                reflex: relieved.then_some(chose),
-            };
+            let view = StepView::learning(step, outcome, session.pose(), relieved.then_some(chose));
             observer.step(&view, Some(&learner))?;
             Ok::<_, LabError>(Continue(()))
         })?;
