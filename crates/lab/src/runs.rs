@@ -95,8 +95,9 @@ where
         let arena = config.tested_in();
         let start = draw_start(arena, "test-arena", config.seed)?;
         session
-            .restart(arena, config.sim.clone(), start, test_seed(config.seed, 0))
+            .relocate(arena, config.sim.clone(), start, test_seed(config.seed, 0))
             .map_err(LabError::from)?;
+        session.new_phase();
     } else {
         session.reset_indicators();
     }

@@ -31,19 +31,11 @@ impl Session {
         })
     }
 
-    /// Moves the robot to `start` in another `arena` (a new simulator, seeded `seed`) for a new
-    /// phase of the same run ([`Episode::new_phase`]): the indicators restart and no recent move
-    /// is remembered, as in a new session, but the learning updates go on counting.
-    pub fn restart(
-        &mut self,
-        arena: &Arena,
-        sim: SimConfig,
-        start: Pose,
-        seed: u64,
-    ) -> Result<(), khepera_sim::ArenaError> {
-        self.relocate(arena, sim, start, seed)?;
+    /// Starts a new phase of the same run ([`Episode::new_phase`]), e.g. the test after
+    /// learning once [`Session::relocate`] has moved the robot: the indicators restart and no
+    /// recent move is remembered, as in a new session, but the learning updates go on counting.
+    pub fn new_phase(&mut self) {
         self.episode.new_phase();
-        Ok(())
     }
 
     /// Moves the robot to `start` in another `arena` (a new simulator, seeded `seed`), keeping
