@@ -23,6 +23,12 @@ fn succeeded(out: &Output) -> Value {
 }
 
 /// A Q table trained briefly in `a4`, saved to `dir/q.kmodel`.
+/// The log times of the messages on `topic` of the recording `mcap`, in order.
+fn stamps(mcap: &Path, topic: &str) -> Vec<u64> {
+    let messages = read::messages(mcap, topic).unwrap();
+    messages.iter().map(|(t, _)| *t).collect()
+}
+
 fn trained_model(dir: &Path) -> String {
     let model = dir.join("q.kmodel");
     common::train_qtable(&model, &["--iterations", "300", "--test-moves", "10"]);
@@ -124,17 +130,9 @@ fn a_learning_model_on_a_serial_robot_is_recorded_move_by_move() {
     let times: Vec<u64> = learner.iter().map(|(t, _)| *t).collect();
     let expected: Vec<u64> = (1..=moves).map(|k| k * 20_000_000).collect();
     assert_eq!(times, expected);
-    let steps: Vec<u64> = read::messages(&mcap, topics::STEP)
-        .unwrap()
-        .iter()
-        .map(|(t, _)| *t)
-        .collect();
+    let steps = stamps(&mcap, topics::STEP);
     assert_eq!(steps, expected);
-    let poses: Vec<u64> = read::messages(&mcap, topics::POSE)
-        .unwrap()
-        .iter()
-        .map(|(t, _)| *t)
-        .collect();
+    let poses = stamps(&mcap, topics::POSE);
     assert_eq!(poses[0], 0);
     assert!(poses[1..].iter().all(|t| expected.contains(t)), "{poses:?}");
     assert_eq!(poses.last(), expected.last());
