@@ -5,7 +5,7 @@ use serde::{Deserialize, Serialize};
 use super::coding::BACK_BITS;
 use super::coding::SITUATIONS;
 use super::motion::{Motion, MotionRule};
-use super::table::{QTableConfig, Table, table_learner_methods};
+use super::table::{QTableConfig, Table, table_learner_methods, table_part};
 use crate::command::WheelCommand;
 use crate::error::ConfigError;
 use crate::exploration::Exploration;
@@ -85,14 +85,7 @@ impl ClusteringConfig {
         self.table().validate()
     }
 
-    /// The look-up table's part of the configuration.
-    pub fn table(&self) -> QTableConfig {
-        QTableConfig {
-            beta: self.beta,
-            gamma: self.gamma,
-            exploration: self.exploration,
-        }
-    }
+    table_part!();
 }
 
 /// The situation codes a move updates: the world situation first, then the rest of its

@@ -4,7 +4,7 @@
 use serde::{Deserialize, Serialize};
 
 use super::model::{Model, ModelError, UncheckedModel};
-use super::table::{QTableConfig, Table, table_learner_methods};
+use super::table::{QTableConfig, Table, table_learner_methods, table_part};
 use crate::actions::ACTIONS;
 use crate::command::WheelCommand;
 use crate::error::ConfigError;
@@ -97,14 +97,7 @@ impl DynaQConfig {
         Ok(())
     }
 
-    /// The look-up table's part of the configuration.
-    pub fn table(&self) -> QTableConfig {
-        QTableConfig {
-            beta: self.beta,
-            gamma: self.gamma,
-            exploration: self.exploration,
-        }
-    }
+    table_part!();
 }
 
 /// The capacity of [`DynaQ`]'s world model, in situation-action pairs (of 6,400).

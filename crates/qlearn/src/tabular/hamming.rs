@@ -3,7 +3,7 @@
 use serde::{Deserialize, Serialize};
 
 use super::neighbourhood::Neighbourhood;
-use super::table::{QTableConfig, Table, table_learner_methods};
+use super::table::{QTableConfig, Table, table_learner_methods, table_part};
 use crate::command::WheelCommand;
 use crate::error::ConfigError;
 use crate::exploration::Exploration;
@@ -51,14 +51,7 @@ impl HammingConfig {
         self.table().validate()
     }
 
-    /// The look-up table's part of the configuration.
-    pub fn table(&self) -> QTableConfig {
-        QTableConfig {
-            beta: self.beta,
-            gamma: self.gamma,
-            exploration: self.exploration,
-        }
-    }
+    table_part!();
 }
 
 /// Q-learning generalising over similar situations: a move updates the performed action in

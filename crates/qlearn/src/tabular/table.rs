@@ -109,6 +109,22 @@ macro_rules! table_learner_methods {
 }
 pub(super) use table_learner_methods;
 
+/// The `table` method of a table learner's configuration that keeps the table's `beta`,
+/// `gamma` and `exploration` among its own fields.
+macro_rules! table_part {
+    () => {
+        /// The look-up table's part of the configuration.
+        pub fn table(&self) -> QTableConfig {
+            QTableConfig {
+                beta: self.beta,
+                gamma: self.gamma,
+                exploration: self.exploration,
+            }
+        }
+    };
+}
+pub(super) use table_part;
+
 /// A 256 × 25 table of Q values with its update rule and action selection.
 ///
 /// This is the whole of look-up-table Q-learning but the choice of which entries a move
