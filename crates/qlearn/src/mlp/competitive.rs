@@ -362,6 +362,16 @@ mod tests {
 
     const S: Situation = [0.1, 0.8, 0.3, 0.0, 0.05, 0.6, 0.2, 0.9];
 
+    /// A move from `S` by `action` that leaves the robot in `S`, reinforced `reward`.
+    fn in_place(action: WheelCommand, reward: Reward) -> Experience {
+        Experience {
+            situation: S,
+            action,
+            reward,
+            next: S,
+        }
+    }
+
     #[test]
     fn sizes() {
         assert_eq!(CompetitiveMlp::CONNECTIONS, 84);
@@ -476,12 +486,7 @@ mod tests {
     fn null_reinforcement_changes_nothing() {
         let mut n = net(3);
         let before = n.clone();
-        let e = Experience {
-            situation: S,
-            action: WheelCommand::new(4, -2),
-            reward: Reward::Zero,
-            next: S,
-        };
+        let e = in_place(WheelCommand::new(4, -2), Reward::Zero);
         assert_eq!(n.learn(&e), 0);
         assert_eq!(n.hidden(), before.hidden());
         assert_eq!(n.output(), before.output());
@@ -492,12 +497,7 @@ mod tests {
     fn positive_reinforcement_touches_only_the_selected_neurones() {
         let mut n = net(4);
         let before = n.clone();
-        let e = Experience {
-            situation: S,
-            action: WheelCommand::new(7, -3),
-            reward: Reward::Positive,
-            next: S,
-        };
+        let e = in_place(WheelCommand::new(7, -3), Reward::Positive);
         assert_eq!(n.learn(&e), 1);
         let w = n.output().weights();
         let w0 = before.output().weights();
@@ -520,12 +520,7 @@ mod tests {
     fn negative_reinforcement_exchanges_each_pair() {
         let mut n = net(5);
         let o0 = n.forward(&S).output;
-        let e = Experience {
-            situation: S,
-            action: n.act(&S, false),
-            reward: Reward::Negative,
-            next: S,
-        };
+        let e = in_place(n.act(&S, false), Reward::Negative);
         for _ in 0..200 {
             n.learn(&e);
         }
@@ -557,12 +552,7 @@ mod tests {
                 } else {
                     Reward::Zero
                 };
-                n.learn(&Experience {
-                    situation: S,
-                    action: a,
-                    reward,
-                    next: S,
-                });
+                n.learn(&in_place(a, reward));
             }
             learned += usize::from(good(n.act(&S, false)));
         }
