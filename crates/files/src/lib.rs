@@ -35,23 +35,22 @@ pub use write::{TEMPORARY_MARK, write_all_atomic, write_atomic};
 
 /// What kind of file system object `meta` is, in words, for errors.
 pub(crate) fn kind_of(meta: &std::fs::Metadata) -> &'static str {
+    use std::fs::FileType;
     use std::os::unix::fs::FileTypeExt;
+    /// Whether a file type is one kind of object.
+    type Is = fn(&FileType) -> bool;
+    const KINDS: [(Is, &str); 7] = [
+        (FileType::is_dir, "a directory"),
+        (FileTypeExt::is_fifo, "a FIFO (named pipe)"),
+        (FileTypeExt::is_char_device, "a character device"),
+        (FileTypeExt::is_block_device, "a block device"),
+        (FileTypeExt::is_socket, "a socket"),
+        (FileType::is_symlink, "a symbolic link"),
+        (FileType::is_file, "a regular file"),
+    ];
     let t = meta.file_type();
-    if t.is_dir() {
-        "a directory"
-    } else if t.is_fifo() {
-        "a FIFO (named pipe)"
-    } else if t.is_char_device() {
-        "a character device"
-    } else if t.is_block_device() {
-        "a block device"
-    } else if t.is_socket() {
-        "a socket"
-    } else if t.is_symlink() {
-        "a symbolic link"
-    } else if t.is_file() {
-        "a regular file"
-    } else {
-        "not a regular file"
-    }
+    KINDS
+        .iter()
+        .find(|(is, _)| is(&t))
+        .map_or("not a regular file", |&(_, kind)| kind)
 }
