@@ -4,7 +4,6 @@
 
 use khepera_lab::experiment::RunConfig;
 use khepera_lab::learners::LearnerKind;
-use khepera_lab::session::Session;
 use khepera_sim::Arena;
 use qlearn::Learner;
 
@@ -23,15 +22,7 @@ fn ten_million_steps_with_a_learning_q_kohon() {
         .and_then(|s| s.parse().ok())
         .unwrap_or(10_000_000);
     let config = RunConfig::new(Arena::resolve("a4").unwrap(), 1);
-    let mut session = Session::new(
-        &config.arena,
-        config.sim.clone(),
-        config.arbiter,
-        config.reward,
-        config.start_pose().unwrap(),
-        config.seed,
-    )
-    .unwrap();
+    let mut session = config.session().unwrap();
     let mut learner = LearnerKind::Som.build(1, 100);
     let mut rss_after_warm_up = None;
     for step in 0..steps {

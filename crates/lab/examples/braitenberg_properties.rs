@@ -12,7 +12,6 @@
 //! cells the body covered). Deterministic: the same seeds print the same table.
 
 use khepera_lab::experiment::RunConfig;
-use khepera_lab::session::Session;
 use khepera_lab::stats::MeanStd;
 use khepera_sim::{Arena, Pose, SimConfig};
 use qlearn::{Braitenberg, Controller, Rounding};
@@ -90,15 +89,7 @@ fn run(variant: &Variant, arena: &Arena, seed: u64, steps: u32) -> (f32, bool, f
     let mut config = RunConfig::new(arena.clone(), seed);
     config.sim = variant.sim.clone();
     let start = config.start_pose().expect("start pose");
-    let mut session = Session::new(
-        arena,
-        config.sim.clone(),
-        config.arbiter,
-        config.reward,
-        start,
-        seed,
-    )
-    .expect("session");
+    let mut session = config.session_in(arena, start, seed).expect("session");
     let mut vehicle = Braitenberg {
         rounding: variant.rounding,
         ..Braitenberg::default()

@@ -112,15 +112,28 @@ impl RunConfig {
         )
     }
 
-    pub(crate) fn session(&self) -> Result<Session, LabError> {
-        Ok(Session::new(
-            &self.arena,
+    /// The run's session: [`RunConfig::session_in`] its own arena, at its start pose, with its
+    /// seed.
+    pub fn session(&self) -> Result<Session, LabError> {
+        Ok(self.session_in(&self.arena, self.start_pose()?, self.seed)?)
+    }
+
+    /// A session with this run's simulator parameters, arbitration and reinforcement function
+    /// in `arena`, the robot placed at `start`, the simulator seeded `seed`.
+    pub fn session_in(
+        &self,
+        arena: &Arena,
+        start: Pose,
+        seed: u64,
+    ) -> Result<Session, khepera_sim::ArenaError> {
+        Session::new(
+            arena,
             self.sim.clone(),
             self.arbiter,
             self.reward,
-            self.start_pose()?,
-            self.seed,
-        )?)
+            start,
+            seed,
+        )
     }
 }
 

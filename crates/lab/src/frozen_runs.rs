@@ -13,7 +13,6 @@ use crate::drive::drive;
 use crate::error::LabError;
 use crate::experiment::{ControllerKind, RunConfig};
 use crate::learners::AnyLearner;
-use crate::session::Session;
 
 /// Control steps allowed per requested avoidance move (as the criterion's tests): only a run
 /// that stopped far from every obstacle reaches it.
@@ -36,14 +35,7 @@ pub fn frozen_runs<'c>(
     let longest = lengths.iter().copied().max().unwrap_or(0);
     let mut pooled = vec![Pooled::default(); lengths.len()];
     for (index, &start) in arena.starts.iter().enumerate() {
-        let mut session = Session::new(
-            arena,
-            base.sim.clone(),
-            base.arbiter,
-            base.reward,
-            start,
-            test_seed(seed, index),
-        )?;
+        let mut session = base.session_in(arena, start, test_seed(seed, index))?;
         let mut controller = controller_for(index);
         let mut done: Vec<Option<qlearn::Indicators>> = vec![None; lengths.len()];
         drive(&mut session, limit(longest), &mut 0, |session, steps| {

@@ -64,14 +64,7 @@ pub(crate) struct Episode<'a> {
 impl Episode<'_> {
     /// A session of the episode, the first of the learning.
     pub(crate) fn session(&self, config: &RunConfig) -> Result<Session, LabError> {
-        Ok(Session::new(
-            self.arena,
-            config.sim.clone(),
-            config.arbiter,
-            config.reward,
-            self.start,
-            self.seed,
-        )?)
+        Ok(config.session_in(self.arena, self.start, self.seed)?)
     }
 
     /// Moves `session`'s robot into this episode.
@@ -256,11 +249,8 @@ fn frozen_run(
     max_steps_per_move: u32,
     avoid: &mut dyn FnMut(&qlearn::Situation) -> qlearn::WheelCommand,
 ) -> Result<qlearn::Indicators, LabError> {
-    let mut session = Session::new(
+    let mut session = config.session_in(
         arena,
-        config.sim.clone(),
-        config.arbiter,
-        config.reward,
         arena.starts[index],
         crate::compare::test_seed(seed, index),
     )?;

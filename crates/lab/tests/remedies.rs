@@ -8,7 +8,6 @@ use khepera_lab::learners::{AnyLearner, LearnerKind};
 use khepera_lab::reflex::Reflex;
 use khepera_lab::remedy::{Forbid, Remedies};
 use khepera_lab::runs::train;
-use khepera_lab::session::Session;
 use khepera_sim::Arena;
 use qlearn::{
     Behaviour, Braitenberg, Controller, Indicators, Learner, Manoeuvre, Reward, RewardRule,
@@ -34,15 +33,7 @@ fn drive(
     controller: &mut dyn Controller,
     steps: u32,
 ) -> (Indicators, Vec<Scored>) {
-    let mut session = Session::new(
-        &config.arena,
-        config.sim.clone(),
-        config.arbiter,
-        config.reward,
-        config.start_pose().expect("a start pose"),
-        config.seed,
-    )
-    .expect("placed");
+    let mut session = config.session().expect("placed");
     let mut moves = Vec::new();
     for _ in 0..steps {
         let o = session.step(&mut |s| controller.decide(s));

@@ -107,15 +107,9 @@ pub fn learn_to_10b(
     mut before_step: impl FnMut(&mut Session, u32),
     mut test: impl FnMut(usize, &AnyLearner) -> (Vec<Tests>, Vec<Tests>),
 ) -> Learned {
-    let mut session = Session::new(
-        arena,
-        config.sim.clone(),
-        config.arbiter,
-        config.reward,
-        pose,
-        sim_seed,
-    )
-    .expect("the learning session");
+    let mut session = config
+        .session_in(arena, pose, sim_seed)
+        .expect("the learning session");
     let budget = kind.paper_budget();
     let mut learner = config.build_learner(kind, seed, budget);
     let criterion = CompareConfig::default();

@@ -100,14 +100,7 @@ fn test_session(
     index: usize,
     start: Pose,
 ) -> Result<Session, LabError> {
-    Ok(Session::new(
-        base.tested_in(),
-        base.sim.clone(),
-        base.arbiter,
-        base.reward,
-        start,
-        test_seed(seed, index),
-    )?)
+    Ok(base.session_in(base.tested_in(), start, test_seed(seed, index))?)
 }
 
 /// Runs the test protocol with `controller_for(start index)` as the avoidance module. With
@@ -321,14 +314,7 @@ fn learn_from(
     let kind = learner.kind();
     let mut run = base.clone();
     run.seed = seed;
-    let mut session = Session::new(
-        &run.arena,
-        run.sim.clone(),
-        run.arbiter,
-        run.reward,
-        run.start_pose()?,
-        seed,
-    )?;
+    let mut session = run.session_in(&run.arena, run.start_pose()?, seed)?;
     let every = config.criterion.every;
     let limit = Span::moves(config.budget, config.max_steps_per_move);
     let mut learning_steps = 0u64;
