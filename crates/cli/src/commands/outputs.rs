@@ -8,28 +8,33 @@ use anyhow::Context;
 
 /// Checks that the file `path` given to `flag` can be written.
 pub fn file(flag: &str, path: &Path) -> anyhow::Result<()> {
-    khepera_files::check_output_file(path)
-        .with_context(|| format!("cannot write {flag} {}", path.display()))
+    checked(flag, path, khepera_files::check_output_file)
 }
 
 /// Checks that `path`, given to `flag`, names a file within the system's lengths (before
 /// names are derived from it, e.g. `stem-run2.kmodel`).
 pub fn name(flag: &str, path: &Path) -> anyhow::Result<()> {
-    khepera_files::check_file_name(path)
-        .with_context(|| format!("cannot write {flag} {}", path.display()))
+    checked(flag, path, khepera_files::check_file_name)
 }
 
 /// Checks that the recording `path` given to `flag` can be streamed: written as
 /// `NAME.partial`, renamed over `NAME` at the end.
 pub fn recording(flag: &str, path: &Path) -> anyhow::Result<()> {
-    khepera_files::check_partial_output(path)
-        .with_context(|| format!("cannot write {flag} {}", path.display()))
+    checked(flag, path, khepera_files::check_partial_output)
 }
 
 /// Checks that the directory `path` given to `flag` can be written into (or created).
 pub fn dir(flag: &str, path: &Path) -> anyhow::Result<()> {
-    khepera_files::check_output_dir(path)
-        .with_context(|| format!("cannot write {flag} {}", path.display()))
+    checked(flag, path, khepera_files::check_output_dir)
+}
+
+/// `check` of `path`, its error saying which `flag` it was given to.
+fn checked(
+    flag: &str,
+    path: &Path,
+    check: fn(&Path) -> Result<(), khepera_files::FileError>,
+) -> anyhow::Result<()> {
+    check(path).with_context(|| format!("cannot write {flag} {}", path.display()))
 }
 
 /// Checks that no output (`flag`, path) is an input or another output.
@@ -64,17 +69,23 @@ impl<'a> Files<'a> {
 
     /// The output file `path` of `flag`, if given, checked ([`file()`]).
     pub fn output(&mut self, flag: &'a str, path: Option<&'a Path>) -> anyhow::Result<()> {
-        if let Some(path) = path {
-            file(flag, path)?;
-            self.outputs.push((flag, path));
-        }
-        Ok(())
+        self.checked_output(flag, path, file)
     }
 
     /// The recording `path` of `flag`, if given, checked ([`recording()`]).
     pub fn recording(&mut self, flag: &'a str, path: Option<&'a Path>) -> anyhow::Result<()> {
+        self.checked_output(flag, path, recording)
+    }
+
+    /// The output `path` of `flag`, if given, checked by `check`.
+    fn checked_output(
+        &mut self,
+        flag: &'a str,
+        path: Option<&'a Path>,
+        check: fn(&str, &Path) -> anyhow::Result<()>,
+    ) -> anyhow::Result<()> {
         if let Some(path) = path {
-            recording(flag, path)?;
+            check(flag, path)?;
             self.outputs.push((flag, path));
         }
         Ok(())
