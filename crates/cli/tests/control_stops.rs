@@ -6,7 +6,7 @@
 //! (`crates/cli/src/commands/control/fault.rs`).
 #![cfg(debug_assertions)]
 
-use std::io::{BufRead, BufReader, Read, Write};
+use std::io::{BufRead, Read, Write};
 use std::process::{Child, ChildStdin, Command, Stdio};
 use std::sync::mpsc::{self, Receiver};
 use std::thread::JoinHandle;
@@ -17,8 +17,8 @@ use khepera_robot::{STOP_BUDGET, open_pty};
 
 mod common;
 
-use common::KHEPERA;
 use common::pty_peer::{Lines, khepera_answer};
+use common::{KHEPERA, spawn_piped};
 
 /// Set in the stand-in child's environment.
 const STAND_IN: &str = "KHEPERA_STAND_IN_ROBOT";
@@ -65,16 +65,12 @@ struct StandIn {
 
 impl StandIn {
     fn start() -> Self {
-        let mut child = Command::new(std::env::current_exe().unwrap())
-            .args(["--exact", "stand_in", "--ignored", "--nocapture"])
-            .env(STAND_IN, "1")
-            .stdin(Stdio::piped())
-            .stdout(Stdio::piped())
-            .stderr(Stdio::null())
-            .spawn()
-            .expect("the stand-in starts");
-        let stdin = child.stdin.take();
-        let mut stdout = BufReader::new(child.stdout.take().unwrap());
+        let (child, stdin, mut stdout) = spawn_piped(
+            Command::new(std::env::current_exe().unwrap())
+                .args(["--exact", "stand_in", "--ignored", "--nocapture"])
+                .env(STAND_IN, "1"),
+            "the stand-in starts",
+        );
         let path = loop {
             let mut line = String::new();
             assert!(

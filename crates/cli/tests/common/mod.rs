@@ -119,6 +119,23 @@ pub struct Server {
     pub path: String,
 }
 
+/// Spawns `command` with its stdin and stdout piped and its stderr discarded (`what` says
+/// what failed otherwise): the child, its stdin and its stdout, buffered.
+pub fn spawn_piped(
+    command: &mut Command,
+    what: &str,
+) -> (Child, Option<ChildStdin>, BufReader<ChildStdout>) {
+    let mut child = command
+        .stdin(Stdio::piped())
+        .stdout(Stdio::piped())
+        .stderr(Stdio::null())
+        .spawn()
+        .expect(what);
+    let stdin = child.stdin.take();
+    let stdout = BufReader::new(child.stdout.take().unwrap());
+    (child, stdin, stdout)
+}
+
 impl Server {
     /// Starts the server (seed 3) and reads its device path.
     pub fn start() -> Self {
@@ -127,16 +144,12 @@ impl Server {
 
     /// Starts the server (seed 3) with `extra` arguments and reads its device path.
     pub fn start_with(extra: &[&str]) -> Self {
-        let mut child = Command::new(KHEPERA)
-            .args(["serve", "--pty", "--lockstep", "--seed", "3"])
-            .args(extra)
-            .stdin(Stdio::piped())
-            .stdout(Stdio::piped())
-            .stderr(Stdio::null())
-            .spawn()
-            .expect("khepera serve starts");
-        let stdin = child.stdin.take();
-        let mut stdout = BufReader::new(child.stdout.take().unwrap());
+        let (child, stdin, mut stdout) = spawn_piped(
+            Command::new(KHEPERA)
+                .args(["serve", "--pty", "--lockstep", "--seed", "3"])
+                .args(extra),
+            "khepera serve starts",
+        );
         let mut path = String::new();
         stdout
             .read_line(&mut path)
