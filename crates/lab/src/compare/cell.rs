@@ -314,7 +314,7 @@ fn learn_from(
     let kind = learner.kind();
     let mut run = base.clone();
     run.seed = seed;
-    let mut session = run.session_in(&run.arena, run.start_pose()?, seed)?;
+    let mut session = run.session()?;
     let every = config.criterion.every;
     let limit = Span::moves(config.budget, config.max_steps_per_move);
     let mut learning_steps = 0u64;
