@@ -28,6 +28,16 @@ impl<'r, W: Write + Seek> RecordingObserver<'r, W> {
         Ok(Self::watching(recorder, name))
     }
 
+    /// Records the seeded run `config` into `recorder`, from its start
+    /// ([`RunConfig::placed_start`]), naming the learner or controller `name`.
+    pub fn of_run(
+        recorder: &'r mut Recorder<W>,
+        name: &'r str,
+        config: &RunConfig,
+    ) -> Result<Self, Error> {
+        Self::new(recorder, name, &config.placed_start()?)
+    }
+
     /// Goes on recording into `recorder`, whose start is recorded already (an observer made
     /// again for each step, say).
     pub fn watching(recorder: &'r mut Recorder<W>, name: &'r str) -> Self {
@@ -75,12 +85,11 @@ pub fn record_controller<W: Write + Seek>(
     name: &str,
     recorder: &mut Recorder<W>,
 ) -> Result<RunResult, Error> {
-    let start = config.placed_start()?;
     run_controller(
         config,
         steps,
         controller,
-        &mut RecordingObserver::new(recorder, name, &start)?,
+        &mut RecordingObserver::of_run(recorder, name, config)?,
     )
 }
 
@@ -92,12 +101,11 @@ pub fn record_learner<L: Learner + ?Sized, W: Write + Seek>(
     name: &str,
     recorder: &mut Recorder<W>,
 ) -> Result<RunResult, Error> {
-    let start = config.placed_start()?;
     run_learner(
         config,
         steps,
         learner,
-        &mut RecordingObserver::new(recorder, name, &start)?,
+        &mut RecordingObserver::of_run(recorder, name, config)?,
     )
 }
 
@@ -110,11 +118,10 @@ pub fn record_training<L: Learner + ?Sized, W: Write + Seek>(
     name: &str,
     recorder: &mut Recorder<W>,
 ) -> Result<TrainResult, Error> {
-    let start = config.placed_start()?;
     khepera_lab::runs::train(
         config,
         learner,
         train,
-        &mut RecordingObserver::new(recorder, name, &start)?,
+        &mut RecordingObserver::of_run(recorder, name, config)?,
     )
 }

@@ -361,9 +361,8 @@ fn train_observing(
             };
             let result = match first {
                 Some(mut recorder) => {
-                    let start = config.placed_start()?;
                     let recording =
-                        RecordingObserver::new(&mut recorder, settings.kind.name(), &start)?;
+                        RecordingObserver::of_run(&mut recorder, settings.kind.name(), &config)?;
                     let result = train(
                         &config,
                         &mut learner,
