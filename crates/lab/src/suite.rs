@@ -64,14 +64,7 @@ pub(crate) struct Episode<'a> {
 impl Episode<'_> {
     /// A session of the episode, the first of the learning.
     pub(crate) fn session(&self, config: &RunConfig) -> Result<Session, LabError> {
-        Ok(Session::new(
-            self.arena,
-            config.sim.clone(),
-            config.arbiter,
-            config.reward,
-            self.start,
-            self.seed,
-        )?)
+        Ok(config.session_in(self.arena, self.start, self.seed)?)
     }
 
     /// Moves `session`'s robot into this episode.
@@ -256,11 +249,8 @@ fn frozen_run(
     max_steps_per_move: u32,
     avoid: &mut dyn FnMut(&qlearn::Situation) -> qlearn::WheelCommand,
 ) -> Result<qlearn::Indicators, LabError> {
-    let mut session = Session::new(
+    let mut session = config.session_in(
         arena,
-        config.sim.clone(),
-        config.arbiter,
-        config.reward,
         arena.starts[index],
         crate::compare::test_seed(seed, index),
     )?;
@@ -295,30 +285,26 @@ pub fn test_suite(
             let (mut learned, mut reference) = (Pool::default(), Pool::default());
             for &(seed, learner) in learners {
                 for index in 0..arena.starts.len() {
+                    let run =
+                        |avoid: &mut dyn FnMut(&qlearn::Situation) -> qlearn::WheelCommand| {
+                            frozen_run(
+                                config,
+                                arena,
+                                seed,
+                                index,
+                                test_moves,
+                                max_steps_per_move,
+                                avoid,
+                            )
+                        };
                     let mut frozen = learner.clone();
                     let mut reflex = 0u32;
-                    let i = frozen_run(
-                        config,
-                        arena,
-                        seed,
-                        index,
-                        test_moves,
-                        max_steps_per_move,
-                        &mut |s| frozen_act(config, &mut frozen, s, &mut reflex),
-                    )?;
+                    let i = run(&mut |s| frozen_act(config, &mut frozen, s, &mut reflex))?;
                     let mut one = Pool::default();
                     one.add(&i, counting.then_some(reflex));
                     learned.merge(&one);
                     let mut avoider = vehicle(config);
-                    let i = frozen_run(
-                        config,
-                        arena,
-                        seed,
-                        index,
-                        test_moves,
-                        max_steps_per_move,
-                        &mut |s| avoider.decide(s),
-                    )?;
+                    let i = run(&mut |s| avoider.decide(s))?;
                     reference.add(&i, None);
                 }
             }

@@ -14,7 +14,7 @@ use crate::drive::{drive, frozen_act};
 use crate::error::LabError;
 use crate::experiment::{ControllerKind, CurvePoint, RunConfig};
 use crate::learners::{AnyLearner, LearnerKind};
-use crate::observer::{Phase, StepView};
+use crate::observer::StepView;
 use crate::session::Session;
 
 /// A row of the comparison: a learner, or a fixed reference controller.
@@ -100,14 +100,7 @@ fn test_session(
     index: usize,
     start: Pose,
 ) -> Result<Session, LabError> {
-    Ok(Session::new(
-        base.tested_in(),
-        base.sim.clone(),
-        base.arbiter,
-        base.reward,
-        start,
-        test_seed(seed, index),
-    )?)
+    Ok(base.session_in(base.tested_in(), start, test_seed(seed, index))?)
 }
 
 /// Runs the test protocol with `controller_for(start index)` as the avoidance module. With
@@ -321,14 +314,7 @@ fn learn_from(
     let kind = learner.kind();
     let mut run = base.clone();
     run.seed = seed;
-    let mut session = Session::new(
-        &run.arena,
-        run.sim.clone(),
-        run.arbiter,
-        run.reward,
-        run.start_pose()?,
-        seed,
-    )?;
+    let mut session = run.session()?;
     let every = config.criterion.every;
     let limit = Span::moves(config.budget, config.max_steps_per_move);
     let mut learning_steps = 0u64;
@@ -400,14 +386,7 @@ fn learn_from(
             if outcome.learned && config.keep_details {
                 curve.push(CurvePoint::from(&outcome.indicators));
             }
-            let view = StepView {
-                phase: Phase::Learning,
-                step,
-                outcome,
-                pose: session.pose(),
-                explore: true,
-                reflex: relieved.then_some(chose),
-            };
+            let view = StepView::learning(step, outcome, session.pose(), relieved.then_some(chose));
             observer.step(&view, Some(&learner))?;
             Ok::<_, LabError>(Continue(()))
         })?;
