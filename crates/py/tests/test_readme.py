@@ -88,10 +88,18 @@ def run_until_stopped(line: str, folder: Path, where: str) -> None:
     process = subprocess.Popen(["bash", "-euo", "pipefail", "-c", f"exec {line}"], cwd=folder,
                                env=environment(), stdin=subprocess.PIPE,
                                stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
-    time.sleep(3)
-    assert process.poll() is None, f"{where}: {line} ended before it was stopped"
-    process.send_signal(signal.SIGINT)
-    out, err = process.communicate(timeout=30)
+    try:
+        time.sleep(3)
+        if process.poll() is not None:
+            out, err = process.communicate()
+            pytest.fail(f"{where}: {line} ended before it was stopped\n{out}\n{err}")
+        process.send_signal(signal.SIGINT)
+        out, err = process.communicate(timeout=30)
+    finally:
+        # Never left running (a live view holds its port) when the test fails.
+        if process.poll() is None:
+            process.kill()
+            process.communicate()
     # Stopped by the signal (the default action), or by its own handler.
     assert process.returncode in (0, 130, -signal.SIGINT), f"{where}: {line}\n{out}\n{err}"
     assert out or err, f"{where}: {line} printed nothing"
