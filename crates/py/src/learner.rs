@@ -8,6 +8,7 @@ use khepera_lab::observer::OnLearn;
 use khepera_lab::readings::Readings;
 use khepera_lab::recipe::Recipe as LabRecipe;
 use khepera_lab::reflex::Reflex;
+use khepera_lab::rows::RunTables;
 use khepera_lab::runs::train;
 use khepera_lab::settings::{LearnerSettings, LearnerTrainSettings, LearnerTrainSetup, Trainee};
 use khepera_sim::RobotModel;
@@ -22,7 +23,6 @@ use serde::Serialize;
 use crate::convert;
 use crate::envs::MAX_SPEED;
 use crate::errors::{self, ModelError};
-use crate::results::Collector;
 use crate::work::interruptible;
 
 /// The learner named `name`, or a `ConfigError` listing the names.
@@ -430,10 +430,10 @@ impl PyLearner {
             train(&config, learner, &train_config, &mut ticks)
         })?
         .map_err(errors::lab)?;
-        let mut c = Collector::default();
+        let mut c = RunTables::default();
         drop(this);
         c.train(name, &result);
-        let tables = c.into_dict(py)?;
+        let tables = crate::results::into_dict(py, &c)?;
         py.import("khepera_rl.results")?
             .getattr("RunResults")?
             .call_method1("from_core", (tables,))

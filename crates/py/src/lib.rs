@@ -20,6 +20,7 @@ mod work;
 
 use khepera_lab::experiment::ControllerKind;
 use khepera_lab::learners::LearnerKind;
+use khepera_lab::rows::RunTables;
 use khepera_lab::runs::{run_controller, run_learner, train_many};
 use khepera_lab::settings::{RunSettings, RunSetup};
 use pyo3::prelude::*;
@@ -28,7 +29,6 @@ use rayon::prelude::*;
 
 use crate::envs::resolve_arena;
 use crate::learner::PyLearner;
-use crate::results::Collector;
 use crate::work::interruptible;
 
 /// The learner names, in the paper's order.
@@ -139,7 +139,7 @@ fn run<'py>(
         c.seed = seed;
         c
     };
-    let mut collector = Collector::default();
+    let mut collector = RunTables::default();
     if let Ok(learner) = controller.cast::<PyLearner>() {
         let learner = PyLearner::read(learner)?;
         // A learner drives only the robot it learned for, as `khepera run --model` does.
@@ -168,7 +168,7 @@ fn run<'py>(
         for r in &results {
             collector.phase(name, "run", r, 0, memory);
         }
-        return collector.into_dict(py);
+        return results::into_dict(py, &collector);
     }
     let name: String = controller.extract().map_err(|_| {
         errors::config("controller must be a name (braitenberg, random or a learner) or a Learner")
@@ -197,7 +197,7 @@ fn run<'py>(
         for r in &results {
             collector.phase(kind.name(), "run", r, 0, f32::NAN);
         }
-        return collector.into_dict(py);
+        return results::into_dict(py, &collector);
     }
     let kind = learner::kind(&name).map_err(|_| {
         errors::config(format!(
@@ -216,7 +216,7 @@ fn run<'py>(
     for (_, r) in &results {
         collector.train(kind.name(), r);
     }
-    collector.into_dict(py)
+    results::into_dict(py, &collector)
 }
 
 /// The defaults of the keyword settings of `function` (`"run"`, `"train"` for
