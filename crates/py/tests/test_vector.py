@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import inspect
 from typing import Any
 
 import gymnasium as gym
@@ -9,6 +10,7 @@ import numpy as np
 import pytest
 
 import khepera_rl as k
+from khepera_rl.vector import KheperaAvoidVectorEnv, VectorEnvOptions
 
 
 def test_make_vec_uses_the_rust_vector_env() -> None:
@@ -221,3 +223,8 @@ def test_copy_false_gives_the_same_values_and_info(mode: str) -> None:
     # A kept info is a new dict each step: a key added to one is not in the next.
     infos[0]["episode"] = 1
     assert "episode" not in infos[1]
+
+
+def test_the_adapters_options_are_the_constructors_keywords() -> None:
+    keywords = set(inspect.signature(KheperaAvoidVectorEnv).parameters)
+    assert set(VectorEnvOptions.__annotations__) == keywords - {"num_envs", "autoreset_mode", "copy"}

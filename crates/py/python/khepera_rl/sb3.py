@@ -12,9 +12,8 @@ Stable-Baselines3 is imported by this module only: ``import khepera_rl`` does no
 
 from __future__ import annotations
 
-import os
 from collections.abc import Sequence
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import gymnasium as gym
 import numpy as np
@@ -27,9 +26,13 @@ from stable_baselines3.common.vec_env.base_vec_env import (
     VecEnvStepReturn,
 )
 
-from khepera_rl.env import ActionType, StepMode
 from khepera_rl.errors import ConfigError
 from khepera_rl.vector import KheperaAvoidVectorEnv
+
+if TYPE_CHECKING:
+    from typing_extensions import Unpack
+
+    from khepera_rl.vector import VectorEnvOptions
 
 __all__ = ["KheperaVecEnv"]
 
@@ -61,38 +64,9 @@ class KheperaVecEnv(VecEnv):
     Wrap it in SB3's ``VecMonitor`` for the episode statistics SB3 logs.
     """
 
-    def __init__(
-        self,
-        num_envs: int = 16,
-        *,
-        render_mode: str | None = None,
-        arena: str | os.PathLike[str] = "a4",
-        step_mode: StepMode = "avoidance",
-        action_type: ActionType = "discrete",
-        max_episode_steps: int = 500,
-        max_forward_steps: int = 200,
-        random_start: bool = True,
-        render_width: int = 256,
-        parallel: bool | None = None,
-        forbid: str | os.PathLike[str] = "none",
-        reward: str = "paper",
-        robot_model: str = "khepera1",
-    ) -> None:
+    def __init__(self, num_envs: int = 16, **options: Unpack[VectorEnvOptions]) -> None:
         self.venv = KheperaAvoidVectorEnv(
-            num_envs=num_envs,
-            render_mode=render_mode,
-            arena=arena,
-            step_mode=step_mode,
-            action_type=action_type,
-            max_episode_steps=max_episode_steps,
-            max_forward_steps=max_forward_steps,
-            random_start=random_start,
-            render_width=render_width,
-            parallel=parallel,
-            forbid=forbid,
-            reward=reward,
-            robot_model=robot_model,
-            autoreset_mode=AutoresetMode.SAME_STEP,
+            num_envs, **options, autoreset_mode=AutoresetMode.SAME_STEP
         )
         self._actions: npt.NDArray[Any] | None = None
         super().__init__(
@@ -150,9 +124,7 @@ class KheperaVecEnv(VecEnv):
 
     def get_attr(self, attr_name: str, indices: VecEnvIndices = None) -> list[Any]:
         """The attribute of the vector environment (shared by every robot), once per index."""
-        # SB3's VecEnv.__init__ asks for render_mode before this object is fully built.
-        source = self.__dict__.get("venv")
-        value = getattr(source, attr_name)
+        value = getattr(self.venv, attr_name)
         return [value] * len(self._indices(indices))
 
     def set_attr(self, attr_name: str, value: Any, indices: VecEnvIndices = None) -> None:

@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import os
 from collections.abc import Callable, Sequence
-from typing import Any, cast
+from typing import Any, TypedDict, cast
 
 import gymnasium as gym
 import numpy as np
@@ -35,6 +35,25 @@ def _reset_mask(mask: Any, n: int) -> npt.NDArray[np.bool_]:
     if not mask.any():
         raise ConfigError("options['reset_mask'] must hold at least one True value")
     return mask.copy()
+
+
+class VectorEnvOptions(TypedDict, total=False):
+    """The keywords of :class:`KheperaAvoidVectorEnv` that its adapters pass on unchanged
+    (:class:`khepera_rl.sb3.KheperaVecEnv`): all but ``num_envs``, ``autoreset_mode`` and
+    ``copy``, which an adapter sets itself. Their defaults are the constructor's."""
+
+    render_mode: str | None
+    arena: str | os.PathLike[str]
+    step_mode: StepMode
+    action_type: ActionType
+    max_episode_steps: int
+    max_forward_steps: int
+    random_start: bool
+    render_width: int
+    parallel: bool | None
+    forbid: str | os.PathLike[str]
+    reward: str
+    robot_model: str
 
 
 class KheperaAvoidVectorEnv(VectorEnv[npt.NDArray[np.float32], npt.NDArray[Any], npt.NDArray[Any]]):
