@@ -451,8 +451,10 @@ impl VecEnvCore {
                 commands.len()
             )));
         }
-        let truncated_before = self.slots.iter().position(|s| lock(s).needs_reset);
-        if let (Autoreset::Disabled, Some(i)) = (self.autoreset, truncated_before) {
+        // Only without autoreset can an environment still wait for its reset.
+        if self.autoreset == Autoreset::Disabled
+            && let Some(i) = self.slots.iter().position(|s| lock(s).needs_reset)
+        {
             return Err(PyAssertionError::new_err(format!(
                 "environment {i} was truncated at the previous step: with autoreset_mode \
                  Disabled, reset it first (reset(options={{\"reset_mask\": mask}}))"

@@ -130,12 +130,12 @@ def test_a_reflex_given_replaces_the_recipes_even_tabula_rasa() -> None:
     assert acts(reflexes="braitenberg") != acts()
 
 
-def test_the_defaults_are_the_settings_of_the_command_line() -> None:
+def test_the_defaults_are_the_documented_ones() -> None:
     defaults = k._core.settings_defaults("compare")
     assert defaults["runs"] == 30 and defaults["budget"] == 5000 and defaults["seed"] == 1
     assert defaults["cluster_spread"] == "target" and defaults["horizon"] == "paper"
     assert defaults["recipe"] == "paper" and defaults["reward"] is None
-    assert set(k._core.settings_defaults("judge")) < set(defaults) | {"seed"}
+    assert set(k._core.settings_defaults("judge")) <= set(defaults)
     with pytest.raises(k.ConfigError):
         k._core.settings_defaults("sweep")
 
