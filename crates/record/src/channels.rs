@@ -5,7 +5,6 @@
 //! Each output has its own context, so that parallel recordings (several seeds at once) never
 //! see each other's channels, and a throttled live view does not thin out the file.
 
-use std::collections::BTreeMap;
 use std::sync::Arc;
 
 use foxglove::schemas::{
@@ -22,7 +21,7 @@ use crate::step::{Phase, Step};
 use crate::topics;
 
 /// The name of `phase` on `/step.learner`.
-fn phase_name(phase: Phase) -> &'static str {
+pub(crate) fn phase_name(phase: Phase) -> &'static str {
     match phase {
         Phase::Run => "run",
         Phase::Learning => "learning",
@@ -59,9 +58,9 @@ pub(crate) struct Channels {
     step_msg: messages::Step,
     /// Messages logged.
     pub(crate) messages: u64,
-    /// Per phase, with a reflex relieving the learner: the avoidance moves the reflex chose,
+    /// Per phase (indexed by [`Phase`]), with a reflex relieving the learner: the avoidance moves the reflex chose,
     /// and all the avoidance moves (the recording's reflex summary).
-    pub(crate) reflex: BTreeMap<&'static str, (u32, u32)>,
+    pub(crate) reflex: [Option<(u32, u32)>; 3],
 }
 
 impl Channels {
@@ -144,7 +143,7 @@ impl Channels {
                 pose: None,
             },
             messages: 0,
-            reflex: BTreeMap::new(),
+            reflex: [None; 3],
         }
     }
 
@@ -270,7 +269,7 @@ impl Channels {
         }
         let avoidance = s.behaviour == Behaviour::Avoidance;
         if let Some(chose) = s.reflex {
-            let moves = self.reflex.entry(phase_name(s.phase)).or_default();
+            let moves = self.reflex[s.phase as usize].get_or_insert((0, 0));
             moves.0 += u32::from(chose);
             moves.1 += u32::from(avoidance);
         }

@@ -19,9 +19,9 @@ use std::thread::JoinHandle;
 use foxglove::{Context, FoxgloveError, McapCompression, McapWriteOptions, McapWriterHandle};
 use mcap::write::NoSeek;
 
-use crate::channels::Channels;
+use crate::channels::{Channels, phase_name};
 use crate::recorder::{RecordOptions, RecordingInfo};
-use crate::step::Item;
+use crate::step::{Item, Phase};
 use crate::{Error, METADATA_NAME, REFLEX_METADATA_NAME};
 
 /// What the MCAP writer writes into: the recorder's writer, buffered, its position counted
@@ -60,9 +60,16 @@ pub(crate) struct Sink {
 /// The reflex summary record: per phase, `PHASE.reflex_moves` (the avoidance moves the reflex
 /// chose), `PHASE.avoidance_moves` and `PHASE.reflex_share` (their ratio, as a run's report
 /// gives it).
-fn reflex_metadata(reflex: &BTreeMap<&'static str, (u32, u32)>) -> BTreeMap<String, String> {
+fn reflex_metadata(reflex: &[Option<(u32, u32)>; 3]) -> BTreeMap<String, String> {
     let mut metadata = BTreeMap::new();
-    for (phase, &(chose, avoidance)) in reflex {
+    for (phase, counts) in [Phase::Run, Phase::Learning, Phase::Test]
+        .into_iter()
+        .zip(reflex)
+    {
+        let Some((chose, avoidance)) = *counts else {
+            continue;
+        };
+        let phase = phase_name(phase);
         let share = chose as f32 / avoidance.max(1) as f32;
         metadata.insert(format!("{phase}.reflex_moves"), chose.to_string());
         metadata.insert(format!("{phase}.avoidance_moves"), avoidance.to_string());
@@ -131,7 +138,7 @@ impl Sink {
     fn finish(mut self) -> Result<u64, Error> {
         self.channels.place_last();
         let messages = self.channels.messages;
-        if !self.channels.reflex.is_empty() {
+        if self.channels.reflex.iter().any(Option::is_some) {
             self.mcap
                 .write_metadata(REFLEX_METADATA_NAME, reflex_metadata(&self.channels.reflex))
                 .map_err(|e| foxglove_error(&self.path, e))?;
