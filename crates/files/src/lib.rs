@@ -8,7 +8,7 @@
 //!   system allows); [`check_distinct`]: that no output is an input or another output;
 //! - [`write_atomic`]: a whole file written to a temporary beside it and renamed over it, the
 //!   existing file's mode kept, symbolic links followed, stale temporaries cleaned
-//!   ([`write_all_atomic`]: several files, all or none);
+//!   ([`write_all_atomic`]: several files, all written before any is renamed);
 //! - [`PartialFile`]: a file streamed as the work goes on (a recording), into `NAME.partial`,
 //!   renamed over `NAME` when complete ([`check_partial_output`] before the work).
 //!
@@ -31,7 +31,7 @@ pub use output::{check_output_dir, check_output_file};
 pub use partial::{PARTIAL_SUFFIX, PartialFile, check_partial_output, partial_path};
 pub use read::read_limited;
 pub use same::check_distinct;
-pub use write::{TEMPORARY_MARK, write_all_atomic, write_atomic};
+pub use write::{write_all_atomic, write_atomic};
 
 /// What kind of file system object `meta` is, in words, for errors.
 pub(crate) fn kind_of(meta: &std::fs::Metadata) -> &'static str {

@@ -9,7 +9,7 @@ use crate::output::{directory_of, existing_file, resolve_link};
 
 /// What a temporary's name holds between the target's name and the writer's process id:
 /// `.NAME.tmp-PID` beside `NAME`.
-pub const TEMPORARY_MARK: &str = ".tmp-";
+pub(crate) const TEMPORARY_MARK: &str = ".tmp-";
 
 /// Writes `bytes` to `path` so that `path` is never half-written: into a temporary file
 /// beside the target, synced, then renamed over it.
@@ -26,9 +26,11 @@ pub fn write_atomic(path: &Path, bytes: &[u8]) -> Result<(), FileError> {
     write_all_atomic(&[(path, bytes)])
 }
 
-/// Writes each `(path, bytes)` as [`write_atomic`] does, all or none: every temporary is
-/// written and synced first, and only then is each renamed over its target, so that a failed
-/// write (a full disk) leaves every target as it was.
+/// Writes each `(path, bytes)` as [`write_atomic`] does: every temporary is written and
+/// synced first, and only then is each renamed over its target, so that a failed write (a
+/// full disk) leaves every target as it was. A rename that fails after others succeeded
+/// leaves those targets replaced (renames cannot be undone as one); each target is always
+/// either its old or its new file, never a torn one.
 pub fn write_all_atomic(files: &[(&Path, &[u8])]) -> Result<(), FileError> {
     let mut staged = Vec::with_capacity(files.len());
     for (path, bytes) in files {

@@ -16,7 +16,8 @@ pub struct StepOutcome {
     pub done: Move,
     /// The signal to learn from ([`crate::Episode::score`]'s: section 1.2's reinforcement
     /// under the reward rule and the forbidden sequences; computed for forward moves too, but
-    /// only avoidance moves are learned from and count in the indicators).
+    /// only avoidance moves are learned from and count in L+ and L-; a forward move counts in
+    /// the steps and the distance only).
     pub reward: Reward,
     /// The readings after the move.
     pub next: Situation,

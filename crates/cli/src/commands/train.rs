@@ -263,8 +263,8 @@ fn run_path(path: &Path, k: usize, runs: usize) -> PathBuf {
     path.with_file_name(name)
 }
 
-/// Saves every run's model, all or none ([`khepera_files::write_all_atomic`]: a failure leaves
-/// every earlier file as it was).
+/// Saves every run's model ([`khepera_files::write_all_atomic`]: a failed write leaves every
+/// file as it was; all are written before any is renamed).
 fn save_models(
     settings: &TrainSettings,
     results: &[(AnyLearner, TrainResult)],
