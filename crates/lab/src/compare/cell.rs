@@ -321,6 +321,7 @@ fn learn_from(
     let mut test_steps = 0u64;
     let mut tests = 0u32;
     let mut curve = Vec::new();
+    let relieved = base.reflexes != crate::reflex::Reflex::None;
     let (moves, pooled) = loop {
         let moves = session.indicators().avoidance_moves;
         let at_end = limit.over(moves, learning_steps);
@@ -372,7 +373,6 @@ fn learn_from(
             ));
         }
         // Learn until the next avoidance move.
-        let relieved = base.reflexes != crate::reflex::Reflex::None;
         let next = Span {
             moves: moves + 1,
             ..limit
