@@ -26,6 +26,7 @@ mod geometry;
 pub mod limits;
 mod obstacle;
 mod pose;
+mod ray_target;
 pub mod robot_model;
 mod sensor;
 pub mod sensor_response;

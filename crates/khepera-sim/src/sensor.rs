@@ -11,6 +11,11 @@ use crate::world::{Outline, World};
 /// Up to this many bins per sensor live on the stack.
 const MAX_RAYS: usize = 64;
 
+/// How far outside the cone (rad) a collider's box must lie to be skipped without computing
+/// its silhouette: far above the silhouette's rounding (a few 1e-7 rad), so a skipped collider
+/// is one whose silhouette would cover no bin.
+const CONE_MARGIN: f32 = 1e-3;
+
 /// One sensor, precomputed in the robot frame.
 #[derive(Debug, Clone)]
 struct Sensor {
@@ -20,6 +25,9 @@ struct Sensor {
     axis: Vector,
     /// Bin centre directions, robot frame.
     directions: Vec<Vector>,
+    /// The cone's two edges turned outward by [`CONE_MARGIN`] (counter-clockwise edge first),
+    /// robot frame; `None` when the widened cone is not under a half turn.
+    edges: Option<(Vector, Vector)>,
     gain: f32,
 }
 
@@ -34,6 +42,8 @@ pub(crate) struct ProximitySensors {
     weights: Vec<f32>,
     /// Angular width of one bin, rad.
     bin_width: f32,
+    /// Each bin's cover by a silhouette that spans it whole, as the general formula gives it.
+    full_cover: Vec<f32>,
     saturation: f32,
     range: f32,
     gain_noise: f32,
@@ -66,6 +76,17 @@ fn interpolate(table: &[[f32; 2]], d: f32) -> f32 {
     v0 + (v1 - v0) * (d - d0) / (d1 - d0)
 }
 
+/// `x.round()` for `x` in `[0, 2³¹)` (or NaN), bit for bit, without the library call that
+/// `f32::round` compiles to on x86-64's baseline: the whole part by truncation, plus one when
+/// the fraction (exact in floating point) is at least a half.
+fn round_half_up(x: f32) -> f32 {
+    if x.is_nan() {
+        return x;
+    }
+    let whole = x as u32 as f32;
+    if x - whole >= 0.5 { whole + 1.0 } else { whole }
+}
+
 /// `(x, y)` rotated by the unit vector `(c, s)`.
 fn rotate(v: Vector, c: f32, s: f32) -> Vector {
     Vector::new(c * v.x - s * v.y, s * v.x + c * v.y)
@@ -82,9 +103,19 @@ struct View<'a> {
     origin: Vector,
     /// Unit heading.
     axis: Vector,
+    /// The cone's widened edges (see `Sensor::edges`), counter-clockwise first.
+    edges: Option<(Vector, Vector)>,
     /// The robot's heading as `(cos, sin)`.
     rotation: (f32, f32),
     sensor: &'a Sensor,
+}
+
+impl View<'_> {
+    /// The direction of bin `i`'s ray.
+    fn direction(&self, i: usize) -> Vector {
+        let (c, s) = self.rotation;
+        rotate(self.sensor.directions[i], c, s)
+    }
 }
 
 /// The angular interval `[lo, hi]` (relative to the sensor heading) a convex outline covers as
@@ -94,6 +125,18 @@ struct Silhouette {
     hi: f32,
     d_lo: f32,
     d_hi: f32,
+}
+
+impl Silhouette {
+    /// The distance a bin at `angle` inside the silhouette takes when its ray misses within
+    /// the range: that of the nearer silhouette edge.
+    fn edge_distance(&self, angle: f32) -> f32 {
+        if angle - self.lo < self.hi - angle {
+            self.d_lo
+        } else {
+            self.d_hi
+        }
+    }
 }
 
 impl ProximitySensors {
@@ -117,9 +160,15 @@ impl ProximitySensors {
             .map(|k| {
                 let heading = sc.headings_deg[k].to_radians();
                 let (s, c) = libm::sincosf(heading);
+                let edge = |angle: f32| {
+                    let (s, c) = libm::sincosf(heading + angle);
+                    Vector::new(c, s)
+                };
                 Sensor {
                     position: Vector::new(sc.positions_mm[k][0], sc.positions_mm[k][1]),
                     axis: Vector::new(c, s),
+                    edges: (half + CONE_MARGIN < FRAC_PI_2)
+                        .then(|| (edge(half + CONE_MARGIN), edge(-half - CONE_MARGIN))),
                     directions: angles
                         .iter()
                         .map(|&a| {
@@ -131,11 +180,17 @@ impl ProximitySensors {
                 }
             })
             .collect();
+        let half_bin = 0.5 * bin_width;
+        let full_cover = angles
+            .iter()
+            .map(|&a| (((a + half_bin) - (a - half_bin)).max(0.0) / bin_width).min(1.0))
+            .collect();
         Self {
             sensors,
             angles,
             weights,
             bin_width,
+            full_cover,
             saturation: sc.saturation_mm,
             range: sc.range_mm,
             gain_noise: sc.gain_noise,
@@ -178,16 +233,17 @@ impl ProximitySensors {
         // One buffer for the eight sensors: only the bins in use are cleared for each.
         let mut buffer = [0.0f32; MAX_RAYS];
         for (k, sensor) in self.sensors.iter().enumerate() {
-            let origin = position + rotate(sensor.position, c, s);
-            let axis = rotate(sensor.axis, c, s);
-            let bins = &mut buffer[..self.angles.len()];
-            bins.fill(0.0);
             let view = View {
-                origin,
-                axis,
+                origin: position + rotate(sensor.position, c, s),
+                axis: rotate(sensor.axis, c, s),
+                edges: sensor
+                    .edges
+                    .map(|(left, right)| (rotate(left, c, s), rotate(right, c, s))),
                 rotation: (c, s),
                 sensor,
             };
+            let bins = &mut buffer[..self.angles.len()];
+            bins.fill(0.0);
             for &index in candidates.iter() {
                 self.accumulate(world, index, &view, bins);
             }
@@ -199,7 +255,7 @@ impl ProximitySensors {
             if self.offset_noise > 0.0 {
                 value += rng.symmetric(self.offset_noise);
             }
-            situation[k] = (value.clamp(0.0, 1.0) * self.levels).round() / self.levels;
+            situation[k] = round_half_up(value.clamp(0.0, 1.0) * self.levels) / self.levels;
         }
         situation
     }
@@ -210,25 +266,43 @@ impl ProximitySensors {
         let View {
             origin,
             axis,
-            rotation: (c, s),
-            sensor,
+            edges,
+            ..
         } = *view;
         let aabb = world.aabb(index);
         // Cheap culls: out of range, or wholly behind the sensor (the cone is under ±90°).
         let nearest = origin.clamp(aabb.mins, aabb.maxs);
-        if (nearest - origin).length_squared() >= self.range * self.range {
+        let near_sq = (nearest - origin).length_squared();
+        if near_sq >= self.range * self.range {
             return;
         }
         let corners = [
-            aabb.mins,
-            aabb.maxs,
-            Vector::new(aabb.mins.x, aabb.maxs.y),
-            Vector::new(aabb.maxs.x, aabb.mins.y),
+            aabb.mins - origin,
+            aabb.maxs - origin,
+            Vector::new(aabb.mins.x, aabb.maxs.y) - origin,
+            Vector::new(aabb.maxs.x, aabb.mins.y) - origin,
         ];
-        if corners.iter().all(|&p| (p - origin).dot(axis) <= 0.0) {
+        if corners.iter().all(|&p| p.dot(axis) <= 0.0) {
             return;
         }
-        let Some(sil) = silhouette(world.outline(index), origin, axis) else {
+        let outline = world.outline(index);
+        if let Some((left, right)) = edges {
+            // Wholly beyond one edge of the cone: the silhouette would cover no bin.
+            if near_sq >= world.enclosing_clearance_sq(index)
+                && (corners.iter().all(|&p| left.perp_dot(p) > 0.0)
+                    || corners.iter().all(|&p| right.perp_dot(p) < 0.0))
+            {
+                return;
+            }
+            if let Outline::Polygon { vertices } = outline
+                && let [a, b] = vertices[..]
+                && spans_cone(a - origin, b - origin, axis, left, right)
+            {
+                self.accumulate_spanning(world, index, view, bins);
+                return;
+            }
+        }
+        let Some(sil) = silhouette(outline, origin, axis) else {
             // The sensor is inside the collider (never for a valid pose): fully covered.
             bins.iter_mut().for_each(|b| *b = b.max(self.raw(0.0)));
             return;
@@ -245,17 +319,50 @@ impl ProximitySensors {
             } else if angle > sil.hi {
                 sil.d_hi
             } else {
-                let ray = Ray::new(origin, rotate(sensor.directions[i], c, s));
-                let edge = if angle - sil.lo < sil.hi - angle {
-                    sil.d_lo
-                } else {
-                    sil.d_hi
-                };
-                world.cast_ray(index, &ray, self.range).unwrap_or(edge)
+                let ray = Ray::new(origin, view.direction(i));
+                world
+                    .cast_ray(index, &ray, self.range)
+                    .unwrap_or_else(|| sil.edge_distance(angle))
             };
             *bin = bin.max(cover.min(1.0) * self.raw(distance));
         }
     }
+
+    /// [`ProximitySensors::accumulate`] for a wall edge whose silhouette spans the whole cone
+    /// (see [`spans_cone`]): every bin is wholly covered and takes its ray's distance, so the
+    /// silhouette (two `atan2`) is needed only for a ray that misses within the range.
+    fn accumulate_spanning(&self, world: &World, index: u32, view: &View<'_>, bins: &mut [f32]) {
+        let mut silhouette_once = None;
+        for (i, (&angle, bin)) in self.angles.iter().zip(bins.iter_mut()).enumerate() {
+            let ray = Ray::new(view.origin, view.direction(i));
+            let distance = world.cast_ray(index, &ray, self.range).unwrap_or_else(|| {
+                silhouette_once
+                    .get_or_insert_with(|| {
+                        silhouette(world.outline(index), view.origin, view.axis)
+                            .expect("a wall edge never encloses the sensor")
+                    })
+                    .edge_distance(angle)
+            });
+            *bin = bin.max(self.full_cover[i] * self.raw(distance));
+        }
+    }
+}
+
+/// Whether the segment from `a` to `b` (relative to the sensor) covers the whole cone, with
+/// [`CONE_MARGIN`] to spare on each side: one end beyond each widened edge, on either side of
+/// the heading, the segment crossing in front. Its silhouette then contains every bin, whatever
+/// the rounding of the angles the general path would compute.
+fn spans_cone(a: Vector, b: Vector, axis: Vector, left: Vector, right: Vector) -> bool {
+    let (a, b) = if axis.perp_dot(a) < 0.0 {
+        (a, b)
+    } else {
+        (b, a)
+    };
+    axis.perp_dot(a) < 0.0
+        && axis.perp_dot(b) > 0.0
+        && a.perp_dot(b) > 0.0
+        && right.perp_dot(a) < 0.0
+        && left.perp_dot(b) > 0.0
 }
 
 /// The silhouette of a convex outline seen from `origin` facing `axis`, or `None` when the
@@ -317,5 +424,32 @@ fn silhouette(outline: &Outline, origin: Vector, axis: Vector) -> Option<Silhoue
                 d_hi,
             })
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::round_half_up;
+
+    fn check(x: f32) {
+        assert_eq!(round_half_up(x).to_bits(), x.round().to_bits(), "{x}");
+    }
+
+    /// Agrees with `f32::round` over [0, 2048), the range a reading is scaled to: every float
+    /// within 256 ulps of each whole number and each half, and every 1009th float between.
+    #[test]
+    fn rounding_agrees_with_the_library() {
+        for k in 0..2048u32 {
+            for centre in [k as f32, k as f32 + 0.5] {
+                let bits = centre.to_bits();
+                for bits in bits.saturating_sub(256)..=bits + 256 {
+                    check(f32::from_bits(bits));
+                }
+            }
+        }
+        for bits in (0..2048.0f32.to_bits()).step_by(1009) {
+            check(f32::from_bits(bits));
+        }
+        assert!(round_half_up(f32::NAN).is_nan());
     }
 }

@@ -5,13 +5,14 @@ use rapier2d::parry::bounding_volume::BoundingVolume;
 use rapier2d::parry::query::DefaultQueryDispatcher;
 use rapier2d::parry::query::Ray;
 use rapier2d::prelude::{
-    Aabb, BroadPhaseBvh, ColliderBuilder, ColliderSet, IntegrationParameters, Pose, QueryFilter,
-    QueryPipeline, RigidBodySet, SharedShape, Vector,
+    Aabb, BroadPhaseBvh, ColliderBuilder, ColliderSet, IntegrationParameters, QueryFilter,
+    QueryPipeline, RigidBodySet, Vector,
 };
 
 use crate::arena::Arena;
 use crate::geometry;
 use crate::obstacle::Obstacle;
+use crate::ray_target::RayTarget;
 
 /// What a sensor needs to know of a collider beyond rapier's shape: its silhouette.
 #[derive(Debug, Clone, PartialEq)]
@@ -48,9 +49,11 @@ pub(crate) struct World {
     /// Each collider's box as the BVH stores it (widened by rapier's change-detection
     /// margin), the same index: what a BVH query tests, so a flat scan agrees with it.
     leaf_aabbs: Vec<Aabb>,
-    /// Each collider's shape and pose (the same index), read on every sensor ray without
-    /// going through the collider set's generational lookup.
-    shapes: Vec<(SharedShape, Pose)>,
+    /// Each collider's shape and pose as a concrete type (the same index), read on every
+    /// sensor ray without the collider set's lookup or the shape's dynamic dispatch.
+    targets: Vec<RayTarget>,
+    /// Each collider's [`World::enclosing_clearance_sq`] (the same index).
+    enclosing_clearance_sq: Vec<f32>,
 }
 
 fn v(p: [f32; 2]) -> Vector {
@@ -114,15 +117,32 @@ impl World {
         let mut colliders = ColliderSet::new();
         let mut broad_phase = BroadPhaseBvh::new();
         let mut aabbs = Vec::with_capacity(builders.len());
-        let mut shapes = Vec::with_capacity(builders.len());
+        let mut targets = Vec::with_capacity(builders.len());
         for (index, builder) in builders.into_iter().enumerate() {
             let collider = builder.user_data(index as u128).build();
             let aabb = collider.compute_aabb();
             aabbs.push(aabb);
-            shapes.push((collider.shared_shape().clone(), *collider.position()));
+            targets.push(RayTarget::new(
+                collider.shared_shape(),
+                *collider.position(),
+            ));
             let handle = colliders.insert(collider);
             broad_phase.set_aabb(&params, handle, aabb);
         }
+        let enclosing_clearance_sq = outlines
+            .iter()
+            .zip(&aabbs)
+            .map(|(outline, aabb)| match outline {
+                Outline::Polygon { vertices } if vertices.len() > 2 => {
+                    // Seen from distance d, a convex shape of diameter D subtends at most
+                    // π - 2·atan(2d / D) ≈ π - 4d / D: from d = D / 10⁴ on, under π - 10⁻⁴ by
+                    // a factor of about 4.
+                    let clearance = (aabb.maxs - aabb.mins).length() * 1e-4;
+                    clearance * clearance
+                }
+                _ => 0.0,
+            })
+            .collect();
         let mut world = Self {
             colliders,
             bodies: RigidBodySet::new(),
@@ -130,7 +150,8 @@ impl World {
             outlines,
             aabbs,
             leaf_aabbs: Vec::new(),
-            shapes,
+            targets,
+            enclosing_clearance_sq,
         };
         // Colliders were inserted in index order into an empty set, so leaf key = index.
         world.leaf_aabbs = (0..world.aabbs.len() as u32)
@@ -201,8 +222,15 @@ impl World {
     /// The distance along `ray` to collider `index` within `max`, as rapier's
     /// `collider.shape().cast_ray(collider.position(), ..)` gives it (solid shapes).
     pub(crate) fn cast_ray(&self, index: u32, ray: &Ray, max: f32) -> Option<f32> {
-        let (shape, pose) = &self.shapes[index as usize];
-        shape.cast_ray(pose, ray, max, true)
+        self.targets[index as usize].cast_ray(ray, max)
+    }
+
+    /// The squared distance (mm²) beyond which collider `index` cannot look to a sensor as if
+    /// it enclosed it: a polygon's silhouette counts as enclosing from an angular width of
+    /// π - 10⁻⁴ rad on (see the sensor model), which needs the sensor much nearer than this.
+    /// Zero for discs and wall edges, which count as enclosing only from inside.
+    pub(crate) fn enclosing_clearance_sq(&self, index: u32) -> f32 {
+        self.enclosing_clearance_sq[index as usize]
     }
 
     /// The outline of collider `index`.
