@@ -49,6 +49,9 @@ pub(crate) struct ProximitySensors {
     gain_noise: f32,
     offset_noise: f32,
     levels: f32,
+    /// `k as f32 / levels` for every level `k` (empty above [`MAX_TABLED_LEVELS`]): the
+    /// quantised reading without a division.
+    quantised: Vec<f32>,
     /// The response table (distance mm, response), when the sensor has one instead of the
     /// quadratic response.
     table: Option<Vec<[f32; 2]>>,
@@ -76,16 +79,16 @@ fn interpolate(table: &[[f32; 2]], d: f32) -> f32 {
     v0 + (v1 - v0) * (d - d0) / (d1 - d0)
 }
 
-/// `x.round()` for `x` in `[0, 2³¹)` (or NaN), bit for bit, without the library call that
+/// `x.round()` for `x` in `[0, 2³¹)`, as an integer, without the library call that
 /// `f32::round` compiles to on x86-64's baseline: the whole part by truncation, plus one when
 /// the fraction (exact in floating point) is at least a half.
-fn round_half_up(x: f32) -> f32 {
-    if x.is_nan() {
-        return x;
-    }
-    let whole = x as u32 as f32;
-    if x - whole >= 0.5 { whole + 1.0 } else { whole }
+fn round_half_up(x: f32) -> u32 {
+    let whole = x as u32;
+    whole + u32::from(x - whole as f32 >= 0.5)
 }
+
+/// Up to this many levels, [`ProximitySensors`] reads `k / levels` from a table.
+const MAX_TABLED_LEVELS: u16 = 4096;
 
 /// `(x, y)` rotated by the unit vector `(c, s)`.
 fn rotate(v: Vector, c: f32, s: f32) -> Vector {
@@ -196,6 +199,13 @@ impl ProximitySensors {
             gain_noise: sc.gain_noise,
             offset_noise: sc.offset_noise,
             levels: f32::from(sc.levels),
+            quantised: if sc.levels <= MAX_TABLED_LEVELS {
+                (0..=sc.levels)
+                    .map(|k| f32::from(k) / f32::from(sc.levels))
+                    .collect()
+            } else {
+                Vec::new()
+            },
             table: match &sc.response {
                 SensorResponse::Quadratic => None,
                 SensorResponse::Table(points) => Some(points.clone()),
@@ -214,6 +224,16 @@ impl ProximitySensors {
         } else {
             let x = (self.range - d.max(0.0)) / (self.range - self.saturation);
             x * x
+        }
+    }
+
+    /// `value` clamped to [0, 1] and rounded to the nearest `k / levels`: the reading
+    /// `(value.clamp(0.0, 1.0) * levels).round() / levels`, bit for bit.
+    fn quantise(&self, value: f32) -> f32 {
+        let scaled = value.clamp(0.0, 1.0) * self.levels;
+        match self.quantised.get(round_half_up(scaled) as usize) {
+            Some(&reading) if !scaled.is_nan() => reading,
+            _ => scaled.round() / self.levels,
         }
     }
 
@@ -255,7 +275,7 @@ impl ProximitySensors {
             if self.offset_noise > 0.0 {
                 value += rng.symmetric(self.offset_noise);
             }
-            situation[k] = round_half_up(value.clamp(0.0, 1.0) * self.levels) / self.levels;
+            situation[k] = self.quantise(value);
         }
         situation
     }
@@ -429,10 +449,10 @@ fn silhouette(outline: &Outline, origin: Vector, axis: Vector) -> Option<Silhoue
 
 #[cfg(test)]
 mod tests {
-    use super::round_half_up;
+    use super::*;
 
     fn check(x: f32) {
-        assert_eq!(round_half_up(x).to_bits(), x.round().to_bits(), "{x}");
+        assert_eq!(round_half_up(x) as f32, x.round(), "{x}");
     }
 
     /// Agrees with `f32::round` over [0, 2048), the range a reading is scaled to: every float
@@ -450,6 +470,35 @@ mod tests {
         for bits in (0..2048.0f32.to_bits()).step_by(1009) {
             check(f32::from_bits(bits));
         }
-        assert!(round_half_up(f32::NAN).is_nan());
+    }
+
+    /// The tabled quantisation gives the formula's readings bit for bit, with and without the
+    /// table, NaN included.
+    #[test]
+    fn quantisation_agrees_with_the_formula() {
+        for levels in [
+            1u16,
+            7,
+            1023,
+            MAX_TABLED_LEVELS,
+            MAX_TABLED_LEVELS + 1,
+            u16::MAX,
+        ] {
+            let mut config = SimConfig::default();
+            config.sensor.levels = levels;
+            let sensors = ProximitySensors::new(&config);
+            let levels = f32::from(levels);
+            for i in -100..=20_100 {
+                for value in [i as f32 / 20_000.0, (i as f32 + 0.5) / levels] {
+                    let expected = (value.clamp(0.0, 1.0) * levels).round() / levels;
+                    assert_eq!(
+                        sensors.quantise(value).to_bits(),
+                        expected.to_bits(),
+                        "{value}"
+                    );
+                }
+            }
+            assert!(sensors.quantise(f32::NAN).is_nan());
+        }
     }
 }
