@@ -314,9 +314,11 @@ impl ProximitySensors {
             {
                 return;
             }
+            // Spanning the cone: every bin wholly covered. A polygon must also be far enough
+            // not to count as enclosing the sensor, which the general path checks first.
             if let Outline::Polygon { vertices } = outline
-                && let [a, b] = vertices[..]
-                && spans_cone(a - origin, b - origin, axis, left, right)
+                && (vertices.len() == 2 || near_sq >= world.enclosing_clearance_sq(index))
+                && spans_cone(vertices, origin, axis, left, right)
             {
                 self.accumulate_spanning(world, index, view, bins);
                 return;
@@ -348,9 +350,10 @@ impl ProximitySensors {
         }
     }
 
-    /// [`ProximitySensors::accumulate`] for a wall edge whose silhouette spans the whole cone
-    /// (see [`spans_cone`]): every bin is wholly covered and takes its ray's distance, so the
-    /// silhouette (two `atan2`) is needed only for a ray that misses within the range.
+    /// [`ProximitySensors::accumulate`] for an outline whose silhouette spans the whole cone
+    /// (see [`spans_cone`]) and does not enclose the sensor: every bin is wholly covered and
+    /// takes its ray's distance, so the silhouette (an `atan2` a vertex and one more) is needed
+    /// only for a ray that misses within the range.
     fn accumulate_spanning(&self, world: &World, index: u32, view: &View<'_>, bins: &mut [f32]) {
         let mut silhouette_once = None;
         for (i, (&angle, bin)) in self.angles.iter().zip(bins.iter_mut()).enumerate() {
@@ -359,7 +362,7 @@ impl ProximitySensors {
                 silhouette_once
                     .get_or_insert_with(|| {
                         silhouette(world.outline(index), view.origin, view.axis)
-                            .expect("a wall edge never encloses the sensor")
+                            .expect("checked not to enclose the sensor")
                     })
                     .edge_distance(angle)
             });
@@ -368,21 +371,28 @@ impl ProximitySensors {
     }
 }
 
-/// Whether the segment from `a` to `b` (relative to the sensor) covers the whole cone, with
-/// [`CONE_MARGIN`] to spare on each side: one end beyond each widened edge, on either side of
-/// the heading, the segment crossing in front. Its silhouette then contains every bin, whatever
-/// the rounding of the angles the general path would compute.
-fn spans_cone(a: Vector, b: Vector, axis: Vector, left: Vector, right: Vector) -> bool {
-    let (a, b) = if axis.perp_dot(a) < 0.0 {
-        (a, b)
-    } else {
-        (b, a)
-    };
-    axis.perp_dot(a) < 0.0
-        && axis.perp_dot(b) > 0.0
-        && a.perp_dot(b) > 0.0
-        && right.perp_dot(a) < 0.0
-        && left.perp_dot(b) > 0.0
+/// Whether the convex outline `vertices` covers the whole cone of the sensor at `origin`, with
+/// [`CONE_MARGIN`] to spare on each side: one vertex beyond each widened edge, on either side of
+/// the heading, the short turn from the first to the second passing in front. The outline's
+/// silhouette (under a half turn) then contains that turn, so every bin, whatever the rounding
+/// of the angles the general path would compute.
+fn spans_cone(
+    vertices: &[Vector],
+    origin: Vector,
+    axis: Vector,
+    left: Vector,
+    right: Vector,
+) -> bool {
+    let beyond_right = |p: Vector| axis.perp_dot(p) < 0.0 && right.perp_dot(p) < 0.0;
+    let beyond_left = |p: Vector| axis.perp_dot(p) > 0.0 && left.perp_dot(p) > 0.0;
+    vertices.iter().any(|&a| {
+        let a = a - origin;
+        beyond_right(a)
+            && vertices.iter().any(|&b| {
+                let b = b - origin;
+                beyond_left(b) && a.perp_dot(b) > 0.0
+            })
+    })
 }
 
 /// The silhouette of a convex outline seen from `origin` facing `axis`, or `None` when the
@@ -499,6 +509,69 @@ mod tests {
                 }
             }
             assert!(sensors.quantise(f32::NAN).is_nan());
+        }
+    }
+
+    /// The shortcuts (colliders beyond the cone skipped, outlines spanning it read without
+    /// their silhouette) give the general path's readings bit for bit: the same sensors with
+    /// the cone's edges removed take the general path for every collider. Poses all over the
+    /// built-in and generated arenas, every heading, noise on (the same draws in the same
+    /// order).
+    #[test]
+    fn shortcuts_agree_with_the_general_path() {
+        let config = SimConfig::default();
+        let sensors = ProximitySensors::new(&config);
+        let mut general = sensors.clone();
+        general
+            .sensors
+            .iter_mut()
+            .for_each(|sensor| sensor.edges = None);
+        for name in [
+            "a4",
+            "cluttered",
+            "maze",
+            "gen:clutter:3",
+            "gen:rooms:5:900x700",
+        ] {
+            let arena = crate::Arena::resolve(name).expect("arena");
+            let world = World::new(&arena);
+            let (lo, hi) =
+                arena
+                    .walls
+                    .iter()
+                    .fold(([f32::MAX; 2], [f32::MIN; 2]), |(lo, hi), p| {
+                        (
+                            [lo[0].min(p[0]), lo[1].min(p[1])],
+                            [hi[0].max(p[0]), hi[1].max(p[1])],
+                        )
+                    });
+            let (mut scratch, mut rng) = (Vec::new(), SplitRng::stream(7, 0));
+            let mut read = 0;
+            for i in 0..=50 {
+                for j in 0..=50 {
+                    let p = [
+                        lo[0] + (hi[0] - lo[0]) * i as f32 / 50.0,
+                        lo[1] + (hi[1] - lo[1]) * j as f32 / 50.0,
+                    ];
+                    if arena.blocked(config.body.radius_mm, p).is_some() {
+                        continue;
+                    }
+                    for k in 0..16 {
+                        let (s, c) = libm::sincosf(k as f32 * 0.41 + 0.1);
+                        let mut twin = rng.clone();
+                        let position = Vector::new(p[0], p[1]);
+                        let fast = sensors.read(&world, position, (c, s), &mut scratch, &mut rng);
+                        let slow = general.read(&world, position, (c, s), &mut scratch, &mut twin);
+                        assert_eq!(
+                            fast.map(f32::to_bits),
+                            slow.map(f32::to_bits),
+                            "{name} at {p:?}, heading {k}"
+                        );
+                        read += usize::from(fast.iter().any(|&r| r > 0.0));
+                    }
+                }
+            }
+            assert!(read > 500, "{name}: only {read} poses see anything");
         }
     }
 }
