@@ -2,7 +2,6 @@
 //! ray is cast without the collider set's lookup or the shape's dynamic dispatch.
 
 use rapier2d::parry::math::DEFAULT_EPSILON;
-use rapier2d::parry::query::closest_points::closest_points_line_line_parameters_eps;
 use rapier2d::parry::query::{Ray, RayCast};
 use rapier2d::parry::shape::{Ball, ConvexPolygon, Cuboid, Segment};
 use rapier2d::prelude::{Pose, SharedShape, Vector};
@@ -60,20 +59,41 @@ impl RayTarget {
 }
 
 /// parry's ray against a segment at the identity pose (`Segment::cast_local_ray_and_get_normal`
-/// in 2-D), with the segment's normal read from the cache instead of normalised on every ray
-/// and no pose transform (the identity's is exact). The rare parallel case goes to parry.
+/// in 2-D, on `closest_points_line_line_parameters_eps`), bit for bit, cheaper: the segment's
+/// normal is read from the cache instead of normalised on every ray, there is no pose transform
+/// (the identity's is exact), and the position along the segment is compared with its ends
+/// without a division unless it lies within rounding of one. Rays that parry's test could call
+/// parallel, and degenerate segments, go to parry itself.
 fn cast_wall(segment: &Segment, normal: Option<Vector>, ray: &Ray, max: f32) -> Option<f32> {
-    let (s, t, parallel) = closest_points_line_line_parameters_eps(
-        ray.origin,
-        ray.dir,
-        segment.a,
-        segment.scaled_direction(),
-        DEFAULT_EPSILON,
-    );
-    if parallel {
+    let seg_dir = segment.scaled_direction();
+    let r = ray.origin - segment.a;
+    let a = ray.dir.length_squared();
+    let e = seg_dir.length_squared();
+    let f = seg_dir.dot(r);
+    let c = ray.dir.dot(r);
+    let b = ray.dir.dot(seg_dir);
+    let ae = a * e;
+    let denom = ae - b * b;
+    // parry calls the lines parallel when `denom <= ε` or `ae` and `b²` are within 4 ulps
+    // (or ε) of each other; beyond 16 ulps of `ae` they are not.
+    if a <= DEFAULT_EPSILON
+        || e <= DEFAULT_EPSILON
+        || denom <= DEFAULT_EPSILON
+        || denom <= 16.0 * f32::EPSILON * ae
+    {
         return segment.cast_local_ray(ray, max, true);
     }
-    if !((0.0..=max).contains(&s) && (0.0..=1.0).contains(&t)) {
+    let s = (b * f - c * e) / denom;
+    if !(0.0..=max).contains(&s) {
+        return None;
+    }
+    // t = along / e must lie in [0, 1]; e > 0, so its sign is along's, and it is at most 1
+    // exactly when along <= e, but for a quotient that rounds down to 1.
+    let along = b * s + f;
+    if along < 0.0 {
+        return None;
+    }
+    if along > e && (along > e * (1.0 + 4.0 * f32::EPSILON) || along / e > 1.0) {
         return None;
     }
     // parry answers no hit when the ray runs along the normal's perpendicular (a zero-length
@@ -138,6 +158,31 @@ mod tests {
                             "{origin:?} {angle}"
                         );
                         hits += usize::from(got.is_some());
+                    }
+                    // At each end of a wall and at floats around it: the comparisons with the
+                    // segment's ends.
+                    if let Some(segment) = shape.as_segment() {
+                        for end in [segment.a, segment.b] {
+                            let to = end - origin;
+                            for nudge in -3i32..=3 {
+                                let angle = libm::atan2f(to.y, to.x);
+                                let angle =
+                                    f32::from_bits(angle.to_bits().wrapping_add_signed(nudge));
+                                let ray = Ray::new(origin, Vector::new(angle.cos(), angle.sin()));
+                                assert_eq!(
+                                    target.cast_ray(&ray, 500.0).map(f32::to_bits),
+                                    shape.cast_ray(pose, &ray, 500.0, true).map(f32::to_bits),
+                                    "{origin:?} towards {end:?}"
+                                );
+                                let ray =
+                                    Ray::new(origin, to.normalize() * (1.0 + nudge as f32 * 1e-7));
+                                assert_eq!(
+                                    target.cast_ray(&ray, 500.0).map(f32::to_bits),
+                                    shape.cast_ray(pose, &ray, 500.0, true).map(f32::to_bits),
+                                    "{origin:?} towards {end:?}"
+                                );
+                            }
+                        }
                     }
                     // Along the horizontal segment: the parallel branch.
                     let ray = Ray::new(origin, Vector::new(1.0, 0.0));
