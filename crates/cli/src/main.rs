@@ -7,6 +7,7 @@
 
 mod args;
 mod commands;
+mod cpu_time;
 mod output;
 mod progress;
 mod signals;

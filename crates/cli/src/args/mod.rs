@@ -67,7 +67,9 @@ pub enum Command {
     /// Show the simulated IR sensors' response: the paper's figure 2 (a pen rotating 2 cm
     /// from the body) and each sensor's reading versus the distance of a wall.
     SensorResponse(SensorResponseArgs),
-    /// Measure the simulator's speed: the Braitenberg vehicle in `a4`, control steps per second.
+    /// Measure the simulator's speed: the Braitenberg vehicle in `a4`, then in a 2 x 2 m
+    /// generated arena, control steps per second of wall clock and of CPU time (on a loaded
+    /// machine the CPU figure is the steadier).
     BenchSim(BenchSimArgs),
     /// Measure what recording costs on this machine: the Braitenberg vehicle in `a4` run
     /// plainly and recorded to an MCAP file (`--mcap`), alternately, wall and CPU time.
