@@ -10,10 +10,11 @@ use std::sync::Arc;
 use foxglove::schemas::{
     FrameTransform, Pose as FoxPose, PoseInFrame, SceneEntity, SceneUpdate, Timestamp, Vector3,
 };
-use foxglove::{Channel, Context};
+use foxglove::{ChannelBuilder, Context, Encode, PartialMetadata, RawChannel};
 use khepera_sim::Pose;
 use qlearn::Behaviour;
 
+use crate::encoding::encode_step;
 use crate::messages;
 use crate::recorder::RecordingInfo;
 use crate::scene::{self, ARENA_FRAME, ROBOT_FRAME, RobotScene};
@@ -29,14 +30,28 @@ pub(crate) fn phase_name(phase: Phase) -> &'static str {
     }
 }
 
+/// A channel for messages of type `T` (its schema and encoding `T`'s), logged as bytes the
+/// caller encodes into its own reused buffer: the SDK's typed channel encodes into a fresh
+/// 256 KiB stack buffer per message.
+fn channel<T: Encode>(context: &Arc<Context>, topic: &str) -> Arc<RawChannel> {
+    ChannelBuilder::new(topic)
+        .context(context)
+        .message_encoding(T::get_message_encoding())
+        .schema(T::get_schema())
+        .build_raw()
+        .expect("the message encoding is set")
+}
+
 /// The channels of [`topics::ALL`] on one context, and the state that decides what a step
 /// publishes (the rays' levels, the learner's name).
 pub(crate) struct Channels {
-    arena: Channel<SceneUpdate>,
-    robot: Channel<SceneUpdate>,
-    tf: Channel<FrameTransform>,
-    pose: Channel<PoseInFrame>,
-    step: Channel<messages::Step>,
+    arena: Arc<RawChannel>,
+    robot: Arc<RawChannel>,
+    tf: Arc<RawChannel>,
+    pose: Arc<RawChannel>,
+    step: Arc<RawChannel>,
+    /// The encoded message being logged, reused message after message.
+    buf: Vec<u8>,
     /// The arena scene, published at time 0 (and again to a live view's new subscribers).
     arena_scene: SceneUpdate,
     robot_scene: RobotScene,
@@ -77,13 +92,13 @@ impl Channels {
             .collect();
         let detection_threshold = info.config.arbiter.detection_threshold;
         let step_ns = step_ns(info.sim);
-        let c = |topic: &str| context.channel_builder(topic);
         Self {
-            arena: c(topics::ARENA).build(),
-            robot: c(topics::ROBOT).build(),
-            tf: c(topics::TF).build(),
-            pose: c(topics::POSE).build(),
-            step: c(topics::STEP).build(),
+            arena: channel::<SceneUpdate>(context, topics::ARENA),
+            robot: channel::<SceneUpdate>(context, topics::ROBOT),
+            tf: channel::<FrameTransform>(context, topics::TF),
+            pose: channel::<PoseInFrame>(context, topics::POSE),
+            step: channel::<messages::Step>(context, topics::STEP),
+            buf: Vec::with_capacity(1024),
             arena_scene: scene::arena_scene(info.arena, scene::time(0)),
             robot_scene,
             rays,
@@ -152,10 +167,19 @@ impl Channels {
         self.step_ns
     }
 
-    fn log<T: foxglove::Encode>(messages: &mut u64, channel: &Channel<T>, msg: &T, ns: u64) {
+    /// Logs `msg` on `channel` at `ns`, encoded into `buf`, when anything listens.
+    fn log<T: Encode>(
+        messages: &mut u64,
+        buf: &mut Vec<u8>,
+        channel: &RawChannel,
+        msg: &T,
+        ns: u64,
+    ) {
         if channel.has_sinks() {
+            buf.clear();
+            msg.encode(buf).expect("a vector holds any message");
             *messages += 1;
-            channel.log_with_time(msg, ns);
+            channel.log_with_meta(buf, PartialMetadata::with_log_time(ns));
         }
     }
 
@@ -165,7 +189,7 @@ impl Channels {
         for e in &mut scene.entities {
             e.timestamp = Some(scene::time(ns));
         }
-        Self::log(&mut self.messages, &self.arena, &scene, ns);
+        Self::log(&mut self.messages, &mut self.buf, &self.arena, &scene, ns);
     }
 
     /// The learner's name on `/step.learner` from the next step on.
@@ -187,7 +211,7 @@ impl Channels {
     /// The robot's body (entity `robot`) on `/robot` at `ns`.
     pub(crate) fn body(&mut self, ns: u64) {
         let body = self.robot_scene.body(scene::time(ns)).clone();
-        Self::log(&mut self.messages, &self.robot, &body, ns);
+        Self::log(&mut self.messages, &mut self.buf, &self.robot, &body, ns);
     }
 
     /// Places the robot on `/tf` and `/robot/pose` at the last step, if that step's pose is
@@ -211,13 +235,25 @@ impl Channels {
         self.transform.timestamp = t;
         self.transform.translation = Some(Vector3 { x, y, z: 0.0 });
         self.transform.rotation = Some(q);
-        Self::log(&mut self.messages, &self.tf, &self.transform, ns);
+        Self::log(
+            &mut self.messages,
+            &mut self.buf,
+            &self.tf,
+            &self.transform,
+            ns,
+        );
         self.pose_msg.timestamp = t;
         self.pose_msg.pose = Some(FoxPose {
             position: Some(Vector3 { x, y, z: 0.0 }),
             orientation: Some(q),
         });
-        Self::log(&mut self.messages, &self.pose, &self.pose_msg, ns);
+        Self::log(
+            &mut self.messages,
+            &mut self.buf,
+            &self.pose,
+            &self.pose_msg,
+            ns,
+        );
     }
 
     /// `/robot`: the rays whose level differs from the last published, one entity each.
@@ -245,7 +281,7 @@ impl Channels {
             deletions: Vec::new(),
             entities,
         };
-        Self::log(&mut self.messages, &self.robot, &update, ns);
+        Self::log(&mut self.messages, &mut self.buf, &self.robot, &update, ns);
     }
 
     /// One step: its rays on `/robot` at its start (`end_ns` minus a step), its pose and
@@ -319,7 +355,12 @@ impl Channels {
             y_mm: p.y,
             heading: p.heading,
         });
-        Self::log(&mut self.messages, &self.step, &self.step_msg, end);
+        if self.step.has_sinks() {
+            encode_step(&self.step_msg, &mut self.buf);
+            self.messages += 1;
+            self.step
+                .log_with_meta(&self.buf, PartialMetadata::with_log_time(end));
+        }
     }
 }
 

@@ -16,6 +16,7 @@
 #![warn(missing_docs)]
 
 mod channels;
+mod encoding;
 pub mod live;
 pub mod messages;
 pub mod metadata;
