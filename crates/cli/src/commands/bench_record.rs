@@ -76,12 +76,34 @@ fn plain(config: &RunConfig, steps: u32) -> anyhow::Result<()> {
     Ok(())
 }
 
+/// The parts of a recorded run on the control thread, in order.
+const PARTS: [&str; 4] = [
+    "open (the file, its metadata and scene)",
+    "steps (the run, each step copied into a batch)",
+    "close (the last batch handed over, the writer thread joined)",
+    "commit (the file synced to disk and renamed)",
+];
+
+/// A part's wall time and this thread's CPU time (Linux only).
+type Part = (Duration, Option<Duration>);
+
 /// The run recorded as `khepera run --mcap` records it, `finish` (the writer thread joined,
-/// the file complete) included.
-fn recorded(config: &RunConfig, steps: u32, path: &Path) -> anyhow::Result<RecordSummary> {
+/// the file complete, synced and renamed) included, and the time of each of its [`PARTS`] on
+/// this thread.
+fn recorded(
+    config: &RunConfig,
+    steps: u32,
+    path: &Path,
+) -> anyhow::Result<(RecordSummary, [Part; 4])> {
+    let mut marks = vec![(Instant::now(), thread_cpu()?)];
+    let mut mark = || -> anyhow::Result<()> {
+        marks.push((Instant::now(), thread_cpu()?));
+        Ok(())
+    };
     let note = format!("bench-record: the Braitenberg vehicle, {steps} steps");
     let mut recorder =
         super::trace::open_recorder(path, config, &note, CommandSettings::BenchRecord { steps })?;
+    mark()?;
     let mut controller = ControllerKind::Braitenberg.build(config.seed);
     record_controller(
         config,
@@ -90,9 +112,20 @@ fn recorded(config: &RunConfig, steps: u32, path: &Path) -> anyhow::Result<Recor
         "braitenberg",
         &mut recorder,
     )?;
-    recorder
-        .finish()
-        .with_context(|| format!("cannot finish {}", path.display()))
+    mark()?;
+    let (summary, partial) = recorder
+        .finish_partial()
+        .with_context(|| format!("cannot finish {}", path.display()))?;
+    mark()?;
+    if let Some(partial) = partial {
+        partial.commit()?;
+    }
+    mark()?;
+    let parts = std::array::from_fn(|k| {
+        let ((t0, c0), (t1, c1)) = (marks[k], marks[k + 1]);
+        (t1 - t0, c1.zip(c0).map(|(b, a)| b.saturating_sub(a)))
+    });
+    Ok((summary, parts))
 }
 
 /// The median of `values` (the mean of the middle two for an even count).
@@ -140,11 +173,13 @@ fn measure(config: &RunConfig, args: &BenchRecordArgs, path: &Path) -> anyhow::R
     let mut plain_runs = Vec::new();
     let mut recorded_runs = Vec::new();
     let mut summary = None;
+    let mut parts = Vec::new();
     for _ in 0..args.repeats {
         plain_runs.push(timed(|| plain(config, steps))?.0);
-        let (timing, s) = timed(|| recorded(config, steps, path))?;
+        let (timing, (s, p)) = timed(|| recorded(config, steps, path))?;
         recorded_runs.push(timing);
         summary = Some(s);
+        parts.push(p);
     }
     let bytes = std::fs::metadata(path)
         .with_context(|| format!("cannot read {}", path.display()))?
@@ -215,6 +250,16 @@ fn measure(config: &RunConfig, args: &BenchRecordArgs, path: &Path) -> anyhow::R
         ));
     }
     text.push('\n');
+    text.push_str("  the recorded run's control thread, part by part (wall / CPU):\n");
+    for (k, name) in PARTS.iter().enumerate() {
+        let part_wall = median(parts.iter().map(|p| p[k].0));
+        let part_cpu: Option<Vec<Duration>> = parts.iter().map(|p| p[k].1).collect();
+        text.push_str(&format!(
+            "    {:>10} / {:>10}  {name}\n",
+            ms(part_wall),
+            part_cpu.map_or_else(|| "-".to_string(), |c| ms(median(c.into_iter())))
+        ));
+    }
     if let Some(s) = summary {
         text.push_str(&format!(
             "  the recording: {} messages, {bytes} bytes ({:.1} messages, {:.0} bytes per step)",
