@@ -1,6 +1,6 @@
 //! The cost of recording: the Braitenberg vehicle in `a4` for N control steps, without and with
-//! an MCAP recording (to a file, and to memory without compression to separate the zstd and I/O
-//! costs from the protobuf encoding), and with a live view served (the Foxglove WebSocket
+//! an MCAP recording (to a file, and to memory without compression to separate the compression
+//! and I/O costs from the protobuf encoding), and with a live view served (the Foxglove WebSocket
 //! server) but no client connected, which should cost nothing measurable. A recorded iteration is the whole recording: the recorder
 //! created, the run, and `finish` (the writer thread joined, the file complete).
 //!
@@ -11,9 +11,10 @@
 //! Target: a recorded run takes at most twice as long as the run (docs/PERFORMANCE.md says
 //! where it stands).
 //!
-//! The last bench is the floor under any recorder of these messages: zstd level 1 alone, one
-//! call per chunk with one reused context (no MCAP framing, no encoding, no I/O), on the
-//! chunks of the uncompressed recording of the same run.
+//! The last bench is zstd level 1 alone, one call per chunk with one reused context (no MCAP
+//! framing, no encoding, no I/O), on the chunks of the uncompressed recording of the same run:
+//! what the bulk compression of those bytes costs, against the streaming compression through
+//! the MCAP writer (recordings were zstd-compressed before lz4).
 
 use std::hint::black_box;
 use std::io::{Cursor, Seek, Write};
@@ -23,7 +24,8 @@ use khepera_lab::experiment::{ControllerKind, RunConfig, RunResult};
 use khepera_lab::runs::run_controller;
 use khepera_record::replay::record_controller;
 use khepera_record::{
-    CommandSettings, LiveOptions, RecordOptions, Recorder, RecordingInfo, RunDescription,
+    CommandSettings, Compression, LiveOptions, RecordOptions, Recorder, RecordingInfo,
+    RunDescription,
 };
 use khepera_sim::Arena;
 
@@ -75,7 +77,7 @@ fn bench(c: &mut Criterion) {
             black_box(run_controller(&config, STEPS, controller.as_mut(), &mut ()).expect("run"))
         })
     });
-    group.bench_function("run recorded to a file (zstd level 1)", |b| {
+    group.bench_function("run recorded to a file (lz4)", |b| {
         b.iter(|| {
             let recorder = Recorder::create(&path, &info(&config, &json)).expect("recorder");
             black_box(recorded_run(&config, recorder))
@@ -83,7 +85,7 @@ fn bench(c: &mut Criterion) {
     });
     group.bench_function("run recorded to memory, uncompressed", |b| {
         let options = RecordOptions {
-            compress: false,
+            compression: Compression::None,
             ..RecordOptions::default()
         };
         b.iter(|| {
@@ -139,7 +141,7 @@ fn bench(c: &mut Criterion) {
 /// a recorder of these messages has to compress.
 fn uncompressed_chunks(config: &RunConfig, json: &RunDescription) -> Vec<Vec<u8>> {
     let options = RecordOptions {
-        compress: false,
+        compression: Compression::None,
         ..RecordOptions::default()
     };
     let dir = tempfile::tempdir().expect("temporary directory");

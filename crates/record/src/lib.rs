@@ -1,7 +1,7 @@
 //! Recordings of khepera-rl runs as MCAP files, for Foxglove and for the pictures.
 //!
 //! - [`Recorder`]: writes one run, control step by control step, into an MCAP file with the
-//!   Foxglove SDK: chunked, zstd-compressed, protobuf messages (Foxglove's well-known schemas for
+//!   Foxglove SDK: chunked, lz4-compressed, protobuf messages (Foxglove's well-known schemas for
 //!   the scene, the transforms and the pose; [`messages`] for the project's own), at robot time,
 //!   with a `khepera` metadata record holding the full configuration ([`metadata`]), the seed
 //!   and the program version ([`topics`] lists the channels);
@@ -35,7 +35,8 @@ pub use live::LiveOptions;
 pub use metadata::{CommandSettings, ControlSettings, PoseSource, RunDescription};
 pub use read::{Recording, ReflexMoves};
 pub use recorder::{
-    LearnerState, Phase, RecordOptions, RecordSummary, Recorder, RecordingInfo, StepRecord,
+    Compression, LearnerState, Phase, RecordOptions, RecordSummary, Recorder, RecordingInfo,
+    StepRecord,
 };
 pub use scored::ScoredMove;
 

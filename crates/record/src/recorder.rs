@@ -39,6 +39,19 @@ pub struct RecordingInfo<'a> {
     pub note: &'a str,
 }
 
+/// How a recording's chunks are compressed. Every reader of MCAP reads all three (the Foxglove
+/// app, the `mcap` crate with its `lz4` and `zstd` features, the `mcap` Python package).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Compression {
+    /// Uncompressed chunks: about 240 bytes a step.
+    None,
+    /// lz4 (the default): about 105 bytes a step, at about half zstd's cost on the writer
+    /// thread (docs/PERFORMANCE.md).
+    Lz4,
+    /// zstd: about 90 bytes a step.
+    Zstd,
+}
+
 /// How the file is written.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct RecordOptions {
@@ -50,10 +63,11 @@ pub struct RecordOptions {
     /// control loop hands the steps to the writer thread in batches of this many, so this is
     /// also the batch size (64 when 0).
     pub flush_every_steps: u32,
-    /// zstd level (1, the fastest, by default; 0: zstd's default, 3).
+    /// The compressor's level: lz4's 0 (its fast mode) by default (3 and above: its slower
+    /// high-compression mode); zstd's 1, its fastest, is the level to give with zstd.
     pub compression_level: u32,
-    /// Compress the chunks (zstd). Off only to measure what compression costs.
-    pub compress: bool,
+    /// How the chunks are compressed: lz4 by default ([`Compression`] says why).
+    pub compression: Compression,
     /// Place the robot on `/tf` and `/robot/pose` every this many control steps (5 by
     /// default: once a robot second; 1: every step), and at the start and the last step.
     /// `/step` holds every step's pose whatever this is. Foxglove's 3D panel interpolates
@@ -66,8 +80,8 @@ impl Default for RecordOptions {
         Self {
             chunk_size: 128 * 1024,
             flush_every_steps: 50,
-            compression_level: 1,
-            compress: true,
+            compression_level: 0,
+            compression: Compression::Lz4,
             pose_every_steps: 5,
         }
     }
@@ -87,7 +101,7 @@ const QUEUE: usize = 4;
 /// Steps per batch when `flush_every_steps` is 0.
 const BATCH_STEPS: u32 = 64;
 
-/// Records a run, one control step at a time, into an MCAP file (chunked, zstd-compressed,
+/// Records a run, one control step at a time, into an MCAP file (chunked, lz4-compressed,
 /// protobuf messages with their schemas), a live view ([`Recorder::serve_live`]), or both.
 ///
 /// A file is written into its partial file, `NAME.partial` beside `NAME`

@@ -1,10 +1,11 @@
 //! The writer thread: it turns the batches of steps the control loop hands over into messages
 //! on the recording's channels ([`Channels`]), which the Foxglove SDK's MCAP writer encodes
-//! (protobuf), compresses (zstd, in chunks) and writes, with CRCs, message indexes and a summary.
+//! (protobuf), compresses (lz4 by default, in chunks) and writes, with CRCs, message indexes and a summary.
 //!
 //! How the writer is set up to cost little: chunks are built in memory (`disable_seeking`: the
 //! chunk is compressed into a buffer and its header patched there, then written in one piece,
-//! so the file is never sought), zstd runs on this thread (`compression_threads(0)`), and a
+//! so the file is never sought), the compressor runs on this thread (zstd's
+//! `compression_threads(0)`; lz4 has no threads), and a
 //! [`BufWriter`] gathers the small records between chunks (message indexes) into one write per
 //! flush.
 
@@ -20,7 +21,7 @@ use foxglove::{Context, FoxgloveError, McapCompression, McapWriteOptions, McapWr
 use mcap::write::NoSeek;
 
 use crate::channels::{Channels, phase_name};
-use crate::recorder::{RecordOptions, RecordingInfo};
+use crate::recorder::{Compression, RecordOptions, RecordingInfo};
 use crate::step::{Item, Phase};
 use crate::{Error, METADATA_NAME, REFLEX_METADATA_NAME};
 
@@ -90,7 +91,11 @@ impl Sink {
     ) -> Result<Self, Error> {
         let out = NoSeek::new(BufWriter::with_capacity(OUT_BUFFER, w));
         let write_options = McapWriteOptions::new()
-            .compression(options.compress.then_some(McapCompression::Zstd))
+            .compression(match options.compression {
+                Compression::None => None,
+                Compression::Lz4 => Some(McapCompression::Lz4),
+                Compression::Zstd => Some(McapCompression::Zstd),
+            })
             .compression_level(options.compression_level)
             .compression_threads(0)
             .chunk_size(Some(options.chunk_size))

@@ -11,7 +11,7 @@ use khepera_lab::runs::{run_controller, train};
 use khepera_record::read::{self, Recording};
 use khepera_record::replay::{record_controller, record_training};
 use khepera_record::{
-    CommandSettings, RecordOptions, Recorder, RecordingInfo, RunDescription, topics,
+    CommandSettings, Compression, RecordOptions, Recorder, RecordingInfo, RunDescription, topics,
 };
 use khepera_sim::Arena;
 use serde_json::{Value, json};
@@ -576,6 +576,62 @@ fn recordings_of_the_same_seed_are_the_same_bytes() {
     );
     assert_eq!(a.poses.len(), 201);
     assert_eq!(other.poses.len(), 201);
+}
+
+/// Chunks are lz4-compressed by default; zstd and uncompressed chunks hold the same messages
+/// and read back the same (zstd was the default before lz4).
+#[test]
+fn every_compression_holds_the_same_messages() {
+    let dir = tempfile::tempdir().unwrap();
+    let config = a4(5);
+    let json = describe(&config, 120);
+    let record = |name: &str, compression: Option<Compression>| {
+        let path = dir.path().join(name);
+        let options =
+            compression.map_or_else(RecordOptions::default, |compression| RecordOptions {
+                compression,
+                compression_level: if compression == Compression::Zstd {
+                    1
+                } else {
+                    0
+                },
+                ..RecordOptions::default()
+            });
+        let mut recorder =
+            Recorder::create_with(&path, &info(&config.arena, &config, &json), options).unwrap();
+        let mut controller = ControllerKind::Braitenberg.build(5);
+        record_controller(
+            &config,
+            120,
+            controller.as_mut(),
+            "braitenberg",
+            &mut recorder,
+        )
+        .unwrap();
+        recorder.finish().unwrap();
+        path
+    };
+    let mut steps = Vec::new();
+    for (name, compression, label) in [
+        ("default.mcap", None, "lz4"),
+        ("lz4.mcap", Some(Compression::Lz4), "lz4"),
+        ("zstd.mcap", Some(Compression::Zstd), "zstd"),
+        ("none.mcap", Some(Compression::None), ""),
+    ] {
+        let path = record(name, compression);
+        let bytes = std::fs::read(&path).unwrap();
+        let summary = mcap::read::Summary::read(&bytes).unwrap().unwrap();
+        assert!(summary.chunk_indexes.len() > 1, "{name}");
+        for index in &summary.chunk_indexes {
+            assert_eq!(index.compression, label, "{name}");
+        }
+        let rec = Recording::open(&path).unwrap();
+        assert!(rec.complete && rec.torn.is_none(), "{name}");
+        assert_eq!(rec.poses.len(), 121, "{name}");
+        steps.push(read::messages(&path, topics::STEP).unwrap());
+    }
+    assert_eq!(steps[0].len(), 120);
+    assert!(steps.iter().all(|s| *s == steps[0]));
 }
 
 /// A recording made before `/step` (`khepera run --arena cluttered --runs 1 --seed 3 --steps
