@@ -163,13 +163,25 @@ mod tests {
                 }
             }
         }
-        // Defaults (zeros, empty strings) too: the derive writes every field.
+        // Defaults (zeros, empty strings) too: the derive writes every field; and a nested
+        // message of 128 bytes or more (a two-byte length), extremes of every integer.
         let mut m = step(None, None, None, None);
         m.learner.name.clear();
         m.command = WheelCommand { left: 0, right: 0 };
-        let mut derived = Vec::new();
-        m.encode(&mut derived).expect("encodes");
-        encode_step(&m, &mut buf);
-        assert_eq!(buf, derived);
+        let mut long = step(Some(true), Some(1.0), Some(u32::MAX), Some(pose));
+        long.learner.name = "n".repeat(300);
+        long.learner.updates = u64::MAX;
+        long.command = WheelCommand {
+            left: i32::MIN,
+            right: i32::MAX,
+        };
+        long.reward.value = 1;
+        long.indicators.encounters = u32::MAX;
+        for m in [m, long] {
+            let mut derived = Vec::new();
+            m.encode(&mut derived).expect("encodes");
+            encode_step(&m, &mut buf);
+            assert_eq!(buf, derived, "{m:?}");
+        }
     }
 }
