@@ -78,16 +78,20 @@ def main() -> None:
     run = subjects(n)
     rng = np.random.default_rng(0)
     rates: dict[str, list[float]] = {name: [] for name in run}
+    cpu_rates: dict[str, list[float]] = {name: [] for name in run}
     for _ in range(args.rounds):
         spent = dict.fromkeys(run, 0.0)
+        cpu = dict.fromkeys(run, 0.0)
         for _ in range(args.chunks):
             chunk = rng.integers(0, 25, size=(args.chunk, n), dtype=np.int64)
             for name, step in run.items():
-                start = time.perf_counter()
+                start, start_cpu = time.perf_counter(), time.thread_time()
                 step(chunk)
+                cpu[name] += time.thread_time() - start_cpu
                 spent[name] += time.perf_counter() - start
         for name in run:
             rates[name].append(args.chunks * args.chunk * n / spent[name])
+            cpu_rates[name].append(args.chunks * args.chunk * n / cpu[name])
     print(f"load average after: {os.getloadavg()[0]:.1f}")
     for name, r in rates.items():
         print(f"{name:11} median {statistics.median(r):10,.0f} env-steps/s"
@@ -96,6 +100,13 @@ def main() -> None:
     for name in list(run)[1:]:
         ratios = [x / s for x, s in zip(rates[name], sim)]
         print(f"{name:11} / simulator: median {statistics.median(ratios):.3f}"
+              f"  (rounds: {', '.join(f'{x:.3f}' for x in ratios)})")
+    # The calling thread's CPU time leaves out the time it waited for a core (the machine's
+    # load, not the code): a one-thread subject's cost per env-step, against the simulator's.
+    sim = cpu_rates["simulator"]
+    for name in (name for name in run if name.endswith("seq")):
+        ratios = [x / s for x, s in zip(cpu_rates[name], sim)]
+        print(f"{name:11} / simulator, CPU time: median {statistics.median(ratios):.3f}"
               f"  (rounds: {', '.join(f'{x:.3f}' for x in ratios)})")
 
 

@@ -16,7 +16,7 @@ use crate::convert;
 use crate::env::{EnvCore as Core, StepMode, Transition};
 use crate::errors::{self, InputError};
 use crate::step_info::StepInfo;
-use crate::vec_info::{InfoColumns, KeptInfo, Row, key, matrix};
+use crate::vec_info::{AllTrue, InfoColumns, KeptInfo, Row, Template, key, matrix};
 
 /// From how many environments a vector step is split over rayon's threads by default.
 const PARALLEL_FROM: usize = 64;
@@ -351,13 +351,22 @@ impl<I, R, F: Fn(&mut Slot, &I) -> R> Batch<I, R, F> {
 
 /// Runs `f` on every slot with its input and returns the results in order: on the calling
 /// thread alone with `threads` 1, else with `threads - 1` helpers from rayon's pool.
-fn split<I, R, F>(slots: &Slots, inputs: Vec<I>, threads: usize, f: F) -> Vec<R>
+fn split<I, R, F>(slots: &mut Slots, inputs: Vec<I>, threads: usize, f: F) -> Vec<R>
 where
     I: Send + Sync + 'static,
     R: Send + 'static,
     F: Fn(&mut Slot, &I) -> R + Send + Sync + 'static,
 {
     if threads <= 1 || slots.len() < 2 {
+        // Once the helpers of a split step have let go of the slots (always, but for an
+        // instant after such a step), one thread reaches them without the locks' atomics.
+        if let Some(slots) = Arc::get_mut(slots) {
+            return slots
+                .iter_mut()
+                .zip(&inputs)
+                .map(|(s, i)| f(s.get_mut().unwrap_or_else(PoisonError::into_inner), i))
+                .collect();
+        }
         return slots
             .iter()
             .zip(&inputs)
@@ -401,6 +410,10 @@ struct Buffers {
     terminated: Py<PyArray1<bool>>,
     truncated: Py<PyArray1<bool>>,
     info: KeptInfo,
+    /// The mask of a key every environment reported.
+    all: AllTrue,
+    /// The dict a complete step's info is a copy of, with `copy` on.
+    template: Template,
 }
 
 /// N simulated robots stepped together in Rust, with the GIL released (the Rust side of
@@ -419,6 +432,17 @@ pub struct VecEnvCore {
     /// The environments that started an episode with their next seed since
     /// `take_used_seeds`.
     used_seeds: Vec<usize>,
+    /// A complete step's values, gathered before they are copied into arrays: kept from step
+    /// to step (a complete step writes every value), so that a step allocates none.
+    scratch: Scratch,
+}
+
+/// The values of a complete step, before the arrays.
+struct Scratch {
+    obs: Vec<f32>,
+    rewards: Vec<f64>,
+    truncated: Vec<bool>,
+    info: InfoColumns,
 }
 
 type VecStep<'py> = (
@@ -461,22 +485,30 @@ impl VecEnvCore {
             )));
         }
         let (mode, max, chunks) = (self.autoreset, self.max_episode_steps, self.chunks);
-        let slots = &self.slots;
+        let slots = &mut self.slots;
         let out = py.detach(|| split(slots, commands, chunks, move |s, &c| s.step(c, mode, max)));
+        let mut outcomes = Vec::with_capacity(n);
+        for (i, o) in out.into_iter().enumerate() {
+            let o = o?;
+            if o.seeded {
+                self.used_seeds.push(i);
+            }
+            outcomes.push(o);
+        }
+        // Nearly every step: every environment stepped (none reset, none ended).
+        if outcomes.iter().all(|o| o.row.info.step.is_some()) {
+            return self.complete(py, &outcomes);
+        }
         let mut obs = vec![0.0; n * 8];
         let mut rewards = vec![0.0; n];
         let mut truncated = vec![false; n];
         let mut info = InfoColumns::new(n);
         let mut ended: Option<(InfoColumns, Vec<Option<qlearn::Situation>>)> = None;
-        for (i, o) in out.into_iter().enumerate() {
-            let o = o?;
+        for (i, o) in outcomes.into_iter().enumerate() {
             obs[8 * i..8 * i + 8].copy_from_slice(&o.obs);
             rewards[i] = o.reward;
             truncated[i] = o.truncated;
             info.set(i, &o.row);
-            if o.seeded {
-                self.used_seeds.push(i);
-            }
             if let Some((last_obs, last_row)) = o.ended {
                 let (cols, last) =
                     ended.get_or_insert_with(|| (InfoColumns::new(n), vec![None; n]));
@@ -484,35 +516,21 @@ impl VecEnvCore {
                 last[i] = Some(last_obs);
             }
         }
-        let kept = match (&ended, self.copy) {
-            (None, false) => self.buffers.info.write(py, &info)?,
-            _ => None,
-        };
-        let info = match kept {
-            Some(info) => info,
-            None => {
-                let mut entries = info.entries(py)?;
-                if let Some((cols, last)) = ended {
-                    let mask: Vec<bool> = last.iter().map(Option::is_some).collect();
-                    let objects = numpy::ndarray::Array1::from_iter(last.iter().map(|o| match o {
-                        Some(o) => PyArray1::from_slice(py, o).into_any().unbind(),
-                        None => py.None(),
-                    }));
-                    let objects = PyArray1::from_owned_object_array(py, objects).into_any();
-                    entries.push((key!(py, "final_obs"), objects));
-                    entries.push((
-                        key!(py, "_final_obs"),
-                        PyArray1::from_slice(py, &mask).into_any(),
-                    ));
-                    entries.push((key!(py, "final_info"), cols.into_dict(py)?.into_any()));
-                    entries.push((
-                        key!(py, "_final_info"),
-                        PyArray1::from_slice(py, &mask).into_any(),
-                    ));
-                }
-                entries.into_py_dict(py)?
-            }
-        };
+        let all = &self.buffers.all;
+        let mut entries = info.entries(py, all)?;
+        if let Some((cols, last)) = ended {
+            let mask: Vec<bool> = last.iter().map(Option::is_some).collect();
+            let objects = numpy::ndarray::Array1::from_iter(last.iter().map(|o| match o {
+                Some(o) => PyArray1::from_slice(py, o).into_any().unbind(),
+                None => py.None(),
+            }));
+            let objects = PyArray1::from_owned_object_array(py, objects).into_any();
+            entries.push((key!(py, "final_obs"), objects));
+            entries.push((key!(py, "_final_obs"), all.or_new(py, &mask)));
+            entries.push((key!(py, "final_info"), cols.into_dict(py, all)?.into_any()));
+            entries.push((key!(py, "_final_info"), all.or_new(py, &mask)));
+        }
+        let info = entries.into_py_dict(py)?;
         if self.copy {
             return Ok((
                 Self::obs_array(py, &obs),
@@ -535,6 +553,39 @@ impl VecEnvCore {
         Ok((o.clone(), r.clone(), te.clone(), tr.clone(), info))
     }
 
+    /// The outputs of a step where every environment stepped, gathered in the scratch
+    /// columns: new arrays (`copy` on) or the kept ones, the info's masks the all-true array.
+    fn complete<'py>(&mut self, py: Python<'py>, outcomes: &[Outcome]) -> PyResult<VecStep<'py>> {
+        let w = &mut self.scratch;
+        for (i, o) in outcomes.iter().enumerate() {
+            w.obs[8 * i..8 * i + 8].copy_from_slice(&o.obs);
+            w.rewards[i] = o.reward;
+            w.truncated[i] = o.truncated;
+            w.info.set(i, &o.row);
+        }
+        let b = &self.buffers;
+        if self.copy {
+            return Ok((
+                Self::obs_array(py, &w.obs),
+                PyArray1::from_slice(py, &w.rewards),
+                PyArray1::zeros(py, w.rewards.len(), false),
+                PyArray1::from_slice(py, &w.truncated),
+                b.template.fresh(py, &w.info)?,
+            ));
+        }
+        let (o, r, te, tr) = (
+            b.obs.bind(py),
+            b.rewards.bind(py),
+            b.terminated.bind(py),
+            b.truncated.bind(py),
+        );
+        fill(o, &w.obs)?;
+        fill(r, &w.rewards)?;
+        fill(tr, &w.truncated)?;
+        let info = b.info.write(py, &w.info)?;
+        Ok((o.clone(), r.clone(), te.clone(), tr.clone(), info))
+    }
+
     /// Resets the environments of `mask` (all of them with `None`), environment `i` with
     /// `seeds[i]`; returns every observation and the info of the environments reset.
     fn reset_where<'py>(
@@ -554,7 +605,7 @@ impl VecEnvCore {
         }
         let inputs: Vec<(bool, u64)> = mask.iter().copied().zip(seeds).collect();
         let chunks = self.chunks;
-        let slots = &self.slots;
+        let slots = &mut self.slots;
         let out = py.detach(|| {
             split(slots, inputs, chunks, |s, &(m, seed)| {
                 m.then(|| s.restarted(seed))
@@ -575,7 +626,7 @@ impl VecEnvCore {
             fill(o, &obs)?;
             o.clone()
         };
-        Ok((obs, info.into_dict(py)?))
+        Ok((obs, info.into_dict(py, &self.buffers.all)?))
     }
 }
 
@@ -651,6 +702,7 @@ impl VecEnvCore {
         // Measured (docs/PERFORMANCE.md): from PARALLEL_FROM environments a second thread
         // paid on the loaded two-core machine in every run; with 16 in half of them.
         let parallel = parallel.unwrap_or(num_envs >= PARALLEL_FROM && threads > 1);
+        let all = AllTrue::new(py, num_envs)?;
         Ok(Self {
             slots,
             max_episode_steps,
@@ -662,9 +714,17 @@ impl VecEnvCore {
                 rewards: PyArray1::zeros(py, num_envs, false).unbind(),
                 terminated: PyArray1::zeros(py, num_envs, false).unbind(),
                 truncated: PyArray1::zeros(py, num_envs, false).unbind(),
-                info: KeptInfo::new(py, num_envs)?,
+                info: KeptInfo::new(py, num_envs, &all)?,
+                template: Template::new(py, &all)?,
+                all,
             },
             used_seeds: Vec::new(),
+            scratch: Scratch {
+                obs: vec![0.0; num_envs * 8],
+                rewards: vec![0.0; num_envs],
+                truncated: vec![false; num_envs],
+                info: InfoColumns::new(num_envs),
+            },
         })
     }
 
@@ -690,6 +750,13 @@ impl VecEnvCore {
         })?;
         lock(slot).next_seed = seed;
         Ok(())
+    }
+
+    /// Whether an environment started an episode with its next seed since `take_used_seeds`
+    /// (a step's check, cheaper than the call).
+    #[getter]
+    fn seeds_used(&self) -> bool {
+        !self.used_seeds.is_empty()
     }
 
     /// The environments that started an episode with their next seed since the last call, in
@@ -727,12 +794,17 @@ impl VecEnvCore {
     fn step<'py>(
         &mut self,
         py: Python<'py>,
-        actions: PyReadonlyArray1<'py, i64>,
+        actions: &Bound<'py, PyArray1<i64>>,
     ) -> PyResult<VecStep<'py>> {
+        // A copy of the actions (a contiguous array, as the action space samples it) is made
+        // without rust-numpy's borrow bookkeeping, which a read-only view would go through.
+        let actions = match actions.to_vec() {
+            Ok(a) => a,
+            Err(_) => actions.readonly().as_array().to_vec(),
+        };
         let commands = actions
-            .as_array()
-            .iter()
-            .map(|&a| convert::action_index(i128::from(a)))
+            .into_iter()
+            .map(|a| convert::action_index(i128::from(a)))
             .collect::<PyResult<Vec<_>>>()?;
         self.step_commands(py, commands)
     }
@@ -784,7 +856,7 @@ impl VecEnvCore {
             })
             .collect::<PyResult<Vec<_>>>()?;
         let chunks = self.chunks;
-        let slots = &self.slots;
+        let slots = &mut self.slots;
         let out: Vec<Vec<f64>> = py.detach(|| {
             split(slots, columns, chunks, |s, commands: &Vec<WheelCommand>| {
                 commands

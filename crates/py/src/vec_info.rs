@@ -1,9 +1,12 @@
 //! The info dict of a vector step, in Gymnasium's vector layout: one array per key of the
 //! single environment's info, each with its `_key` mask, built from the environments' rows
 //! in one pass.
+//!
+//! A mask that is all true (every environment reported the key, the case of nearly every
+//! step) is one read-only array made with the environment, not a new array: [`AllTrue`].
 
 use numpy::ndarray::ArrayView1;
-use numpy::{PyArray1, PyArray2, PyArrayMethods};
+use numpy::{Element, PyArray1, PyArray2, PyArrayMethods};
 use pyo3::prelude::*;
 use pyo3::types::{IntoPyDict, PyDict, PyDictMethods, PyString};
 
@@ -49,6 +52,34 @@ pub(crate) use key;
 /// A dict's entries before the dict: one key and its value each.
 pub type Entries<'py> = Vec<(Bound<'py, PyString>, Bound<'py, PyAny>)>;
 
+/// The mask of a key every environment reported: one bool array of trues per vector env,
+/// made read-only so that no step's info can change the next one's (Gymnasium's consumers,
+/// its wrappers and SB3, only read the masks).
+pub struct AllTrue(Py<PyArray1<bool>>);
+
+impl AllTrue {
+    /// The mask for `n` environments.
+    pub fn new(py: Python<'_>, n: usize) -> PyResult<Self> {
+        let mask = PyArray1::from_slice(py, &vec![true; n]);
+        mask.call_method1(pyo3::intern!(py, "setflags"), (false,))?;
+        Ok(Self(mask.unbind()))
+    }
+
+    /// The mask.
+    pub fn bind<'py>(&self, py: Python<'py>) -> Bound<'py, PyAny> {
+        self.0.bind(py).clone().into_any()
+    }
+
+    /// `mask` as an array: this one if it is all true, else a new one.
+    pub fn or_new<'py>(&self, py: Python<'py>, mask: &[bool]) -> Bound<'py, PyAny> {
+        if mask.iter().all(|&m| m) {
+            self.bind(py)
+        } else {
+            PyArray1::from_slice(py, mask).into_any()
+        }
+    }
+}
+
 impl InfoColumns {
     /// Columns for `n` environments, none reporting yet.
     pub fn new(n: usize) -> Self {
@@ -90,51 +121,53 @@ impl InfoColumns {
     }
 
     /// The entries of the info dict: each key some environment reported, with its mask.
-    pub fn entries<'py>(self, py: Python<'py>) -> PyResult<Entries<'py>> {
+    pub fn entries<'py>(self, py: Python<'py>, all: &AllTrue) -> PyResult<Entries<'py>> {
         let n = self.reported.len();
         let mut e: Entries<'py> = Vec::with_capacity(22);
         if self.reported.iter().any(|&r| r) {
-            let mask = |py| PyArray1::from_slice(py, &self.reported).into_any();
+            let mask = all.or_new(py, &self.reported);
+            let mask = || mask.clone();
             e.push((key!(py, "pose"), matrix(py, &self.pose, [n, 3]).into_any()));
-            e.push((key!(py, "_pose"), mask(py)));
+            e.push((key!(py, "_pose"), mask()));
             e.push((
                 key!(py, "avoidance_moves"),
                 column(py, &self.avoidance_moves),
             ));
-            e.push((key!(py, "_avoidance_moves"), mask(py)));
+            e.push((key!(py, "_avoidance_moves"), mask()));
             e.push((key!(py, "control_steps"), column(py, &self.control_steps)));
-            e.push((key!(py, "_control_steps"), mask(py)));
+            e.push((key!(py, "_control_steps"), mask()));
             e.push((key!(py, "l_plus"), column(py, &self.l_plus)));
-            e.push((key!(py, "_l_plus"), mask(py)));
+            e.push((key!(py, "_l_plus"), mask()));
             e.push((key!(py, "l_minus"), column(py, &self.l_minus)));
-            e.push((key!(py, "_l_minus"), mask(py)));
+            e.push((key!(py, "_l_minus"), mask()));
             e.push((key!(py, "g"), column(py, &self.g)));
-            e.push((key!(py, "_g"), mask(py)));
+            e.push((key!(py, "_g"), mask()));
             e.push((key!(py, "distance_mm"), column(py, &self.distance_mm)));
-            e.push((key!(py, "_distance_mm"), mask(py)));
+            e.push((key!(py, "_distance_mm"), mask()));
         }
         if self.stepped.iter().any(|&s| s) {
-            let mask = |py| PyArray1::from_slice(py, &self.stepped).into_any();
+            let mask = all.or_new(py, &self.stepped);
+            let mask = || mask.clone();
             e.push((key!(py, "forward_steps"), column(py, &self.forward_steps)));
-            e.push((key!(py, "_forward_steps"), mask(py)));
+            e.push((key!(py, "_forward_steps"), mask()));
             e.push((key!(py, "forward_mm"), column(py, &self.forward_mm)));
-            e.push((key!(py, "_forward_mm"), mask(py)));
+            e.push((key!(py, "_forward_mm"), mask()));
             e.push((key!(py, "avoidance"), column(py, &self.avoidance)));
-            e.push((key!(py, "_avoidance"), mask(py)));
+            e.push((key!(py, "_avoidance"), mask()));
             e.push((key!(py, "contact"), column(py, &self.contact)));
-            e.push((key!(py, "_contact"), mask(py)));
+            e.push((key!(py, "_contact"), mask()));
         }
         Ok(e)
     }
 
     /// The info dict.
-    pub fn into_dict<'py>(self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
-        self.entries(py)?.into_py_dict(py)
+    pub fn into_dict<'py>(self, py: Python<'py>, all: &AllTrue) -> PyResult<Bound<'py, PyDict>> {
+        self.entries(py, all)?.into_py_dict(py)
     }
 }
 
 /// A new (rows, columns) array holding `values`, row-major.
-pub fn matrix<'py, T: numpy::Element + Copy>(
+pub fn matrix<'py, T: Element + Copy>(
     py: Python<'py>,
     values: &[T],
     [rows, columns]: [usize; 2],
@@ -144,13 +177,61 @@ pub fn matrix<'py, T: numpy::Element + Copy>(
     PyArray2::from_array(py, &view)
 }
 
-fn column<'py, T: numpy::Element>(py: Python<'py>, values: &[T]) -> Bound<'py, PyAny> {
+fn column<'py, T: Element>(py: Python<'py>, values: &[T]) -> Bound<'py, PyAny> {
     PyArray1::from_slice(py, values).into_any()
 }
 
-/// The arrays of a complete info (every environment stepped, none reset) kept from step to
-/// step, for `copy=False`: each step writes the values into them, and the info is a copy of
-/// one dict of these arrays and their masks (all true), so a step creates no array.
+/// The keys of a complete info in the order of [`InfoColumns::entries`], each mask the
+/// all-true one and each value `None`: a step's info is a copy of it with the values set.
+pub struct Template(Py<PyDict>);
+
+impl Template {
+    pub fn new(py: Python<'_>, all: &AllTrue) -> PyResult<Self> {
+        let d = PyDict::new(py);
+        for (k, mask) in [
+            (key!(py, "pose"), key!(py, "_pose")),
+            (key!(py, "avoidance_moves"), key!(py, "_avoidance_moves")),
+            (key!(py, "control_steps"), key!(py, "_control_steps")),
+            (key!(py, "l_plus"), key!(py, "_l_plus")),
+            (key!(py, "l_minus"), key!(py, "_l_minus")),
+            (key!(py, "g"), key!(py, "_g")),
+            (key!(py, "distance_mm"), key!(py, "_distance_mm")),
+            (key!(py, "forward_steps"), key!(py, "_forward_steps")),
+            (key!(py, "forward_mm"), key!(py, "_forward_mm")),
+            (key!(py, "avoidance"), key!(py, "_avoidance")),
+            (key!(py, "contact"), key!(py, "_contact")),
+        ] {
+            d.set_item(k, py.None())?;
+            d.set_item(mask, all.bind(py))?;
+        }
+        Ok(Self(d.unbind()))
+    }
+
+    /// The info of `cols`, a complete step's (every environment stepped), in new arrays.
+    pub fn fresh<'py>(&self, py: Python<'py>, cols: &InfoColumns) -> PyResult<Bound<'py, PyDict>> {
+        let n = cols.reported.len();
+        let d = self.0.bind(py).copy()?;
+        d.set_item(key!(py, "pose"), matrix(py, &cols.pose, [n, 3]))?;
+        d.set_item(
+            key!(py, "avoidance_moves"),
+            column(py, &cols.avoidance_moves),
+        )?;
+        d.set_item(key!(py, "control_steps"), column(py, &cols.control_steps))?;
+        d.set_item(key!(py, "l_plus"), column(py, &cols.l_plus))?;
+        d.set_item(key!(py, "l_minus"), column(py, &cols.l_minus))?;
+        d.set_item(key!(py, "g"), column(py, &cols.g))?;
+        d.set_item(key!(py, "distance_mm"), column(py, &cols.distance_mm))?;
+        d.set_item(key!(py, "forward_steps"), column(py, &cols.forward_steps))?;
+        d.set_item(key!(py, "forward_mm"), column(py, &cols.forward_mm))?;
+        d.set_item(key!(py, "avoidance"), column(py, &cols.avoidance))?;
+        d.set_item(key!(py, "contact"), column(py, &cols.contact))?;
+        Ok(d)
+    }
+}
+
+/// The arrays of a complete info kept from step to step, for `copy=False`: each step writes
+/// the values into them, and the info is a copy of one dict of these arrays and the
+/// all-true masks, so a step creates no array.
 pub struct KeptInfo {
     pose: Py<PyArray2<f64>>,
     /// Rows: `l_plus`, `l_minus`, `g`, `distance_mm`, `forward_mm`.
@@ -164,12 +245,12 @@ pub struct KeptInfo {
 
 impl KeptInfo {
     /// The arrays and the dict for `n` environments.
-    pub fn new<'py>(py: Python<'py>, n: usize) -> PyResult<Self> {
+    pub fn new<'py>(py: Python<'py>, n: usize, all: &AllTrue) -> PyResult<Self> {
         let pose = PyArray2::<f64>::zeros(py, [n, 3], false);
         let reals = PyArray2::<f64>::zeros(py, [5, n], false);
         let counts = PyArray2::<i64>::zeros(py, [3, n], false);
         let flags = PyArray2::<bool>::zeros(py, [2, n], false);
-        let mask = || PyArray1::from_slice(py, &vec![true; n]).into_any();
+        let mask = || all.bind(py);
         let row = |a: &Bound<'py, PyAny>, i: usize| a.get_item(i);
         let (r, c, f) = (reals.as_any(), counts.as_any(), flags.as_any());
         let entries: Entries<'py> = vec![
@@ -205,16 +286,9 @@ impl KeptInfo {
         })
     }
 
-    /// The info of `cols` in the kept arrays, if it is complete (else `None`: the caller
-    /// builds it anew).
-    pub fn write<'py>(
-        &self,
-        py: Python<'py>,
-        cols: &InfoColumns,
-    ) -> PyResult<Option<Bound<'py, PyDict>>> {
-        if !(cols.reported.iter().all(|&r| r) && cols.stepped.iter().all(|&s| s)) {
-            return Ok(None);
-        }
+    /// The info of `cols`, a complete step's (every environment stepped), in the kept
+    /// arrays.
+    pub fn write<'py>(&self, py: Python<'py>, cols: &InfoColumns) -> PyResult<Bound<'py, PyDict>> {
         let shape = |e: numpy::ndarray::ShapeError| crate::errors::config(e.to_string());
         self.pose
             .bind(py)
@@ -259,6 +333,6 @@ impl KeptInfo {
                 .row_mut(i)
                 .assign(&ArrayView1::from_shape(column.len(), column).map_err(shape)?);
         }
-        Ok(Some(self.dict.bind(py).copy()?))
+        self.dict.bind(py).copy()
     }
 }

@@ -228,3 +228,68 @@ def test_copy_false_gives_the_same_values_and_info(mode: str) -> None:
 def test_the_adapters_options_are_the_constructors_keywords() -> None:
     keywords = set(inspect.signature(KheperaAvoidVectorEnv).parameters)
     assert set(VectorEnvOptions.__annotations__) == keywords - {"num_envs", "autoreset_mode", "copy"}
+
+
+@pytest.mark.parametrize("copy", [True, False])
+def test_an_all_true_mask_is_one_read_only_array(copy: bool) -> None:
+    envs = k.KheperaAvoidVectorEnv(num_envs=3, max_episode_steps=3, copy=copy,
+                                   autoreset_mode="SameStep")
+    _, first = envs.reset(seed=0)
+    actions = np.array([1, 7, 24])
+    infos = [first] + [envs.step(actions)[4] for _ in range(3)]
+    # Every key reported by every environment: each mask is the env's one all-true array,
+    # which nobody can write into.
+    masks = [info[key] for info in infos for key in info if key.startswith("_")
+             and key not in ("_final_obs", "_final_info")]
+    assert len(masks) == 7 + 11 + 11 + 7  # reset, two steps, the step that reset
+    assert all(m is masks[0] for m in masks)
+    assert masks[0].dtype == np.bool_ and masks[0].all() and masks[0].shape == (3,)
+    assert not masks[0].flags.writeable
+    with pytest.raises(ValueError):
+        masks[0][0] = False
+    # The last step ended every episode (SAME_STEP): its final_info's masks are that array too.
+    assert infos[3]["final_info"]["_g"] is masks[0] and infos[3]["_final_obs"] is masks[0]
+
+
+def test_a_partial_mask_is_a_new_array() -> None:
+    envs = k.KheperaAvoidVectorEnv(num_envs=3, autoreset_mode="Disabled")
+    envs.reset(seed=0)
+    _, info = envs.reset(options={"reset_mask": np.array([True, False, True])})
+    assert info["_pose"].tolist() == [True, False, True]
+    assert info["_pose"].flags.writeable
+    info["_pose"][1] = True
+
+
+def test_copy_true_infos_are_not_overwritten_by_later_steps() -> None:
+    import copy
+
+    envs = k.KheperaAvoidVectorEnv(num_envs=4)
+    envs.reset(seed=3)
+    rng = np.random.default_rng(2)
+    kept, saved = [], []
+    for _ in range(6):
+        out = envs.step(rng.integers(0, 25, size=4))
+        kept.append(out)
+        saved.append(copy.deepcopy(out))
+    for out, was in zip(kept, saved, strict=True):
+        for x, y in zip(out[:4], was[:4], strict=True):
+            assert np.array_equal(x, y)
+        assert sorted(out[4]) == sorted(was[4])
+        for key, value in out[4].items():
+            assert np.array_equal(value, was[4][key]), key
+    # The steps differ, so equal saved copies do say nothing was overwritten.
+    assert not np.array_equal(kept[0][4]["pose"], kept[-1][4]["pose"])
+
+
+@pytest.mark.parametrize("action", [[3, 4], np.array([3, 4], dtype=np.int32),
+                                    np.array([[3], [4]], dtype=np.int64)])
+def test_actions_not_an_int64_vector_are_converted(action: Any) -> None:
+    a = k.KheperaAvoidVectorEnv(num_envs=2)
+    b = k.KheperaAvoidVectorEnv(num_envs=2)
+    a.reset(seed=1)
+    b.reset(seed=1)
+    x, y = a.step(action), b.step(np.array([3, 4], dtype=np.int64))
+    for u, v in zip(x[:4], y[:4], strict=True):
+        assert np.array_equal(u, v)
+    with pytest.raises(k.InputError):
+        a.step(np.array([0.5, 1.0]))

@@ -247,11 +247,16 @@ class KheperaAvoidVectorEnv(VectorEnv[npt.NDArray[np.float32], npt.NDArray[Any],
         if self._continuous:
             a = np.ascontiguousarray(actions, dtype=np.float32).reshape(self.num_envs, 2)
             out = self._core.step_continuous(a)
-        elif type(actions) is np.ndarray and actions.dtype == np.int64 and actions.ndim == 1:
-            out = self._core.step(actions)
         else:
-            out = self._core.step(_discrete(actions))
-        self._refill()
+            try:
+                # An int64 array of shape (N,), as the action space samples, goes as it is.
+                out = self._core.step(actions)
+            except TypeError:
+                # Anything else (a list, another dtype or shape) is converted first: the core
+                # refuses it before stepping anything.
+                out = self._core.step(_discrete(actions))
+        if self._core.seeds_used:
+            self._refill()
         return out
 
     def render(self) -> tuple[npt.NDArray[np.uint8], ...] | None:
