@@ -349,9 +349,9 @@ impl<I, R, F: Fn(&mut Slot, &I) -> R> Batch<I, R, F> {
     }
 }
 
-/// Runs `f` on every slot with its input and returns the results in order: on the calling
-/// thread alone with `threads` 1, else with `threads - 1` helpers from rayon's pool.
-fn split<I, R, F>(slots: &mut Slots, inputs: Vec<I>, threads: usize, f: F) -> Vec<R>
+/// Runs `f` on every slot with its input and appends the results to `out` in order: on the
+/// calling thread alone with `threads` 1, else with `threads - 1` helpers from rayon's pool.
+fn split<I, R, F>(slots: &mut Slots, inputs: Vec<I>, threads: usize, f: F, out: &mut Vec<R>)
 where
     I: Send + Sync + 'static,
     R: Send + 'static,
@@ -361,17 +361,14 @@ where
         // Once the helpers of a split step have let go of the slots (always, but for an
         // instant after such a step), one thread reaches them without the locks' atomics.
         if let Some(slots) = Arc::get_mut(slots) {
-            return slots
-                .iter_mut()
-                .zip(&inputs)
-                .map(|(s, i)| f(s.get_mut().unwrap_or_else(PoisonError::into_inner), i))
-                .collect();
+            let each = |(s, i): (&mut Mutex<Slot>, &I)| {
+                f(s.get_mut().unwrap_or_else(PoisonError::into_inner), i)
+            };
+            out.extend(slots.iter_mut().zip(&inputs).map(each));
+        } else {
+            out.extend(slots.iter().zip(&inputs).map(|(s, i)| f(&mut lock(s), i)));
         }
-        return slots
-            .iter()
-            .zip(&inputs)
-            .map(|(s, i)| f(&mut lock(s), i))
-            .collect();
+        return;
     }
     let n = inputs.len();
     let batch = Arc::new(Batch {
@@ -390,16 +387,12 @@ where
     while batch.done.load(Ordering::Acquire) < n {
         std::thread::yield_now();
     }
-    batch
-        .out
-        .iter()
-        .map(|o| {
-            o.lock()
-                .unwrap_or_else(PoisonError::into_inner)
-                .take()
-                .expect("every environment was stepped")
-        })
-        .collect()
+    out.extend(batch.out.iter().map(|o| {
+        o.lock()
+            .unwrap_or_else(PoisonError::into_inner)
+            .take()
+            .expect("every environment was stepped")
+    }));
 }
 
 /// The arrays a vector step returns, kept from step to step: with `copy` off, the step writes
@@ -435,6 +428,8 @@ pub struct VecEnvCore {
     /// A complete step's values, gathered before they are copied into arrays: kept from step
     /// to step (a complete step writes every value), so that a step allocates none.
     scratch: Scratch,
+    /// What each environment's share of the step gave, kept for the next step's.
+    outcomes: Vec<PyResult<Outcome>>,
 }
 
 /// The values of a complete step, before the arrays.
@@ -486,34 +481,52 @@ impl VecEnvCore {
         }
         let (mode, max, chunks) = (self.autoreset, self.max_episode_steps, self.chunks);
         let slots = &mut self.slots;
-        let out = py.detach(|| split(slots, commands, chunks, move |s, &c| s.step(c, mode, max)));
-        let mut outcomes = Vec::with_capacity(n);
-        for (i, o) in out.into_iter().enumerate() {
-            let o = o?;
-            if o.seeded {
-                self.used_seeds.push(i);
+        // The outcomes' vector is kept from step to step: at 16 environments it is a few KB,
+        // an allocation of the size that makes glibc's malloc consolidate its free lists.
+        let mut out = std::mem::take(&mut self.outcomes);
+        out.clear();
+        let step = move |s: &mut Slot, &c: &WheelCommand| s.step(c, mode, max);
+        py.detach(|| split(slots, commands, chunks, step, &mut out));
+        let result = self.outputs(py, &out);
+        out.clear();
+        self.outcomes = out;
+        result
+    }
+
+    /// The outputs of a step from each environment's outcome, in order.
+    fn outputs<'py>(
+        &mut self,
+        py: Python<'py>,
+        out: &[PyResult<Outcome>],
+    ) -> PyResult<VecStep<'py>> {
+        let n = out.len();
+        for (i, o) in out.iter().enumerate() {
+            match o {
+                Ok(o) if o.seeded => self.used_seeds.push(i),
+                Ok(_) => {}
+                Err(e) => return Err(e.clone_ref(py)),
             }
-            outcomes.push(o);
         }
+        let outcomes = || out.iter().flatten();
         // Nearly every step: every environment stepped (none reset, none ended).
-        if outcomes.iter().all(|o| o.row.info.step.is_some()) {
-            return self.complete(py, &outcomes);
+        if outcomes().all(|o| o.row.info.step.is_some()) {
+            return self.complete(py, outcomes());
         }
         let mut obs = vec![0.0; n * 8];
         let mut rewards = vec![0.0; n];
         let mut truncated = vec![false; n];
         let mut info = InfoColumns::new(n);
         let mut ended: Option<(InfoColumns, Vec<Option<qlearn::Situation>>)> = None;
-        for (i, o) in outcomes.into_iter().enumerate() {
+        for (i, o) in outcomes().enumerate() {
             obs[8 * i..8 * i + 8].copy_from_slice(&o.obs);
             rewards[i] = o.reward;
             truncated[i] = o.truncated;
             info.set(i, &o.row);
-            if let Some((last_obs, last_row)) = o.ended {
+            if let Some((last_obs, last_row)) = &o.ended {
                 let (cols, last) =
                     ended.get_or_insert_with(|| (InfoColumns::new(n), vec![None; n]));
-                cols.set(i, &last_row);
-                last[i] = Some(last_obs);
+                cols.set(i, last_row);
+                last[i] = Some(*last_obs);
             }
         }
         let all = &self.buffers.all;
@@ -555,9 +568,13 @@ impl VecEnvCore {
 
     /// The outputs of a step where every environment stepped, gathered in the scratch
     /// columns: new arrays (`copy` on) or the kept ones, the info's masks the all-true array.
-    fn complete<'py>(&mut self, py: Python<'py>, outcomes: &[Outcome]) -> PyResult<VecStep<'py>> {
+    fn complete<'py, 'o>(
+        &mut self,
+        py: Python<'py>,
+        outcomes: impl Iterator<Item = &'o Outcome>,
+    ) -> PyResult<VecStep<'py>> {
         let w = &mut self.scratch;
-        for (i, o) in outcomes.iter().enumerate() {
+        for (i, o) in outcomes.enumerate() {
             w.obs[8 * i..8 * i + 8].copy_from_slice(&o.obs);
             w.rewards[i] = o.reward;
             w.truncated[i] = o.truncated;
@@ -606,11 +623,9 @@ impl VecEnvCore {
         let inputs: Vec<(bool, u64)> = mask.iter().copied().zip(seeds).collect();
         let chunks = self.chunks;
         let slots = &mut self.slots;
-        let out = py.detach(|| {
-            split(slots, inputs, chunks, |s, &(m, seed)| {
-                m.then(|| s.restarted(seed))
-            })
-        });
+        let mut out = Vec::with_capacity(n);
+        let reset = |s: &mut Slot, &(m, seed): &(bool, u64)| m.then(|| s.restarted(seed));
+        py.detach(|| split(slots, inputs, chunks, reset, &mut out));
         let mut obs = vec![0.0; n * 8];
         let mut info = InfoColumns::new(n);
         for (i, o) in out.into_iter().enumerate() {
@@ -719,6 +734,7 @@ impl VecEnvCore {
                 all,
             },
             used_seeds: Vec::new(),
+            outcomes: Vec::with_capacity(num_envs),
             scratch: Scratch {
                 obs: vec![0.0; num_envs * 8],
                 rewards: vec![0.0; num_envs],
@@ -857,14 +873,14 @@ impl VecEnvCore {
             .collect::<PyResult<Vec<_>>>()?;
         let chunks = self.chunks;
         let slots = &mut self.slots;
-        let out: Vec<Vec<f64>> = py.detach(|| {
-            split(slots, columns, chunks, |s, commands: &Vec<WheelCommand>| {
-                commands
-                    .iter()
-                    .map(|&c| f64::from(s.env.step(c).reward.value()))
-                    .collect()
-            })
-        });
+        let mut out: Vec<Vec<f64>> = Vec::with_capacity(n);
+        let steps = |s: &mut Slot, commands: &Vec<WheelCommand>| {
+            commands
+                .iter()
+                .map(|&c| f64::from(s.env.step(c).reward.value()))
+                .collect()
+        };
+        py.detach(|| split(slots, columns, chunks, steps, &mut out));
         let t = a.nrows();
         Ok(Array2::from_shape_fn((t, n), |(row, col)| out[col][row]).into_pyarray(py))
     }
