@@ -1,11 +1,12 @@
 """What one vector step costs beyond the simulation (a benchmark script, not a test).
 
-1. ``timeit`` (best of 7 repeats of 1,000 calls) of ``VecEnvCore.step`` with ``copy=True`` and
-   ``copy=False`` against ``VecEnvCore.rollout`` of one row (the simulation alone), in raw mode
-   with the robots standing still (action 12), so that every call simulates the same step;
+1. ``timeit`` (best of 7 repeats of 1,000 calls, the calling thread's CPU time) of
+   ``VecEnvCore.step`` with ``copy=True`` and ``copy=False`` against ``VecEnvCore.rollout`` of
+   one row (the simulation alone), in raw mode with the robots standing still (action 12), so
+   that every call simulates the same step;
 2. ``VecEnvCore.step`` with ``copy=True`` and ``copy=False`` in avoidance mode on the same
    trajectories (same starts, same random actions), taking turns on chunks of 64 steps: the
-   mean time of a step of each;
+   mean CPU time of a step of each;
 3. lockstep: on the same trajectories, ``rollout`` of a whole chunk (one robot at a time),
    ``rollout`` called once per row (every robot once per call, no info) and ``step`` with
    ``copy=False``, each as a ratio to the first.
@@ -40,22 +41,25 @@ def fixed_step(n: int) -> None:
         core.reset(np.arange(n, dtype=np.uint64))
         for name, call in (("step", lambda: core.step(x)),
                            ("rollout of one row", lambda: core.rollout(x[None]))):
-            best = min(timeit.repeat(call, number=1000, repeat=7)) / 1000 * 1e6
+            best = min(timeit.repeat(call, number=1000, repeat=7, timer=time.thread_time))
+            best = best / 1000 * 1e6
             print(f"raw, {n:3} envs, copy={copy!s:5} {name:18} {best:8.2f} us")
 
 
 def taking_turns(subjects: Mapping[K, Callable[[np.ndarray], object]], n: int,
                  chunks: int) -> dict[K, float]:
     """The seconds each subject spends on the same ``chunks`` random chunks of 64 action rows
-    for ``n`` environments, the subjects taking turns chunk by chunk."""
+    for ``n`` environments, the subjects taking turns chunk by chunk: the calling thread's CPU
+    time (every subject here runs on it alone), which leaves out the time it waited for a
+    core on a loaded machine."""
     rng = np.random.default_rng(0)
     spent = dict.fromkeys(subjects, 0.0)
     for _ in range(chunks):
         rows = rng.integers(0, 25, size=(64, n), dtype=np.int64)
         for name, run in subjects.items():
-            start = time.perf_counter()
+            start = time.thread_time()
             run(rows)
-            spent[name] += time.perf_counter() - start
+            spent[name] += time.thread_time() - start
     return spent
 
 

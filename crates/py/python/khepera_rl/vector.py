@@ -86,6 +86,11 @@ class KheperaAvoidVectorEnv(VectorEnv[npt.NDArray[np.float32], npt.NDArray[Any],
     stepped and none was reset, an info dict of arrays also kept from step to step (a new
     dict each step); ``copy=True`` (the default, as ``sync``'s) returns new arrays.
 
+    In either mode, an info mask (``info["_key"]``) that is all true, as every mask is at a
+    step where every environment stepped, is one read-only array the environment keeps, the
+    same object for every key and every step (writing into it is a ``ValueError``); a mask
+    with a false entry is a new array. Gymnasium's wrappers and SB3 only read the masks.
+
     ``pickle`` and ``copy.deepcopy`` give an environment built with the same arguments and the
     same generators, that must be reset before it steps: the robots' states are not copied.
     """
