@@ -136,3 +136,25 @@ def test_ppo_learns_through_it() -> None:
     after = k.judge(greedy, seed=1)
     assert after["l_minus"] <= after["max_collisions"], after
     assert margin(greedy) >= max(before, random) + 0.3, (before, random, after)
+
+
+def test_per_env_infos_follow_each_keys_mask() -> None:
+    """A vector info where some environments did not report: each environment's dict has
+    exactly the keys its mask entries say, with its values."""
+    from khepera_rl.sb3 import _per_env
+
+    envs = k.KheperaAvoidVectorEnv(num_envs=3, autoreset_mode="Disabled")
+    envs.reset(seed=0)
+    envs.step(np.array([1, 2, 3]))
+    _, info = envs.reset(options={"reset_mask": np.array([True, False, True])})
+    per_env = _per_env(info, 3)
+    assert [sorted(d) for d in per_env] == [sorted(k_ for k_ in info if not k_.startswith("_"))
+                                            if i != 1 else [] for i in range(3)]
+    for i in (0, 2):
+        assert np.array_equal(per_env[i]["pose"], info["pose"][i])
+        assert per_env[i]["g"] == info["g"][i] and type(per_env[i]["g"]) is float
+    # A complete step: every environment has every key.
+    _, _, _, _, step = envs.step(np.array([4, 5, 6]))
+    per_env = _per_env(step, 3)
+    assert all(len(d) == 11 for d in per_env)
+    assert [d["control_steps"] for d in per_env] == step["control_steps"].tolist()

@@ -41,13 +41,23 @@ def _per_env(info: dict[str, Any], n: int) -> list[dict[str, Any]]:
     """Gymnasium's vector info (arrays with ``_key`` masks) as one dict per environment, each
     with the keys its environment reported."""
     out: list[dict[str, Any]] = [{} for _ in range(n)]
+    # Keys reported by the same environments share one mask array (every all-true mask is
+    # one array): each mask's indices are found once.
+    where: dict[int, list[int]] = {}
     for key, value in info.items():
         if key.startswith("_") or key in ("final_obs", "final_info"):
             continue
         mask = info[f"_{key}"]
+        indices = where.get(id(mask))
+        if indices is None:
+            indices = where[id(mask)] = np.flatnonzero(mask).tolist()
         rows = list(value) if value.ndim > 1 else value.tolist()
-        for i in np.flatnonzero(mask):
-            out[i][key] = rows[i]
+        if len(indices) == n:
+            for env, row in zip(out, rows, strict=True):
+                env[key] = row
+        else:
+            for i in indices:
+                out[i][key] = rows[i]
     return out
 
 
@@ -106,8 +116,8 @@ class KheperaVecEnv(VecEnv):
                 self.reset_infos[i] = infos[i]
                 infos[i] = ended[i]
                 infos[i]["terminal_observation"] = info["final_obs"][i]
-        for i, done in enumerate(truncated.tolist()):
-            infos[i]["TimeLimit.truncated"] = done and not bool(terminated[i])
+        for env, done, ended in zip(infos, truncated.tolist(), terminated.tolist(), strict=True):
+            env["TimeLimit.truncated"] = done and not ended
         return obs, rewards.astype(np.float32), dones, infos
 
     def close(self) -> None:
