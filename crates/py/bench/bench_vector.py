@@ -16,7 +16,10 @@ Episodes are not truncated (``max_episode_steps`` 2**32 - 1), so the trajectorie
 same. The subjects take turns on chunks of ``--chunk`` rows, and each round sums each
 subject's time over ``--chunks`` turns: a machine loaded by other work slows every subject of
 a round alike, and the ratios (env-steps per second over the simulator's, in the same round)
-are reported with their median over the rounds. Build the wheel in release first:
+are reported with their median over the rounds. The one-thread subjects' ratios are also
+reported in the calling thread's CPU time, which leaves out the time it waited for a core:
+on a loaded machine they spread far less than the wall-time ones. Build the wheel in release
+first:
 
     maturin build --release -m crates/py/Cargo.toml -o target/py-wheels && pip install ...
     python crates/py/bench/bench_vector.py [--rounds 5] [--chunks 20] [--num-envs 16]
