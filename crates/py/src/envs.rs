@@ -714,8 +714,8 @@ impl VecEnvCore {
             .collect::<PyResult<Vec<_>>>()?;
         let slots: Slots = slots.into();
         let threads = rayon::current_num_threads();
-        // Measured (docs/PERFORMANCE.md): from PARALLEL_FROM environments a second thread
-        // paid on the loaded two-core machine in every run; with 16 in half of them.
+        // Measured (docs/PERFORMANCE.md, the runs): on the loaded two-core machine a second
+        // thread paid in most runs from PARALLEL_FROM environments, in a minority at 16.
         let parallel = parallel.unwrap_or(num_envs >= PARALLEL_FROM && threads > 1);
         let all = AllTrue::new(py, num_envs)?;
         Ok(Self {
