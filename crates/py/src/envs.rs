@@ -426,7 +426,7 @@ pub struct VecEnvCore {
     /// `take_used_seeds`.
     used_seeds: Vec<usize>,
     /// A complete step's values, gathered before they are copied into arrays: kept from step
-    /// to step (a complete step writes every value), so that a step allocates none.
+    /// to step (a complete step writes every value), so that a step allocates no column.
     scratch: Scratch,
     /// What each environment's share of the step gave, kept for the next step's.
     outcomes: Vec<PyResult<Outcome>>,

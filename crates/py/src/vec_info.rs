@@ -186,6 +186,7 @@ fn column<'py, T: Element>(py: Python<'py>, values: &[T]) -> Bound<'py, PyAny> {
 pub struct Template(Py<PyDict>);
 
 impl Template {
+    /// The template whose masks are `all`.
     pub fn new(py: Python<'_>, all: &AllTrue) -> PyResult<Self> {
         let d = PyDict::new(py);
         for (k, mask) in [
