@@ -16,7 +16,7 @@ use crate::convert;
 use crate::env::{EnvCore as Core, StepMode, Transition};
 use crate::errors::{self, InputError};
 use crate::step_info::StepInfo;
-use crate::vec_info::{InfoColumns, KeptInfo, Row, key, matrix};
+use crate::vec_info::{AllTrue, InfoColumns, KeptInfo, Row, Template, key, matrix};
 
 /// From how many environments a vector step is split over rayon's threads by default.
 const PARALLEL_FROM: usize = 64;
@@ -349,20 +349,26 @@ impl<I, R, F: Fn(&mut Slot, &I) -> R> Batch<I, R, F> {
     }
 }
 
-/// Runs `f` on every slot with its input and returns the results in order: on the calling
-/// thread alone with `threads` 1, else with `threads - 1` helpers from rayon's pool.
-fn split<I, R, F>(slots: &Slots, inputs: Vec<I>, threads: usize, f: F) -> Vec<R>
+/// Runs `f` on every slot with its input and appends the results to `out` in order: on the
+/// calling thread alone with `threads` 1, else with `threads - 1` helpers from rayon's pool.
+fn split<I, R, F>(slots: &mut Slots, inputs: Vec<I>, threads: usize, f: F, out: &mut Vec<R>)
 where
     I: Send + Sync + 'static,
     R: Send + 'static,
     F: Fn(&mut Slot, &I) -> R + Send + Sync + 'static,
 {
     if threads <= 1 || slots.len() < 2 {
-        return slots
-            .iter()
-            .zip(&inputs)
-            .map(|(s, i)| f(&mut lock(s), i))
-            .collect();
+        // Once the helpers of a split step have let go of the slots (always, but for an
+        // instant after such a step), one thread reaches them without the locks' atomics.
+        if let Some(slots) = Arc::get_mut(slots) {
+            let each = |(s, i): (&mut Mutex<Slot>, &I)| {
+                f(s.get_mut().unwrap_or_else(PoisonError::into_inner), i)
+            };
+            out.extend(slots.iter_mut().zip(&inputs).map(each));
+        } else {
+            out.extend(slots.iter().zip(&inputs).map(|(s, i)| f(&mut lock(s), i)));
+        }
+        return;
     }
     let n = inputs.len();
     let batch = Arc::new(Batch {
@@ -381,16 +387,12 @@ where
     while batch.done.load(Ordering::Acquire) < n {
         std::thread::yield_now();
     }
-    batch
-        .out
-        .iter()
-        .map(|o| {
-            o.lock()
-                .unwrap_or_else(PoisonError::into_inner)
-                .take()
-                .expect("every environment was stepped")
-        })
-        .collect()
+    out.extend(batch.out.iter().map(|o| {
+        o.lock()
+            .unwrap_or_else(PoisonError::into_inner)
+            .take()
+            .expect("every environment was stepped")
+    }));
 }
 
 /// The arrays a vector step returns, kept from step to step: with `copy` off, the step writes
@@ -401,6 +403,10 @@ struct Buffers {
     terminated: Py<PyArray1<bool>>,
     truncated: Py<PyArray1<bool>>,
     info: KeptInfo,
+    /// The mask of a key every environment reported.
+    all: AllTrue,
+    /// The dict a complete step's info is a copy of, with `copy` on.
+    template: Template,
 }
 
 /// N simulated robots stepped together in Rust, with the GIL released (the Rust side of
@@ -419,6 +425,19 @@ pub struct VecEnvCore {
     /// The environments that started an episode with their next seed since
     /// `take_used_seeds`.
     used_seeds: Vec<usize>,
+    /// A complete step's values, gathered before they are copied into arrays: kept from step
+    /// to step (a complete step writes every value), so that a step allocates no column.
+    scratch: Scratch,
+    /// What each environment's share of the step gave, kept for the next step's.
+    outcomes: Vec<PyResult<Outcome>>,
+}
+
+/// The values of a complete step, before the arrays.
+struct Scratch {
+    obs: Vec<f32>,
+    rewards: Vec<f64>,
+    truncated: Vec<bool>,
+    info: InfoColumns,
 }
 
 type VecStep<'py> = (
@@ -461,58 +480,70 @@ impl VecEnvCore {
             )));
         }
         let (mode, max, chunks) = (self.autoreset, self.max_episode_steps, self.chunks);
-        let slots = &self.slots;
-        let out = py.detach(|| split(slots, commands, chunks, move |s, &c| s.step(c, mode, max)));
+        let slots = &mut self.slots;
+        // The outcomes' vector is kept from step to step: at 16 environments it is a few KB,
+        // an allocation of the size that makes glibc's malloc consolidate its free lists.
+        let mut out = std::mem::take(&mut self.outcomes);
+        out.clear();
+        let step = move |s: &mut Slot, &c: &WheelCommand| s.step(c, mode, max);
+        py.detach(|| split(slots, commands, chunks, step, &mut out));
+        let result = self.outputs(py, &out);
+        out.clear();
+        self.outcomes = out;
+        result
+    }
+
+    /// The outputs of a step from each environment's outcome, in order.
+    fn outputs<'py>(
+        &mut self,
+        py: Python<'py>,
+        out: &[PyResult<Outcome>],
+    ) -> PyResult<VecStep<'py>> {
+        let n = out.len();
+        for (i, o) in out.iter().enumerate() {
+            match o {
+                Ok(o) if o.seeded => self.used_seeds.push(i),
+                Ok(_) => {}
+                Err(e) => return Err(e.clone_ref(py)),
+            }
+        }
+        let outcomes = || out.iter().flatten();
+        // Nearly every step: every environment stepped (none reset, none ended).
+        if outcomes().all(|o| o.row.info.step.is_some()) {
+            return self.complete(py, outcomes());
+        }
         let mut obs = vec![0.0; n * 8];
         let mut rewards = vec![0.0; n];
         let mut truncated = vec![false; n];
         let mut info = InfoColumns::new(n);
         let mut ended: Option<(InfoColumns, Vec<Option<qlearn::Situation>>)> = None;
-        for (i, o) in out.into_iter().enumerate() {
-            let o = o?;
+        for (i, o) in outcomes().enumerate() {
             obs[8 * i..8 * i + 8].copy_from_slice(&o.obs);
             rewards[i] = o.reward;
             truncated[i] = o.truncated;
             info.set(i, &o.row);
-            if o.seeded {
-                self.used_seeds.push(i);
-            }
-            if let Some((last_obs, last_row)) = o.ended {
+            if let Some((last_obs, last_row)) = &o.ended {
                 let (cols, last) =
                     ended.get_or_insert_with(|| (InfoColumns::new(n), vec![None; n]));
-                cols.set(i, &last_row);
-                last[i] = Some(last_obs);
+                cols.set(i, last_row);
+                last[i] = Some(*last_obs);
             }
         }
-        let kept = match (&ended, self.copy) {
-            (None, false) => self.buffers.info.write(py, &info)?,
-            _ => None,
-        };
-        let info = match kept {
-            Some(info) => info,
-            None => {
-                let mut entries = info.entries(py)?;
-                if let Some((cols, last)) = ended {
-                    let mask: Vec<bool> = last.iter().map(Option::is_some).collect();
-                    let objects = numpy::ndarray::Array1::from_iter(last.iter().map(|o| match o {
-                        Some(o) => PyArray1::from_slice(py, o).into_any().unbind(),
-                        None => py.None(),
-                    }));
-                    let objects = PyArray1::from_owned_object_array(py, objects).into_any();
-                    entries.push((key!(py, "final_obs"), objects));
-                    entries.push((
-                        key!(py, "_final_obs"),
-                        PyArray1::from_slice(py, &mask).into_any(),
-                    ));
-                    entries.push((key!(py, "final_info"), cols.into_dict(py)?.into_any()));
-                    entries.push((
-                        key!(py, "_final_info"),
-                        PyArray1::from_slice(py, &mask).into_any(),
-                    ));
-                }
-                entries.into_py_dict(py)?
-            }
-        };
+        let all = &self.buffers.all;
+        let mut entries = info.entries(py, all)?;
+        if let Some((cols, last)) = ended {
+            let mask: Vec<bool> = last.iter().map(Option::is_some).collect();
+            let objects = numpy::ndarray::Array1::from_iter(last.iter().map(|o| match o {
+                Some(o) => PyArray1::from_slice(py, o).into_any().unbind(),
+                None => py.None(),
+            }));
+            let objects = PyArray1::from_owned_object_array(py, objects).into_any();
+            entries.push((key!(py, "final_obs"), objects));
+            entries.push((key!(py, "_final_obs"), all.or_new(py, &mask)));
+            entries.push((key!(py, "final_info"), cols.into_dict(py, all)?.into_any()));
+            entries.push((key!(py, "_final_info"), all.or_new(py, &mask)));
+        }
+        let info = entries.into_py_dict(py)?;
         if self.copy {
             return Ok((
                 Self::obs_array(py, &obs),
@@ -535,6 +566,43 @@ impl VecEnvCore {
         Ok((o.clone(), r.clone(), te.clone(), tr.clone(), info))
     }
 
+    /// The outputs of a step where every environment stepped, gathered in the scratch
+    /// columns: new arrays (`copy` on) or the kept ones, the info's masks the all-true array.
+    fn complete<'py, 'o>(
+        &mut self,
+        py: Python<'py>,
+        outcomes: impl Iterator<Item = &'o Outcome>,
+    ) -> PyResult<VecStep<'py>> {
+        let w = &mut self.scratch;
+        for (i, o) in outcomes.enumerate() {
+            w.obs[8 * i..8 * i + 8].copy_from_slice(&o.obs);
+            w.rewards[i] = o.reward;
+            w.truncated[i] = o.truncated;
+            w.info.set(i, &o.row);
+        }
+        let b = &self.buffers;
+        if self.copy {
+            return Ok((
+                Self::obs_array(py, &w.obs),
+                PyArray1::from_slice(py, &w.rewards),
+                PyArray1::zeros(py, w.rewards.len(), false),
+                PyArray1::from_slice(py, &w.truncated),
+                b.template.fresh(py, &w.info)?,
+            ));
+        }
+        let (o, r, te, tr) = (
+            b.obs.bind(py),
+            b.rewards.bind(py),
+            b.terminated.bind(py),
+            b.truncated.bind(py),
+        );
+        fill(o, &w.obs)?;
+        fill(r, &w.rewards)?;
+        fill(tr, &w.truncated)?;
+        let info = b.info.write(py, &w.info)?;
+        Ok((o.clone(), r.clone(), te.clone(), tr.clone(), info))
+    }
+
     /// Resets the environments of `mask` (all of them with `None`), environment `i` with
     /// `seeds[i]`; returns every observation and the info of the environments reset.
     fn reset_where<'py>(
@@ -554,12 +622,10 @@ impl VecEnvCore {
         }
         let inputs: Vec<(bool, u64)> = mask.iter().copied().zip(seeds).collect();
         let chunks = self.chunks;
-        let slots = &self.slots;
-        let out = py.detach(|| {
-            split(slots, inputs, chunks, |s, &(m, seed)| {
-                m.then(|| s.restarted(seed))
-            })
-        });
+        let slots = &mut self.slots;
+        let mut out = Vec::with_capacity(n);
+        let reset = |s: &mut Slot, &(m, seed): &(bool, u64)| m.then(|| s.restarted(seed));
+        py.detach(|| split(slots, inputs, chunks, reset, &mut out));
         let mut obs = vec![0.0; n * 8];
         let mut info = InfoColumns::new(n);
         for (i, o) in out.into_iter().enumerate() {
@@ -575,7 +641,7 @@ impl VecEnvCore {
             fill(o, &obs)?;
             o.clone()
         };
-        Ok((obs, info.into_dict(py)?))
+        Ok((obs, info.into_dict(py, &self.buffers.all)?))
     }
 }
 
@@ -648,9 +714,10 @@ impl VecEnvCore {
             .collect::<PyResult<Vec<_>>>()?;
         let slots: Slots = slots.into();
         let threads = rayon::current_num_threads();
-        // Measured (docs/PERFORMANCE.md): from PARALLEL_FROM environments a second thread
-        // paid on the loaded two-core machine in every run; with 16 in half of them.
+        // Measured (docs/PERFORMANCE.md, the runs): on the loaded two-core machine a second
+        // thread paid in most runs from PARALLEL_FROM environments, in a minority at 16.
         let parallel = parallel.unwrap_or(num_envs >= PARALLEL_FROM && threads > 1);
+        let all = AllTrue::new(py, num_envs)?;
         Ok(Self {
             slots,
             max_episode_steps,
@@ -662,9 +729,18 @@ impl VecEnvCore {
                 rewards: PyArray1::zeros(py, num_envs, false).unbind(),
                 terminated: PyArray1::zeros(py, num_envs, false).unbind(),
                 truncated: PyArray1::zeros(py, num_envs, false).unbind(),
-                info: KeptInfo::new(py, num_envs)?,
+                info: KeptInfo::new(py, num_envs, &all)?,
+                template: Template::new(py, &all)?,
+                all,
             },
             used_seeds: Vec::new(),
+            outcomes: Vec::with_capacity(num_envs),
+            scratch: Scratch {
+                obs: vec![0.0; num_envs * 8],
+                rewards: vec![0.0; num_envs],
+                truncated: vec![false; num_envs],
+                info: InfoColumns::new(num_envs),
+            },
         })
     }
 
@@ -690,6 +766,13 @@ impl VecEnvCore {
         })?;
         lock(slot).next_seed = seed;
         Ok(())
+    }
+
+    /// Whether an environment started an episode with its next seed since `take_used_seeds`
+    /// (a step's check, cheaper than the call).
+    #[getter]
+    fn seeds_used(&self) -> bool {
+        !self.used_seeds.is_empty()
     }
 
     /// The environments that started an episode with their next seed since the last call, in
@@ -727,12 +810,17 @@ impl VecEnvCore {
     fn step<'py>(
         &mut self,
         py: Python<'py>,
-        actions: PyReadonlyArray1<'py, i64>,
+        actions: &Bound<'py, PyArray1<i64>>,
     ) -> PyResult<VecStep<'py>> {
+        // A copy of the actions (a contiguous array, as the action space samples it) is made
+        // without rust-numpy's borrow bookkeeping, which a read-only view would go through.
+        let actions = match actions.to_vec() {
+            Ok(a) => a,
+            Err(_) => actions.readonly().as_array().to_vec(),
+        };
         let commands = actions
-            .as_array()
-            .iter()
-            .map(|&a| convert::action_index(i128::from(a)))
+            .into_iter()
+            .map(|a| convert::action_index(i128::from(a)))
             .collect::<PyResult<Vec<_>>>()?;
         self.step_commands(py, commands)
     }
@@ -784,15 +872,15 @@ impl VecEnvCore {
             })
             .collect::<PyResult<Vec<_>>>()?;
         let chunks = self.chunks;
-        let slots = &self.slots;
-        let out: Vec<Vec<f64>> = py.detach(|| {
-            split(slots, columns, chunks, |s, commands: &Vec<WheelCommand>| {
-                commands
-                    .iter()
-                    .map(|&c| f64::from(s.env.step(c).reward.value()))
-                    .collect()
-            })
-        });
+        let slots = &mut self.slots;
+        let mut out: Vec<Vec<f64>> = Vec::with_capacity(n);
+        let steps = |s: &mut Slot, commands: &Vec<WheelCommand>| {
+            commands
+                .iter()
+                .map(|&c| f64::from(s.env.step(c).reward.value()))
+                .collect()
+        };
+        py.detach(|| split(slots, columns, chunks, steps, &mut out));
         let t = a.nrows();
         Ok(Array2::from_shape_fn((t, n), |(row, col)| out[col][row]).into_pyarray(py))
     }

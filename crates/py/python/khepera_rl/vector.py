@@ -86,6 +86,11 @@ class KheperaAvoidVectorEnv(VectorEnv[npt.NDArray[np.float32], npt.NDArray[Any],
     stepped and none was reset, an info dict of arrays also kept from step to step (a new
     dict each step); ``copy=True`` (the default, as ``sync``'s) returns new arrays.
 
+    In either mode, an info mask (``info["_key"]``) that is all true, as every mask is at a
+    step where every environment stepped, is one read-only array the environment keeps, the
+    same object for every key and every step (writing into it is a ``ValueError``); a mask
+    with a false entry is a new array. Gymnasium's wrappers and SB3 only read the masks.
+
     ``pickle`` and ``copy.deepcopy`` give an environment built with the same arguments and the
     same generators, that must be reset before it steps: the robots' states are not copied.
     """
@@ -247,11 +252,16 @@ class KheperaAvoidVectorEnv(VectorEnv[npt.NDArray[np.float32], npt.NDArray[Any],
         if self._continuous:
             a = np.ascontiguousarray(actions, dtype=np.float32).reshape(self.num_envs, 2)
             out = self._core.step_continuous(a)
-        elif type(actions) is np.ndarray and actions.dtype == np.int64 and actions.ndim == 1:
-            out = self._core.step(actions)
         else:
-            out = self._core.step(_discrete(actions))
-        self._refill()
+            try:
+                # An int64 array of shape (N,), as the action space samples, goes as it is.
+                out = self._core.step(actions)
+            except TypeError:
+                # Anything else (a list, another dtype or shape) is converted first: the core
+                # refuses it before stepping anything.
+                out = self._core.step(_discrete(actions))
+        if self._core.seeds_used:
+            self._refill()
         return out
 
     def render(self) -> tuple[npt.NDArray[np.uint8], ...] | None:
