@@ -486,7 +486,8 @@ fn unclear_errors_are_clear() {
     ] {
         let err = fails(&args);
         assert!(
-            err.contains("--seed must be at most 18446744073709551614"),
+            err.contains("invalid setting `seed`")
+                && err.contains("seed must be at most 18446744073709551614"),
             "{args:?}: {err}"
         );
     }

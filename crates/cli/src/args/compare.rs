@@ -17,7 +17,7 @@ pub struct CompareArgs {
     #[arg(long, default_value = "all", value_name = "all|LIST")]
     pub learners: String,
     /// A built-in arena (see `khepera arenas`) or the path of an arena TOML file.
-    #[arg(long, default_value = "a4", value_name = "NAME|PATH")]
+    #[arg(long, default_value = khepera_lab::settings::DEFAULT_ARENA, value_name = "NAME|PATH")]
     pub arena: String,
     /// Test frozen in this arena instead (a built-in name or a TOML file): every learner learns
     /// in --arena, and the criterion's tests, the travel reference and the Braitenberg and
@@ -25,7 +25,7 @@ pub struct CompareArgs {
     #[arg(long, value_name = "NAME|PATH")]
     pub test_arena: Option<String>,
     /// Seeds per learner; run k uses seed + k.
-    #[arg(long, default_value_t = CompareSettings::default().runs, value_parser = clap::value_parser!(u32).range(1..=10_000))]
+    #[arg(long, default_value_t = CompareSettings::default().runs, value_parser = clap::value_parser!(u32).range(1..=i64::from(khepera_lab::settings::MAX_RUNS)))]
     pub runs: u32,
     /// Maximum real learning moves per run; a learner that has not passed a test by then has
     /// "never" learned.

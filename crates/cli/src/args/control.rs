@@ -104,7 +104,7 @@ pub struct ServeArgs {
     #[arg(long, required = true)]
     pub pty: bool,
     /// A built-in arena (see `khepera arenas`) or the path of an arena TOML file.
-    #[arg(long, default_value = "a4", value_name = "NAME|PATH")]
+    #[arg(long, default_value = khepera_lab::settings::DEFAULT_ARENA, value_name = "NAME|PATH")]
     pub arena: String,
     /// The simulator advances one control step every 200 ms of wall time, with the last
     /// commanded speeds, as a real robot moves on while its controller thinks (the default).

@@ -104,13 +104,13 @@ pub enum Command {
 pub struct ExperimentArgs {
     /// A built-in arena (see `khepera arenas`), the path of an arena TOML file, or a generated
     /// arena's spec (`gen:STYLE:SEED[:WxH]`, e.g. `gen:clutter:7`).
-    #[arg(long, default_value = "a4", value_name = "NAME|PATH")]
+    #[arg(long, default_value = khepera_lab::settings::DEFAULT_ARENA, value_name = "NAME|PATH")]
     pub arena: String,
     /// Seed of the first run; run k uses seed + k. Every random choice derives from it.
     #[arg(long, default_value_t = 1)]
     pub seed: u64,
     /// Number of independent runs, averaged (the paper averages 5 to 7).
-    #[arg(long, default_value_t = 7, value_parser = clap::value_parser!(u32).range(1..=10_000))]
+    #[arg(long, default_value_t = 7, value_parser = clap::value_parser!(u32).range(1..=i64::from(khepera_lab::settings::MAX_RUNS)))]
     pub runs: u32,
     /// Print one JSON object instead of a table.
     #[arg(long)]

@@ -47,7 +47,8 @@ struct CompareSettings {
 
 impl CompareSettings {
     fn resolve(args: CompareArgs) -> anyhow::Result<Self> {
-        let seeds = super::outputs::seeds(args.seed, args.runs)?;
+        let seeds =
+            khepera_lab::settings::seeds(args.seed, args.runs).map_err(crate::args::flag_error)?;
         check_files(&args)?;
         let arena = resolve_arena("arena", &args.arena)?;
         let test_arena = args

@@ -53,7 +53,7 @@ impl RobotSpec {
     fn parse(text: &str) -> anyhow::Result<Self> {
         if text == "sim" {
             return Ok(Self::Sim {
-                arena: "a4".to_owned(),
+                arena: khepera_lab::settings::DEFAULT_ARENA.to_owned(),
             });
         }
         if let Some(arena) = text.strip_prefix("sim:") {

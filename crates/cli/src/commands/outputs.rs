@@ -108,30 +108,3 @@ impl<'a> Files<'a> {
         distinct(&self.inputs, &self.outputs)
     }
 }
-
-/// The seeds `seed`, `seed + 1`, ..., of `runs` runs; refused when the last would pass
-/// `u64::MAX` (it would silently wrap around to 0).
-pub fn seeds(seed: u64, runs: u32) -> anyhow::Result<Vec<u64>> {
-    let last = u64::MAX - u64::from(runs - 1);
-    if seed > last {
-        anyhow::bail!(
-            "--seed {seed} with {runs} runs would pass the largest seed, {}: run k uses seed + k, \
-             so --seed must be at most {last} (0..={last})",
-            u64::MAX
-        );
-    }
-    Ok((0..u64::from(runs)).map(|k| seed + k).collect())
-}
-
-#[cfg(test)]
-mod tests {
-    use super::seeds;
-
-    #[test]
-    fn seeds_up_to_the_top_of_the_range() {
-        assert_eq!(seeds(u64::MAX - 1, 2).unwrap(), [u64::MAX - 1, u64::MAX]);
-        assert_eq!(seeds(u64::MAX, 1).unwrap(), [u64::MAX]);
-        let err = seeds(u64::MAX, 2).unwrap_err().to_string();
-        assert!(err.contains("at most 18446744073709551614"), "{err}");
-    }
-}

@@ -75,7 +75,8 @@ struct RunSettings {
 
 impl RunSettings {
     fn resolve(args: RunArgs) -> anyhow::Result<Self> {
-        let seeds = super::outputs::seeds(args.experiment.seed, args.experiment.runs)?;
+        let seeds = khepera_lab::settings::seeds(args.experiment.seed, args.experiment.runs)
+            .map_err(crate::args::flag_error)?;
         let settings = args.settings(seeds.clone());
         let e = args.experiment;
         let mut files = super::outputs::Files::default();

@@ -47,7 +47,8 @@ impl TrainSettings {
     fn resolve(args: TrainArgs) -> anyhow::Result<Self> {
         let (train, criterion) = (args.train_settings(), args.criterion_settings());
         let e = args.experiment;
-        let seeds = super::outputs::seeds(e.seed, e.runs)?;
+        let seeds =
+            khepera_lab::settings::seeds(e.seed, e.runs).map_err(crate::args::flag_error)?;
         if let Some(path) = &args.save {
             // Before `stem-run2.kmodel` is derived from it: `DIR/` or `.` names no file.
             super::outputs::name("--save", path)?;

@@ -56,7 +56,7 @@ impl Default for CompareSettings {
     fn default() -> Self {
         let config = CompareConfig::default();
         Self {
-            arena: "a4".to_owned(),
+            arena: super::DEFAULT_ARENA.to_owned(),
             test_arena: None,
             runs: 30,
             budget: config.budget,
@@ -91,7 +91,7 @@ pub struct CompareSetup {
 impl CompareSettings {
     /// Checks each setting's range, naming the first out of it.
     pub fn validate(&self) -> Result<(), SettingsError> {
-        SettingsError::within("runs", self.runs, 1, 10_000)?;
+        SettingsError::within("runs", self.runs, 1, super::MAX_RUNS)?;
         seeds(self.seed, self.runs)?;
         self.config().map(|_| ())?;
         self.sim.validate()

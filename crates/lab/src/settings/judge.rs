@@ -26,7 +26,7 @@ pub struct JudgeSettings {
 impl Default for JudgeSettings {
     fn default() -> Self {
         Self {
-            arena: "a4".to_owned(),
+            arena: super::DEFAULT_ARENA.to_owned(),
             seed: 1,
             criterion: CriterionSettings::default(),
             max_steps_per_move: CompareConfig::default().max_steps_per_move,

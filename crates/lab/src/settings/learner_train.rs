@@ -37,7 +37,7 @@ pub struct LearnerTrainSettings {
 impl Default for LearnerTrainSettings {
     fn default() -> Self {
         Self {
-            arena: "a4".to_owned(),
+            arena: super::DEFAULT_ARENA.to_owned(),
             test_arena: None,
             seed: None,
             train: TrainSettings::default(),

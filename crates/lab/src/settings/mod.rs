@@ -41,9 +41,15 @@ pub use run::{RunSettings, RunSetup};
 pub use sim::SimSettings;
 pub use train::TrainSettings;
 
+/// The arena `run`, `train`, `compare` and `judge` learn in unless told otherwise.
+pub const DEFAULT_ARENA: &str = "a4";
+
+/// The most seeds (runs) one command takes.
+pub const MAX_RUNS: u32 = 10_000;
+
 /// `runs` seeds from `seed` (run k uses seed + k), or an error naming `seed` when the last
-/// would pass `u64::MAX`.
-fn seeds(seed: u64, runs: u32) -> Result<Vec<u64>, SettingsError> {
+/// would pass `u64::MAX` (it would silently wrap around to 0).
+pub fn seeds(seed: u64, runs: u32) -> Result<Vec<u64>, SettingsError> {
     let last = u64::MAX - u64::from(runs.max(1) - 1);
     if seed > last {
         return Err(SettingsError::new(

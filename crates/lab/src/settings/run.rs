@@ -43,7 +43,7 @@ const DEFAULT_SEEDS: std::ops::Range<u64> = 0..5;
 impl Default for RunSettings {
     fn default() -> Self {
         Self {
-            arena: "a4".to_owned(),
+            arena: super::DEFAULT_ARENA.to_owned(),
             seeds: None,
             steps: 1_000,
             train: TrainSettings::default(),

@@ -210,3 +210,15 @@ fn learner_defaults_are_the_learner_of_before() {
     let e = serde_json::from_str::<LearnerSettings>(r#"{"forbid": "none"}"#).unwrap_err();
     assert!(e.to_string().contains("forbid"), "{e}");
 }
+
+#[test]
+fn seeds_up_to_the_top_of_the_range() {
+    assert_eq!(
+        super::seeds(u64::MAX - 1, 2).unwrap(),
+        [u64::MAX - 1, u64::MAX]
+    );
+    assert_eq!(super::seeds(u64::MAX, 1).unwrap(), [u64::MAX]);
+    let err = super::seeds(u64::MAX, 2).unwrap_err();
+    assert_eq!(err.field, "seed");
+    assert!(err.reason.contains("at most 18446744073709551614"), "{err}");
+}
