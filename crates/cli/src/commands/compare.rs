@@ -6,14 +6,11 @@ use std::path::PathBuf;
 use std::time::Instant;
 
 use anyhow::{Context, bail};
-use khepera_lab::compare::{CompareConfig, Comparison, Subject, compare};
-use khepera_lab::experiment::RunConfig;
+use khepera_lab::compare::{Comparison, Subject, compare};
 use khepera_lab::learners::LearnerKind;
-use khepera_lab::readings::Readings;
-use khepera_lab::remedy::Remedies;
 use khepera_lab::report::ComparisonReport;
 use khepera_lab::rows;
-use khepera_sim::{Arena, SimConfig};
+use khepera_lab::settings::CompareSetup;
 
 use super::cell_recording::{self, CellRecording};
 use crate::args::compare::CompareArgs;
@@ -22,24 +19,15 @@ use crate::{output, progress};
 
 /// `compare`'s arguments, resolved.
 struct CompareSettings {
-    /// Every cell's run but its seed (a forbidden-sequence file read once, here).
-    base: RunConfig,
-    arena: Arena,
-    /// The arena of the frozen tests, if not `arena`.
-    test_arena: Option<Arena>,
+    /// Every cell's run but its seed (a forbidden-sequence file read once, here), the seeds,
+    /// the comparison and the recipe.
+    setup: CompareSetup,
     learners: Vec<LearnerKind>,
-    seeds: Vec<u64>,
-    config: CompareConfig,
     json: bool,
     csv: Option<PathBuf>,
     out: Option<PathBuf>,
     /// Record every cell under `out`/mcap.
     mcap: bool,
-    sim: SimConfig,
-    readings: Readings,
-    remedies: Remedies,
-    /// The recipe's drift fixes (`--recipe`).
-    steady: qlearn::Steady,
 
     /// `--test-suite` and `--test-reflex`.
     suite: super::suite::SuiteTest,
@@ -62,31 +50,17 @@ impl CompareSettings {
         }
         let setup = args
             .settings()
-            .resolve_in(arena.clone(), test_arena.clone())
+            .resolve_in(arena, test_arena)
             .map_err(settings_error)?;
-        let config = setup.config;
-        let sim = setup.base.sim.clone();
-        let readings = setup.base.readings;
-        let remedies = setup.recipe.remedies;
-        let steady = setup.recipe.steady;
-
         let suite = super::suite::SuiteTest::resolve(
             &args.suite,
             std::slice::from_ref(&args.arena),
-            &remedies,
+            &setup.recipe.remedies,
         )?;
         Ok(Self {
-            base: setup.base,
+            setup,
             suite,
-            sim,
-            readings,
-            remedies,
-            steady,
-            arena,
-            test_arena,
             learners,
-            seeds,
-            config,
             json: args.json,
             csv: args.csv,
             mcap: args.mcap,
@@ -185,10 +159,10 @@ fn parse_learners(list: &str) -> anyhow::Result<Vec<LearnerKind>> {
 /// Runs the comparison and prints it.
 pub fn execute(args: CompareArgs) -> anyhow::Result<()> {
     let settings = CompareSettings::resolve(args)?;
-    let mut base = settings.base.clone();
+    let mut base = settings.setup.base.clone();
     settings.suite.apply(&mut base);
-    let cells =
-        (settings.learners.len() + khepera_lab::compare::REFERENCES.len()) * settings.seeds.len();
+    let cells = (settings.learners.len() + khepera_lab::compare::REFERENCES.len())
+        * settings.setup.seeds.len();
     let bar = progress::bar(cells as u64, "comparing (runs)");
     let started = Instant::now();
     let recordings = match (&settings.out, settings.mcap) {
@@ -203,12 +177,12 @@ pub fn execute(args: CompareArgs) -> anyhow::Result<()> {
     let comparison = compare(
         &base,
         &settings.learners,
-        &settings.seeds,
-        &settings.config,
+        &settings.setup.seeds,
+        &settings.setup.config,
         &|| bar.inc(1),
         &|| {},
         &|subject, seed| match &recordings {
-            Some(dir) => CellRecording::create(dir, &base, &settings.config, subject, seed)
+            Some(dir) => CellRecording::create(dir, &base, &settings.setup.config, subject, seed)
                 .map(|r| Some(r.boxed())),
             None => Ok(None),
         },
@@ -227,14 +201,16 @@ pub fn execute(args: CompareArgs) -> anyhow::Result<()> {
             .with_context(|| format!("cannot write --csv {}", path.display()))?;
     }
     let figures = match &settings.out {
-        Some(dir) => khepera_plot::figures::write_all(dir, &settings.arena, &base, &comparison)?,
+        Some(dir) => {
+            khepera_plot::figures::write_all(dir, &settings.setup.base.arena, &base, &comparison)?
+        }
         None => Vec::new(),
     };
     if settings.json {
         output::json(&ComparisonReport {
             learner_alone: settings.suite.learner_alone(),
             suites: suites.as_deref(),
-            ..ComparisonReport::new(&comparison, &settings.remedies)
+            ..ComparisonReport::new(&comparison, &settings.setup.recipe.remedies)
         })?;
         output::note(&timing)?;
     } else {
@@ -303,6 +279,7 @@ fn mean_std(mean: f64, std: f64, precision: usize) -> String {
 }
 
 fn tables(settings: &CompareSettings, c: &Comparison) -> String {
+    let (base, recipe) = (&settings.setup.base, &settings.setup.recipe);
     let k = &c.config.criterion;
     let mut out = String::new();
     let _ = writeln!(
@@ -323,12 +300,7 @@ fn tables(settings: &CompareSettings, c: &Comparison) -> String {
         c.config.horizon,
         k.every,
         k.test_moves,
-        settings
-            .test_arena
-            .as_ref()
-            .unwrap_or(&settings.arena)
-            .starts
-            .len(),
+        base.test_arena.as_ref().unwrap_or(&base.arena).starts.len(),
         k.max_collisions,
         k.min_positive,
         if k.min_travel == 0.0 {
@@ -340,8 +312,8 @@ fn tables(settings: &CompareSettings, c: &Comparison) -> String {
             )
         },
     );
-    if !settings.readings.is_default() {
-        let r = &settings.readings;
+    if !base.readings.is_default() {
+        let r = &base.readings;
         let _ = writeln!(
             out,
             "readings: dyna planning {:?}, cluster forward {:?}, cluster motion {:?}, cluster \
@@ -353,29 +325,21 @@ fn tables(settings: &CompareSettings, c: &Comparison) -> String {
             r.braitenberg_rounding
         );
     }
-    if !settings.remedies.is_default() || !settings.steady.is_none() {
-        let summary = khepera_lab::recipe::Settings {
-            remedies: settings.remedies.clone(),
-            steady: settings.steady,
-            learning: None,
-        }
-        .summary();
-        let _ = writeln!(out, "remedies: {summary}\n");
+    if !recipe.remedies.is_default() || !recipe.steady.is_none() {
+        let _ = writeln!(out, "remedies: {}\n", recipe.summary());
     }
-    if !settings.readings.robot.is_default() {
+    if !base.readings.robot.is_default() {
         let _ = writeln!(
             out,
             "robot model: {} (docs/EPUCK.md)\n",
-            settings.readings.robot
+            base.readings.robot
         );
     }
-    if settings.sim != settings.readings.robot.sim_config() {
+    if base.sim != base.readings.robot.sim_config() {
         let _ = writeln!(
             out,
             "simulator noise: wheel {}, sensor gain {}, sensor offset {}\n",
-            settings.sim.drive.speed_noise,
-            settings.sim.sensor.gain_noise,
-            settings.sim.sensor.offset_noise
+            base.sim.drive.speed_noise, base.sim.sensor.gain_noise, base.sim.sensor.offset_noise
         );
     }
     let _ = writeln!(
