@@ -5,7 +5,7 @@ use qlearn::Rounding;
 use serde::{Deserialize, Serialize};
 
 use super::{
-    CriterionSettings, ReadingSettings, RemedySettings, SettingsError, SimSettings, seeds,
+    CriterionSettings, ReadingSettings, RemedySettings, SettingsError, SimSettings, base_run, seeds,
 };
 use crate::compare::{CompareConfig, Horizon};
 use crate::error::LabError;
@@ -91,10 +91,16 @@ pub struct CompareSetup {
 impl CompareSettings {
     /// Checks each setting's range, naming the first out of it.
     pub fn validate(&self) -> Result<(), SettingsError> {
+        self.checked().map(|_| ())
+    }
+
+    /// The seeds and the comparison, every setting's range checked.
+    fn checked(&self) -> Result<(Vec<u64>, CompareConfig), SettingsError> {
         SettingsError::within("runs", self.runs, 1, super::MAX_RUNS)?;
-        seeds(self.seed, self.runs)?;
-        self.config().map(|_| ())?;
-        self.sim.validate()
+        let seeds = seeds(self.seed, self.runs)?;
+        let config = self.config()?;
+        self.sim.validate()?;
+        Ok((seeds, config))
     }
 
     /// The comparison's configuration.
@@ -119,10 +125,10 @@ impl CompareSettings {
 
     /// The comparison, its arenas resolved here.
     pub fn resolve(&self) -> Result<CompareSetup, LabError> {
-        self.validate()?;
+        let checked = self.checked()?;
         let arena = Arena::resolve(&self.arena)?;
         let test_arena = self.test_arena.as_deref().map(Arena::resolve).transpose()?;
-        self.resolve_in(arena, test_arena)
+        self.setup(checked, arena, test_arena)
     }
 
     /// The comparison in `arena`, tested in `test_arena` (the arenas `arena` and `test_arena`
@@ -132,20 +138,29 @@ impl CompareSettings {
         arena: Arena,
         test_arena: Option<Arena>,
     ) -> Result<CompareSetup, LabError> {
-        self.validate()?;
-        let seeds = seeds(self.seed, self.runs)?;
-        let mut base = RunConfig::new(arena, seeds[0]);
+        self.setup(self.checked()?, arena, test_arena)
+    }
+
+    /// The comparison of the `checked` settings in `arena`, tested in `test_arena`.
+    fn setup(
+        &self,
+        (seeds, config): (Vec<u64>, CompareConfig),
+        arena: Arena,
+        test_arena: Option<Arena>,
+    ) -> Result<CompareSetup, LabError> {
+        let (mut base, recipe) = base_run(
+            arena,
+            seeds[0],
+            self.braitenberg_rounding,
+            &self.readings,
+            &self.sim,
+            &self.remedies,
+        )?;
         base.test_arena = test_arena;
-        base.sim = self.sim.resolve()?;
-        base.readings = self
-            .readings
-            .resolve(self.braitenberg_rounding, self.sim.robot_model);
-        let recipe = self.remedies.resolve();
-        recipe.apply(&mut base)?;
         Ok(CompareSetup {
             base,
             seeds,
-            config: self.config()?,
+            config,
             recipe,
         })
     }

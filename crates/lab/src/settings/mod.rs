@@ -64,5 +64,25 @@ pub fn seeds(seed: u64, runs: u32) -> Result<Vec<u64>, SettingsError> {
     Ok((0..u64::from(runs)).map(|k| seed + k).collect())
 }
 
+/// The run every seed of `run` and `compare` starts from, in `arena` with the first seed: the
+/// simulator, the readings and the remedies as set (a forbidden-sequence file read here),
+/// with the recipe they resolve to. (The four pieces stay fields of each command's set: serde
+/// flattens a piece of pieces, but then refuses their fields as unknown to the set.)
+fn base_run(
+    arena: khepera_sim::Arena,
+    seed: u64,
+    rounding: qlearn::Rounding,
+    readings: &ReadingSettings,
+    sim: &SimSettings,
+    remedies: &RemedySettings,
+) -> Result<(crate::experiment::RunConfig, crate::recipe::Settings), crate::error::LabError> {
+    let mut base = crate::experiment::RunConfig::new(arena, seed);
+    base.sim = sim.resolve()?;
+    base.readings = readings.resolve(rounding, sim.robot_model);
+    let recipe = remedies.resolve();
+    recipe.apply(&mut base)?;
+    Ok((base, recipe))
+}
+
 #[cfg(test)]
 mod tests;

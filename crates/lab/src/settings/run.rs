@@ -4,7 +4,7 @@ use khepera_sim::Arena;
 use qlearn::Rounding;
 use serde::{Deserialize, Serialize};
 
-use super::{ReadingSettings, RemedySettings, SettingsError, SimSettings, TrainSettings};
+use super::{ReadingSettings, RemedySettings, SettingsError, SimSettings, TrainSettings, base_run};
 use crate::error::LabError;
 use crate::experiment::RunConfig;
 use crate::recipe;
@@ -95,14 +95,15 @@ impl RunSettings {
     pub fn resolve_in(&self, arena: Arena) -> Result<RunSetup, LabError> {
         self.validate()?;
         let seeds = self.seeds();
-        let mut base = RunConfig::new(arena, seeds[0]);
+        let (mut base, recipe) = base_run(
+            arena,
+            seeds[0],
+            self.braitenberg_rounding,
+            &self.readings,
+            &self.sim,
+            &self.remedies,
+        )?;
         base.record_trace = self.record_trace;
-        base.sim = self.sim.resolve()?;
-        base.readings = self
-            .readings
-            .resolve(self.braitenberg_rounding, self.sim.robot_model);
-        let recipe = self.remedies.resolve();
-        recipe.apply(&mut base)?;
         Ok(RunSetup {
             base,
             seeds,
