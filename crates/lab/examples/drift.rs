@@ -109,11 +109,7 @@ fn learn(
         &config,
         kind,
         seed,
-        (
-            &config.arena,
-            config.start_pose().expect("a start pose"),
-            seed,
-        ),
+        config.session().expect("the learning session"),
         |_, _| {},
         |_, learner| {
             let tests = test_copy(&config, arenas, seed, learner);

@@ -17,11 +17,9 @@
 
 use khepera_lab::experiment::RunConfig;
 use khepera_lab::learners::LearnerKind;
-use khepera_lab::recipe::Recipe;
-use khepera_lab::suite::episode_seed;
+use khepera_lab::recipe::{FORWARD_ARENAS, FORWARD_EPISODE_MOVES, Recipe};
+use khepera_lab::suite::{BOUND_EXTRA_L_MINUS, BOUND_MIN_TRAVEL, Episodes};
 use khepera_sim::{Arena, arena_list};
-use qlearn::SplitRng;
-use qlearn::rng::streams;
 use rayon::prelude::*;
 
 mod drift_support;
@@ -34,7 +32,6 @@ use drift_support::{
 const FIXED: [&str; 3] = ["a4", "maze", "table"];
 const GENERATED: &str = "gen:rooms:1001..1005,gen:pillars:1001..1005,gen:clutter:1001..1005,\
                          gen:corridors:1001..1005";
-const MIX: &str = "a4,gen:rooms:1..20,gen:pillars:1..20,gen:clutter:1..20,gen:corridors:1..20";
 /// Generated arenas (of 20) where the bound must hold.
 const GENERATED_NEEDED: usize = 18;
 
@@ -58,8 +55,8 @@ impl Candidate {
         let (name, list, episode_moves) = match name {
             "a4" => ("a4", "", 50),
             "clutter" => ("clutter", "a4,gen:clutter:1..50", 50),
-            "mix" => ("mix", MIX, 50),
-            "mix-long" => ("mix-long", MIX, 200),
+            "mix" => ("mix", FORWARD_ARENAS, 50),
+            "mix-long" => ("mix-long", FORWARD_ARENAS, FORWARD_EPISODE_MOVES),
             other => panic!("unknown candidate `{other}`"),
         };
         Self {
@@ -93,24 +90,6 @@ struct Outcome {
     off: [Vec<Tests>; 2],
 }
 
-/// The episode plan of `khepera_lab::suite`, drawn in the same order from the same stream.
-struct Plan<'a> {
-    arenas: &'a [Arena],
-    rng: SplitRng,
-    drawn: u64,
-    moves: u32,
-}
-
-impl<'a> Plan<'a> {
-    fn next(&mut self, seed: u64) -> (&'a Arena, khepera_sim::Pose, u64) {
-        let arena = &self.arenas[self.rng.below(self.arenas.len() as u32) as usize];
-        let start = arena.starts[self.rng.below(arena.starts.len() as u32) as usize];
-        let s = episode_seed(seed, self.drawn);
-        self.drawn += 1;
-        (arena, start, s)
-    }
-}
-
 fn learn(
     candidate: &Candidate,
     tested: &[&Arena],
@@ -119,32 +98,22 @@ fn learn(
     seed: u64,
 ) -> Outcome {
     let config = candidate.config(tested[0], seed);
-    let mut plan = Plan {
-        arenas: &config.train_arenas,
-        rng: SplitRng::stream(seed, streams::TRAIN_ARENA),
-        drawn: 0,
-        moves: config.episode_moves.max(1),
-    };
-    let start = if config.train_arenas.is_empty() {
-        (
-            &config.arena,
-            config.start_pose().expect("a start pose"),
-            seed,
-        )
-    } else {
-        plan.next(seed)
-    };
+    let mut episodes = Episodes::new(&config);
+    let session = match episodes.next(&config).expect("an episode") {
+        Some(first) => first.session(&config),
+        None => config.session(),
+    }
+    .expect("the learning session");
     let learned = learn_to_10b(
         &config,
         kind,
         seed,
-        start,
+        session,
         |session, moves| {
-            if plan.drawn > 0 && u64::from(moves) >= plan.drawn * u64::from(plan.moves) {
-                let (arena, start, s) = plan.next(seed);
-                session
-                    .relocate(arena, config.sim.clone(), start, s)
-                    .expect("an episode's start");
+            if episodes.due(moves)
+                && let Some(next) = episodes.next(&config).expect("an episode")
+            {
+                next.relocate(&config, session).expect("an episode's start");
             }
         },
         |k, learner| {
@@ -197,9 +166,9 @@ fn figures(of: &[&Outcome], vehicles: &[Vec<Tests>], off: bool) -> Figures {
                     long,
                 );
                 let r = cell(&vehicles.iter().map(|v| &v[a]).collect::<Vec<_>>(), long);
-                let bound = r.l_minus + 0.02;
+                let bound = r.l_minus + BOUND_EXTRA_L_MINUS;
                 let share = m.distance / r.distance;
-                let ok = m.l_minus <= bound && share >= 0.5;
+                let ok = m.l_minus <= bound && share >= BOUND_MIN_TRAVEL;
                 excess += (m.l_minus - bound).max(0.0);
                 if a < FIXED.len() {
                     holds &= ok;
@@ -313,7 +282,8 @@ fn main() {
         for off in [false, true] {
             println!(
                 "\n**`{}`**{}: each cell mean L- / share of the vehicle's distance, `*` where \
-                 it misses the bound (L- <= the vehicle's + 0.02, share >= 0.5); c: the \
+                 it misses the bound (L- <= the vehicle's + {BOUND_EXTRA_L_MINUS}, share >= \
+                 {BOUND_MIN_TRAVEL}); c: the \
                  criterion's test, r: 300-move runs; gen: generated arenas meeting the bound \
                  (median / worst L- over the vehicle's).\n",
                 candidate.name,

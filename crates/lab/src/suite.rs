@@ -45,8 +45,9 @@ pub fn episode_seed(seed: u64, episode: u64) -> u64 {
     z ^ (z >> 31)
 }
 
-/// The plan of a run's learning episodes through [`RunConfig::train_arenas`].
-pub(crate) struct Episodes {
+/// The plan of a run's learning episodes through [`RunConfig::train_arenas`], drawn as the
+/// module's documentation says.
+pub struct Episodes {
     rng: SplitRng,
     /// Episodes drawn so far.
     drawn: u64,
@@ -55,7 +56,7 @@ pub(crate) struct Episodes {
 }
 
 /// One learning episode: where it takes place.
-pub(crate) struct Episode<'a> {
+pub struct Episode<'a> {
     arena: &'a Arena,
     start: Pose,
     seed: u64,
@@ -63,22 +64,19 @@ pub(crate) struct Episode<'a> {
 
 impl Episode<'_> {
     /// A session of the episode, the first of the learning.
-    pub(crate) fn session(&self, config: &RunConfig) -> Result<Session, LabError> {
+    pub fn session(&self, config: &RunConfig) -> Result<Session, LabError> {
         Ok(config.session_in(self.arena, self.start, self.seed)?)
     }
 
     /// Moves `session`'s robot into this episode.
-    pub(crate) fn relocate(
-        &self,
-        config: &RunConfig,
-        session: &mut Session,
-    ) -> Result<(), LabError> {
+    pub fn relocate(&self, config: &RunConfig, session: &mut Session) -> Result<(), LabError> {
         Ok(session.relocate(self.arena, config.sim.clone(), self.start, self.seed)?)
     }
 }
 
 impl Episodes {
-    pub(crate) fn new(config: &RunConfig) -> Self {
+    /// The episodes of the run `config`, none drawn yet.
+    pub fn new(config: &RunConfig) -> Self {
         Self {
             rng: SplitRng::stream(config.seed, streams::TRAIN_ARENA),
             drawn: 0,
@@ -87,15 +85,12 @@ impl Episodes {
     }
 
     /// Whether the episode under way is over after `moves` avoidance moves of the learning.
-    pub(crate) fn due(&self, moves: u32) -> bool {
+    pub fn due(&self, moves: u32) -> bool {
         self.drawn > 0 && u64::from(moves) >= self.drawn * self.moves
     }
 
     /// The next episode, or `None` when the learning is in `config.arena` alone.
-    pub(crate) fn next<'a>(
-        &mut self,
-        config: &'a RunConfig,
-    ) -> Result<Option<Episode<'a>>, LabError> {
+    pub fn next<'a>(&mut self, config: &'a RunConfig) -> Result<Option<Episode<'a>>, LabError> {
         let arenas = &config.train_arenas;
         if arenas.is_empty() {
             return Ok(None);

@@ -9,7 +9,7 @@ use khepera_lab::experiment::{ControllerKind, RunConfig};
 use khepera_lab::frozen_runs::{MAX_STEPS_PER_MOVE, controller_runs, frozen_learner_runs};
 use khepera_lab::learners::{AnyLearner, LearnerKind};
 use khepera_lab::session::Session;
-use khepera_sim::{Arena, Pose};
+use khepera_sim::Arena;
 use qlearn::{Learner, Span};
 
 /// Avoidance moves of the criterion's test and of the long runs.
@@ -95,21 +95,19 @@ pub fn vehicle(arenas: &[&Arena], seed: u64) -> Vec<Tests> {
         .collect()
 }
 
-/// Learns `kind` from `start` (arena, pose, simulator seed) to its paper budget B and on to 10 B, testing the copy in the
-/// criterion's test every `EVERY` moves up to `CRITERION_BUDGET` until one passes.
+/// Learns `kind` in `session` (the first episode's) to its paper budget B and on to 10 B,
+/// testing the copy in the criterion's test every `EVERY` moves up to `CRITERION_BUDGET` until
+/// one passes.
 /// `before_step(session, moves)` may move the robot between episodes; `test(k, learner)` tests
 /// the copy at B (`k` 0) and at 10 B (`k` 1), with its reflex and without.
 pub fn learn_to_10b(
     config: &RunConfig,
     kind: LearnerKind,
     seed: u64,
-    (arena, pose, sim_seed): (&Arena, Pose, u64),
+    mut session: Session,
     mut before_step: impl FnMut(&mut Session, u32),
     mut test: impl FnMut(usize, &AnyLearner) -> (Vec<Tests>, Vec<Tests>),
 ) -> Learned {
-    let mut session = config
-        .session_in(arena, pose, sim_seed)
-        .expect("the learning session");
     let budget = kind.paper_budget();
     let mut learner = config.build_learner(kind, seed, budget);
     let criterion = CompareConfig::default();
