@@ -264,8 +264,8 @@ pub fn learner_cell(
     config: &CompareConfig,
     observer: &mut CellObserver<'_>,
 ) -> Result<Cell, LabError> {
-    let reference_mm = travel_reference(base, seed, config)?;
-    learner_cell_against(base, kind, seed, config, reference_mm, observer)
+    let learner = new_learner(base, kind, seed, config);
+    learner_cell_from(base, learner, seed, config, observer)
 }
 
 /// [`learner_cell`] with the seed's [`travel_reference`] already measured (a comparison
@@ -278,14 +278,22 @@ pub(crate) fn learner_cell_against(
     reference_mm: f32,
     observer: &mut CellObserver<'_>,
 ) -> Result<Cell, LabError> {
+    let learner = new_learner(base, kind, seed, config);
+    learn_from(base, learner, seed, config, reference_mm, observer)
+}
+
+/// A fresh `kind` learner of seed `seed`, its exploration fading over the comparison's horizon.
+fn new_learner(
+    base: &RunConfig,
+    kind: LearnerKind,
+    seed: u64,
+    config: &CompareConfig,
+) -> AnyLearner {
     let horizon = match config.horizon {
         Horizon::Paper => kind.paper_budget(),
         Horizon::Budget => config.budget,
     };
-    let learner = base.build_learner(kind, seed, horizon);
-    let cell = learn_from(base, learner, seed, config, reference_mm, observer)?;
-    observer.end()?;
-    Ok(cell)
+    base.build_learner(kind, seed, horizon)
 }
 
 /// Learns `learner` (built by the caller, e.g. with a configuration of its own) from seed `seed`
@@ -298,11 +306,10 @@ pub fn learner_cell_from(
     observer: &mut CellObserver<'_>,
 ) -> Result<Cell, LabError> {
     let reference_mm = travel_reference(base, seed, config)?;
-    let cell = learn_from(base, learner, seed, config, reference_mm, observer)?;
-    observer.end()?;
-    Ok(cell)
+    learn_from(base, learner, seed, config, reference_mm, observer)
 }
 
+/// The cell of `learner` against the seed's `reference_mm`, `observer` ended after it.
 fn learn_from(
     base: &RunConfig,
     mut learner: AnyLearner,
@@ -391,6 +398,7 @@ fn learn_from(
             Ok::<_, LabError>(Continue(()))
         })?;
     };
+    observer.end()?;
     Ok(finish(
         kind,
         seed,
