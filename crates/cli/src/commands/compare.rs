@@ -6,7 +6,7 @@ use std::path::PathBuf;
 use std::time::Instant;
 
 use anyhow::{Context, bail};
-use khepera_lab::compare::{Comparison, Subject, compare};
+use khepera_lab::compare::{After, Comparison, Row, Subject, compare};
 use khepera_lab::learners::LearnerKind;
 use khepera_lab::report::ComparisonReport;
 use khepera_lab::rows;
@@ -247,15 +247,15 @@ pub fn execute(args: CompareArgs) -> anyhow::Result<()> {
     Ok(())
 }
 
-/// A count or time, `never` when infinite.
-fn finite(v: f64, precision: usize) -> String {
-    match v.is_finite() {
-        true => format!("{v:.precision$}"),
-        false => "never".to_string(),
+/// A count or time, `never` when there is none or it is infinite.
+fn finite(v: Option<f64>, precision: usize) -> String {
+    match v {
+        Some(v) if v.is_finite() => format!("{v:.precision$}"),
+        _ => "never".to_string(),
     }
 }
 
-fn memory_cell(row: &rows::Subject) -> String {
+fn memory_cell(row: &Row) -> String {
     match row.memory {
         None => "-".to_string(),
         Some(m) if row.memory_is_table => format!("{m:.1} %"),
@@ -264,18 +264,13 @@ fn memory_cell(row: &rows::Subject) -> String {
 }
 
 /// A row's mean distance as a share of the Braitenberg vehicle's in the same tests.
-fn travel_share(row: &rows::Subject) -> String {
+fn travel_share(a: &After) -> String {
     // A share of nothing, or of a backward travel, means nothing.
-    if row.reference_mm_mean <= 0.0 {
+    if a.reference_mm.mean <= 0.0 {
         "n/a".to_string()
     } else {
-        format!("{:.2}", row.distance_mm_mean / row.reference_mm_mean)
+        format!("{:.2}", a.distance_mm.mean / a.reference_mm.mean)
     }
-}
-
-/// A mean ± std of the rows, at `precision`.
-fn mean_std(mean: f64, std: f64, precision: usize) -> String {
-    format!("{:.precision$}", khepera_lab::stats::MeanStd { mean, std })
 }
 
 fn tables(settings: &CompareSettings, c: &Comparison) -> String {
@@ -358,15 +353,15 @@ fn tables(settings: &CompareSettings, c: &Comparison) -> String {
         "travel",
         "F/B/S/C"
     );
-    let subjects = rows::Subject::all(c);
-    for row in &subjects {
-        let reference = row.kind == "reference";
+    for row in &c.rows {
+        let (q, a) = (&row.moves_to_learn, &row.after);
+        let reference = matches!(row.subject, Subject::Reference(_));
         let moves = match reference {
             false => format!(
                 "{} [{}, {}]",
-                finite(row.median, 0),
-                finite(row.q1, 0),
-                finite(row.q3, 0)
+                finite(q.median, 0),
+                finite(q.q1, 0),
+                finite(q.q3, 0)
             ),
             true => "(reference)".to_string(),
         };
@@ -377,23 +372,24 @@ fn tables(settings: &CompareSettings, c: &Comparison) -> String {
         let updates = row
             .updates
             .map_or_else(|| "-".to_string(), |u| format!("{u:.0}"));
+        let classes = &row.classes;
         let _ = writeln!(
             out,
             "{:<12} {:>24} {:>6} {:>9} {:>11} {:>9} | {:>13} {:>13} {:>13} {:>15} {:>6} {:>12}",
-            row.learner,
+            row.subject.name(),
             moves,
-            format!("{:.0} %", 100.0 * row.share_never),
+            format!("{:.0} %", 100.0 * row.never),
             updates,
             memory_cell(row),
             time,
-            mean_std(row.l_plus_mean, row.l_plus_std, 3),
-            mean_std(row.l_minus_mean, row.l_minus_std, 3),
-            mean_std(row.g_mean, row.g_std, 2),
-            mean_std(row.distance_mm_mean, row.distance_mm_std, 0),
-            travel_share(row),
+            format!("{:.3}", a.l_plus),
+            format!("{:.3}", a.l_minus),
+            format!("{:.2}", a.g),
+            format!("{:.0}", a.distance_mm),
+            travel_share(a),
             format!(
                 "{}/{}/{}/{}",
-                row.class_forward, row.class_backward, row.class_small, row.class_changes
+                classes.forward, classes.backward, classes.small, classes.changes
             ),
         );
     }
@@ -407,7 +403,7 @@ fn tables(settings: &CompareSettings, c: &Comparison) -> String {
          moves mostly forward / mostly backward / in small movements / changes policy (figure 47: the test's \
          distance against +-{} x the vehicle's; changes: one half of the test forward, the other backward).",
         c.config.seconds_per_move,
-        subjects.first().map_or(0.0, |r| r.reference_mm_mean),
+        c.rows.first().map_or(0.0, |r| r.after.reference_mm.mean),
         khepera_lab::compare::SMALL_SHARE,
     );
     if !c.speedups.is_empty() {

@@ -12,8 +12,8 @@ pub(super) fn kind(s: compare::Subject) -> &'static str {
     }
 }
 
-/// A subject's summary, as Python's comparison rows table holds it and `khepera compare`
-/// prints it. Moves and times of "never" are +infinity; a missing median is NaN.
+/// A subject's summary ([`compare::Row`] flattened), as Python's comparison rows table holds
+/// it. Moves and times of "never" are +infinity; a missing median is NaN.
 #[derive(Debug, Clone, Default, PartialEq, Serialize)]
 pub struct Subject {
     /// The learner's or reference's name.
