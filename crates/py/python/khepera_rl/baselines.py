@@ -34,6 +34,7 @@ from typing import Any
 
 import numpy as np
 
+from khepera_rl import _core
 from khepera_rl.comparison import ComparisonResults, judge
 from khepera_rl.errors import ConfigError
 
@@ -56,20 +57,28 @@ HYPERPARAMETERS: dict[str, dict[str, Any]] = {
 else (learning rates, network size [64, 64], discount 0.99, exploration schedule) is SB3's."""
 
 
+def _compare_default(name: str) -> Any:
+    """:func:`compare`'s default of the setting ``name`` (declared once, in
+    ``khepera_lab::settings``); a 32-bit float as the shortest decimal that reads back to it."""
+    value = _core.settings_defaults("compare")[name]
+    return float(str(np.float32(value))) if isinstance(value, float) else value
+
+
 @dataclass(frozen=True)
 class AgentConfig:
-    """One agent's learning protocol (the criterion's settings are :func:`compare`'s)."""
+    """One agent's learning protocol (the criterion's settings and their defaults are
+    :func:`compare`'s)."""
 
     algorithm: str
-    arena: str = "a4"
-    budget: int = 5_000
-    every: int = 50
-    test_moves: int = 50
-    max_collisions: float = 0.02
-    min_positive: float = 0.05
-    min_travel: float = 0.5
-    max_steps_per_move: int = 50
-    seconds_per_move: float = 0.4
+    arena: str = _compare_default("arena")
+    budget: int = _compare_default("budget")
+    every: int = _compare_default("every")
+    test_moves: int = _compare_default("test_moves")
+    max_collisions: float = _compare_default("max_collisions")
+    min_positive: float = _compare_default("min_positive")
+    min_travel: float = _compare_default("min_travel")
+    max_steps_per_move: int = _compare_default("max_steps_per_move")
+    seconds_per_move: float = _compare_default("seconds_per_move")
     overrides: dict[str, Any] = field(default_factory=dict)
 
     @property
@@ -235,7 +244,11 @@ def _held(value: Any) -> float:
     return float(np.float32(value))
 
 
-def summarize(cells: Sequence[dict[str, Any]], *, seconds_per_move: float = 0.4) -> dict[str, Any]:
+def summarize(
+    cells: Sequence[dict[str, Any]],
+    *,
+    seconds_per_move: float = _compare_default("seconds_per_move"),
+) -> dict[str, Any]:
     """One row of :func:`khepera_rl.compare`'s ``rows`` table from one subject's cells, by
     its rules: quartiles of the moves to learn (never as +inf); ``share_never`` the share of
     cells that never learned (for a reference: whose test fails the criterion); ``updates`` the
