@@ -312,6 +312,20 @@ pub fn learner_cell_from(
 /// The cell of `learner` against the seed's `reference_mm`, `observer` ended after it.
 fn learn_from(
     base: &RunConfig,
+    learner: AnyLearner,
+    seed: u64,
+    config: &CompareConfig,
+    reference_mm: f32,
+    observer: &mut CellObserver<'_>,
+) -> Result<Cell, LabError> {
+    let cell = learning(base, learner, seed, config, reference_mm, observer)?;
+    observer.end()?;
+    Ok(cell)
+}
+
+/// [`learn_from`] but the observer's end.
+fn learning(
+    base: &RunConfig,
     mut learner: AnyLearner,
     seed: u64,
     config: &CompareConfig,
@@ -398,7 +412,6 @@ fn learn_from(
             Ok::<_, LabError>(Continue(()))
         })?;
     };
-    observer.end()?;
     Ok(finish(
         kind,
         seed,
