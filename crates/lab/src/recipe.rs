@@ -39,16 +39,33 @@ pub struct Learning {
     pub episode_moves: u32,
 }
 
-/// A named configuration of the remedies and the drift fixes.
+/// A named configuration of the remedies and the drift fixes. (With the `clap` feature, the
+/// `value(help)` texts are the command line's `--recipe` values.)
 #[derive(Debug, Clone, Copy, Default, PartialEq, Eq, Hash, Serialize, Deserialize)]
+#[cfg_attr(feature = "clap", derive(clap::ValueEnum))]
 #[serde(rename_all = "lowercase")]
 pub enum Recipe {
     /// The paper's learning: no remedy, no fix.
     #[default]
+    #[cfg_attr(
+        feature = "clap",
+        value(help = "The paper's learning: no remedy, no drift fix")
+    )]
     Paper,
     /// Forward avoidance that holds: section 8's three remedies, with the reward rule that
     /// keeps +1 for backing out of a collision (`forward-escape`), the drift fix the
     /// measurements picked (docs/REPRODUCTION.md, "Forward avoidance that holds").
+    #[cfg_attr(
+        feature = "clap",
+        value(
+            help = "`--forbid shuttle --reward forward-escape --reflexes braitenberg`, and on \
+                    `train` learning in 200-move episodes through \
+                    `a4,gen:rooms:1..20,gen:pillars:1..20,gen:clutter:1..20,gen:corridors:1..20`: \
+                    the configuration docs/REPRODUCTION.md measured best (\"Forward avoidance \
+                    that holds\", \"Learning through many arenas\"). `compare` and `run` learn \
+                    in their --arena, `control` on the robot"
+        )
+    )]
     Forward,
 }
 

@@ -7,12 +7,15 @@ use serde::Serialize;
 use crate::learners::AnyLearner;
 use crate::readings::Readings;
 
-/// The reflex a learner starts from, if any.
+/// The reflex a learner starts from, if any. (With the `clap` feature, the `value(help)` texts
+/// are the command line's `--reflexes` values.)
 #[derive(Debug, Clone, Copy, Default, PartialEq, Eq, Serialize, serde::Deserialize)]
+#[cfg_attr(feature = "clap", derive(clap::ValueEnum))]
 #[serde(rename_all = "lowercase")]
 pub enum Reflex {
     /// Tabula rasa (the paper's experiments).
     #[default]
+    #[cfg_attr(feature = "clap", value(help = "Tabula rasa"))]
     None,
     /// The Braitenberg vehicle of figure 3 acts wherever the learner's memory holds nothing
     /// for the situation, and is learned in one step (figure 48; [`qlearn::Reflexes`]). What
@@ -22,6 +25,7 @@ pub enum Reflex {
     /// taking part lies within [`som::MATCH_DISTANCE`] (L1 over the sensors) of it; the
     /// perceptrons (qcon, mlp) have no unit that stands for one situation and always answer,
     /// so the reflex never acts for them.
+    #[cfg_attr(feature = "clap", value(help = "The Braitenberg vehicle of figure 3"))]
     Braitenberg,
 }
 

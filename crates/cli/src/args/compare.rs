@@ -2,7 +2,7 @@
 
 use std::path::PathBuf;
 
-use clap::{Args, ValueEnum};
+use clap::Args;
 
 use khepera_lab::compare::Horizon;
 use khepera_lab::settings::{CompareSettings, CriterionSettings};
@@ -53,8 +53,8 @@ pub struct CompareArgs {
     #[arg(long, value_name = "SHARE")]
     pub min_travel: Option<f32>,
     /// Where each learner's exploration fades to zero.
-    #[arg(long, value_enum, default_value_t = HorizonArg::Paper)]
-    pub horizon: HorizonArg,
+    #[arg(long, value_enum, default_value_t = Horizon::Paper)]
+    pub horizon: Horizon,
     /// Print one JSON object instead of tables (the wall time goes to stderr).
     #[arg(long)]
     pub json: bool,
@@ -83,16 +83,6 @@ pub struct CompareArgs {
     pub sim: SimArgs,
 }
 
-/// `--horizon`.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
-pub enum HorizonArg {
-    /// At the learner's paper budget (qtable 4000, hamming/cluster 2000, dyna 1000, mlp 500,
-    /// som and som-qvec 100, qcon 4000), as `khepera train`.
-    Paper,
-    /// At --budget, for every learner.
-    Budget,
-}
-
 impl CompareArgs {
     /// The settings these arguments select (the learners are `compare`'s subject, not a
     /// setting); a flag left out is the settings' default.
@@ -112,10 +102,7 @@ impl CompareArgs {
                 min_positive: self.min_positive.unwrap_or(test.min_positive),
                 min_travel: self.min_travel.unwrap_or(test.min_travel),
             },
-            horizon: match self.horizon {
-                HorizonArg::Paper => Horizon::Paper,
-                HorizonArg::Budget => Horizon::Budget,
-            },
+            horizon: self.horizon,
             // The figures and a suite need the curves and the learners the cells keep.
             curves: self.out.is_some() || self.suite.test_suite.is_some(),
             braitenberg_rounding: self.braitenberg_rounding.into(),

@@ -16,8 +16,8 @@ pub struct RemedyArgs {
     /// learning; `forward`, forward avoidance that holds (docs/REPRODUCTION.md, "Forward
     /// avoidance that holds"). `--forbid`, `--reward` and `--reflexes`, when given, replace the
     /// recipe's value of their own setting.
-    #[arg(long, value_enum, default_value_t = RecipeArg::Paper)]
-    pub recipe: RecipeArg,
+    #[arg(long, value_enum, default_value_t = Recipe::Paper)]
+    pub recipe: Recipe,
     /// Forbidden sequences of avoidance moves: the move that completes one is reinforced -1
     /// (and still executed). `shuttle`: a forward move directly followed by a backward one or
     /// the reverse, with or without a stop between them. FILE: a TOML list of `[[sequence]]`
@@ -34,21 +34,7 @@ pub struct RemedyArgs {
     /// visited; for the maps, no neurone within L1 distance 1.0; never for qcon and mlp.
     /// Default: the recipe's (`none` under `paper`).
     #[arg(long, value_enum)]
-    pub reflexes: Option<ReflexArg>,
-}
-
-/// `--recipe`.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
-pub enum RecipeArg {
-    /// The paper's learning: no remedy, no drift fix.
-    Paper,
-    /// `--forbid shuttle --reward forward-escape --reflexes braitenberg`, and on `train`
-    /// learning in 200-move episodes through
-    /// `a4,gen:rooms:1..20,gen:pillars:1..20,gen:clutter:1..20,gen:corridors:1..20`: the
-    /// configuration docs/REPRODUCTION.md
-    /// measured best ("Forward avoidance that holds", "Learning through many arenas").
-    /// `compare` and `run` learn in their --arena, `control` on the robot.
-    Forward,
+    pub reflexes: Option<Reflex>,
 }
 
 /// `--reward`.
@@ -63,33 +49,18 @@ pub enum RewardArg {
     ForwardEscape,
 }
 
-/// `--reflexes`.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
-pub enum ReflexArg {
-    /// Tabula rasa.
-    None,
-    /// The Braitenberg vehicle of figure 3.
-    Braitenberg,
-}
-
 impl RemedyArgs {
     /// The settings these arguments select: the recipe, and each remedy given.
     pub fn to_settings(&self) -> RemedySettings {
         RemedySettings {
-            recipe: match self.recipe {
-                RecipeArg::Paper => Recipe::Paper,
-                RecipeArg::Forward => Recipe::Forward,
-            },
+            recipe: self.recipe,
             forbid: self.forbid.clone(),
             reward: self.reward.map(|reward| match reward {
                 RewardArg::Paper => RewardRule::Paper,
                 RewardArg::Forward => RewardRule::Forward,
                 RewardArg::ForwardEscape => RewardRule::ForwardEscape,
             }),
-            reflexes: self.reflexes.map(|reflexes| match reflexes {
-                ReflexArg::None => Reflex::None,
-                ReflexArg::Braitenberg => Reflex::Braitenberg,
-            }),
+            reflexes: self.reflexes,
         }
     }
 

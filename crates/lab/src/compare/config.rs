@@ -4,14 +4,24 @@ use serde::{Deserialize, Serialize};
 
 use super::criterion::CriterionConfig;
 
-/// Where a learner's exploration fades to zero.
+/// Where a learner's exploration fades to zero. (With the `clap` feature, the `value(help)`
+/// texts are the command line's `--horizon` values.)
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[cfg_attr(feature = "clap", derive(clap::ValueEnum))]
 #[serde(rename_all = "lowercase")]
 pub enum Horizon {
     /// At the learner's paper budget ([`crate::learners::LearnerKind::paper_budget`]), the
     /// schedule the paper ran it with (and `khepera train`'s default).
+    #[cfg_attr(
+        feature = "clap",
+        value(
+            help = "At the learner's paper budget (qtable 4000, hamming/cluster 2000, dyna 1000, \
+                    mlp 500, som and som-qvec 100, qcon 4000), as `khepera train`"
+        )
+    )]
     Paper,
     /// At the comparison's budget, the same for every learner.
+    #[cfg_attr(feature = "clap", value(help = "At --budget, for every learner"))]
     Budget,
 }
 
