@@ -14,7 +14,7 @@ use std::path::PathBuf;
 
 use clap::{Args, Parser, Subcommand, ValueEnum};
 use khepera_lab::learners::LearnerKind;
-use khepera_lab::settings::{CriterionSettings, RunSettings, TrainSettings};
+use khepera_lab::settings::{CriterionSettings, RunSettings, TrainCommandSettings, TrainSettings};
 use readings::{LearnerReadingArgs, RoundingArg, SimArgs};
 
 /// Reproduce Touzet's "Neural reinforcement learning for behaviour synthesis" with a
@@ -123,11 +123,6 @@ impl ExperimentArgs {
     /// The arena `--arena` names.
     pub fn resolve_arena(&self) -> anyhow::Result<khepera_sim::Arena> {
         resolve_arena("arena", &self.arena)
-    }
-
-    /// The simulator's configuration, its noise as the flags set it.
-    pub fn sim_config(&self) -> anyhow::Result<khepera_sim::SimConfig> {
-        self.sim.config()
     }
 }
 
@@ -258,21 +253,29 @@ pub struct TrainArgs {
 }
 
 impl TrainArgs {
-    /// The training these arguments select.
-    pub fn train_settings(&self) -> TrainSettings {
-        TrainSettings {
-            iterations: self.iterations,
-            test_moves: self.test_moves,
-            ..TrainSettings::default()
-        }
-    }
-
-    /// The learned criterion reported after the test: `compare`'s, with `--min-travel`.
-    pub fn criterion_settings(&self) -> CriterionSettings {
-        let defaults = CriterionSettings::default();
-        CriterionSettings {
-            min_travel: self.min_travel.unwrap_or(defaults.min_travel),
-            ..defaults
+    /// The settings these arguments select (the learner is `train`'s subject, not a
+    /// setting); the learned criterion reported after the test is `compare`'s, with
+    /// `--min-travel`.
+    pub fn settings(&self) -> TrainCommandSettings {
+        let e = &self.experiment;
+        let criterion = CriterionSettings::default();
+        TrainCommandSettings {
+            arena: e.arena.clone(),
+            test_arena: self.test_arena.clone(),
+            seed: e.seed,
+            runs: e.runs,
+            train: TrainSettings {
+                iterations: self.iterations,
+                test_moves: self.test_moves,
+                ..TrainSettings::default()
+            },
+            criterion: CriterionSettings {
+                min_travel: self.min_travel.unwrap_or(criterion.min_travel),
+                ..criterion
+            },
+            readings: self.readings.settings(),
+            sim: e.sim.settings(),
+            remedies: self.remedies.to_settings(),
         }
     }
 }

@@ -3,7 +3,7 @@
 
 use clap::{Args, ValueEnum};
 use khepera_lab::settings::{ReadingSettings, SimSettings};
-use khepera_sim::{RobotModel, SimConfig};
+use khepera_sim::RobotModel;
 use qlearn::Rounding;
 use qlearn::tabular::{DynaPlanning, ForwardCluster, MotionRule, Spread};
 
@@ -149,11 +149,5 @@ impl SimArgs {
             sensor_gain_noise: self.sensor_gain_noise,
             sensor_offset_noise: self.sensor_offset_noise,
         }
-    }
-
-    /// The robot model's simulator configuration with these options' noise; a value out of
-    /// range is named by its flag.
-    pub fn config(&self) -> anyhow::Result<SimConfig> {
-        self.settings().resolve().map_err(super::flag_error)
     }
 }

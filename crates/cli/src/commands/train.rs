@@ -3,17 +3,14 @@
 use std::path::{Path, PathBuf};
 
 use anyhow::Context;
-use khepera_lab::compare::CompareConfig;
-use khepera_lab::experiment::{RunConfig, TrainConfig, TrainResult};
+use khepera_lab::experiment::{RunConfig, TrainResult};
 use khepera_lab::inspect::MemoryDescription;
 use khepera_lab::learners::{AnyLearner, LearnerKind};
 use khepera_lab::observer::OnLearn;
-use khepera_lab::readings::Readings;
-use khepera_lab::remedy::Remedies;
 use khepera_lab::report::TrainReport;
 use khepera_lab::runs::{train, train_many};
+use khepera_lab::settings::TrainCommandSetup;
 use khepera_record::replay::RecordingObserver;
-use khepera_sim::{Arena, SimConfig};
 
 use crate::args::TrainArgs;
 use crate::commands::run::indicator_table;
@@ -22,41 +19,31 @@ use crate::{output, progress};
 
 /// `train`'s arguments, resolved.
 struct TrainSettings {
-    arena: Arena,
-    /// The arena of the test and the criterion's test, if not `arena`.
-    test_arena: Option<Arena>,
-    /// The learned criterion reported after the test.
-    criterion: CompareConfig,
+    /// Every run's configuration but its seed (a forbidden-sequence file read once, here), the
+    /// seeds, the training, the learned criterion reported after the test and the recipe.
+    setup: TrainCommandSetup,
     kind: LearnerKind,
-    train: TrainConfig,
-    seeds: Vec<u64>,
     save: Option<PathBuf>,
     mcap: Option<PathBuf>,
     live: Option<khepera_record::LiveOptions>,
     record_q: bool,
     json: bool,
-    sim: SimConfig,
-    readings: Readings,
-    remedies: Remedies,
     suite: super::suite::SuiteSettings,
-    /// The recipe's drift fixes (`--recipe`).
-    steady: qlearn::Steady,
 }
 
 impl TrainSettings {
     fn resolve(args: TrainArgs) -> anyhow::Result<Self> {
-        let (train, criterion) = (args.train_settings(), args.criterion_settings());
-        let e = args.experiment;
-        let seeds =
-            khepera_lab::settings::seeds(e.seed, e.runs).map_err(crate::args::flag_error)?;
+        let settings = args.settings();
+        let e = &args.experiment;
         if let Some(path) = &args.save {
             // Before `stem-run2.kmodel` is derived from it: `DIR/` or `.` names no file.
             super::outputs::name("--save", path)?;
         }
         let saves: Vec<PathBuf> = match &args.save {
-            Some(path) => (0..seeds.len())
-                .map(|k| run_path(path, k, seeds.len()))
-                .collect(),
+            Some(path) => {
+                let runs = e.runs as usize;
+                (0..runs).map(|k| run_path(path, k, runs)).collect()
+            }
             None => Vec::new(),
         };
         let mut files = super::outputs::Files::default();
@@ -83,13 +70,6 @@ impl TrainSettings {
                 args.test_arena.as_deref().unwrap_or_default()
             );
         }
-        let defaults = CompareConfig::default();
-        let criterion = CompareConfig {
-            criterion: criterion
-                .resolve(defaults.criterion.every)
-                .map_err(crate::args::flag_error)?,
-            ..defaults
-        };
         let kind = args.learner;
         if args.record_q && !matches!(kind, LearnerKind::Som | LearnerKind::SomQvec) {
             anyhow::bail!(
@@ -98,33 +78,21 @@ impl TrainSettings {
                 kind.name()
             );
         }
-        let sim = e.sim_config()?;
-        let readings = args
-            .readings
-            .settings()
-            .resolve(qlearn::Rounding::default(), e.sim.robot_model);
-        let remedies = args.remedies.remedies();
+        let setup = settings
+            .resolve_in(kind, arena, test_arena)
+            .map_err(super::compare::settings_error)?;
         let live = args.live.options()?;
         let suite = super::suite::SuiteSettings::resolve(
             &args.suite,
             &e.arena,
-            &remedies,
-            args.remedies.settings().learning,
+            &setup.recipe.remedies,
+            setup.recipe.learning,
             args.mcap.is_some() || live.is_some(),
         )?;
-        let steady = args.remedies.settings().steady;
         Ok(Self {
+            setup,
             suite,
-            sim,
-            readings,
-            remedies,
-            steady,
-            arena,
-            test_arena,
-            criterion,
             kind,
-            train: train.resolve(kind).map_err(crate::args::flag_error)?,
-            seeds,
             save: args.save,
             mcap: args.mcap,
             live,
@@ -132,9 +100,7 @@ impl TrainSettings {
             json: e.json,
         })
     }
-}
 
-impl TrainSettings {
     /// The report of `results`, trained with these settings.
     fn report(&self, results: &[(AnyLearner, TrainResult)], q: Option<&[QHistory]>) -> TrainReport {
         self.report_of(self.kind, results, q)
@@ -147,35 +113,30 @@ impl TrainSettings {
         results: &[(AnyLearner, TrainResult)],
         q: Option<&[QHistory]>,
     ) -> TrainReport {
-        let tested = self.test_arena.as_ref().unwrap_or(&self.arena);
+        let base = &self.setup.base;
         TrainReport::new(
             kind,
-            (&self.arena.name, &tested.name),
-            &self.train,
+            (&base.arena.name, &base.tested_in().name),
+            &self.setup.train,
             results,
             q,
         )
-        .taught_with(&self.remedies)
+        .taught_with(&self.setup.recipe.remedies)
     }
 }
 
 /// Trains one learner per seed, tests each, prints the summary and saves the models.
 pub fn execute(args: TrainArgs) -> anyhow::Result<()> {
     let settings = TrainSettings::resolve(args)?;
-    let mut base = RunConfig::new(settings.arena.clone(), settings.seeds[0]);
+    let mut base = settings.setup.base.clone();
     // The report needs only each phase's final indicators: memory stays flat in the run's length.
     base.keep_curve = false;
-    base.test_arena = settings.test_arena.clone();
-    base.sim = settings.sim.clone();
-    base.readings = settings.readings;
-    settings.remedies.apply(&mut base)?;
     settings.suite.apply(&mut base);
-    base.steady = settings.steady;
     // The recording and the live view of the first run, opened (the port bound) before any run
     // starts.
     let recorder = open_recorder(&base, &settings)?;
     let recording = std::sync::Mutex::new(None);
-    let total = u64::from(settings.train.iterations) * settings.seeds.len() as u64;
+    let total = u64::from(settings.setup.train.iterations) * settings.setup.seeds.len() as u64;
     let bar = progress::bar(total, &format!("training {}", settings.kind.name()));
     let (results, q_history) = if settings.record_q || recorder.is_some() {
         let (results, history) =
@@ -186,8 +147,8 @@ pub fn execute(args: TrainArgs) -> anyhow::Result<()> {
             train_many(
                 &base,
                 settings.kind,
-                &settings.seeds,
-                &settings.train,
+                &settings.setup.seeds,
+                &settings.setup.train,
                 &|| bar.inc(1),
             )?,
             None,
@@ -195,7 +156,7 @@ pub fn execute(args: TrainArgs) -> anyhow::Result<()> {
     };
     bar.finish_and_clear();
     let saved = save_models(&settings, &results)?;
-    let verdicts = train_verdict::verdicts(&base, &settings.criterion, &results)?;
+    let verdicts = train_verdict::verdicts(&base, &settings.setup.criterion, &results)?;
     // The models written and the verdicts in, the recording is renamed over `--mcap`.
     if let Some(partial) = recording.into_inner().ok().flatten() {
         partial
@@ -204,24 +165,24 @@ pub fn execute(args: TrainArgs) -> anyhow::Result<()> {
     }
     let report = settings
         .report(&results, q_history.as_deref())
-        .judged(settings.criterion.criterion, &verdicts);
+        .judged(settings.setup.criterion.criterion, &verdicts);
     let report = settings
         .suite
-        .judged(report, &base, &results, &settings.train)?;
+        .judged(report, &base, &results, &settings.setup.train)?;
     if settings.json {
         output::json(&report)?;
     } else {
         let tested = base.tested_in();
         let main_job = settings.kind == LearnerKind::Som
-            && settings.remedies.is_default()
-            && settings.steady.is_none();
+            && settings.setup.recipe.remedies.is_default()
+            && settings.setup.recipe.steady.is_none();
         if main_job {
             let passed = verdicts.iter().filter(|v| v.passed).count();
             output::print(&train_forward::literal_finding(&report, passed))?;
             output::print(&train_forward::forward_tables(
                 &base,
-                &settings.seeds,
-                settings.train.iterations,
+                &settings.setup.seeds,
+                settings.setup.train.iterations,
             )?)?;
             if let Some(text) = super::suite::text(&report) {
                 output::print(&text)?;
@@ -232,7 +193,7 @@ pub fn execute(args: TrainArgs) -> anyhow::Result<()> {
                 output::print(&text)?;
             }
             output::print(&train_verdict::line(
-                &settings.criterion,
+                &settings.setup.criterion,
                 &tested.name,
                 tested.starts.len(),
                 &verdicts,
@@ -242,7 +203,7 @@ pub fn execute(args: TrainArgs) -> anyhow::Result<()> {
             output::note(&format!("model saved to {}", path.display()))?;
         }
         if let Some(path) = &settings.mcap {
-            output::written("recording", settings.seeds[0], path)?;
+            output::written("recording", settings.setup.seeds[0], path)?;
         }
     }
     Ok(())
@@ -277,7 +238,7 @@ fn save_models(
     for (k, (learner, _)) in results.iter().enumerate() {
         let target = run_path(path, k, results.len());
         let bytes = learner
-            .to_bytes_for(settings.readings.robot)
+            .to_bytes_for(settings.setup.base.readings.robot)
             .with_context(|| format!("cannot encode the model for {}", target.display()))?;
         files.push((target, bytes));
     }
@@ -304,17 +265,17 @@ fn open_recorder(
     if path.is_none() && settings.live.is_none() {
         return Ok(None);
     }
-    let seed = settings.seeds[0];
+    let seed = settings.setup.seeds[0];
     let mut config = base.clone();
     config.seed = seed;
     let command = khepera_record::CommandSettings::Train {
         learner: settings.kind.name().to_owned(),
-        train: settings.train,
-        runs: settings.seeds.len(),
+        train: settings.setup.train,
+        runs: settings.setup.seeds.len(),
     };
     let note = format!(
         "khepera train: the first run (seed {seed}), {} learning moves then {} test moves",
-        settings.train.iterations, settings.train.test_moves
+        settings.setup.train.iterations, settings.setup.train.test_moves
     );
     let recorder =
         super::trace::open_outputs(path, settings.live.as_ref(), &config, &note, command)?;
@@ -335,13 +296,15 @@ fn train_observing(
     use rayon::prelude::*;
     let recorder = std::sync::Mutex::new(recorder);
     let runs = settings
+        .setup
         .seeds
         .par_iter()
         .enumerate()
         .map(|(k, &seed)| {
             let mut config = base.clone();
             config.seed = seed;
-            let mut learner = config.build_learner(settings.kind, seed, settings.train.iterations);
+            let mut learner =
+                config.build_learner(settings.kind, seed, settings.setup.train.iterations);
             let mut history = QHistory::new();
             let mut ticks = OnLearn(|_: &AnyLearner, _: &_| progress());
             let mut q_curves = OnLearn(|l: &AnyLearner, _: &_| {
@@ -360,7 +323,7 @@ fn train_observing(
                     let result = train(
                         &config,
                         &mut learner,
-                        &settings.train,
+                        &settings.setup.train,
                         &mut (recording, (&mut q_curves, &mut ticks)),
                     )?;
                     let partial = super::trace::finish_partial(recorder, settings.mcap.as_deref())?;
@@ -372,7 +335,7 @@ fn train_observing(
                 None => train(
                     &config,
                     &mut learner,
-                    &settings.train,
+                    &settings.setup.train,
                     &mut (&mut q_curves, &mut ticks),
                 )?,
             };

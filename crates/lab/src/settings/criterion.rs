@@ -3,7 +3,7 @@
 use serde::{Deserialize, Serialize};
 
 use super::SettingsError;
-use crate::compare::CriterionConfig;
+use crate::compare::{CompareConfig, CriterionConfig};
 
 /// `test_moves`, `max_collisions`, `min_positive`, `min_travel` (the criterion's `every` is
 /// `compare`'s alone).
@@ -51,6 +51,16 @@ impl CriterionSettings {
             self.min_travel,
             " (a share of the Braitenberg vehicle's travel)",
         )
+    }
+
+    /// The criterion as `compare` runs it (a test every `compare`'s default `every` moves),
+    /// every other setting of the comparison `compare`'s default.
+    pub fn compare_config(&self) -> Result<CompareConfig, SettingsError> {
+        let defaults = CompareConfig::default();
+        Ok(CompareConfig {
+            criterion: self.resolve(defaults.criterion.every)?,
+            ..defaults
+        })
     }
 
     /// The criterion, a test every `every` real learning moves.

@@ -54,11 +54,9 @@ impl JudgeSettings {
     /// The criterion as `compare` runs it, every other setting `compare`'s default.
     pub fn config(&self) -> Result<CompareConfig, SettingsError> {
         SettingsError::positive("max_steps_per_move", self.max_steps_per_move)?;
-        let defaults = CompareConfig::default();
         Ok(CompareConfig {
-            criterion: self.criterion.resolve(defaults.criterion.every)?,
             max_steps_per_move: self.max_steps_per_move,
-            ..defaults
+            ..self.criterion.compare_config()?
         })
     }
 

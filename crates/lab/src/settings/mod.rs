@@ -5,9 +5,9 @@
 //! `resolve` turns a whole set into the experiment's configuration types
 //! ([`crate::experiment::RunConfig`], [`crate::compare::CompareConfig`], ...).
 //!
-//! The sets: [`RunSettings`], [`CompareSettings`], [`JudgeSettings`], and Python's
-//! [`LearnerSettings`] (a `Learner`'s construction) and [`LearnerTrainSettings`]
-//! (`Learner.train`); `khepera train` takes the pieces. Where the command line and Python
+//! The sets: [`RunSettings`], [`CompareSettings`], [`JudgeSettings`], the command line's
+//! [`TrainCommandSettings`] (`khepera train`), and Python's [`LearnerSettings`] (a `Learner`'s
+//! construction) and [`LearnerTrainSettings`] (`Learner.train`). Where the command line and Python
 //! differ, the type's default is Python's and the command's flag gives its own (`run`'s seeds
 //! are `--seed` and `--runs`; `compare` keeps its curves only for `--out` and suites).
 //!
@@ -28,6 +28,7 @@ mod remedies;
 mod run;
 mod sim;
 mod train;
+mod train_command;
 
 pub use compare::{CompareSettings, CompareSetup};
 pub use criterion::CriterionSettings;
@@ -40,6 +41,7 @@ pub use remedies::RemedySettings;
 pub use run::{RunSettings, RunSetup};
 pub use sim::SimSettings;
 pub use train::TrainSettings;
+pub use train_command::{TrainCommandSettings, TrainCommandSetup};
 
 /// The arena `run`, `train`, `compare` and `judge` learn in unless told otherwise.
 pub const DEFAULT_ARENA: &str = "a4";
@@ -64,7 +66,7 @@ pub fn seeds(seed: u64, runs: u32) -> Result<Vec<u64>, SettingsError> {
     Ok((0..u64::from(runs)).map(|k| seed + k).collect())
 }
 
-/// The run every seed of `run` and `compare` starts from, in `arena` with the first seed: the
+/// The run every seed of `run`, `compare` and `khepera train` starts from, in `arena` with the first seed: the
 /// simulator, the readings and the remedies as set (a forbidden-sequence file read here),
 /// with the recipe they resolve to. (The four pieces stay fields of each command's set: serde
 /// flattens a piece of pieces, but then refuses their fields as unknown to the set.)
