@@ -10,8 +10,9 @@ use std::time::Duration;
 
 mod common;
 
+use common::pty_peer::script::mix;
 use common::pty_peer::{
-    Fault, KHEPERA_DIALECT, control_against, failed_with_the_stop, last_speed, mix, peer,
+    Fault, KHEPERA_DIALECT, control_against, failed_with_the_stop, last_speed, peer,
     sensing_fails_after_30,
 };
 use common::{KHEPERA, json};

@@ -7,11 +7,15 @@ use std::process::{Command, Output};
 use std::sync::atomic::{AtomicBool, Ordering};
 use std::sync::{Arc, Mutex};
 use std::thread::JoinHandle;
-use std::time::Duration;
 
 use khepera_robot::open_pty;
 
 use super::KHEPERA;
+
+#[path = "../../../robot/tests/common/script.rs"]
+pub mod script;
+
+pub use script::{Fault, Lines};
 
 /// How a scripted robot answers well, and what it sends when it garbles.
 #[derive(Clone, Copy)]
@@ -40,39 +44,6 @@ pub fn khepera_answer(line: &str) -> String {
     }
 }
 
-/// Splits the bytes a port receives into command lines: either line ending ends one, empty
-/// lines are skipped.
-#[derive(Default)]
-pub struct Lines(Vec<u8>);
-
-impl Lines {
-    /// The command lines that `bytes` completes.
-    pub fn complete(&mut self, bytes: &[u8]) -> Vec<String> {
-        let mut lines = Vec::new();
-        for &b in bytes {
-            if b != b'\n' && b != b'\r' {
-                self.0.push(b);
-            } else if !self.0.is_empty() {
-                lines.push(String::from_utf8_lossy(&self.0).into_owned());
-                self.0.clear();
-            }
-        }
-        lines
-    }
-}
-
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum Fault {
-    Answer,
-    Drop,
-    Garble,
-    Late(Duration),
-    Close,
-    /// The answer with 1 to 3 of its bytes (the line ending included) replaced by random
-    /// printable ones, drawn from the command's index: line noise, the same on every run.
-    Corrupt,
-}
-
 /// The script of a robot whose sensing fails after command 30: every `N` from then on meets
 /// `fault`, every other command is answered.
 pub fn sensing_fails_after_30(k: usize, line: &str, fault: Fault) -> Fault {
@@ -81,26 +52,6 @@ pub fn sensing_fails_after_30(k: usize, line: &str, fault: Fault) -> Fault {
     } else {
         Fault::Answer
     }
-}
-
-/// SplitMix64: the noise of [`Fault::Corrupt`], a pure function of the command's index.
-pub fn mix(mut z: u64) -> u64 {
-    z = z.wrapping_add(0x9E37_79B9_7F4A_7C15);
-    z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
-    z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
-    z ^ (z >> 31)
-}
-
-/// `answer(line)` with 1-3 bytes replaced by printable ASCII, drawn from `k`.
-fn corrupt(answer: fn(&str) -> String, k: usize, line: &str) -> Vec<u8> {
-    let mut bytes = answer(line).into_bytes();
-    let mut r = mix(k as u64);
-    for _ in 0..1 + r % 3 {
-        r = mix(r);
-        let at = (r % bytes.len() as u64) as usize;
-        bytes[at] = b'!' + ((r >> 32) % 94) as u8;
-    }
-    bytes
 }
 
 /// Serves a pseudo-terminal as a robot whose good answer to a command line is `dialect.answer`,
@@ -135,7 +86,10 @@ pub fn peer(
                     Fault::Drop => {}
                     Fault::Garble => served.write_all(dialect.garbled).unwrap(),
                     Fault::Corrupt => served
-                        .write_all(&corrupt(dialect.answer, k, &text))
+                        .write_all(&script::corrupt((dialect.answer)(&text), k))
+                        .unwrap(),
+                    Fault::Unended => served
+                        .write_all((dialect.answer)(&text).trim_end_matches("\r\n").as_bytes())
                         .unwrap(),
                     Fault::Late(d) => {
                         std::thread::sleep(d);

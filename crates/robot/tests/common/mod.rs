@@ -12,6 +12,11 @@ use khepera_robot::control::{self, Avoider, ControlConfig, ControlReport};
 use khepera_robot::{Link, LinkFault, Robot, RobotError, SerialConfig};
 use qlearn::Braitenberg;
 
+mod script;
+
+pub use script::Fault;
+use script::{Lines, corrupt};
+
 /// The robot the scripted peer plays, with fixed readings.
 #[allow(dead_code)]
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -50,21 +55,6 @@ macro_rules! assert_matches {
     }};
 }
 
-/// What the scripted peer does with one command.
-#[allow(dead_code)]
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum Fault {
-    Answer,
-    Drop,
-    Garble,
-    /// Answer after this long.
-    Late(Duration),
-    /// Close the port instead of answering.
-    Close,
-    /// The answer without its line ending (lost on the line).
-    Unended,
-}
-
 /// Decides the fate of the k-th command.
 pub type Script = Box<dyn FnMut(usize, &str) -> Fault + Send>;
 
@@ -74,7 +64,7 @@ pub type Script = Box<dyn FnMut(usize, &str) -> Fault + Send>;
 pub struct ScriptedPort {
     peer: Peer,
     script: Script,
-    received: Vec<u8>,
+    received: Lines,
     /// Bytes on the wire with the time they arrive.
     outgoing: VecDeque<(Instant, u8)>,
     commands: Arc<Mutex<Vec<String>>>,
@@ -91,7 +81,7 @@ impl ScriptedPort {
         let port = Self {
             peer,
             script: Box::new(script),
-            received: Vec::new(),
+            received: Lines::default(),
             outgoing: VecDeque::new(),
             commands: Arc::clone(&commands),
             closed: false,
@@ -130,6 +120,11 @@ impl ScriptedPort {
             Fault::Unended => self
                 .outgoing
                 .extend(at(Duration::ZERO, &self.peer.answer(&line))),
+            Fault::Corrupt => {
+                let now = Instant::now();
+                let reply = corrupt(self.peer.answer(&line) + "\r\n", k);
+                self.outgoing.extend(reply.into_iter().map(|b| (now, b)));
+            }
         }
     }
 }
@@ -165,16 +160,8 @@ impl Write for ScriptedPort {
         if self.closed {
             return Err(io::ErrorKind::BrokenPipe.into());
         }
-        for &b in buf {
-            if b == b'\n' || b == b'\r' {
-                if !self.received.is_empty() {
-                    let line = String::from_utf8_lossy(&self.received).into_owned();
-                    self.received.clear();
-                    self.on_line(line);
-                }
-            } else {
-                self.received.push(b);
-            }
+        for line in self.received.complete(buf) {
+            self.on_line(line);
         }
         Ok(buf.len())
     }
