@@ -205,9 +205,14 @@ mod tests {
         assert_eq!(Recipe::default(), Recipe::Paper);
         assert!(Recipe::Paper.settings().is_paper());
         assert_eq!(Recipe::Paper.settings().remedies, Remedies::default());
+        leaves_a_plain_run_as_it_is(|plain| Recipe::Paper.settings().apply(plain));
+    }
+
+    /// Checks that `change` leaves a plain run in a4 as it was.
+    fn leaves_a_plain_run_as_it_is(change: impl FnOnce(&mut RunConfig) -> Result<(), LabError>) {
         let mut plain = RunConfig::new(khepera_sim::Arena::resolve("a4").unwrap(), 3);
         let before = format!("{plain:?}");
-        Recipe::Paper.settings().apply(&mut plain).unwrap();
+        change(&mut plain).unwrap();
         assert_eq!(format!("{plain:?}"), before);
     }
 
@@ -239,10 +244,7 @@ mod tests {
         assert_eq!(config.train_arenas.len(), 81);
         assert_eq!(config.train_arenas[1].name, "gen:rooms:1");
         assert_eq!(config.episode_moves, 200);
-        let mut plain = RunConfig::new(khepera_sim::Arena::resolve("a4").unwrap(), 3);
-        let before = format!("{plain:?}");
-        Recipe::Paper.settings().apply_learning(&mut plain).unwrap();
-        assert_eq!(format!("{plain:?}"), before);
+        leaves_a_plain_run_as_it_is(|plain| Recipe::Paper.settings().apply_learning(plain));
     }
 
     #[test]
