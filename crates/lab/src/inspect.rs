@@ -126,6 +126,19 @@ pub struct MapSummary {
     pub mean_q: f32,
 }
 
+impl MapSummary {
+    /// The map of `neurons` on `grid`, their Q values `q` (one per neurone, in index order).
+    fn of(grid: som::Grid, q: &[f32; NEURONS], neurons: Vec<NeuronSummary>) -> Self {
+        Self {
+            columns: usize::from(grid.columns),
+            rows: usize::from(grid.rows),
+            neurons,
+            all_q_non_negative: q.iter().all(|&v| v >= 0.0),
+            mean_q: q.iter().sum::<f32>() / NEURONS as f32,
+        }
+    }
+}
+
 /// One neurone of the map.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
 pub struct NeuronSummary {
@@ -263,16 +276,7 @@ pub fn map_summary(learner: &QKohon) -> MapSummary {
             }
         })
         .collect();
-    let columns = neurons.iter().map(|n| n.column + 1).max().unwrap_or(0);
-    let rows = neurons.iter().map(|n| n.row + 1).max().unwrap_or(0);
-    let q = learner.q_values();
-    MapSummary {
-        columns,
-        rows,
-        all_q_non_negative: q.iter().all(|&v| v >= 0.0),
-        mean_q: q.iter().sum::<f32>() / NEURONS as f32,
-        neurons,
-    }
+    MapSummary::of(grid, &learner.q_values(), neurons)
 }
 
 /// `som-qvec`'s map: each neurone's prototype, its greedy action (the first of its vector's
@@ -299,13 +303,7 @@ fn qvec_map_summary(learner: &QVecKohon) -> MapSummary {
             }
         })
         .collect();
-    MapSummary {
-        columns: usize::from(grid.columns),
-        rows: usize::from(grid.rows),
-        all_q_non_negative: q.iter().all(|&v| v >= 0.0),
-        mean_q: q.iter().sum::<f32>() / NEURONS as f32,
-        neurons,
-    }
+    MapSummary::of(grid, &q, neurons)
 }
 
 fn names(prefix: &str, n: usize) -> Vec<String> {
