@@ -39,16 +39,33 @@ pub struct Learning {
     pub episode_moves: u32,
 }
 
-/// A named configuration of the remedies and the drift fixes.
+/// A named configuration of the remedies and the drift fixes. (With the `clap` feature, the
+/// `value(help)` texts are the command line's `--recipe` values.)
 #[derive(Debug, Clone, Copy, Default, PartialEq, Eq, Hash, Serialize, Deserialize)]
+#[cfg_attr(feature = "clap", derive(clap::ValueEnum))]
 #[serde(rename_all = "lowercase")]
 pub enum Recipe {
     /// The paper's learning: no remedy, no fix.
     #[default]
+    #[cfg_attr(
+        feature = "clap",
+        value(help = "The paper's learning: no remedy, no drift fix")
+    )]
     Paper,
     /// Forward avoidance that holds: section 8's three remedies, with the reward rule that
     /// keeps +1 for backing out of a collision (`forward-escape`), the drift fix the
     /// measurements picked (docs/REPRODUCTION.md, "Forward avoidance that holds").
+    #[cfg_attr(
+        feature = "clap",
+        value(
+            help = "`--forbid shuttle --reward forward-escape --reflexes braitenberg`, and on \
+                    `train` learning in 200-move episodes through \
+                    `a4,gen:rooms:1..20,gen:pillars:1..20,gen:clutter:1..20,gen:corridors:1..20`: \
+                    the configuration docs/REPRODUCTION.md measured best (\"Forward avoidance \
+                    that holds\", \"Learning through many arenas\"). `compare` and `run` learn \
+                    in their --arena, `control` on the robot"
+        )
+    )]
     Forward,
 }
 
@@ -188,9 +205,14 @@ mod tests {
         assert_eq!(Recipe::default(), Recipe::Paper);
         assert!(Recipe::Paper.settings().is_paper());
         assert_eq!(Recipe::Paper.settings().remedies, Remedies::default());
+        leaves_a_plain_run_as_it_is(|plain| Recipe::Paper.settings().apply(plain));
+    }
+
+    /// Checks that `change` leaves a plain run in a4 as it was.
+    fn leaves_a_plain_run_as_it_is(change: impl FnOnce(&mut RunConfig) -> Result<(), LabError>) {
         let mut plain = RunConfig::new(khepera_sim::Arena::resolve("a4").unwrap(), 3);
         let before = format!("{plain:?}");
-        Recipe::Paper.settings().apply(&mut plain).unwrap();
+        change(&mut plain).unwrap();
         assert_eq!(format!("{plain:?}"), before);
     }
 
@@ -222,10 +244,7 @@ mod tests {
         assert_eq!(config.train_arenas.len(), 81);
         assert_eq!(config.train_arenas[1].name, "gen:rooms:1");
         assert_eq!(config.episode_moves, 200);
-        let mut plain = RunConfig::new(khepera_sim::Arena::resolve("a4").unwrap(), 3);
-        let before = format!("{plain:?}");
-        Recipe::Paper.settings().apply_learning(&mut plain).unwrap();
-        assert_eq!(format!("{plain:?}"), before);
+        leaves_a_plain_run_as_it_is(|plain| Recipe::Paper.settings().apply_learning(plain));
     }
 
     #[test]

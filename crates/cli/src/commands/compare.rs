@@ -6,14 +6,11 @@ use std::path::PathBuf;
 use std::time::Instant;
 
 use anyhow::{Context, bail};
-use khepera_lab::compare::{CompareConfig, Comparison, Subject, compare};
-use khepera_lab::experiment::RunConfig;
+use khepera_lab::compare::{After, Comparison, Row, Subject, compare};
 use khepera_lab::learners::LearnerKind;
-use khepera_lab::readings::Readings;
-use khepera_lab::remedy::Remedies;
 use khepera_lab::report::ComparisonReport;
 use khepera_lab::rows;
-use khepera_sim::{Arena, SimConfig};
+use khepera_lab::settings::CompareSetup;
 
 use super::cell_recording::{self, CellRecording};
 use crate::args::compare::CompareArgs;
@@ -22,24 +19,15 @@ use crate::{output, progress};
 
 /// `compare`'s arguments, resolved.
 struct CompareSettings {
-    /// Every cell's run but its seed (a forbidden-sequence file read once, here).
-    base: RunConfig,
-    arena: Arena,
-    /// The arena of the frozen tests, if not `arena`.
-    test_arena: Option<Arena>,
+    /// Every cell's run but its seed (a forbidden-sequence file read once, here), the seeds,
+    /// the comparison and the recipe.
+    setup: CompareSetup,
     learners: Vec<LearnerKind>,
-    seeds: Vec<u64>,
-    config: CompareConfig,
     json: bool,
     csv: Option<PathBuf>,
     out: Option<PathBuf>,
     /// Record every cell under `out`/mcap.
     mcap: bool,
-    sim: SimConfig,
-    readings: Readings,
-    remedies: Remedies,
-    /// The recipe's drift fixes (`--recipe`).
-    steady: qlearn::Steady,
 
     /// `--test-suite` and `--test-reflex`.
     suite: super::suite::SuiteTest,
@@ -47,7 +35,8 @@ struct CompareSettings {
 
 impl CompareSettings {
     fn resolve(args: CompareArgs) -> anyhow::Result<Self> {
-        let seeds = super::outputs::seeds(args.seed, args.runs)?;
+        let seeds =
+            khepera_lab::settings::seeds(args.seed, args.runs).map_err(crate::args::flag_error)?;
         check_files(&args)?;
         let arena = resolve_arena("arena", &args.arena)?;
         let test_arena = args
@@ -61,31 +50,17 @@ impl CompareSettings {
         }
         let setup = args
             .settings()
-            .resolve_in(arena.clone(), test_arena.clone())
+            .resolve_in(arena, test_arena)
             .map_err(settings_error)?;
-        let config = setup.config;
-        let sim = setup.base.sim.clone();
-        let readings = setup.base.readings;
-        let remedies = setup.recipe.remedies;
-        let steady = setup.recipe.steady;
-
         let suite = super::suite::SuiteTest::resolve(
             &args.suite,
             std::slice::from_ref(&args.arena),
-            &remedies,
+            &setup.recipe.remedies,
         )?;
         Ok(Self {
-            base: setup.base,
+            setup,
             suite,
-            sim,
-            readings,
-            remedies,
-            steady,
-            arena,
-            test_arena,
             learners,
-            seeds,
-            config,
             json: args.json,
             csv: args.csv,
             mcap: args.mcap,
@@ -184,10 +159,10 @@ fn parse_learners(list: &str) -> anyhow::Result<Vec<LearnerKind>> {
 /// Runs the comparison and prints it.
 pub fn execute(args: CompareArgs) -> anyhow::Result<()> {
     let settings = CompareSettings::resolve(args)?;
-    let mut base = settings.base.clone();
+    let mut base = settings.setup.base.clone();
     settings.suite.apply(&mut base);
-    let cells =
-        (settings.learners.len() + khepera_lab::compare::REFERENCES.len()) * settings.seeds.len();
+    let cells = (settings.learners.len() + khepera_lab::compare::REFERENCES.len())
+        * settings.setup.seeds.len();
     let bar = progress::bar(cells as u64, "comparing (runs)");
     let started = Instant::now();
     let recordings = match (&settings.out, settings.mcap) {
@@ -202,12 +177,12 @@ pub fn execute(args: CompareArgs) -> anyhow::Result<()> {
     let comparison = compare(
         &base,
         &settings.learners,
-        &settings.seeds,
-        &settings.config,
+        &settings.setup.seeds,
+        &settings.setup.config,
         &|| bar.inc(1),
         &|| {},
         &|subject, seed| match &recordings {
-            Some(dir) => CellRecording::create(dir, &base, &settings.config, subject, seed)
+            Some(dir) => CellRecording::create(dir, &base, &settings.setup.config, subject, seed)
                 .map(|r| Some(r.boxed())),
             None => Ok(None),
         },
@@ -226,14 +201,16 @@ pub fn execute(args: CompareArgs) -> anyhow::Result<()> {
             .with_context(|| format!("cannot write --csv {}", path.display()))?;
     }
     let figures = match &settings.out {
-        Some(dir) => khepera_plot::figures::write_all(dir, &settings.arena, &base, &comparison)?,
+        Some(dir) => {
+            khepera_plot::figures::write_all(dir, &settings.setup.base.arena, &base, &comparison)?
+        }
         None => Vec::new(),
     };
     if settings.json {
         output::json(&ComparisonReport {
             learner_alone: settings.suite.learner_alone(),
             suites: suites.as_deref(),
-            ..ComparisonReport::new(&comparison, &settings.remedies)
+            ..ComparisonReport::new(&comparison, &settings.setup.recipe.remedies)
         })?;
         output::note(&timing)?;
     } else {
@@ -270,15 +247,15 @@ pub fn execute(args: CompareArgs) -> anyhow::Result<()> {
     Ok(())
 }
 
-/// A count or time, `never` when infinite.
-fn finite(v: f64, precision: usize) -> String {
-    match v.is_finite() {
-        true => format!("{v:.precision$}"),
-        false => "never".to_string(),
+/// A count or time, `never` when there is none or it is infinite.
+fn finite(v: Option<f64>, precision: usize) -> String {
+    match v {
+        Some(v) if v.is_finite() => format!("{v:.precision$}"),
+        _ => "never".to_string(),
     }
 }
 
-fn memory_cell(row: &rows::Subject) -> String {
+fn memory_cell(row: &Row) -> String {
     match row.memory {
         None => "-".to_string(),
         Some(m) if row.memory_is_table => format!("{m:.1} %"),
@@ -287,21 +264,17 @@ fn memory_cell(row: &rows::Subject) -> String {
 }
 
 /// A row's mean distance as a share of the Braitenberg vehicle's in the same tests.
-fn travel_share(row: &rows::Subject) -> String {
+fn travel_share(a: &After) -> String {
     // A share of nothing, or of a backward travel, means nothing.
-    if row.reference_mm_mean <= 0.0 {
+    if a.reference_mm.mean <= 0.0 {
         "n/a".to_string()
     } else {
-        format!("{:.2}", row.distance_mm_mean / row.reference_mm_mean)
+        format!("{:.2}", a.distance_mm.mean / a.reference_mm.mean)
     }
 }
 
-/// A mean ± std of the rows, at `precision`.
-fn mean_std(mean: f64, std: f64, precision: usize) -> String {
-    format!("{:.precision$}", khepera_lab::stats::MeanStd { mean, std })
-}
-
 fn tables(settings: &CompareSettings, c: &Comparison) -> String {
+    let (base, recipe) = (&settings.setup.base, &settings.setup.recipe);
     let k = &c.config.criterion;
     let mut out = String::new();
     let _ = writeln!(
@@ -322,12 +295,7 @@ fn tables(settings: &CompareSettings, c: &Comparison) -> String {
         c.config.horizon,
         k.every,
         k.test_moves,
-        settings
-            .test_arena
-            .as_ref()
-            .unwrap_or(&settings.arena)
-            .starts
-            .len(),
+        base.test_arena.as_ref().unwrap_or(&base.arena).starts.len(),
         k.max_collisions,
         k.min_positive,
         if k.min_travel == 0.0 {
@@ -339,8 +307,8 @@ fn tables(settings: &CompareSettings, c: &Comparison) -> String {
             )
         },
     );
-    if !settings.readings.is_default() {
-        let r = &settings.readings;
+    if !base.readings.is_default() {
+        let r = &base.readings;
         let _ = writeln!(
             out,
             "readings: dyna planning {:?}, cluster forward {:?}, cluster motion {:?}, cluster \
@@ -352,29 +320,21 @@ fn tables(settings: &CompareSettings, c: &Comparison) -> String {
             r.braitenberg_rounding
         );
     }
-    if !settings.remedies.is_default() || !settings.steady.is_none() {
-        let summary = khepera_lab::recipe::Settings {
-            remedies: settings.remedies.clone(),
-            steady: settings.steady,
-            learning: None,
-        }
-        .summary();
-        let _ = writeln!(out, "remedies: {summary}\n");
+    if !recipe.remedies.is_default() || !recipe.steady.is_none() {
+        let _ = writeln!(out, "remedies: {}\n", recipe.summary());
     }
-    if !settings.readings.robot.is_default() {
+    if !base.readings.robot.is_default() {
         let _ = writeln!(
             out,
             "robot model: {} (docs/EPUCK.md)\n",
-            settings.readings.robot
+            base.readings.robot
         );
     }
-    if settings.sim != settings.readings.robot.sim_config() {
+    if base.sim != base.readings.robot.sim_config() {
         let _ = writeln!(
             out,
             "simulator noise: wheel {}, sensor gain {}, sensor offset {}\n",
-            settings.sim.drive.speed_noise,
-            settings.sim.sensor.gain_noise,
-            settings.sim.sensor.offset_noise
+            base.sim.drive.speed_noise, base.sim.sensor.gain_noise, base.sim.sensor.offset_noise
         );
     }
     let _ = writeln!(
@@ -393,15 +353,15 @@ fn tables(settings: &CompareSettings, c: &Comparison) -> String {
         "travel",
         "F/B/S/C"
     );
-    let subjects = rows::Subject::all(c);
-    for row in &subjects {
-        let reference = row.kind == "reference";
+    for row in &c.rows {
+        let (q, a) = (&row.moves_to_learn, &row.after);
+        let reference = matches!(row.subject, Subject::Reference(_));
         let moves = match reference {
             false => format!(
                 "{} [{}, {}]",
-                finite(row.median, 0),
-                finite(row.q1, 0),
-                finite(row.q3, 0)
+                finite(q.median, 0),
+                finite(q.q1, 0),
+                finite(q.q3, 0)
             ),
             true => "(reference)".to_string(),
         };
@@ -412,23 +372,24 @@ fn tables(settings: &CompareSettings, c: &Comparison) -> String {
         let updates = row
             .updates
             .map_or_else(|| "-".to_string(), |u| format!("{u:.0}"));
+        let classes = &row.classes;
         let _ = writeln!(
             out,
             "{:<12} {:>24} {:>6} {:>9} {:>11} {:>9} | {:>13} {:>13} {:>13} {:>15} {:>6} {:>12}",
-            row.learner,
+            row.subject.name(),
             moves,
-            format!("{:.0} %", 100.0 * row.share_never),
+            format!("{:.0} %", 100.0 * row.never),
             updates,
             memory_cell(row),
             time,
-            mean_std(row.l_plus_mean, row.l_plus_std, 3),
-            mean_std(row.l_minus_mean, row.l_minus_std, 3),
-            mean_std(row.g_mean, row.g_std, 2),
-            mean_std(row.distance_mm_mean, row.distance_mm_std, 0),
-            travel_share(row),
+            format!("{:.3}", a.l_plus),
+            format!("{:.3}", a.l_minus),
+            format!("{:.2}", a.g),
+            format!("{:.0}", a.distance_mm),
+            travel_share(a),
             format!(
                 "{}/{}/{}/{}",
-                row.class_forward, row.class_backward, row.class_small, row.class_changes
+                classes.forward, classes.backward, classes.small, classes.changes
             ),
         );
     }
@@ -442,7 +403,7 @@ fn tables(settings: &CompareSettings, c: &Comparison) -> String {
          moves mostly forward / mostly backward / in small movements / changes policy (figure 47: the test's \
          distance against +-{} x the vehicle's; changes: one half of the test forward, the other backward).",
         c.config.seconds_per_move,
-        subjects.first().map_or(0.0, |r| r.reference_mm_mean),
+        c.rows.first().map_or(0.0, |r| r.after.reference_mm.mean),
         khepera_lab::compare::SMALL_SHARE,
     );
     if !c.speedups.is_empty() {

@@ -26,7 +26,7 @@ pub struct JudgeSettings {
 impl Default for JudgeSettings {
     fn default() -> Self {
         Self {
-            arena: "a4".to_owned(),
+            arena: super::DEFAULT_ARENA.to_owned(),
             seed: 1,
             criterion: CriterionSettings::default(),
             max_steps_per_move: CompareConfig::default().max_steps_per_move,
@@ -54,11 +54,9 @@ impl JudgeSettings {
     /// The criterion as `compare` runs it, every other setting `compare`'s default.
     pub fn config(&self) -> Result<CompareConfig, SettingsError> {
         SettingsError::positive("max_steps_per_move", self.max_steps_per_move)?;
-        let defaults = CompareConfig::default();
         Ok(CompareConfig {
-            criterion: self.criterion.resolve(defaults.criterion.every)?,
             max_steps_per_move: self.max_steps_per_move,
-            ..defaults
+            ..self.criterion.compare_config()?
         })
     }
 

@@ -4,7 +4,7 @@ use khepera_sim::Arena;
 use qlearn::Rounding;
 use serde::{Deserialize, Serialize};
 
-use super::{ReadingSettings, RemedySettings, SettingsError, SimSettings, TrainSettings};
+use super::{ReadingSettings, RemedySettings, SettingsError, SimSettings, TrainSettings, base_run};
 use crate::error::LabError;
 use crate::experiment::RunConfig;
 use crate::recipe;
@@ -43,7 +43,7 @@ const DEFAULT_SEEDS: std::ops::Range<u64> = 0..5;
 impl Default for RunSettings {
     fn default() -> Self {
         Self {
-            arena: "a4".to_owned(),
+            arena: super::DEFAULT_ARENA.to_owned(),
             seeds: None,
             steps: 1_000,
             train: TrainSettings::default(),
@@ -95,14 +95,15 @@ impl RunSettings {
     pub fn resolve_in(&self, arena: Arena) -> Result<RunSetup, LabError> {
         self.validate()?;
         let seeds = self.seeds();
-        let mut base = RunConfig::new(arena, seeds[0]);
+        let (mut base, recipe) = base_run(
+            arena,
+            seeds[0],
+            self.braitenberg_rounding,
+            &self.readings,
+            &self.sim,
+            &self.remedies,
+        )?;
         base.record_trace = self.record_trace;
-        base.sim = self.sim.resolve()?;
-        base.readings = self
-            .readings
-            .resolve(self.braitenberg_rounding, self.sim.robot_model);
-        let recipe = self.remedies.resolve();
-        recipe.apply(&mut base)?;
         Ok(RunSetup {
             base,
             seeds,
