@@ -116,6 +116,18 @@ impl Arena {
             .map(|(_, t)| *t)
     }
 
+    /// The walls' bounding box: its lowest and highest corner, mm.
+    pub fn bounds(&self) -> ([f32; 2], [f32; 2]) {
+        self.walls
+            .iter()
+            .fold(([f32::MAX; 2], [f32::MIN; 2]), |(lo, hi), p| {
+                (
+                    [lo[0].min(p[0]), lo[1].min(p[1])],
+                    [hi[0].max(p[0]), hi[1].max(p[1])],
+                )
+            })
+    }
+
     /// Checks that the arena is possible for a robot of `body`: finite numbers, positive sizes,
     /// a simple wall polygon, convex polygons, obstacles inside the walls, and at least one
     /// start pose, each inside the walls with the whole body clear of every obstacle; and

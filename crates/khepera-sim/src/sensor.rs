@@ -535,16 +535,7 @@ mod tests {
         ] {
             let arena = crate::Arena::resolve(name).expect("arena");
             let world = World::new(&arena);
-            let (lo, hi) =
-                arena
-                    .walls
-                    .iter()
-                    .fold(([f32::MAX; 2], [f32::MIN; 2]), |(lo, hi), p| {
-                        (
-                            [lo[0].min(p[0]), lo[1].min(p[1])],
-                            [hi[0].max(p[0]), hi[1].max(p[1])],
-                        )
-                    });
+            let (lo, hi) = arena.bounds();
             let (mut scratch, mut rng) = (Vec::new(), SplitRng::stream(7, 0));
             let mut read = 0;
             for i in 0..=50 {

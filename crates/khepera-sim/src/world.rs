@@ -179,18 +179,23 @@ impl World {
 
     /// Appends to `out` the index of every collider whose bounding box meets `aabb`.
     pub(crate) fn gather(&self, aabb: Aabb, out: &mut Vec<u32>) {
-        out.clear();
         if self.leaf_aabbs.len() <= FLAT_SCAN_MAX {
-            // Index order, the order the sorted traversal gives.
-            out.extend(
-                (0u32..)
-                    .zip(&self.leaf_aabbs)
-                    .filter(|(_, leaf)| leaf.intersects(&aabb))
-                    .map(|(index, _)| index),
-            );
-            return;
+            self.gather_flat(aabb, out);
+        } else {
+            self.gather_tree(aabb, out);
         }
-        self.gather_tree(aabb, out);
+    }
+
+    /// [`World::gather`] by a scan of the leaf boxes, in index order (the order the sorted
+    /// traversal gives).
+    fn gather_flat(&self, aabb: Aabb, out: &mut Vec<u32>) {
+        out.clear();
+        out.extend(
+            (0u32..)
+                .zip(&self.leaf_aabbs)
+                .filter(|(_, leaf)| leaf.intersects(&aabb))
+                .map(|(index, _)| index),
+        );
     }
 
     /// [`World::gather`] through the BVH traversal.
@@ -261,16 +266,7 @@ mod tests {
         ] {
             let arena = Arena::resolve(name).expect("arena");
             let world = World::new(&arena);
-            let (lo, hi) =
-                arena
-                    .walls
-                    .iter()
-                    .fold(([f32::MAX; 2], [f32::MIN; 2]), |(lo, hi), p| {
-                        (
-                            [lo[0].min(p[0]), lo[1].min(p[1])],
-                            [hi[0].max(p[0]), hi[1].max(p[1])],
-                        )
-                    });
+            let (lo, hi) = arena.bounds();
             let (mut flat, mut tree) = (Vec::new(), Vec::new());
             for i in 0..=60 {
                 for j in 0..=60 {
@@ -281,13 +277,7 @@ mod tests {
                             Vector::new(x - half, y - half),
                             Vector::new(x + half, y + half),
                         );
-                        flat.clear();
-                        flat.extend(
-                            (0u32..)
-                                .zip(&world.leaf_aabbs)
-                                .filter(|(_, leaf)| leaf.intersects(&aabb))
-                                .map(|(index, _)| index),
-                        );
+                        world.gather_flat(aabb, &mut flat);
                         world.gather_tree(aabb, &mut tree);
                         assert_eq!(flat, tree, "{name} at {x}, {y} ± {half}");
                         assert_eq!(world.any_near(aabb), !tree.is_empty());

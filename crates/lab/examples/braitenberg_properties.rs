@@ -114,13 +114,7 @@ fn path_mm(poses: &[Pose]) -> f32 {
 
 /// The share of the 1 cm cells of the arena's bounding box whose centre the body covered.
 fn coverage(arena: &Arena, poses: &[Pose], radius: f32) -> f32 {
-    let (mut lo, mut hi) = ([f32::MAX; 2], [f32::MIN; 2]);
-    for p in &arena.walls {
-        for k in 0..2 {
-            lo[k] = lo[k].min(p[k]);
-            hi[k] = hi[k].max(p[k]);
-        }
-    }
+    let (lo, hi) = arena.bounds();
     let (nx, ny) = (
         ((hi[0] - lo[0]) / 10.0) as usize,
         ((hi[1] - lo[1]) / 10.0) as usize,
