@@ -1,5 +1,7 @@
 //! The simulator: one robot in one arena, stepped one control step at a time.
 
+use std::sync::Arc;
+
 use qlearn::rng::streams;
 use qlearn::{Situation, SplitRng, WheelCommand};
 use rapier2d::prelude::Vector;
@@ -30,12 +32,15 @@ pub struct StepReport {
 /// eight sensors once and caches them for [`Simulator::sensors`]. Every random draw comes from
 /// the simulator stream of the seed, so a given arena, configuration and seed always give the
 /// same trajectory, bit for bit.
+///
+/// The arena, its colliders and the sensor model never change once built: clones (and
+/// [`Simulator::restarted`]) share them, so many robots in one arena hold one copy.
 #[derive(Clone)]
 pub struct Simulator {
-    arena: Arena,
+    arena: Arc<Arena>,
     config: SimConfig,
-    world: World,
-    sensors: ProximitySensors,
+    world: Arc<World>,
+    sensors: Arc<ProximitySensors>,
     rng: SplitRng,
     position: Vector,
     heading: f32,
@@ -62,9 +67,9 @@ impl Simulator {
         arena.validate(&config.body)?;
         let start = arena.starts[0];
         let mut simulator = Self {
-            world: World::new(arena),
-            sensors: ProximitySensors::new(&config),
-            arena: arena.clone(),
+            world: Arc::new(World::new(arena)),
+            sensors: Arc::new(ProximitySensors::new(&config)),
+            arena: Arc::new(arena.clone()),
             config,
             rng: SplitRng::stream(seed, streams::SIMULATOR),
             position: Vector::new(start.x, start.y),
@@ -74,6 +79,21 @@ impl Simulator {
         };
         simulator.place(start)?;
         Ok(simulator)
+    }
+
+    /// This simulator's arena and configuration with the robot back at the arena's first start
+    /// pose and the noise of `seed`: what [`Simulator::new`] gives for them, bit for bit,
+    /// without building the arena's colliders again (they are shared).
+    pub fn restarted(&self, seed: u64) -> Self {
+        let start = self.arena.starts[0];
+        let mut simulator = Self {
+            rng: SplitRng::stream(seed, streams::SIMULATOR),
+            ..self.clone()
+        };
+        simulator
+            .place(start)
+            .expect("the first start pose fitted when this simulator was built");
+        simulator
     }
 
     /// Puts the robot at `pose` (and reads its sensors there), if the body fits.

@@ -10,7 +10,11 @@ use qlearn::{Arbiter, Behaviour, Braitenberg};
 /// Braitenberg vehicle (forward when nothing is detected) in `a4`.
 fn digest(seed: u64, steps: usize) -> u64 {
     let arena = Arena::resolve("a4").unwrap();
-    let mut sim = Simulator::new(&arena, SimConfig::default(), seed);
+    run_digest(Simulator::new(&arena, SimConfig::default(), seed), steps)
+}
+
+/// The digest of [`digest`] for the simulator `sim`.
+fn run_digest(mut sim: Simulator, steps: usize) -> u64 {
     let arbiter = Arbiter::default();
     let vehicle = Braitenberg::default();
     let mut hash = common::Fnv::new();
@@ -53,4 +57,19 @@ fn golden_trajectory_digest() {
 fn same_seed_same_trajectory_different_seed_different_one() {
     assert_eq!(digest(7, 300), digest(7, 300));
     assert_ne!(digest(7, 300), digest(8, 300));
+}
+
+/// A restarted simulator is the one `Simulator::new` builds for its seed, though it shares the
+/// first one's colliders, and stepping one leaves the other alone.
+#[test]
+fn a_restarted_simulator_runs_as_a_new_one() {
+    let arena = Arena::resolve("a4").unwrap();
+    let mut first = Simulator::new(&arena, SimConfig::default(), 1);
+    for _ in 0..50 {
+        first.step(qlearn::WheelCommand { left: 5, right: 3 });
+    }
+    let moved = first.pose();
+    assert_eq!(run_digest(first.restarted(42), 1_000), GOLDEN);
+    assert_eq!(run_digest(first.restarted(7), 300), digest(7, 300));
+    assert_eq!(first.pose(), moved);
 }

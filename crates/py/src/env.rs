@@ -90,6 +90,24 @@ impl EnvCore {
         Ok(env)
     }
 
+    /// What [`EnvCore::new`] builds with this environment's settings and `seed`, sharing its
+    /// arena's colliders instead of building them again.
+    pub fn sibling(&self, seed: u64) -> PyResult<Self> {
+        let mut env = Self {
+            arena: self.arena.clone(),
+            sim_config: self.sim_config.clone(),
+            sim: self.sim.restarted(seed),
+            episode: Episode::default(),
+            mode: self.mode,
+            max_forward_steps: self.max_forward_steps,
+            random_start: self.random_start,
+            obs: [0.0; 8],
+            canvas: None,
+        };
+        env.reset(seed)?;
+        Ok(env)
+    }
+
     /// Teaches with `reward` (its rule and forbidden sequences) from the next step on.
     pub fn set_reward(&mut self, reward: qlearn::RewardConfig) {
         self.episode = Episode::new(*self.episode.arbiter(), reward);
@@ -115,7 +133,7 @@ impl EnvCore {
                 self.arena.name
             )));
         };
-        self.sim = Simulator::new(&self.arena, self.sim_config.clone(), seed);
+        self.sim = self.sim.restarted(seed);
         self.sim.place(pose).map_err(errors::arena)?;
         self.episode.restart();
         self.obs = self.sim.sensors();

@@ -690,17 +690,23 @@ impl VecEnvCore {
         let arena = resolve_arena(arena)?;
         let mode = mode(step_mode)?;
         let reward = crate::readings::reward(forbid, reward)?;
+        // One set of colliders for every environment: the first builds it, the others share it.
+        let first = Core::new(
+            arena,
+            mode,
+            max_forward_steps,
+            random_start,
+            seed,
+            sim_config,
+        )?;
         let slots = (0..num_envs)
             .map(|i| {
                 let seed = seed.wrapping_add(i as u64);
-                Core::new(
-                    arena.clone(),
-                    mode,
-                    max_forward_steps,
-                    random_start,
-                    seed,
-                    sim_config.clone(),
-                )
+                if i == 0 {
+                    Ok(first.clone())
+                } else {
+                    first.sibling(seed)
+                }
                 .map(|mut env| {
                     env.set_reward(reward);
                     Mutex::new(Slot {
