@@ -34,10 +34,7 @@ use std::path::PathBuf;
 pub use live::LiveOptions;
 pub use metadata::{CommandSettings, ControlSettings, PoseSource, RunDescription};
 pub use read::{Recording, ReflexMoves};
-pub use recorder::{
-    Compression, LearnerState, Phase, RecordOptions, RecordSummary, Recorder, RecordingInfo,
-    StepRecord,
-};
+pub use recorder::{Compression, Phase, RecordOptions, RecordSummary, Recorder, RecordingInfo};
 pub use scored::ScoredMove;
 
 /// Name of the metadata record that describes a recording.

@@ -24,7 +24,7 @@ use khepera_sim::Pose;
 use crate::Error;
 use crate::channels::Channels;
 use crate::recorder::RecordingInfo;
-use crate::step::{Step, StepRecord};
+use crate::step::Step;
 
 /// Where and how a live view is served.
 #[derive(Debug, Clone, PartialEq, Eq)]
@@ -152,8 +152,8 @@ impl Live {
     }
 
     /// One step: paced when `realtime`, sent when a client listens and the interval allows
-    /// (and only then copied and encoded).
-    pub(crate) fn step(&mut self, step: &StepRecord<'_>) {
+    /// (and only then encoded).
+    pub(crate) fn step(&mut self, step: &Step) {
         if let Some(started) = self.started {
             let due = started + Duration::from_nanos(step.end_ns);
             let now = Instant::now();
@@ -178,7 +178,7 @@ impl Live {
             self.channels.body(ns);
             self.channels.forget_rays();
         }
-        self.channels.step(&Step::of(step));
+        self.channels.step(step);
     }
 }
 

@@ -20,8 +20,8 @@ use crate::Error;
 pub use crate::channels::{RAY_HYSTERESIS_TENTHS, follow};
 use crate::live::{Live, LiveOptions};
 use crate::metadata::RunDescription;
+pub use crate::step::Phase;
 use crate::step::{Item, Step};
-pub use crate::step::{LearnerState, Phase, StepRecord};
 use crate::writer::{self, Batch, Flush, Sink};
 
 /// What a recording says about itself (the `khepera` metadata record).
@@ -119,7 +119,7 @@ const BATCH_STEPS: u32 = 64;
 /// one being written: 6 × `flush_every_steps` steps (300 by default) when the writer lags
 /// behind, 2 × `flush_every_steps` when it keeps up (a robot at 5 steps/s: the last 10 to 20 s).
 /// [`Recorder::flush`] waits until everything recorded is in the file. A write error on the
-/// writer thread is returned, with the file's path, by the next `record_step` or `flush`, or by
+/// writer thread is returned, with the file's path, by the next `record_move` or `flush`, or by
 /// `finish`.
 pub struct Recorder<W: Write + Seek = File> {
     /// Whether there is a file (a live view alone has none).
@@ -359,32 +359,32 @@ impl<W: Write + Seek> Recorder<W> {
         Ok(())
     }
 
-    /// Records one control step: the step itself (`/step`: sensors, command, reward,
-    /// behaviour, learner, indicators, pose) and, every [`RecordOptions::pose_every_steps`]
-    /// steps and at the last, its pose on `/tf` and `/robot/pose`, at `end_ns`. On
-    /// `/robot`, stamped at the step's start (`end_ns` minus one control step), a ray's
-    /// entity (`ray-K`, lit by its reading in tenths) is republished at the step's start only
-    /// when its level changes: entities persist in Foxglove until replaced.
-    pub fn record_step(&mut self, step: &StepRecord<'_>) -> Result<(), Error> {
+    /// Records one control step, made by the learner or controller `name`: the step itself
+    /// (`/step`: sensors, command, reward, behaviour, learner, indicators, pose) and, every
+    /// [`RecordOptions::pose_every_steps`] steps and at the last, its pose on `/tf` and
+    /// `/robot/pose`, at its end. On `/robot`, stamped at the step's start (its end minus one
+    /// control step), a ray's entity (`ray-K`, lit by its reading in tenths) is republished at
+    /// the step's start only when its level changes: entities persist in Foxglove until
+    /// replaced.
+    pub(crate) fn record_step(&mut self, name: &str, step: Step) -> Result<(), Error> {
         self.check()?;
-        let l = &step.learner;
-        if self.name.as_deref() != Some(l.name) {
-            self.name = Some(l.name.to_string());
+        if self.name.as_deref() != Some(name) {
+            self.name = Some(name.to_string());
             if let Some(live) = &mut self.live {
-                live.name(l.name);
+                live.name(name);
             }
             if self.file {
-                self.batch.push(Item::Name(l.name.to_string()));
+                self.batch.push(Item::Name(name.to_string()));
             }
         }
         if let Some(live) = &mut self.live {
-            live.step(step);
+            live.step(&step);
         }
         self.steps += 1;
         if !self.file {
             return Ok(());
         }
-        self.batch.push(Item::Step(Step::of(step)));
+        self.batch.push(Item::Step(step));
         self.batch_steps += 1;
         if self.batch_steps >= self.per_batch {
             self.send(self.flush)?;

@@ -10,7 +10,8 @@ use std::io::{Seek, Write};
 use khepera_sim::Pose;
 use qlearn::{Behaviour, Indicators, Learner, Reward, Situation, WheelCommand};
 
-use crate::{Error, LearnerState, Phase, Recorder, StepRecord};
+use crate::step::Step;
+use crate::{Error, Phase, Recorder};
 
 /// One scored move, as a control loop made it.
 #[derive(Debug, Clone, Copy)]
@@ -41,9 +42,10 @@ pub struct ScoredMove<'a> {
 
 impl<W: Write + Seek> Recorder<W> {
     /// Records `m`, made by the learner or controller `name` (`learner`, after the move's
-    /// learning update, when there is one): its iterations, and its Q value for the
-    /// performed command in the move's situation with the unit holding it
-    /// ([`Learner::assess`]).
+    /// learning update, when there is one) on `/step.learner`: its iterations, and its Q value
+    /// for the performed command in the move's situation with the unit holding it
+    /// ([`Learner::assess`]: Q-KOHON's winning neurone, QCON's network per action, a table's
+    /// entry; none for fixed controllers and the competitive MLP).
     pub fn record_move<L: Learner + ?Sized>(
         &mut self,
         m: &ScoredMove<'_>,
@@ -51,24 +53,7 @@ impl<W: Write + Seek> Recorder<W> {
         learner: Option<&L>,
     ) -> Result<(), Error> {
         let assessment = learner.and_then(|l| l.assess(m.situation, m.command));
-        self.record_step(&StepRecord {
-            end_ns: m.end_ns,
-            situation: m.situation,
-            command: m.command,
-            behaviour: m.behaviour,
-            reflex: m.reflex,
-            reward: m.reward,
-            pose: m.pose,
-            indicators: m.indicators,
-            learner: LearnerState {
-                name,
-                phase: m.phase,
-                iterations: learner.map_or(0, |l| l.iterations()),
-                updates: m.updates,
-                explore: m.explore,
-                q_value: assessment.map(|a| a.q_value),
-                unit: assessment.map(|a| a.unit),
-            },
-        })
+        let iterations = learner.map_or(0, |l| l.iterations());
+        self.record_step(name, Step::of(m, iterations, assessment))
     }
 }

@@ -1,8 +1,10 @@
-//! What the control loop records per step: [`StepRecord`] as the caller gives it, and the
-//! owned copy ([`Step`]) that travels to the writer thread in a batch.
+//! What the control loop records per step: the phase of a [`ScoredMove`], and the owned copy
+//! ([`Step`]) that travels to the writer thread in a batch.
 
 use khepera_sim::Pose;
-use qlearn::{Behaviour, Indicators, Reward, Situation, WheelCommand};
+use qlearn::{Assessment, Behaviour, Indicators, Reward, Situation, WheelCommand};
+
+use crate::ScoredMove;
 
 /// The phase a step belongs to, as `/step.learner` names it.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -15,55 +17,8 @@ pub enum Phase {
     Test,
 }
 
-/// What the avoidance module was after a step (the `/step.learner` channel).
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct LearnerState<'a> {
-    /// Learner or controller name (`qtable`, `som`, `braitenberg`, ...).
-    pub name: &'a str,
-    /// The phase.
-    pub phase: Phase,
-    /// Real moves learned from so far.
-    pub iterations: u32,
-    /// Learning updates so far.
-    pub updates: u64,
-    /// Whether exploration was on.
-    pub explore: bool,
-    /// The Q value the learner holds for the performed command in the step's situation, after
-    /// the step's learning update ([`qlearn::Learner::assess`]); none for fixed controllers
-    /// and the competitive MLP.
-    pub q_value: Option<f32>,
-    /// Where that Q value is held: Q-KOHON's winning neurone (0-15), QCON's network per
-    /// action (0-24), a table's entry (`25 · situation code + action`).
-    pub unit: Option<u32>,
-}
-
-/// One control step to record, wherever it came from (the simulator or a robot).
-#[derive(Debug, Clone, Copy)]
-pub struct StepRecord<'a> {
-    /// Robot time at the end of the step, ns.
-    pub end_ns: u64,
-    /// The readings the step acted on.
-    pub situation: &'a Situation,
-    /// The command executed.
-    pub command: WheelCommand,
-    /// The behaviour that acted.
-    pub behaviour: Behaviour,
-    /// With a reflex relieving the learner: whether the reflex chose the move
-    /// (as the experiment loops tell it); none without a reflex.
-    pub reflex: Option<bool>,
-    /// The reinforcement of the move.
-    pub reward: Reward,
-    /// The robot's pose after the step, when it is known (the simulator's; a robot without
-    /// a pose estimate records none, and `/tf` and `/robot/pose` stay silent).
-    pub pose: Option<&'a Pose>,
-    /// The running indicators after the step.
-    pub indicators: &'a Indicators,
-    /// The avoidance module's state after the step.
-    pub learner: LearnerState<'a>,
-}
-
-/// One control step as the control loop hands it to the writer thread: [`StepRecord`]
-/// copied (the learner's name travels apart, only when it changes).
+/// One control step as the control loop hands it to the writer thread: a [`ScoredMove`]
+/// copied, with what the learner was after it (its name travels apart, only when it changes).
 #[derive(Debug, Clone, Copy)]
 pub(crate) struct Step {
     pub(crate) end_ns: u64,
@@ -83,24 +38,24 @@ pub(crate) struct Step {
 }
 
 impl Step {
-    /// `step` copied (its learner's name apart).
-    pub(crate) fn of(step: &StepRecord<'_>) -> Self {
-        let l = &step.learner;
+    /// `m` copied, with the learner's real moves so far and its assessment of the move
+    /// after the move's learning update.
+    pub(crate) fn of(m: &ScoredMove<'_>, iterations: u32, assessment: Option<Assessment>) -> Self {
         Self {
-            end_ns: step.end_ns,
-            situation: *step.situation,
-            command: step.command,
-            behaviour: step.behaviour,
-            reflex: step.reflex,
-            reward: step.reward,
-            pose: step.pose.copied(),
-            indicators: *step.indicators,
-            phase: l.phase,
-            iterations: l.iterations,
-            updates: l.updates,
-            explore: l.explore,
-            q_value: l.q_value,
-            unit: l.unit,
+            end_ns: m.end_ns,
+            situation: *m.situation,
+            command: m.command,
+            behaviour: m.behaviour,
+            reflex: m.reflex,
+            reward: m.reward,
+            pose: m.pose.copied(),
+            indicators: *m.indicators,
+            phase: m.phase,
+            iterations,
+            updates: m.updates,
+            explore: m.explore,
+            q_value: assessment.map(|a| a.q_value),
+            unit: assessment.map(|a| a.unit),
         }
     }
 }
