@@ -92,4 +92,21 @@ impl FileError {
             source,
         }
     }
+
+    /// As [`FileError::io`], but an error of `kind` is `expected` of the path: the one failure
+    /// the caller names apart (a missing link target, a partial file already there).
+    pub(crate) fn io_unless<'a>(
+        path: &'a std::path::Path,
+        action: &'static str,
+        kind: std::io::ErrorKind,
+        expected: fn(PathBuf) -> Self,
+    ) -> impl FnOnce(std::io::Error) -> Self + 'a {
+        move |source| {
+            if source.kind() == kind {
+                expected(path.to_path_buf())
+            } else {
+                Self::io(path, action)(source)
+            }
+        }
+    }
 }

@@ -110,16 +110,12 @@ fn missing(e: &std::io::Error) -> bool {
 pub(crate) fn resolve_link(path: &Path) -> Result<PathBuf, FileError> {
     match std::fs::symlink_metadata(path) {
         Ok(meta) if meta.file_type().is_symlink() => {
-            std::fs::canonicalize(path).map_err(|source| match source.kind() {
-                std::io::ErrorKind::NotFound => FileError::DanglingLink {
-                    path: path.to_path_buf(),
-                },
-                _ => FileError::Io {
-                    path: path.to_path_buf(),
-                    action: "follow the link",
-                    source,
-                },
-            })
+            std::fs::canonicalize(path).map_err(FileError::io_unless(
+                path,
+                "follow the link",
+                std::io::ErrorKind::NotFound,
+                |path| FileError::DanglingLink { path },
+            ))
         }
         _ => Ok(path.to_path_buf()),
     }

@@ -68,16 +68,12 @@ impl PartialFile {
             .write(true)
             .create_new(true)
             .open(&partial)
-            .map_err(|source| match source.kind() {
-                std::io::ErrorKind::AlreadyExists => FileError::PartialExists {
-                    path: partial.clone(),
-                },
-                _ => FileError::Io {
-                    path: partial.clone(),
-                    action: "create",
-                    source,
-                },
-            })?;
+            .map_err(FileError::io_unless(
+                &partial,
+                "create",
+                std::io::ErrorKind::AlreadyExists,
+                |path| FileError::PartialExists { path },
+            ))?;
         if let Some(mode) = mode {
             file.set_permissions(mode)
                 .map_err(FileError::io(&partial, "set the mode of"))?;
