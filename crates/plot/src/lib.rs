@@ -6,6 +6,7 @@
 pub mod error;
 pub mod figures;
 pub mod prototypes_svg;
+mod robot_frame;
 pub mod sensor_svg;
 mod svg;
 pub mod trace_svg;

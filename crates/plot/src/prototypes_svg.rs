@@ -9,6 +9,7 @@ use plotters::prelude::*;
 use som::QKohon;
 
 use crate::error::PlotError;
+use crate::robot_frame::RobotFrame;
 use crate::svg::write_svg;
 
 /// Side of one neurone's panel, pixels.
@@ -47,23 +48,18 @@ pub fn write_map(path: &Path, map: &MapSummary, title: &str) -> Result<(), PlotE
                 RGBColor(180, 180, 180),
             ))?;
             let centre = (f64::from(PANEL) / 2.0, f64::from(PANEL) / 2.0 + 8.0);
-            // Robot frame: forward drawn upwards, left to the left.
-            let px = |x: f64, y: f64| -> (i32, i32) {
-                (
-                    (centre.0 - y * PANEL_SCALE).round() as i32,
-                    (centre.1 - x * PANEL_SCALE).round() as i32,
-                )
+            let frame = RobotFrame {
+                centre,
+                scale: PANEL_SCALE,
             };
-            panel.draw(&Circle::new(
-                px(0.0, 0.0),
-                ((radius + UNIT_MM) * PANEL_SCALE) as i32,
-                RGBColor(215, 215, 215),
-            ))?;
-            panel.draw(&Circle::new(
-                px(0.0, 0.0),
-                (radius * PANEL_SCALE) as i32,
+            let px = |x: f64, y: f64| frame.px(x, y);
+            frame.draw_body(
+                &panel,
+                radius,
+                UNIT_MM,
+                RGBColor(215, 215, 215).into(),
                 BLACK.stroke_width(1),
-            ))?;
+            )?;
             for (k, &weight) in neuron.sensors.iter().enumerate() {
                 let [sx, sy] = sim.sensor.positions_mm[k].map(f64::from);
                 let norm = sx.hypot(sy).max(1e-6);

@@ -8,6 +8,7 @@ use khepera_sim::sensor_response::PenResponse;
 use plotters::prelude::*;
 
 use crate::error::PlotError;
+use crate::robot_frame::RobotFrame;
 use crate::svg::write_svg;
 
 /// Picture size, pixels.
@@ -23,24 +24,19 @@ const UNIT_MM: f64 = 25.0;
 pub fn write_figure_2(path: &Path, config: &SimConfig, pen: &PenResponse) -> Result<(), PlotError> {
     write_svg(path, (SIZE, SIZE + 40), |root| {
         let centre = (f64::from(SIZE) / 2.0, f64::from(SIZE) / 2.0 + 40.0);
-        // Robot frame: x forward is drawn upwards, y (left) to the left.
-        let px = |x: f64, y: f64| -> (i32, i32) {
-            (
-                (centre.0 - y * SCALE).round() as i32,
-                (centre.1 - x * SCALE).round() as i32,
-            )
+        let frame = RobotFrame {
+            centre,
+            scale: SCALE,
         };
+        let px = |x: f64, y: f64| frame.px(x, y);
         let radius = f64::from(config.body.radius_mm);
-        root.draw(&Circle::new(
-            px(0.0, 0.0),
-            ((radius + UNIT_MM) * SCALE) as i32,
+        frame.draw_body(
+            root,
+            radius,
+            UNIT_MM,
             RGBColor(200, 200, 200).stroke_width(2),
-        ))?;
-        root.draw(&Circle::new(
-            px(0.0, 0.0),
-            (radius * SCALE) as i32,
             BLACK.stroke_width(2),
-        ))?;
+        )?;
         for k in 0..qlearn::SENSORS {
             let [sx, sy] = config.sensor.positions_mm[k].map(f64::from);
             let bearing = f64::from(pen.bearings_deg[k]).to_radians();
