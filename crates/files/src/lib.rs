@@ -15,6 +15,7 @@
 //! docs/LIMITS.md gives the limits and the rules for users.
 #![warn(missing_docs)]
 
+mod early_writeback;
 mod error;
 mod limit;
 mod name;
@@ -24,6 +25,7 @@ mod read;
 mod same;
 mod write;
 
+pub use early_writeback::EarlyWriteback;
 pub use error::FileError;
 pub use limit::Limit;
 pub use name::{NAME_MAX, PATH_MAX, check_file_name};

@@ -161,8 +161,12 @@ impl Recorder<File> {
         options: RecordOptions,
     ) -> Result<Self, Error> {
         let (partial, file) = khepera_files::PartialFile::create(path)?;
-        let mut recorder =
-            Self::start(Box::new(file), partial.path().to_path_buf(), info, options)?;
+        let mut recorder = Self::start(
+            Box::new(khepera_files::EarlyWriteback::new(file)),
+            partial.path().to_path_buf(),
+            info,
+            options,
+        )?;
         recorder.partial = Some(partial);
         Ok(recorder)
     }
