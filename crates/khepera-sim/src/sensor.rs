@@ -514,55 +514,62 @@ mod tests {
 
     /// The shortcuts (colliders beyond the cone skipped, outlines spanning it read without
     /// their silhouette) give the general path's readings bit for bit: the same sensors with
-    /// the cone's edges removed take the general path for every collider. Poses all over the
-    /// built-in and generated arenas, every heading, noise on (the same draws in the same
-    /// order).
+    /// the cone's edges removed take the general path for every collider. Both robot models,
+    /// poses all over the built-in and generated arenas, every heading, noise on (the same
+    /// draws in the same order).
     #[test]
     fn shortcuts_agree_with_the_general_path() {
-        let config = SimConfig::default();
-        let sensors = ProximitySensors::new(&config);
-        let mut general = sensors.clone();
-        general
-            .sensors
-            .iter_mut()
-            .for_each(|sensor| sensor.edges = None);
-        for name in [
-            "a4",
-            "cluttered",
-            "maze",
-            "gen:clutter:3",
-            "gen:rooms:5:900x700",
-        ] {
-            let arena = crate::Arena::resolve(name).expect("arena");
-            let world = World::new(&arena);
-            let (lo, hi) = arena.bounds();
-            let (mut scratch, mut rng) = (Vec::new(), SplitRng::stream(7, 0));
-            let mut read = 0;
-            for i in 0..=50 {
-                for j in 0..=50 {
-                    let p = [
-                        lo[0] + (hi[0] - lo[0]) * i as f32 / 50.0,
-                        lo[1] + (hi[1] - lo[1]) * j as f32 / 50.0,
-                    ];
-                    if arena.blocked(config.body.radius_mm, p).is_some() {
-                        continue;
-                    }
-                    for k in 0..16 {
-                        let (s, c) = libm::sincosf(k as f32 * 0.41 + 0.1);
-                        let mut twin = rng.clone();
+        for model in crate::robot_model::RobotModel::ALL {
+            let config = model.sim_config();
+            let sensors = ProximitySensors::new(&config);
+            let mut general = sensors.clone();
+            general
+                .sensors
+                .iter_mut()
+                .for_each(|sensor| sensor.edges = None);
+            for name in [
+                "a4",
+                "cluttered",
+                "maze",
+                "gen:clutter:3",
+                "gen:rooms:5:900x700",
+            ] {
+                let arena = crate::Arena::resolve(name).expect("arena");
+                let world = World::new(&arena);
+                let (lo, hi) = arena.bounds();
+                let (mut scratch, mut rng) = (Vec::new(), SplitRng::stream(7, 0));
+                let mut read = 0;
+                for i in 0..=50 {
+                    for j in 0..=50 {
+                        let p = [
+                            lo[0] + (hi[0] - lo[0]) * i as f32 / 50.0,
+                            lo[1] + (hi[1] - lo[1]) * j as f32 / 50.0,
+                        ];
+                        if arena.blocked(config.body.radius_mm, p).is_some() {
+                            continue;
+                        }
                         let position = Vector::new(p[0], p[1]);
-                        let fast = sensors.read(&world, position, (c, s), &mut scratch, &mut rng);
-                        let slow = general.read(&world, position, (c, s), &mut scratch, &mut twin);
-                        assert_eq!(
-                            fast.map(f32::to_bits),
-                            slow.map(f32::to_bits),
-                            "{name} at {p:?}, heading {k}"
-                        );
-                        read += usize::from(fast.iter().any(|&r| r > 0.0));
+                        for k in 0..16 {
+                            let (s, c) = libm::sincosf(k as f32 * 0.41 + 0.1);
+                            let mut twin = rng.clone();
+                            let fast =
+                                sensors.read(&world, position, (c, s), &mut scratch, &mut rng);
+                            let slow =
+                                general.read(&world, position, (c, s), &mut scratch, &mut twin);
+                            assert_eq!(
+                                fast.map(f32::to_bits),
+                                slow.map(f32::to_bits),
+                                "{model} in {name} at {p:?}, heading {k}"
+                            );
+                            read += usize::from(fast.iter().any(|&r| r > 0.0));
+                        }
                     }
                 }
+                assert!(
+                    read > 500,
+                    "{model} in {name}: only {read} poses see anything"
+                );
             }
-            assert!(read > 500, "{name}: only {read} poses see anything");
         }
     }
 }
