@@ -14,7 +14,7 @@
 //! The last bench is zstd level 1 alone, one call per chunk with one reused context (no MCAP
 //! framing, no encoding, no I/O), on the chunks of the uncompressed recording of the same run:
 //! what the bulk compression of those bytes costs, against the streaming compression through
-//! the MCAP writer (recordings were zstd-compressed before lz4).
+//! the MCAP writer (recordings take zstd chunks on request).
 
 use std::hint::black_box;
 use std::io::{Cursor, Seek, Write};

@@ -5,8 +5,8 @@
 use std::fs::File;
 use std::io::{self, Write};
 
-/// Start the writeback of what was written once this many bytes have gathered since the last
-/// start (and at every flush after that): a few syscalls over a recording, not one per batch.
+/// Start the writeback of what was written at the first flush after this many bytes have
+/// gathered since the last start: a few syscalls over a recording, not one per batch.
 const WRITEBACK_BYTES: u64 = 64 * 1024;
 
 /// A [`File`] that starts the writeback of its written pages on [`Write::flush`] (Linux: the

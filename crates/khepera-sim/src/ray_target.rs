@@ -96,10 +96,10 @@ fn cast_wall(segment: &Segment, normal: Option<Vector>, ray: &Ray, max: f32) -> 
     if along > e && (along > e * (1.0 + 4.0 * f32::EPSILON) || along / e > 1.0) {
         return None;
     }
-    // parry answers no hit when the ray runs along the normal's perpendicular (a zero-length
-    // segment, whose normal is zero).
+    // parry answers a hit only for a positive or negative dot of the ray with the normal: not
+    // for zero (a zero-length segment, whose normal is zero) nor NaN.
     let dot = normal.unwrap_or(Vector::ZERO).dot(ray.dir);
-    (dot != 0.0).then_some(s)
+    (dot.abs() > 0.0).then_some(s)
 }
 
 #[cfg(test)]
@@ -107,7 +107,7 @@ mod tests {
     use super::*;
 
     /// The cached cast gives parry's distances bit for bit, hits and misses, parallel rays
-    /// included, for every kind of target.
+    /// included, for every kind of target the world builds.
     #[test]
     fn casts_agree_with_parry_bit_for_bit() {
         let shapes: Vec<(SharedShape, Pose)> = vec![
@@ -140,10 +140,28 @@ mod tests {
                 SharedShape::new(Cuboid::new(Vector::new(45.0, 45.0))),
                 Pose::new(Vector::new(70.0, 70.0), 0.3),
             ),
+            (
+                SharedShape::convex_polyline(vec![
+                    Vector::new(-40.0, 20.0),
+                    Vector::new(-10.0, 25.0),
+                    Vector::new(0.0, 60.0),
+                    Vector::new(-45.0, 55.0),
+                ])
+                .expect("a convex polygon"),
+                Pose::IDENTITY,
+            ),
         ];
         let mut hits = 0;
+        let mut kinds = Vec::new();
         for (shape, pose) in &shapes {
             let target = RayTarget::new(shape, *pose);
+            kinds.push(match target {
+                RayTarget::Wall { .. } => "wall",
+                RayTarget::Ball(..) => "ball",
+                RayTarget::Cuboid(..) => "cuboid",
+                RayTarget::Polygon(..) => "polygon",
+                RayTarget::Other(..) => "other",
+            });
             for i in 0..40 {
                 for j in 0..40 {
                     let origin = Vector::new(-60.0 + 4.1 * i as f32, -60.0 + 4.3 * j as f32);
@@ -197,5 +215,7 @@ mod tests {
             hits > 10_000,
             "the rays must hit often enough to test: {hits}"
         );
+        // Each shape took its own path, not parry's dispatch.
+        assert_eq!(kinds, ["wall", "wall", "wall", "ball", "cuboid", "polygon"]);
     }
 }

@@ -232,7 +232,8 @@ impl ProximitySensors {
     fn quantise(&self, value: f32) -> f32 {
         let scaled = value.clamp(0.0, 1.0) * self.levels;
         match self.quantised.get(round_half_up(scaled) as usize) {
-            Some(&reading) if !scaled.is_nan() => reading,
+            // Not for -0.0 (or NaN), which the formula keeps and the table's +0.0 would not.
+            Some(&reading) if scaled >= 0.0 && scaled.is_sign_positive() => reading,
             _ => scaled.round() / self.levels,
         }
     }
@@ -306,20 +307,23 @@ impl ProximitySensors {
             return;
         }
         let outline = world.outline(index);
-        if let Some((left, right)) = edges {
+        // The shortcuts read a polygon's own vertices, the numbers its silhouette is made of
+        // (not its box, which parry rounds apart from them), and only from far enough that it
+        // cannot count as enclosing the sensor, which the general path checks first.
+        if let Some((left, right)) = edges
+            && let Outline::Polygon { vertices } = outline
+            && near_sq >= world.enclosing_clearance_sq(index)
+        {
             // Wholly beyond one edge of the cone: the silhouette would cover no bin.
-            if near_sq >= world.enclosing_clearance_sq(index)
-                && (corners.iter().all(|&p| left.perp_dot(p) > 0.0)
-                    || corners.iter().all(|&p| right.perp_dot(p) < 0.0))
+            if vertices.iter().all(|&v| left.perp_dot(v - origin) > 0.0)
+                || vertices.iter().all(|&v| right.perp_dot(v - origin) < 0.0)
             {
+                shortcut_taken();
                 return;
             }
-            // Spanning the cone: every bin wholly covered. A polygon must also be far enough
-            // not to count as enclosing the sensor, which the general path checks first.
-            if let Outline::Polygon { vertices } = outline
-                && (vertices.len() == 2 || near_sq >= world.enclosing_clearance_sq(index))
-                && spans_cone(vertices, origin, axis, left, right)
-            {
+            // Spanning the cone: every bin wholly covered.
+            if spans_cone(vertices, origin, axis, left, right) {
+                shortcut_taken();
                 self.accumulate_spanning(world, index, view, bins);
                 return;
             }
@@ -369,6 +373,18 @@ impl ProximitySensors {
             *bin = bin.max(self.full_cover[i] * self.raw(distance));
         }
     }
+}
+
+#[cfg(test)]
+std::thread_local! {
+    /// How many times this thread's readings took a shortcut (tests only).
+    static SHORTCUTS: core::cell::Cell<u64> = const { core::cell::Cell::new(0) };
+}
+
+/// Counts a shortcut taken, for the test that compares the shortcuts with the general path.
+fn shortcut_taken() {
+    #[cfg(test)]
+    SHORTCUTS.with(|count| count.set(count.get() + 1));
 }
 
 /// Whether the convex outline `vertices` covers the whole cone of the sensor at `origin`, with
@@ -509,6 +525,10 @@ mod tests {
                 }
             }
             assert!(sensors.quantise(f32::NAN).is_nan());
+            assert_eq!(
+                sensors.quantise(-0.0).to_bits(),
+                (-0.0f32 / levels).to_bits()
+            );
         }
     }
 
@@ -522,6 +542,7 @@ mod tests {
         for model in crate::robot_model::RobotModel::ALL {
             let config = model.sim_config();
             let sensors = ProximitySensors::new(&config);
+            assert!(sensors.sensors.iter().all(|sensor| sensor.edges.is_some()));
             let mut general = sensors.clone();
             general
                 .sensors
@@ -539,6 +560,7 @@ mod tests {
                 let (lo, hi) = arena.bounds();
                 let (mut scratch, mut rng) = (Vec::new(), SplitRng::stream(7, 0));
                 let mut read = 0;
+                let shortcuts_before = SHORTCUTS.with(core::cell::Cell::get);
                 for i in 0..=50 {
                     for j in 0..=50 {
                         let p = [
@@ -565,6 +587,11 @@ mod tests {
                         }
                     }
                 }
+                let shortcuts = SHORTCUTS.with(core::cell::Cell::get) - shortcuts_before;
+                assert!(
+                    shortcuts > 1_000,
+                    "{model} in {name}: {shortcuts} shortcuts taken"
+                );
                 assert!(
                     read > 500,
                     "{model} in {name}: only {read} poses see anything"

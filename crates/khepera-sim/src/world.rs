@@ -177,7 +177,7 @@ impl World {
         )
     }
 
-    /// Appends to `out` the index of every collider whose bounding box meets `aabb`.
+    /// Sets `out` to the index of every collider whose bounding box meets `aabb`.
     pub(crate) fn gather(&self, aabb: Aabb, out: &mut Vec<u32>) {
         if self.leaf_aabbs.len() <= FLAT_SCAN_MAX {
             self.gather_flat(aabb, out);

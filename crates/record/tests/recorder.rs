@@ -579,7 +579,7 @@ fn recordings_of_the_same_seed_are_the_same_bytes() {
 }
 
 /// Chunks are lz4-compressed by default; zstd and uncompressed chunks hold the same messages
-/// and read back the same (zstd was the default before lz4).
+/// and read back the same.
 #[test]
 fn every_compression_holds_the_same_messages() {
     let dir = tempfile::tempdir().unwrap();
