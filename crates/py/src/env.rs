@@ -93,16 +93,12 @@ impl EnvCore {
     /// What [`EnvCore::new`] builds with this environment's settings and `seed`, sharing its
     /// arena's colliders instead of building them again.
     pub fn sibling(&self, seed: u64) -> PyResult<Self> {
+        // The reset restarts the shared simulator with `seed`; the rest starts as `new` does.
         let mut env = Self {
-            arena: self.arena.clone(),
-            sim_config: self.sim_config.clone(),
-            sim: self.sim.restarted(seed),
             episode: Episode::default(),
-            mode: self.mode,
-            max_forward_steps: self.max_forward_steps,
-            random_start: self.random_start,
             obs: [0.0; 8],
             canvas: None,
+            ..self.clone()
         };
         env.reset(seed)?;
         Ok(env)
